@@ -4,6 +4,7 @@ No Qt, VTK or plotting is imported here (``tests/test_architecture.py`` enforces
 """
 
 from core.errors import (
+    CoordinateTooLargeError,
     DegenerateFaceError,
     DuplicateFaceError,
     EmptyMeshError,
@@ -25,6 +26,7 @@ from core.mesh import TriMesh, validate
 __version__ = "0.1.0"
 
 __all__ = [
+    "CoordinateTooLargeError",
     "DegenerateFaceError",
     "DuplicateFaceError",
     "EmptyMeshError",

@@ -49,6 +49,7 @@ from core.errors import MeshError, NotReconstructibleError, ParameterError
 from core.kernel import KernelInfo, kernel_info
 from core.mesh import TriMesh
 from core.noise import PAPER_EPSILON, noise_propagation
+from core.numeric import row_norms
 from core.reconstruct import (
     EXACT_TOLERANCE,
     Reconstruction,
@@ -278,7 +279,7 @@ class _Measurements:
 
     # ---------------------------------------------------------------- reconstructions
     def _max_error(self, rec: Reconstruction) -> float:
-        err = np.linalg.norm(rec.points - self.mesh.points, axis=1)
+        err = row_norms(rec.points - self.mesh.points)
         err = np.where(rec.determined, err, np.inf)
         value = float(err.max(initial=0.0))
         return value if np.isfinite(value) else float("inf")
@@ -564,7 +565,7 @@ def _eq3_stability(m: _Measurements) -> Judgement:
             {"odd_odd_internal_edges": 0},
             "no odd–odd seed: eq. (3) cannot start from the dual",
         )
-    err = np.linalg.norm(paper.points - m.mesh.points, axis=1)
+    err = row_norms(paper.points - m.mesh.points)
     err = np.where(paper.determined & np.isfinite(err), err, np.inf)
     max_error = float(err.max(initial=0.0))
     depth = int(paper.face_depth.max(initial=0))

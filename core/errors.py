@@ -43,6 +43,14 @@ class NonFiniteError(MeshError):
     """A coordinate is NaN or infinite."""
 
 
+class CoordinateTooLargeError(MeshError):
+    """A finite coordinate beyond ±1e150 (``core.mesh.MAX_COORDINATE``): squares overflow.
+
+    Squared lengths, face areas and the sums of squares in norms of such a mesh would
+    overflow float64; the mesh has to be rescaled (nothing in ``core`` does it silently).
+    """
+
+
 class DegenerateFaceError(MeshError):
     """A face repeats a vertex index, e.g. (3, 3, 7)."""
 

@@ -30,9 +30,10 @@ refused without allocating for them.
 
 Writers: PLY binary little-endian with float64 coordinates and extra scalar properties
 (plyfile writes the header; uniform faces are packed with numpy since plyfile loops over
-list rows in Python), OBJ and OFF as ``%.17g`` text, STL binary (float32, by meshio), NPZ
-with numpy. Every write goes to a temporary file in the target's directory, is fsynced and
-then renamed over the target with :func:`os.replace`.
+list rows in Python), OBJ and OFF as ``%.17g`` text, STL binary (float32, by meshio;
+coordinates float32 cannot hold, beyond ±3.4e38 or below 1.2e-38, are refused rather than
+written as inf or 0), NPZ with numpy. Every write goes to a temporary file in the target's
+directory, is fsynced and then renamed over the target with :func:`os.replace`.
 
 Other formats (the app's ``.vtk``/``.vtp``) plug in with :func:`register_format`.
 """
@@ -67,6 +68,7 @@ from core.errors import (
     first_indices,
 )
 from core.mesh import TriMesh
+from core.numeric import power_of_two_scale
 from core.topology import CSR
 
 if TYPE_CHECKING:
@@ -961,12 +963,38 @@ def _read_stl(path: Path) -> _Loaded:
     return _Loaded(PolygonMesh(points, np.arange(0, 3 * m + 1, 3), tri.ravel()), {}, {})
 
 
+def _check_float32_range(points: np.ndarray, fmt: str) -> None:
+    """Refuse a mesh a float32 file would turn into inf or 0 (silently, otherwise)."""
+    f32 = np.finfo(np.float32)
+    instead = "; write .ply, .obj, .off or .npz (float64) instead"
+    magnitude = np.abs(points)
+    beyond = np.flatnonzero(np.any(magnitude > f32.max, axis=1))
+    if beyond.size:
+        raise MeshFileError(
+            describe(
+                "vertices",
+                int(beyond.size),
+                first_indices(beyond),
+                f"have a coordinate beyond ±{float(f32.max):.3g}, the float32 range of {fmt}",
+            )
+            + instead
+        )
+    largest = float(magnitude.max(initial=0.0))
+    if 0.0 < largest < f32.tiny:
+        raise MeshFileError(
+            f"every coordinate is below {float(f32.tiny):.3g} in magnitude (largest "
+            f"{largest:.3g}): the float32 coordinates of {fmt} would flush the mesh to 0" + instead
+        )
+
+
 def _write_stl(
     path: Path, poly: PolygonMesh, point_data: dict, face_data: dict, triangles: bool
 ) -> None:
     meshio = _require("meshio", "STL")
+    _check_float32_range(poly.points, "STL")
     tri = poly.face_indices.reshape(-1, 3)
     p = poly.points[tri]
+    p /= power_of_two_scale(p)  # unit normals only: no overflow at 1e150, no underflow at 1e-300
     cross = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
     length = np.linalg.norm(cross, axis=1, keepdims=True)
     normals = np.divide(cross, length, out=np.zeros_like(cross), where=length > 0)

@@ -12,6 +12,7 @@ from functools import cached_property
 import numpy as np
 
 from core.errors import (
+    CoordinateTooLargeError,
     DegenerateFaceError,
     EmptyMeshError,
     IndexOutOfRangeError,
@@ -24,10 +25,22 @@ from core.errors import (
     first_indices,
     raise_first,
 )
+from core.numeric import power_of_two_scale
 from core.topology import CSR, Topology
 
 ZERO_AREA_RELATIVE = 1e-14
 """A face is reported as zero-area when its area is below this times the squared bbox diagonal."""
+
+MAX_COORDINATE = 1e150
+"""Largest coordinate magnitude a mesh may have (:class:`core.errors.CoordinateTooLargeError`).
+
+With ``|x| <= 1e150`` a coordinate difference is at most 2e150, a squared 3-D distance at
+most 12e300 = 1.2e301 (float64 ends at 1.8e308), an area at most 6e300, and a sum of up to
+10^7 such squares (a Frobenius norm, an RMS) stays finite; ``1 / distance`` weights are at
+least 3e-151. Beyond it squared lengths overflow to inf and areas, normals, norms and
+weights turn into NaN. Tiny coordinates need no bound: the geometry of :class:`TriMesh` is
+computed on points divided by a power of two (:attr:`TriMesh.coordinate_scale`).
+"""
 
 
 def _as_points(points: object) -> np.ndarray:
@@ -63,21 +76,18 @@ def _as_faces(faces: object) -> np.ndarray:
     return raw.astype(np.int64)
 
 
-def geometry_problems(points: np.ndarray, faces: np.ndarray) -> list[Problem]:
-    """Problems that need no relations: emptiness, index range, repeated index, NaN/inf."""
+TOO_LARGE = (
+    f"have a coordinate too large for float64 geometry (|x| > {MAX_COORDINATE:.0e}, "
+    "where squared lengths overflow)"
+)
+"""The wording of :class:`CoordinateTooLargeError` after ``"<count> vertices "``."""
+
+
+def coordinate_problems(points: np.ndarray) -> list[Problem]:
+    """NaN/inf coordinates, and finite ones beyond ±:data:`MAX_COORDINATE` (every vertex)."""
     found: list[Problem] = []
-    if points.shape[0] == 0 or faces.shape[0] == 0:
-        found.append(
-            Problem(
-                "empty",
-                0,
-                (),
-                f"the mesh is empty ({points.shape[0]} vertices, {faces.shape[0]} faces)",
-                EmptyMeshError,
-            )
-        )
-        return found
-    bad_rows = np.flatnonzero(~np.all(np.isfinite(points), axis=1))
+    non_finite = ~np.all(np.isfinite(points), axis=1)
+    bad_rows = np.flatnonzero(non_finite)
     if bad_rows.size:
         found.append(
             Problem(
@@ -90,6 +100,36 @@ def geometry_problems(points: np.ndarray, faces: np.ndarray) -> list[Problem]:
                 NonFiniteError,
             )
         )
+    huge = np.flatnonzero(np.any(np.abs(points) > MAX_COORDINATE, axis=1) & ~non_finite)
+    if huge.size:
+        found.append(
+            Problem(
+                "coordinate_too_large",
+                int(huge.size),
+                first_indices(huge),
+                describe("vertices", int(huge.size), first_indices(huge), TOO_LARGE),
+                CoordinateTooLargeError,
+            )
+        )
+    return found
+
+
+def geometry_problems(points: np.ndarray, faces: np.ndarray) -> list[Problem]:
+    """Problems that need no relations: emptiness, index range, repeated index, NaN/inf and
+    coordinates too large (:func:`coordinate_problems`)."""
+    found: list[Problem] = []
+    if points.shape[0] == 0 or faces.shape[0] == 0:
+        found.append(
+            Problem(
+                "empty",
+                0,
+                (),
+                f"the mesh is empty ({points.shape[0]} vertices, {faces.shape[0]} faces)",
+                EmptyMeshError,
+            )
+        )
+        return found
+    found += coordinate_problems(points)
     out = np.flatnonzero(np.any((faces < 0) | (faces >= points.shape[0]), axis=1))
     if out.size:
         found.append(
@@ -196,11 +236,7 @@ class TriMesh:
         pts = _as_points(points)
         if pts.shape != self._points.shape:
             raise ShapeError(f"new points have shape {pts.shape}, expected {self._points.shape}")
-        bad = np.flatnonzero(~np.all(np.isfinite(pts), axis=1))
-        if bad.size:
-            raise NonFiniteError(
-                describe("vertices", int(bad.size), first_indices(bad), "have NaN or inf")
-            )
+        raise_first(coordinate_problems(pts))
         return TriMesh(pts, self._faces, validate=False, _topology=self._topology)
 
     def __repr__(self) -> str:
@@ -291,25 +327,68 @@ class TriMesh:
         return self._points[self._faces].mean(axis=1)
 
     @cached_property
-    def _face_cross(self) -> np.ndarray:
+    def _bounding_box(self) -> tuple[np.ndarray, np.ndarray]:
+        """(lo, hi): per-coordinate min and max over the vertices that belong to a face."""
+        ref = self._points[self._topology.is_referenced]
+        if ref.shape[0] == 0:
+            return np.zeros(3), np.zeros(3)
+        return ref.min(axis=0), ref.max(axis=0)
+
+    @cached_property
+    def coordinate_scale(self) -> float:
+        """The power of two ``s`` the geometry is computed on ``P / s`` with (exact).
+
+        1.0 when the largest ``|coordinate|`` of a vertex in a face lies in
+        ``[2**-100, 2**100]`` (every ordinary mesh: results are bit-identical to unscaled
+        ones); otherwise ``2**e`` with that magnitude ``/ s`` in ``[0.5, 1)``. Cross
+        products, normals, the zero-area test, edge lengths and the diagonal then neither
+        underflow (a mesh at 1e-300 has the normals of the same mesh at 1) nor overflow.
+        """
+        lo, hi = self._bounding_box
+        return power_of_two_scale(np.concatenate([lo, hi]))
+
+    @cached_property
+    def _face_cross_scaled(self) -> np.ndarray:
+        """(nF, 3) ``(p_j − p_i) × (p_k − p_i)`` on ``P / s``: ``2 A_f n_f / s²``."""
         p = self._points[self._faces]
+        s = self.coordinate_scale
+        if s != 1.0:
+            p /= s
         return np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
 
     @cached_property
+    def scaled_face_areas(self) -> np.ndarray:
+        """(nF,) ``face_areas / s²`` (``s`` = :attr:`coordinate_scale`, 1 for ordinary meshes).
+
+        Proportional to the areas and never underflowing: use it for area weights (the true
+        area of a face at 1e-300 is 1e-600, which float64 cannot hold).
+        """
+        return 0.5 * np.linalg.norm(self._face_cross_scaled, axis=1)
+
+    @cached_property
     def face_areas(self) -> np.ndarray:
-        return 0.5 * np.linalg.norm(self._face_cross, axis=1)
+        """(nF,) face areas ``A_f`` (0 where ``A_f`` underflows, below ~1e-308)."""
+        s = self.coordinate_scale
+        if s == 1.0:
+            return self.scaled_face_areas
+        with np.errstate(under="ignore"):
+            return self.scaled_face_areas * (s * s)
 
     @cached_property
     def zero_area_faces(self) -> np.ndarray:
-        """Faces whose area is below round-off; quantities needing a normal skip them."""
-        scale = max(self.bounding_box_diagonal, np.finfo(float).tiny) ** 2
-        return np.flatnonzero(self.face_areas <= ZERO_AREA_RELATIVE * scale)
+        """Faces whose area is below round-off; quantities needing a normal skip them.
+
+        ``A_f <= ZERO_AREA_RELATIVE · diagonal²``, evaluated on ``P / s`` (scale-invariant).
+        """
+        diagonal = self.bounding_box_diagonal / self.coordinate_scale
+        scale = max(diagonal, np.finfo(float).tiny) ** 2
+        return np.flatnonzero(self.scaled_face_areas <= ZERO_AREA_RELATIVE * scale)
 
     @cached_property
     def face_normals(self) -> np.ndarray:
         """(nF, 3) unit normals; zero vectors for zero-area faces (see ``zero_area_faces``)."""
-        cross = self._face_cross
-        length = np.linalg.norm(cross, axis=1)
+        cross = self._face_cross_scaled
+        length = 2.0 * self.scaled_face_areas
         normals = np.zeros_like(cross)
         ok = np.ones(length.shape[0], dtype=bool)
         ok[self.zero_area_faces] = False
@@ -318,15 +397,22 @@ class TriMesh:
 
     @cached_property
     def bounding_box_diagonal(self) -> float:
-        ref = self._points[self._topology.is_referenced]
-        if ref.shape[0] == 0:
-            return 0.0
-        return float(np.linalg.norm(ref.max(axis=0) - ref.min(axis=0)))
+        """Length of the diagonal of the axis-aligned box of the vertices in a face."""
+        lo, hi = self._bounding_box
+        s = self.coordinate_scale
+        if s == 1.0:
+            return float(np.linalg.norm(hi - lo))
+        return float(np.linalg.norm((hi - lo) / s)) * s
 
     @cached_property
     def mean_edge_length(self) -> float:
+        """Mean length of the edges (computed on ``P / s``, so it does not underflow)."""
         e = self.edges
-        return float(np.linalg.norm(self._points[e[:, 0]] - self._points[e[:, 1]], axis=1).mean())
+        d = self._points[e[:, 0]] - self._points[e[:, 1]]
+        s = self.coordinate_scale
+        if s != 1.0:
+            d /= s
+        return float(np.linalg.norm(d, axis=1).mean()) * s
 
     # ------------------------------------------------------------------ reports
     def warnings(self) -> list[Problem]:

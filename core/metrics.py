@@ -20,6 +20,7 @@ import numpy as np
 
 from core.errors import ShapeError
 from core.mesh import TriMesh
+from core.numeric import rms, row_norms
 
 
 def vertex_errors(points: np.ndarray, reference: np.ndarray) -> np.ndarray:
@@ -34,7 +35,7 @@ def vertex_errors(points: np.ndarray, reference: np.ndarray) -> np.ndarray:
     q = np.asarray(reference, dtype=np.float64)
     if p.shape != q.shape or p.ndim != 2 or p.shape[1] != 3:
         raise ShapeError(f"vertex_errors needs two (n, 3) arrays, got {p.shape} and {q.shape}")
-    return np.linalg.norm(p - q, axis=1)
+    return row_norms(p - q)
 
 
 def _check_same_faces(mesh_a: TriMesh, mesh_b: TriMesh) -> None:
@@ -70,23 +71,43 @@ def normal_angles_deg(mesh_a: TriMesh, mesh_b: TriMesh) -> np.ndarray:
     return np.degrees(2.0 * np.arcsin(np.clip(d / 2.0, 0.0, 1.0)))
 
 
+def _scaled_volume(mesh: TriMesh, s: float) -> float:
+    """The signed volume of ``P / s`` (``s`` a power of two, so the division is exact)."""
+    p = mesh.points[mesh.faces]
+    if s != 1.0:
+        p /= s
+    return float(np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2])).sum() / 6.0)
+
+
 def signed_volume(mesh: TriMesh) -> float:
     """Enclosed volume by the divergence theorem: ``Σ_f p_a · (p_b × p_c) / 6``.
 
     Meaningful for closed, consistently oriented meshes (positive for outward normals).
+    Computed on ``P / s`` (``s`` = ``mesh.coordinate_scale``) and multiplied by ``s³``: a
+    volume float64 cannot hold (coordinates beyond ~1e102 or below ~1e-102) is ±inf or 0;
+    :func:`volume_ratio` does not suffer from it.
     """
-    p = mesh.points[mesh.faces]
-    return float(np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2])).sum() / 6.0)
+    s = mesh.coordinate_scale
+    volume = _scaled_volume(mesh, s)
+    if s == 1.0:
+        return volume
+    with np.errstate(over="ignore", under="ignore"):
+        return float(np.float64(volume) * s * s * s)
 
 
 def volume_ratio(mesh: TriMesh, reference: TriMesh) -> float | None:
-    """``V(mesh) / V(reference)`` for closed meshes; ``None`` if open or V(reference) = 0."""
+    """``V(mesh) / V(reference)`` for closed meshes; ``None`` if open or V(reference) = 0.
+
+    Both volumes are computed on the points divided by the same power of two, so the ratio
+    is finite whenever it is representable, however large or small the coordinates.
+    """
     if not (mesh.is_closed and reference.is_closed):
         return None
-    ref = signed_volume(reference)
+    s = max(mesh.coordinate_scale, reference.coordinate_scale)
+    ref = _scaled_volume(reference, s)
     if ref == 0.0:
         return None
-    return signed_volume(mesh) / ref
+    return _scaled_volume(mesh, s) / ref
 
 
 def bounding_box_diagonal_ratio(mesh: TriMesh, reference: TriMesh) -> float | None:
@@ -121,7 +142,7 @@ def compare(mesh: TriMesh, reference: TriMesh) -> MeshComparison:
     angles = normal_angles_deg(mesh, reference)
     n_compared = int(angles.shape[0])
     return MeshComparison(
-        rms_vertex_error=float(np.sqrt(np.mean(d_v**2))) if d_v.size else 0.0,
+        rms_vertex_error=rms(d_v),
         max_vertex_error=float(d_v.max(initial=0.0)),
         mean_normal_angle_deg=float(angles.mean()) if n_compared else float("nan"),
         max_normal_angle_deg=float(angles.max()) if n_compared else float("nan"),

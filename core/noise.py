@@ -9,8 +9,10 @@ Eqs. (3) and (4) are linear, so the deviation P̃ − P is the propagation of th
 deviation alone: δu = 3 δb − δv − δw along the same BFS, with δv, δw from eq. (4) applied
 to δB. It is computed that way — exactly linear in e, and free of the round-off that the
 unperturbed reconstruction itself accumulates on large meshes — and added to the clean
-mesh P for the normals. d_v and d_n are the paper's vectors, reported unnormalised
-(C_V = C_N = 1, as plotted in Fig. 6) and normalised.
+mesh P for the normals; d_v is ‖δp_i‖ taken from δ directly (the same quantity as
+‖p̃_i − p_i‖, without the cancellation of subtracting two large positions). d_v and d_n
+are the paper's vectors, reported unnormalised (C_V = C_N = 1, as plotted in Fig. 6) and
+normalised.
 
 What the measurement shows (PAPER-NOTES errata): the error is linear in e, not ∝ e^k;
 its multiplier grows roughly geometrically with BFS depth, at a rate ``growth_per_ring``
@@ -27,7 +29,8 @@ import numpy as np
 from core.dual import dual_mesh
 from core.errors import NotReconstructibleError, ParameterError
 from core.mesh import TriMesh
-from core.metrics import normal_errors, vertex_errors
+from core.metrics import normal_errors
+from core.numeric import row_norms
 from core.reconstruct import (
     NO_SEED_REASON,
     _choose_seeds,
@@ -171,7 +174,7 @@ def noise_propagation(
         used_by_propagation = bool(prop.used[dual_vertex] or in_seed_fans)
 
     delta = np.where(prop.known[:, None], prop.points, 0.0)
-    d_v = vertex_errors(mesh.points + delta, mesh.points)
+    d_v = row_norms(delta)  # ‖δ_i‖ itself, not ‖(p_i + δ_i) − p_i‖: no cancellation
     perturbed = mesh.with_points(mesh.points + delta)
     d_n = normal_errors(mesh, perturbed)
     depth = prop.vertex_depth

@@ -37,6 +37,7 @@ import scipy.sparse as sp
 
 from core.errors import ParameterError
 from core.mesh import TriMesh
+from core.numeric import power_of_two_scale, row_norms
 
 Weights = Literal["uniform", "inverse-distance"]
 WEIGHTS: tuple[str, ...] = ("uniform", "inverse-distance")
@@ -102,7 +103,12 @@ def _dual_pairs(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _inverse_distance(positions: np.ndarray, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
-    d = np.linalg.norm(positions[rows] - positions[cols], axis=1)
+    d = row_norms(positions[rows] - positions[cols])
+    # rows are normalised, so a common factor changes nothing: dividing tiny (1e-300) or
+    # huge distances by a power of two keeps 1/d finite (1 for ordinary meshes: no change)
+    s = power_of_two_scale(d)
+    if s != 1.0:
+        d = d / s
     scale = float(d.mean()) if d.any() else 1.0  # all points coincident: uniform weights
     return 1.0 / np.maximum(d, _CLAMP * max(scale, np.finfo(float).tiny))
 

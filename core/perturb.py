@@ -28,7 +28,7 @@ def vertex_normals(mesh: TriMesh) -> np.ndarray:
     Zero-area faces are skipped (``TriMesh.face_normals`` is zero for them); a vertex whose
     weighted sum vanishes (no face, or only zero-area faces) gets the zero vector.
     """
-    weighted = mesh.face_normals * mesh.face_areas[:, None]
+    weighted = mesh.face_normals * mesh.scaled_face_areas[:, None]  # ∝ A_f, no underflow
     corners = mesh.faces.ravel()
     per_corner = np.repeat(weighted, 3, axis=0)
     sums = np.stack(

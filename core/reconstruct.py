@@ -44,10 +44,12 @@ from typing import Literal
 import numpy as np
 import scipy.sparse.linalg as spla
 
+from core import numeric
 from core.dual import DualMesh
 from core.errors import MeshError, NotReconstructibleError, ParameterError, raise_first
 from core.kernel import KernelInfo, kernel_info, solve_from_dual, zero_kernel
 from core.mesh import TriMesh
+from core.numeric import row_norms
 from core.operators import average_fv
 from core.topology import Topology
 
@@ -484,10 +486,10 @@ def _n_fv_apply(topology: Topology, points: np.ndarray) -> np.ndarray:
 
 def _face_residuals(topology: Topology, b: np.ndarray, points: np.ndarray) -> np.ndarray:
     """‖b_f − (p_i + p_j + p_k)/3‖ per face."""
-    return np.linalg.norm(b - _n_fv_apply(topology, points), axis=1)
+    return row_norms(b - _n_fv_apply(topology, points))
 
 
 def _diagonal(points: np.ndarray) -> float:
     if points.shape[0] == 0:
         return 0.0
-    return float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
+    return numeric.norm(points.max(axis=0) - points.min(axis=0))

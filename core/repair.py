@@ -35,10 +35,11 @@ and applies, in this order, each step counted in the :class:`RepairReport`:
 9. ``dropped_unreferenced_vertices`` — only with ``drop_unreferenced=True`` (vertices in
    no face are valid; by default they are kept).
 
-Not repaired: NaN/inf coordinates and out-of-range indices (a repair cannot know the
-intended value; :class:`core.errors.NonFiniteError` / ``IndexOutOfRangeError`` are
-raised). Faces of zero area with three distinct vertices are valid and kept; merging
-coincident vertices turns those into degenerate faces, which step 3 drops.
+Not repaired: NaN/inf coordinates, coordinates beyond ±1e150 and out-of-range indices (a
+repair cannot know the intended value or unit; :class:`core.errors.NonFiniteError`,
+``CoordinateTooLargeError`` / ``IndexOutOfRangeError`` are raised). Faces of zero area
+with three distinct vertices are valid and kept; merging coincident vertices turns those
+into degenerate faces, which step 3 drops.
 
 Every step is vectorized numpy/scipy (sorts, ``np.unique``, sparse BFS, connected
 components), so a mesh of millions of faces repairs in seconds.
@@ -61,7 +62,8 @@ from core.errors import (
     describe,
     first_indices,
 )
-from core.mesh import TriMesh
+from core.mesh import TriMesh, coordinate_problems
+from core.numeric import power_of_two_scale
 
 __all__ = ["RepairReport", "RepairResult", "repair", "repair_polygons"]
 
@@ -174,12 +176,10 @@ def _checked(points: object, faces: object) -> tuple[np.ndarray, np.ndarray, np.
         )
     if pts.shape[0] == 0 or sizes.size == 0:
         raise EmptyMeshError(f"nothing to repair: {pts.shape[0]} vertices and {sizes.size} faces")
-    bad = np.flatnonzero(~np.all(np.isfinite(pts), axis=1))
-    if bad.size:
-        raise NonFiniteError(
-            describe("vertices", int(bad.size), first_indices(bad), "have NaN or inf")
-            + "; repair does not invent coordinates"
-        )
+    for problem in coordinate_problems(pts):  # NaN/inf first, then |x| > MAX_COORDINATE
+        assert problem.error is not None
+        does_not = "invent" if problem.error is NonFiniteError else "rescale"
+        raise problem.error(f"{problem.message}; repair does not {does_not} coordinates")
     outside = np.flatnonzero((indices < 0) | (indices >= pts.shape[0]))
     if outside.size:
         rows = np.unique(np.searchsorted(offsets, outside, side="right") - 1)
@@ -348,6 +348,7 @@ def _orient(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int]:
     # signed volume about a point of each component (its first face's first vertex)
     reference = points[faces[roots, 0]]
     p = points[oriented] - reference[comp][:, None, :]
+    p /= power_of_two_scale(p)  # only the sign matters: no underflow at 1e-300
     with np.errstate(over="ignore", invalid="ignore"):
         det = np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2]))
         volume = np.bincount(comp, weights=det, minlength=n_comp)
@@ -414,7 +415,8 @@ def repair(
     Parameters
     ----------
     points : (n, 3) array_like of float
-        Finite coordinates (NaN/inf raise :class:`~core.errors.NonFiniteError`).
+        Finite coordinates (NaN/inf raise :class:`~core.errors.NonFiniteError`, magnitudes
+        beyond ``core.mesh.MAX_COORDINATE`` :class:`~core.errors.CoordinateTooLargeError`).
     faces : (m, k) array_like of int, a sequence of index sequences, or a CSR
         Polygons of 3+ vertices, 0-based (anything with ``offsets``/``indices``, such as
         ``PolygonMesh.faces``, is read as CSR).

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from core.mesh import TriMesh
+from core.numeric import row_norms
 
 
 @dataclass(frozen=True)
@@ -92,7 +93,7 @@ def theorem1_residuals(
     p = mesh.points
     odd = k % 2 == 1
     lhs = np.where(odd[:, None], 3.0 * s - p[internal] - 2.0 * p[w], s)
-    residual = np.linalg.norm(lhs, axis=1)
+    residual = row_norms(lhs)
     scale = max(mesh.bounding_box_diagonal, np.finfo(float).tiny)
     return Theorem1Residuals(
         vertices=internal,

@@ -27,7 +27,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import svds
 
-from core import operators
+from core import numeric, operators
 from core.errors import ParameterError
 from core.mesh import TriMesh
 from core.operators import Weights
@@ -277,11 +277,9 @@ def dual_taubin_gap(
     norm_vf = spectral_norm(operators.average_vf(mesh))
     dual = SmoothingRun(mesh, "dual", lam, mu, weights=weights, backend=backend)
     taubin = SmoothingRun(mesh, "taubin", lam_bar, mu_bar, weights=weights, backend=backend)
-    scale = float(np.linalg.norm(mesh.points))
+    scale = max(numeric.norm(mesh.points), np.finfo(float).tiny)
     ks = np.arange(1, int(iterations) + 1)
-    gap = np.array(
-        [np.linalg.norm(dual.points(int(k)) - taubin.points(int(k))) / scale for k in ks]
-    )
+    gap = np.array([numeric.norm(dual.points(int(k)) - taubin.points(int(k))) / scale for k in ks])
     bound = norm_fv * norm_vf * g_value**ks + g_bar**ks
     k_last = int(ks[-1])
     claims = (

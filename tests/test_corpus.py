@@ -91,6 +91,7 @@ def test_corpus_covers_every_case_the_issue_lists():
         "MeshFileError", "IndexOutOfRangeError", "NonTriangleFaceError", "NonFiniteError",
         "EmptyMeshError", "NonManifoldVertexError", "NonManifoldEdgeError",
         "InconsistentOrientationError", "DuplicateFaceError", "DegenerateFaceError",
+        "CoordinateTooLargeError",
     } <= error_names  # fmt: skip
 
 
@@ -136,8 +137,9 @@ def _command_argv(command: str, path: Path, tmp_path: Path) -> list[str]:
         "dual": ["-o", str(tmp_path / "dual.npz")],
         "reconstruct": ["-o", str(tmp_path / "rec.npz")],
         "noise": ["--csv", str(tmp_path / "noise.csv")],
-        # taubin: the paper's preset adds a note line about its parameters before reading
-        "smooth": ["-o", str(tmp_path / "smooth.npz"), "--preset", "taubin"],
+        # the paper's preset (the default) notes that its λ, μ break the paper's rules: only
+        # once the mesh is read, so an unreadable file still gives exactly one line
+        "smooth": ["-o", str(tmp_path / "smooth.npz")],
     }[command]
     return [command, str(path), *extra, "--json"]
 
@@ -277,17 +279,18 @@ def test_every_command_handles_valid_unusual_files_without_nan(
 
 
 # ------------------------------------------------------------------------ bugs found here
-@pytest.mark.xfail(strict=True, reason="core.mesh: squared edge lengths underflow at 1e-300")
 def test_tiny_coordinates_are_not_all_reported_as_zero_area():
     """An icosahedron scaled by 1e-300 has 20 faces of equal, non-zero area.
 
-    ``TriMesh.zero_area_faces`` compares ``face_areas`` with 1e-14 × diagonal², and both
-    underflow to 0 (``np.cross`` of 1e-300 vectors, ``np.linalg.norm`` of the diagonal), so
-    every face is reported as zero-area and ``face_normals`` are all zero.
+    ``TriMesh.zero_area_faces`` compared ``face_areas`` with 1e-14 × diagonal², and both
+    underflowed to 0 (``np.cross`` of 1e-300 vectors, ``np.linalg.norm`` of the diagonal), so
+    every face was reported as zero-area and ``face_normals`` were all zero. The geometry
+    is now computed on the points divided by a power of two (``TriMesh.coordinate_scale``).
     """
     mesh = read_mesh(BAD / "tiny_coordinates.off")
     assert mesh.zero_area_faces.shape[0] == 0
     assert np.allclose(np.linalg.norm(mesh.face_normals, axis=1), 1.0)
+    assert not [p for p in mesh.warnings() if p.kind == "zero_area_faces"]
 
 
 def test_single_triangle_reconstructs_to_a_verdict_not_an_index_error():

@@ -13,6 +13,7 @@ from app.loading import load_mesh
 from core.dual import dual_mesh
 from core.dual_io import DUAL_SUFFIXES, load_dual
 from core.io import write_mesh
+from core.metrics import vertex_errors
 from core.reconstruct import METHODS, Reconstruction, reconstruct
 
 NAME = "reconstruct"
@@ -80,7 +81,7 @@ def reconstruction_report(result: Reconstruction, reference=None) -> dict[str, A
     max_error = relative_error = None
     determined = result.determined.any()
     if reference is not None and determined:
-        err = np.linalg.norm(result.points - reference.points, axis=1)
+        err = vertex_errors(result.points, reference.points)
         err = err[(reference.vertex_valence > 0) & result.determined]
         max_error = float(err.max(initial=0.0)) if np.isfinite(err).all() else float("inf")
         relative_error = max_error / max(reference.bounding_box_diagonal, np.finfo(float).tiny)
@@ -105,7 +106,7 @@ def reconstruction_report(result: Reconstruction, reference=None) -> dict[str, A
 def _write_result(path: str, result: Reconstruction, reference) -> None:
     point_data = {"bfs_depth": result.vertex_depth}
     if reference is not None:
-        point_data["error"] = np.linalg.norm(result.points - reference.points, axis=1)
+        point_data["error"] = vertex_errors(result.points, reference.points)
     face_data = {"bfs_depth": result.face_depth}
     if Path(path).suffix.lower() in (".vtk", ".vtp"):
         import app.meshio_vtk  # noqa: F401

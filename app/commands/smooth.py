@@ -12,11 +12,9 @@ import math
 import sys
 from typing import Any
 
-import numpy as np
-
 from app.commands.output import emit_json, warn
 from app.loading import load_mesh
-from core import metrics, perturb, smoothing
+from core import metrics, numeric, perturb, smoothing
 from core.io import write_mesh
 from core.transfer import parameter_claims
 
@@ -90,14 +88,16 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=run)
 
 
-def _parameters(args: argparse.Namespace) -> tuple[float, float | None, int]:
+def _parameters(args: argparse.Namespace) -> tuple[float, float | None, int, list[str]]:
+    """λ, μ (None for laplacian), k, checked, and the notes to print once the mesh loaded."""
+    notes: list[str] = []
     lam, mu, k = PRESETS[args.preset]
     lam = lam if args.lam is None else args.lam
     mu_used: float | None = mu if args.mu is None else args.mu
     k = k if args.iterations is None else args.iterations
     if args.method == "laplacian":
         if args.mu is not None:
-            note("--mu does not apply to --method laplacian (ignored)")
+            notes.append("--mu does not apply to --method laplacian (ignored)")
         mu_used = None
     smoothing.check_parameters(args.method, lam, mu_used, k)
     if mu_used is not None and mu_used != 0.0:
@@ -105,26 +105,30 @@ def _parameters(args: argparse.Namespace) -> tuple[float, float | None, int]:
         broken = [c for c in claims.claims if c.name in ("taubin_order", "passband_rule")]
         if all(c.fails for c in broken):
             origin = "the paper's values" if (lam, mu_used) == PRESETS["paper"][:2] else "these"
-            note(
+            notes.append(
                 f"λ = {lam:g}, μ = {mu_used:g} ({origin}) break the paper's own rules "
                 f"-μ > λ > 0 and 1/λ + 1/μ = 0.1 (k_PB = {claims.k_pb:+.3f}); "
                 "--preset taubin (λ = 0.6307, μ = -0.6732, k_PB ≈ 0.1) is the classic choice"
             )
         elif any(c.fails for c in broken):
             failed = " and ".join(c.statement.split(" (")[0] for c in broken if c.fails)
-            note(
+            notes.append(
                 f"λ = {lam:g}, μ = {mu_used:g} break the rule {failed} (k_PB = {claims.k_pb:+.3f})"
             )
-    return float(lam), mu_used, int(k)
+    return float(lam), mu_used, int(k), notes
 
 
 def run(args: argparse.Namespace) -> int:
-    lam, mu, k = _parameters(args)
+    # parameters are checked before reading, but notes wait for the mesh: a file that
+    # cannot be read gives its one error line and nothing else
+    lam, mu, k, notes = _parameters(args)
     if args.noise is not None:
         perturb.check_sigma(args.noise[1])
     elif args.seed != 0:
-        note("--seed only applies with --noise (ignored)")
+        notes.append("--seed only applies with --noise (ignored)")
     clean = load_mesh(args.mesh)
+    for message in notes:
+        note(message)
     for problem in clean.warnings():
         warn(problem.message)
     source = clean
@@ -153,7 +157,7 @@ def run(args: argparse.Namespace) -> int:
         "seconds_smoothing": result.seconds_smoothing,
         "volume_ratio": metrics.volume_ratio(smoothed, source),
         "bbox_diagonal_ratio": metrics.bounding_box_diagonal_ratio(smoothed, source),
-        "rms_displacement": float(np.sqrt(np.mean(displacement**2))),
+        "rms_displacement": numeric.rms(displacement),
         "output": str(args.output),
     }
     if args.noise is not None:

@@ -21,7 +21,8 @@ outward triangles, every valence 5), a tetrahedron and a cube.
     counts it must report (keys of ``core.repair.RepairReport``; unlisted counts are 0) and
     ``repaired`` the expected vertex and face counts and Euler characteristic;
     ``repair_error`` names the error repair must raise instead (a valid file with nothing
-    left after merging, say).
+    left after merging, say; for an invalid file that repair cannot fix, its ``error``:
+    repair does not invent coordinates, indices or data it cannot read).
 ``known_issue``
     set while a bug in existing code makes the file fail its checks (see the test marks).
 """
@@ -203,6 +204,7 @@ def build() -> tuple[dict[str, bytes], list[dict[str, Any]]]:
                 "repairable": repair is not None,
                 "repair": repair,
                 "repaired": repaired,
+                "repair_error": None if repair is not None else error,
             }
         )
 
@@ -407,6 +409,23 @@ def build() -> tuple[dict[str, bytes], list[dict[str, Any]]]:
         "NaN or inf",
         "OFF with 'inf' as a coordinate of vertex 8",
     )
+    points = ico_p * 1e200
+    bad(
+        "huge_coordinates.off",
+        off_text(points, ico_f),
+        "CoordinateTooLargeError",
+        "too large",
+        "icosahedron scaled by 1e200: finite, but its squared lengths overflow float64",
+    )
+    points = ico_p.copy()
+    points[7, 0] = -3e151
+    bad(
+        "huge_coordinate_vertex.ply",
+        ply_binary(points, ico_f),
+        "CoordinateTooLargeError",
+        "too large",
+        "binary PLY icosahedron whose vertex 7 has x = -3e151 (beyond the ±1e150 bound)",
+    )
     bad(
         "no_faces.off",
         off_text(ico_p, []),
@@ -539,21 +558,17 @@ def build() -> tuple[dict[str, bytes], list[dict[str, Any]]]:
         repair_error="EmptyMeshError",
     )
     valid(
-        "huge_coordinates.off",
-        off_text(ico_p * 1e300, ico_f),
+        "large_coordinates.off",
+        off_text(ico_p * 1e100, ico_f),
         None,
-        "icosahedron scaled by 1e300 (squared lengths overflow)",
+        "icosahedron scaled by 1e100 (within the ±1e150 bound: squares up to 1e200 are safe)",
         repaired=ico,
-        known_issue=(
-            "core overflows squared lengths (face areas, diagonal, residual norms): "
-            "RuntimeWarnings and NaN in dual/reconstruct/noise/smooth outputs"
-        ),
     )
     valid(
         "tiny_coordinates.off",
         off_text(ico_p * 1e-300, ico_f),
         None,
-        "icosahedron scaled by 1e-300 (squared lengths underflow)",
+        "icosahedron scaled by 1e-300 (squared lengths underflow: computed on scaled points)",
         repaired=ico,
     )
     valid(

@@ -1,0 +1,84 @@
+"""Scale-safe Euclidean norms: lengths whose squares neither underflow nor overflow.
+
+``np.linalg.norm`` sums squares, so a vector below ~1e-154 gets the norm 0 and one above
+~1e154 the norm inf. A validated mesh has coordinates ``|x| <= core.mesh.MAX_COORDINATE``
+(1e150), so its squared lengths cannot overflow, but a mesh at 1e-300 underflows everywhere
+(every face zero-area, every residual 0). The helpers here compute the plain norm first
+and, only when its result falls outside ``[SAFE_MIN, SAFE_MAX]`` (0, inf, or a magnitude
+where squares lose digits), recompute it on the values divided by a power of two, which is
+exact. For ordinary data they cost one reduction more than ``np.linalg.norm`` and give
+bit-identical results.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+SAFE_MIN = 2.0**-100
+"""Below this magnitude a norm is recomputed on rescaled values (squares would underflow)."""
+SAFE_MAX = 2.0**100
+"""Above this magnitude a norm is recomputed on rescaled values (squares would overflow)."""
+
+
+def power_of_two_scale(values: object) -> float:
+    """A power of two ``s`` to divide ``values`` by so that their squares are safe.
+
+    ``1.0`` when the largest magnitude ``m`` lies in ``[SAFE_MIN, SAFE_MAX]`` (or is 0, or
+    not finite, or there are no values); otherwise ``2**e`` with ``m / s`` in ``[0.5, 1)``.
+    Dividing by ``s`` is exact (no rounding) for every value that stays normal.
+    """
+    a = np.asarray(values, dtype=np.float64)
+    if a.size == 0:
+        return 1.0
+    m = float(max(a.max(), -a.min()))
+    if not math.isfinite(m) or m == 0.0 or SAFE_MIN <= m <= SAFE_MAX:
+        return 1.0
+    return math.ldexp(1.0, math.frexp(m)[1])
+
+
+def row_norms(vectors: object) -> np.ndarray:
+    """``‖v_i‖₂`` of every row of an ``(n, k)`` array, without underflow or overflow."""
+    a = np.asarray(vectors, dtype=np.float64)
+    with np.errstate(over="ignore", under="ignore"):
+        d = np.linalg.norm(a, axis=1)
+    if d.size == 0:
+        return d
+    if SAFE_MIN <= d.max() <= SAFE_MAX:  # NaN fails both tests and is returned below
+        return d
+    s = power_of_two_scale(a)
+    if s == 1.0:
+        return d
+    with np.errstate(over="ignore", under="ignore"):
+        return np.linalg.norm(a / s, axis=1) * s
+
+
+def norm(values: object) -> float:
+    """The 2-norm of all entries (Frobenius for a matrix), without underflow or overflow."""
+    a = np.asarray(values, dtype=np.float64).ravel()
+    with np.errstate(over="ignore", under="ignore"):
+        n = float(np.linalg.norm(a))
+    if a.size == 0 or SAFE_MIN <= n <= SAFE_MAX:
+        return n
+    s = power_of_two_scale(a)
+    if s == 1.0:
+        return n
+    with np.errstate(over="ignore", under="ignore"):
+        return float(np.linalg.norm(a / s)) * s
+
+
+def rms(values: object) -> float:
+    """``sqrt(mean(x²))`` of all entries (0 for none), without underflow or overflow."""
+    a = np.asarray(values, dtype=np.float64).ravel()
+    if a.size == 0:
+        return 0.0
+    with np.errstate(over="ignore", under="ignore"):
+        r = float(np.sqrt(np.mean(a * a)))
+    if SAFE_MIN <= r <= SAFE_MAX:
+        return r
+    s = power_of_two_scale(a)
+    if s == 1.0:
+        return r
+    b = a / s
+    return float(np.sqrt(np.mean(b * b))) * s

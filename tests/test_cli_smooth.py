@@ -158,9 +158,45 @@ def test_invalid_parameters_exit_3_with_one_line(capsys, tmp_path, sphere_file, 
     out = tmp_path / "never.npz"
     assert main(["smooth", str(sphere_file), *bad, "-o", str(out)]) == 3
     err = capsys.readouterr().err
-    lines = [line for line in err.splitlines() if not line.startswith("note:")]
-    assert len(lines) == 1 and lines[0].startswith("error: ")
+    lines = err.splitlines()  # parameters are refused before any note is printed
+    assert len(lines) == 1 and lines[0].startswith("error: "), err
     assert "Traceback" not in err and not out.exists()
+
+
+@pytest.mark.parametrize(
+    "options",
+    [
+        [],  # the paper's λ, μ: a note about its own rules
+        ["--seed", "5"],  # a note: --seed without --noise
+        ["--method", "laplacian", "--mu", "-0.5"],  # a note: --mu ignored
+        ["--lam", "0.6", "--mu", "-0.7"],  # a note: one rule broken
+    ],
+)
+def test_a_bad_file_gives_one_error_line_and_no_note(capsys, tmp_path, options):
+    """Notes wait until the mesh is read: an unreadable file gives exactly one line."""
+    out = tmp_path / "never.npz"
+    bad = ROOT / "tests" / "data" / "bad" / "bowtie.off"
+    assert main(["smooth", str(bad), *options, "-o", str(out)]) == 3
+    captured = capsys.readouterr()
+    assert captured.err.splitlines() == [captured.err.strip()]
+    assert captured.err.startswith("error: bowtie.off: ") and "bow-tie" in captured.err
+    assert captured.out == "" and not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("options", "phrase"),
+    [
+        ([], "--preset taubin"),
+        (["--preset", "taubin", "--seed", "5"], "--seed only applies"),
+        (["--method", "laplacian", "--mu", "-0.5"], "--mu does not apply"),
+    ],
+)
+def test_the_same_notes_still_come_once_the_mesh_loaded(
+    capsys, tmp_path, sphere_file, options, phrase
+):
+    _, err = run_json(capsys, str(sphere_file), *options, "-o", str(tmp_path / "a.npz"))
+    notes = [line for line in err.splitlines() if line.startswith("note:")]
+    assert len(notes) == 1 and phrase in notes[0]
 
 
 @pytest.mark.parametrize(

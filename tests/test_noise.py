@@ -71,3 +71,14 @@ def test_error_grows_with_depth_but_not_like_e_to_the_k(mesh):
 def test_meshes_without_seed_refuse_the_experiment():
     with pytest.raises(NotReconstructibleError, match="seed"):
         noise_propagation(g.icosphere(2), "seeds")
+
+
+def test_d_v_is_the_norm_of_the_deviation_even_far_from_the_origin(mesh):
+    """d_v = ‖δ‖ from δ itself: at 1e12 a position's ulp (1.2e-4) exceeds e, yet the seeds'
+    d_v is e√3 exactly and the whole vector equals the one at the origin."""
+    e = 5e-6
+    near = noise_propagation(mesh, "seeds", epsilon=e)
+    far = noise_propagation(mesh.with_points(mesh.points + 1e12), "seeds", epsilon=e)
+    v, w = near.seed_edge
+    assert far.d_v[v] == far.d_v[w] == pytest.approx(e * 3**0.5, rel=1e-15)
+    np.testing.assert_array_equal(far.d_v, near.d_v)

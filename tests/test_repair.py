@@ -15,9 +15,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import core.errors
 from app.cli import main
 from core import TriMesh
 from core.errors import (
+    CoordinateTooLargeError,
     EmptyMeshError,
     IndexOutOfRangeError,
     MeshError,
@@ -100,6 +102,7 @@ def test_repair_of_a_valid_file_says_there_was_nothing_to_repair(tmp_path, capsy
         ("zero_bytes.stl", "empty"),
         ("out_of_range_index.obj", "outside"),
         ("all_coincident.off", "nothing left"),
+        ("huge_coordinates.off", "too large"),
     ],
 )
 def test_repair_refuses_what_it_cannot_know_in_one_line(name, keyword, tmp_path, capsys):
@@ -109,6 +112,24 @@ def test_repair_refuses_what_it_cannot_know_in_one_line(name, keyword, tmp_path,
     lines = captured.err.splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"error: {name}: ") and keyword in lines[0]
     assert not out.exists()
+
+
+UNREPAIRABLE = [e for e in CORPUS if not e["repairable"]]
+
+
+@pytest.mark.parametrize("entry", UNREPAIRABLE, ids=[e["file"] for e in UNREPAIRABLE])
+def test_every_unrepairable_file_raises_its_repair_error_in_one_line(entry, tmp_path, capsys):
+    """CORPUS.json's ``repair_error``: what repair raises for a file it cannot fix."""
+    expected = getattr(core.errors, entry["repair_error"])
+    with pytest.raises(MeshError) as info:
+        repair_polygons(read_polygons(BAD / entry["file"]))
+    assert type(info.value) is expected, f"{type(info.value).__name__}: {info.value}"
+    out = tmp_path / "never.ply"
+    assert main(["repair", str(BAD / entry["file"]), "-o", str(out)]) == 3
+    captured = capsys.readouterr()
+    lines = captured.err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"error: {entry['file']}: "), captured.err
+    assert captured.out == "" and not out.exists()
 
 
 # ------------------------------------------------------------------------ restoring known meshes
@@ -275,6 +296,7 @@ def test_repair_polygons_reads_raw_arrays_trimesh_refuses():
     "points,faces,error",
     [
         ([[0, 0, np.nan], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]], NonFiniteError),
+        ([[0, 0, 0], [1e151, 0, 0], [0, 1, 0]], [[0, 1, 2]], CoordinateTooLargeError),
         ([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 3]], IndexOutOfRangeError),
         ([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, -1]], IndexOutOfRangeError),
         ([[0, 0, 0], [0, 0, 0], [0, 0, 0]], [[0, 1, 2]], EmptyMeshError),

@@ -24,8 +24,8 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
-from core.errors import MeshError, ShapeError
-from core.mesh import TriMesh
+from core.errors import CoordinateTooLargeError, MeshError, ShapeError, describe, first_indices
+from core.mesh import MAX_COORDINATE, TOO_LARGE, TriMesh
 from core.table1 import class_counts, valence_class
 
 
@@ -70,6 +70,11 @@ class DualMesh:
         if not np.all(np.isfinite(b)):
             bad = np.flatnonzero(~np.all(np.isfinite(b), axis=1))
             raise MeshError(f"{bad.size} dual vertices have NaN or inf (first: {bad[0]})")
+        huge = np.flatnonzero(np.any(np.abs(b) > MAX_COORDINATE, axis=1))
+        if huge.size:  # a dual read from a file: the same bound as a mesh's points
+            raise CoordinateTooLargeError(
+                describe("dual vertices", int(huge.size), first_indices(huge), TOO_LARGE)
+            )
         for name in ("barycenters", "face_offsets", "face_indices", "face_closed"):
             getattr(self, name).flags.writeable = False
 

@@ -224,3 +224,21 @@ def test_row_norms_neither_underflow_nor_overflow():
     assert numeric.power_of_two_scale(x) == 1.0
     assert numeric.power_of_two_scale([1e-300]) == 2.0**-996
     assert numeric.row_norms(np.zeros((0, 3))).shape == (0,)
+
+
+def test_a_dual_file_beyond_the_bound_is_refused_too(tmp_path, capsys):
+    from app.cli import main
+    from core.dual_io import load_dual, save_dual
+
+    path = tmp_path / "dual.npz"
+    save_dual(path, dual_mesh(ico(1e100)))
+    with np.load(path) as data:
+        arrays = {k: data[k] for k in data.files}
+    arrays["points"] = arrays["points"] * 1e100  # barycenters near 1e200
+    np.savez(path, **arrays)
+    with pytest.raises(CoordinateTooLargeError, match=r"20 dual vertices .* too large"):
+        load_dual(path)
+    out = tmp_path / "rec.npz"
+    assert main(["reconstruct", str(path), "--from-dual", "-o", str(out)]) == 3
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and "too large" in err[0] and not out.exists()

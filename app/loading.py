@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
+from core.dual import DualMesh, dual_mesh
 from core.io import read_mesh
 from core.mesh import TriMesh
 
@@ -20,3 +22,21 @@ def load_mesh(path: str | Path) -> TriMesh:
     """Read and validate a triangle mesh from any supported file (core errors propagate)."""
     ensure_vtk_formats(path)
     return read_mesh(path)
+
+
+def prepare_mesh(
+    path: str | Path, progress: Callable[[float], None] = lambda _: None
+) -> tuple[TriMesh, DualMesh]:
+    """Read and validate ``path``, build its relations and its dual: everything a newly
+    opened mesh needs before it is shown, for a worker thread (no Qt, no VTK).
+
+    ``progress(fraction)`` is called between the stages (read and validate, relations,
+    dual); it may raise to stop the work there (the GUI's Cancel)."""
+    progress(0.0)
+    mesh = load_mesh(path)
+    progress(0.6)
+    _ = (mesh.n_boundary_loops, mesh.genus, mesh.vertex_valence)  # relations (status bar)
+    progress(0.8)
+    dual = dual_mesh(mesh)
+    progress(1.0)
+    return mesh, dual

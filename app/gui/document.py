@@ -46,9 +46,12 @@ class Document(QObject):
             self._dual = dual_mesh(self._mesh)
         return self._dual
 
-    def set_mesh(self, mesh: TriMesh, path: Path | None = None) -> None:
+    def set_mesh(
+        self, mesh: TriMesh, path: Path | None = None, dual: DualMesh | None = None
+    ) -> None:
+        """Replace the mesh (``dual``: its dual, when already built off the GUI thread)."""
         self._mesh = mesh
-        self._dual = None
+        self._dual = dual
         self.path = path
         self.results.clear()
         self.modified = False

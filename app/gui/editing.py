@@ -18,7 +18,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import pyvista as pv
-import vtk
 from PySide6.QtCore import QEvent, QObject, Qt, QTimer
 from PySide6.QtWidgets import (
     QCheckBox,
@@ -29,6 +28,7 @@ from PySide6.QtWidgets import (
     QPushButton,
     QSpinBox,
 )
+from vtkmodules.vtkRenderingCore import vtkCellPicker
 
 if TYPE_CHECKING:
     from app.gui.document import Document
@@ -74,9 +74,9 @@ class VertexEditor(QObject):
         self._timer.setSingleShot(True)
         self._timer.setInterval(THROTTLE_MS)
         self._timer.timeout.connect(self._apply_pending)
-        self._picker = vtk.vtkCellPicker()
+        self._picker = vtkCellPicker()
         self._picker.SetTolerance(0.002)
-        view.plotter.interactor.installEventFilter(self)
+        view.when_created(lambda: view.plotter.interactor.installEventFilter(self))
 
     @property
     def enabled(self) -> bool:

@@ -18,17 +18,20 @@ from PySide6.QtWidgets import (
     QMessageBox,
     QProgressBar,
     QPushButton,
+    QStyle,
     QTabWidget,
+    QToolBar,
 )
 
 from app import __version__
 from app.assets import ASSETS_DIR, default_mesh_path
+from app.gui.docks import InfoDock, LogDock
 from app.gui.document import Document
 from app.gui.panels.base import Panel
 from app.gui.panels.mesh_panel import MeshPanel
 from app.gui.views import VIEW_PRESETS, CameraLink
 from app.gui.worker import TaskRunner
-from app.loading import ensure_vtk_formats, load_mesh
+from app.loading import ensure_vtk_formats, load_mesh, prepare_mesh
 from core.dual_io import save_dual
 from core.errors import (
     DegenerateFaceError,
@@ -54,6 +57,15 @@ REPAIRABLE = (
 ICON = Path(__file__).resolve().parent.parent / "resources" / "mesh-duality.svg"
 MESH_FILTER = "Meshes (*.ply *.obj *.stl *.off *.vtk *.vtp *.npz);;All files (*)"
 MAX_RECENT = 8
+BACKGROUND_BYTES = 4 * 2**20
+"""Files larger than this open in a worker thread (about 2·10⁵ faces in binary PLY)."""
+
+
+def _file_size(path: Path) -> int:
+    try:
+        return path.stat().st_size
+    except OSError:
+        return 0  # missing: the synchronous path reports it
 
 
 class MainWindow(QMainWindow):
@@ -69,7 +81,10 @@ class MainWindow(QMainWindow):
         self.document = Document()
         self.runner = TaskRunner(self)
         self.cameras = CameraLink()
+        self.cameras.lod.enabled = self.settings.value("view/fast_interaction", True, bool)
         self.last_error: str | None = None
+        self.loading: Path | None = None
+        """The file being opened in the background, if any."""
         self.error_dialog: QMessageBox | None = None
         self.tabs = QTabWidget()
         self.setCentralWidget(self.tabs)
@@ -77,13 +92,19 @@ class MainWindow(QMainWindow):
         for panel_class in self.panel_classes():
             self.add_panel(panel_class(self.document, self.runner, self.cameras))
         self._build_status_bar()
+        self._build_docks()
         self._build_teaching()
+        self.toolbar = QToolBar("Toolbar", self)
+        self.toolbar.setObjectName("mainToolbar")
         self._build_menus()
+        self._build_toolbar()
         self.document.mesh_changed.connect(self._update_status)
         self.document.geometry_changed.connect(self._update_status)
         self.runner.started.connect(self._job_started)
         self.runner.finished.connect(self._job_finished)
         self.runner.progressed.connect(self._job_progress)
+        for view in self.tabs.currentWidget().views:
+            view.ensure_created()  # see MeshView.ensure_created; other tabs make theirs later
         state = self.settings.value("window/state")
         geometry = self.settings.value("window/geometry")
         if geometry is not None:
@@ -114,6 +135,7 @@ class MainWindow(QMainWindow):
         return classes
 
     def add_panel(self, panel: Panel) -> None:
+        panel.allow_narrow_controls()
         self.panels.append(panel)
         self.tabs.addTab(panel, panel.title)
 
@@ -166,6 +188,7 @@ class MainWindow(QMainWindow):
         self._running.discard(key)
         if seconds:
             self.time_label.setText(f"{key}: {seconds * 1000:.0f} ms")
+            self.log_dock.log(f"{key}: {seconds * 1000:.0f} ms")
         if not self._running:
             self.progress.hide()
             self.cancel_button.hide()
@@ -173,6 +196,56 @@ class MainWindow(QMainWindow):
     def _cancel_jobs(self) -> None:
         for key in list(self._running):
             self.runner.cancel(key)
+        if self.loading is not None:
+            self.statusBar().showMessage(f"opening {self.loading.name} cancelled", 5000)
+            self.log_dock.log(f"opening {self.loading} cancelled", "warning")
+            self.loading = None
+
+    # ------------------------------------------------------------------ docks, toolbar
+    def _build_docks(self) -> None:
+        """Mesh information (right) and messages (bottom); both start hidden on a first
+        run, so the paper's views get the room, and are remembered afterwards."""
+        self.info_dock = InfoDock(self.document, self)
+        self.log_dock = LogDock(self)
+        self.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.info_dock)
+        self.addDockWidget(Qt.DockWidgetArea.BottomDockWidgetArea, self.log_dock)
+        for dock in (self.info_dock, self.log_dock):
+            dock.hide()
+        self.resizeDocks([self.info_dock], [300], Qt.Orientation.Horizontal)
+        self.resizeDocks([self.log_dock], [140], Qt.Orientation.Vertical)
+
+    def _build_toolbar(self) -> None:
+        bar = self.toolbar
+        style = self.style()
+        icons = {
+            self.open_action: QStyle.StandardPixmap.SP_DialogOpenButton,
+            self.save_result_action: QStyle.StandardPixmap.SP_DialogSaveButton,
+            self.undo_action: QStyle.StandardPixmap.SP_ArrowBack,
+            self.redo_action: QStyle.StandardPixmap.SP_ArrowForward,
+            self.reset_action: QStyle.StandardPixmap.SP_BrowserReload,
+        }
+        for action, pixmap in icons.items():
+            action.setIcon(style.standardIcon(pixmap))
+        bar.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextBesideIcon)
+        for action in (self.open_action, self.save_result_action, self.screenshot_action):
+            bar.addAction(action)
+        bar.addSeparator()
+        for action in (self.undo_action, self.redo_action):
+            bar.addAction(action)
+        bar.addSeparator()
+        bar.addAction(self.reset_action)
+        for name, action in self.preset_actions.items():
+            action.setIconText(name)
+            bar.addAction(action)
+        for action in (self.parallel_action, self.link_action, self.lod_action):
+            bar.addAction(action)
+        self.parallel_action.setIconText("Parallel")
+        self.link_action.setIconText("Link")
+        self.lod_action.setIconText("Fast")
+        self.screenshot_action.setIconText("Screenshot")
+        self.open_action.setIconText("Open")
+        self.save_result_action.setIconText("Save")
+        self.addToolBar(Qt.ToolBarArea.TopToolBarArea, bar)
 
     # ------------------------------------------------------------------ teaching mode
     def _build_teaching(self) -> None:
@@ -203,32 +276,38 @@ class MainWindow(QMainWindow):
     def _build_menus(self) -> None:
         bar = self.menuBar()
         file_menu = bar.addMenu("&File")
-        self._action(file_menu, "&Open…", self.open_dialog, QKeySequence.StandardKey.Open)
+        self.open_action = self._action(
+            file_menu, "&Open…", self.open_dialog, QKeySequence.StandardKey.Open
+        )
         self.recent_menu = file_menu.addMenu("Open &recent")
         examples = file_menu.addMenu("&Examples")
         for path in sorted(ASSETS_DIR.glob("*.off")):
             self._action(examples, path.name, lambda _=False, p=path: self.open_mesh(p))
         file_menu.addSeparator()
-        self._action(
+        self.save_result_action = self._action(
             file_menu, "&Save result…", self.save_result_dialog, QKeySequence.StandardKey.Save
         )
         self._action(file_menu, "Save &dual…", self.save_dual_dialog, "Ctrl+D")
         self._action(file_menu, "Save sessio&n…", self.save_session_dialog, "Ctrl+Shift+S")
         self._action(file_menu, "Open sess&ion…", self.open_session_dialog, "Ctrl+Shift+O")
         file_menu.addSeparator()
-        self._action(file_menu, "Export &screenshot…", self.screenshot_dialog, "Ctrl+P")
+        self.screenshot_action = self._action(
+            file_menu, "Export &screenshot…", self.screenshot_dialog, "Ctrl+P"
+        )
         self._action(file_menu, "Export plot &data (CSV)…", self.export_csv_dialog, "Ctrl+E")
         file_menu.addSeparator()
         self._action(file_menu, "&Quit", self.close, QKeySequence.StandardKey.Quit)
         view_menu = bar.addMenu("&View")
-        for i, name in enumerate(VIEW_PRESETS):
-            self._action(
+        self.preset_actions = {
+            name: self._action(
                 view_menu,
                 f"View {name}",
                 lambda _=False, n=name: self.view_preset(n),
                 f"Ctrl+{i + 1}",
             )
-        self._action(view_menu, "&Reset camera", self.reset_camera, "R")
+            for i, name in enumerate(VIEW_PRESETS)
+        }
+        self.reset_action = self._action(view_menu, "&Reset camera", self.reset_camera, "R")
         self.parallel_action = self._action(
             view_menu, "&Parallel projection", self.toggle_parallel, "Ctrl+Shift+P"
         )
@@ -236,9 +315,23 @@ class MainWindow(QMainWindow):
         self.link_action = self._action(view_menu, "&Link cameras", self.toggle_link, "Ctrl+L")
         self.link_action.setCheckable(True)
         self.link_action.setChecked(True)
+        self.lod_action = self._action(
+            view_menu, "&Fast interaction on large meshes", self.toggle_lod
+        )
+        self.lod_action.setCheckable(True)
+        self.lod_action.setChecked(self.cameras.lod.enabled)
+        self.lod_action.setStatusTip(
+            f"While the camera moves, surfaces above {self.cameras.lod.face_threshold:,} faces "
+            "are drawn decimated, without edges and overlays"
+        )
         self.presentation_action = self._action(
             view_menu, "Presentation &mode", self.presentation.toggle, "F11"
         )
+        view_menu.addSeparator()
+        panels = view_menu.addMenu("Pa&nels")
+        panels.addAction(self.toolbar.toggleViewAction())
+        for dock in (self.info_dock, self.log_dock):
+            panels.addAction(dock.toggleViewAction())
         edit_menu = QMenu("&Edit", self)
         bar.insertMenu(view_menu.menuAction(), edit_menu)
         self.undo_action = self._action(edit_menu, "&Undo", self.history.undo, "Ctrl+Z")
@@ -260,22 +353,60 @@ class MainWindow(QMainWindow):
         if path:
             self.open_mesh(Path(path))
 
-    def open_mesh(self, path: Path) -> bool:
-        """Load ``path``; on failure show the core's message and keep the current mesh."""
+    def open_mesh(self, path: Path, background: bool | None = None) -> bool:
+        """Load ``path``; on failure show the core's message and keep the current mesh.
+
+        A file above :data:`BACKGROUND_BYTES` (or ``background=True``) is read, validated
+        and given its dual in a worker thread, with progress and Cancel in the status bar;
+        the current mesh stays until the new one is ready. Returns False when the file
+        failed to open (synchronously), True when it opened or its loading started."""
         path = Path(path)
+        if background is None:
+            background = _file_size(path) > BACKGROUND_BYTES
+        if background:
+            self.loading = path
+            self.statusBar().showMessage(f"opening {path.name}…")
+            start = time.perf_counter()
+            self.runner.submit(
+                "open",
+                lambda progress: prepare_mesh(path, progress),
+                on_done=lambda result: self._opened(path, *result, start),
+                on_error=lambda exc: self._open_failed(path, exc),
+            )
+            return True
         start = time.perf_counter()
         try:
             mesh = load_mesh(path)
         except MeshError as exc:
+            self._open_failed(path, exc)
+            return False
+        self._opened(path, mesh, None, start)
+        return True
+
+    def _opened(self, path: Path, mesh, dual, start: float) -> None:
+        self.loading = None
+        self.statusBar().clearMessage()
+        self.document.set_mesh(mesh, path, dual)
+        self.setWindowTitle(f"mesh-duality — {path.name}")
+        elapsed = (time.perf_counter() - start) * 1000
+        self.time_label.setText(f"open: {elapsed:.0f} ms")
+        self.log_dock.log(
+            f"opened {path} ({mesh.n_vertices:,} vertices, {mesh.n_faces:,} faces) "
+            f"in {elapsed:.0f} ms"
+        )
+        self._remember(path)
+
+    def _open_failed(self, path: Path, exc: Exception) -> None:
+        self.loading = None
+        self.statusBar().clearMessage()
+        if isinstance(exc, MeshError):
             self.show_error("Cannot open mesh", str(exc))
             if isinstance(exc, REPAIRABLE):
                 self._offer_repair(path)
-            return False
-        self.document.set_mesh(mesh, path)
-        self.setWindowTitle(f"mesh-duality — {path.name}")
-        self.time_label.setText(f"open: {(time.perf_counter() - start) * 1000:.0f} ms")
-        self._remember(path)
-        return True
+        else:  # a bug, not a bad file: still a dialog, and the current mesh stays
+            self.show_error("Cannot open mesh", f"{path.name}: {type(exc).__name__}: {exc}")
+        if self.document.mesh is None:
+            self.open_default()
 
     def _offer_repair(self, path: Path) -> None:
         """A "Repair…" button on the error dialog: never repaired silently (issue 8)."""
@@ -469,7 +600,7 @@ class MainWindow(QMainWindow):
             self.show_error("Cannot open session", f"{path}: not a session file ({exc})")
             return False
         if mesh is not None:
-            if not self.open_mesh(mesh):
+            if not self.open_mesh(mesh, background=False):
                 return False
             if state.get("mesh_sha256") and _sha256(mesh) != state["mesh_sha256"]:
                 self.statusBar().showMessage(
@@ -543,9 +674,12 @@ class MainWindow(QMainWindow):
         self.cameras.render_all()
 
     def toggle_parallel(self, checked: bool) -> None:
-        for view in self.cameras.views:
-            view.plotter.camera.parallel_projection = checked
-        self.cameras.render_all()
+        self.cameras.set_parallel_projection(checked)
+
+    def toggle_lod(self, checked: bool) -> None:
+        self.cameras.lod.restore()
+        self.cameras.lod.enabled = checked
+        self.settings.setValue("view/fast_interaction", checked)
 
     def toggle_link(self, checked: bool) -> None:
         self.cameras.set_enabled(checked)
@@ -554,6 +688,7 @@ class MainWindow(QMainWindow):
     def show_error(self, title: str, message: str) -> None:
         """A window-modal dialog with the core's message (non-blocking, so tests can read it)."""
         self.last_error = message
+        self.log_dock.log(f"{title}: {message}", "error")
         box = QMessageBox(QMessageBox.Icon.Critical, title, message, parent=self)
         box.setWindowModality(Qt.WindowModality.WindowModal)
         box.open()

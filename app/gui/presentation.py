@@ -63,6 +63,7 @@ class PresentationMode(QObject):
             "menu": w.menuBar().isVisible(),
             "status": w.statusBar().isVisible(),
             "toolbars": [(t, t.isVisible()) for t in toolbars],
+            "docks": [(d, d.isVisible()) for d in self._side_docks()],
             "font": app.font(),
             "sheet": w.styleSheet(),
             "backgrounds": [(v, v.plotter.renderer.GetBackground()) for v in views],
@@ -76,6 +77,8 @@ class PresentationMode(QObject):
         w.statusBar().hide()
         for t in toolbars:
             t.hide()
+        for d in self._side_docks():
+            d.hide()
         font = app.font()
         size = max(font.pointSizeF(), 9.0) * FONT_SCALE
         font.setPointSizeF(size)
@@ -112,6 +115,8 @@ class PresentationMode(QObject):
         w.setWindowState(s["state"])
         w.menuBar().setVisible(s["menu"])
         w.statusBar().setVisible(s["status"])
+        for d, visible in s["docks"]:
+            d.setVisible(visible)
         for t, visible in s["toolbars"]:
             t.setVisible(visible)
         self.active = False
@@ -130,8 +135,23 @@ class PresentationMode(QObject):
             return True
         return False
 
+    def _side_docks(self):
+        """Information and messages docks (the lesson guide stays: teachers need it)."""
+        return [d for d in (getattr(self.window, n, None) for n in ("info_dock", "log_dock")) if d]
+
     def _views(self):
-        return [v for p in self.window.panels for v in p.views]
+        """The views that exist; one created later (a tab first shown) gets the dark
+        background when it appears."""
+        views = [v for p in self.window.panels for v in p.views]
+        for v in views:
+            if not v.is_created:
+                v.when_created(lambda v=v: self._darken_new(v))
+        return [v for v in views if v.is_created]
+
+    def _darken_new(self, view) -> None:
+        if self.active:
+            self._saved["backgrounds"].append((view, view.plotter.renderer.GetBackground()))
+            view.plotter.renderer.SetBackground(*BACKGROUND)
 
     @staticmethod
     def _props(view):

@@ -1,11 +1,20 @@
-"""3D views: a pyvistaqt QtInteractor with a title, in-place updates and linked cameras."""
+"""3D views: a pyvistaqt QtInteractor with a title, in-place updates and linked cameras.
+
+A view creates its interactor (a render window and an OpenGL context, ~0.1 s each under
+software GL) only when its tab is first shown or it is first used, so the window opens
+with just the views of the visible tab (issue 5: the window on the default mesh in 3 s).
+"""
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 import numpy as np
 import pyvista as pv
 from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
 from pyvistaqt import QtInteractor
+
+from app.gui.interaction import InteractionLOD
 
 VIEW_PRESETS = {
     "+X": ((1, 0, 0), (0, 0, 1)),
@@ -26,15 +35,67 @@ class MeshView(QWidget):
         super().__init__(parent)
         self.title = QLabel(title)
         self.title.setObjectName("viewTitle")
-        self.plotter = QtInteractor(self, auto_update=False)
-        self.plotter.set_background("white")
-        layout = QVBoxLayout(self)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.setSpacing(2)
-        layout.addWidget(self.title)
-        layout.addWidget(self.plotter.interactor, 1)
+        self.title.setMinimumWidth(40)  # a long title is clipped, never widens the window
+        self.title.setToolTip(title)
+        self._layout = QVBoxLayout(self)
+        self._layout.setContentsMargins(0, 0, 0, 0)
+        self._layout.setSpacing(2)
+        self._layout.addWidget(self.title)
+        self._placeholder = QWidget(self)
+        self._layout.addWidget(self._placeholder, 1)
+        self._plotter: QtInteractor | None = None
+        self._on_created: list[Callable[[], None]] = []
+        self._closed = False
+        self._creating = False
         self.datasets: dict[str, pv.DataSet] = {}
         self.actors: dict[str, object] = {}
+
+    # ------------------------------------------------------------------ lazy interactor
+    @property
+    def plotter(self) -> QtInteractor:
+        """The interactor, created on first use."""
+        if self._plotter is None:
+            self._create()
+        return self._plotter
+
+    @property
+    def is_created(self) -> bool:
+        return self._plotter is not None
+
+    def when_created(self, callback: Callable[[], None]) -> None:
+        """Run ``callback`` once the interactor exists (now if it already does)."""
+        if self._plotter is not None:
+            callback()
+        else:
+            self._on_created.append(callback)
+
+    def _create(self) -> None:
+        if self._closed:
+            raise RuntimeError(f"view {self.title.text()!r} is closed")
+        if self._creating:
+            raise RuntimeError(f"view {self.title.text()!r} used while its interactor is made")
+        self._creating = True
+        try:
+            plotter = QtInteractor(self, auto_update=False)
+        finally:
+            self._creating = False
+        self._plotter = plotter
+        plotter.set_background("white")
+        self._layout.replaceWidget(self._placeholder, self._plotter.interactor)
+        self._placeholder.deleteLater()
+        callbacks, self._on_created = self._on_created, []
+        for callback in callbacks:
+            callback()
+
+    def ensure_created(self) -> None:
+        """Create the interactor now, if it is not made yet or being made.
+
+        The panel calls this when its tab is shown. The window must already hold one
+        OpenGL widget when it is first shown (:class:`MainWindow` makes the current tab's
+        views before showing): the first QOpenGLWidget added to a visible window makes Qt
+        recreate that window, re-entering show events, and VTK crashes at teardown."""
+        if self._plotter is None and not self._closed and not self._creating:
+            self._create()
 
     # ------------------------------------------------------------------ content
     def show(self, key: str, dataset: pv.DataSet, **add_mesh_kwargs) -> object:  # type: ignore[override]
@@ -73,7 +134,9 @@ class MeshView(QWidget):
             self.plotter.remove_scalar_bar(title, render=False)
 
     def render(self) -> None:
-        self.plotter.render()
+        """Render, if the interactor exists (a view never shown has nothing to draw)."""
+        if self._plotter is not None:
+            self._plotter.render()
 
     # ------------------------------------------------------------------ camera
     def view_preset(self, name: str) -> None:
@@ -88,7 +151,10 @@ class MeshView(QWidget):
         self.render()
 
     def close_view(self) -> None:
-        self.plotter.close()
+        self._closed = True
+        self._on_created.clear()
+        if self._plotter is not None:
+            self._plotter.close()
 
 
 def _same_cells(a: pv.DataSet, b: pv.DataSet) -> bool:
@@ -103,29 +169,60 @@ def _same_cells(a: pv.DataSet, b: pv.DataSet) -> bool:
 
 
 class CameraLink:
-    """Share one vtkCamera between views; moving any of them re-renders the others."""
+    """Share one vtkCamera between views; moving any of them re-renders the others, and
+    large meshes are drawn coarsely while the camera moves (:class:`InteractionLOD`)."""
 
     def __init__(self) -> None:
+        self.lod = InteractionLOD()
         self.views: list[MeshView] = []
         self.enabled = True
+        self.parallel_projection = False
         self._camera = None
         self._rendering = False
 
     def add(self, view: MeshView) -> None:
+        """Link ``view``; its camera joins when its interactor is created."""
         self.views.append(view)
+        view.when_created(lambda: self._created(view))
+
+    def created_views(self) -> list[MeshView]:
+        return [view for view in self.views if view.is_created]
+
+    def _created(self, view: MeshView) -> None:
         if self.enabled:
             self._attach(view)
-        view.plotter.iren.add_observer("EndInteractionEvent", lambda *_: self._sync(view))
-        view.plotter.iren.add_observer("InteractionEvent", lambda *_: self._sync(view))
+        elif self._camera is not None:
+            view.plotter.camera = self._camera.copy()
+        view.plotter.camera.parallel_projection = self.parallel_projection
+        iren = view.plotter.iren
+        iren.add_observer("StartInteractionEvent", lambda *_: self._start(view))
+        iren.add_observer("EndInteractionEvent", lambda *_: self._end(view))
+        iren.add_observer("InteractionEvent", lambda *_: self._sync(view))
+
+    def _moving_together(self, source: MeshView) -> list[MeshView]:
+        return self.created_views() if self.enabled else [source]
+
+    def _start(self, source: MeshView) -> None:
+        self.lod.begin(self._moving_together(source))
+
+    def _end(self, source: MeshView) -> None:
+        self.lod.end()
+        self._sync(source)
 
     def set_enabled(self, enabled: bool) -> None:
         self.enabled = enabled
         if enabled:
-            for view in self.views:
+            for view in self.created_views():
                 self._attach(view)
         else:
-            for view in self.views:
+            for view in self.created_views():
                 view.plotter.camera = view.plotter.camera.copy()
+        self.render_all()
+
+    def set_parallel_projection(self, parallel: bool) -> None:
+        self.parallel_projection = parallel
+        for view in self.created_views():
+            view.plotter.camera.parallel_projection = parallel
         self.render_all()
 
     def _attach(self, view: MeshView) -> None:
@@ -139,12 +236,12 @@ class CameraLink:
             return
         self._rendering = True
         try:
-            for view in self.views:
-                if view is not source:
+            for view in self.created_views():
+                if view is not source and view.isVisible():  # hidden tabs paint when shown
                     view.render()
         finally:
             self._rendering = False
 
     def render_all(self) -> None:
-        for view in self.views:
+        for view in self.created_views():
             view.render()

@@ -56,3 +56,21 @@ def test_undo_and_f11_stay_reachable_with_the_menu_bar_hidden(window, qtbot):
     window.presentation_action.trigger()
     assert window.menuBar().isVisible()
     assert not window.presentation.active
+
+
+def test_presentation_hides_side_panels_and_darkens_views_made_later(window, qtbot):
+    from app.gui.panels.noise_panel import NoisePanel
+
+    window.info_dock.show()
+    noise = window.panel(NoisePanel)
+    assert not noise.view.is_created  # a tab never shown has no interactor yet
+    window.presentation_action.trigger()
+    qtbot.waitUntil(lambda: window.isFullScreen(), timeout=3000)
+    assert not window.info_dock.isVisible() and not window.toolbar.isVisible()
+    window.tabs.setCurrentWidget(noise)  # its views are made now, in presentation mode
+    assert noise.view.is_created
+    assert noise.view.plotter.renderer.GetBackground() == (0.0, 0.0, 0.0)
+    window.presentation_action.trigger()
+    qtbot.waitUntil(lambda: not window.isFullScreen(), timeout=3000)
+    assert window.info_dock.isVisible() and window.toolbar.isVisible()
+    assert noise.view.plotter.renderer.GetBackground() == (1.0, 1.0, 1.0)

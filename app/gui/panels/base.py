@@ -7,7 +7,7 @@ import traceback
 from dataclasses import dataclass, field
 
 import numpy as np
-from PySide6.QtWidgets import QWidget
+from PySide6.QtWidgets import QComboBox, QWidget
 
 from app.gui.document import Document
 from app.gui.views import CameraLink, MeshView
@@ -72,6 +72,8 @@ class Panel(QWidget):
 
     def showEvent(self, event) -> None:
         super().showEvent(event)
+        for view in self.views:
+            view.ensure_created()  # the views of a tab are made when it is first shown
         if self._stale is not None:
             what, self._stale = self._stale, None
             self._refresh(what)
@@ -103,6 +105,14 @@ class Panel(QWidget):
 
     def set_state(self, state: dict) -> None:
         """Restore what :meth:`get_state` returned."""
+
+    def allow_narrow_controls(self, width: int = 110) -> None:
+        """Let drop-down lists shrink below their longest item (their text is elided), so
+        the window fits a laptop screen with the side panels open; with room to spare they
+        still show their whole text."""
+        for combo in self.findChildren(QComboBox):
+            if combo.minimumWidth() == 0:
+                combo.setMinimumWidth(min(width, combo.sizeHint().width()))
 
     def close_views(self) -> None:
         for view in self.views:

@@ -576,6 +576,9 @@ class InspectorPanel(Panel):
         picker = vtkCellPicker()
         picker.SetTolerance(1e-4)
         self._pickers[id(view)] = picker
+        view.when_created(lambda: self._observe_clicks(view))
+
+    def _observe_clicks(self, view: MeshView) -> None:
         iren = view.plotter.iren
         iren.add_observer("LeftButtonPressEvent", lambda *_: self._on_press(view))
         iren.add_observer("LeftButtonReleaseEvent", lambda *_: self._on_release(view))

@@ -272,9 +272,16 @@ class LearnPanel(Panel):
         self._build()
         self.runner.started.connect(self._job_started)
         self.runner.finished.connect(self._job_finished)
-        lessons = builtin_lessons()
-        if lessons:
-            self.open_lesson(lessons[0])
+        self._builtin_pending = True
+        """The built-in lesson is read when the tab is first shown (checking its equations
+        with matplotlib takes 0.3 s, kept out of the window's start-up)."""
+
+    def showEvent(self, event) -> None:
+        if self._builtin_pending:
+            self._builtin_pending = False
+            if self.lesson is None:
+                self._open_builtin()
+        super().showEvent(event)
 
     # ------------------------------------------------------------------ widgets
     def _build(self) -> None:
@@ -540,7 +547,7 @@ class LearnPanel(Panel):
         window = self._window()
         if source.kind == "file":
             if window is not None and hasattr(window, "open_mesh"):
-                if not window.open_mesh(source.path):
+                if not window.open_mesh(source.path, background=False):
                     return False
             else:
                 try:

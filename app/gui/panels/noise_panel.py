@@ -122,8 +122,8 @@ class NoisePanel(Panel):
         self.chart_view = MeshView("Fig. 6: sorted errors and error against BFS depth", self)
         self.views.append(self.chart_view)  # closed with the panel; no camera to link
         self.figure = noise_figure()
-        self.chart = noise_chart(self.figure)
-        self.chart_view.plotter.add_chart(self.chart)
+        self.chart: pv.ChartMPL | None = None  # drawn once the tab is first shown (0.5 s)
+        self.chart_view.when_created(self._make_chart)
         self._build_controls()
         self._build_layout()
         self._install_picking()
@@ -429,6 +429,9 @@ class NoisePanel(Panel):
         self._picker.SetTolerance(0.0005)
         self._picker.PickFromListOn()
         self._surface_actor = None
+        self.view.when_created(self._observe_clicks)
+
+    def _observe_clicks(self) -> None:
         iren = self.view.plotter.iren
         iren.add_observer("LeftButtonPressEvent", self._on_press)
         iren.add_observer("LeftButtonReleaseEvent", self._on_release)
@@ -547,6 +550,11 @@ class NoisePanel(Panel):
         for key in ("picked face", "picked b_j"):
             self.view.set_visible(key, picked is not None)
 
+    def _make_chart(self) -> None:
+        self.chart = noise_chart(self.figure)
+        self.chart_view.plotter.add_chart(self.chart)
+        self._draw_charts()
+
     def _draw_charts(self) -> None:
         result = self.result
         if result is None:
@@ -575,8 +583,9 @@ class NoisePanel(Panel):
                 title=f"Fig. 6: {_describe(result, plain=True)}",
                 log_sorted=self.log_sorted.isChecked(),
             )
-        self.figure.canvas.draw()
-        self.chart_view.render()
+        if self.chart is not None:
+            self.figure.canvas.draw()
+            self.chart_view.render()
 
     def _update_readout(self) -> None:
         mesh, result = self.document.mesh, self.result

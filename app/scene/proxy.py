@@ -1,0 +1,110 @@
+"""A coarse stand-in for a large surface, drawn while the camera moves (issue 5).
+
+Vertex clustering (Rossignac–Borrel): points are binned on a uniform grid, each occupied
+cell becomes one vertex at the mean of its points, and a triangle survives when its three
+corners fall in three different cells. It is one sort and a few ``bincount``s, O(n log n)
+with no Python loop, so a proxy of a 10⁶-face mesh costs about a tenth of a second, and
+it keeps the fields the views are coloured by: point arrays are averaged per cell (the
+first point's value for integer arrays such as classes), cell arrays follow their
+surviving triangles. VTK's ``vtkQuadricClustering`` is as fast but drops point data.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pyvista as pv
+from vtkmodules.vtkFiltersCore import vtkTriangleFilter
+
+PROXY_FACES = 60_000
+"""Triangles a proxy aims at: drawn in a few milliseconds even with software OpenGL."""
+
+
+def interaction_proxy(dataset: pv.PolyData, target_faces: int = PROXY_FACES) -> pv.PolyData:
+    """A vertex-clustered copy of the surface ``dataset`` with about ``target_faces``
+    triangles and the same point and cell arrays (same active scalars).
+
+    Polygons are triangulated first (cell arrays repeat on each triangle); lines and
+    vertex cells (the dual's boundary chains) are left out. A dataset at or below
+    ``target_faces`` triangles, or with non-finite points, is returned as is.
+    """
+    if target_faces < 1:
+        raise ValueError(f"target_faces must be positive, got {target_faces}")
+    surface = dataset if dataset.is_all_triangles else _triangles_only(dataset)
+    if surface.n_cells <= target_faces or surface.n_points == 0:
+        return dataset
+    points = np.asarray(surface.points, dtype=np.float64)
+    if not np.isfinite(points).all():
+        return dataset
+    faces = surface.regular_faces
+    cell_size = _cell_size(points, faces, target_faces)
+    cells = np.floor((points - points.min(axis=0)) / cell_size).astype(np.int64)
+    extent = cells.max(axis=0) + 1
+    keys = (cells[:, 0] * extent[1] + cells[:, 1]) * extent[2] + cells[:, 2]
+    _, first, cluster = np.unique(keys, return_index=True, return_inverse=True)
+    n_clusters = first.shape[0]
+    counts = np.bincount(cluster, minlength=n_clusters).astype(np.float64)
+
+    corners = cluster[faces]
+    keep = (
+        (corners[:, 0] != corners[:, 1])
+        & (corners[:, 1] != corners[:, 2])
+        & (corners[:, 0] != corners[:, 2])
+    )
+    proxy = pv.PolyData.from_regular_faces(
+        _cluster_mean(points, cluster, counts), corners[keep].astype(np.int64)
+    )
+    for name in surface.point_data.keys():
+        values = np.asarray(surface.point_data[name])
+        if values.shape[0] != surface.n_points:
+            continue
+        if np.issubdtype(values.dtype, np.floating):
+            proxy.point_data[name] = _cluster_mean(values, cluster, counts).astype(values.dtype)
+        else:
+            proxy.point_data[name] = values[first]
+    for name in surface.cell_data.keys():
+        values = np.asarray(surface.cell_data[name])
+        if values.shape[0] == surface.n_cells:
+            proxy.cell_data[name] = values[keep]
+    _copy_active_scalars(surface, proxy)
+    return proxy
+
+
+def _triangles_only(dataset: pv.PolyData) -> pv.PolyData:
+    triangles = vtkTriangleFilter()
+    triangles.SetInputData(dataset)
+    triangles.PassLinesOff()
+    triangles.PassVertsOff()
+    triangles.Update()
+    return pv.wrap(triangles.GetOutput())
+
+
+def _cell_size(points: np.ndarray, faces: np.ndarray, target_faces: int) -> float:
+    """Grid spacing that leaves about ``target_faces`` triangles: a surface of V vertices
+    at mean spacing ℓ keeps about V·(ℓ/h)² of them, and F ≈ 2V for a closed mesh."""
+    sample = faces[:: max(1, faces.shape[0] // 20_000)]
+    lengths = np.linalg.norm(points[sample[:, 1]] - points[sample[:, 0]], axis=1)
+    spacing = float(np.mean(lengths))
+    diagonal = float(np.linalg.norm(np.ptp(points, axis=0)))
+    if not spacing > 0.0:
+        spacing = diagonal / np.sqrt(points.shape[0]) if diagonal > 0.0 else 1.0
+    scale = np.sqrt(faces.shape[0] / target_faces)
+    return max(spacing * scale, np.finfo(np.float64).tiny)
+
+
+def _cluster_mean(values: np.ndarray, cluster: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    values = np.asarray(values, dtype=np.float64)
+    flat = values.reshape(values.shape[0], -1)
+    means = np.empty((counts.shape[0], flat.shape[1]))
+    for column in range(flat.shape[1]):  # components (3 at most), not vertices
+        means[:, column] = np.bincount(cluster, weights=flat[:, column], minlength=counts.size)
+    means /= counts[:, None]
+    return means.reshape((counts.shape[0], *values.shape[1:]))
+
+
+def _copy_active_scalars(source: pv.PolyData, target: pv.PolyData) -> None:
+    name = source.point_data.active_scalars_name
+    if name is not None and name in target.point_data:
+        target.point_data.active_scalars_name = name
+    name = source.cell_data.active_scalars_name
+    if name is not None and name in target.cell_data:
+        target.cell_data.active_scalars_name = name

@@ -1,0 +1,170 @@
+"""The window on a large mesh: opening it in the background, Cancel, and camera drags with
+and without the decimated proxy (issues 5 and 8).
+
+    python benchmarks/bench_gui_large.py               # camel ×4³: 1,250,304 faces
+    python benchmarks/bench_gui_large.py --levels 4    # camel ×4⁴: 5,001,216 faces
+    xvfb-run -a -s "-screen 0 1600x900x24" python benchmarks/bench_gui_large.py
+
+Opens the real MainWindow at 1600×900 (software OpenGL under Xvfb) on the cow, then opens
+``subdivide^levels(assets/camel.off)`` from an ``.npz`` the way a user does (File → Open:
+files over 4 MiB load in a worker thread). It prints
+
+* **open**: seconds until the new mesh is in the document, and the longest the event loop
+  went without running (a 10 ms QTimer's largest gap) while the worker read, validated and
+  built the relations and dual — what "the window stays responsive" means — and apart
+  from it the one GUI-thread stall that follows (views rebuilt and rendered);
+* **cancel**: the file opened again and cancelled after 0.5 s: time from Cancel to an
+  idle window, and whether the mesh shown is still the one that was there;
+* **drag**: 30 mouse moves rotating the linked primal and dual views of the Mesh tab, each
+  timed from the move event to the end of both renders, with the proxy (the default above
+  250,000 faces) and with View → Fast interaction off; p50 / p95 and the ratio;
+* **memory**: the process's peak resident set.
+"""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from bench_gui_smoothing import _percentiles, _under_xvfb  # noqa: E402
+
+MOVES = 30
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--levels", type=int, default=3, help="midpoint subdivisions of camel")
+    parser.add_argument("--moves", type=int, default=MOVES)
+    args = parser.parse_args(argv)
+    _under_xvfb(argv)
+
+    from PySide6.QtCore import QSettings, QTimer
+    from PySide6.QtWidgets import QApplication
+
+    from app.assets import asset_path
+    from app.gui.main_window import MainWindow
+    from app.gui.panels.mesh_panel import MeshPanel
+    from app.loading import load_mesh
+    from core.generators import subdivide
+    from core.io import write_mesh
+
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    tmp = Path(tempfile.mkdtemp())
+    mesh = load_mesh(asset_path("camel.off"))
+    for _ in range(args.levels):
+        mesh = subdivide(mesh)
+    path = tmp / f"camel-x{4**args.levels}.npz"
+    write_mesh(path, mesh)
+    n_faces = mesh.n_faces
+    del mesh
+    print(f"mesh: {path.name}, {n_faces:,} faces, {path.stat().st_size / 2**20:.0f} MiB")
+
+    window = MainWindow(QSettings(str(tmp / "settings.ini"), QSettings.Format.IniFormat))
+    window.resize(1600, 900)
+    window.show()
+    window.open_default()
+    app.processEvents()
+
+    ticks: list[float] = []
+    timer = QTimer()
+    timer.setInterval(10)
+    timer.timeout.connect(lambda: ticks.append(time.perf_counter()))
+
+    def pump(condition, timeout: float = 600.0) -> None:
+        end = time.perf_counter() + timeout
+        while not condition():
+            if time.perf_counter() > end:
+                raise TimeoutError("timed out")
+            app.processEvents()
+            time.sleep(0.001)
+
+    # ---------------------------------------------------------------- open in the background
+    timer.start()
+    start = time.perf_counter()
+    window.open_mesh(path)
+    delivered: list[float] = []
+    window.document.mesh_changed.connect(lambda: delivered.append(time.perf_counter()))
+    pump(lambda: delivered)
+    arrived = delivered[0]
+    pump(lambda: not window._running)
+    app.processEvents()
+    shown = time.perf_counter()
+    timer.stop()
+    during = np.diff([start, *[t for t in ticks if t < arrived]])
+    after = np.diff([t for t in ticks if t >= arrived] + [shown])
+    print(
+        f"open: mesh in the document after {arrived - start:.2f} s; longest event-loop gap "
+        f"while the worker ran {during.max() * 1000:.0f} ms (median tick "
+        f"{np.median(during) * 1000:.0f} ms); then {shown - arrived:.2f} s on the GUI thread "
+        "building and rendering the views"
+    )  # fmt: skip
+    if window.document.mesh.n_faces != n_faces:
+        print("error: the large mesh did not open")
+        return 1
+    del after
+
+    # ---------------------------------------------------------------- cancel
+    big = window.document.mesh
+    window.open_mesh(path)  # the same file again, cancelled half a second in
+    end = time.perf_counter() + 0.5
+    pump(lambda: time.perf_counter() > end)
+    clicked = time.perf_counter()
+    window.cancel_button.click()
+    app.processEvents()
+    idle = time.perf_counter() - clicked
+    window.runner.wait(600000)  # the worker stops at its next stage
+    app.processEvents()
+    kept = window.document.mesh is big
+    print(
+        f"cancel: window idle {idle * 1000:.0f} ms after Cancel; the mesh shown stayed: "
+        f"{'yes' if kept else 'NO'}"
+    )
+
+    # ---------------------------------------------------------------- camera drags
+    panel = window.panel(MeshPanel)
+    window.tabs.setCurrentWidget(panel)
+    app.processEvents()
+    view = panel.primal
+
+    def drag(moves: int) -> list[float]:
+        iren = view.plotter.iren.interactor
+        x, y = (s // 2 for s in view.plotter.render_window.GetSize())
+        iren.SetEventInformation(x, y, 0, 0, "\0", 0)
+        iren.InvokeEvent("LeftButtonPressEvent")
+        times = []
+        for i in range(1, moves + 1):
+            iren.SetEventInformation(x + 4 * i, y + i, 0, 0, "\0", 0)
+            t = time.perf_counter()
+            iren.InvokeEvent("MouseMoveEvent")  # renders this view and the linked dual view
+            times.append(time.perf_counter() - t)
+        iren.InvokeEvent("LeftButtonReleaseEvent")
+        window.cameras.lod.restore()
+        app.processEvents()
+        return times
+
+    results = {}
+    for label, enabled in (("proxy", True), ("full detail", False)):
+        window.cameras.lod.enabled = enabled
+        drag(3)  # warm up (builds the proxy once)
+        times = drag(args.moves)
+        results[label] = float(np.percentile(times, 95))
+        print(f"drag, {label:11s}: {_percentiles(times)}")
+    print(f"drag p95 ratio full / proxy: {results['full detail'] / results['proxy']:.1f}×")
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    print(f"memory: peak resident {peak / 2**30:.2f} GiB")
+    window.confirm_discard = lambda: True
+    window.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

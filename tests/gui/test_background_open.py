@@ -1,0 +1,78 @@
+"""Large files open in a worker thread: the window stays usable, the loaded mesh stays
+until the new one is ready, errors show the dialog and Cancel keeps what was there."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from core.generators import icosphere
+from core.io import write_mesh
+
+BAD = Path(__file__).resolve().parents[1] / "data" / "bad"
+
+
+@pytest.fixture
+def sphere_file(tmp_path):
+    path = tmp_path / "sphere.ply"
+    write_mesh(path, icosphere(4))  # 2,562 vertices, 5,120 faces
+    return path
+
+
+def test_background_open_keeps_the_old_mesh_until_the_new_one_is_ready(
+    window, wait_jobs, sphere_file
+):
+    cow = window.document.mesh
+    assert window.open_mesh(sphere_file, background=True)
+    # results come back through the event loop: nothing has changed yet
+    assert window.document.mesh is cow and window.loading == sphere_file
+    wait_jobs(window)
+    mesh = window.document.mesh
+    assert (mesh.n_vertices, mesh.n_faces, mesh.euler_characteristic) == (2562, 5120, 2)
+    assert window.document.path == sphere_file and window.loading is None
+    assert window.document._dual is not None  # the dual was built in the worker
+    assert window.document.dual.barycenters.shape == (5120, 3)  # one per face
+    assert "5120 faces" in window.counts_label.text()
+    from app.gui.panels.mesh_panel import MeshPanel
+
+    primal = window.panel(MeshPanel).primal
+    assert primal.datasets["surface"].n_cells == 5120
+
+
+def test_a_bad_file_opened_in_the_background_shows_the_dialog_and_keeps_the_mesh(window, wait_jobs):
+    bad = BAD / "bowtie.off"  # two tetrahedra sharing one vertex (tests/data/bad)
+    cow = window.document.mesh
+    assert window.open_mesh(bad, background=True)
+    wait_jobs(window)
+    assert window.document.mesh is cow
+    assert window.error_dialog is not None and window.error_dialog.isVisible()
+    assert "bow-tie" in window.last_error
+    assert any(b.text() == "Repair…" for b in window.error_dialog.buttons())
+    assert window.loading is None
+
+
+def test_cancel_keeps_the_loaded_mesh(window, wait_jobs, sphere_file, qtbot):
+    cow = window.document.mesh
+    window.open_mesh(sphere_file, background=True)
+    window.cancel_button.click()
+    window.runner.wait(30000)  # the worker finishes; its result must be dropped
+    qtbot.wait(50)
+    assert window.document.mesh is cow
+    assert window.loading is None
+    assert "cancelled" in window.statusBar().currentMessage()
+
+
+def test_large_files_choose_the_background_by_themselves(window, wait_jobs, sphere_file):
+    import app.gui.main_window as main_window
+
+    cow = window.document.mesh
+    threshold = main_window.BACKGROUND_BYTES
+    main_window.BACKGROUND_BYTES = sphere_file.stat().st_size - 1
+    try:
+        assert window.open_mesh(sphere_file)
+        assert window.document.mesh is cow  # not yet: it went to the worker
+    finally:
+        main_window.BACKGROUND_BYTES = threshold
+    wait_jobs(window)
+    assert window.document.mesh.n_faces == 5120

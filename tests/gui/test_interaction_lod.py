@@ -1,0 +1,119 @@
+"""Large meshes: while the camera moves, surfaces above the face threshold are drawn as a
+decimated proxy with edges and overlays off; full detail returns once the mouse rests."""
+
+from __future__ import annotations
+
+import pytest
+
+
+def _drag(view, steps: int = 3) -> None:
+    """Press, move and (optionally later) release the left button on ``view``."""
+    iren = view.plotter.iren.interactor
+    x, y = (s // 2 for s in view.plotter.render_window.GetSize())
+    iren.SetEventInformation(x, y, 0, 0, "\0", 0)
+    iren.InvokeEvent("LeftButtonPressEvent")
+    for i in range(1, steps + 1):
+        iren.SetEventInformation(x + 7 * i, y + 3 * i, 0, 0, "\0", 0)
+        iren.InvokeEvent("MouseMoveEvent")
+
+
+def _release(view) -> None:
+    view.plotter.iren.interactor.InvokeEvent("LeftButtonReleaseEvent")
+
+
+def _mapped(view, key):
+    return view.actors[key].GetMapper().GetInput()
+
+
+@pytest.fixture
+def mesh_panel(window):
+    from app.gui.panels.mesh_panel import MeshPanel
+
+    panel = window.panel(MeshPanel)
+    panel.overlay.setChecked(True)  # the dual graph drawn on the primal (Fig. 1)
+    return panel
+
+
+def test_dragging_a_large_mesh_draws_proxies_without_edges_and_overlays(window, mesh_panel, qtbot):
+    lod = window.cameras.lod
+    lod.face_threshold, lod.proxy_faces = 1_000, 800  # the cow (5,804 faces) counts as large
+    primal, dual = mesh_panel.primal, mesh_panel.dual_view
+    surface = primal.datasets["surface"]
+    edges = primal.actors["surface"].GetProperty()
+    assert edges.GetEdgeVisibility() and primal.actors["dual graph"].GetVisibility()
+    dual_faces = _mapped(dual, "dual faces")
+
+    _drag(primal)
+    assert lod.active
+    proxy = _mapped(primal, "surface")
+    assert proxy is not surface and 400 <= proxy.GetNumberOfCells() <= 1_600
+    assert not edges.GetEdgeVisibility()
+    assert not primal.actors["dual graph"].GetVisibility()
+    assert not primal.actors["boundary"].GetVisibility() or primal.datasets["boundary"].n_cells == 0
+    # the linked dual view moved too and is drawn coarsely as well (its 2,904 polygons)
+    dual_proxy = _mapped(dual, "dual faces")
+    assert dual_proxy.GetNumberOfCells() < dual_faces.GetNumberOfCells()
+    assert not dual.actors["dual edges"].GetVisibility()
+
+    _release(primal)
+    assert lod.active  # full detail waits until the mouse has rested
+    qtbot.waitUntil(lambda: not lod.active, timeout=3000)
+    assert _mapped(primal, "surface") is surface
+    assert _mapped(dual, "dual faces") is dual_faces
+    assert edges.GetEdgeVisibility()
+    assert primal.actors["dual graph"].GetVisibility()
+    assert dual.actors["dual edges"].GetVisibility()
+
+
+def test_a_second_drag_reuses_the_proxy_until_the_mesh_changes(window, mesh_panel, qtbot):
+    lod = window.cameras.lod
+    lod.face_threshold, lod.proxy_faces = 1_000, 800
+    primal = mesh_panel.primal
+    _drag(primal)
+    first = _mapped(primal, "surface")
+    _release(primal)
+    lod.restore()
+    _drag(primal)
+    assert _mapped(primal, "surface") is first
+    _release(primal)
+    lod.restore()
+    window.document.move_points(window.document.mesh.points * 1.5)  # in place: a new proxy
+    _drag(primal)
+    moved = _mapped(primal, "surface")
+    assert moved is not first
+    assert max(abs(b) for b in moved.GetBounds()) > 1.4 * max(abs(b) for b in first.GetBounds())
+    _release(primal)
+    lod.restore()
+
+
+def test_meshes_below_the_threshold_and_a_disabled_lod_draw_full_detail(window, mesh_panel, qtbot):
+    lod = window.cameras.lod
+    primal = mesh_panel.primal
+    surface = primal.datasets["surface"]
+    _drag(primal)  # the default threshold is far above the cow's 5,804 faces
+    assert not lod.active and _mapped(primal, "surface") is surface
+    _release(primal)
+    lod.face_threshold = 1_000
+    window.lod_action.trigger()  # View → Fast interaction on large meshes: off
+    assert not window.lod_action.isChecked()
+    _drag(primal)
+    assert not lod.active and _mapped(primal, "surface") is surface
+    assert primal.actors["surface"].GetProperty().GetEdgeVisibility()
+    _release(primal)
+
+
+def test_views_with_labels_keep_them_and_simplify_the_rest(window, qtbot, recwarn):
+    """The inspector's numbered barycenters are label actors (no polygon input)."""
+    from app.gui.panels.inspector_panel import InspectorPanel
+
+    panel = window.panel(InspectorPanel)
+    window.tabs.setCurrentWidget(panel)
+    panel.select_vertex(0)
+    lod = window.cameras.lod
+    lod.face_threshold, lod.proxy_faces = 1_000, 800
+    _drag(panel.main)
+    assert lod.active
+    _release(panel.main)
+    lod.restore()
+    callback_errors = [w for w in recwarn if "Encountered issue in callback" in str(w.message)]
+    assert callback_errors == []

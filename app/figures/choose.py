@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from core import numeric
 from core.mesh import TriMesh
 from core.perturb import vertex_normals
 from core.reconstruct import odd_odd_edges
@@ -39,7 +40,7 @@ def vertex_scores(mesh: TriMesh) -> np.ndarray:
     np.minimum.at(bend, row, dots)
     counts_vv = vv.counts
     row_vv = np.repeat(np.arange(n), counts_vv)
-    lengths = np.linalg.norm(mesh.points[vv.indices] - mesh.points[row_vv], axis=1)
+    lengths = numeric.row_norms(mesh.points[vv.indices] - mesh.points[row_vv])  # not 0 at 1e-300
     longest = np.zeros(n)
     shortest = np.full(n, np.inf)
     np.maximum.at(longest, row_vv, lengths)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from app.figures.text import sci
+from core import numeric
 from core.claims import CLAIMS, check_claims, verdict_counts
 from core.operators import average_fv, average_vf
 from core.smoothing import PAPER_LAMBDA, PAPER_MU
@@ -35,7 +36,7 @@ def convention_notes(mesh) -> list[tuple[str, str]]:
     trap_max = float(trap.relative_residual[odd].max(initial=0.0))
     p = mesh.points
     k0 = np.asarray(average_vf(mesh) @ (average_fv(mesh) @ p))
-    k0_gap = float(np.linalg.norm(k0 - p) / np.linalg.norm(p))
+    k0_gap = numeric.norm(k0 - p) / max(numeric.norm(p), np.finfo(float).tiny)
     return [
         (
             "Convention 2: eq. (2) needs the sum started at f₁, the face after w",

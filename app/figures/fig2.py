@@ -15,7 +15,9 @@ from app.figures.choose import choose_vertex_pair
 from app.figures.neighbourhood_scene import add_fan, add_surface
 from app.figures.text import sub
 from app.scene.figure_layout import close_up_view
-from app.scene.neighbourhood import vertex_neighbourhood
+from app.scene.neighbourhood import VertexNeighbourhood, vertex_neighbourhood
+from core import numeric
+from core.mesh import TriMesh
 from core.theorem import theorem1_residuals
 
 NAME = "fig2"
@@ -68,12 +70,12 @@ def make(run) -> None:
         if odd
         else f"eq. (1): ‖Σ (−1)^i b{sub('i')}‖"
     )
-    residual = nb.residual if start == 0 else _residual_from_w(mesh, nb, w)
+    residual, relative = measured_residual(mesh, nb, w)
     fig.notes.update(
         {
             "k": nb.k,
             "residual": residual,
-            "relative_residual": residual / mesh.bounding_box_diagonal,
+            "relative_residual": relative,
             "max_relative_residual_all_internal_vertices": all_res.max_relative,
         }
     )
@@ -84,7 +86,7 @@ def make(run) -> None:
         f"blue −); the barycenters b{sub('i')} are numbered from w = {w} (magenta, with the "
         f"edge vw) so that f{sub(1)} and f{sub(nb.k)} both touch vw (PAPER-NOTES convention "
         f"2). Measured at v: {equation} = "
-        f"{residual:.2e} ({residual / mesh.bounding_box_diagonal:.1e} of the bounding-box "
+        f"{residual:.2e} ({relative:.1e} of the bounding-box "
         f"diagonal); over all {all_res.vertices.shape[0]:,} internal vertices the largest "
         f"relative residual of eqs. (1)–(2) is {all_res.max_relative:.1e} (round-off: "
         f"Theorem 1 holds). Vertex chosen as {choice.why}. {source.info.sentence}"
@@ -92,9 +94,21 @@ def make(run) -> None:
     fig.finish(caption, columns=1)
 
 
+def measured_residual(mesh: TriMesh, nb: VertexNeighbourhood, w: int) -> tuple[float, float]:
+    """The caption's residual of eq. (2)/(1) at ``nb.vertex`` and its relative value.
+
+    The sum started at ``w`` (``nb.start`` slots on), so that it reads v + 2w; divided by
+    the bounding-box diagonal floored at the smallest normal float, as
+    :func:`core.theorem.theorem1_residuals` does. Both are scale-safe (a mesh at 1e-300
+    has round-off relative residuals, not 0 or NaN).
+    """
+    residual = nb.residual if nb.start == 0 else _residual_from_w(mesh, nb, w)
+    return residual, residual / max(mesh.bounding_box_diagonal, np.finfo(float).tiny)
+
+
 def _residual_from_w(mesh, nb, w: int) -> float:
     """Eq. (2)/(1) residual with the sum started so that it reads v + 2w (not v + 2 a_1)."""
     total = (nb.signs[:, None] * nb.barycenters).sum(axis=0)
     if nb.k % 2 == 1:
-        return float(np.linalg.norm(3.0 * total - mesh.points[nb.vertex] - 2.0 * mesh.points[w]))
-    return float(np.linalg.norm(total))
+        return numeric.norm(3.0 * total - mesh.points[nb.vertex] - 2.0 * mesh.points[w])
+    return numeric.norm(total)

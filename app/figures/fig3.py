@@ -15,6 +15,7 @@ from app.figures.fig2 import _rotation_to
 from app.figures.neighbourhood_scene import add_fan, add_surface
 from app.figures.text import sub
 from app.scene.neighbourhood import CameraPose, camera_pose, vertex_neighbourhood
+from core import numeric
 from core.dual import dual_mesh
 from core.reconstruct import dual_topology, seed_vertices
 
@@ -81,12 +82,12 @@ def make(run) -> None:
     alpha = (nb_v.signs[:, None] * nb_v.barycenters).sum(axis=0)
     beta = (nb_w.signs[:, None] * nb_w.barycenters).sum(axis=0)
     p = mesh.points
-    diag = mesh.bounding_box_diagonal
+    diag = max(mesh.bounding_box_diagonal, np.finfo(float).tiny)  # scale-safe, never 0
     if choice.odd_odd:
         dual = dual_mesh(mesh)
         sv, sw = seed_vertices(dual_topology(dual), dual.barycenters, np.array([[v, w]]))
-        err_v = float(np.linalg.norm(sv[0] - p[v]))
-        err_w = float(np.linalg.norm(sw[0] - p[w]))
+        err_v = numeric.norm(sv[0] - p[v])
+        err_w = numeric.norm(sw[0] - p[w])
         result = (
             f"From the barycenters alone, eq. (4) gives w = 2α − β and v = 2β − α "
             f"(core.reconstruct.seed_vertices): ‖v − v_mesh‖ = {err_v:.1e}, "

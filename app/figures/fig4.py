@@ -168,7 +168,7 @@ def make(run) -> None:
     )
     finite = errors[np.isfinite(errors)]
     max_error = float(finite.max()) if finite.size else float("nan")
-    diag = mesh.bounding_box_diagonal
+    diag = max(mesh.bounding_box_diagonal, np.finfo(float).tiny)  # scale-safe, never 0
     fig.notes.update(
         {
             "method": rec.method,

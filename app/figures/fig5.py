@@ -15,6 +15,7 @@ import pyvista as pv
 
 from app.figures import compose
 from app.scene import figure_layout as fl
+from core import numeric
 from core.io import PolygonMesh
 from core.polygon_dual import PolygonPropagation, polygon_barycenters, polygon_propagation
 
@@ -62,6 +63,7 @@ def facing_face(mesh, barycenters: np.ndarray, camera) -> int:
     offsets = np.asarray(mesh.face_offsets)
     idx = np.asarray(mesh.face_indices)
     p = np.asarray(mesh.points)
+    p = p / numeric.power_of_two_scale(p)  # exact; the products neither underflow nor overflow
     # Newell normal of every face: Σ (p_i × p_{i+1}), vectorized over all corners
     sizes = np.diff(offsets)
     face = np.repeat(np.arange(sizes.shape[0]), sizes)

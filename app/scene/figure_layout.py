@@ -19,6 +19,7 @@ import numpy as np
 import pyvista as pv
 
 from app.scene.neighbourhood import CameraPose, camera_pose
+from core import numeric
 from core.io import PolygonMesh
 from core.mesh import TriMesh
 
@@ -106,7 +107,7 @@ def dashed_polydata(
         return pv.PolyData()
     p = np.asarray(points, dtype=np.float64)
     start, end = p[pairs[:, 0]], p[pairs[:, 1]]
-    length = np.linalg.norm(end - start, axis=1)
+    length = numeric.row_norms(end - start)
     period = dash * (1.0 + gap_ratio)
     n = np.maximum(1, np.round(length / period).astype(np.int64))
     seg = np.repeat(np.arange(pairs.shape[0]), n)
@@ -131,7 +132,9 @@ def principal_frame(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Centre and principal axes (rows, by decreasing extent) of a point set."""
     p = np.asarray(points, dtype=np.float64)
     centre = 0.5 * (p.min(axis=0) + p.max(axis=0))
-    _, _, vt = np.linalg.svd(p - p.mean(axis=0), full_matrices=False)
+    spread = p - p.mean(axis=0)
+    spread /= numeric.power_of_two_scale(spread)  # exact: the axes of a mesh at 1e-300 too
+    _, _, vt = np.linalg.svd(spread, full_matrices=False)
     axes = vt.copy()
     # a deterministic sign: each axis points to where most of the extent is
     for i in range(3):

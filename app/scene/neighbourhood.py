@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 import pyvista as pv
 
+from core import numeric
 from core.errors import IndexOutOfRangeError
 from core.mesh import TriMesh
 from core.operators import Weights, average_ff, average_vv
@@ -60,9 +61,11 @@ class VertexNeighbourhood:
     target : (3,)
         What Theorem 1 says ``lhs`` equals: ``v + 2w`` (odd k) or ``0`` (even k).
     residual : float
-        ``‖lhs − target‖`` (``nan`` for a boundary vertex).
+        ``‖lhs − target‖`` (``nan`` for a boundary vertex), scale-safe
+        (:func:`core.numeric.norm`: not squared to 0 on a mesh at 1e-300).
     relative_residual : float
-        ``residual`` divided by the mesh's bounding-box diagonal.
+        ``residual`` divided by the mesh's bounding-box diagonal (floored at the smallest
+        normal float): round-off at every scale.
     """
 
     vertex: int
@@ -135,7 +138,7 @@ def vertex_neighbourhood(mesh: TriMesh, vertex: int, start: int = 0) -> VertexNe
         lhs, target = 3.0 * total, p[v] + 2.0 * p[ring[0]]
     else:
         lhs, target = total, zero
-    residual = float(np.linalg.norm(lhs - target))
+    residual = numeric.norm(lhs - target)
     scale = max(mesh.bounding_box_diagonal, np.finfo(float).tiny)
     return VertexNeighbourhood(
         v, True, fan, ring, b, start, term, signs, total, lhs, target, residual, residual / scale
@@ -144,9 +147,13 @@ def vertex_neighbourhood(mesh: TriMesh, vertex: int, start: int = 0) -> VertexNe
 
 # ---------------------------------------------------------------------- geometry helpers
 def vertex_normal(mesh: TriMesh, vertex: int) -> np.ndarray:
-    """Area-weighted unit normal at ``vertex`` (+z if it has none)."""
+    """Area-weighted unit normal at ``vertex`` (+z if it has none).
+
+    Weighted by :attr:`TriMesh.scaled_face_areas` (proportional to the areas, which
+    underflow to 0 on a mesh at 1e-300): the same normal at every scale.
+    """
     fan = mesh.vertex_faces.row(int(vertex))
-    n = (mesh.face_normals[fan] * mesh.face_areas[fan, None]).sum(axis=0)
+    n = (mesh.face_normals[fan] * mesh.scaled_face_areas[fan, None]).sum(axis=0)
     length = float(np.linalg.norm(n))
     return n / length if length > 0 else np.array([0.0, 0.0, 1.0])
 
@@ -161,7 +168,7 @@ def ring_radius(mesh: TriMesh, vertex: int) -> float:
     ring = mesh.vertex_vertices.row(int(vertex))
     if ring.size == 0:
         return mesh.mean_edge_length
-    return float(np.linalg.norm(mesh.points[ring] - mesh.points[int(vertex)], axis=1).max())
+    return float(numeric.row_norms(mesh.points[ring] - mesh.points[int(vertex)]).max())
 
 
 @dataclass(frozen=True)

@@ -5,6 +5,10 @@ arrays (the result of :func:`core.reconstruct.reconstruct` and the input mesh) a
 mutates them. Errors span round-off (1e-16) to overflow (1e+100 and beyond, eq. (3) on a
 big mesh), so they are shown as log10 by default, undetermined vertices as NaN and
 non-finite ones above the colour range — none of them can break a view.
+
+Lengths are scale-safe (:mod:`core.numeric`): a mesh at 1e-300 has the diagonal, errors and
+residual of the same mesh at 1 times 1e-300 (``np.linalg.norm`` would square them to 0), so
+an error divided by :func:`bounding_box_diagonal` is the same relative error at every scale.
 """
 
 from __future__ import annotations
@@ -13,6 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import pyvista as pv
+
+from core import numeric
 
 ERROR_FLOOR = 1e-17
 """Errors below this (exact zeros, seeds) are drawn as this value on the log10 scale."""
@@ -29,6 +35,10 @@ def vertex_errors(
     points: np.ndarray, reference: np.ndarray, determined: np.ndarray | None = None
 ) -> np.ndarray:
     """‖p_reconstructed − p_input‖ per vertex: NaN where undetermined, inf where non-finite.
+
+    Each row is divided by its own largest component before squaring, so an error is
+    neither squared to 0 (below ~1e-154, a mesh at 1e-300) nor to inf (above ~1e154, an
+    exploding eq. (3)), and round-off errors keep their digits beside exploded vertices.
 
     Parameters
     ----------
@@ -127,10 +137,28 @@ def display_points(
 
 
 def bounding_box_diagonal(points: np.ndarray) -> float:
+    """Diagonal of the axis-aligned box of ``points`` (0 for none), without underflow.
+
+    :func:`core.numeric.norm` of the box's extent: 2.9e-300 for the icosahedron at 1e-300
+    (``np.linalg.norm`` gives 0 there), the same bits as ``np.linalg.norm`` otherwise. For
+    a mesh's own points it is :attr:`core.mesh.TriMesh.bounding_box_diagonal` (when every
+    vertex is in a face).
+    """
     points = np.asarray(points, dtype=np.float64)
     if points.shape[0] == 0:
         return 0.0
-    return float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
+    return numeric.norm(points.max(axis=0) - points.min(axis=0))
+
+
+def relative_to_diagonal(value: float, diagonal: float) -> float:
+    """``value / diagonal``, the diagonal floored at the smallest normal float.
+
+    A relative error or residual (errors of a mesh at 1e-300 are ~1e-316, its diagonal
+    ~1e-300: the ratio is round-off, as at scale 1). A zero diagonal (every vertex in one
+    place) gives a huge but finite ratio for a non-zero value and 0 for a zero one, never
+    NaN or a ZeroDivisionError.
+    """
+    return float(value) / max(float(diagonal), np.finfo(float).tiny)
 
 
 # ---------------------------------------------------------------------- kernel family
@@ -171,7 +199,7 @@ def dual_residual(
         return float("nan")
     with np.errstate(over="ignore", invalid="ignore"):
         centre = (p[f[:, 0]] + p[f[:, 1]] + p[f[:, 2]]) / 3.0
-        residual = np.linalg.norm(centre - b, axis=1)
+        residual = numeric.row_norms(centre - b)  # not 0 at 1e-300
     return float(np.max(np.where(np.isfinite(residual), residual, np.inf)))
 
 

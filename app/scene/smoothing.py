@@ -33,7 +33,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from app.scene.palette import ERROR_CMAP
-from core import metrics
+from core import metrics, numeric
 from core.mesh import ZERO_AREA_RELATIVE, TriMesh
 from core.operators import Weights
 from core.smoothing import SmoothingRun
@@ -115,7 +115,15 @@ def error_arrays(mesh: TriMesh, reference: TriMesh) -> ErrorArrays:
 
 
 class ErrorReference:
-    """What every comparison with one clean mesh needs, computed once (normals, volume…)."""
+    """What every comparison with one clean mesh needs, computed once (normals, volume…).
+
+    ``scale`` is the reference's :attr:`TriMesh.coordinate_scale` (a power of two, 1 for
+    every ordinary mesh): :func:`fast_error_arrays` computes cross products, the zero-area
+    test, the diagonal and the volume on ``points / scale``, as ``TriMesh`` and
+    :func:`core.metrics.volume_ratio` do, so a mesh at 1e-300 or 1e149 gets the numbers of
+    the same mesh at 1 instead of zero areas, a zero diagonal or an infinite volume.
+    ``scaled_volume`` is the enclosed volume of ``P / scale`` (None for an open mesh).
+    """
 
     def __init__(self, reference: TriMesh) -> None:
         self.mesh = reference
@@ -129,8 +137,24 @@ class ErrorReference:
         self.referenced = reference.topology.is_referenced
         self.all_referenced = bool(self.referenced.all())
         self.closed = reference.is_closed
-        self.volume = metrics.signed_volume(reference) if self.closed else None
+        self.scale = reference.coordinate_scale
+        self.scaled_volume = (
+            _scaled_volume(*(_scaled(self.reference_points, self.scale)[c] for c in self.corners))
+            if self.closed
+            else None
+        )
         self.diagonal = reference.bounding_box_diagonal
+
+
+def _scaled(points: np.ndarray, scale: float) -> np.ndarray:
+    """``points / scale`` (``scale`` a power of two: exact); ``points`` itself for 1."""
+    return points if scale == 1.0 else points / scale
+
+
+def _scaled_volume(q0: np.ndarray, q1: np.ndarray, q2: np.ndarray) -> float:
+    """``Σ_f q_a · (q_b × q_c) / 6`` (rows: the corners of each face): the divergence-theorem
+    volume of the points ``q`` (``P / scale``)."""
+    return float(np.einsum("ij,ij->i", q0, _cross(q1, q2)).sum() / 6.0)
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -167,39 +191,47 @@ def _numba_kernels():
     jit = numba.njit(cache=True, nogil=True, boundscheck=False)
 
     @jit
-    def vertex_pass(points, reference, referenced, d_v, bounds):  # pragma: no cover
+    def vertex_pass(points, reference, referenced, inv, d_v, bounds):  # pragma: no cover
+        # on P / s (inv = 1 / s, a power of two): d_v = s ‖·‖, total and top of ‖·‖ / s,
+        # bounds of P / s; inv = 1 for ordinary meshes (the same bits as unscaled)
+        s = 1.0 / inv
         total = 0.0
         top = 0.0
         for i in range(points.shape[0]):
-            dx = points[i, 0] - reference[i, 0]
-            dy = points[i, 1] - reference[i, 1]
-            dz = points[i, 2] - reference[i, 2]
+            dx = (points[i, 0] - reference[i, 0]) * inv
+            dy = (points[i, 1] - reference[i, 1]) * inv
+            dz = (points[i, 2] - reference[i, 2]) * inv
             d = np.sqrt(dx * dx + dy * dy + dz * dz)
-            d_v[i] = d
+            d_v[i] = d * s
             total += d * d
             top = max(top, d)
             if referenced[i]:
                 for c in range(3):
-                    bounds[0, c] = min(bounds[0, c], points[i, c])
-                    bounds[1, c] = max(bounds[1, c], points[i, c])
+                    q = points[i, c] * inv
+                    bounds[0, c] = min(bounds[0, c], q)
+                    bounds[1, c] = max(bounds[1, c], q)
         return total, top
 
     @jit
     def face_pass(
-        points, corners, ref_normals, ref_has, threshold, closed, d_n
+        points, corners, ref_normals, ref_has, threshold, closed, inv, d_n
     ):  # pragma: no cover
+        # on P / s (inv = 1 / s): cross products, threshold and volume of the scaled points
         angle_sum = 0.0
         angle_max = -1.0
         count = 0
         volume = 0.0
         for f in range(corners.shape[0]):
             a, b, c = corners[f, 0], corners[f, 1], corners[f, 2]
-            e10 = points[b, 0] - points[a, 0]
-            e11 = points[b, 1] - points[a, 1]
-            e12 = points[b, 2] - points[a, 2]
-            e20 = points[c, 0] - points[a, 0]
-            e21 = points[c, 1] - points[a, 1]
-            e22 = points[c, 2] - points[a, 2]
+            pa0, pa1, pa2 = points[a, 0] * inv, points[a, 1] * inv, points[a, 2] * inv
+            pb0, pb1, pb2 = points[b, 0] * inv, points[b, 1] * inv, points[b, 2] * inv
+            pc0, pc1, pc2 = points[c, 0] * inv, points[c, 1] * inv, points[c, 2] * inv
+            e10 = pb0 - pa0
+            e11 = pb1 - pa1
+            e12 = pb2 - pa2
+            e20 = pc0 - pa0
+            e21 = pc1 - pa1
+            e22 = pc2 - pa2
             c0 = e11 * e22 - e12 * e21
             c1 = e12 * e20 - e10 * e22
             c2 = e10 * e21 - e11 * e20
@@ -217,11 +249,9 @@ def _numba_kernels():
             else:
                 d_n[f] = np.nan
             if closed:
-                q1 = points[b]
-                q2 = points[c]
-                volume += points[a, 0] * (q1[1] * q2[2] - q1[2] * q2[1])
-                volume += points[a, 1] * (q1[2] * q2[0] - q1[0] * q2[2])
-                volume += points[a, 2] * (q1[0] * q2[1] - q1[1] * q2[0])
+                volume += pa0 * (pb1 * pc2 - pb2 * pc1)
+                volume += pa1 * (pb2 * pc0 - pb0 * pc2)
+                volume += pa2 * (pb0 * pc1 - pb1 * pc0)
         return angle_sum, angle_max, count, volume / 6.0
 
     _KERNELS = (vertex_pass, face_pass)
@@ -233,27 +263,30 @@ _KERNELS: tuple | None = None
 
 def _fast_error_arrays_numba(points: np.ndarray, reference: ErrorReference, kernels):
     vertex_pass, face_pass = kernels
+    s = reference.scale
+    inv = 1.0 / s
     p = np.ascontiguousarray(points, dtype=np.float64)
     d_v = np.empty(p.shape[0])
     bounds = np.empty((2, 3))
     bounds[0], bounds[1] = np.inf, -np.inf
-    total, top = vertex_pass(p, reference.reference_points, reference.referenced, d_v, bounds)
+    total, top = vertex_pass(p, reference.reference_points, reference.referenced, inv, d_v, bounds)
     used = bool(np.all(np.isfinite(bounds)))
-    diagonal = float(np.linalg.norm(bounds[1] - bounds[0])) if used else 0.0
-    threshold = ZERO_AREA_RELATIVE * max(diagonal, np.finfo(float).tiny) ** 2
+    scaled_diagonal = float(np.linalg.norm(bounds[1] - bounds[0])) if used else 0.0
+    threshold = ZERO_AREA_RELATIVE * max(scaled_diagonal, np.finfo(float).tiny) ** 2
     d_n = np.empty(reference.faces.shape[0])
-    closed = bool(reference.closed and reference.volume)
+    closed = bool(reference.closed and reference.scaled_volume)
     angle_sum, angle_max, count, volume = face_pass(
-        p, reference.faces, reference.normals, reference.has_normal, threshold, closed, d_n
+        p, reference.faces, reference.normals, reference.has_normal, threshold, closed, inv, d_n
     )
+    diagonal = scaled_diagonal * s
     comparison = metrics.MeshComparison(
-        rms_vertex_error=float(np.sqrt(total / p.shape[0])) if p.shape[0] else 0.0,
-        max_vertex_error=float(top),
+        rms_vertex_error=float(np.sqrt(total / p.shape[0])) * s if p.shape[0] else 0.0,
+        max_vertex_error=float(top) * s,
         mean_normal_angle_deg=angle_sum / count if count else float("nan"),
         max_normal_angle_deg=float(angle_max) if count else float("nan"),
         n_faces_compared=int(count),
         n_faces_skipped=int(reference.faces.shape[0] - count),
-        volume_ratio=volume / reference.volume if closed else None,
+        volume_ratio=volume / reference.scaled_volume if closed else None,
         bounding_box_diagonal_ratio=diagonal / reference.diagonal if reference.diagonal else None,
     )
     return ErrorArrays(d_v, d_n, comparison)
@@ -269,7 +302,9 @@ def fast_error_arrays(
     computed without building a TriMesh and reusing the reference's normals and volume.
     ``backend="auto"`` uses one numba pass over the vertices and one over the faces when
     numba is installed (~1 ms at 10⁵ faces, ~20× the TriMesh route), ``"numpy"`` the
-    vectorised path. Both agree with :func:`error_arrays` to round-off.
+    vectorised path. Both agree with :func:`error_arrays` to round-off, at every scale:
+    the geometry is computed on ``points / reference.scale`` (see :class:`ErrorReference`),
+    so the volume ratio of a mesh at 1e149 is finite and its faces at 1e-300 have normals.
     """
     kernels = _numba_kernels() if backend in ("auto", "numba") else None
     if kernels is not None:
@@ -286,15 +321,20 @@ def _fast_error_arrays_numpy(points: np.ndarray, reference: ErrorReference) -> E
     ~5× faster at 10⁵ faces, which keeps a slider move within its frame budget.
     """
     p = np.asarray(points, dtype=np.float64)
-    p0, p1, p2 = (p[c] for c in reference.corners)
-    cross = _cross(p1 - p0, p2 - p0)
+    s = reference.scale
+    q = _scaled(p, s)  # geometry on P / s: no underflow at 1e-300, no inf volume at 1e149
+    q0, q1, q2 = (q[c] for c in reference.corners)
+    cross = _cross(q1 - q0, q2 - q0)
     length = _row_norms(cross)
-    used = p if reference.all_referenced else p[reference.referenced]
-    diagonal = float(np.linalg.norm(used.max(axis=0) - used.min(axis=0))) if used.size else 0.0
-    scale = max(diagonal, np.finfo(float).tiny) ** 2
-    has_normal = 0.5 * length > ZERO_AREA_RELATIVE * scale
+    used = q if reference.all_referenced else q[reference.referenced]
+    scaled_diagonal = (
+        float(np.linalg.norm(used.max(axis=0) - used.min(axis=0))) if used.size else 0.0
+    )
+    diagonal = scaled_diagonal * s
+    area_scale = max(scaled_diagonal, np.finfo(float).tiny) ** 2
+    has_normal = 0.5 * length > ZERO_AREA_RELATIVE * area_scale
     both = has_normal & reference.has_normal
-    d_n = np.full(p0.shape[0], np.nan)
+    d_n = np.full(q0.shape[0], np.nan)
     if both.all():  # the usual case: no fancy indexing
         compared = None
         d_n[:] = _row_norms(cross / length[:, None] - reference.normals)
@@ -307,17 +347,16 @@ def _fast_error_arrays_numpy(points: np.ndarray, reference: ErrorReference) -> E
     d_v = metrics.vertex_errors(p, reference.mesh.points)
     angles = np.degrees(2.0 * np.arcsin(np.clip(compared_d_n / 2.0, 0.0, 1.0)))
     volume_ratio = None
-    if reference.closed and reference.volume:
-        volume = float(np.einsum("ij,ij->i", p0, _cross(p1, p2)).sum() / 6.0)
-        volume_ratio = volume / reference.volume
+    if reference.closed and reference.scaled_volume:
+        volume_ratio = _scaled_volume(q0, q1, q2) / reference.scaled_volume
     n_compared = int(angles.shape[0])
     comparison = metrics.MeshComparison(
-        rms_vertex_error=float(np.sqrt(np.mean(d_v**2))) if d_v.size else 0.0,
+        rms_vertex_error=numeric.rms(d_v),
         max_vertex_error=float(d_v.max(initial=0.0)),
         mean_normal_angle_deg=float(angles.mean()) if n_compared else float("nan"),
         max_normal_angle_deg=float(angles.max()) if n_compared else float("nan"),
         n_faces_compared=n_compared,
-        n_faces_skipped=p0.shape[0] - n_compared,
+        n_faces_skipped=q0.shape[0] - n_compared,
         volume_ratio=volume_ratio,
         bounding_box_diagonal_ratio=diagonal / reference.diagonal if reference.diagonal else None,
     )
@@ -538,11 +577,12 @@ def gap_series(
     primal = SmoothingRun(
         mesh, primal_method, lam, primal_mu, weights=weights, fix_boundary=fix_boundary
     )  # type: ignore[arg-type]
-    scale = float(np.linalg.norm(mesh.points))
+    # scale-safe Frobenius norms (np.linalg.norm is 0 at 1e-300 and its ratio NaN)
+    scale = max(numeric.norm(mesh.points), np.finfo(float).tiny)
     ks = np.arange(1, int(iterations) + 1)
     gap = np.empty(ks.shape[0])
     for i, k in enumerate(ks):
-        gap[i] = np.linalg.norm(dual.points(int(k)) - primal.points(int(k))) / scale
+        gap[i] = numeric.norm(dual.points(int(k)) - primal.points(int(k))) / scale
         if progress is not None and (i % 4 == 3 or i == ks.shape[0] - 1):
             progress((i + 1) / ks.shape[0])
     if dual_mu == 0.0:

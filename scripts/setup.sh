@@ -79,6 +79,9 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$wanted" ]; then
     # (some machines' pip configuration names local indexes that may be absent: drop that noise)
     quiet() { grep -v "is ignored: it is neither a file nor a directory" || true; }
     "$venv/bin/python" -m pip install -q --upgrade pip 2>&1 >/dev/null | quiet
-    "$venv/bin/python" -m pip install -q -e ".[test]" 2>&1 | quiet
+    # (setuptools warns about editable installs in a multi-line box: not the user's business)
+    PYTHONWARNINGS="ignore::UserWarning" "$venv/bin/python" -m pip install -q -e ".[test]" 2>&1 | quiet
+    say "compiling the smoothing kernels and building the font cache (once)"
+    "$venv/bin/python" -m app.warmup
     echo "$wanted" >"$stamp"
 fi

@@ -1,0 +1,20 @@
+"""``python -m app.warmup`` (run by scripts/setup.sh) leaves the numba kernels compiled."""
+
+from __future__ import annotations
+
+import pytest
+
+from app.warmup import warm_up
+from core import _fast_smoothing as fast
+
+
+@pytest.mark.skipif(not fast.AVAILABLE, reason="numba is not installed or MESH_DUALITY_NO_JIT")
+def test_warm_up_compiles_the_smoothing_and_error_kernels():
+    from app.scene import smoothing as scene
+
+    steps = warm_up()
+    assert set(steps) == {"matplotlib font cache", "numba kernels"}
+    for kernel in (fast.step_pad3_uniform, fast.step_pad3_weighted, fast.step_csr):
+        assert kernel.signatures, kernel  # compiled for at least one signature
+    kernels = scene._numba_kernels()
+    assert kernels and all(k.signatures for k in kernels)

@@ -12,198 +12,50 @@ see :mod:`core.operators`). Indices are 0-based rows of the operator the caller 
 (the paper's are 1-based). Kernels are compiled on first use and cached on disk
 (``cache=True``), so only the very first run on a machine pays the compile.
 
-``AVAILABLE`` is False when numba cannot be imported; :mod:`core.smoothing` then uses its
-pure numpy/scipy path. This module never imports numba at all when
-``MESH_DUALITY_NO_JIT=1`` is set.
+The kernels themselves live in :mod:`core._fast_kernels`, imported on the first access
+to one of them (importing numba takes ~0.3 s, which neither ``import core`` nor the
+window's start-up should pay). ``AVAILABLE`` is False when numba is not installed or
+``MESH_DUALITY_NO_JIT=1`` is set; :mod:`core.smoothing` then uses its pure numpy/scipy
+path and numba is never imported.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import os
 
-import numpy as np
+KERNELS = (
+    "step_pad3_uniform",
+    "step_pad3_weighted",
+    "step_csr",
+    "face_means",
+    "vertex_means",
+    "gather_rows",
+    "scatter_rows",
+    "warm_up",
+)
+"""Names served from :mod:`core._fast_kernels`, which is imported on the first access."""
 
-AVAILABLE = False
-"""Whether the numba kernels below can be used."""
+AVAILABLE = os.environ.get("MESH_DUALITY_NO_JIT", "") not in ("1", "true", "yes") and (
+    importlib.util.find_spec("numba") is not None
+)
+"""Whether the numba kernels can be used (numba is installed and not switched off)."""
 
-if os.environ.get("MESH_DUALITY_NO_JIT", "") not in ("1", "true", "yes"):
-    try:
-        import numba as _nb
 
-        AVAILABLE = True
-    except ImportError:  # pragma: no cover - exercised on platforms without numba
-        AVAILABLE = False
+def __getattr__(name: str):
+    """Load the kernels on first use (PEP 562): importing numba costs ~0.3 s."""
+    if name in KERNELS:
+        if not AVAILABLE:
+            if name == "warm_up":
+                return _no_warm_up
+            raise AttributeError(f"numba kernel {name!r} requested but numba is not available")
+        from core import _fast_kernels
 
-if AVAILABLE:
-    _jit = _nb.njit(parallel=True, cache=True, boundscheck=False, nogil=True)
+        value = getattr(_fast_kernels, name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
-    @_jit
-    def step_pad3_uniform(neighbours, src, dst, c):  # pragma: no cover - compiled
-        """One pass of ``I − c L'`` with uniform weights (1/number of neighbours).
 
-        ``neighbours``: (n, 3) int32, ``-1`` where a face has no neighbour across an edge.
-        """
-        n = src.shape[0]
-        for i in _nb.prange(n):
-            s0 = 0.0
-            s1 = 0.0
-            s2 = 0.0
-            count = 0
-            for slot in range(3):
-                j = neighbours[i, slot]
-                if j >= 0:
-                    s0 += src[j, 0]
-                    s1 += src[j, 1]
-                    s2 += src[j, 2]
-                    count += 1
-            x0 = src[i, 0]
-            x1 = src[i, 1]
-            x2 = src[i, 2]
-            if count > 0:
-                inv = 1.0 / count
-                dst[i, 0] = x0 + c * (s0 * inv - x0)
-                dst[i, 1] = x1 + c * (s1 * inv - x1)
-                dst[i, 2] = x2 + c * (s2 * inv - x2)
-            else:
-                dst[i, 0] = x0
-                dst[i, 1] = x1
-                dst[i, 2] = x2
-
-    @_jit
-    def step_pad3_weighted(neighbours, weights, src, dst, c):  # pragma: no cover - compiled
-        """One pass of ``I − c L'`` with stored row-stochastic weights (0 where padded)."""
-        n = src.shape[0]
-        for i in _nb.prange(n):
-            s0 = 0.0
-            s1 = 0.0
-            s2 = 0.0
-            count = 0
-            for slot in range(3):
-                j = neighbours[i, slot]
-                if j >= 0:
-                    w = weights[i, slot]
-                    s0 += w * src[j, 0]
-                    s1 += w * src[j, 1]
-                    s2 += w * src[j, 2]
-                    count += 1
-            x0 = src[i, 0]
-            x1 = src[i, 1]
-            x2 = src[i, 2]
-            if count > 0:
-                dst[i, 0] = x0 + c * (s0 - x0)
-                dst[i, 1] = x1 + c * (s1 - x1)
-                dst[i, 2] = x2 + c * (s2 - x2)
-            else:
-                dst[i, 0] = x0
-                dst[i, 1] = x1
-                dst[i, 2] = x2
-
-    @_jit
-    def step_csr(indptr, indices, data, src, dst, c):  # pragma: no cover - compiled
-        """One pass of ``I − c L`` for a row-stochastic CSR average ``N`` (primal N_VV)."""
-        n = src.shape[0]
-        for i in _nb.prange(n):
-            start = indptr[i]
-            stop = indptr[i + 1]
-            x0 = src[i, 0]
-            x1 = src[i, 1]
-            x2 = src[i, 2]
-            if stop > start:
-                s0 = 0.0
-                s1 = 0.0
-                s2 = 0.0
-                for e in range(start, stop):
-                    j = indices[e]
-                    w = data[e]
-                    s0 += w * src[j, 0]
-                    s1 += w * src[j, 1]
-                    s2 += w * src[j, 2]
-                dst[i, 0] = x0 + c * (s0 - x0)
-                dst[i, 1] = x1 + c * (s1 - x1)
-                dst[i, 2] = x2 + c * (s2 - x2)
-            else:
-                dst[i, 0] = x0
-                dst[i, 1] = x1
-                dst[i, 2] = x2
-
-    @_jit
-    def face_means(corners, src, dst):  # pragma: no cover - compiled
-        """``dst = N_FV @ src``: the mean of each face's three corner rows (Sec. 3, B = N_FV P)."""
-        n = dst.shape[0]
-        third = 1.0 / 3.0
-        for i in _nb.prange(n):
-            a = corners[i, 0]
-            b = corners[i, 1]
-            c = corners[i, 2]
-            dst[i, 0] = third * src[a, 0] + third * src[b, 0] + third * src[c, 0]
-            dst[i, 1] = third * src[a, 1] + third * src[b, 1] + third * src[c, 1]
-            dst[i, 2] = third * src[a, 2] + third * src[b, 2] + third * src[c, 2]
-
-    @_jit
-    def vertex_means(indptr, indices, src, rows, dst):  # pragma: no cover - compiled
-        """``dst[rows[i]] = mean of src[indices[indptr[i]:indptr[i+1]]]`` (N_VF, eq. 8).
-
-        Row ``i`` lists the faces at one vertex; the mean weight 1/m_i is exactly N_VF's.
-        Rows with no face are left untouched in ``dst``.
-        """
-        n = rows.shape[0]
-        for i in _nb.prange(n):
-            start = indptr[i]
-            stop = indptr[i + 1]
-            if stop > start:
-                s0 = 0.0
-                s1 = 0.0
-                s2 = 0.0
-                for e in range(start, stop):
-                    j = indices[e]
-                    s0 += src[j, 0]
-                    s1 += src[j, 1]
-                    s2 += src[j, 2]
-                inv = 1.0 / (stop - start)
-                r = rows[i]
-                dst[r, 0] = s0 * inv
-                dst[r, 1] = s1 * inv
-                dst[r, 2] = s2 * inv
-
-    @_jit
-    def gather_rows(src, index, dst):  # pragma: no cover - compiled
-        """``dst[i] = src[index[i]]`` (into the engine's vertex order)."""
-        for i in _nb.prange(index.shape[0]):
-            j = index[i]
-            dst[i, 0] = src[j, 0]
-            dst[i, 1] = src[j, 1]
-            dst[i, 2] = src[j, 2]
-
-    @_jit
-    def scatter_rows(src, index, dst):  # pragma: no cover - compiled
-        """``dst[index[i]] = src[i]`` (back to the input's vertex order)."""
-        for i in _nb.prange(index.shape[0]):
-            j = index[i]
-            dst[j, 0] = src[i, 0]
-            dst[j, 1] = src[i, 1]
-            dst[j, 2] = src[i, 2]
-
-    def warm_up() -> None:
-        """Compile (or load from the disk cache) every kernel on a tiny input."""
-        neighbours = np.array([[1, -1, -1], [0, -1, -1]], dtype=np.int32)
-        weights = np.array([[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
-        src = np.zeros((2, 3))
-        dst = np.empty((2, 3))
-        indptr = np.array([0, 1, 2], dtype=np.int32)
-        indices = np.array([1, 0], dtype=np.int32)
-        data = np.ones(2)
-        step_pad3_uniform(neighbours, src, dst, 0.5)
-        step_pad3_weighted(neighbours, weights, src, dst, 0.5)
-        step_csr(indptr, indices, data, src, dst, 0.5)
-        corners = np.array([[0, 1, 0], [1, 0, 1]], dtype=np.int32)
-        read_only = src.view()
-        read_only.flags.writeable = False
-        face_means(corners, read_only, dst)
-        gather_rows(read_only, indices, dst)
-        scatter_rows(src, indices, dst)
-        vertex_means(indptr, indices, src, indices, dst)
-
-else:  # pragma: no cover - platforms without numba
-
-    def warm_up() -> None:
-        """Nothing to compile without numba."""
+def _no_warm_up() -> None:
+    """Nothing to compile without numba."""

@@ -85,3 +85,7 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$wanted" ]; then
     "$venv/bin/python" -m app.warmup
     echo "$wanted" >"$stamp"
 fi
+
+# --- 4. Byte-compile the project (machines that set PYTHONDONTWRITEBYTECODE would
+# otherwise recompile every module of app/ and core/ at each start of the window) ----------
+"$venv/bin/python" -m compileall -q -j 0 app core >/dev/null

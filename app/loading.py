@@ -38,5 +38,10 @@ def prepare_mesh(
     _ = (mesh.n_boundary_loops, mesh.genus, mesh.vertex_valence)  # relations (status bar)
     progress(0.8)
     dual = dual_mesh(mesh)
+    progress(0.95)
+    # what the first tab draws, so the GUI thread only wraps arrays: the dual graph, and
+    # the face normals and barycenters of the normals overlay
+    _ = (dual.dual_edges, mesh.face_normals, mesh.face_barycenters, mesh.mean_edge_length)
+    _ = (mesh.zero_area_faces, mesh.bounding_box_diagonal)  # the information panel
     progress(1.0)
     return mesh, dual

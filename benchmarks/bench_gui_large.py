@@ -90,27 +90,33 @@ def main(argv: list[str]) -> int:
     # ---------------------------------------------------------------- open in the background
     timer.start()
     start = time.perf_counter()
-    window.open_mesh(path)
     delivered: list[float] = []
-    window.document.mesh_changed.connect(lambda: delivered.append(time.perf_counter()))
-    pump(lambda: delivered)
-    arrived = delivered[0]
-    pump(lambda: not window._running)
-    app.processEvents()
+    set_mesh = window.document.set_mesh
+
+    def timed_set_mesh(*args, **kwargs):  # the worker's result reaches the GUI thread
+        delivered.append(time.perf_counter())
+        set_mesh(*args, **kwargs)
+        delivered.append(time.perf_counter())
+
+    window.document.set_mesh = timed_set_mesh
+    window.open_mesh(path)
+    pump(lambda: len(delivered) == 2)
+    arrived, built = delivered
+    for view in window.cameras.created_views():
+        view.render()
     shown = time.perf_counter()
     timer.stop()
+    window.document.set_mesh = set_mesh
     during = np.diff([start, *[t for t in ticks if t < arrived]])
-    after = np.diff([t for t in ticks if t >= arrived] + [shown])
     print(
-        f"open: mesh in the document after {arrived - start:.2f} s; longest event-loop gap "
-        f"while the worker ran {during.max() * 1000:.0f} ms (median tick "
-        f"{np.median(during) * 1000:.0f} ms); then {shown - arrived:.2f} s on the GUI thread "
-        "building and rendering the views"
+        f"open: the worker read, validated and built relations and dual in "
+        f"{arrived - start:.2f} s; longest event-loop gap meanwhile {during.max() * 1000:.0f} ms "
+        f"(median tick {np.median(during) * 1000:.0f} ms); then on the GUI thread "
+        f"{built - arrived:.2f} s building the views and {shown - built:.2f} s rendering them"
     )  # fmt: skip
     if window.document.mesh.n_faces != n_faces:
         print("error: the large mesh did not open")
         return 1
-    del after
 
     # ---------------------------------------------------------------- cancel
     big = window.document.mesh

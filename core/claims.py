@@ -49,7 +49,7 @@ from core.errors import MeshError, NotReconstructibleError, ParameterError
 from core.kernel import KernelInfo, kernel_info
 from core.mesh import TriMesh
 from core.noise import PAPER_EPSILON, noise_propagation
-from core.numeric import row_norms
+from core.numeric import row_norms, unique
 from core.reconstruct import (
     EXACT_TOLERANCE,
     Reconstruction,
@@ -200,7 +200,7 @@ def _patch(mesh: TriMesh, n_faces: int) -> TriMesh | None:
     d = 0
     while layer.size and sum(sizes) < n_faces:
         nxt = ff[layer].ravel()
-        nxt = np.unique(nxt[nxt >= 0])
+        nxt = unique(nxt[nxt >= 0])
         nxt = nxt[depth[nxt] < 0]
         d += 1
         depth[nxt] = d
@@ -543,7 +543,7 @@ def _linear_cost(m: _Measurements) -> Judgement:
             "no odd–odd seed: the reconstruction of Sec. 4.2 does not run on this mesh",
         )
     order = paper.visiting_order
-    once = bool(order.shape[0] == m.mesh.n_faces and np.unique(order).shape[0] == order.shape[0])
+    once = bool(order.shape[0] == m.mesh.n_faces and unique(order).shape[0] == order.shape[0])
     evidence["each_face_once"] = once
     slope = timing.get("slope", float("nan"))
     linear = once and (not np.isfinite(slope) or slope <= LINEAR_SLOPE_MAX)

@@ -26,6 +26,7 @@ import scipy.sparse as sp
 
 from core.errors import CoordinateTooLargeError, MeshError, ShapeError, describe, first_indices
 from core.mesh import MAX_COORDINATE, TOO_LARGE, TriMesh
+from core.numeric import unique
 from core.table1 import class_counts, valence_class
 
 
@@ -110,10 +111,11 @@ class DualMesh:
         sharing it, and again around a; the set of pairs is the dual graph of Fig. 1.
         """
         succ, pred_ok = _successors(self.face_offsets, self.face_closed)
-        a = self.face_indices[pred_ok]
-        b = self.face_indices[succ[pred_ok]]
-        pairs = np.unique(np.sort(np.stack([a, b], axis=1), axis=1), axis=0)
-        return pairs
+        a = self.face_indices[pred_ok].astype(np.int64)
+        b = self.face_indices[succ[pred_ok]].astype(np.int64)
+        n = np.int64(max(int(self.n_dual_vertices), 1))
+        keys = unique(np.minimum(a, b) * n + np.maximum(a, b))  # 1-D keys, sorted
+        return np.stack([keys // n, keys % n], axis=1).astype(self.face_indices.dtype)
 
     @property
     def n_dual_edges(self) -> int:

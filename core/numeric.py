@@ -82,3 +82,17 @@ def rms(values: object) -> float:
         return r
     b = a / s
     return float(np.sqrt(np.mean(b * b))) * s
+
+
+def unique(values: object) -> np.ndarray:
+    """The sorted distinct values of a 1-D array, like ``np.unique(values)``.
+
+    By sorting: numpy 2.4's plain ``np.unique`` takes a hash-table path that is ~20× slower
+    on millions of distinct integers (5.2 s against 0.25 s for 3.75·10⁶ int64 here)."""
+    a = np.sort(np.asarray(values).ravel())
+    if a.size == 0:
+        return a
+    keep = np.empty(a.shape[0], dtype=bool)
+    keep[0] = True
+    np.not_equal(a[1:], a[:-1], out=keep[1:])
+    return a[keep]

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from core.errors import ParameterError
+from core.numeric import unique
 
 
 def polygon_barycenters(
@@ -101,7 +102,7 @@ def polygon_propagation(
     unknown_count = np.bincount(row, weights=~known[face_indices], minlength=n_faces)
     touching = np.bincount(row, weights=known[face_indices], minlength=n_faces) > 0
     blocked = np.flatnonzero(touching & (unknown_count >= 2))
-    if known[np.unique(face_indices)].all():
+    if known[unique(face_indices)].all():
         reason = "every vertex was determined"
     else:
         smallest = int(sizes[blocked].min()) if blocked.size else 0

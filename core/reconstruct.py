@@ -49,7 +49,7 @@ from core.dual import DualMesh
 from core.errors import MeshError, NotReconstructibleError, ParameterError, raise_first
 from core.kernel import KernelInfo, kernel_info, solve_from_dual, zero_kernel
 from core.mesh import TriMesh
-from core.numeric import row_norms
+from core.numeric import row_norms, unique
 from core.operators import average_fv
 from core.topology import Topology
 
@@ -227,7 +227,7 @@ def propagate(
     determining_face = np.full(known.shape[0], -1, dtype=np.int64)
     face_depth = np.full(n_f, -1, dtype=np.int64)
     used = np.zeros(n_f, dtype=bool)
-    layer = np.unique(start_faces)
+    layer = unique(start_faces)
     face_depth[layer] = 0
     order_parts = []
     depth = 0
@@ -257,7 +257,7 @@ def propagate(
             used[layer[chosen]] = True
         nxt = ff[layer].ravel()
         nxt = nxt[nxt >= 0]
-        nxt = np.unique(nxt[face_depth[nxt] < 0])
+        nxt = unique(nxt[face_depth[nxt] < 0])
         depth += 1
         face_depth[nxt] = depth
         layer = nxt
@@ -331,7 +331,7 @@ def reconstruct(
     comp_of_face = topology.face_components
     n_comp = topology.n_components
     seed_faces = topology.edge_faces[_edge_ids(topology, seeds_all), 0]
-    seeded_components = np.unique(comp_of_face[seed_faces])
+    seeded_components = unique(comp_of_face[seed_faces])
     # two adjacent odd internal vertices force every kernel vector to 0 on their component
     # (PAPER-NOTES errata), so the combinatorial count is only needed where seeds are missing
     kernel = (
@@ -387,7 +387,7 @@ def reconstruct(
                     points = points + solve_from_dual(topology, b - _n_fv_apply(topology, points))
                     details["polish"] = "refined"
                     face_residual = None
-            unseeded = n_comp - np.unique(comp_of_face[start_faces]).shape[0]
+            unseeded = n_comp - unique(comp_of_face[start_faces]).shape[0]
             if unseeded:
                 reason = f"{unseeded} face-connected components have no seed: {NO_SEED_REASON}"
     else:

@@ -63,7 +63,7 @@ from core.errors import (
     first_indices,
 )
 from core.mesh import TriMesh, coordinate_problems
-from core.numeric import power_of_two_scale
+from core.numeric import power_of_two_scale, unique
 
 __all__ = ["RepairReport", "RepairResult", "repair", "repair_polygons"]
 
@@ -454,7 +454,7 @@ def repair(
     tri, origin, counts["triangulated_polygons"] = _triangulate(offsets, indices)
 
     label = _merge_vertices(pts, float(tolerance))
-    counts["merged_vertices"] = int(n_in - np.unique(label).shape[0])
+    counts["merged_vertices"] = int(n_in - unique(label).shape[0])
     tri = label[tri]
 
     repeated = (tri[:, 0] == tri[:, 1]) | (tri[:, 1] == tri[:, 2]) | (tri[:, 2] == tri[:, 0])

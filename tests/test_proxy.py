@@ -81,3 +81,11 @@ def test_small_or_broken_inputs_are_returned_unchanged(sphere):
     assert interaction_proxy(broken, target_faces=1_000) is broken
     with pytest.raises(ValueError, match="target_faces"):
         interaction_proxy(poly, target_faces=0)
+
+
+@pytest.mark.parametrize("scale", [1e-300, 1e149])
+def test_proxy_of_a_mesh_at_extreme_scales_matches_the_unit_one(sphere, scale):
+    unit = interaction_proxy(primal_polydata(sphere), target_faces=10_000)
+    scaled = interaction_proxy(primal_polydata(sphere.with_points(sphere.points * scale)), 10_000)
+    assert scaled.n_cells == unit.n_cells
+    np.testing.assert_allclose(scaled.points / scale, unit.points, rtol=1e-12, atol=1e-12)

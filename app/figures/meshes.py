@@ -33,6 +33,7 @@ from core import generators
 from core.errors import MeshError, NonTriangleFaceError
 from core.io import PolygonMesh, read_polygons
 from core.mesh import TriMesh
+from core.numeric import unique
 
 DEFAULT_TRIANGLE = "cow.off"
 QUAD = "cross_quad.off"
@@ -84,7 +85,7 @@ def _polygon_edge_count(offsets: np.ndarray, indices: np.ndarray, n_points: int)
     nxt = np.where(slot + 1 == offsets[face + 1], offsets[face], slot + 1)
     a, b = indices, indices[nxt]
     key = np.minimum(a, b) * (n_points + 1) + np.maximum(a, b)
-    return int(np.unique(key).shape[0])
+    return int(unique(key).shape[0])
 
 
 class MeshSource:

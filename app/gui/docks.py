@@ -44,8 +44,20 @@ class InfoDock(QDockWidget):
         self.table.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
         self.table.setMinimumWidth(240)
         self.setWidget(self.table)
-        document.mesh_changed.connect(self.refresh)
-        document.geometry_changed.connect(self.refresh)
+        self._stale = True
+        document.mesh_changed.connect(self._changed)
+        document.geometry_changed.connect(self._changed)
+
+    def _changed(self) -> None:
+        """Refresh now if shown; a hidden panel refreshes when it is next shown."""
+        self._stale = True
+        if self.isVisible():
+            self.refresh()
+
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        if self._stale:
+            self.refresh()
 
     def rows(self) -> list[tuple[str, str]]:
         """(property, value) pairs shown for the current mesh."""
@@ -78,6 +90,7 @@ class InfoDock(QDockWidget):
         return rows
 
     def refresh(self) -> None:
+        self._stale = False
         rows = self.rows()
         self.table.setRowCount(len(rows))
         for i, (name, value) in enumerate(rows):

@@ -13,9 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 import pyvista as pv
-from vtkmodules.vtkFiltersCore import vtkTriangleFilter
+from vtkmodules.util.numpy_support import vtk_to_numpy
 
-PROXY_FACES = 60_000
+PROXY_FACES = 25_000
 """Triangles a proxy aims at: drawn in a few milliseconds even with software OpenGL."""
 
 
@@ -36,8 +36,12 @@ def interaction_proxy(dataset: pv.PolyData, target_faces: int = PROXY_FACES) -> 
     if not np.isfinite(points).all():
         return dataset
     faces = surface.regular_faces
-    cell_size = _cell_size(points, faces, target_faces)
-    cells = np.floor((points - points.min(axis=0)) / cell_size).astype(np.int64)
+    # the grid is laid on points scaled to about 1 (so 1e-300 or 1e149 meshes neither
+    # underflow nor overflow); the proxy's points are means of the original ones
+    scale = float(np.abs(points).max()) or 1.0
+    unit = points / scale
+    cell_size = _cell_size(unit, faces, target_faces)
+    cells = np.floor((unit - unit.min(axis=0)) / cell_size).astype(np.int64)
     extent = cells.max(axis=0) + 1
     keys = (cells[:, 0] * extent[1] + cells[:, 1]) * extent[2] + cells[:, 2]
     _, first, cluster = np.unique(keys, return_index=True, return_inverse=True)
@@ -70,12 +74,34 @@ def interaction_proxy(dataset: pv.PolyData, target_faces: int = PROXY_FACES) -> 
 
 
 def _triangles_only(dataset: pv.PolyData) -> pv.PolyData:
-    triangles = vtkTriangleFilter()
-    triangles.SetInputData(dataset)
-    triangles.PassLinesOff()
-    triangles.PassVertsOff()
-    triangles.Update()
-    return pv.wrap(triangles.GetOutput())
+    """The polygons of ``dataset`` fanned into triangles (v₀, vᵢ, vᵢ₊₁), with their point
+    arrays and the cell arrays of their polygons; lines and vertex cells dropped. In numpy:
+    ``vtkTriangleFilter`` takes ~1 s on the 625,000 polygons of a 1.25·10⁶-face dual."""
+    polys = dataset.GetPolys()
+    if polys is None or polys.GetNumberOfCells() == 0:
+        return pv.PolyData()
+    offsets = vtk_to_numpy(polys.GetOffsetsArray()).astype(np.int64)
+    connectivity = vtk_to_numpy(polys.GetConnectivityArray()).astype(np.int64)
+    sizes = np.diff(offsets)
+    n_triangles = np.maximum(sizes - 2, 0)
+    polygon = np.repeat(np.arange(sizes.shape[0]), n_triangles)
+    first = np.cumsum(n_triangles) - n_triangles
+    local = np.arange(polygon.shape[0]) - np.repeat(first, n_triangles) + 1
+    start = offsets[:-1][polygon]
+    triangles = np.stack(
+        [connectivity[start], connectivity[start + local], connectivity[start + local + 1]],
+        axis=1,
+    )
+    surface = pv.PolyData.from_regular_faces(np.asarray(dataset.points), triangles)
+    for name in dataset.point_data.keys():
+        surface.point_data[name] = dataset.point_data[name]
+    skip = dataset.n_verts + dataset.n_lines  # VTK orders cells: verts, lines, polys
+    for name in dataset.cell_data.keys():
+        values = np.asarray(dataset.cell_data[name])
+        if values.shape[0] == dataset.n_cells:
+            surface.cell_data[name] = values[skip + polygon]
+    _copy_active_scalars(dataset, surface)
+    return surface
 
 
 def _cell_size(points: np.ndarray, faces: np.ndarray, target_faces: int) -> float:

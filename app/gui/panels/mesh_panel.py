@@ -42,7 +42,7 @@ class MeshPanel(Panel):
             self.overlay,
         ):
             controls.addWidget(box)
-            box.toggled.connect(self.refresh_visibility)
+            box.toggled.connect(lambda _checked: self.refresh_visibility())
         controls.addStretch(1)
         controls.addWidget(QLabel("Palette"))
         controls.addWidget(self.palette)
@@ -109,10 +109,10 @@ class MeshPanel(Panel):
         )
         self.dual_view.show("dual edges", dual_edges_polydata(dual), color="#444444", line_width=1)
         self.legend.setText(legend_html(dual.class_counts, palette))
-        self.refresh_visibility()
-        if rebuild:  # a drag re-renders only these two views (refresh_visibility did)
+        self.refresh_visibility(render=not rebuild)  # a drag re-renders only these two views
+        if rebuild:
             self.primal.plotter.reset_camera(render=False)
-            self.cameras.render_all()
+            self.cameras.render_all()  # once: every linked view has the new camera
 
     def result_mesh(self) -> ResultMesh | None:
         mesh = self.document.mesh
@@ -147,7 +147,7 @@ class MeshPanel(Panel):
         if state.get("palette") in PALETTES:
             self.palette.setCurrentText(state["palette"])
 
-    def refresh_visibility(self) -> None:
+    def refresh_visibility(self, render: bool = True) -> None:
         self.primal.set_visible("vertices", self.show_vertices.isChecked())
         self.primal.set_visible("normals", self.show_normals.isChecked())
         self.primal.set_visible("boundary", self.show_boundary.isChecked())
@@ -156,5 +156,6 @@ class MeshPanel(Panel):
         if surface is not None:
             surface.prop.show_edges = self.show_edges.isChecked()
         self.dual_view.set_visible("dual edges", self.show_dual_edges.isChecked())
-        self.primal.render()
-        self.dual_view.render()
+        if render:
+            self.primal.render()
+            self.dual_view.render()

@@ -40,9 +40,13 @@ def test_toggles_change_what_the_views_show(window):
     from app.gui.panels.mesh_panel import MeshPanel
 
     panel = window.panel(MeshPanel)
-    assert not panel.primal.actors["vertices"].GetVisibility()
+    hidden = panel.primal.actors.get("vertices")
+    assert hidden is None or not hidden.GetVisibility()  # built only once switched on
     panel.show_vertices.setChecked(True)
     assert panel.primal.actors["vertices"].GetVisibility()
+    assert panel.primal.datasets["vertices"].n_points == window.document.mesh.n_vertices
+    panel.show_vertices.setChecked(False)
+    assert not panel.primal.actors["vertices"].GetVisibility()
     panel.show_edges.setChecked(False)
     assert not panel.primal.actors["surface"].prop.show_edges
     panel.overlay.setChecked(True)

@@ -82,17 +82,7 @@ class MeshPanel(Panel):
             edge_color="#555555",
             smooth_shading=False,
         )
-        self.primal.show(
-            "vertices",
-            vertices_polydata(mesh),
-            color="black",
-            point_size=4,
-            render_points_as_spheres=True,
-        )
-        self.primal.show("normals", normals_polydata(mesh), color="#1f77b4", line_width=1)
-        self.primal.show("boundary", boundary_polydata(mesh), color="#d62728", line_width=4)
-        overlay = dual_edges_polydata(dual)
-        self.primal.show("dual graph", overlay, color="#2ca02c", line_width=2)
+        self._show_overlays()
         palette = self.current_palette
         poly = dual_polydata(dual, palette)
         self.dual_view.show(
@@ -107,7 +97,12 @@ class MeshPanel(Panel):
             render_points_as_spheres=True,
             render_lines_as_tubes=False,
         )
-        self.dual_view.show("dual edges", dual_edges_polydata(dual), color="#444444", line_width=1)
+        if self.show_dual_edges.isChecked():
+            self.dual_view.show(
+                "dual edges", dual_edges_polydata(dual), color="#444444", line_width=1
+            )
+        else:
+            self.dual_view.remove("dual edges")  # built when first switched on
         self.legend.setText(legend_html(dual.class_counts, palette))
         self.refresh_visibility(render=not rebuild)  # a drag re-renders only these two views
         if rebuild:
@@ -147,11 +142,52 @@ class MeshPanel(Panel):
         if state.get("palette") in PALETTES:
             self.palette.setCurrentText(state["palette"])
 
+    def _overlays(self) -> dict[str, tuple[QCheckBox, object]]:
+        """Primal overlays by key: their toggle and a builder of their dataset and style."""
+        mesh, dual = self.document.mesh, self.document.dual
+        return {
+            "vertices": (
+                self.show_vertices,
+                lambda: (vertices_polydata(mesh), {"color": "black", "point_size": 4,
+                                                   "render_points_as_spheres": True}),
+            ),
+            "normals": (
+                self.show_normals,
+                lambda: (normals_polydata(mesh), {"color": "#1f77b4", "line_width": 1}),
+            ),
+            "boundary": (
+                self.show_boundary,
+                lambda: (boundary_polydata(mesh), {"color": "#d62728", "line_width": 4}),
+            ),
+            "dual graph": (
+                self.overlay,
+                lambda: (dual_edges_polydata(dual), {"color": "#2ca02c", "line_width": 2}),
+            ),
+        }  # fmt: skip
+
+    def _show_overlays(self) -> None:
+        """Build (or update in place) the overlays that are switched on; drop the others,
+        which are built when first switched on: on a 10⁶-face mesh the normals and the
+        dual graph alone are millions of segments nobody asked to see."""
+        for key, (toggle, build) in self._overlays().items():
+            if toggle.isChecked():
+                dataset, style = build()
+                self.primal.show(key, dataset, **style)
+            else:
+                self.primal.remove(key)
+
     def refresh_visibility(self, render: bool = True) -> None:
-        self.primal.set_visible("vertices", self.show_vertices.isChecked())
-        self.primal.set_visible("normals", self.show_normals.isChecked())
-        self.primal.set_visible("boundary", self.show_boundary.isChecked())
-        self.primal.set_visible("dual graph", self.overlay.isChecked())
+        mesh, dual = self.document.mesh, self.document.dual
+        if mesh is not None and dual is not None:
+            for key, (toggle, build) in self._overlays().items():
+                if toggle.isChecked() and key not in self.primal.actors:
+                    dataset, style = build()
+                    self.primal.show(key, dataset, **style)
+                self.primal.set_visible(key, toggle.isChecked())
+            if self.show_dual_edges.isChecked() and "dual edges" not in self.dual_view.actors:
+                self.dual_view.show(
+                    "dual edges", dual_edges_polydata(dual), color="#444444", line_width=1
+                )
         surface = self.primal.actors.get("surface")
         if surface is not None:
             surface.prop.show_edges = self.show_edges.isChecked()

@@ -56,7 +56,9 @@ def main(argv: list[str]) -> int:
 
     def shoot(name: str) -> None:
         window.cameras.render_all()
-        app.processEvents()
+        for _ in range(5):  # let Qt compose the freshly rendered frames before grabbing
+            app.processEvents()
+            time.sleep(0.1)
         window.grab().save(str(HERE / name))
         print(f"wrote {HERE / name}")
 

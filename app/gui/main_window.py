@@ -394,6 +394,13 @@ class MainWindow(QMainWindow):
             f"opened {path} ({mesh.n_vertices:,} vertices, {mesh.n_faces:,} faces) "
             f"in {elapsed:.0f} ms"
         )
+        if mesh.n_faces > self.cameras.lod.face_threshold:
+            note = (
+                f"{mesh.n_faces:,} faces: edges and dual outlines are off (Mesh & dual → "
+                "Edges, Dual edges), and a coarse proxy is drawn while the camera moves"
+            )
+            self.log_dock.log(note)
+            self.statusBar().showMessage(note, 15000)
         self._remember(path)
 
     def _open_failed(self, path: Path, exc: Exception) -> None:

@@ -117,3 +117,17 @@ def test_views_with_labels_keep_them_and_simplify_the_rest(window, qtbot, recwar
     lod.restore()
     callback_errors = [w for w in recwarn if "Encountered issue in callback" in str(w.message)]
     assert callback_errors == []
+
+
+def test_a_large_mesh_opens_with_edges_and_outlines_off(window, mesh_panel):
+    lod = window.cameras.lod
+    lod.face_threshold = 1_000  # the cow counts as large
+    assert mesh_panel.show_edges.isChecked()
+    assert window.open_default()
+    assert not mesh_panel.show_edges.isChecked() and not mesh_panel.show_dual_edges.isChecked()
+    surface = mesh_panel.primal.actors["surface"].GetProperty()
+    assert not surface.GetEdgeVisibility()
+    assert not mesh_panel.dual_view.actors["dual faces"].GetProperty().GetEdgeVisibility()
+    assert "edges and dual outlines are off" in window.log_dock.lines()[-1]
+    mesh_panel.show_edges.setChecked(True)  # the user can still have them
+    assert surface.GetEdgeVisibility()

@@ -251,7 +251,7 @@ class LearnPanel(Panel):
 
     def __init__(self, *args) -> None:
         super().__init__(*args)
-        self.lesson: Lesson | None = None
+        self._lesson: Lesson | None = None
         self.index = 0
         self.started = False
         self.last_error: str | None = None
@@ -273,14 +273,20 @@ class LearnPanel(Panel):
         self.runner.started.connect(self._job_started)
         self.runner.finished.connect(self._job_finished)
         self._builtin_pending = True
-        """The built-in lesson is read when the tab is first shown (checking its equations
-        with matplotlib takes 0.3 s, kept out of the window's start-up)."""
+        """The built-in lesson is read when first needed — the tab shown or ``lesson``
+        asked for — not at start-up (checking its equations with matplotlib takes 0.3 s)."""
 
-    def showEvent(self, event) -> None:
+    @property
+    def lesson(self) -> Lesson | None:
+        """The lesson being played (the built-in one until another is opened)."""
         if self._builtin_pending:
             self._builtin_pending = False
-            if self.lesson is None:
+            if self._lesson is None:
                 self._open_builtin()
+        return self._lesson
+
+    def showEvent(self, event) -> None:
+        _ = self.lesson  # reads the built-in lesson the first time the tab is shown
         super().showEvent(event)
 
     # ------------------------------------------------------------------ widgets
@@ -446,7 +452,8 @@ class LearnPanel(Panel):
         return True
 
     def set_lesson(self, lesson: Lesson) -> None:
-        self.lesson = lesson
+        self._builtin_pending = False
+        self._lesson = lesson
         self.index = 0
         self.started = False
         self._clear_highlights()

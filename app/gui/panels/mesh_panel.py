@@ -67,6 +67,11 @@ class MeshPanel(Panel):
         """Moved points (vertex editing): update the datasets in place, keep the camera."""
         self.on_mesh_changed(rebuild=False)
 
+    def large(self) -> bool:
+        """Whether the mesh is above the level-of-detail threshold (edges would hide it)."""
+        mesh = self.document.mesh
+        return mesh is not None and mesh.n_faces > self.cameras.lod.face_threshold
+
     def on_mesh_changed(self, rebuild: bool = True) -> None:
         mesh, dual = self.document.mesh, self.document.dual
         if rebuild:
@@ -74,6 +79,13 @@ class MeshPanel(Panel):
                 view.clear()
         if mesh is None or dual is None:
             return
+        if rebuild and self.large():
+            # at 10⁵+ faces on screen, edges and dual outlines paint the surface grey: off
+            # by default (the toggles turn them back on), as MeshLab and ParaView do
+            for box in (self.show_edges, self.show_dual_edges):
+                box.blockSignals(True)
+                box.setChecked(False)
+                box.blockSignals(False)
         self.primal.show(
             "surface",
             primal_polydata(mesh),
@@ -90,7 +102,7 @@ class MeshPanel(Panel):
             poly,
             scalars="rgb",
             rgb=True,
-            show_edges=True,
+            show_edges=not self.large(),
             edge_color=OUTLINE_ON_DARK,
             line_width=3,
             point_size=9,

@@ -19,8 +19,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from PySide6.QtCore import QSettings
-from PySide6.QtWidgets import QApplication
+from _window import open_window
 
 HERE = Path(__file__).resolve().parent
 
@@ -29,19 +28,15 @@ def main(argv: list[str]) -> int:
     import time
 
     from app.assets import asset_path
-    from app.gui.main_window import MainWindow
     from app.gui.panels.mesh_panel import MeshPanel
     from app.loading import load_mesh
     from core.generators import subdivide
     from core.io import write_mesh
 
-    app = QApplication.instance() or QApplication(sys.argv[:1])
-    tmp = Path(tempfile.mkdtemp())
-    window = MainWindow(QSettings(str(tmp / "settings.ini"), QSettings.Format.IniFormat))
-    window.resize(1600, 900)
-    window.show()
-    if not window.open_default():
+    app, window = open_window()
+    if window is None:
         return 1
+    tmp = Path(tempfile.mkdtemp())
     panel = window.panel(MeshPanel)
     panel.overlay.setChecked(True)
     window.info_dock.show()

@@ -18,8 +18,8 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-from PySide6.QtCore import QSettings, QTimer
-from PySide6.QtWidgets import QApplication
+from _window import open_window
+from PySide6.QtCore import QTimer
 
 HERE = Path(__file__).resolve().parent
 SETTLE_MS = 1500
@@ -48,19 +48,15 @@ def _faces(window, panel):
 
 
 def main(argv: list[str]) -> int:
-    from app.gui.main_window import MainWindow
     from app.gui.panels.noise_panel import NoisePanel
     from core.generators import icosphere
     from core.io import write_mesh
 
     extra = Path(argv[argv.index("--extra") + 1]) if "--extra" in argv else None
-    app = QApplication.instance() or QApplication(sys.argv[:1])
-    tmp = Path(tempfile.mkdtemp())
-    window = MainWindow(QSettings(str(tmp / "settings.ini"), QSettings.Format.IniFormat))
-    window.resize(1600, 900)
-    window.show()
-    if not window.open_default():
+    app, window = open_window()
+    if window is None:
         return 1
+    tmp = Path(tempfile.mkdtemp())
     panel = window.panel(NoisePanel)
     window.tabs.setCurrentWidget(panel)
 

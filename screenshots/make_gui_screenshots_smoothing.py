@@ -15,11 +15,10 @@ d_n) and DIR/gui-smoothing-boundary.png (mannequin-devil, an open mesh, boundary
 from __future__ import annotations
 
 import sys
-import tempfile
 from pathlib import Path
 
-from PySide6.QtCore import QSettings, QTimer
-from PySide6.QtWidgets import QApplication
+from _window import open_window
+from PySide6.QtCore import QTimer
 
 HERE = Path(__file__).resolve().parent
 SETTLE_MS = 2500
@@ -27,16 +26,11 @@ SETTLE_MS = 2500
 
 def main(argv: list[str]) -> int:
     from app.assets import asset_path
-    from app.gui.main_window import MainWindow
     from app.gui.panels.smoothing_panel import SmoothingPanel
 
     extra = Path(argv[argv.index("--extra") + 1]) if "--extra" in argv else None
-    app = QApplication.instance() or QApplication(sys.argv[:1])
-    tmp = Path(tempfile.mkdtemp())
-    window = MainWindow(QSettings(str(tmp / "settings.ini"), QSettings.Format.IniFormat))
-    window.resize(1600, 900)
-    window.show()
-    if not window.open_default():
+    app, window = open_window()
+    if window is None:
         return 1
     panel = window.panel(SmoothingPanel)
     window.tabs.setCurrentWidget(panel)

@@ -14,28 +14,22 @@ DIR/gui-learn-bar.png: the reconstruction replay step with the lesson bar under 
 from __future__ import annotations
 
 import sys
-import tempfile
 from pathlib import Path
 
-from PySide6.QtCore import QSettings, QTimer
-from PySide6.QtWidgets import QApplication
+from _window import open_window
+from PySide6.QtCore import QTimer
 
 HERE = Path(__file__).resolve().parent
 SETTLE_MS = 1500
 
 
 def main(argv: list[str]) -> int:
-    from app.gui.main_window import MainWindow
     from app.gui.panels.claims_panel import ClaimsPanel
     from app.gui.panels.learn_panel import LearnPanel
 
     extra = Path(argv[argv.index("--extra") + 1]) if "--extra" in argv else None
-    app = QApplication.instance() or QApplication(sys.argv[:1])
-    tmp = Path(tempfile.mkdtemp())
-    window = MainWindow(QSettings(str(tmp / "settings.ini"), QSettings.Format.IniFormat))
-    window.resize(1600, 900)
-    window.show()
-    if not window.open_default():
+    app, window = open_window()
+    if window is None:
         return 1
     claims = window.panel(ClaimsPanel)
     learn = window.panel(LearnPanel)

@@ -207,3 +207,16 @@ def test_a_step_whose_mesh_cannot_be_loaded_keeps_the_current_mesh(
     wait_jobs(window)
     assert window.document.mesh is before
     assert "octa.ply" in window.last_error
+
+
+def test_the_built_in_lesson_is_read_only_when_first_needed(window):
+    """Start-up does not pay for checking the lesson's equations (0.3 s): the undo
+    history's snapshot names the built-in lesson without reading it."""
+    from app.gui.panels.learn_panel import LearnPanel
+
+    learn = window.panel(LearnPanel)
+    assert learn._builtin_pending and learn._lesson is None
+    assert learn.get_state()["lesson"] == str(builtin_lessons()[0])
+    assert learn._lesson is None
+    window.tabs.setCurrentWidget(learn)
+    assert learn._lesson is not None and learn._lesson.path == builtin_lessons()[0]

@@ -762,7 +762,11 @@ class LearnPanel(Panel):
 
     # ------------------------------------------------------------------ sessions
     def get_state(self) -> dict:
-        path = self.lesson.path if self.lesson else None
+        if self._builtin_pending:  # not read yet (the undo history asks at start-up)
+            lessons = builtin_lessons()
+            path = lessons[0] if lessons else None
+        else:
+            path = self._lesson.path if self._lesson else None
         return {"lesson": str(path) if path else None, "step": self.index}
 
     def set_state(self, state: dict) -> None:

@@ -11,7 +11,7 @@ burst of wheel steps pays for one full render, not one per step.
 
 from __future__ import annotations
 
-from PySide6.QtCore import QObject, QTimer
+from PySide6.QtCore import QObject, QRunnable, QThreadPool, QTimer, Signal
 
 from app.scene.proxy import PROXY_FACES, interaction_proxy
 
@@ -25,8 +25,29 @@ MAX_CACHED = 8
 """Proxies kept (one per surface shown; rebuilt when the surface changes)."""
 
 
+class _ProxyJob(QRunnable):
+    """Builds one proxy in a pool thread (numpy and VTK data objects only: no rendering)."""
+
+    def __init__(self, lod: InteractionLOD, dataset, mtime: int) -> None:
+        super().__init__()
+        self.lod, self.dataset, self.mtime = lod, dataset, mtime
+        self.target = lod.proxy_faces
+
+    def run(self) -> None:
+        import pyvista as pv
+
+        try:
+            proxy = interaction_proxy(pv.wrap(self.dataset), self.target)
+        except Exception:  # the drag then builds it on the GUI thread and reports
+            proxy = None
+        self.lod.built.emit((self.dataset, self.mtime, proxy))
+
+
 class InteractionLOD(QObject):
     """Swaps large surfaces for proxies in a set of views while the camera moves."""
+
+    built = Signal(object)
+    """(dataset, mtime, proxy) from a pool thread; queued to the GUI thread."""
 
     def __init__(
         self,
@@ -44,6 +65,8 @@ class InteractionLOD(QObject):
         self._edges: list[object] = []  # properties whose edges were on
         self._views: list = []
         self._cache: dict[int, tuple[int, object]] = {}  # id(dataset) -> (mtime, proxy)
+        self._pending: set[int] = set()
+        self.built.connect(self._built)
         self._timer = QTimer(self)
         self._timer.setSingleShot(True)
         self._timer.setInterval(restore_delay_ms)
@@ -67,6 +90,32 @@ class InteractionLOD(QObject):
         for view in large:
             for actor in view.actors.values():
                 self._simplify(actor)
+
+    def prepare(self, views) -> None:
+        """Build the proxies of the large surfaces shown in ``views`` in the thread pool,
+        so the first drag after a large mesh appears does not wait for them (0.7 s for
+        the dual of a 1.25·10⁶-face mesh)."""
+        if not self.enabled:
+            return
+        for view in views:
+            if not view.is_created:
+                continue
+            for actor in view.actors.values():
+                dataset = _mapper_input(actor)[1]
+                if dataset is None or dataset.GetNumberOfPolys() <= self.face_threshold:
+                    continue
+                key, mtime = id(dataset), dataset.GetMTime()
+                cached = self._cache.get(key)
+                if key in self._pending or (cached is not None and cached[0] == mtime):
+                    continue
+                self._pending.add(key)
+                QThreadPool.globalInstance().start(_ProxyJob(self, dataset, mtime))
+
+    def _built(self, result) -> None:
+        dataset, mtime, proxy = result
+        self._pending.discard(id(dataset))
+        if proxy is not None and dataset.GetMTime() == mtime:  # still what is shown
+            self._store(id(dataset), mtime, proxy)
 
     def end(self) -> None:
         """The camera stopped: restore full detail after the delay (a new move cancels it)."""
@@ -115,11 +164,14 @@ class InteractionLOD(QObject):
         if cached is not None and cached[0] == mtime:
             return cached[1]
         proxy = interaction_proxy(pv.wrap(dataset), self.proxy_faces)
+        self._store(key, mtime, proxy)
+        return proxy
+
+    def _store(self, key: int, mtime: int, proxy) -> None:
         self._cache.pop(key, None)
         self._cache[key] = (mtime, proxy)
         while len(self._cache) > MAX_CACHED:
             self._cache.pop(next(iter(self._cache)))  # the oldest
-        return proxy
 
 
 def _mapper_input(actor):

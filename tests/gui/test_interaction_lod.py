@@ -131,3 +131,30 @@ def test_a_large_mesh_opens_with_edges_and_outlines_off(window, mesh_panel):
     assert "edges and dual outlines are off" in window.log_dock.lines()[-1]
     mesh_panel.show_edges.setChecked(True)  # the user can still have them
     assert surface.GetEdgeVisibility()
+
+
+def test_proxies_are_built_in_the_background_before_the_first_drag(
+    window, mesh_panel, qtbot, monkeypatch, recwarn
+):
+    import app.gui.interaction as interaction
+
+    lod = window.cameras.lod
+    lod.face_threshold, lod.proxy_faces = 1_000, 800
+    assert window.open_default()  # a new mesh: the panel asks the pool for its proxies
+    window.runner.wait(30000)
+    primal = mesh_panel.primal
+    surface = _mapped(primal, "surface")
+    dual_faces = _mapped(mesh_panel.dual_view, "dual faces")
+    qtbot.waitUntil(lambda: not lod._pending, timeout=5000)
+    assert id(surface) in lod._cache and id(dual_faces) in lod._cache
+
+    def no_build(*_args, **_kwargs):
+        raise AssertionError("the drag built a proxy on the GUI thread")
+
+    monkeypatch.setattr(interaction, "interaction_proxy", no_build)
+    _drag(primal)
+    assert _mapped(primal, "surface").GetNumberOfCells() < surface.GetNumberOfCells()
+    assert _mapped(mesh_panel.dual_view, "dual faces") is lod._cache[id(dual_faces)][1]
+    _release(primal)
+    lod.restore()
+    assert [w for w in recwarn if "Encountered issue in callback" in str(w.message)] == []

@@ -67,6 +67,7 @@ class Panel(QWidget):
     def _refresh(self, what: str) -> None:
         if what == "mesh":
             self.on_mesh_changed()
+            self.cameras.lod.prepare(self.views)  # proxies of a large mesh, in the pool
         else:
             self.on_geometry_changed()
 

@@ -137,6 +137,15 @@ class LogDock(QDockWidget):
         stamp = time.strftime("%H:%M:%S")
         tag = "" if level == "info" else f"{level.upper()}: "
         self.text.appendPlainText(f"{stamp}  {tag}{' '.join(message.split())}")
+        self.scroll_to_newest()
+
+    def scroll_to_newest(self) -> None:
+        bar = self.text.verticalScrollBar()
+        bar.setValue(bar.maximum())
+
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        self.scroll_to_newest()  # lines logged while hidden: show the latest
 
     def lines(self) -> list[str]:
         return self.text.toPlainText().splitlines()

@@ -97,3 +97,18 @@ def test_panels_are_listed_in_the_view_menu_and_remembered(window, qtbot, tmp_pa
         assert again.info_dock.isVisible() and not again.log_dock.isVisible()
     finally:
         again.close()
+
+
+def test_messages_panel_shows_the_newest_line(window, qtbot):
+    window.log_dock.show()
+    for i in range(60):
+        window.log_dock.log(f"line {i}")
+    qtbot.wait(50)
+    bar = window.log_dock.text.verticalScrollBar()
+    assert bar.maximum() > 0 and bar.value() == bar.maximum()
+    window.log_dock.hide()
+    window.log_dock.log("while hidden")
+    window.log_dock.show()
+    qtbot.wait(50)
+    assert bar.value() == bar.maximum()
+    assert window.log_dock.lines()[-1].endswith("while hidden")

@@ -231,3 +231,11 @@ def test_ring_growth_fit_recovers_a_geometric_sequence():
     fit = ring_growth_fit(depth_max, 1.25)
     np.testing.assert_allclose(fit, 3e-6 * 1.25 ** np.arange(12), rtol=1e-12)
     assert ring_growth_fit(depth_max, float("nan")) is None
+
+
+def test_the_amplification_is_given_in_units_of_e_like_the_cli(window, panel, wait_jobs):
+    from core.noise import noise_propagation
+
+    _run(window, panel, wait_jobs)
+    expected = noise_propagation(window.document.mesh, "seeds", PAPER_EPSILON)
+    assert f"= {expected.c_v / PAPER_EPSILON:.4g} e" in panel.readout.text()

@@ -419,3 +419,18 @@ def test_session_state_and_saved_result(window, panel, qtbot):
         result.point_data["d_v"], metrics.vertex_errors(expected, window.document.mesh.points),
         atol=ATOL,
     )  # fmt: skip
+
+
+def test_a_diverging_iteration_is_said_in_the_readout(window, panel, qtbot):
+    """λ = 1, μ = −0.6732, k = 100: |f(2)| = |(1 − 2)(1 + 1.3464)| = 2.35 > 1, so the highest
+    frequencies grow ×2.35 per iteration — the mesh blows up, and the tab must say so."""
+    panel.set_parameters(1.0, -0.6732, 100)
+    _settle(panel, qtbot)
+    diagonal = np.linalg.norm(np.ptp(_shown(panel.dual_view), axis=0))
+    reference = window.document.mesh.bounding_box_diagonal
+    assert not diagonal <= 10 * reference  # it really diverged (or is not even finite)
+    assert "dual (eq. 8)" in panel.diverged
+    assert "Diverged" in panel.readout.text()
+    panel.set_parameters(0.6307, -0.6732, 10)  # the Taubin preset: a smoothing again
+    _settle(panel, qtbot)
+    assert panel.diverged == [] and "Diverged" not in panel.readout.text()

@@ -618,7 +618,10 @@ class NoisePanel(Panel):
             rows.append((f"Dual vertex b<sub>{j}</sub>", used))
         amplification = ""
         if result.target != "all" and result.epsilon > 0:
-            amplification = f" = {result.c_v / (math.sqrt(3.0) * result.epsilon):.4g} × ‖e(1,1,1)‖"
+            amplification = (  # in units of e, as the CLI and the Claims tab say it
+                f" = {result.c_v / result.epsilon:.4g} e"
+                f" ({result.c_v / (math.sqrt(3.0) * result.epsilon):.4g} × ‖e(1,1,1)‖)"
+            )
         growth = result.growth_per_ring
         rows += [
             ("max d<sub>v</sub> (C<sub>V</sub>)", f"{result.c_v:.4e}{amplification}"),

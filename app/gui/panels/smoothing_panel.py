@@ -230,6 +230,16 @@ class SmoothingSession:
 
 
 # --------------------------------------------------------------------------- widgets
+DIVERGED_RATIO = 10.0
+"""A smoothed mesh whose bounding-box diagonal exceeds this many times the input's (or is
+not finite) is reported as diverged."""
+
+
+def _diverged(comparison) -> bool:
+    ratio = comparison.bounding_box_diagonal_ratio
+    return ratio is not None and not (np.isfinite(ratio) and ratio <= DIVERGED_RATIO)
+
+
 class ValueControl(QWidget):
     """A slider and a spin box for one number; ``changed(value)`` fires on either."""
 
@@ -365,6 +375,8 @@ class SmoothingPanel(Panel):
         super().__init__(*args)
         self.session: SmoothingSession | None = None
         self.outcome: SmoothingOutcome | None = None
+        self.diverged: list[str] = []
+        """Names of the compared results that blew up (readout alarm)."""
         self.gap: scene.GapSeries | None = None
         self.last_error: str | None = None
         self.last_traceback = ""
@@ -919,7 +931,17 @@ class SmoothingPanel(Panel):
         reference = "the loaded mesh" if request.sigma > 0 else "the input"
         if outcome.dual_errors.comparison.volume_ratio is None:
             reference += " (open mesh: no volume)"
+        self.diverged = [name for name, errors in rows[1:] if _diverged(errors.comparison)]
+        alarm = ""
+        if self.diverged:
+            alarm = (
+                f"<div style='color:#b42318'><b>Diverged</b>: {' and '.join(self.diverged)} "
+                f"grew over {DIVERGED_RATIO:g}× the input's size — f<sup>k</sup> amplifies "
+                "the frequencies t where |f(t)| &gt; 1 (see the transfer plot); these numbers "
+                "and colours describe a blow-up, not a smoothing.</div>"
+            )
         self.readout.setText(
+            f"{alarm}"
             f"<table cellspacing='0' cellpadding='1'><tr><th></th>{head}</tr>{body}</table>"
             f"<div style='color:#555'>errors against {reference}; k = {request.k}, "
             f"{request.weights} weights{', boundary fixed' if request.fix_boundary else ''}; "

@@ -13,14 +13,51 @@ generator                   χ     genus  boundary  notes
 ``grid(nx, ny)``            1     0      1         a disc
 ``split_faces(m)``          χ(m)  g(m)   b(m)      kernel of N_FV ≥ 1
 ==========================  ====  =====  ========  =====================================
+
+Every generator refuses, before allocating anything, a request for more than
+:data:`MAX_FACES` faces (a :class:`~core.errors.ParameterError` naming the count): the
+count follows from the parameters (20·4^L for ``icosphere(L)``, 8·4^L for
+``subdivided_octahedron(L)``, ×4 per level of ``subdivide``, ×3 for ``split_faces``,
+2nm for ``uv_torus(n, m)``, 2·nx·ny for ``grid(nx, ny)``).
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
 from core.errors import ParameterError
 from core.mesh import TriMesh
+
+MAX_FACES = 50_000_000
+"""The most faces a generator makes (5·10^7: about 1.2 GB of int64 faces alone, several
+times that once the mesh's relations are built)."""
+
+
+def _count_text(count: int) -> str:
+    return f"{count:,}" if count < 10**15 else f"{float(count):.3g}"
+
+
+def check_face_count(count: int, what: str) -> None:
+    """Raise :class:`ParameterError` when ``count`` faces (of ``what``) exceed MAX_FACES."""
+    if count > MAX_FACES:
+        raise ParameterError(
+            f"{what} would have {_count_text(count)} faces, more than the limit of "
+            f"{MAX_FACES:,} (core.generators.MAX_FACES)"
+        )
+
+
+def check_subdivided_face_count(n_faces: int, levels: int, what: str) -> None:
+    """Refuse ``levels`` midpoint subdivisions of ``n_faces`` faces (n·4^levels) beyond
+    :data:`MAX_FACES`, without building n·4^levels for absurd levels."""
+    if n_faces > 0 and levels > 64:  # 4^64 > 10^38: past the limit, say only how far
+        exponent = math.log10(n_faces) + levels * math.log10(4.0)
+        raise ParameterError(
+            f"{what} would have about 10^{exponent:.0f} faces, more than the limit of "
+            f"{MAX_FACES:,} (core.generators.MAX_FACES)"
+        )
+    check_face_count(int(n_faces) * 4 ** max(int(levels), 0), what)
 
 
 def icosahedron(radius: float = 1.0) -> TriMesh:
@@ -90,6 +127,10 @@ def subdivide(mesh: TriMesh, levels: int = 1) -> TriMesh:
     """
     if levels < 0:
         raise ParameterError(f"subdivision levels must be >= 0, got {levels}")
+    if levels > 0:
+        check_subdivided_face_count(
+            mesh.n_faces, levels, f"{levels} subdivision levels of {mesh.n_faces:,} faces"
+        )
     for _ in range(levels):
         topo = mesh.topology
         edge_of = topo.face_edges  # (nF, 3): edge of (f[c], f[c+1])
@@ -116,6 +157,7 @@ def split_faces(mesh: TriMesh) -> TriMesh:
     Every new face has exactly one centroid vertex, so N_FV has a kernel of dimension 1
     (x = 1 on old vertices, −2 on centroids) unless it already had one of dimension 2.
     """
+    check_face_count(3 * mesh.n_faces, f"splitting {mesh.n_faces:,} faces in three")
     f = mesh.faces
     n = mesh.n_vertices
     centre = n + np.arange(mesh.n_faces)
@@ -132,16 +174,25 @@ def split_faces(mesh: TriMesh) -> TriMesh:
 
 def icosphere(level: int = 2, radius: float = 1.0) -> TriMesh:
     """Icosahedron subdivided ``level`` times and projected to the sphere (20·4^level faces)."""
+    _check_level(level, 20, "icosphere")
     mesh = subdivide(icosahedron(), level)
     p = mesh.points / np.linalg.norm(mesh.points, axis=1, keepdims=True) * radius
     return TriMesh(p, mesh.faces)
 
 
 def subdivided_octahedron(level: int = 1, radius: float = 1.0) -> TriMesh:
-    """Octahedron subdivided ``level`` times, projected to the sphere (all valences even)."""
+    """Octahedron subdivided ``level`` times, projected to the sphere (8·4^level faces, all
+    valences even)."""
+    _check_level(level, 8, "subdivided octahedron")
     mesh = subdivide(octahedron(), level)
     p = mesh.points / np.linalg.norm(mesh.points, axis=1, keepdims=True) * radius
     return TriMesh(p, mesh.faces)
+
+
+def _check_level(level: int, base_faces: int, name: str) -> None:
+    if level < 0:
+        raise ParameterError(f"{name} level must be >= 0, got {level}")
+    check_subdivided_face_count(base_faces, level, f"{name} level {level} ({base_faces}·4^{level})")
 
 
 def uv_torus(n: int = 24, m: int = 12, major: float = 1.0, minor: float = 0.35) -> TriMesh:
@@ -152,6 +203,7 @@ def uv_torus(n: int = 24, m: int = 12, major: float = 1.0, minor: float = 0.35) 
     """
     if n < 3 or m < 3:
         raise ParameterError(f"uv_torus needs n, m >= 3, got n={n}, m={m}")
+    check_face_count(2 * int(n) * int(m), f"uv_torus({n}, {m}) (2·n·m)")
     u = 2 * np.pi * np.arange(n) / n
     v = 2 * np.pi * np.arange(m) / m
     uu, vv = np.meshgrid(u, v, indexing="ij")
@@ -176,6 +228,7 @@ def grid(nx: int = 10, ny: int = 10, pattern: str = "regular", size: float = 1.0
     """
     if nx < 1 or ny < 1:
         raise ParameterError(f"grid needs nx, ny >= 1, got {nx}, {ny}")
+    check_face_count(2 * int(nx) * int(ny), f"grid({nx}, {ny}) (2·nx·ny)")
     xs = np.linspace(0.0, size, nx + 1)
     ys = np.linspace(0.0, size * ny / nx, ny + 1)
     xx, yy = np.meshgrid(xs, ys, indexing="ij")

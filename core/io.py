@@ -41,6 +41,7 @@ Other formats (the app's ``.vtk``/``.vtp``) plug in with :func:`register_format`
 from __future__ import annotations
 
 import contextlib
+import errno
 import io as _io
 import itertools
 import math
@@ -80,10 +81,12 @@ __all__ = [
     "SUPPORTED_WRITE",
     "PolygonMesh",
     "atomic_write",
+    "check_write_format",
     "read_fields",
     "read_mesh",
     "read_polygons",
     "register_format",
+    "write_error",
     "write_mesh",
     "write_polygons",
 ]
@@ -402,16 +405,33 @@ def _file_errors(path: Path, action: str, fmt: str = "") -> Iterator[None]:
         raise _with_file(exc, path) from exc
     except MemoryError:
         raise _with_file(MeshFileError(f"not enough memory to {action} the file"), path) from None
-    except FileNotFoundError as exc:
-        raise _with_file(
-            MeshFileError(f"no such file or directory ({exc.filename})"), path
-        ) from exc
-    except IsADirectoryError as exc:
-        raise _with_file(MeshFileError("is a directory, not a mesh file"), path) from exc
+    except OSError as exc:
+        if action == "write":
+            raise write_error(path, exc) from exc
+        if isinstance(exc, FileNotFoundError):
+            raise _with_file(
+                MeshFileError(f"no such file or directory ({exc.filename})"), path
+            ) from exc
+        if isinstance(exc, IsADirectoryError):
+            raise _with_file(MeshFileError("is a directory, not a mesh file"), path) from exc
+        kind = f"{fmt} " if fmt else ""
+        detail = str(exc).strip() or type(exc).__name__
+        raise _with_file(MeshFileError(f"cannot {action} {kind}file: {detail}"), path) from exc
     except Exception as exc:
         kind = f"{fmt} " if fmt else ""
         detail = str(exc).strip() or type(exc).__name__
         raise _with_file(MeshFileError(f"cannot {action} {kind}file: {detail}"), path) from exc
+
+
+def write_error(path: PathLike, exc: OSError) -> MeshFileError:
+    """``"<path>: cannot write: <reason>"`` for an OSError met while writing ``path``.
+
+    The message names the target as given, never the temporary file next to it, and only
+    the reason (``exc.strerror``), e.g. ``out/x.ply: cannot write: Permission denied``."""
+    reason = exc.strerror or str(exc).strip() or type(exc).__name__
+    error = MeshFileError(f"{path}: cannot write: {reason}")
+    error.path = str(path)  # type: ignore[attr-defined]
+    return error
 
 
 def _require(module: str, fmt: str) -> Any:
@@ -466,6 +486,14 @@ def read_fields(path: PathLike) -> tuple[dict[str, np.ndarray], dict[str, np.nda
 
 
 # ============================================================================ public writing
+def check_write_format(path: PathLike) -> None:
+    """Raise the :class:`MeshFileError` :func:`write_mesh` would for ``path``'s suffix
+    (unknown, read-only, or an app format not registered), before any work is done."""
+    path = Path(path)
+    with _file_errors(path, "write"):
+        _format_for(path, "write")
+
+
 def write_mesh(
     path: PathLike,
     mesh_or_points: TriMesh | object,
@@ -593,16 +621,26 @@ def atomic_write(path: PathLike, write: Callable[[Path], None]) -> None:
     """Call ``write(tmp)`` on a temporary file next to ``path``, fsync it, rename it over.
 
     On any error (or interrupt) the temporary file is removed and ``path`` is untouched; the
-    exception propagates unchanged. A replaced file keeps its permission bits.
+    exception propagates, except that an :class:`OSError` with an ``errno`` is raised again
+    as the same OSError subclass naming ``path`` (as given), not the temporary file, so
+    ``f"{exc.filename}: {exc.strerror}"`` describes the failure. A ``path`` that is a
+    directory raises :class:`IsADirectoryError` before anything is created. A replaced
+    file keeps its permission bits.
     """
+    given = path
     path = Path(path)
-    if path.is_symlink():
-        path = path.resolve()
-    directory = path.parent
-    fd, tmp_name = tempfile.mkstemp(
-        prefix=f".{path.name}.", suffix=f".tmp{path.suffix}", dir=directory
-    )
-    os.close(fd)
+    try:
+        if path.is_dir():
+            raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), str(path))
+        if path.is_symlink():
+            path = path.resolve()
+        directory = path.parent
+        fd, tmp_name = tempfile.mkstemp(
+            prefix=f".{path.name}.", suffix=f".tmp{path.suffix}", dir=directory
+        )
+        os.close(fd)
+    except OSError as exc:
+        raise _naming(exc, given) from exc
     tmp = Path(tmp_name)
     try:
         write(tmp)
@@ -610,9 +648,11 @@ def atomic_write(path: PathLike, write: Callable[[Path], None]) -> None:
             os.fsync(fh.fileno())
         os.chmod(tmp, _new_file_mode(path))
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(OSError):
             tmp.unlink()
+        if isinstance(exc, OSError):
+            raise _naming(exc, given) from exc
         raise
     if hasattr(os, "O_DIRECTORY"):
         with contextlib.suppress(OSError):
@@ -621,6 +661,16 @@ def atomic_write(path: PathLike, write: Callable[[Path], None]) -> None:
                 os.fsync(dir_fd)
             finally:
                 os.close(dir_fd)
+
+
+def _naming(exc: OSError, path: PathLike) -> OSError:
+    """``exc`` as the same OSError subclass naming ``path`` (unchanged without an errno)."""
+    if exc.errno is None:
+        return exc
+    try:
+        return type(exc)(exc.errno, exc.strerror or os.strerror(exc.errno), os.fspath(path))
+    except TypeError:  # an OSError subclass with another signature: keep it as it is
+        return exc
 
 
 _atomic_write = atomic_write  # the name other modules used first

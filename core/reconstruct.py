@@ -461,13 +461,15 @@ def _choose_seeds(
 ) -> np.ndarray:
     if seed_edge is not None:
         v, w = int(seed_edge[0]), int(seed_edge[1])
-        pair = np.array([[v, w]])
-        in_list = np.any(np.all(np.sort(seeds_all, axis=1) == np.sort(pair, axis=1), axis=1))
-        if not in_list:
+        pair = np.array([[v, w]], dtype=seeds_all.dtype)
+        # unordered pairs: (v, w) and (w, v) are the same edge
+        same = np.all(np.sort(seeds_all, axis=1) == np.sort(pair, axis=1), axis=1)
+        if not same.any():
             raise NotReconstructibleError(
                 f"seed edge ({v}, {w}) is not an edge of two internal odd-valence vertices"
             )
-        return pair if method == "paper" else np.vstack([pair, seeds_all])
+        # the given seed first (in the given order), then every other one, each edge once
+        return pair if method == "paper" else np.vstack([pair, seeds_all[~same]])
     if seeds_all.shape[0] == 0:
         return seeds_all
     if method == "stable":

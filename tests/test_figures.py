@@ -447,7 +447,8 @@ def test_bad_arguments_are_refused_with_one_line(tmp_path, capsys):
 
 
 def test_headless_hint_says_how_to_render_the_figures():
-    assert "mesh-duality figures --out" in HEADLESS_HINT
+    assert "scripts/run.sh figures --out" in HEADLESS_HINT
+    assert (Path(__file__).resolve().parents[1] / "scripts" / "run.sh").is_file()
 
 
 def test_progress_bar_redraws_one_line_on_a_terminal_and_prints_lines_otherwise():

@@ -8,6 +8,7 @@ from __future__ import annotations
 import dataclasses
 import importlib.util
 import os
+import re
 import stat
 import time
 import tracemalloc
@@ -354,7 +355,9 @@ def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path, monkeypat
     seen: list[Path] = []
     fmt = io._FORMATS[suffix]
     monkeypatch.setitem(io._FORMATS, suffix, dataclasses.replace(fmt, write=failing_writer(seen)))
-    with pytest.raises(MeshFileError, match=rf"^mesh\{suffix}: .*No space left") as info:
+    # the target as given and the reason only, never the temporary file's name
+    expected = f"{path}: cannot write: No space left on device"
+    with pytest.raises(MeshFileError, match=f"^{re.escape(expected)}$") as info:
         write_mesh(path, generators.icosahedron())
     assert isinstance(info.value.__cause__, OSError)
     assert seen and seen[0].parent == tmp_path and seen[0].suffix == suffix
@@ -371,7 +374,8 @@ def test_a_failed_rename_leaves_the_old_file_and_no_temporary(tmp_path, monkeypa
         raise PermissionError(13, "Permission denied")
 
     monkeypatch.setattr(io.os, "replace", refuse)
-    with pytest.raises(MeshFileError, match="Permission denied"):
+    expected = f"{path}: cannot write: Permission denied"
+    with pytest.raises(MeshFileError, match=f"^{re.escape(expected)}$"):
         write_mesh(path, generators.icosahedron())
     assert path.read_bytes() == before and no_temp_files(tmp_path)
 
@@ -387,8 +391,9 @@ def test_a_refused_write_touches_nothing(tmp_path):
         write_mesh(tmp_path / "m.obj", PYRAMID, PYRAMID_FACES, point_data={"h": np.ones(5)})
     with pytest.raises(ParameterError, match=r"first dimension must be 5"):
         write_mesh(tmp_path / "m.ply", PYRAMID, PYRAMID_FACES, point_data={"h": np.ones(4)})
-    with pytest.raises(MeshFileError, match="no such file"):
-        write_mesh(tmp_path / "no" / "dir.ply", PYRAMID, PYRAMID_FACES)
+    missing = tmp_path / "no" / "dir.ply"
+    with pytest.raises(MeshFileError, match=f"^{re.escape(str(missing))}: cannot write: No such"):
+        write_mesh(missing, PYRAMID, PYRAMID_FACES)
     with pytest.raises(MeshFileError, match="unknown mesh file format"):
         write_mesh(tmp_path / "m.xyz", PYRAMID, PYRAMID_FACES)
     assert path.read_bytes() == b"old" and sorted(tmp_path.iterdir()) == [path]

@@ -9,12 +9,15 @@ parameters. A progress bar goes to stderr (plain lines when stderr is not a term
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import sys
 import time
 from pathlib import Path
 
+from app.commands.output import emit_json
 from app.figures import FIGURE_NAMES, FIGURES
+from core.errors import MeshFileError
 
 NAME = "figures"
 
@@ -71,7 +74,54 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="multiply pixels, fonts and line widths (2 for print)",
     )
     p.add_argument("--seed", metavar="N", type=int, default=0, help="seed of the random noise")
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help="print a summary of manifest.json as JSON (figures, their files, seconds)",
+    )
     p.set_defaults(run=run)
+
+
+def check_output_directory(out: Path) -> None:
+    """Refuse an output directory that cannot be made, before any figure is rendered.
+
+    ``out`` must be a directory or not exist yet; its nearest existing ancestor must be
+    a directory this process may write into (the kernel still has the last word: a
+    refusal there is reported as ``error: <path>: <reason>``)."""
+    if out.exists():
+        if not out.is_dir():
+            raise MeshFileError(f"{out}: the output directory is an existing file")
+        if not os.access(out, os.W_OK | os.X_OK):
+            raise MeshFileError(f"{out}: cannot write into the output directory: Permission denied")
+        return
+    ancestor = out.parent
+    while not ancestor.exists() and ancestor != ancestor.parent:
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise MeshFileError(f"{out}: cannot create the output directory: {ancestor} is a file")
+    if not os.access(ancestor, os.W_OK | os.X_OK):
+        raise MeshFileError(
+            f"{out}: cannot create the output directory: Permission denied ({ancestor})"
+        )
+
+
+def manifest_summary(manifest: dict, out: Path, n_files: int) -> dict:
+    """What ``--json`` prints: where, how many files, and per figure its title and files."""
+    return {
+        "output_directory": str(out),
+        "manifest": str(out / "manifest.json"),
+        "n_files": n_files,
+        "seconds": manifest["seconds"],
+        "renderer": manifest["renderer"],
+        "figures": {
+            name: {
+                "title": entry["title"],
+                "seconds": entry["seconds"],
+                "files": entry["files"],
+            }
+            for name, entry in manifest["figures"].items()
+        },
+    }
 
 
 class ProgressBar:
@@ -140,6 +190,7 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         mesh_path=None if args.mesh is None else Path(args.mesh),
     )
+    check_output_directory(settings.out)
     bar = ProgressBar(len(names))
     argv = ["mesh-duality", "figures", *sys.argv[2:]] if sys.argv[1:2] == [NAME] else None
     try:
@@ -147,6 +198,9 @@ def run(args: argparse.Namespace) -> int:
     finally:
         bar.finish()
     n_files = len(manifest["files"]) + 1
+    if args.json:
+        emit_json(manifest_summary(manifest, settings.out, n_files))
+        return 0
     print(
         f"wrote {n_files} files for {len(names)} figures to {settings.out} in "
         f"{manifest['seconds']:.1f} s (list: {settings.out / 'manifest.json'})"

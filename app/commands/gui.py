@@ -10,9 +10,11 @@ from app.gui.display import display_problem
 NAME = "gui"
 
 HEADLESS_HINT = (
-    "render the paper's figures off-screen instead: 'mesh-duality figures --out figures/' "
-    "(or see 'mesh-duality --help')"
+    "render the paper's figures off-screen instead: 'scripts/run.sh figures --out figures/' "
+    "(or see 'scripts/run.sh --help')"
 )
+"""scripts/run.sh, not mesh-duality: after ``scripts/run.sh`` the command lives in .venv/bin,
+which is not on PATH."""
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

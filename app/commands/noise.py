@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import argparse
 import io
+import math
 from pathlib import Path
 
 import numpy as np
 
 from app.commands.output import emit_json, warn
 from app.loading import load_mesh
-from core.io import _atomic_write
+from core.errors import MeshFileError, ParameterError
+from core.io import atomic_write, write_error
 from core.noise import PAPER_EPSILON, TARGETS, NoiseResult, noise_propagation
 
 NAME = "noise"
@@ -31,9 +33,18 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--dual-vertex", type=int, metavar="I", help="the dual vertex b_I to move")
     p.add_argument("--seed-edge", nargs=2, type=int, metavar=("V", "W"))
     p.add_argument(
-        "--epsilon", type=float, default=PAPER_EPSILON, help="e (default: the paper's 5e-6)"
+        "--epsilon",
+        type=float,
+        default=None,
+        metavar="E",
+        help="e > 0 for --target seeds and dual-vertex (default: the paper's 5e-6)",
     )
-    p.add_argument("--sigma", type=float, help="standard deviation for --target all")
+    p.add_argument(
+        "--sigma",
+        type=float,
+        metavar="S",
+        help="standard deviation > 0 for --target all (default: e)",
+    )
     p.add_argument("--seed", type=int, default=0, help="random seed for --target all")
     p.add_argument("--csv", metavar="FILE", help="write sorted d_v, d_n and per-depth errors")
     p.add_argument("--json", action="store_true")
@@ -72,20 +83,66 @@ def write_csv(path: str | Path, result: NoiseResult) -> None:
             f"{cell(result.depth_max, i)},{cell(result.depth_mean, i)}\n"
         )
     text = out.getvalue()
-    _atomic_write(Path(path), lambda tmp: tmp.write_text(text))
+    try:
+        atomic_write(Path(path), lambda tmp: tmp.write_text(text))
+    except OSError as exc:
+        raise write_error(path, exc) from None
+
+
+def _check_positive(name: str, value: float) -> None:
+    if not math.isfinite(value) or value <= 0:
+        raise ParameterError(f"{name} must be a finite number > 0, got {value:g}")
+
+
+def _check_csv_target(path: str) -> None:
+    """Refuse a CSV path that cannot be written before the experiment runs."""
+    target = Path(path)
+    if target.is_dir():
+        raise MeshFileError(f"{path}: cannot write: Is a directory")
+    parent = target.parent
+    if not parent.is_dir():
+        reason = "Not a directory" if parent.exists() else "No such file or directory"
+        raise MeshFileError(f"{path}: cannot write: {reason} ({parent})")
+
+
+def _parameters(args: argparse.Namespace) -> tuple[float, float | None, int | None, list[str]]:
+    """e, σ (target all only), the dual vertex (target dual-vertex only), and warnings."""
+    notes: list[str] = []
+    epsilon = PAPER_EPSILON if args.epsilon is None else args.epsilon
+    sigma = args.sigma
+    dual_vertex = args.dual_vertex
+    if args.target == "all":
+        if sigma is None:
+            sigma = epsilon
+        elif args.epsilon is not None:
+            notes.append("--epsilon is not used by --target all when --sigma is given; ignored")
+        _check_positive("--sigma" if args.sigma is not None else "--epsilon (σ)", sigma)
+    else:
+        _check_positive("--epsilon", epsilon)
+        if sigma is not None:
+            notes.append("--sigma applies to --target all only; ignored")
+            sigma = None
+    if args.target != "dual-vertex" and dual_vertex is not None:
+        notes.append("--dual-vertex applies to --target dual-vertex only; ignored")
+        dual_vertex = None
+    return epsilon, sigma, dual_vertex, notes
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.target != "dual-vertex" and args.dual_vertex is not None:
-        warn("--dual-vertex applies to --target dual-vertex only; ignored")
+    # every parameter is checked before anything is read or printed
+    epsilon, sigma, dual_vertex, notes = _parameters(args)
+    if args.csv:
+        _check_csv_target(args.csv)
+    for message in notes:
+        warn(message)
     mesh = load_mesh(args.mesh)
     result = noise_propagation(
         mesh,
         args.target,
-        epsilon=args.epsilon,
-        dual_vertex=args.dual_vertex,
+        epsilon=epsilon,
+        dual_vertex=dual_vertex,
         seed_edge=args.seed_edge,
-        sigma=args.sigma,
+        sigma=sigma,
         seed=args.seed,
     )
     report = noise_report(result)
@@ -95,16 +152,33 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(report)
         return 0
-    print(f"target            {result.target} (e = {result.epsilon:g})")
-    if result.dual_vertex is not None:
+    _print_text(result, report)
+    return 0
+
+
+def _print_text(result: NoiseResult, report: dict) -> None:
+    if result.target == "all":
+        assert result.sigma is not None
+        size, unit = result.sigma, "σ"
+        print(
+            f"target            all (Gaussian noise, σ = {result.sigma:g} on every "
+            "coordinate of every dual vertex)"
+        )
+    else:
+        size, unit = result.epsilon, "e"
+        what = "both seed vertices" if result.target == "seeds" else "one dual vertex"
+        print(
+            f"target            {result.target} (e = {result.epsilon:g} added to x, y and z "
+            f"of {what})"
+        )
+    if result.target == "dual-vertex" and result.dual_vertex is not None:
         used = "used" if result.used_by_propagation else "NOT used"
         print(f"dual vertex       b_{result.dual_vertex} ({used} by the propagation)")
     print(f"seed edge         {report['seed_edge']}")
-    print(f"max d_v           {result.c_v:.3e}  ({result.c_v / result.epsilon:.3g} e)")
+    print(f"max d_v           {result.c_v:.3e}  ({result.c_v / size:.3g} {unit})")
     print(f"max d_n           {result.c_n:.3e}")
     print(f"BFS depth         {result.max_bfs_depth}")
     print(
         f"growth per ring   {result.growth_per_ring:.4f}  "
-        "(the error is linear in e; the paper's 'proportional to e^k' does not hold)"
+        f"(the error is linear in {unit}; the paper's 'proportional to e^k' does not hold)"
     )
-    return 0

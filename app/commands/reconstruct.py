@@ -9,10 +9,10 @@ from typing import Any
 import numpy as np
 
 from app.commands.output import emit_json, warn
-from app.loading import load_mesh
+from app.loading import ensure_vtk_formats, load_mesh
 from core.dual import dual_mesh
 from core.dual_io import DUAL_SUFFIXES, load_dual
-from core.io import write_mesh
+from core.io import check_write_format, write_mesh
 from core.metrics import vertex_errors
 from core.reconstruct import METHODS, Reconstruction, reconstruct
 
@@ -52,6 +52,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.output:  # a suffix that cannot be written is refused before the work
+        ensure_vtk_formats(args.output)
+        check_write_format(args.output)
     reference = None
     if args.from_dual:
         if Path(args.input).suffix.lower() == ".vtp":
@@ -108,8 +111,6 @@ def _write_result(path: str, result: Reconstruction, reference) -> None:
     if reference is not None:
         point_data["error"] = vertex_errors(result.points, reference.points)
     face_data = {"bfs_depth": result.face_depth}
-    if Path(path).suffix.lower() in (".vtk", ".vtp"):
-        import app.meshio_vtk  # noqa: F401
     if Path(path).suffix.lower() in (".obj", ".off", ".stl"):
         write_mesh(path, result.points, result.faces)
     else:

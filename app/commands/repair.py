@@ -19,7 +19,7 @@ import numpy as np
 from app.commands.output import emit_json, warn
 from app.loading import ensure_vtk_formats
 from core.errors import MeshError
-from core.io import read_polygons, write_mesh
+from core.io import check_write_format, read_polygons, write_mesh
 from core.repair import ACTIONS, repair_polygons
 
 NAME = "repair"
@@ -58,6 +58,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     ensure_vtk_formats(args.mesh)
     ensure_vtk_formats(args.output)
+    check_write_format(args.output)  # a suffix that cannot be written: refused first
     polygons = read_polygons(args.mesh)
     try:
         result = repair_polygons(

@@ -12,11 +12,15 @@ import math
 import sys
 from typing import Any
 
+import numpy as np
+
 from app.commands.output import emit_json, warn
-from app.loading import load_mesh
+from app.loading import ensure_vtk_formats, load_mesh
 from core import metrics, numeric, perturb, smoothing
-from core.io import write_mesh
-from core.transfer import parameter_claims
+from core.errors import ParameterError
+from core.io import check_write_format, write_mesh
+from core.mesh import MAX_COORDINATE
+from core.transfer import parameter_claims, transfer_function
 
 NAME = "smooth"
 
@@ -24,6 +28,12 @@ PRESETS: dict[str, tuple[float, float, int]] = {
     "paper": (smoothing.PAPER_LAMBDA, smoothing.PAPER_MU, smoothing.PAPER_ITERATIONS),
     "taubin": (smoothing.TAUBIN_LAMBDA, smoothing.TAUBIN_MU, smoothing.PAPER_ITERATIONS),
 }
+
+
+DIVERGENCE_RATIO = 10.0
+"""The bounding-box diagonal growing more than this many times (smoothed / input) is
+reported as divergence: smoothing shrinks (λ|μ keeps the size within a few per cent), so
+such growth means |f(t)| > 1 amplified the high frequencies."""
 
 
 def note(message: str) -> None:
@@ -122,6 +132,8 @@ def run(args: argparse.Namespace) -> int:
     # parameters are checked before reading, but notes wait for the mesh: a file that
     # cannot be read gives its one error line and nothing else
     lam, mu, k, notes = _parameters(args)
+    ensure_vtk_formats(args.output)
+    check_write_format(args.output)
     if args.noise is not None:
         perturb.check_sigma(args.noise[1])
     elif args.seed != 0:
@@ -141,8 +153,19 @@ def run(args: argparse.Namespace) -> int:
         source, args.method, lam, mu, k, weights=args.weights, fix_boundary=args.fix_boundary
     )
     seconds_operators = seconds_prepare + result.seconds_operators
+    if not _representable(result.points):
+        raise ParameterError(
+            "the iteration diverged: the smoothed points overflowed (NaN, inf or beyond "
+            f"±{MAX_COORDINATE:.0e}); {transfer_gain_text(lam, mu, k)}; nothing written"
+        )
     smoothed = source.with_points(result.points)
     write_mesh(args.output, smoothed)
+    growth = metrics.bounding_box_diagonal_ratio(smoothed, source)
+    if growth is not None and growth > DIVERGENCE_RATIO:
+        warn(
+            f"the iteration diverged: the bounding-box diagonal grew {growth:.3g}× "
+            f"(more than {DIVERGENCE_RATIO:g}×); {transfer_gain_text(lam, mu, k)}"
+        )
 
     displacement = metrics.vertex_errors(smoothed.points, source.points)
     facts: dict[str, Any] = {
@@ -180,6 +203,35 @@ def run(args: argparse.Namespace) -> int:
         return 0
     _print_text(facts)
     return 0
+
+
+def _representable(points: np.ndarray) -> bool:
+    return bool(np.isfinite(points).all() and np.abs(points).max(initial=0.0) <= MAX_COORDINATE)
+
+
+def transfer_gain_text(lam: float, mu: float | None, k: int) -> str:
+    """Why: max |f(t)| on t ∈ [0, 2] (the spectrum of L and L') of the filter of one
+    iteration, f(t) = (1 − λt)(1 − μt) (1 − λt for laplacian or μ = 0), and its k-th power."""
+    mu_f = 0.0 if mu is None else float(mu)
+    candidates = [0.0, 2.0]
+    if mu_f != 0.0:
+        t_bar = 0.5 * (1.0 / lam + 1.0 / mu_f)  # the vertex of the parabola
+        if 0.0 < t_bar < 2.0:
+            candidates.append(t_bar)
+    t, values = transfer_function(lam, mu_f, 1, np.array(candidates))
+    gains = np.abs(values)
+    worst = int(np.argmax(gains))
+    gain, at = float(gains[worst]), float(t[worst])
+    formula = "|1 − λt|" if mu_f == 0.0 else "|(1 − λt)(1 − μt)|"
+    params = f"λ = {lam:g}" + ("" if mu is None else f", μ = {mu_f:g}")
+    if gain <= 1.0:
+        return f"|f(t)| = {formula} <= 1 on [0, 2] ({params})"
+    exponent = k * math.log10(gain)
+    amplification = f"{10.0**exponent:.3g}" if exponent < 300 else f"10^{exponent:.0f}"
+    return (
+        f"|f(t)| = {formula} > 1 on part of [0, 2], up to {gain:.4g} at t = {at:.3g} "
+        f"({params}), so k = {k} iterations can amplify by {gain:.4g}^{k} = {amplification}"
+    )
 
 
 def _fmt(value: float | None, spec: str = ".6g") -> str:

@@ -8,10 +8,11 @@ Each is read with ``core.io.read_polygons`` and ``core.io.read_mesh`` under its 
 (.ply .obj .stl .off .npz) and, for dual files, ``core.dual_io.load_dual`` (.npz .ply .obj).
 
 A read must either raise a MeshError or return something valid (finite points, indices in
-range, a TriMesh that passes validation); it must finish within a second and allocate no
-more than the address-space guard allows (a header claiming 10⁹ elements must be refused,
-not allocated). The default run takes about 20 s; ``MESH_DUALITY_FUZZ_EXAMPLES`` raises
-the number of examples per reader for a longer run (docs/fuzzing.md).
+range, a TriMesh that passes validation); it must finish within 10 s (a hang guard) and
+allocate no more than the address-space guard allows (a header claiming 10⁹ elements
+must be refused, not allocated). The default run takes about 20 s;
+``MESH_DUALITY_FUZZ_EXAMPLES`` raises the number of examples per reader for a longer run
+(docs/fuzzing.md).
 """
 
 from __future__ import annotations
@@ -41,7 +42,9 @@ DATA = Path(__file__).resolve().parent / "data"
 MESH_SUFFIXES = (".ply", ".obj", ".stl", ".off", ".npz")
 DUAL_SUFFIXES = (".npz", ".ply", ".obj")
 EXAMPLES = int(os.environ.get("MESH_DUALITY_FUZZ_EXAMPLES", "1000"))
-SECONDS_PER_READ = float(os.environ.get("MESH_DUALITY_FUZZ_SECONDS", "1.0"))
+SECONDS_PER_READ = float(os.environ.get("MESH_DUALITY_FUZZ_SECONDS", "10.0"))
+"""A hang guard, not a speed target: a pathological read took 116 s before the header checks;
+a good one takes milliseconds, and a shared machine can stall a process for over a second."""
 ADDRESS_SPACE_HEADROOM = 1 << 30
 """Extra virtual memory a read may map while fuzzing (a 10⁹-face allocation is far above)."""
 

@@ -488,10 +488,22 @@ def read_fields(path: PathLike) -> tuple[dict[str, np.ndarray], dict[str, np.nda
 # ============================================================================ public writing
 def check_write_format(path: PathLike) -> None:
     """Raise the :class:`MeshFileError` :func:`write_mesh` would for ``path``'s suffix
-    (unknown, read-only, or an app format not registered), before any work is done."""
+    (unknown, read-only, or an app format not registered) or for a folder that is missing or
+    is a file, and for a target that is a folder — before any work is done."""
     path = Path(path)
     with _file_errors(path, "write"):
         _format_for(path, "write")
+    parent = path.parent
+    if not parent.is_dir():
+        missing = not parent.exists()
+        raise write_error(
+            path,
+            FileNotFoundError(errno.ENOENT, "No such file or directory")
+            if missing
+            else NotADirectoryError(errno.ENOTDIR, "Not a directory"),
+        )
+    if path.is_dir():
+        raise write_error(path, IsADirectoryError(errno.EISDIR, "Is a directory"))
 
 
 def write_mesh(

@@ -489,3 +489,15 @@ def test_figures_json_summarises_the_manifest(capsys, tmp_path):
     assert listed == manifest["figures"]["table1"]["files"] and listed
     assert all((out / name).is_file() for name in listed)
     assert Path(summary["manifest"]) == out / "manifest.json"
+
+
+def test_an_output_in_a_missing_folder_is_refused_before_any_note_or_work(capsys, tmp_path):
+    """One stderr line, before the parameter note the paper's λ, μ would print."""
+    out = tmp_path / "missing" / "x.ply"
+    code, _, err = run(capsys, "smooth", str(COW), "-o", str(out))
+    assert code == 3
+    assert one_error(err) == f"error: {out}: cannot write: No such file or directory"
+    folder = tmp_path / "looks-like.ply"
+    folder.mkdir()
+    code, _, err = run(capsys, "smooth", str(COW), "-o", str(folder))
+    assert code == 3 and one_error(err).endswith("cannot write: Is a directory")

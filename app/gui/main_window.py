@@ -57,6 +57,10 @@ REPAIRABLE = (
 ICON = Path(__file__).resolve().parent.parent / "resources" / "mesh-duality.svg"
 MESH_FILTER = "Meshes (*.ply *.obj *.stl *.off *.vtk *.vtp *.npz);;All files (*)"
 MAX_RECENT = 8
+LOGGED_JOB_SECONDS = 0.3
+QUIET_SECONDS = 2.0
+"""A job logged less than QUIET_SECONDS ago under the same key is logged again only when
+it took LOGGED_JOB_SECONDS or more (slider bursts give one line, slow jobs all theirs)."""
 BACKGROUND_BYTES = 4 * 2**20
 """Files larger than this open in a worker thread (about 2·10⁵ faces in binary PLY)."""
 
@@ -159,6 +163,7 @@ class MainWindow(QMainWindow):
         bar.addPermanentWidget(self.progress)
         bar.addPermanentWidget(self.cancel_button)
         self._running: set[str] = set()
+        self._job_logged: dict[str, float] = {}  # key -> when it was last logged
         self._job_start: dict[str, float] = {}
 
     def _update_status(self) -> None:
@@ -188,7 +193,12 @@ class MainWindow(QMainWindow):
         self._running.discard(key)
         if seconds:
             self.time_label.setText(f"{key}: {seconds * 1000:.0f} ms")
-            self.log_dock.log(f"{key}: {seconds * 1000:.0f} ms")
+            now = time.perf_counter()
+            quiet = now - self._job_logged.get(key, -QUIET_SECONDS) >= QUIET_SECONDS
+            if quiet or seconds >= LOGGED_JOB_SECONDS:
+                # a slider drag runs one job per step: log the burst once, not 50 lines
+                self._job_logged[key] = now
+                self.log_dock.log(f"{key}: {seconds * 1000:.0f} ms")
         if not self._running:
             self.progress.hide()
             self.cancel_button.hide()

@@ -112,3 +112,18 @@ def test_messages_panel_shows_the_newest_line(window, qtbot):
     qtbot.wait(50)
     assert bar.value() == bar.maximum()
     assert window.log_dock.lines()[-1].endswith("while hidden")
+
+
+def test_a_burst_of_slider_jobs_is_logged_once(window, wait_jobs):
+    from app.gui.panels.smoothing_panel import SmoothingPanel
+
+    panel = window.panel(SmoothingPanel)
+    window.tabs.setCurrentWidget(panel)
+    wait_jobs(window)
+    before = len(window.log_dock.lines())
+    for k in (11, 12, 13, 14):
+        panel.k.set_value(k)
+        wait_jobs(window)
+    new = window.log_dock.lines()[before:]
+    fast = [line for line in new if line.split("  ", 1)[-1].startswith("smoothing:")]
+    assert len(fast) <= 1  # four quick steps of the k slider, at most one line

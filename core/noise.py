@@ -33,12 +33,12 @@ from core.metrics import normal_errors
 from core.numeric import row_norms
 from core.reconstruct import (
     NO_SEED_REASON,
-    _choose_seeds,
-    _edge_ids,
-    _rotated_alternating_sum,
+    choose_seeds,
     dual_topology,
+    edge_ids,
     odd_odd_edges,
     propagate,
+    rotated_alternating_sum,
 )
 
 Target = Literal["seeds", "dual-vertex", "all"]
@@ -131,12 +131,12 @@ def noise_propagation(
     dual = dual_mesh(mesh)
     topology = dual_topology(dual)
     b = dual.barycenters
-    seeds = _choose_seeds(topology, odd_odd_edges(topology), "paper", seed_edge)
+    seeds = choose_seeds(topology, odd_odd_edges(topology), "paper", seed_edge)
     if seeds.shape[0] == 0:
         raise NotReconstructibleError(f"no noise experiment without a seed: {NO_SEED_REASON}")
     seeds = seeds[:1]
     v, w = int(seeds[0, 0]), int(seeds[0, 1])
-    start_face = topology.edge_faces[_edge_ids(topology, seeds), 0]
+    start_face = topology.edge_faces[edge_ids(topology, seeds), 0]
 
     delta_b = np.zeros_like(b)
     used_by_propagation = True
@@ -161,8 +161,8 @@ def noise_propagation(
     if target == "seeds":
         known_delta[[v, w]] = epsilon
     else:
-        alpha = _rotated_alternating_sum(topology, delta_b, seeds[:, 0], seeds[:, 1])
-        beta = _rotated_alternating_sum(topology, delta_b, seeds[:, 1], seeds[:, 0])
+        alpha = rotated_alternating_sum(topology, delta_b, seeds[:, 0], seeds[:, 1])
+        beta = rotated_alternating_sum(topology, delta_b, seeds[:, 1], seeds[:, 0])
         known_delta[v] = (2.0 * beta - alpha)[0]
         known_delta[w] = (2.0 * alpha - beta)[0]
     prop = propagate(topology, delta_b, start_face, known_delta, known)

@@ -153,7 +153,7 @@ def odd_odd_edges(topology: Topology) -> np.ndarray:
     return e[odd[e[:, 0]] & odd[e[:, 1]]]
 
 
-def _rotated_alternating_sum(
+def rotated_alternating_sum(
     topology: Topology, barycenters: np.ndarray, v: np.ndarray, w: np.ndarray
 ) -> np.ndarray:
     """α = Σ_{i=1}^{k} (−1)^{i+1} b_i over VF(v) started at w (convention 3), one per pair.
@@ -186,8 +186,8 @@ def seed_vertices(
     3α = v + 2w and 3β = w + 2v (PAPER-NOTES convention 3; the swapped assignment is wrong).
     """
     v, w = seeds[:, 0], seeds[:, 1]
-    alpha = _rotated_alternating_sum(topology, barycenters, v, w)
-    beta = _rotated_alternating_sum(topology, barycenters, w, v)
+    alpha = rotated_alternating_sum(topology, barycenters, v, w)
+    beta = rotated_alternating_sum(topology, barycenters, w, v)
     return 2.0 * beta - alpha, 2.0 * alpha - beta
 
 
@@ -330,7 +330,7 @@ def reconstruct(
     seeds_all = odd_odd_edges(topology)
     comp_of_face = topology.face_components
     n_comp = topology.n_components
-    seed_faces = topology.edge_faces[_edge_ids(topology, seeds_all), 0]
+    seed_faces = topology.edge_faces[edge_ids(topology, seeds_all), 0]
     seeded_components = unique(comp_of_face[seed_faces])
     # two adjacent odd internal vertices force every kernel vector to 0 on their component
     # (PAPER-NOTES errata), so the combinatorial count is only needed where seeds are missing
@@ -353,7 +353,7 @@ def reconstruct(
     face_residual: np.ndarray | None = None
 
     if method in ("paper", "stable"):
-        seeds = _choose_seeds(topology, seeds_all, method, seed_edge)
+        seeds = choose_seeds(topology, seeds_all, method, seed_edge)
         if seeds.shape[0] == 0:
             points = np.zeros((n_v, 3))
             determined = np.zeros(n_v, dtype=bool)
@@ -368,7 +368,7 @@ def reconstruct(
             _, first = np.unique(both, return_index=True)
             known_points[both[first]] = vals[first]
             known[both[first]] = True
-            start_faces = topology.edge_faces[_edge_ids(topology, seeds), 0]
+            start_faces = topology.edge_faces[edge_ids(topology, seeds), 0]
             prop = propagate(topology, b, start_faces, known_points, known, progress)
             points, determined = prop.points, prop.known
             order, face_depth = prop.visiting_order, prop.face_depth
@@ -444,7 +444,7 @@ def reconstruct(
     )
 
 
-def _edge_ids(topology: Topology, pairs: np.ndarray) -> np.ndarray:
+def edge_ids(topology: Topology, pairs: np.ndarray) -> np.ndarray:
     e = topology.edges
     n = topology.n_vertices
     keys = e[:, 0] * n + e[:, 1]
@@ -456,7 +456,7 @@ def _edge_ids(topology: Topology, pairs: np.ndarray) -> np.ndarray:
     return ids
 
 
-def _choose_seeds(
+def choose_seeds(
     topology: Topology, seeds_all: np.ndarray, method: str, seed_edge: tuple[int, int] | None
 ) -> np.ndarray:
     if seed_edge is not None:
@@ -475,7 +475,7 @@ def _choose_seeds(
     if method == "stable":
         return seeds_all
     # paper: the lexicographically smallest seed of each face-connected component
-    comp = topology.face_components[topology.edge_faces[_edge_ids(topology, seeds_all), 0]]
+    comp = topology.face_components[topology.edge_faces[edge_ids(topology, seeds_all), 0]]
     _, first = np.unique(comp, return_index=True)
     return seeds_all[np.sort(first)]
 

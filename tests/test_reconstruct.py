@@ -11,10 +11,10 @@ from core import NotReconstructibleError
 from core import generators as g
 from core.dual import dual_mesh
 from core.reconstruct import (
-    _rotated_alternating_sum,
     dual_topology,
     odd_odd_edges,
     reconstruct,
+    rotated_alternating_sum,
     seed_vertices,
 )
 from tests.meshes import canonical_faces
@@ -82,8 +82,8 @@ def test_eq4_assignment_and_its_swap():
     v, w = seed_vertices(topo, d.barycenters, seeds)
     np.testing.assert_allclose(v, mesh.points[seeds[:, 0]], atol=1e-14)
     np.testing.assert_allclose(w, mesh.points[seeds[:, 1]], atol=1e-14)
-    alpha = _rotated_alternating_sum(topo, d.barycenters, seeds[:, 0], seeds[:, 1])
-    beta = _rotated_alternating_sum(topo, d.barycenters, seeds[:, 1], seeds[:, 0])
+    alpha = rotated_alternating_sum(topo, d.barycenters, seeds[:, 0], seeds[:, 1])
+    beta = rotated_alternating_sum(topo, d.barycenters, seeds[:, 1], seeds[:, 0])
     np.testing.assert_allclose(3 * alpha, mesh.points[seeds[:, 0]] + 2 * mesh.points[seeds[:, 1]])
     swapped_v = 2 * alpha - beta  # the wrong assignment gives w, not v
     assert np.linalg.norm(swapped_v - mesh.points[seeds[:, 0]], axis=1).min() > 1e-3

@@ -26,7 +26,7 @@ from core.errors import (
     raise_first,
 )
 from core.numeric import power_of_two_scale
-from core.topology import CSR, Topology
+from core.topology import CSR, Topology, _jit_kernels
 
 ZERO_AREA_RELATIVE = 1e-14
 """A face is reported as zero-area when its area is below this times the squared bbox diagonal."""
@@ -350,11 +350,25 @@ class TriMesh:
     @cached_property
     def _face_cross_scaled(self) -> np.ndarray:
         """(nF, 3) ``(p_j − p_i) × (p_k − p_i)`` on ``P / s``: ``2 A_f n_f / s²``."""
-        p = self._points[self._faces]
+        return self._face_cross_and_area[0]
+
+    @cached_property
+    def _face_cross_and_area(self) -> tuple[np.ndarray, np.ndarray]:
+        """The cross products of :attr:`_face_cross_scaled` and half their lengths, in one
+        pass (numba) where available."""
         s = self.coordinate_scale
-        if s != 1.0:
-            p /= s
-        return np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+        kernels = _jit_kernels()
+        if kernels is not None:
+            cross, area = kernels.face_cross(self._points, self._faces, s)
+        else:
+            p = self._points[self._faces]
+            if s != 1.0:
+                p /= s
+            cross = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+            area = 0.5 * np.linalg.norm(cross, axis=1)
+        cross.flags.writeable = False
+        area.flags.writeable = False
+        return cross, area
 
     @cached_property
     def scaled_face_areas(self) -> np.ndarray:
@@ -363,7 +377,7 @@ class TriMesh:
         Proportional to the areas and never underflowing: use it for area weights (the true
         area of a face at 1e-300 is 1e-600, which float64 cannot hold).
         """
-        return 0.5 * np.linalg.norm(self._face_cross_scaled, axis=1)
+        return self._face_cross_and_area[1]
 
     @cached_property
     def face_areas(self) -> np.ndarray:

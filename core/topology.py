@@ -73,8 +73,40 @@ class HalfEdges:
     edge_starts: np.ndarray  # (nE + 1,) offsets into sorted_half_edges
 
 
+def _jit_kernels():
+    """:mod:`core._topology_kernels`, or None without numba (or with MESH_DUALITY_NO_JIT=1)."""
+    from core._fast_smoothing import AVAILABLE
+
+    if not AVAILABLE:
+        return None
+    from core import _topology_kernels
+
+    return _topology_kernels
+
+
 def build_half_edges(faces: np.ndarray, n_vertices: int) -> HalfEdges:
-    """Group the ``3 m`` half-edges of ``faces`` into edges with one stable sort."""
+    """Group the ``3 m`` half-edges of ``faces`` into edges (lexicographic) with twins.
+
+    One linear pass with counting sorts (numba) where available, else one stable sort;
+    both give the same arrays.
+    """
+    kernels = _jit_kernels()
+    if kernels is None:
+        return build_half_edges_numpy(faces, n_vertices)
+    edges, edge_of, counts, twin, bad, order, starts = kernels.half_edge_pass(
+        np.ascontiguousarray(faces, dtype=np.int64), int(n_vertices)
+    )
+    return _frozen_half_edges(edges, edge_of, counts, twin, bad, order, starts)
+
+
+def _frozen_half_edges(*arrays: np.ndarray) -> HalfEdges:
+    for array in arrays:
+        array.flags.writeable = False
+    return HalfEdges(*arrays)
+
+
+def build_half_edges_numpy(faces: np.ndarray, n_vertices: int) -> HalfEdges:
+    """:func:`build_half_edges` with one stable int64 argsort (no numba)."""
     origin = faces.ravel()
     dest = faces[:, [1, 2, 0]].ravel()
     low = np.minimum(origin, dest)
@@ -104,15 +136,7 @@ def build_half_edges(faces: np.ndarray, n_vertices: int) -> HalfEdges:
     twin[b[consistent]] = a[consistent]
     misoriented = pair[~consistent]
     del n_edges
-    return HalfEdges(
-        edges=edges,
-        edge_of=edge_of,
-        edge_counts=edge_counts,
-        twin=twin,
-        misoriented_edges=misoriented,
-        sorted_half_edges=order,
-        edge_starts=edge_starts,
-    )
+    return _frozen_half_edges(edges, edge_of, edge_counts, twin, misoriented, order, edge_starts)
 
 
 class Topology:
@@ -201,25 +225,18 @@ class Topology:
         return np.flatnonzero(self.is_referenced & ~self.is_boundary_vertex)
 
     @cached_property
-    def _fans(self):
+    def _fans(self) -> tuple[np.ndarray, np.ndarray]:
         """Corners grouped by vertex in fan order, plus how many fans each vertex has."""
-        twin = self.half_edges.twin
-        n_corners = twin.shape[0]
-        corner = np.arange(n_corners, dtype=np.int64)
-        prev_in_face = corner - corner % 3 + (corner + 2) % 3
-        next_in_face = corner - corner % 3 + (corner + 1) % 3
-        fan_next = twin[prev_in_face]
-        twin_here = twin
-        fan_prev = np.where(twin_here >= 0, next_in_face[np.maximum(twin_here, 0)], -1)
-        valence = self.vertex_valence
-        chains = order_chains(fan_next, max_length=int(valence.max(initial=1)))
-        vertex = self.faces.ravel()
-        # A vertex is manifold iff its corners form exactly one chain or one cycle.
-        starts = (fan_prev < 0) | (chains.in_cycle & (corner == _cycle_root(chains, fan_next)))
-        fans_per_vertex = np.bincount(vertex[starts], minlength=self.n_vertices)
-        key = vertex * np.int64(n_corners + 1) + (n_corners - chains.distance_to_end)
-        order = np.argsort(key, kind="stable")
-        return order, fans_per_vertex
+        kernels = _jit_kernels()
+        if kernels is None:
+            return _fans_numpy(self.faces, self.half_edges.twin, self.vertex_valence)
+        order, fans = kernels.fan_pass(
+            np.ascontiguousarray(self.faces, dtype=np.int64),
+            self.half_edges.twin,
+            self.n_vertices,
+        )
+        order.flags.writeable = False
+        return order, fans
 
     @cached_property
     def vertex_faces(self) -> CSR:
@@ -281,7 +298,13 @@ class Topology:
 
     @cached_property
     def face_components(self) -> np.ndarray:
-        """(nF,) label of the edge-connected component of each face, numbered from 0."""
+        """(nF,) label of the edge-connected component of each face, numbered from 0 in the
+        order of each component's smallest face."""
+        kernels = _jit_kernels()
+        if kernels is not None:
+            labels = kernels.face_components(np.ascontiguousarray(self.face_faces))
+            labels.flags.writeable = False
+            return labels
         ff = self.face_faces
         rows = np.repeat(np.arange(self.n_faces), 3)
         cols = ff.ravel()
@@ -324,7 +347,7 @@ class Topology:
     def problems(self) -> list[Problem]:
         """Every combinatorial defect: duplicates, non-manifold edges/vertices, orientation."""
         found: list[Problem] = []
-        found += _duplicate_faces(self.faces)
+        found += _duplicate_faces(self.faces, self.n_vertices)
         he = self.half_edges
         heavy = np.flatnonzero(he.edge_counts >= 3)
         if heavy.size:
@@ -381,6 +404,27 @@ class Topology:
         return found
 
 
+def _fans_numpy(
+    faces: np.ndarray, twin: np.ndarray, valence: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """:attr:`Topology._fans` by pointer jumping and one argsort (no numba)."""
+    n_vertices = valence.shape[0]
+    n_corners = twin.shape[0]
+    corner = np.arange(n_corners, dtype=np.int64)
+    prev_in_face = corner - corner % 3 + (corner + 2) % 3
+    next_in_face = corner - corner % 3 + (corner + 1) % 3
+    fan_next = twin[prev_in_face]
+    fan_prev = np.where(twin >= 0, next_in_face[np.maximum(twin, 0)], -1)
+    chains = order_chains(fan_next, max_length=int(valence.max(initial=1)))
+    vertex = faces.ravel()
+    # A vertex is manifold iff its corners form exactly one chain or one cycle.
+    starts = (fan_prev < 0) | (chains.in_cycle & (corner == _cycle_root(chains, fan_next)))
+    fans_per_vertex = np.bincount(vertex[starts], minlength=n_vertices)
+    key = vertex * np.int64(n_corners + 1) + (n_corners - chains.distance_to_end)
+    order = np.argsort(key, kind="stable")
+    return order, fans_per_vertex
+
+
 def _cycle_root(chains, fan_next: np.ndarray) -> np.ndarray:
     """For cycle elements, the element right after the cut (the cycle's first element)."""
     # The cut element is the chain end of a cycle; its original successor is the root.
@@ -390,14 +434,14 @@ def _cycle_root(chains, fan_next: np.ndarray) -> np.ndarray:
     return root
 
 
-def _duplicate_faces(faces: np.ndarray) -> list[Problem]:
-    ordered = np.sort(faces, axis=1)
-    order = np.lexsort((ordered[:, 2], ordered[:, 1], ordered[:, 0]))
-    sorted_rows = ordered[order]
-    same = np.all(sorted_rows[1:] == sorted_rows[:-1], axis=1)
-    if not same.any():
+def _duplicate_faces(faces: np.ndarray, n_vertices: int) -> list[Problem]:
+    kernels = _jit_kernels()
+    if kernels is None:
+        dup = duplicate_faces_numpy(faces)
+    else:
+        dup = kernels.duplicate_faces(np.ascontiguousarray(faces, dtype=np.int64), n_vertices)
+    if not dup.size:
         return []
-    dup = np.sort(order[1:][same])
     return [
         Problem(
             "duplicate_face",
@@ -407,3 +451,12 @@ def _duplicate_faces(faces: np.ndarray) -> list[Problem]:
             DuplicateFaceError,
         )
     ]
+
+
+def duplicate_faces_numpy(faces: np.ndarray) -> np.ndarray:
+    """Faces that repeat an earlier face (any vertex order), ascending, by one lexsort."""
+    ordered = np.sort(faces, axis=1)
+    order = np.lexsort((ordered[:, 2], ordered[:, 1], ordered[:, 0]))
+    sorted_rows = ordered[order]
+    same = np.all(sorted_rows[1:] == sorted_rows[:-1], axis=1)
+    return np.sort(order[1:][same])

@@ -1,0 +1,287 @@
+"""numba kernels of the one-pass topology build (:mod:`core.topology`), imported on first use.
+
+Each kernel is a linear pass with counting sorts (bucketing by vertex) in place of the
+int64 argsorts of the numpy path, and returns exactly what that path returns, so the two
+are interchangeable (a test compares them on every mesh of the corpus). Indices are
+0-based; half-edge ``h = 3 f + c`` runs from ``faces[f, c]`` to ``faces[f, (c + 1) % 3]``
+and is also the corner of face ``f`` at ``faces[f, c]`` (:mod:`core.topology`).
+
+The kernels are serial (``parallel=False``): they are memory-bound, and a serial kernel
+loads from numba's disk cache several times faster than a parallel one, which matters for
+a command that runs once.
+"""
+
+from __future__ import annotations
+
+import numba as _nb
+import numpy as np
+
+_jit = _nb.njit(cache=True, boundscheck=False, nogil=True)
+
+
+@_jit
+def half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
+    """Group the ``3 m`` half-edges into undirected edges (lexicographic), with twins.
+
+    Returns ``edges (nE, 2)``, ``edge_of (3m,)``, ``edge_counts (nE,)``, ``twin (3m,)``,
+    ``misoriented (k,)`` (edges with two half-edges pointing the same way),
+    ``sorted_half_edges (3m,)`` (half-edges ordered by edge, then by index) and
+    ``edge_starts (nE + 1,)``: the fields of :class:`core.topology.HalfEdges`.
+    """
+    m = faces.shape[0]
+    n_half = 3 * m
+    low = np.empty(n_half, dtype=np.int64)
+    high = np.empty(n_half, dtype=np.int64)
+    start = np.zeros(n_vertices + 1, dtype=np.int64)
+    for f in range(m):
+        for c in range(3):
+            a = faces[f, c]
+            b = faces[f, (c + 1) % 3]
+            h = 3 * f + c
+            if a < b:
+                low[h] = a
+                high[h] = b
+            else:
+                low[h] = b
+                high[h] = a
+            start[low[h] + 1] += 1
+    for v in range(n_vertices):
+        start[v + 1] += start[v]
+    fill = start[:-1].copy()
+    bucket = np.empty(n_half, dtype=np.int64)
+    bucket_high = np.empty(n_half, dtype=np.int64)
+    for h in range(n_half):
+        lo = low[h]
+        slot = fill[lo]
+        bucket[slot] = h
+        bucket_high[slot] = high[h]
+        fill[lo] = slot + 1
+    # within a bucket (one low vertex), a stable insertion sort by the high vertex
+    for v in range(n_vertices):
+        s = start[v]
+        e = start[v + 1]
+        for i in range(s + 1, e):
+            h = bucket[i]
+            key = bucket_high[i]
+            j = i - 1
+            while j >= s and bucket_high[j] > key:
+                bucket[j + 1] = bucket[j]
+                bucket_high[j + 1] = bucket_high[j]
+                j -= 1
+            bucket[j + 1] = h
+            bucket_high[j + 1] = key
+    edge_of = np.empty(n_half, dtype=np.int64)
+    edge_starts = np.empty(n_half + 1, dtype=np.int64)
+    edge_low = np.empty(n_half, dtype=np.int64)
+    n_edges = 0
+    for v in range(n_vertices):
+        for i in range(start[v], start[v + 1]):
+            if i == start[v] or bucket_high[i] != bucket_high[i - 1]:
+                edge_starts[n_edges] = i
+                edge_low[n_edges] = v
+                n_edges += 1
+            edge_of[bucket[i]] = n_edges - 1
+    edge_starts[n_edges] = n_half
+    edge_starts = edge_starts[: n_edges + 1].copy()
+    edges = np.empty((n_edges, 2), dtype=np.int64)
+    edge_counts = np.empty(n_edges, dtype=np.int64)
+    twin = np.full(n_half, -1, dtype=np.int64)
+    misoriented = np.empty(n_edges, dtype=np.int64)
+    n_bad = 0
+    for e in range(n_edges):
+        s = edge_starts[e]
+        first = bucket[s]
+        edges[e, 0] = edge_low[e]
+        edges[e, 1] = bucket_high[s]
+        count = edge_starts[e + 1] - s
+        edge_counts[e] = count
+        if count == 2:
+            second = bucket[s + 1]
+            # consistent iff the two half-edges run in opposite directions
+            if (faces[first // 3, first % 3] == edge_low[e]) != (
+                faces[second // 3, second % 3] == edge_low[e]
+            ):
+                twin[first] = second
+                twin[second] = first
+            else:
+                misoriented[n_bad] = e
+                n_bad += 1
+    return edges, edge_of, edge_counts, twin, misoriented[:n_bad].copy(), bucket, edge_starts
+
+
+@_jit
+def fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
+    """Corners grouped by vertex in fan order (convention 2), and the fans per vertex.
+
+    Around vertex ``v`` the corner after corner ``c`` (face ``(v, a_l, a_{l+1})``) is the
+    twin of the half-edge arriving at ``v`` in that face: the corner of ``v`` in
+    ``(v, a_{l+1}, a_{l+2})``. A boundary vertex's fan starts at the corner with no
+    predecessor; an internal vertex's at its corner of smallest index (its face of
+    smallest index). A vertex is manifold iff its corners form one chain or one cycle;
+    ``fans`` counts chains plus cycles, as the numpy path does.
+    """
+    m = faces.shape[0]
+    n_half = 3 * m
+    start = np.zeros(n_vertices + 1, dtype=np.int64)
+    for h in range(n_half):
+        start[faces[h // 3, h % 3] + 1] += 1
+    for v in range(n_vertices):
+        start[v + 1] += start[v]
+    fill = start[:-1].copy()
+    corners = np.empty(n_half, dtype=np.int64)
+    for h in range(n_half):
+        v = faces[h // 3, h % 3]
+        corners[fill[v]] = h
+        fill[v] += 1
+    has_prev = np.zeros(n_half, dtype=np.bool_)
+    fan_next = np.full(n_half, -1, dtype=np.int64)
+    for h in range(n_half):
+        prev_in_face = h - h % 3 + (h + 2) % 3
+        t = twin[prev_in_face]
+        fan_next[h] = t
+        if t >= 0:
+            has_prev[t] = True
+    order = np.empty(n_half, dtype=np.int64)
+    fans = np.zeros(n_vertices, dtype=np.int64)
+    visited = np.zeros(n_half, dtype=np.bool_)
+    for v in range(n_vertices):
+        s = start[v]
+        e = start[v + 1]
+        out = s
+        # chains first (each starts at a corner without predecessor), then cycles
+        for i in range(s, e):
+            c = corners[i]
+            if not has_prev[c]:
+                fans[v] += 1
+                while c >= 0 and not visited[c]:
+                    visited[c] = True
+                    order[out] = c
+                    out += 1
+                    c = fan_next[c]
+        for i in range(s, e):
+            c = corners[i]
+            if not visited[c]:
+                fans[v] += 1
+                while c >= 0 and not visited[c]:
+                    visited[c] = True
+                    order[out] = c
+                    out += 1
+                    c = fan_next[c]
+    return order, fans
+
+
+@_jit
+def duplicate_faces(faces, n_vertices):  # pragma: no cover - compiled
+    """Faces that repeat an earlier face (the same three vertices in any order), ascending."""
+    m = faces.shape[0]
+    sorted_faces = np.empty((m, 3), dtype=np.int64)
+    start = np.zeros(n_vertices + 1, dtype=np.int64)
+    for f in range(m):
+        a = faces[f, 0]
+        b = faces[f, 1]
+        c = faces[f, 2]
+        if a > b:
+            a, b = b, a
+        if b > c:
+            b, c = c, b
+        if a > b:
+            a, b = b, a
+        sorted_faces[f, 0] = a
+        sorted_faces[f, 1] = b
+        sorted_faces[f, 2] = c
+        start[a + 1] += 1
+    for v in range(n_vertices):
+        start[v + 1] += start[v]
+    fill = start[:-1].copy()
+    bucket = np.empty(m, dtype=np.int64)
+    for f in range(m):
+        a = sorted_faces[f, 0]
+        bucket[fill[a]] = f
+        fill[a] += 1
+    is_dup = np.zeros(m, dtype=np.bool_)
+    n_dup = 0
+    for v in range(n_vertices):
+        for i in range(start[v] + 1, start[v + 1]):
+            f = bucket[i]
+            for j in range(start[v], i):  # earlier faces of the bucket have smaller indices
+                g = bucket[j]
+                if sorted_faces[g, 1] == sorted_faces[f, 1] and (
+                    sorted_faces[g, 2] == sorted_faces[f, 2]
+                ):
+                    is_dup[f] = True
+                    n_dup += 1
+                    break
+    result = np.empty(n_dup, dtype=np.int64)
+    k = 0
+    for f in range(m):
+        if is_dup[f]:
+            result[k] = f
+            k += 1
+    return result
+
+
+@_jit
+def face_components(face_faces):  # pragma: no cover - compiled
+    """Edge-connected components of faces, numbered by their smallest face (as scipy does)."""
+    m = face_faces.shape[0]
+    labels = np.full(m, -1, dtype=np.int64)
+    stack = np.empty(m, dtype=np.int64)
+    n = 0
+    for root in range(m):
+        if labels[root] >= 0:
+            continue
+        labels[root] = n
+        top = 0
+        stack[0] = root
+        top = 1
+        while top > 0:
+            top -= 1
+            f = stack[top]
+            for c in range(3):
+                g = face_faces[f, c]
+                if g >= 0 and labels[g] < 0:
+                    labels[g] = n
+                    stack[top] = g
+                    top += 1
+        n += 1
+    return labels
+
+
+@_jit
+def face_cross(points, faces, scale):  # pragma: no cover - compiled
+    """``(p_j − p_i) × (p_k − p_i)`` of every face on ``P / scale``, and half its length."""
+    m = faces.shape[0]
+    cross = np.empty((m, 3), dtype=np.float64)
+    area = np.empty(m, dtype=np.float64)
+    inv = 1.0 / scale
+    for f in range(m):
+        i = faces[f, 0]
+        j = faces[f, 1]
+        k = faces[f, 2]
+        ax = points[i, 0] * inv
+        ay = points[i, 1] * inv
+        az = points[i, 2] * inv
+        ux = points[j, 0] * inv - ax
+        uy = points[j, 1] * inv - ay
+        uz = points[j, 2] * inv - az
+        vx = points[k, 0] * inv - ax
+        vy = points[k, 1] * inv - ay
+        vz = points[k, 2] * inv - az
+        cx = uy * vz - uz * vy
+        cy = uz * vx - ux * vz
+        cz = ux * vy - uy * vx
+        cross[f, 0] = cx
+        cross[f, 1] = cy
+        cross[f, 2] = cz
+        area[f] = 0.5 * np.sqrt(cx * cx + cy * cy + cz * cz)
+    return cross, area
+
+
+def warm_up() -> None:
+    """Compile (or load from the disk cache) every kernel on a tiny input."""
+    faces = np.array([[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]], dtype=np.int64)
+    he = half_edge_pass(faces, 4)
+    fan_pass(faces, he[3], 4)
+    duplicate_faces(faces, 4)
+    face_components(np.full((4, 3), -1, dtype=np.int64))
+    face_cross(np.eye(4, 3), faces, 1.0)

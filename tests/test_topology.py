@@ -55,10 +55,8 @@ CASES = _face_arrays()
 def test_tetrahedron_by_hand():
     topo = T.Topology(TETRAHEDRON, 4)
     assert topo.n_edges == 6 and topo.is_closed and topo.euler_characteristic == 2
-    np.testing.assert_array_equal(
-        topo.edges, [[0, 1], [0, 2], [0, 3], [1, 2], [1, 3], [2, 3]]
-    )
-    # face 0 = (0, 2, 1): across (0,2) lies face 1 = (0,3,2), across (2,1) face 3, across (1,0) face 2
+    np.testing.assert_array_equal(topo.edges, [[0, 1], [0, 2], [0, 3], [1, 2], [1, 3], [2, 3]])
+    # face 0 = (0, 2, 1): across (0,2) lies face 1, across (2,1) face 3, across (1,0) face 2
     np.testing.assert_array_equal(topo.face_faces[0], [1, 3, 2])
     assert topo.problems() == []
     # every twin pair runs in opposite directions
@@ -123,9 +121,7 @@ def test_numba_backend_equals_numpy_backend(name):
     np.testing.assert_array_equal(fans, fans_np)
     manifold = np.repeat(fans_np <= 1, valence)  # the order of a split vertex is unspecified
     np.testing.assert_array_equal(order[manifold], order_np[manifold])
-    np.testing.assert_array_equal(
-        KERNELS.duplicate_faces(faces, n), T.duplicate_faces_numpy(faces)
-    )
+    np.testing.assert_array_equal(KERNELS.duplicate_faces(faces, n), T.duplicate_faces_numpy(faces))
 
 
 @needs_jit

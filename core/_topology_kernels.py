@@ -285,3 +285,30 @@ def warm_up() -> None:
     duplicate_faces(faces, 4)
     face_components(np.full((4, 3), -1, dtype=np.int64))
     face_cross(np.eye(4, 3), faces, 1.0)
+
+
+@_jit
+def bfs_order(indptr, indices):  # pragma: no cover - compiled
+    """Breadth-first order of a graph given as CSR rows (each component from its smallest
+    node): a Cuthill–McKee-like locality order in one linear pass."""
+    n = indptr.shape[0] - 1
+    order = np.empty(n, dtype=np.int64)
+    seen = np.zeros(n, dtype=np.bool_)
+    head = 0
+    tail = 0
+    for root in range(n):
+        if seen[root]:
+            continue
+        seen[root] = True
+        order[tail] = root
+        tail += 1
+        while head < tail:
+            node = order[head]
+            head += 1
+            for e in range(indptr[node], indptr[node + 1]):
+                j = indices[e]
+                if not seen[j]:
+                    seen[j] = True
+                    order[tail] = j
+                    tail += 1
+    return order

@@ -59,47 +59,79 @@ def _check_weights(weights: str) -> None:
         raise ParameterError(f"unknown weights {weights!r}; choose one of {', '.join(WEIGHTS)}")
 
 
-def _row_normalise(matrix: sp.csr_matrix) -> sp.csr_matrix:
-    sums = np.asarray(matrix.sum(axis=1)).ravel()
+def _csr(
+    indptr: np.ndarray, indices: np.ndarray, data: np.ndarray, shape: tuple[int, int]
+) -> sp.csr_matrix:
+    """A CSR matrix straight from its three arrays (no COO round trip). The arrays are
+    copied: the cache sorts each row's indices in place, and the relations they come from
+    (VF in fan order, the faces) must keep their order."""
+    return sp.csr_matrix((data, indices, indptr), shape=shape, copy=True)
+
+
+def _row_scale(indptr: np.ndarray, data: np.ndarray) -> np.ndarray:
+    """``data`` with every row divided by its sum (rows summing to 0 stay 0)."""
+    counts = np.diff(indptr)
+    rows = np.repeat(np.arange(counts.shape[0]), counts)
+    sums = np.bincount(rows, weights=data, minlength=counts.shape[0])
     scale = np.divide(1.0, sums, out=np.zeros_like(sums), where=sums > 0)
-    return sp.csr_matrix(sp.diags(scale) @ matrix)
+    return data * scale[rows]
+
+
+def _uniform_data(indptr: np.ndarray) -> np.ndarray:
+    """``1/m_i`` repeated over the ``m_i`` entries of each row."""
+    counts = np.diff(indptr)
+    inverse = np.divide(1.0, counts, out=np.zeros(counts.shape[0]), where=counts > 0)
+    return np.repeat(inverse, counts)
 
 
 def incidence_vf(mesh: TriMesh) -> sp.csr_matrix:
     """I_VF (eq. 5): ``I_VF[i, j] = 1`` iff face ``j`` is in VF(v_i)."""
 
     def build() -> sp.csr_matrix:
-        rows = mesh.faces.ravel()
-        cols = np.repeat(np.arange(mesh.n_faces), 3)
-        data = np.ones(rows.shape[0])
-        return sp.csr_matrix((data, (rows, cols)), shape=(mesh.n_vertices, mesh.n_faces))
+        vf = mesh.vertex_faces
+        data = np.ones(vf.indices.shape[0])
+        return _csr(vf.offsets, vf.indices, data, (mesh.n_vertices, mesh.n_faces))
 
     return _cache(mesh.topology, ("I_VF",), build)
 
 
 def average_vf(mesh: TriMesh) -> sp.csr_matrix:
     """N_VF: ``1/m_i`` where face ``j`` is one of the ``m_i`` faces at vertex ``i``."""
-    return _cache(mesh.topology, ("N_VF",), lambda: _row_normalise(incidence_vf(mesh)))
+
+    def build() -> sp.csr_matrix:
+        vf = mesh.vertex_faces
+        data = _uniform_data(vf.offsets)
+        return _csr(vf.offsets, vf.indices, data, (mesh.n_vertices, mesh.n_faces))
+
+    return _cache(mesh.topology, ("N_VF",), build)
 
 
 def average_fv(mesh: TriMesh) -> sp.csr_matrix:
     """N_FV: ``1/3`` at the vertices of each face, so that ``B = N_FV P`` (eq. 6)."""
 
     def build() -> sp.csr_matrix:
-        return sp.csr_matrix(incidence_vf(mesh).T / 3.0)
+        m = mesh.n_faces
+        indptr = np.arange(0, 3 * m + 1, 3, dtype=np.int64)
+        data = np.full(3 * m, 1.0 / 3.0)
+        return _csr(indptr, mesh.faces.ravel(), data, (m, mesh.n_vertices))
 
     return _cache(mesh.topology, ("N_FV",), build)
 
 
-def _edge_pairs(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
-    e = mesh.edges
-    return np.concatenate([e[:, 0], e[:, 1]]), np.concatenate([e[:, 1], e[:, 0]])
+def vertex_neighbours(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
+    """VV(v_i) as CSR ``(indptr, indices)``: the 1-ring of every vertex (fan order)."""
+    vv = mesh.vertex_vertices
+    return vv.offsets, vv.indices
 
 
-def _dual_pairs(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
-    ef = mesh.edge_faces
-    inner = ef[ef[:, 1] >= 0]
-    return np.concatenate([inner[:, 0], inner[:, 1]]), np.concatenate([inner[:, 1], inner[:, 0]])
+def face_neighbours(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
+    """FF(f) as CSR ``(indptr, indices)``: the 1, 2 or 3 faces sharing an edge with f, in
+    the order of f's edges (the dual 1-ring of Sec. 5)."""
+    ff = mesh.face_faces
+    valid = ff >= 0
+    indptr = np.zeros(mesh.n_faces + 1, dtype=np.int64)
+    np.cumsum(valid.sum(axis=1), out=indptr[1:])
+    return indptr, ff[valid]
 
 
 def _inverse_distance(positions: np.ndarray, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
@@ -114,18 +146,20 @@ def _inverse_distance(positions: np.ndarray, rows: np.ndarray, cols: np.ndarray)
 
 
 def _neighbour_average(
-    mesh: TriMesh, name: str, pairs, positions: np.ndarray, n: int, weights: Weights
+    mesh: TriMesh, name: str, pattern, positions: np.ndarray, n: int, weights: Weights
 ) -> sp.csr_matrix:
-    """Row-normalised adjacency over ``pairs`` (uniform or 1/distance between ``positions``)."""
+    """Row-normalised adjacency over ``pattern`` (uniform or 1/distance between
+    ``positions``), built straight from the cached relations."""
     _check_weights(weights)
 
     def build() -> sp.csr_matrix:
-        rows, cols = pairs(mesh)
+        indptr, indices = pattern(mesh)
         if weights == "uniform":
-            data = np.ones(rows.shape[0])
+            data = _uniform_data(indptr)
         else:
-            data = _inverse_distance(positions, rows, cols)
-        return _row_normalise(sp.csr_matrix((data, (rows, cols)), shape=(n, n)))
+            rows = np.repeat(np.arange(n), np.diff(indptr))
+            data = _row_scale(indptr, _inverse_distance(positions, rows, indices))
+        return _csr(indptr, indices, data, (n, n))
 
     owner = mesh.topology if weights == "uniform" else mesh
     return _cache(owner, (name, weights), build)
@@ -133,7 +167,9 @@ def _neighbour_average(
 
 def average_vv(mesh: TriMesh, weights: Weights = "uniform") -> sp.csr_matrix:
     """N_VV: the weighted average of the 1-ring VV(v_i) (Sec. 5, eq. 7)."""
-    return _neighbour_average(mesh, "N_VV", _edge_pairs, mesh.points, mesh.n_vertices, weights)
+    return _neighbour_average(
+        mesh, "N_VV", vertex_neighbours, mesh.points, mesh.n_vertices, weights
+    )
 
 
 def average_ff(mesh: TriMesh, weights: Weights = "uniform") -> sp.csr_matrix:
@@ -142,7 +178,7 @@ def average_ff(mesh: TriMesh, weights: Weights = "uniform") -> sp.csr_matrix:
     Inverse-distance weights use the barycenters (convention 8).
     """
     positions = mesh.face_barycenters if weights != "uniform" else mesh.points
-    return _neighbour_average(mesh, "N_FF", _dual_pairs, positions, mesh.n_faces, weights)
+    return _neighbour_average(mesh, "N_FF", face_neighbours, positions, mesh.n_faces, weights)
 
 
 def _laplacian(average: sp.csr_matrix) -> sp.csr_matrix:

@@ -21,7 +21,7 @@ primal methods, and after the final N_VF average of the dual method. Vertices in
 keep their positions under every method.
 
 Two implementations compute the same numbers (to round-off, checked to 1e-12 in the
-tests): fused numba kernels over operators reordered once by reverse Cuthill–McKee
+tests): fused numba kernels over operators reordered once in breadth-first order
 (:mod:`core._fast_smoothing`), and plain scipy sparse products. :data:`BACKEND` says
 which one ``backend="auto"`` uses.
 
@@ -41,7 +41,6 @@ from typing import Literal, Protocol, TypeVar
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from core import _fast_smoothing as _fast
 from core import operators
@@ -238,12 +237,6 @@ def _inverse(order: np.ndarray) -> np.ndarray:
     return inverse
 
 
-def _permuted(matrix: sp.csr_matrix, rows: np.ndarray, cols: np.ndarray) -> sp.csr_matrix:
-    out = sp.csr_matrix(matrix[rows][:, cols])
-    out.sort_indices()
-    return out
-
-
 def _read_only(points: np.ndarray) -> np.ndarray:
     """A C-contiguous float64 read-only view (one compiled kernel signature for inputs)."""
     view = np.ascontiguousarray(points, dtype=np.float64).view()
@@ -251,16 +244,18 @@ def _read_only(points: np.ndarray) -> np.ndarray:
     return view
 
 
-def _padded3(matrix: sp.csr_matrix) -> tuple[np.ndarray, np.ndarray]:
-    """A CSR matrix with ≤ 3 entries per row as (n, 3) columns (−1 padded) and weights."""
-    counts = np.diff(matrix.indptr)
-    n = matrix.shape[0]
+def _padded3(
+    indptr: np.ndarray, indices: np.ndarray, data: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """CSR rows with ≤ 3 entries as (n, 3) columns (−1 padded) and weights (0 padded)."""
+    counts = np.diff(indptr)
+    n = counts.shape[0]
     rows = np.repeat(np.arange(n), counts)
-    slots = np.arange(matrix.nnz) - matrix.indptr[rows]
+    slots = np.arange(indices.shape[0]) - indptr[rows]
     columns = np.full((n, 3), -1, dtype=_index_dtype(n))
     weights = np.zeros((n, 3))
-    columns[rows, slots] = matrix.indices
-    weights[rows, slots] = matrix.data
+    columns[rows, slots] = indices
+    weights[rows, slots] = data
     return columns, weights
 
 
@@ -334,43 +329,69 @@ class _DualScipy:
         return result
 
 
-def _vertex_rcm(mesh: TriMesh) -> np.ndarray:
+def _locality_order(indptr: np.ndarray, indices: np.ndarray) -> np.ndarray:
+    """Breadth-first order of a graph (Cuthill–McKee without its degree sort, one linear
+    pass): neighbours get nearby rows, so a smoothing pass reads memory almost in order."""
+    from core import _topology_kernels
+
+    return _topology_kernels.bfs_order(
+        np.ascontiguousarray(indptr, dtype=np.int64), np.ascontiguousarray(indices, dtype=np.int64)
+    )
+
+
+def _vertex_order(mesh: TriMesh) -> np.ndarray:
+    """Vertices in breadth-first order of VV (the primal engine's row order)."""
+
     def build() -> np.ndarray:
-        pattern = operators.average_vv(mesh, "uniform")
-        return reverse_cuthill_mckee(pattern, symmetric_mode=True).astype(np.int64)
+        return _locality_order(*operators.vertex_neighbours(mesh))
 
-    return _cached(mesh.topology, ("vertex_rcm",), build)
+    return _cached(mesh.topology, ("vertex_order",), build)
 
 
-def _face_rcm(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
-    """Faces in reverse Cuthill–McKee order of N_FF, and vertices by their first face."""
+def _face_order(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
+    """Faces in breadth-first order of FF, and vertices by their first face."""
 
     def build() -> tuple[np.ndarray, np.ndarray]:
-        pattern = operators.average_ff(mesh, "uniform")
-        face_order = reverse_cuthill_mckee(pattern, symmetric_mode=True).astype(np.int64)
+        face_order = _locality_order(*operators.face_neighbours(mesh))
         face_rank = _inverse(face_order)
         first_face = np.full(mesh.n_vertices, mesh.n_faces, dtype=np.int64)
         np.minimum.at(first_face, mesh.faces.ravel(), np.repeat(face_rank, 3))
         vertex_order = np.argsort(first_face, kind="stable")
         return face_order, vertex_order
 
-    return _cached(mesh.topology, ("face_rcm",), build)
+    return _cached(mesh.topology, ("face_order",), build)
+
+
+def _rows_in_order(
+    matrix: sp.csr_matrix, order: np.ndarray, column_rank: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """CSR arrays of ``matrix[order]`` (columns renumbered by ``column_rank`` if given),
+    each row keeping its entries' order: one gather, no sparse indexing."""
+    counts = np.diff(matrix.indptr)[order]
+    indptr = np.zeros(order.shape[0] + 1, dtype=np.int64)
+    np.cumsum(counts, out=indptr[1:])
+    entry = np.repeat(matrix.indptr[order] - indptr[:-1], counts) + np.arange(indptr[-1])
+    indices = matrix.indices[entry]
+    if column_rank is not None:
+        indices = column_rank[indices]
+    return indptr, indices, matrix.data[entry]
 
 
 class _PrimalNumba:
-    """Eq. (7) and Taubin with one fused numba pass per factor, vertices in RCM order."""
+    """Eq. (7) and Taubin with one fused numba pass per factor, vertices in BFS order."""
 
     is_dual = False
 
     def __init__(self, mesh: TriMesh, weights: Weights) -> None:
-        order = _vertex_rcm(mesh)
-        average = _permuted(operators.average_vv(mesh, weights), order, order)
-        index = _index_dtype(max(average.nnz, mesh.n_vertices) + 1)
-        self.indptr = average.indptr.astype(index)
-        self.indices = average.indices.astype(index)
-        self.data = np.ascontiguousarray(average.data, dtype=np.float64)
+        order = _vertex_order(mesh)
+        rank = _inverse(order)
+        indptr, indices, data = _rows_in_order(operators.average_vv(mesh, weights), order, rank)
+        index = _index_dtype(max(indices.shape[0], mesh.n_vertices) + 1)
+        self.indptr = indptr.astype(index)
+        self.indices = indices.astype(index)
+        self.data = np.ascontiguousarray(data, dtype=np.float64)
         self.order = order.astype(index)
-        self.rank = _inverse(order)
+        self.rank = rank
         self.boundary = self.rank[mesh.boundary_vertices]
         self.workspace = _Workspace(mesh.n_vertices)
         _fast.warm_up()
@@ -405,7 +426,7 @@ class _PrimalNumba:
 
 
 class _DualNumba:
-    """Eq. (8) with fused numba passes; faces in RCM order of N_FF, vertices by first face.
+    """Eq. (8) with fused numba passes; faces in BFS order of N_FF, vertices by first face.
 
     The tables are N_FV, N_FF and N_VF of :mod:`core.operators`, permuted once: N_FV's
     three columns per row, N_FF's ≤ 3 neighbours per row (its weights for
@@ -416,19 +437,22 @@ class _DualNumba:
     is_dual = True
 
     def __init__(self, mesh: TriMesh, weights: Weights) -> None:
-        face_order, vertex_order = _face_rcm(mesh)
+        face_order, vertex_order = _face_order(mesh)
+        face_rank = _inverse(face_order)
         index_f = _index_dtype(3 * mesh.n_faces + 1)
-        fv = _permuted(operators.average_fv(mesh), face_order, np.arange(mesh.n_vertices))
-        self.corners = fv.indices.reshape(-1, 3).astype(index_f)
-        ff = _permuted(operators.average_ff(mesh, weights), face_order, face_order)
-        neighbours, ff_weights = _padded3(ff)
+        # N_FV's three columns of each face, ascending as in the sparse matrix
+        self.corners = np.sort(mesh.faces[face_order], axis=1).astype(index_f)
+        ff = _rows_in_order(operators.average_ff(mesh, weights), face_order, face_rank)
+        neighbours, ff_weights = _padded3(*ff)
         self.neighbours = neighbours.astype(index_f)
         self.uniform = weights == "uniform"
         self.weights = None if self.uniform else ff_weights
-        vf = _permuted(operators.average_vf(mesh), vertex_order, face_order)
-        referenced = np.diff(vf.indptr) > 0
-        self.vf_indptr = vf.indptr.astype(index_f)
-        self.vf_indices = vf.indices.astype(index_f)
+        vf_indptr, vf_indices, _ = _rows_in_order(
+            operators.average_vf(mesh), vertex_order, face_rank
+        )
+        referenced = np.diff(vf_indptr) > 0
+        self.vf_indptr = vf_indptr.astype(index_f)
+        self.vf_indices = vf_indices.astype(index_f)
         self.vf_rows = vertex_order.astype(index_f)
         self.vertex_order = vertex_order
         self.boundary = mesh.boundary_vertices

@@ -36,6 +36,11 @@ def warm_up() -> dict[str, float]:
         for weights in ("uniform", "inverse-distance"):
             run = SmoothingRun(clean, method, 0.6307, -0.6732, weights=weights)
             scene.fast_error_arrays(run.points(3), scene.ErrorReference(clean))
+    from core.jit import mesh_kernels
+
+    kernels = mesh_kernels()
+    if kernels is not None:
+        kernels.warm_up()  # relations, validation and geometry passes
     seconds["numba kernels"] = time.perf_counter() - start
     return seconds
 

@@ -166,8 +166,10 @@ def scatter_rows(src, index, dst):  # pragma: no cover - compiled
         dst[j, 2] = src[i, 2]
 
 
-def warm_up() -> None:
-    """Compile (or load from the disk cache) every kernel on a tiny input."""
+def warm_up(names: tuple[str, ...] | None = None) -> None:
+    """Compile (or load from the disk cache) the kernels ``names`` (default: all) on a tiny
+    input. Loading one cached kernel costs tens of milliseconds, so an engine loads only
+    the ones it runs."""
     neighbours = np.array([[1, -1, -1], [0, -1, -1]], dtype=np.int32)
     weights = np.array([[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
     src = np.zeros((2, 3))
@@ -175,13 +177,17 @@ def warm_up() -> None:
     indptr = np.array([0, 1, 2], dtype=np.int32)
     indices = np.array([1, 0], dtype=np.int32)
     data = np.ones(2)
-    step_pad3_uniform(neighbours, src, dst, 0.5)
-    step_pad3_weighted(neighbours, weights, src, dst, 0.5)
-    step_csr(indptr, indices, data, src, dst, 0.5)
     corners = np.array([[0, 1, 0], [1, 0, 1]], dtype=np.int32)
     read_only = src.view()
     read_only.flags.writeable = False
-    face_means(corners, read_only, dst)
-    gather_rows(read_only, indices, dst)
-    scatter_rows(src, indices, dst)
-    vertex_means(indptr, indices, src, indices, dst)
+    calls = {
+        "step_pad3_uniform": lambda: step_pad3_uniform(neighbours, src, dst, 0.5),
+        "step_pad3_weighted": lambda: step_pad3_weighted(neighbours, weights, src, dst, 0.5),
+        "step_csr": lambda: step_csr(indptr, indices, data, src, dst, 0.5),
+        "face_means": lambda: face_means(corners, read_only, dst),
+        "gather_rows": lambda: gather_rows(read_only, indices, dst),
+        "scatter_rows": lambda: scatter_rows(src, indices, dst),
+        "vertex_means": lambda: vertex_means(indptr, indices, src, indices, dst),
+    }
+    for name in calls if names is None else names:
+        calls[name]()

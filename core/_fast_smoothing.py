@@ -21,8 +21,7 @@ path and numba is never imported.
 
 from __future__ import annotations
 
-import importlib.util
-import os
+from core.jit import AVAILABLE
 
 KERNELS = (
     "step_pad3_uniform",
@@ -35,11 +34,6 @@ KERNELS = (
     "warm_up",
 )
 """Names served from :mod:`core._fast_kernels`, which is imported on the first access."""
-
-AVAILABLE = os.environ.get("MESH_DUALITY_NO_JIT", "") not in ("1", "true", "yes") and (
-    importlib.util.find_spec("numba") is not None
-)
-"""Whether the numba kernels can be used (numba is installed and not switched off)."""
 
 
 def __getattr__(name: str):
@@ -57,5 +51,5 @@ def __getattr__(name: str):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _no_warm_up() -> None:
+def _no_warm_up(names: tuple[str, ...] | None = None) -> None:
     """Nothing to compile without numba."""

@@ -25,8 +25,9 @@ from core.errors import (
     first_indices,
     raise_first,
 )
+from core.jit import mesh_kernels
 from core.numeric import power_of_two_scale
-from core.topology import CSR, Topology, _jit_kernels
+from core.topology import CSR, Topology
 
 ZERO_AREA_RELATIVE = 1e-14
 """A face is reported as zero-area when its area is below this times the squared bbox diagonal."""
@@ -357,7 +358,7 @@ class TriMesh:
         """The cross products of :attr:`_face_cross_scaled` and half their lengths, in one
         pass (numba) where available."""
         s = self.coordinate_scale
-        kernels = _jit_kernels()
+        kernels = mesh_kernels()
         if kernels is not None:
             cross, area = kernels.face_cross(self._points, self._faces, s)
         else:

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from core.errors import ShapeError
+from core.jit import mesh_kernels
 from core.mesh import TriMesh
 from core.numeric import rms, row_norms
 
@@ -73,6 +74,9 @@ def normal_angles_deg(mesh_a: TriMesh, mesh_b: TriMesh) -> np.ndarray:
 
 def _scaled_volume(mesh: TriMesh, s: float) -> float:
     """The signed volume of ``P / s`` (``s`` a power of two, so the division is exact)."""
+    kernels = mesh_kernels()
+    if kernels is not None:
+        return float(kernels.signed_volume6(mesh.points, mesh.faces, s) / 6.0)
     p = mesh.points[mesh.faces]
     if s != 1.0:
         p /= s

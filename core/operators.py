@@ -72,7 +72,7 @@ def _row_scale(indptr: np.ndarray, data: np.ndarray) -> np.ndarray:
     """``data`` with every row divided by its sum (rows summing to 0 stay 0)."""
     counts = np.diff(indptr)
     rows = np.repeat(np.arange(counts.shape[0]), counts)
-    sums = np.bincount(rows, weights=data, minlength=counts.shape[0])
+    sums = np.bincount(rows, weights=data, minlength=counts.shape[0]).astype(np.float64)
     scale = np.divide(1.0, sums, out=np.zeros_like(sums), where=sums > 0)
     return data * scale[rows]
 

@@ -37,6 +37,7 @@ import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from types import ModuleType
 from typing import Literal, Protocol, TypeVar
 
 import numpy as np
@@ -45,6 +46,7 @@ import scipy.sparse as sp
 from core import _fast_smoothing as _fast
 from core import operators
 from core.errors import ParameterError
+from core.jit import mesh_kernels
 from core.mesh import TriMesh
 from core.operators import Weights
 
@@ -244,21 +246,6 @@ def _read_only(points: np.ndarray) -> np.ndarray:
     return view
 
 
-def _padded3(
-    indptr: np.ndarray, indices: np.ndarray, data: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """CSR rows with ≤ 3 entries as (n, 3) columns (−1 padded) and weights (0 padded)."""
-    counts = np.diff(indptr)
-    n = counts.shape[0]
-    rows = np.repeat(np.arange(n), counts)
-    slots = np.arange(indices.shape[0]) - indptr[rows]
-    columns = np.full((n, 3), -1, dtype=_index_dtype(n))
-    weights = np.zeros((n, 3))
-    columns[rows, slots] = indices
-    weights[rows, slots] = data
-    return columns, weights
-
-
 class _PrimalScipy:
     """Eq. (7) and Taubin with ``X ← X − c (L @ X)`` on the cached L (numpy/scipy path)."""
 
@@ -329,12 +316,17 @@ class _DualScipy:
         return result
 
 
+def _kernels() -> ModuleType:
+    """The relation kernels (only the numba engines call this, so numba is there)."""
+    kernels = mesh_kernels()
+    assert kernels is not None
+    return kernels
+
+
 def _locality_order(indptr: np.ndarray, indices: np.ndarray) -> np.ndarray:
     """Breadth-first order of a graph (Cuthill–McKee without its degree sort, one linear
     pass): neighbours get nearby rows, so a smoothing pass reads memory almost in order."""
-    from core import _topology_kernels
-
-    return _topology_kernels.bfs_order(
+    return _kernels().bfs_order(
         np.ascontiguousarray(indptr, dtype=np.int64), np.ascontiguousarray(indices, dtype=np.int64)
     )
 
@@ -353,28 +345,25 @@ def _face_order(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
 
     def build() -> tuple[np.ndarray, np.ndarray]:
         face_order = _locality_order(*operators.face_neighbours(mesh))
-        face_rank = _inverse(face_order)
-        first_face = np.full(mesh.n_vertices, mesh.n_faces, dtype=np.int64)
-        np.minimum.at(first_face, mesh.faces.ravel(), np.repeat(face_rank, 3))
-        vertex_order = np.argsort(first_face, kind="stable")
+        faces = np.ascontiguousarray(mesh.faces)
+        vertex_order = _kernels().vertices_by_first_face(faces, face_order, mesh.n_vertices)
         return face_order, vertex_order
 
     return _cached(mesh.topology, ("face_order",), build)
 
 
 def _rows_in_order(
-    matrix: sp.csr_matrix, order: np.ndarray, column_rank: np.ndarray | None
+    matrix: sp.csr_matrix, order: np.ndarray, column_rank: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """CSR arrays of ``matrix[order]`` (columns renumbered by ``column_rank`` if given),
-    each row keeping its entries' order: one gather, no sparse indexing."""
-    counts = np.diff(matrix.indptr)[order]
-    indptr = np.zeros(order.shape[0] + 1, dtype=np.int64)
-    np.cumsum(counts, out=indptr[1:])
-    entry = np.repeat(matrix.indptr[order] - indptr[:-1], counts) + np.arange(indptr[-1])
-    indices = matrix.indices[entry]
-    if column_rank is not None:
-        indices = column_rank[indices]
-    return indptr, indices, matrix.data[entry]
+    """CSR arrays of ``matrix[order]`` with columns renumbered by ``column_rank``, each row
+    keeping its entries' order: one linear gather, no sparse indexing."""
+    return _kernels().rows_in_order(
+        matrix.indptr.astype(np.int64, copy=False),
+        matrix.indices.astype(np.int64, copy=False),
+        matrix.data,
+        order,
+        column_rank,
+    )
 
 
 class _PrimalNumba:
@@ -394,7 +383,7 @@ class _PrimalNumba:
         self.rank = rank
         self.boundary = self.rank[mesh.boundary_vertices]
         self.workspace = _Workspace(mesh.n_vertices)
-        _fast.warm_up()
+        _fast.warm_up(("step_csr", "gather_rows", "scatter_rows"))
 
     def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         state = np.empty((self.order.shape[0], 3)) if out is None else out
@@ -443,7 +432,7 @@ class _DualNumba:
         # N_FV's three columns of each face, ascending as in the sparse matrix
         self.corners = np.sort(mesh.faces[face_order], axis=1).astype(index_f)
         ff = _rows_in_order(operators.average_ff(mesh, weights), face_order, face_rank)
-        neighbours, ff_weights = _padded3(*ff)
+        neighbours, ff_weights = _kernels().padded3(*ff)
         self.neighbours = neighbours.astype(index_f)
         self.uniform = weights == "uniform"
         self.weights = None if self.uniform else ff_weights
@@ -458,7 +447,8 @@ class _DualNumba:
         self.boundary = mesh.boundary_vertices
         self.unreferenced = vertex_order[~referenced]
         self.workspace = _Workspace(mesh.n_faces)
-        _fast.warm_up()
+        step = "step_pad3_uniform" if self.uniform else "step_pad3_weighted"
+        _fast.warm_up(("face_means", step, "vertex_means"))
 
     def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         state = np.empty((self.corners.shape[0], 3)) if out is None else out

@@ -36,6 +36,7 @@ from core.errors import (
     describe,
     first_indices,
 )
+from core.jit import mesh_kernels
 
 
 @dataclass(frozen=True)
@@ -73,30 +74,13 @@ class HalfEdges:
     edge_starts: np.ndarray  # (nE + 1,) offsets into sorted_half_edges
 
 
-def _jit_kernels():
-    """:mod:`core._topology_kernels`, or None without numba (or with MESH_DUALITY_NO_JIT=1)."""
-    from core._fast_smoothing import AVAILABLE
-
-    if not AVAILABLE:
-        return None
-    from core import _topology_kernels
-
-    return _topology_kernels
-
-
 def build_half_edges(faces: np.ndarray, n_vertices: int) -> HalfEdges:
     """Group the ``3 m`` half-edges of ``faces`` into edges (lexicographic) with twins.
 
-    One linear pass with counting sorts (numba) where available, else one stable sort;
-    both give the same arrays.
+    Part of the one linear pass of :class:`Topology` (numba) where available, else one
+    stable sort (:func:`build_half_edges_numpy`); both give the same arrays.
     """
-    kernels = _jit_kernels()
-    if kernels is None:
-        return build_half_edges_numpy(faces, n_vertices)
-    edges, edge_of, counts, twin, bad, order, starts = kernels.half_edge_pass(
-        np.ascontiguousarray(faces, dtype=np.int64), int(n_vertices)
-    )
-    return _frozen_half_edges(edges, edge_of, counts, twin, bad, order, starts)
+    return Topology(np.asarray(faces, dtype=np.int64), n_vertices).half_edges
 
 
 def _frozen_half_edges(*arrays: np.ndarray) -> HalfEdges:
@@ -139,6 +123,17 @@ def build_half_edges_numpy(faces: np.ndarray, n_vertices: int) -> HalfEdges:
     return _frozen_half_edges(edges, edge_of, edge_counts, twin, misoriented, order, edge_starts)
 
 
+_PASS_FIELDS = (
+    *HalfEdges.__dataclass_fields__,
+    "fan_order",
+    "fans",
+    "duplicates",
+    "face_faces",
+    "face_components",
+)
+"""Names of the arrays :func:`core._mesh_kernels.topology_pass` returns, in order."""
+
+
 class Topology:
     """Cached relations of a face array over ``n_vertices`` vertices.
 
@@ -152,8 +147,23 @@ class Topology:
 
     # ------------------------------------------------------------------ edges
     @cached_property
+    def _one_pass(self) -> dict[str, np.ndarray] | None:
+        """The numba topology pass (:func:`core._mesh_kernels.topology_pass`): half-edges,
+        fans, duplicates, FF and components at once, read-only; None without numba."""
+        kernels = mesh_kernels()
+        if kernels is None:
+            return None
+        arrays = kernels.topology_pass(self.faces, self.n_vertices)
+        for array in arrays:
+            array.flags.writeable = False
+        return dict(zip(_PASS_FIELDS, arrays, strict=True))
+
+    @cached_property
     def half_edges(self) -> HalfEdges:
-        return build_half_edges(self.faces, self.n_vertices)
+        one = self._one_pass
+        if one is None:
+            return build_half_edges_numpy(self.faces, self.n_vertices)
+        return HalfEdges(*(one[name] for name in HalfEdges.__dataclass_fields__))
 
     @cached_property
     def edges(self) -> np.ndarray:
@@ -183,9 +193,21 @@ class Topology:
     @cached_property
     def face_faces(self) -> np.ndarray:
         """FF relation (nF, 3): the face across edge ``(faces[f,c], faces[f,c+1])``, or -1."""
+        one = self._one_pass
+        if one is not None:
+            return one["face_faces"]
         twin = self.half_edges.twin
-        ff = np.where(twin >= 0, twin // 3, -1)
-        return ff.reshape(-1, 3)
+        ff = np.where(twin >= 0, twin // 3, -1).reshape(-1, 3)
+        ff.flags.writeable = False
+        return ff
+
+    @cached_property
+    def duplicate_faces(self) -> np.ndarray:
+        """Faces that repeat an earlier face (the same vertices in any order), ascending."""
+        one = self._one_pass
+        if one is None:
+            return duplicate_faces_numpy(self.faces)
+        return one["duplicates"]
 
     @cached_property
     def boundary_half_edges(self) -> np.ndarray:
@@ -227,16 +249,10 @@ class Topology:
     @cached_property
     def _fans(self) -> tuple[np.ndarray, np.ndarray]:
         """Corners grouped by vertex in fan order, plus how many fans each vertex has."""
-        kernels = _jit_kernels()
-        if kernels is None:
+        one = self._one_pass
+        if one is None:
             return _fans_numpy(self.faces, self.half_edges.twin, self.vertex_valence)
-        order, fans = kernels.fan_pass(
-            np.ascontiguousarray(self.faces, dtype=np.int64),
-            self.half_edges.twin,
-            self.n_vertices,
-        )
-        order.flags.writeable = False
-        return order, fans
+        return one["fan_order"], one["fans"]
 
     @cached_property
     def vertex_faces(self) -> CSR:
@@ -300,11 +316,9 @@ class Topology:
     def face_components(self) -> np.ndarray:
         """(nF,) label of the edge-connected component of each face, numbered from 0 in the
         order of each component's smallest face."""
-        kernels = _jit_kernels()
-        if kernels is not None:
-            labels = kernels.face_components(np.ascontiguousarray(self.face_faces))
-            labels.flags.writeable = False
-            return labels
+        one = self._one_pass
+        if one is not None:
+            return one["face_components"]
         ff = self.face_faces
         rows = np.repeat(np.arange(self.n_faces), 3)
         cols = ff.ravel()
@@ -314,7 +328,9 @@ class Topology:
             shape=(self.n_faces, self.n_faces),
         )
         _, labels = connected_components(graph, directed=False)
-        return labels.astype(np.int64)
+        labels = labels.astype(np.int64)
+        labels.flags.writeable = False
+        return labels
 
     @cached_property
     def n_components(self) -> int:
@@ -347,7 +363,7 @@ class Topology:
     def problems(self) -> list[Problem]:
         """Every combinatorial defect: duplicates, non-manifold edges/vertices, orientation."""
         found: list[Problem] = []
-        found += _duplicate_faces(self.faces, self.n_vertices)
+        found += _duplicate_faces(self.duplicate_faces)
         he = self.half_edges
         heavy = np.flatnonzero(he.edge_counts >= 3)
         if heavy.size:
@@ -434,12 +450,7 @@ def _cycle_root(chains, fan_next: np.ndarray) -> np.ndarray:
     return root
 
 
-def _duplicate_faces(faces: np.ndarray, n_vertices: int) -> list[Problem]:
-    kernels = _jit_kernels()
-    if kernels is None:
-        dup = duplicate_faces_numpy(faces)
-    else:
-        dup = kernels.duplicate_faces(np.ascontiguousarray(faces, dtype=np.int64), n_vertices)
+def _duplicate_faces(dup: np.ndarray) -> list[Problem]:
     if not dup.size:
         return []
     return [

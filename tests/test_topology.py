@@ -11,12 +11,13 @@ import pytest
 from core import topology as T
 from core.generators import grid, icosphere, uv_torus
 from core.io import read_polygons
+from core.jit import mesh_kernels
 
 ROOT = Path(__file__).resolve().parent.parent
 ASSETS = sorted((ROOT / "assets").glob("*.off"))
 BAD = sorted((ROOT / "tests" / "data" / "bad").glob("*.off"))
 
-KERNELS = T._jit_kernels()
+KERNELS = mesh_kernels()
 needs_jit = pytest.mark.skipif(KERNELS is None, reason="numba not installed or switched off")
 
 TETRAHEDRON = np.array([[0, 2, 1], [0, 3, 2], [0, 1, 3], [1, 2, 3]])
@@ -111,17 +112,23 @@ def test_half_edges_invariants(name):
 def test_numba_backend_equals_numpy_backend(name):
     faces, n = CASES[name]
     faces = np.ascontiguousarray(faces, dtype=np.int64)
-    fast = T.build_half_edges(faces, n)
+    topo = T.Topology(faces, n)
+    assert topo._one_pass is not None
+    fast = topo.half_edges
     slow = T.build_half_edges_numpy(faces, n)
     for field in fast.__dataclass_fields__:
         np.testing.assert_array_equal(getattr(fast, field), getattr(slow, field), err_msg=field)
     valence = np.bincount(faces.ravel(), minlength=n)
-    order, fans = KERNELS.fan_pass(faces, fast.twin, n)
-    order_np, fans_np = T._fans_numpy(faces, fast.twin, valence)
+    order, fans = topo._fans
+    order_np, fans_np = T._fans_numpy(faces, slow.twin, valence)
     np.testing.assert_array_equal(fans, fans_np)
     manifold = np.repeat(fans_np <= 1, valence)  # the order of a split vertex is unspecified
     np.testing.assert_array_equal(order[manifold], order_np[manifold])
-    np.testing.assert_array_equal(KERNELS.duplicate_faces(faces, n), T.duplicate_faces_numpy(faces))
+    np.testing.assert_array_equal(topo.duplicate_faces, T.duplicate_faces_numpy(faces))
+    twin = slow.twin
+    np.testing.assert_array_equal(
+        topo.face_faces, np.where(twin >= 0, twin // 3, -1).reshape(-1, 3)
+    )
 
 
 @needs_jit

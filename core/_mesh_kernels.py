@@ -1,4 +1,5 @@
-"""numba kernels of the one-pass topology build (:mod:`core.topology`), imported on first use.
+"""numba kernels of the one-pass relations (:mod:`core.topology`), the geometry reductions
+of :class:`core.TriMesh` and the smoothing engines' tables; imported on first use.
 
 Each kernel is a linear pass with counting sorts (bucketing by vertex) in place of the
 int64 argsorts of the numpy path, and returns exactly what that path returns, so the two
@@ -8,10 +9,14 @@ and is also the corner of face ``f`` at ``faces[f, c]`` (:mod:`core.topology`).
 
 The kernels are serial (``parallel=False``): they are memory-bound, and a serial kernel
 loads from numba's disk cache several times faster than a parallel one, which matters for
-a command that runs once.
+a command that runs once. Every array argument is passed as a read-only C-contiguous view
+(:func:`_kernel`), so each kernel has exactly one compiled signature, the one
+:func:`warm_up` puts in the disk cache at set-up.
 """
 
 from __future__ import annotations
+
+import functools
 
 import numba as _nb
 import numpy as np
@@ -19,8 +24,27 @@ import numpy as np
 _jit = _nb.njit(cache=True, boundscheck=False, nogil=True)
 
 
+def _read_only(value):
+    if not isinstance(value, np.ndarray):
+        return value
+    view = np.ascontiguousarray(value).view()
+    view.flags.writeable = False
+    return view
+
+
+def _kernel(function):
+    """Compile ``function`` and call it with read-only views of its array arguments."""
+    compiled = _jit(function)
+
+    @functools.wraps(function)
+    def call(*args):
+        return compiled(*[_read_only(a) for a in args])
+
+    return call
+
+
 @_jit
-def half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
+def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
     """Group the ``3 m`` half-edges into undirected edges (lexicographic), with twins.
 
     Returns ``edges (nE, 2)``, ``edge_of (3m,)``, ``edge_counts (nE,)``, ``twin (3m,)``,
@@ -110,7 +134,7 @@ def half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
 
 
 @_jit
-def fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
+def _fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
     """Corners grouped by vertex in fan order (convention 2), and the fans per vertex.
 
     Around vertex ``v`` the corner after corner ``c`` (face ``(v, a_l, a_{l+1})``) is the
@@ -171,7 +195,7 @@ def fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
 
 
 @_jit
-def duplicate_faces(faces, n_vertices):  # pragma: no cover - compiled
+def _duplicate_faces(faces, n_vertices):  # pragma: no cover - compiled
     """Faces that repeat an earlier face (the same three vertices in any order), ascending."""
     m = faces.shape[0]
     sorted_faces = np.empty((m, 3), dtype=np.int64)
@@ -221,7 +245,7 @@ def duplicate_faces(faces, n_vertices):  # pragma: no cover - compiled
 
 
 @_jit
-def face_components(face_faces):  # pragma: no cover - compiled
+def _face_components(face_faces):  # pragma: no cover - compiled
     """Edge-connected components of faces, numbered by their smallest face (as scipy does)."""
     m = face_faces.shape[0]
     labels = np.full(m, -1, dtype=np.int64)
@@ -247,7 +271,37 @@ def face_components(face_faces):  # pragma: no cover - compiled
     return labels
 
 
-@_jit
+@_kernel
+def topology_pass(faces, n_vertices):  # pragma: no cover - compiled
+    """Everything :class:`core.topology.Topology` derives from the faces alone, in one call:
+    the half-edge fields, the fan order and fans per vertex, the duplicate faces and the
+    face components (FF through consistently oriented interior edges)."""
+    edges, edge_of, counts, twin, bad, by_edge, edge_starts = _half_edge_pass(faces, n_vertices)
+    fan_order, fans = _fan_pass(faces, twin, n_vertices)
+    duplicates = _duplicate_faces(faces, n_vertices)
+    m = faces.shape[0]
+    face_faces = np.empty((m, 3), dtype=np.int64)
+    for h in range(3 * m):
+        t = twin[h]
+        face_faces[h // 3, h % 3] = t // 3 if t >= 0 else -1
+    labels = _face_components(face_faces)
+    return (
+        edges,
+        edge_of,
+        counts,
+        twin,
+        bad,
+        by_edge,
+        edge_starts,
+        fan_order,
+        fans,
+        duplicates,
+        face_faces,
+        labels,
+    )
+
+
+@_kernel
 def face_cross(points, faces, scale):  # pragma: no cover - compiled
     """``(p_j − p_i) × (p_k − p_i)`` of every face on ``P / scale``, and half its length."""
     m = faces.shape[0]
@@ -277,17 +331,7 @@ def face_cross(points, faces, scale):  # pragma: no cover - compiled
     return cross, area
 
 
-def warm_up() -> None:
-    """Compile (or load from the disk cache) every kernel on a tiny input."""
-    faces = np.array([[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]], dtype=np.int64)
-    he = half_edge_pass(faces, 4)
-    fan_pass(faces, he[3], 4)
-    duplicate_faces(faces, 4)
-    face_components(np.full((4, 3), -1, dtype=np.int64))
-    face_cross(np.eye(4, 3), faces, 1.0)
-
-
-@_jit
+@_kernel
 def bfs_order(indptr, indices):  # pragma: no cover - compiled
     """Breadth-first order of a graph given as CSR rows (each component from its smallest
     node): a Cuthill–McKee-like locality order in one linear pass."""
@@ -312,3 +356,117 @@ def bfs_order(indptr, indices):  # pragma: no cover - compiled
                     order[tail] = j
                     tail += 1
     return order
+
+
+@_kernel
+def rows_in_order(indptr, indices, data, order, rank):  # pragma: no cover - compiled
+    """CSR arrays of the rows ``order`` of a matrix, columns renumbered by ``rank``
+    (``rank[old] = new``), each row keeping its entries' order."""
+    n = order.shape[0]
+    new_indptr = np.empty(n + 1, dtype=np.int64)
+    new_indptr[0] = 0
+    for i in range(n):
+        r = order[i]
+        new_indptr[i + 1] = new_indptr[i] + indptr[r + 1] - indptr[r]
+    nnz = new_indptr[n]
+    new_indices = np.empty(nnz, dtype=np.int64)
+    new_data = np.empty(nnz, dtype=np.float64)
+    for i in range(n):
+        r = order[i]
+        out = new_indptr[i]
+        for e in range(indptr[r], indptr[r + 1]):
+            new_indices[out] = rank[indices[e]]
+            new_data[out] = data[e]
+            out += 1
+    return new_indptr, new_indices, new_data
+
+
+@_kernel
+def padded3(indptr, indices, data):  # pragma: no cover - compiled
+    """CSR rows with at most 3 entries as (n, 3) columns (−1 padded) and weights (0)."""
+    n = indptr.shape[0] - 1
+    columns = np.full((n, 3), -1, dtype=np.int64)
+    weights = np.zeros((n, 3), dtype=np.float64)
+    for i in range(n):
+        slot = 0
+        for e in range(indptr[i], indptr[i + 1]):
+            columns[i, slot] = indices[e]
+            weights[i, slot] = data[e]
+            slot += 1
+    return columns, weights
+
+
+@_kernel
+def vertices_by_first_face(faces, face_order, n_vertices):  # pragma: no cover - compiled
+    """Vertices ordered by the rank of their first face in ``face_order`` (ties by index),
+    then the vertices in no face by index: the dual engine's vertex order."""
+    order = np.empty(n_vertices, dtype=np.int64)
+    seen = np.zeros(n_vertices, dtype=np.bool_)
+    out = 0
+    for i in range(face_order.shape[0]):
+        f = face_order[i]
+        a = faces[f, 0]
+        b = faces[f, 1]
+        c = faces[f, 2]
+        if a > b:
+            a, b = b, a
+        if b > c:
+            b, c = c, b
+        if a > b:
+            a, b = b, a
+        for v in (a, b, c):
+            if not seen[v]:
+                seen[v] = True
+                order[out] = v
+                out += 1
+    for v in range(n_vertices):
+        if not seen[v]:
+            order[out] = v
+            out += 1
+    return order
+
+
+@_kernel
+def signed_volume6(points, faces, scale):  # pragma: no cover - compiled
+    """``Σ_f p_a · (p_b × p_c)`` on ``P / scale`` (six times the signed volume), summed
+    with Neumaier's compensation so the result does not depend on the face count."""
+    inv = 1.0 / scale
+    total = 0.0
+    compensation = 0.0
+    for f in range(faces.shape[0]):
+        a = faces[f, 0]
+        b = faces[f, 1]
+        c = faces[f, 2]
+        ax = points[a, 0] * inv
+        ay = points[a, 1] * inv
+        az = points[a, 2] * inv
+        bx = points[b, 0] * inv
+        by = points[b, 1] * inv
+        bz = points[b, 2] * inv
+        cx = points[c, 0] * inv
+        cy = points[c, 1] * inv
+        cz = points[c, 2] * inv
+        term = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx)
+        t = total + term
+        if abs(total) >= abs(term):
+            compensation += (total - t) + term
+        else:
+            compensation += (term - t) + total
+        total = t
+    return total + compensation
+
+
+def warm_up() -> None:
+    """Compile (or load from the disk cache) every kernel, with the argument types the
+    callers pass (int64 indices, float64 coordinates, Python int and float scalars)."""
+    faces = np.array([[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]], dtype=np.int64)
+    points = np.eye(4, 3)
+    topology_pass(faces, 4)
+    face_cross(points, faces, 1.0)
+    signed_volume6(points, faces, 1.0)
+    indptr = np.array([0, 1, 2], dtype=np.int64)
+    indices = np.array([1, 0], dtype=np.int64)
+    order = bfs_order(indptr, indices)
+    gathered = rows_in_order(indptr, indices, np.ones(2), order, order)
+    padded3(*gathered)
+    vertices_by_first_face(faces, np.arange(4, dtype=np.int64), 4)

@@ -1,4 +1,4 @@
-"""Dual meshes as VTK XML PolyData (``.vtp``), for ParaView: the app side of core.dual_io.
+"""Dual meshes as VTK XML PolyData (``.vtp``), for ParaView: the app side of core.io.dual.
 
 The file holds exactly what the dual view shows (:func:`app.scene.dual.dual_polydata`):
 closed dual faces as polygons, open chains as polylines, single barycenters as vertex
@@ -14,8 +14,8 @@ import pyvista as pv
 
 from app.scene.dual import dual_polydata
 from core.dual import DualMesh
-from core.dual_io import dual_from_lists, register_dual_format
 from core.errors import MeshFileError
+from core.io.dual import dual_from_lists, register_dual_format
 
 
 def _write(tmp: Path, dual: DualMesh) -> None:

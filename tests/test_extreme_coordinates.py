@@ -228,7 +228,7 @@ def test_row_norms_neither_underflow_nor_overflow():
 
 def test_a_dual_file_beyond_the_bound_is_refused_too(tmp_path, capsys):
     from app.cli import main
-    from core.dual_io import load_dual, save_dual
+    from core.io.dual import load_dual, save_dual
 
     path = tmp_path / "dual.npz"
     save_dual(path, dual_mesh(ico(1e100)))

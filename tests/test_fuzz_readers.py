@@ -5,7 +5,7 @@ tests/data/io) and freshly written ones, mutated by bit flips, truncation, inser
 overwritten garbage, deleted or duplicated chunks, numbers swapped for hostile ones (−1,
 2³²−1, 1e309, nan, …) and 32-bit integers overwritten in binary headers — plus random bytes.
 Each is read with ``core.io.read_polygons`` and ``core.io.read_mesh`` under its suffix
-(.ply .obj .stl .off .npz) and, for dual files, ``core.dual_io.load_dual`` (.npz .ply .obj).
+(.ply .obj .stl .off .npz) and, for dual files, ``core.io.dual.load_dual`` (.npz .ply .obj).
 
 A read must either raise a MeshError or return something valid (finite points, indices in
 range, a TriMesh that passes validation); it must finish within 10 s (a hang guard) and
@@ -34,9 +34,9 @@ from hypothesis import strategies as st
 
 from core import TriMesh, generators
 from core.dual import DualMesh, dual_mesh
-from core.dual_io import load_dual, save_dual
 from core.errors import MeshError, MeshFileError
 from core.io import read_mesh, read_polygons, write_mesh
+from core.io.dual import load_dual, save_dual
 
 DATA = Path(__file__).resolve().parent / "data"
 MESH_SUFFIXES = (".ply", ".obj", ".stl", ".off", ".npz")
@@ -259,7 +259,7 @@ def test_every_reader_raises_only_documented_errors_on_random_bytes(suffix, work
 
 # ------------------------------------------------------------------------ found by fuzzing
 def test_dual_ply_with_a_huge_face_count_is_refused_before_allocating(workdir):
-    """core.dual_io._read_ply handed any header to plyfile, which allocated per claimed row.
+    """core.io.dual._read_ply handed any header to plyfile, which allocated per claimed row.
 
     A binary dual PLY claiming 10⁹ faces took 116 s and 12 GB before failing; 10⁶ faces
     on a 1 KB file is enough to see the allocation here.

@@ -9,7 +9,7 @@ from typing import Any
 from app.commands.output import emit_json, warn
 from app.loading import load_mesh
 from core.dual import DualMesh, dual_mesh
-from core.dual_io import DUAL_SUFFIXES, save_dual
+from core.io.dual import DUAL_SUFFIXES, save_dual
 from core.mesh import TriMesh
 from core.table1 import CLASS_NAMES, CLASS_RANGES
 from core.theorem import theorem1_residuals

@@ -11,8 +11,8 @@ import numpy as np
 from app.commands.output import emit_json, warn
 from app.loading import ensure_vtk_formats, load_mesh
 from core.dual import dual_mesh
-from core.dual_io import DUAL_SUFFIXES, load_dual
 from core.io import check_write_format, write_mesh
+from core.io.dual import DUAL_SUFFIXES, load_dual
 from core.metrics import vertex_errors
 from core.reconstruct import METHODS, Reconstruction, reconstruct
 

@@ -9,7 +9,7 @@ pytest does not collect this file (no ``test_`` prefix); run it by hand or in a 
 
 Every input is written to a file with the suffix ``FUZZ_SUFFIX`` (.ply .obj .stl .off .npz;
 default: the first byte of the input picks one) and read by ``core.io.read_polygons``,
-``core.io.read_mesh`` and, for .npz .ply .obj, ``core.dual_io.load_dual``. A
+``core.io.read_mesh`` and, for .npz .ply .obj, ``core.io.dual.load_dual``. A
 ``core.errors.MeshError`` is the documented outcome; any other exception, a libFuzzer
 timeout (a read slower than ``-timeout``) or an out-of-memory (``-rss_limit_mb``: a header
 whose counts were allocated instead of refused) is a crash, saved by libFuzzer as
@@ -52,9 +52,9 @@ def main() -> None:
     import atheris
 
     with atheris.instrument_imports(include=["core", "plyfile", "meshio"]):
-        from core.dual_io import load_dual
         from core.errors import MeshError
         from core.io import read_mesh, read_polygons
+        from core.io.dual import load_dual
 
     fixed = os.environ.get("FUZZ_SUFFIX")
     if fixed is not None and fixed not in SUFFIXES:

@@ -1,0 +1,244 @@
+"""Dual meshes as files, so a dual can be handed on and reconstructed from alone (Sec. 3).
+
+A dual file stores B as its vertices and every dual face (the fan of one primal vertex,
+PAPER-NOTES conventions 2 and 4) as a polygon in fan order — or, for a boundary vertex,
+as an open chain. It stores no primal position. A dual cannot be told from a primal mesh
+by its shape, so readers of dual files are only used when asked (``--from-dual``).
+
+Schemas
+-------
+``.npz``
+    ``points`` (n'_V, 3) float64 = B; ``face_offsets`` (n'_F + 1,) int64 and
+    ``face_indices`` int64 (CSR, every dual face in fan order); ``face_closed`` (n'_F,)
+    bool (False for an open chain); ``face_vertex`` (n'_F,) int64 (the primal vertex of each
+    dual face); ``n_primal_vertices`` () int64; ``kind`` = ``"mesh-duality dual"``. Lossless.
+``.ply``
+    binary little-endian; ``vertex`` with float64 ``x y z``; ``face`` with the list
+    ``vertex_indices`` (1 to k entries, fan order) and the properties ``closed`` (uchar)
+    and ``primal_vertex`` (int). Lossless. Without ``closed`` (a file from another tool)
+    every face of 3+ vertices is taken as closed.
+``.obj``
+    ``v`` lines (``%.17g``), then ``f`` for closed dual faces, ``l`` for open chains of 2+
+    and ``p`` for single points (k = 1). OBJ keeps faces, lines and points apart, so the
+    primal vertex numbering is not kept (the mesh is the same up to renumbering).
+``.vtp``
+    written by the app (VTK): polys, lines and verts with cell data ``primal_vertex`` and
+    ``closed``.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from core.dual import DualMesh
+from core.errors import MeshError, MeshFileError
+from core.io.files import atomic_write
+from core.io.ply import read_ply_header
+
+DUAL_KIND = "mesh-duality dual"
+DUAL_SUFFIXES = (".npz", ".ply", ".obj", ".vtp")
+
+_extra_writers: dict[str, object] = {}
+_extra_readers: dict[str, object] = {}
+
+
+def register_dual_format(suffix: str, reader, writer) -> None:
+    """Plug in a dual format the core cannot handle itself (the app's ``.vtp``)."""
+    _extra_readers[suffix] = reader
+    _extra_writers[suffix] = writer
+
+
+def save_dual(path: str | os.PathLike[str], dual: DualMesh) -> None:
+    """Write ``dual`` atomically in the format given by the suffix (see module docstring)."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    writers = {".npz": _write_npz, ".ply": _write_ply, ".obj": _write_obj, **_extra_writers}
+    if suffix not in writers:
+        raise MeshFileError(
+            f"{path}: cannot write a dual as {suffix or 'a file without suffix'}; "
+            f"use one of {', '.join(DUAL_SUFFIXES)}"
+        )
+    try:
+        atomic_write(path, lambda tmp: writers[suffix](tmp, dual))
+    except MeshError:
+        raise
+    except OSError as exc:
+        raise MeshFileError(f"{path}: cannot write: {exc.strerror or exc}") from None
+
+
+def load_dual(path: str | os.PathLike[str]) -> DualMesh:
+    """Read a dual file written by :func:`save_dual` (or a compatible polygon file)."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    readers = {".npz": _read_npz, ".ply": _read_ply, ".obj": _read_obj, **_extra_readers}
+    if suffix not in readers:
+        raise MeshFileError(
+            f"{path}: cannot read a dual from {suffix or 'a file without suffix'}; "
+            f"use one of {', '.join(DUAL_SUFFIXES)}"
+        )
+    if not path.is_file():
+        raise MeshFileError(f"{path}: no such file")
+    if path.stat().st_size == 0:
+        raise MeshFileError(f"{path}: the file is empty")
+    try:
+        return readers[suffix](path)
+    except MeshError as exc:
+        if str(exc).startswith(str(path)):
+            raise
+        raise type(exc)(f"{path}: {exc}") from None
+    except Exception as exc:  # plyfile, zipfile, numpy: any failure is a file error
+        raise MeshFileError(f"{path}: not a readable dual file ({exc})") from None
+
+
+def dual_from_lists(
+    points: np.ndarray,
+    faces: list[np.ndarray],
+    closed: np.ndarray,
+    labels: np.ndarray | None = None,
+    n_primal_vertices: int | None = None,
+) -> DualMesh:
+    """Assemble a DualMesh from a list of dual faces (fan order) and their closed flags."""
+    sizes = np.array([len(f) for f in faces], dtype=np.int64)
+    offsets = np.zeros(sizes.shape[0] + 1, dtype=np.int64)
+    np.cumsum(sizes, out=offsets[1:])
+    indices = np.concatenate(faces).astype(np.int64) if faces else np.zeros(0, np.int64)
+    labels = np.arange(sizes.shape[0]) if labels is None else np.asarray(labels, np.int64)
+    n_primal = int(labels.max(initial=-1) + 1) if n_primal_vertices is None else n_primal_vertices
+    return DualMesh(
+        barycenters=np.asarray(points, dtype=np.float64),
+        face_offsets=offsets,
+        face_indices=indices,
+        face_closed=np.asarray(closed, dtype=bool),
+        dual_face_vertex=labels,
+        n_primal_vertices=n_primal,
+    )
+
+
+# ------------------------------------------------------------------------------ npz
+def _write_npz(tmp: Path, dual: DualMesh) -> None:
+    with open(tmp, "wb") as fh:
+        np.savez(
+            fh,
+            points=dual.barycenters,
+            face_offsets=dual.face_offsets,
+            face_indices=dual.face_indices,
+            face_closed=dual.face_closed,
+            face_vertex=dual.dual_face_vertex,
+            n_primal_vertices=np.int64(dual.n_primal_vertices),
+            kind=np.array(DUAL_KIND),
+        )
+
+
+def _read_npz(path: Path) -> DualMesh:
+    with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as data:
+        missing = {"points", "face_offsets", "face_indices"} - set(data.files)
+        if missing:
+            raise MeshFileError(f"{path}: not a dual file (missing {', '.join(sorted(missing))})")
+        offsets = np.asarray(data["face_offsets"], dtype=np.int64)
+        n = offsets.shape[0] - 1
+        if n < 0 or offsets[0] != 0 or np.any(np.diff(offsets) < 1):
+            raise MeshFileError(f"{path}: face_offsets must start at 0 and increase")
+        closed = np.asarray(data["face_closed"], bool) if "face_closed" in data else None
+        labels = np.asarray(data["face_vertex"], np.int64) if "face_vertex" in data else None
+        n_primal = int(data["n_primal_vertices"]) if "n_primal_vertices" in data else None
+        points = np.asarray(data["points"], dtype=np.float64)
+        indices = np.asarray(data["face_indices"], dtype=np.int64)
+    if indices.shape[0] != offsets[-1]:
+        raise MeshFileError(
+            f"{path}: face_indices has {indices.shape[0]} entries, expected {offsets[-1]}"
+        )
+    if closed is None:
+        closed = np.diff(offsets) >= 3
+    if labels is None:
+        labels = np.arange(n, dtype=np.int64)
+    return DualMesh(
+        barycenters=points,
+        face_offsets=offsets,
+        face_indices=indices,
+        face_closed=closed,
+        dual_face_vertex=labels,
+        n_primal_vertices=int(labels.max(initial=-1) + 1) if n_primal is None else n_primal,
+    )
+
+
+# ------------------------------------------------------------------------------ ply
+def _write_ply(tmp: Path, dual: DualMesh) -> None:
+    from plyfile import PlyData, PlyElement
+
+    b = dual.barycenters
+    vertex = np.empty(b.shape[0], dtype=[("x", "<f8"), ("y", "<f8"), ("z", "<f8")])
+    vertex["x"], vertex["y"], vertex["z"] = b[:, 0], b[:, 1], b[:, 2]
+    faces = np.split(dual.face_indices.astype(np.int32), dual.face_offsets[1:-1])
+    face = np.empty(
+        len(faces), dtype=[("vertex_indices", object), ("closed", "u1"), ("primal_vertex", "<i4")]
+    )
+    face["vertex_indices"] = faces
+    face["closed"] = dual.face_closed
+    face["primal_vertex"] = dual.dual_face_vertex
+    PlyData(
+        [PlyElement.describe(vertex, "vertex"), PlyElement.describe(face, "face")],
+        text=False,
+        byte_order="<",
+        comments=[DUAL_KIND],
+    ).write(str(tmp))
+
+
+def _read_ply(path: Path) -> DualMesh:
+    from plyfile import PlyData
+
+    read_ply_header(path, path.stat().st_size)  # refuse impossible counts before allocating
+    data = PlyData.read(str(path))
+    vertex = data["vertex"].data
+    points = np.stack([vertex["x"], vertex["y"], vertex["z"]], axis=1).astype(np.float64)
+    face = data["face"].data
+    names = face.dtype.names
+    key = "vertex_indices" if "vertex_indices" in names else "vertex_index"
+    faces = [np.asarray(f, dtype=np.int64) for f in face[key]]
+    closed = (
+        face["closed"].astype(bool) if "closed" in names else np.array([len(f) >= 3 for f in faces])
+    )
+    labels = face["primal_vertex"].astype(np.int64) if "primal_vertex" in names else None
+    return dual_from_lists(points, faces, closed, labels)
+
+
+# ------------------------------------------------------------------------------ obj
+def _write_obj(tmp: Path, dual: DualMesh) -> None:
+    with open(tmp, "w", encoding="ascii") as fh:
+        fh.write(f"# {DUAL_KIND}: v = barycenters B, f = closed dual faces, l/p = open chains\n")
+        np.savetxt(fh, dual.barycenters, fmt="v %.17g %.17g %.17g")
+        for i, closed in enumerate(dual.face_closed):
+            f = dual.dual_face(i) + 1
+            tag = "f" if closed else ("l" if f.size >= 2 else "p")
+            fh.write(tag + " " + " ".join(map(str, f.tolist())) + "\n")
+
+
+def _read_obj(path: Path) -> DualMesh:
+    import tinyobjloader
+
+    reader = tinyobjloader.ObjReader()
+    config = tinyobjloader.ObjReaderConfig()
+    config.triangulate = False
+    if not reader.ParseFromFile(str(path), config):
+        raise MeshFileError(f"{path}: {reader.Error().strip() or 'not a readable OBJ file'}")
+    # tinyobjloader's numpy_* accessors return garbage with NumPy 2: use the lists
+    points = np.array(reader.GetAttrib().vertices, dtype=np.float64).reshape(-1, 3)
+    faces: list[np.ndarray] = []
+    closed: list[bool] = []
+    for shape in reader.GetShapes():
+        for kind, sizes, idx in (
+            (True, shape.mesh.num_face_vertices, shape.mesh.vertex_indices()),
+            (False, shape.lines.num_line_vertices, [i.vertex_index for i in shape.lines.indices]),
+            (
+                False,
+                [1] * len(shape.points.indices),
+                [i.vertex_index for i in shape.points.indices],
+            ),
+        ):
+            sizes = np.asarray(sizes, dtype=np.int64)
+            if sizes.size:
+                faces += np.split(np.asarray(idx, dtype=np.int64), np.cumsum(sizes)[:-1])
+                closed += [kind] * sizes.size
+    return dual_from_lists(points, faces, np.array(closed, dtype=bool))

@@ -1,0 +1,147 @@
+"""What every format of :mod:`core.io` shares: atomic writes, header-size guards, error text.
+
+* :func:`atomic_write` writes to a temporary file in the target's directory, fsyncs it and
+  renames it over the target with :func:`os.replace` (the old file survives any failure).
+* :func:`check_claims` refuses a header whose element counts need more bytes than the file
+  has, before a reader allocates for them (a corrupt header claiming 10⁹ faces).
+* :func:`write_error` is the one message for an OSError met while writing.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import errno
+import itertools
+import os
+import stat
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from core.errors import MeshFileError
+
+__all__ = ["atomic_write", "check_claims", "require", "write_error", "write_index_rows"]
+
+PathLike = str | os.PathLike[str]
+
+
+def write_error(path: PathLike, exc: OSError) -> MeshFileError:
+    """``"<path>: cannot write: <reason>"`` for an OSError met while writing ``path``.
+
+    The message names the target as given, never the temporary file next to it, and only
+    the reason (``exc.strerror``), e.g. ``out/x.ply: cannot write: Permission denied``."""
+    reason = exc.strerror or str(exc).strip() or type(exc).__name__
+    error = MeshFileError(f"{path}: cannot write: {reason}")
+    error.path = str(path)  # type: ignore[attr-defined]
+    return error
+
+
+def require(module: str, fmt: str) -> Any:
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise MeshFileError(f"{fmt} files need the Python package {module!r}") from None
+
+
+def check_claims(size: int, claims: list[tuple[str, int, int]], start: int) -> None:
+    """Refuse a header whose counts need more bytes than the file has (before allocating)."""
+    needed = start + sum(count * min_bytes for _, count, min_bytes in claims)
+    if needed > size:
+        listed = " and ".join(label for label, _, _ in claims)
+        raise MeshFileError(
+            f"the header claims {listed}, which need at least {needed} bytes, but the file "
+            f"has only {size} bytes (truncated or corrupt)"
+        )
+
+
+_UMASK: list[int] = []
+
+
+def _new_file_mode(path: Path) -> int:
+    try:
+        return stat.S_IMODE(os.stat(path).st_mode)
+    except OSError:
+        pass
+    if not _UMASK:  # the umask can only be read by setting it; done once
+        mask = os.umask(0o022)
+        os.umask(mask)
+        _UMASK.append(mask)
+    return 0o666 & ~_UMASK[0]
+
+
+def atomic_write(path: PathLike, write: Callable[[Path], None]) -> None:
+    """Call ``write(tmp)`` on a temporary file next to ``path``, fsync it, rename it over.
+
+    On any error (or interrupt) the temporary file is removed and ``path`` is untouched; the
+    exception propagates, except that an :class:`OSError` with an ``errno`` is raised again
+    as the same OSError subclass naming ``path`` (as given), not the temporary file, so
+    ``f"{exc.filename}: {exc.strerror}"`` describes the failure. A ``path`` that is a
+    directory raises :class:`IsADirectoryError` before anything is created. A replaced
+    file keeps its permission bits.
+    """
+    given = path
+    path = Path(path)
+    try:
+        if path.is_dir():
+            raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), str(path))
+        if path.is_symlink():
+            path = path.resolve()
+        directory = path.parent
+        fd, tmp_name = tempfile.mkstemp(
+            prefix=f".{path.name}.", suffix=f".tmp{path.suffix}", dir=directory
+        )
+        os.close(fd)
+    except OSError as exc:
+        raise _naming(exc, given) from exc
+    tmp = Path(tmp_name)
+    try:
+        write(tmp)
+        with open(tmp, "rb+") as fh:
+            os.fsync(fh.fileno())
+        os.chmod(tmp, _new_file_mode(path))
+        os.replace(tmp, path)
+    except BaseException as exc:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        if isinstance(exc, OSError):
+            raise _naming(exc, given) from exc
+        raise
+    if hasattr(os, "O_DIRECTORY"):
+        with contextlib.suppress(OSError):
+            dir_fd = os.open(directory, os.O_RDONLY | os.O_DIRECTORY)
+            try:
+                os.fsync(dir_fd)
+            finally:
+                os.close(dir_fd)
+
+
+def _naming(exc: OSError, path: PathLike) -> OSError:
+    """``exc`` as the same OSError subclass naming ``path`` (unchanged without an errno)."""
+    if exc.errno is None:
+        return exc
+    try:
+        return type(exc)(exc.errno, exc.strerror or os.strerror(exc.errno), os.fspath(path))
+    except TypeError:  # an OSError subclass with another signature: keep it as it is
+        return exc
+
+
+def write_index_rows(fh: Any, prefix: str, offsets: np.ndarray, indices: np.ndarray) -> None:
+    m = offsets.shape[0] - 1
+    if m == 0:
+        return
+    sizes = np.diff(offsets)
+    lead = prefix + " " if prefix else ""
+    if np.all(sizes == sizes[0]):
+        k = int(sizes[0])
+        np.savetxt(fh, indices.reshape(m, k), fmt=lead + " ".join(["%d"] * k))
+        return
+    flat = indices.tolist()
+    bounds = offsets.tolist()
+    fh.writelines(
+        lead + " ".join(map(str, flat[a:b])) + "\n" for a, b in itertools.pairwise(bounds)
+    )

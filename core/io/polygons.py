@@ -1,0 +1,212 @@
+"""Polygon meshes as files hold them: :class:`PolygonMesh` (CSR faces and polylines).
+
+Every reader of :mod:`core.io` returns one (with the fields it found, as :class:`Loaded`);
+:meth:`PolygonMesh.to_trimesh` is the step to a validated triangle mesh.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+
+from core.errors import (
+    IndexOutOfRangeError,
+    NonFiniteError,
+    NonTriangleFaceError,
+    ShapeError,
+    describe,
+    first_indices,
+)
+from core.mesh import TriMesh
+from core.topology import CSR
+
+__all__ = ["Loaded", "PolygonMesh", "empty_csr", "to_csr"]
+
+
+def empty_csr() -> CSR:
+    return CSR(np.zeros(1, dtype=np.int64), np.zeros(0, dtype=np.int64))
+
+
+def _readonly(array: np.ndarray) -> np.ndarray:
+    array.flags.writeable = False
+    return array
+
+
+def _check_csr(offsets: object, indices: object, n_points: int, what: str, min_size: int) -> CSR:
+    off = np.array(offsets, copy=True)
+    idx = np.array(indices, copy=True)
+    for name, arr in (("offsets", off), ("indices", idx)):
+        if arr.ndim != 1:
+            raise ShapeError(f"{what} {name} must be one-dimensional, got shape {arr.shape}")
+        if arr.size and not np.issubdtype(arr.dtype, np.integer):
+            raise ShapeError(f"{what} {name} must be integers, got dtype {arr.dtype}")
+    off = off.astype(np.int64)
+    idx = idx.astype(np.int64)
+    if off.size == 0 or off[0] != 0 or off[-1] != idx.size:
+        raise ShapeError(
+            f"{what} offsets must start at 0 and end at the number of indices ({idx.size})"
+        )
+    sizes = np.diff(off)
+    bad = np.flatnonzero(sizes < min_size)
+    if bad.size:
+        raise ShapeError(
+            describe(
+                what, int(bad.size), first_indices(bad), f"have fewer than {min_size} vertices"
+            )
+        )
+    outside = np.flatnonzero((idx < 0) | (idx >= n_points))
+    if outside.size:
+        rows = np.unique(np.searchsorted(off, outside, side="right") - 1)
+        raise IndexOutOfRangeError(
+            describe(
+                what,
+                int(rows.size),
+                first_indices(rows),
+                f"use a vertex index outside 0..{n_points - 1} (negative or too large)",
+            )
+        )
+    return CSR(_readonly(off), _readonly(idx))
+
+
+@dataclass(frozen=True, eq=False)
+class PolygonMesh:
+    """Points with faces of any size (and optional polylines), as read from polygon files.
+
+    Faces are stored CSR-style: face ``f`` is ``face_indices[face_offsets[f]:face_offsets[f+1]]``
+    (at least three vertices each, 0-based). ``lines`` holds polylines (OBJ ``l``) the same way.
+    All arrays are read-only; points must be finite and indices lie in ``0..n_points-1``.
+    Faces are not checked further (repeated indices, orientation, manifoldness): that is
+    :class:`core.TriMesh`'s job, see :meth:`to_trimesh`.
+    """
+
+    points: np.ndarray
+    face_offsets: np.ndarray
+    face_indices: np.ndarray
+    lines: CSR = field(default_factory=empty_csr)
+
+    def __post_init__(self) -> None:
+        try:
+            pts = np.array(self.points, dtype=np.float64, copy=True)
+        except (TypeError, ValueError) as exc:
+            raise ShapeError(f"points cannot be read as numbers: {exc}") from None
+        if pts.ndim != 2 or pts.shape[1] != 3:
+            raise ShapeError(f"points must have shape (n, 3), got {pts.shape}")
+        bad = np.flatnonzero(~np.all(np.isfinite(pts), axis=1))
+        if bad.size:
+            raise NonFiniteError(
+                describe("vertices", int(bad.size), first_indices(bad), "have NaN or inf")
+            )
+        faces = _check_csr(self.face_offsets, self.face_indices, pts.shape[0], "faces", 3)
+        lines = self.lines if self.lines is not None else empty_csr()
+        if not isinstance(lines, CSR):
+            lines = CSR(*lines)
+        lines = _check_csr(lines.offsets, lines.indices, pts.shape[0], "lines", 2)
+        object.__setattr__(self, "points", _readonly(pts))
+        object.__setattr__(self, "face_offsets", faces.offsets)
+        object.__setattr__(self, "face_indices", faces.indices)
+        object.__setattr__(self, "lines", lines)
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_faces(
+        cls,
+        points: object,
+        faces: object,
+        lines: object | None = None,
+    ) -> PolygonMesh:
+        """From an ``(m, k)`` index array or a sequence of index sequences (any sizes)."""
+        offsets, indices = to_csr(faces)
+        line_csr = empty_csr() if lines is None else CSR(*to_csr(lines))
+        return cls(points, offsets, indices, line_csr)
+
+    @classmethod
+    def from_trimesh(cls, mesh: TriMesh) -> PolygonMesh:
+        m = mesh.n_faces
+        return cls(mesh.points, np.arange(0, 3 * m + 1, 3), mesh.faces.ravel())
+
+    # ------------------------------------------------------------------ queries
+    @property
+    def n_points(self) -> int:
+        return int(self.points.shape[0])
+
+    @property
+    def n_vertices(self) -> int:
+        return self.n_points
+
+    @property
+    def n_faces(self) -> int:
+        return int(self.face_offsets.shape[0] - 1)
+
+    @property
+    def n_lines(self) -> int:
+        return len(self.lines)
+
+    @property
+    def face_sizes(self) -> np.ndarray:
+        """(m,) number of vertices of each face."""
+        return np.diff(self.face_offsets)
+
+    @property
+    def faces(self) -> CSR:
+        return CSR(self.face_offsets, self.face_indices)
+
+    def face(self, f: int) -> np.ndarray:
+        return self.face_indices[self.face_offsets[f] : self.face_offsets[f + 1]]
+
+    @property
+    def is_triangle_mesh(self) -> bool:
+        """True when there is at least one face and every face is a triangle."""
+        return self.n_faces > 0 and bool(np.all(self.face_sizes == 3))
+
+    def to_trimesh(self) -> TriMesh:
+        """The validated :class:`core.TriMesh`; raises NonTriangleFaceError for polygons."""
+        sizes = self.face_sizes
+        bad = np.flatnonzero(sizes != 3)
+        if bad.size:
+            found = ", ".join(str(int(s)) for s in np.unique(sizes[bad])[:6])
+            raise NonTriangleFaceError(
+                describe(
+                    "faces",
+                    int(bad.size),
+                    first_indices(bad),
+                    f"of {self.n_faces} are not triangles (sizes {found})",
+                )
+                + "; a triangle mesh is required (read polygon meshes with core.io.read_polygons)"
+            )
+        return TriMesh(self.points, self.face_indices.reshape(-1, 3))
+
+    def __repr__(self) -> str:
+        sizes = np.unique(self.face_sizes).tolist() if self.n_faces else []
+        return (
+            f"PolygonMesh(n_points={self.n_points}, n_faces={self.n_faces}, "
+            f"face_sizes={sizes}, n_lines={self.n_lines})"
+        )
+
+
+def to_csr(rows: object) -> tuple[np.ndarray, np.ndarray]:
+    if isinstance(rows, CSR):
+        return rows.offsets, rows.indices
+    if isinstance(rows, np.ndarray) and rows.dtype != object:
+        if rows.ndim != 2:
+            raise ShapeError(f"index array must have shape (m, k), got {rows.shape}")
+        m, k = rows.shape
+        offsets = np.arange(0, m * k + 1, k, dtype=np.int64) if k else np.zeros(m + 1, np.int64)
+        return offsets, rows.ravel()
+    try:
+        seqs = [np.asarray(r).ravel() for r in rows]  # type: ignore[union-attr]
+    except TypeError:
+        raise ShapeError("faces must be an (m, k) array or a sequence of index sequences") from None
+    sizes = np.array([s.size for s in seqs], dtype=np.int64)
+    offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+    indices = np.concatenate(seqs) if seqs else np.zeros(0, dtype=np.int64)
+    return offsets, indices
+
+
+class Loaded(NamedTuple):
+    """What a reader found: the polygons and the per-point and per-face fields."""
+
+    polygons: PolygonMesh
+    point_data: dict[str, np.ndarray]
+    face_data: dict[str, np.ndarray]

@@ -33,7 +33,16 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from core.errors import MeshError, MeshFileError, NonTriangleFaceError, ParameterError
+from core.errors import (
+    DegenerateFaceError,
+    DuplicateFaceError,
+    MeshError,
+    MeshFileError,
+    NonManifoldEdgeError,
+    NonManifoldVertexError,
+    NonTriangleFaceError,
+    ParameterError,
+)
 from core.io import npz as _npz
 from core.io import obj as _obj
 from core.io import off as _off
@@ -89,6 +98,8 @@ class _Format:
     lines: bool = True
     triangles_only: bool = False
     builtin: bool = True
+    merge_note: str = ""
+    """Appended to a topology error of a file read in this format (STL merges corners)."""
 
 
 _FORMATS: dict[str, _Format] = {}
@@ -225,6 +236,15 @@ def read_polygons(path: PathLike) -> PolygonMesh:
     return _load(Path(path))[1].polygons
 
 
+_MERGE_SENSITIVE = (
+    DegenerateFaceError,
+    DuplicateFaceError,
+    NonManifoldEdgeError,
+    NonManifoldVertexError,
+)
+"""Errors a reader that merges corners by position can cause on a valid mesh."""
+
+
 def read_mesh(path: PathLike) -> TriMesh:
     """Read and validate a triangle mesh.
 
@@ -234,9 +254,14 @@ def read_mesh(path: PathLike) -> TriMesh:
     starts with the file name. Polylines and extra fields are ignored.
     """
     path = Path(path)
-    _, loaded = _load(path)
+    fmt, loaded = _load(path)
     with _file_errors(path, "read"):
-        return loaded.polygons.to_trimesh()
+        try:
+            return loaded.polygons.to_trimesh()
+        except _MERGE_SENSITIVE as exc:
+            if not fmt.merge_note:
+                raise
+            raise type(exc)(f"{exc}; {fmt.merge_note}", exc.problems) from None
 
 
 def read_fields(path: PathLike) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
@@ -379,7 +404,14 @@ for _fmt in (
     _Format(".ply", "PLY", _ply.read_ply, _ply.write_ply, lines=False),
     _Format(".obj", "OBJ", _obj.read_obj, _obj.write_obj, fields=False),
     _Format(
-        ".stl", "STL", _stl.read_stl, _stl.write_stl, fields=False, lines=False, triangles_only=True
+        ".stl",
+        "STL",
+        _stl.read_stl,
+        _stl.write_stl,
+        fields=False,
+        lines=False,
+        triangles_only=True,
+        merge_note=_stl.MERGE_NOTE,
     ),
     _Format(".off", "OFF", _off.read_off, _off.write_off, fields=False, lines=False),
     _Format(".npz", "NPZ", _npz.read_npz, _npz.write_npz),

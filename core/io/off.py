@@ -1,29 +1,44 @@
-"""OFF with numpy (one face size) or plyfile's strict ASCII list reader (mixed sizes).
+"""OFF and its variants COFF, NOFF, CNOFF, STOFF, read with numpy.
 
 numpy.loadtxt (its C reader checks every line's number of columns) reads the vertices and
-faces of one size; faces of mixed sizes go to plyfile's strict ASCII list reader under a PLY
-header made from the OFF counts (an OFF face line is a PLY face line). meshio's OFF reader
-rejects quads; trimesh triangulates them and accepted a file with fewer faces than declared.
+faces of one size; faces of mixed sizes or with per-face colours are split into numbers
+once and checked line by line with array operations (count, indices, colour). meshio's OFF
+reader rejects quads; trimesh triangulates them and accepted a file with fewer faces than
+declared. Per-vertex normals, colours and texture coordinates and per-face colours are
+returned as fields (``nx ny nz``, ``red green blue [alpha]``, ``s t``), as PLY names them.
 
 Writing: ``%.17g`` text.
 """
 
 from __future__ import annotations
 
-import io
+import itertools
+import re
 from pathlib import Path
 
 import numpy as np
 
 from core.errors import MeshFileError, describe, first_indices
-from core.io.files import check_claims, require, write_index_rows
+from core.io.files import check_claims, write_index_rows
 from core.io.polygons import Loaded, PolygonMesh
 
 __all__ = ["read_off", "write_off"]
 
 
+_VARIANT = re.compile(r"(ST)?(C)?(N)?(4)?(n)?OFF")
+_COLOUR_NAMES = ("red", "green", "blue", "alpha")
+
+
 def read_off(path: Path) -> Loaded:
-    plyfile = require("plyfile", "OFF")
+    """Read OFF and its variants ``[ST][C][N]OFF`` (texture, colour, normal per vertex).
+
+    A vertex line is ``x y z [nx ny nz] [colour] [s t]`` (Geomview's order), the colour 3 or
+    4 numbers; a face line is ``k i_0 … i_{k-1} [colour]``, the colour 0, 3 or 4 numbers (a
+    single colour-map index is refused: ``3 0 1 2 3`` may as well be a miscounted quad).
+    Normals (``nx ny nz``), colours (``red green blue [alpha]``) and texture coordinates
+    (``s t``) are returned as point or face fields. ``4OFF``, ``nOFF`` and binary OFF are
+    refused. Faces are counted from 0 in every message.
+    """
     try:
         text = path.read_bytes().decode("utf-8")
     except UnicodeDecodeError:
@@ -33,13 +48,20 @@ def read_off(path: Path) -> Loaded:
         line = raw.split("#", 1)[0].strip()
         if line:
             lines.append(line)
-    if not lines or lines[0].split()[0] != "OFF":
-        first = lines[0].split()[0][:20] if lines else ""
-        if first.endswith("OFF"):
-            raise MeshFileError(f"the OFF variant {first!r} is not supported, only plain OFF")
+    keyword = lines[0].split()[0] if lines else ""
+    variant = _VARIANT.fullmatch(keyword)
+    if variant is None:
         raise MeshFileError("not an OFF file (it does not start with 'OFF')")
+    texture, colour, normal, four, n_dim = (bool(g) for g in variant.groups())
+    if four or n_dim:
+        raise MeshFileError(
+            f"the OFF variant {keyword!r} (vertices of 4 or n dimensions) is not supported; "
+            "OFF, COFF, NOFF, CNOFF and STOFF are"
+        )
     head = lines[0].split()[1:]
     body_start = 1
+    if head[:1] == ["BINARY"]:
+        raise MeshFileError(f"binary {keyword} is not supported, only text (ASCII) OFF")
     if not head:
         if len(lines) < 2:
             raise MeshFileError("the OFF file has no vertex/face count line")
@@ -73,53 +95,129 @@ def read_off(path: Path) -> Loaded:
         raise MeshFileError(
             f"{len(body) - expected} unexpected lines after the {n_faces} declared faces"
         )
+    points, point_data = _vertices(body[:n_vertices], keyword, texture, colour, normal)
+    if not n_faces:
+        empty = PolygonMesh(points, np.zeros(1, np.int64), np.zeros(0, np.int64))
+        return Loaded(empty, point_data, {})
+    offsets, indices, face_data = _faces(body[n_vertices:])
+    return Loaded(PolygonMesh(points, offsets, indices), point_data, face_data)
+
+
+def _vertices(
+    rows: list[str], keyword: str, texture: bool, colour: bool, normal: bool
+) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    if not rows:
+        return np.zeros((0, 3)), {}
     try:
-        points = (
-            np.loadtxt(body[:n_vertices], dtype=np.float64, comments=None, ndmin=2)
-            if n_vertices
-            else np.zeros((0, 3))
-        )
+        table = np.loadtxt(rows, dtype=np.float64, comments=None, ndmin=2)
     except ValueError as exc:
         raise MeshFileError(f"malformed OFF vertex line: {exc}") from None
-    if points.shape[1] != 3:
-        raise MeshFileError(f"OFF vertex lines have {points.shape[1]} numbers, expected x y z")
-    face_lines = body[n_vertices:]
-    if not n_faces:
-        return Loaded(PolygonMesh(points, np.zeros(1, np.int64), np.zeros(0, np.int64)), {}, {})
+    fixed = 3 + 3 * normal + 2 * texture
+    allowed = [fixed + c for c in ((3, 4) if colour else (0,))]
+    if table.shape[1] not in allowed:
+        parts = ["x y z"] + ["nx ny nz"] * normal + ["r g b [a]"] * colour + ["s t"] * texture
+        raise MeshFileError(
+            f"{keyword} vertex lines have {table.shape[1]} numbers, expected "
+            f"{' or '.join(map(str, allowed))} ({' '.join(parts)})"
+        )
+    fields: dict[str, np.ndarray] = {}
+    column = 3
+    if normal:
+        fields.update(zip(("nx", "ny", "nz"), table[:, 3:6].T.copy(), strict=True))
+        column = 6
+    if colour:
+        n_colour = table.shape[1] - fixed
+        names = _COLOUR_NAMES[:n_colour]
+        fields.update(zip(names, table[:, column : column + n_colour].T.copy(), strict=True))
+        column += n_colour
+    if texture:
+        fields.update(zip(("s", "t"), table[:, column : column + 2].T.copy(), strict=True))
+    return np.ascontiguousarray(table[:, :3]), fields
+
+
+def _faces(rows: list[str]) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    """CSR faces (and per-face colours) from the face lines, vectorised over all lines."""
+    n_faces = len(rows)
     try:
-        # faces of one size k: k + 1 integer columns, every line checked by numpy
-        rows = np.loadtxt(face_lines, dtype=np.int64, comments=None, ndmin=2)
+        # the common case, faces of one size k without colours: numpy checks every line
+        table = np.loadtxt(rows, dtype=np.int64, comments=None, ndmin=2)
     except ValueError:
-        rows = None
-    if rows is not None:
-        bad = np.flatnonzero(rows[:, 0] != rows.shape[1] - 1)
-        if bad.size:
-            raise MeshFileError(
-                describe(
-                    "OFF face lines",
-                    int(bad.size),
-                    first_indices(bad),
-                    "declare a vertex count different from the indices they list",
-                )
-            )
-        k = rows.shape[1] - 1
-        offsets = np.arange(0, n_faces * k + 1, k, dtype=np.int64)
-        return Loaded(PolygonMesh(points, offsets, rows[:, 1:].ravel()), {}, {})
-    # mixed face sizes: plyfile's ASCII list reader (an OFF face line is a PLY face line)
-    header = (
-        f"ply\nformat ascii 1.0\nelement face {n_faces}\n"
-        "property list int int vertex_indices\nend_header\n"
-    )
+        table = None
+    if table is not None and np.all(table[:, 0] == table.shape[1] - 1):
+        k = table.shape[1] - 1
+        return np.arange(0, n_faces * k + 1, k, dtype=np.int64), table[:, 1:].ravel(), {}
+    tokens = [row.split() for row in rows]
+    counts = np.fromiter(map(len, tokens), dtype=np.int64, count=n_faces)
+    flat = np.array(list(itertools.chain.from_iterable(tokens)))
     try:
-        data = plyfile.PlyData.read(io.StringIO(header + "\n".join(face_lines) + "\n"))
-    except plyfile.PlyElementParseError as exc:
-        row = exc.row + 1 if exc.row is not None else "?"
-        raise MeshFileError(f"malformed OFF face line (face {row}): {exc.message}") from None
-    lists = data["face"].data["vertex_indices"]
-    sizes = np.fromiter((len(r) for r in lists), dtype=np.int64, count=len(lists))
-    offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
-    indices = np.concatenate(list(lists)).astype(np.int64) if len(lists) else np.zeros(0, int)
-    return Loaded(PolygonMesh(points, offsets, indices), {}, {})
+        values = flat.astype(np.float64)
+    except ValueError:
+        face, word = next(
+            (f, w) for f, words in enumerate(tokens) for w in words if not _is_number(w)
+        )
+        raise MeshFileError(
+            f"malformed OFF face line (face {face}): {word[:20]!r} is not a number"
+        ) from None
+    starts = np.zeros(n_faces, dtype=np.int64)
+    np.cumsum(counts[:-1], out=starts[1:])
+    sizes_float = values[starts]
+    if not np.all(sizes_float == np.floor(sizes_float)) or np.any(sizes_float < 0):
+        bad = np.flatnonzero((sizes_float != np.floor(sizes_float)) | (sizes_float < 0))
+        raise MeshFileError(
+            describe("OFF face lines", int(bad.size), first_indices(bad), "start with no count")
+        )
+    sizes = sizes_float.astype(np.int64)
+    extra = counts - 1 - sizes
+    short = np.flatnonzero(extra < 0)
+    if short.size:
+        raise MeshFileError(
+            describe(
+                "OFF face lines",
+                int(short.size),
+                first_indices(short),
+                "declare a vertex count different from the indices they list (more)",
+            )
+        )
+    odd = np.flatnonzero(~np.isin(extra, (0, 3, 4)))
+    if odd.size:
+        raise MeshFileError(
+            describe(
+                "OFF face lines",
+                int(odd.size),
+                first_indices(odd),
+                "declare a vertex count different from the indices they list "
+                "(the numbers after the indices are no colour of 3 or 4 values)",
+            )
+        )
+    offsets = np.zeros(n_faces + 1, dtype=np.int64)
+    np.cumsum(sizes, out=offsets[1:])
+    within = np.arange(offsets[-1], dtype=np.int64) - np.repeat(offsets[:-1], sizes)
+    index_values = values[np.repeat(starts + 1, sizes) + within]
+    fractional = np.flatnonzero(index_values != np.floor(index_values))
+    if fractional.size:
+        rows_bad = np.unique(np.searchsorted(offsets, fractional, side="right") - 1)
+        raise MeshFileError(
+            describe(
+                "OFF face lines",
+                int(rows_bad.size),
+                first_indices(rows_bad),
+                "have a vertex index that is not an integer",
+            )
+        )
+    face_data: dict[str, np.ndarray] = {}
+    if extra[0] in (3, 4) and np.all(extra == extra[0]):
+        colour_start = starts + 1 + sizes
+        for j, name in enumerate(_COLOUR_NAMES[: int(extra[0])]):
+            face_data[name] = values[colour_start + j]
+    return offsets, index_values.astype(np.int64), face_data
+
+
+def _is_number(word: str) -> bool:
+    try:
+        float(word)
+    except ValueError:
+        return False
+    return True
 
 
 def write_off(

@@ -11,6 +11,7 @@ below 1.2e-38, are refused rather than written as inf or 0.
 from __future__ import annotations
 
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +21,13 @@ from core.io.files import require
 from core.io.polygons import Loaded, PolygonMesh
 from core.numeric import power_of_two_scale
 
-__all__ = ["read_stl", "write_stl"]
+__all__ = [
+    "MERGE_NOTE",
+    "CoincidentVerticesWarning",
+    "coincident_vertices",
+    "read_stl",
+    "write_stl",
+]
 
 
 def read_stl(path: Path) -> Loaded:
@@ -50,13 +57,68 @@ def read_stl(path: Path) -> Loaded:
             )
         if b"endsolid" not in tail.lower():
             raise MeshFileError("ASCII STL without 'endsolid': the file is truncated")
-    with np.errstate(over="ignore"):  # meshio's size test multiplies a uint32
-        mesh = meshio.stl.read(str(path))
-    points = np.asarray(mesh.points, dtype=np.float64).reshape(-1, 3)
-    blocks = [np.asarray(c.data) for c in mesh.cells if c.type == "triangle"]
-    tri = np.concatenate(blocks) if blocks else np.zeros((0, 3), dtype=np.int64)
+    if binary:
+        with np.errstate(over="ignore"):  # meshio's size test multiplies a uint32
+            mesh = meshio.stl.read(str(path))
+        points = np.asarray(mesh.points, dtype=np.float64).reshape(-1, 3)
+        blocks = [np.asarray(c.data) for c in mesh.cells if c.type == "triangle"]
+        tri = np.concatenate(blocks) if blocks else np.zeros((0, 3), dtype=np.int64)
+    else:
+        points, tri = _read_ascii(path)
     m = tri.shape[0]
     return Loaded(PolygonMesh(points, np.arange(0, 3 * m + 1, 3), tri.ravel()), {}, {})
+
+
+def _read_ascii(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Corners of ASCII STL facets, merged where they are equal (like meshio's binary read).
+
+    The file is split into words at any whitespace, so blank lines (trimesh writes one
+    before ``endsolid``) and indentation do not matter; every ``facet`` must have one
+    ``endfacet`` and three ``vertex`` lines of three numbers.
+    """
+    words = np.array(path.read_bytes().lower().split())
+    n_facets = int(np.count_nonzero(words == b"facet"))
+    n_ends = int(np.count_nonzero(words == b"endfacet"))
+    where = np.flatnonzero(words == b"vertex")
+    if n_ends != n_facets or where.size != 3 * n_facets:
+        raise MeshFileError(
+            f"malformed ASCII STL: {n_facets} 'facet', {n_ends} 'endfacet' and "
+            f"{where.size} 'vertex' lines (every facet is a triangle: 3 vertex lines)"
+        )
+    if where.size and where[-1] + 3 >= words.size:
+        raise MeshFileError("malformed ASCII STL: the last 'vertex' line has fewer than 3 numbers")
+    try:
+        corners = words[where[:, None] + np.arange(1, 4)].astype(np.float64)
+    except ValueError as exc:
+        raise MeshFileError(f"malformed ASCII STL vertex line: {exc}") from None
+    points, inverse = np.unique(corners, axis=0, return_inverse=True)
+    return points, inverse.reshape(-1, 3).astype(np.int64)
+
+
+def coincident_vertices(points: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """(p, 2) pairs of distinct used vertices at the same position (first of each group).
+
+    STL stores only the corners of each triangle, so a reader joins corners at equal
+    positions: each pair here would come back as one vertex.
+    """
+    used = np.unique(faces)
+    if used.size < 2:
+        return np.zeros((0, 2), dtype=np.int64)
+    _, first, inverse = np.unique(points[used], axis=0, return_index=True, return_inverse=True)
+    inverse = inverse.ravel()
+    repeated = np.flatnonzero(first[inverse] != np.arange(used.size))
+    return np.column_stack([used[first[inverse[repeated]]], used[repeated]]).astype(np.int64)
+
+
+class CoincidentVerticesWarning(UserWarning):
+    """A mesh written to STL has distinct vertices at one position (they will merge)."""
+
+
+MERGE_NOTE = (
+    "STL keeps no vertex indices: its reader joins triangle corners at equal positions, so "
+    "distinct vertices that share a position become one (write .ply, .obj, .off or .npz "
+    "to keep them apart)"
+)
 
 
 def _check_float32_range(points: np.ndarray, fmt: str) -> None:
@@ -89,6 +151,18 @@ def write_stl(
     meshio = require("meshio", "STL")
     _check_float32_range(poly.points, "STL")
     tri = poly.face_indices.reshape(-1, 3)
+    pairs = coincident_vertices(poly.points.astype(np.float32), tri)
+    if pairs.size:
+        a, b = pairs[0]
+        more = f" (and {pairs.shape[0] - 1} more)" if pairs.shape[0] > 1 else ""
+        warnings.warn(
+            CoincidentVerticesWarning(
+                f"STL keeps no vertex indices: vertices {a} and {b}{more} have the same "
+                "float32 position and will be read back as one vertex (write .ply, .obj, "
+                ".off or .npz to keep them apart)"
+            ),
+            stacklevel=2,
+        )
     p = poly.points[tri]
     p /= power_of_two_scale(p)  # unit normals only: no overflow at 1e150, no underflow at 1e-300
     cross = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])

@@ -84,3 +84,56 @@ def test_the_old_module_name_still_imports():
     import core.dual_io
 
     assert core.dual_io.save_dual is save_dual and core.dual_io.load_dual is load_dual
+
+
+def test_obj_reads_barycenters_back_bit_exactly(tmp_path):
+    rng = np.random.default_rng(7)
+    grid = generators.grid(6, 5)
+    dual = dual_mesh(grid)
+    # random float64 barycenters (many digits) and the 0.75 0.1 0.3
+    points = rng.standard_normal(dual.barycenters.shape) * 10.0 ** rng.integers(-8, 8)
+    points[0] = [0.75, 0.1, 0.3]
+    noisy = dual_from_lists(
+        points,
+        [dual.dual_face(i) for i in range(len(dual.face_closed))],
+        dual.face_closed,
+        dual.dual_face_vertex,
+        dual.n_primal_vertices,
+    )
+    save_dual(tmp_path / "d.obj", noisy)
+    back = load_dual(tmp_path / "d.obj")
+    assert back.barycenters.tobytes() == points.tobytes()
+    assert back.barycenters[0].tolist() == [0.75, 0.1, 0.3]
+
+
+def test_the_dual_ply_is_read_by_meshio_and_vtk_as_b_and_the_closed_faces(tmp_path):
+    meshio = pytest.importorskip("meshio")
+    pv = pytest.importorskip("pyvista")
+    dual = grid_dual()
+    path = tmp_path / "d.ply"
+    save_dual(path, dual)
+    hexagon = dual.dual_face(int(np.flatnonzero(dual.face_closed)[0])).tolist()
+    read = meshio.read(path)
+    np.testing.assert_array_equal(read.points, dual.barycenters)
+    assert [c.data.tolist() for c in read.cells] == [[hexagon]]
+    poly = pv.read(path)
+    # VTK's PLY reader keeps float32 points: B to float32 round-off
+    np.testing.assert_array_equal(np.asarray(poly.points), dual.barycenters.astype(np.float32))
+    assert poly.n_cells == 1 and poly.n_lines == 0
+    assert np.asarray(poly.faces).tolist() == [6, *hexagon]
+    # and ours gets the chains back from the comments, in the primal vertex order
+    back = load_dual(path)
+    np.testing.assert_array_equal(back.face_closed, dual.face_closed)
+    np.testing.assert_array_equal(back.face_indices, dual.face_indices)
+
+
+def test_a_dual_with_an_unreferenced_primal_vertex_round_trips_through_ply(tmp_path):
+    grid = generators.grid(2, 2)
+    from core.mesh import TriMesh
+
+    mesh = TriMesh(np.vstack([grid.points, [[5.0, 5.0, 5.0]]]), grid.faces)
+    dual = dual_mesh(mesh)
+    save_dual(tmp_path / "d.ply", dual)
+    back = load_dual(tmp_path / "d.ply")
+    assert back.n_primal_vertices == 10
+    np.testing.assert_array_equal(back.dual_face_vertex, np.arange(9))

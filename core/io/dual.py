@@ -13,14 +13,26 @@ Schemas
     bool (False for an open chain); ``face_vertex`` (n'_F,) int64 (the primal vertex of each
     dual face); ``n_primal_vertices`` () int64; ``kind`` = ``"mesh-duality dual"``. Lossless.
 ``.ply``
-    binary little-endian; ``vertex`` with float64 ``x y z``; ``face`` with the list
-    ``vertex_indices`` (1 to k entries, fan order) and the properties ``closed`` (uchar)
-    and ``primal_vertex`` (int). Lossless. Without ``closed`` (a file from another tool)
-    every face of 3+ vertices is taken as closed.
+    binary little-endian; ``vertex`` with float64 ``x y z`` = B; ``face`` with the one list
+    ``vertex_indices`` (fan order) for the closed dual faces only, in primal-vertex order;
+    the open chains, the primal vertex count and any unreferenced primal vertices are
+    header ``comment`` lines (``chain <primal vertex> : <barycenters>``,
+    ``n_primal_vertices <n>``, ``unreferenced <vertices>``), which PLY readers skip.
+    Lossless. What other readers see (meshio 5.3.5, VTK 9.7 through pyvista, trimesh
+    5.2.5, Open3D 0.20, measured on the cow's dual, 5,804 barycenters, 2,904 closed faces):
+    meshio and VTK read every closed dual face exactly and B (VTK rounds it to float32;
+    meshio accepts no element but ``vertex`` and ``face`` and no face property but the
+    list, hence the comments);
+    trimesh refuses binary PLY with faces of mixed sizes ("PLY is unexpected length") and
+    triangulates uniform ones; Open3D stops at the first face of more than 3 vertices it
+    cannot triangulate (103 triangles of the cow). Files of the earlier layout (face
+    properties ``closed`` and ``primal_vertex``) are still read; a PLY from another tool
+    has every face of 3+ vertices taken as closed.
 ``.obj``
-    ``v`` lines (``%.17g``), then ``f`` for closed dual faces, ``l`` for open chains of 2+
-    and ``p`` for single points (k = 1). OBJ keeps faces, lines and points apart, so the
-    primal vertex numbering is not kept (the mesh is the same up to renumbering).
+    ``v`` lines (``%.17g``, read back exactly by numpy), then ``f`` for closed dual faces,
+    ``l`` for open chains of 2+ and ``p`` for single points (k = 1). OBJ keeps faces,
+    lines and points apart, so the primal vertex numbering is not kept (the mesh is the
+    same up to renumbering).
 ``.vtp``
     written by the app (VTK): polys, lines and verts with cell data ``primal_vertex`` and
     ``closed``.
@@ -36,6 +48,7 @@ import numpy as np
 from core.dual import DualMesh
 from core.errors import MeshError, MeshFileError
 from core.io.files import atomic_write
+from core.io.obj import obj_coordinates
 from core.io.ply import read_ply_header
 
 DUAL_KIND = "mesh-duality dual"
@@ -165,24 +178,51 @@ def _read_npz(path: Path) -> DualMesh:
 
 
 # ------------------------------------------------------------------------------ ply
+_PLY_CHAIN = "chain"
+_PLY_PRIMAL = "n_primal_vertices"
+_PLY_UNREFERENCED = "unreferenced"
+
+
 def _write_ply(tmp: Path, dual: DualMesh) -> None:
+    """Vertices B, closed dual faces as ``face``, open chains as header comments.
+
+    meshio reads only ``vertex`` and ``face`` elements whose only face property is the
+    index list, so nothing else goes into the data: the open chains (and the primal
+    vertex count, and any unreferenced primal vertices) are ``comment`` lines, which
+    every PLY reader skips. Faces are written in the order of their primal vertex.
+    """
     from plyfile import PlyData, PlyElement
 
     b = dual.barycenters
     vertex = np.empty(b.shape[0], dtype=[("x", "<f8"), ("y", "<f8"), ("z", "<f8")])
     vertex["x"], vertex["y"], vertex["z"] = b[:, 0], b[:, 1], b[:, 2]
-    faces = np.split(dual.face_indices.astype(np.int32), dual.face_offsets[1:-1])
-    face = np.empty(
-        len(faces), dtype=[("vertex_indices", object), ("closed", "u1"), ("primal_vertex", "<i4")]
-    )
-    face["vertex_indices"] = faces
-    face["closed"] = dual.face_closed
-    face["primal_vertex"] = dual.dual_face_vertex
+    order = np.argsort(dual.dual_face_vertex, kind="stable")
+    rows = np.split(dual.face_indices.astype("<i4"), dual.face_offsets[1:-1])
+    closed = [i for i in order if dual.face_closed[i]]
+    face = np.empty(len(closed), dtype=[("vertex_indices", object)])
+    for slot, i in enumerate(closed):
+        face[slot]["vertex_indices"] = rows[i]
+    sizes = np.diff(dual.face_offsets)
+    # meshio reads a uchar count as a signed byte: a larger count is an int
+    count = "u1" if sizes.size == 0 or sizes.max() <= 127 else "i4"
+    labels = dual.dual_face_vertex
+    comments = [DUAL_KIND, f"{_PLY_PRIMAL} {dual.n_primal_vertices}"]
+    unreferenced = np.setdiff1d(np.arange(dual.n_primal_vertices), labels)
+    if unreferenced.size:
+        comments.append(f"{_PLY_UNREFERENCED} " + " ".join(map(str, unreferenced.tolist())))
+    comments += [
+        f"{_PLY_CHAIN} {labels[i]} : " + " ".join(map(str, rows[i].tolist()))
+        for i in order
+        if not dual.face_closed[i]
+    ]
     PlyData(
-        [PlyElement.describe(vertex, "vertex"), PlyElement.describe(face, "face")],
+        [
+            PlyElement.describe(vertex, "vertex"),
+            PlyElement.describe(face, "face", len_types={"vertex_indices": count}),
+        ],
         text=False,
         byte_order="<",
-        comments=[DUAL_KIND],
+        comments=comments,
     ).write(str(tmp))
 
 
@@ -197,11 +237,38 @@ def _read_ply(path: Path) -> DualMesh:
     names = face.dtype.names
     key = "vertex_indices" if "vertex_indices" in names else "vertex_index"
     faces = [np.asarray(f, dtype=np.int64) for f in face[key]]
-    closed = (
-        face["closed"].astype(bool) if "closed" in names else np.array([len(f) >= 3 for f in faces])
+    if "closed" in names:  # the layout written before chains moved to comments
+        closed = face["closed"].astype(bool)
+        labels = face["primal_vertex"].astype(np.int64) if "primal_vertex" in names else None
+        return dual_from_lists(points, faces, closed, labels)
+    if DUAL_KIND not in data.comments:  # a polygon file from another tool: all closed
+        return dual_from_lists(points, faces, np.array([len(f) >= 3 for f in faces]))
+    n_primal, unreferenced, chains, chain_labels = None, [], [], []
+    for comment in data.comments:
+        word, _, rest = comment.partition(" ")
+        if word == _PLY_PRIMAL:
+            n_primal = int(rest)
+        elif word == _PLY_UNREFERENCED:
+            unreferenced = [int(v) for v in rest.split()]
+        elif word == _PLY_CHAIN:
+            label, _, indices = rest.partition(":")
+            chain_labels.append(int(label))
+            chains.append(np.array(indices.split(), dtype=np.int64))
+    if n_primal is None:
+        raise MeshFileError(f"{path}: the dual PLY has no '{_PLY_PRIMAL}' comment")
+    closed_labels = np.setdiff1d(np.arange(n_primal), np.concatenate([unreferenced, chain_labels]))
+    if closed_labels.size != len(faces):
+        raise MeshFileError(
+            f"{path}: {len(faces)} closed dual faces, but the comments leave "
+            f"{closed_labels.size} primal vertices for them"
+        )
+    labels = np.concatenate([closed_labels, np.array(chain_labels, dtype=np.int64)])
+    order = np.argsort(labels, kind="stable")
+    every = faces + chains
+    is_closed = np.arange(labels.size) < len(faces)
+    return dual_from_lists(
+        points, [every[i] for i in order], is_closed[order], labels[order], n_primal
     )
-    labels = face["primal_vertex"].astype(np.int64) if "primal_vertex" in names else None
-    return dual_from_lists(points, faces, closed, labels)
 
 
 # ------------------------------------------------------------------------------ obj
@@ -223,8 +290,10 @@ def _read_obj(path: Path) -> DualMesh:
     config.triangulate = False
     if not reader.ParseFromFile(str(path), config):
         raise MeshFileError(f"{path}: {reader.Error().strip() or 'not a readable OBJ file'}")
-    # tinyobjloader's numpy_* accessors return garbage with NumPy 2: use the lists
-    points = np.array(reader.GetAttrib().vertices, dtype=np.float64).reshape(-1, 3)
+    # tinyobjloader's numpy_* accessors return garbage with NumPy 2: use the lists; its
+    # floats are not correctly rounded, so the coordinates are re-read exactly by numpy
+    parsed = np.array(reader.GetAttrib().vertices, dtype=np.float64).reshape(-1, 3)
+    points = obj_coordinates(path, parsed)
     faces: list[np.ndarray] = []
     closed: list[bool] = []
     for shape in reader.GetShapes():

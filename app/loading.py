@@ -6,10 +6,13 @@ from collections.abc import Callable
 from pathlib import Path
 
 from core.dual import DualMesh, dual_mesh
+from core.errors import NonTriangleFaceError
 from core.io import read_mesh
 from core.mesh import TriMesh
 
 VTK_SUFFIXES = (".vtk", ".vtp")
+_BARE_SPECS = ("icosahedron", "octahedron", "icosphere", "octasphere", "torus", "grid")
+"""Generator names that are specs without parameters (see ``mesh-duality generate``)."""
 
 
 def ensure_vtk_formats(path: str | Path) -> None:
@@ -19,9 +22,27 @@ def ensure_vtk_formats(path: str | Path) -> None:
 
 
 def load_mesh(path: str | Path) -> TriMesh:
-    """Read and validate a triangle mesh from any supported file (core errors propagate)."""
+    """Read and validate a triangle mesh from any supported file, or make one from a
+    generator spec such as ``icosphere:2`` when no such file exists (core errors propagate;
+    a polygon mesh is refused with a pointer to ``mesh-duality repair``)."""
+    text = str(path)
+    if ":" in text and not Path(text).exists():
+        from app.commands import generate  # imported here: generate reads files through us
+
+        if text.split(":", 1)[0] in generate.SPECS:
+            return generate.source_mesh(text)
+    if text in _BARE_SPECS and not Path(text).exists():
+        from app.commands import generate
+
+        return generate.source_mesh(text)
     ensure_vtk_formats(path)
-    return read_mesh(path)
+    try:
+        return read_mesh(path)
+    except NonTriangleFaceError as exc:
+        raise NonTriangleFaceError(
+            f"{exc}; `mesh-duality repair {text} -o OUT.ply` splits the polygons into triangles",
+            exc.problems,
+        ) from None
 
 
 def prepare_mesh(

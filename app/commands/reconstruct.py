@@ -11,6 +11,7 @@ import numpy as np
 from app.commands.output import emit_json, warn
 from app.loading import ensure_vtk_formats, load_mesh
 from core.dual import dual_mesh
+from core.errors import ParameterError
 from core.io import check_write_format, write_mesh
 from core.io.dual import DUAL_SUFFIXES, load_dual
 from core.metrics import vertex_errors
@@ -51,6 +52,16 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=run)
 
 
+def _check_seed_edge(seed_edge: list[int] | None, n_vertices: int) -> None:
+    """Refuse a ``--seed-edge`` naming a vertex the mesh does not have, before any work."""
+    for v in seed_edge or ():
+        if not 0 <= v < n_vertices:
+            raise ParameterError(
+                f"--seed-edge: vertex {v} is out of range "
+                f"(the mesh has vertices 0..{n_vertices - 1})"
+            )
+
+
 def run(args: argparse.Namespace) -> int:
     if args.output:  # a suffix that cannot be written is refused before the work
         ensure_vtk_formats(args.output)
@@ -63,6 +74,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         reference = load_mesh(args.input)
         dual = dual_mesh(reference)
+    _check_seed_edge(args.seed_edge, dual.n_primal_vertices)
     result = reconstruct(dual, args.method, seed_edge=args.seed_edge)
     report = reconstruction_report(result, reference)
     if args.output:

@@ -216,6 +216,12 @@ def _file_errors(path: Path, action: str, fmt: str = "") -> Iterator[None]:
 
 def _load(path: Path) -> tuple[_Format, Loaded]:
     with _file_errors(path, "read"):
+        if path.is_dir():
+            readable = [*__getattr__("SUPPORTED_READ")]
+            readable += [s for s in _APP_FORMATS if s not in readable]
+            raise MeshFileError(
+                f"is a folder, not a mesh file; give a file ending in {', '.join(readable)}"
+            )
         fmt = _format_for(path, "read")
     with _file_errors(path, "read", fmt.name):
         info = os.stat(path)

@@ -89,3 +89,23 @@ fi
 # --- 4. Byte-compile the project (machines that set PYTHONDONTWRITEBYTECODE would
 # otherwise recompile every module of app/ and core/ at each start of the window) ----------
 "$venv/bin/python" -m compileall -q -j 0 app core >/dev/null
+
+# --- 5. Real meshes for the corpus test (tests/test_cgal_corpus.py): the .off files of
+# Debian's libcgal-demo package, fetched once into .cache/cgal-data/ (root and apt only) ----
+cgal=".cache/cgal-data"
+if [ ! -d "$cgal" ]; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+        say "fetching the libcgal-demo meshes into $cgal (for the corpus test)"
+        work="$(mktemp -d)"
+        if (cd "$work" && apt-get download -q libcgal-demo >/dev/null 2>&1 && ar x ./*.deb \
+            && tar xf data.tar.* ./usr/share/doc/libcgal-dev/data.tar.gz); then
+            mkdir -p "$cgal"
+            tar xzf "$work/usr/share/doc/libcgal-dev/data.tar.gz" -C "$cgal" --wildcards '*.off'
+        else
+            say "could not download libcgal-demo: the CGAL corpus test will be skipped"
+        fi
+        rm -rf "$work"
+    else
+        say "not root (or no apt-get): skipping the libcgal-demo meshes; the CGAL corpus test will be skipped"
+    fi
+fi

@@ -456,6 +456,139 @@ def signed_volume6(points, faces, scale):  # pragma: no cover - compiled
     return total + compensation
 
 
+@_kernel
+def faces_from_fans(offsets, indices, closed, labels, n_faces):  # pragma: no cover - compiled
+    """F from G (:attr:`core.dual.DualMesh.primal_faces`): the three dual faces holding dual
+    vertex ``f`` are those of the three vertices of face ``f``; around vertex ``v`` the
+    face after ``f = (v, r, q)`` shares the edge ``(v, q)``, the face before it ``(v, r)``.
+
+    Returns ``(faces, error, where)``: ``error`` 0 on success; 1 a dual vertex is not in
+    exactly three dual faces (``where`` = that vertex); 2 a dual face lists a dual vertex
+    twice; 3 consecutive dual vertices share no primal edge. Each face is oriented by the
+    last slot (in G's order) that decides it, successors before predecessors, as the numpy
+    path does.
+    """
+    n_rows = closed.shape[0]
+    count = np.zeros(n_faces, dtype=np.int64)
+    triple = np.full((n_faces, 3), -1, dtype=np.int64)
+    for r in range(n_rows):
+        v = labels[r]
+        for s in range(offsets[r], offsets[r + 1]):
+            f = indices[s]
+            c = count[f]
+            if c < 3:
+                triple[f, c] = v
+            count[f] = c + 1
+    faces = np.zeros((n_faces, 3), dtype=np.int64)
+    for f in range(n_faces):
+        if count[f] != 3:
+            return faces, 1, f
+        # sorted, as the numpy path's fallback for faces no slot decides
+        a = triple[f, 0]
+        b = triple[f, 1]
+        c = triple[f, 2]
+        if a == b or b == c or a == c:
+            return faces, 2, f
+        if a > b:
+            a, b = b, a
+        if b > c:
+            b, c = c, b
+        if a > b:
+            a, b = b, a
+        faces[f, 0] = a
+        faces[f, 1] = b
+        faces[f, 2] = c
+    decided = np.zeros(n_faces, dtype=np.bool_)
+    for use_successor in (True, False):
+        for r in range(n_rows):
+            v = labels[r]
+            start = offsets[r]
+            stop = offsets[r + 1]
+            for s in range(start, stop):
+                if use_successor:
+                    if s + 1 < stop:
+                        o = s + 1
+                    elif closed[r]:
+                        o = start
+                    else:
+                        continue
+                else:
+                    if s > start:
+                        o = s - 1
+                    elif closed[r]:
+                        o = stop - 1
+                    else:
+                        continue
+                f = indices[s]
+                if not use_successor and decided[f]:
+                    continue
+                g = indices[o]
+                # the two vertices of f other than v
+                x = -1
+                y = -1
+                for i in range(3):
+                    t = triple[f, i]
+                    if t != v:
+                        if x < 0:
+                            x = t
+                        else:
+                            y = t
+                in_x = triple[g, 0] == x or triple[g, 1] == x or triple[g, 2] == x
+                in_y = triple[g, 0] == y or triple[g, 1] == y or triple[g, 2] == y
+                if in_x == in_y:
+                    return faces, 3, f
+                q = x if in_x else y  # the other end of the edge f shares with g
+                other = y if in_x else x
+                faces[f, 0] = v
+                if use_successor:
+                    faces[f, 1] = other
+                    faces[f, 2] = q
+                else:
+                    faces[f, 1] = q
+                    faces[f, 2] = other
+                decided[f] = True
+    return faces, 0, -1
+
+
+@_kernel
+def rotated_alternating_sums(
+    vf_offsets, vf_indices, vv_offsets, vv_indices, barycenters, v, w
+):  # pragma: no cover - compiled
+    """α = Σ_{i=1}^{k} (−1)^{i+1} b_i over VF(v) started at w (convention 3), per pair.
+
+    The fan of ``v[p]`` is rotated so that its first face is ``(v, w, ·)``: the slot of
+    ``w`` in VV(v) (VV rows of internal vertices align with VF slots) is slot 0, with sign +.
+    """
+    n = v.shape[0]
+    out = np.zeros((n, 3), dtype=np.float64)
+    for p in range(n):
+        a = v[p]
+        start = vf_offsets[a]
+        k = vf_offsets[a + 1] - start
+        ring = vv_offsets[a]
+        first = 0
+        for s in range(k):
+            if vv_indices[ring + s] == w[p]:
+                first = s
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        for s in range(k):
+            f = vf_indices[start + (s + first) % k]
+            if s % 2 == 0:
+                s0 += barycenters[f, 0]
+                s1 += barycenters[f, 1]
+                s2 += barycenters[f, 2]
+            else:
+                s0 -= barycenters[f, 0]
+                s1 -= barycenters[f, 1]
+                s2 -= barycenters[f, 2]
+        out[p, 0] = s0
+        out[p, 1] = s1
+        out[p, 2] = s2
+    return out
+
+
 def warm_up() -> None:
     """Compile (or load from the disk cache) every kernel, with the argument types the
     callers pass (int64 indices, float64 coordinates, Python int and float scalars)."""
@@ -470,3 +603,9 @@ def warm_up() -> None:
     gathered = rows_in_order(indptr, indices, np.ones(2), order, order)
     padded3(*gathered)
     vertices_by_first_face(faces, np.arange(4, dtype=np.int64), 4)
+    offsets = np.array([0, 3, 6, 9, 12], dtype=np.int64)
+    fans = np.array([0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3], dtype=np.int64)
+    labels = np.arange(4, dtype=np.int64)
+    faces_from_fans(offsets, fans, np.ones(4, dtype=np.bool_), labels, 4)
+    pair = np.zeros(1, dtype=np.int64)
+    rotated_alternating_sums(offsets, fans, offsets, fans, points, pair, pair)

@@ -25,6 +25,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from core.errors import CoordinateTooLargeError, MeshError, ShapeError, describe, first_indices
+from core.jit import mesh_kernels
 from core.mesh import MAX_COORDINATE, TOO_LARGE, TriMesh
 from core.numeric import unique
 from core.table1 import class_counts, valence_class
@@ -186,7 +187,43 @@ def _successors(offsets: np.ndarray, closed: np.ndarray) -> tuple[np.ndarray, np
     return succ, ok
 
 
+_FAN_ERRORS = {
+    2: "a dual vertex appears twice in one dual face: G is not a fan",
+    3: "consecutive dual vertices do not share a primal edge: G is not a fan",
+}
+
+
 def _faces_from_fans(
+    offsets: np.ndarray,
+    indices: np.ndarray,
+    closed: np.ndarray,
+    labels: np.ndarray,
+    n_faces: int,
+) -> np.ndarray:
+    """F from G in one linear pass (numba) where available, else vectorized numpy; both
+    return the same faces and raise the same errors."""
+    kernels = mesh_kernels()
+    if kernels is None:
+        return _faces_from_fans_numpy(offsets, indices, closed, labels, n_faces)
+    faces, error, where = kernels.faces_from_fans(
+        np.asarray(offsets, dtype=np.int64),
+        np.asarray(indices, dtype=np.int64),
+        np.asarray(closed, dtype=np.bool_),
+        np.asarray(labels, dtype=np.int64),
+        int(n_faces),
+    )
+    if error == 1:
+        count = np.bincount(indices, minlength=n_faces)
+        raise MeshError(
+            f"{int(np.count_nonzero(count != 3))} dual vertices are not in exactly three dual "
+            f"faces (first: {where} is in {count[where]}); this is not the dual of a triangle mesh"
+        )
+    if error:
+        raise MeshError(_FAN_ERRORS[int(error)])
+    return faces
+
+
+def _faces_from_fans_numpy(
     offsets: np.ndarray,
     indices: np.ndarray,
     closed: np.ndarray,

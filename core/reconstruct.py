@@ -47,6 +47,7 @@ import scipy.sparse.linalg as spla
 from core import numeric
 from core.dual import DualMesh
 from core.errors import MeshError, NotReconstructibleError, ParameterError, raise_first
+from core.jit import mesh_kernels
 from core.kernel import KernelInfo, kernel_info, solve_from_dual, zero_kernel
 from core.mesh import TriMesh
 from core.numeric import row_norms, unique
@@ -159,8 +160,20 @@ def rotated_alternating_sum(
     """α = Σ_{i=1}^{k} (−1)^{i+1} b_i over VF(v) started at w (convention 3), one per pair.
 
     The fan of v is rotated so that f_1 = (v, w, ·); slot s (0-based) has sign (−1)^s.
+    One pass over the fans (numba) where available; the numpy path sums in the same order.
     """
     vf, vv = topology.vertex_faces, topology.vertex_vertices
+    kernels = mesh_kernels()
+    if kernels is not None:
+        return kernels.rotated_alternating_sums(
+            vf.offsets,
+            vf.indices,
+            vv.offsets,
+            vv.indices,
+            np.asarray(barycenters, dtype=np.float64),
+            np.asarray(v, dtype=np.int64),
+            np.asarray(w, dtype=np.int64),
+        )
     k = vf.counts[v]
     # slot of w in the ring of v: VV rows of internal vertices align with VF slots
     row = np.repeat(np.arange(v.shape[0]), k)

@@ -1,0 +1,91 @@
+"""The numba kernels of core._mesh_kernels return what their numpy paths return: F from G
+(valid and broken duals, same errors), eq. (4)'s rotated alternating sums, the operator
+tables, the signed volume and the face cross products."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from core import dual as dual_module
+from core import metrics
+from core.dual import dual_mesh
+from core.errors import MeshError
+from core.generators import grid, icosphere, jitter, random_edge_flips, uv_torus
+from core.io import read_mesh
+from core.jit import mesh_kernels
+from core.reconstruct import dual_topology, rotated_alternating_sum
+
+KERNELS = mesh_kernels()
+pytestmark = pytest.mark.skipif(KERNELS is None, reason="numba not installed or switched off")
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _meshes():
+    return {
+        "cow": read_mesh(ROOT / "assets" / "cow.off"),
+        "flipped": random_edge_flips(icosphere(3), 0.05, seed=3),
+        "grid": jitter(grid(6, 4), 0.01),
+        "torus": uv_torus(10, 7),
+    }
+
+
+MESHES = _meshes()
+
+
+def _fan_arrays(d):
+    return d.face_offsets, d.face_indices, d.face_closed, d.dual_face_vertex, d.n_dual_vertices
+
+
+@pytest.mark.parametrize("name", sorted(MESHES))
+def test_faces_from_fans_equals_numpy_path(name):
+    d = dual_mesh(MESHES[name])
+    fast = dual_module._faces_from_fans(*_fan_arrays(d))
+    slow = dual_module._faces_from_fans_numpy(*_fan_arrays(d))
+    np.testing.assert_array_equal(fast, slow)
+    # and it is F up to a rotation of each face's corners
+    f = np.asarray(MESHES[name].faces)
+    rotations = np.stack([np.roll(f, -r, axis=1) for r in range(3)])
+    assert np.all((rotations == fast[None]).all(axis=2).any(axis=0))
+
+
+def test_broken_duals_give_the_same_errors():
+    d = dual_mesh(MESHES["cow"])
+    offsets, indices, closed, labels, n = _fan_arrays(d)
+    broken = indices.copy()
+    broken[0] = broken[1]  # a dual vertex twice in one dual face, another in two only
+    for variant in (broken, np.roll(indices, 1)):
+        messages = []
+        for solver in (dual_module._faces_from_fans, dual_module._faces_from_fans_numpy):
+            with pytest.raises(MeshError) as info:
+                solver(offsets, variant, closed, labels, n)
+            messages.append(str(info.value))
+        assert messages[0] == messages[1]
+
+
+@pytest.mark.parametrize("name", ["cow", "flipped"])
+def test_rotated_alternating_sums_equal_numpy_path(name, monkeypatch):
+    topology = dual_topology(dual_mesh(MESHES[name]))
+    internal = ~topology.is_boundary_vertex
+    e = topology.edges[internal[topology.edges[:, 0]] & internal[topology.edges[:, 1]]]
+    b = MESHES[name].face_barycenters
+    fast = rotated_alternating_sum(topology, b, e[:, 0], e[:, 1])
+    monkeypatch.setattr("core.reconstruct.mesh_kernels", lambda: None)
+    slow = rotated_alternating_sum(topology, b, e[:, 0], e[:, 1])
+    np.testing.assert_array_equal(fast, slow)
+
+
+@pytest.mark.parametrize("name", sorted(MESHES))
+def test_geometry_kernels_equal_numpy(name, monkeypatch):
+    mesh = MESHES[name]
+    volume = metrics._scaled_volume(mesh, 1.0)
+    cross, area = KERNELS.face_cross(mesh.points, mesh.faces, 1.0)
+    monkeypatch.setattr("core.metrics.mesh_kernels", lambda: None)
+    np.testing.assert_allclose(metrics._scaled_volume(mesh, 1.0), volume, rtol=1e-13, atol=1e-15)
+    p = mesh.points[mesh.faces]
+    expected = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    np.testing.assert_array_equal(cross, expected)
+    np.testing.assert_array_equal(area, 0.5 * np.linalg.norm(expected, axis=1))

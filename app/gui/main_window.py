@@ -7,6 +7,7 @@ import json
 import time
 from pathlib import Path
 
+import numpy as np
 from PySide6.QtCore import QSettings, Qt
 from PySide6.QtGui import QAction, QIcon, QKeySequence
 from PySide6.QtWidgets import (
@@ -531,7 +532,8 @@ class MainWindow(QMainWindow):
         except MeshError as exc:
             self.show_error("Cannot save result", str(exc))
             return False
-        self.document.modified = False
+        if _is_document_mesh(result, self.document):
+            self.document.modified = False  # the edited or repaired mesh itself was written
         self.statusBar().showMessage(f"saved {path}", 5000)
         return True
 
@@ -640,7 +642,6 @@ class MainWindow(QMainWindow):
 
     def screenshot(self, path: Path, scale: int = 1) -> None:
         """Save the current tab's views side by side (``scale`` × their size) as one PNG."""
-        import numpy as np
         from PIL import Image
 
         panel = self.tabs.currentWidget()
@@ -737,11 +738,11 @@ class MainWindow(QMainWindow):
 
     # ------------------------------------------------------------------ closing
     def confirm_discard(self) -> bool:
-        """Ask before quitting with results that were not saved."""
+        """Ask before quitting with an edited or repaired mesh that was not saved."""
         answer = QMessageBox.question(
             self,
             "Quit mesh-duality",
-            "Some results were computed but not saved. Quit anyway?",
+            "The mesh was edited or repaired and is not saved. Quit anyway?",
             QMessageBox.StandardButton.Discard | QMessageBox.StandardButton.Cancel,
         )
         return answer == QMessageBox.StandardButton.Discard
@@ -760,6 +761,17 @@ class MainWindow(QMainWindow):
         for panel in self.panels:
             panel.close_views()
         super().closeEvent(event)
+
+
+def _is_document_mesh(result, document: Document) -> bool:
+    """Whether ``result`` holds the document's own mesh (same points and faces), so that
+    writing it saves the document's unsaved edits; any other tab's result does not."""
+    mesh = document.mesh
+    return (
+        mesh is not None
+        and np.array_equal(np.asarray(result.faces), np.asarray(mesh.faces))
+        and np.array_equal(np.asarray(result.points), np.asarray(mesh.points))
+    )
 
 
 def _sha256(path: Path) -> str | None:

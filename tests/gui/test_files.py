@@ -86,3 +86,38 @@ def test_quitting_with_an_edited_mesh_asks(window, qtbot):
     window.close()
     assert asked and window.isVisible()  # cancelled: the window stays open
     window.confirm_discard = lambda: True
+
+
+def test_saving_a_smoothing_result_keeps_the_dragged_mesh_unsaved(window, qtbot, tmp_path):
+    from app.gui.panels.smoothing_panel import TASK_KEY, SmoothingPanel
+
+    before = np.array(window.document.mesh.points)
+    v = 321
+    # the same code path a mouse drag in the primal view takes (begin, move, end)
+    window.editor.move_vertex(v, before[v] + 0.05 * np.ptp(before, axis=0))
+    assert window.document.modified
+    panel = window.panel(SmoothingPanel)
+    window.tabs.setCurrentWidget(panel)
+    qtbot.waitUntil(
+        lambda: panel.outcome is not None and not panel.runner.busy(TASK_KEY), timeout=30000
+    )
+    path = tmp_path / "smoothed.ply"
+    assert window.save_result(path)
+    smoothed = read_mesh(path)
+    assert not np.array_equal(smoothed.points, window.document.mesh.points)
+    assert window.document.modified  # the smoothed mesh is not the edited one
+    asked = []
+    window.confirm_discard = lambda: asked.append(True) or False
+    window.close()
+    assert asked == [True] and window.isVisible()
+    window.confirm_discard = lambda: True
+
+
+def test_saving_the_edited_mesh_itself_clears_the_unsaved_state(window, tmp_path):
+    before = np.array(window.document.mesh.points)
+    window.editor.move_vertex(12, before[12] + 0.05 * np.ptp(before, axis=0))
+    _tab(window, "Mesh")
+    path = tmp_path / "edited.ply"
+    assert window.save_result(path)
+    np.testing.assert_array_equal(read_mesh(path).points[12], window.document.mesh.points[12])
+    assert not window.document.modified

@@ -1,47 +1,85 @@
-"""Time from starting the process to the window showing the default mesh (target ≤ 3 s).
+"""From process start to the default cow on the screen, against MeshLab on the same file.
 
-    xvfb-run -a -s "-screen 0 1600x900x24" python benchmarks/bench_gui_startup.py
+    python benchmarks/bench_gui_startup.py [--runs 5] [--shots DIR]
 
-Runs the app in fresh processes (imports included), three times, and prints each time
-from interpreter start to the first rendered frame of every view on the default mesh.
+Starts a private Xvfb (1600×900×24, software OpenGL) and there, alternately (A B A B …),
+the ``mesh-duality`` command's entry point (: the GUI on ``assets/cow.off``) and
+``meshlab assets/cow.off`` when MeshLab is installed (skipped with a line otherwise). Both
+are timed by polling the screen the same way (``bench_gui_screen.py``): **first window**
+(the first pixels that differ from the empty screen) and **drawn** (the first grab equal
+to the settled picture). Prints the medians, their ratio and the CPU name. ``--shots DIR``
+keeps grabs at 0.5, 1.0, 2.0 s and the final picture of the first run of each, to check
+that the early window is a real window with a progress line.
 """
 
 from __future__ import annotations
 
-import subprocess
+import argparse
 import sys
-import tempfile
+from pathlib import Path
 
-CHILD = r"""
-import time, sys
-start = time.perf_counter()
-from PySide6.QtCore import QSettings, QTimer
-from PySide6.QtWidgets import QApplication
-from app.gui.main_window import MainWindow
-app = QApplication(sys.argv[:1])
-window = MainWindow(QSettings(sys.argv[1], QSettings.Format.IniFormat))
-window.show()
-window.open_default()
-app.processEvents()
-for view in window.cameras.views:
-    view.render()
-print(f"{time.perf_counter() - start:.3f}")
-window.confirm_discard = lambda: True
-window.close()
-"""
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from bench_gui_screen import Xvfb, cpu_name, interleaved, median, meshlab  # noqa: E402
+
+ENTRY_POINT = "import sys; from app.cli import main; sys.exit(main())"
+"""What the ``mesh-duality`` console script runs."""
 
 
-def main() -> None:
-    times = []
-    for _ in range(3):
-        with tempfile.NamedTemporaryFile(suffix=".ini") as ini:
-            out = subprocess.run(
-                [sys.executable, "-c", CHILD, ini.name], capture_output=True, text=True, check=True
-            )
-        times.append(float(out.stdout.strip().splitlines()[-1]))
-    print("window on the default mesh, seconds from process start:", times)
-    print(f"best {min(times):.2f} s, worst {max(times):.2f} s (target <= 3 s)")
+def save_shots(name: str, run, folder: Path) -> None:
+    from PIL import Image
+
+    folder.mkdir(parents=True, exist_ok=True)
+    for t, image in run.frames:
+        Image.fromarray(image).save(folder / f"{name}-{t:.2f}s.png")
+    if run.final is not None:
+        Image.fromarray(run.final).save(folder / f"{name}-final.png")
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=5)
+    parser.add_argument("--mesh", default=str(ROOT / "assets" / "cow.off"))
+    parser.add_argument("--shots", type=Path, default=None)
+    parser.add_argument("--timeout", type=float, default=90.0)
+    args = parser.parse_args(argv)
+    programs = {"mesh-duality": [sys.executable, "-c", ENTRY_POINT, args.mesh]}
+    lab = meshlab()
+    if lab is None:
+        print("meshlab not installed (apt-get install meshlab): MeshLab comparison skipped")
+    else:
+        programs["MeshLab"] = [lab, args.mesh]
+    print(f"CPU: {cpu_name()}; mesh {Path(args.mesh).name}; {args.runs} runs each, interleaved")
+    env = {"PYTHONPATH": str(ROOT)}
+    with Xvfb() as display:
+        results = interleaved(
+            programs,
+            display,
+            args.runs,
+            env=env,
+            timeout=args.timeout,
+            keep=(0.5, 1.0, 2.0) if args.shots else (),
+        )
+    drawn = {}
+    for name, runs in results.items():
+        first = [r.first_window for r in runs]
+        done = [r.drawn for r in runs]
+        drawn[name] = median(done)
+        print(
+            f"{name:>13}: first window median {median(first):.2f} s {_fmt(first)}; "
+            f"drawn median {drawn[name]:.2f} s {_fmt(done)}"
+        )
+        if args.shots:
+            save_shots(name.replace(" ", "_"), runs[0], args.shots)
+    if drawn.get("MeshLab"):
+        print(f"drawn: mesh-duality / MeshLab = {drawn['mesh-duality'] / drawn['MeshLab']:.2f}×")
+    return 0
+
+
+def _fmt(values) -> str:
+    return "[" + ", ".join("—" if v is None else f"{v:.2f}" for v in values) + "]"
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main(sys.argv[1:]))

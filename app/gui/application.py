@@ -8,19 +8,18 @@ from pathlib import Path
 
 
 def run_application(mesh_path: str | None = None) -> int:
-    """Open the main window on ``mesh_path`` (the built-in default when ``None``)."""
+    """Open the main window on ``mesh_path`` (the built-in default when ``None``): a
+    start-up window with a progress line first, the real window when VTK and the mesh are
+    ready (:mod:`app.gui.startup`)."""
     if sys.platform == "linux" and os.environ.get("WAYLAND_DISPLAY") and os.environ.get("DISPLAY"):
         os.environ.setdefault("QT_QPA_PLATFORM", "xcb")  # VTK renders through GLX/X11
     from PySide6.QtWidgets import QApplication
 
-    from app.gui.main_window import MainWindow
+    from app.gui.startup import Startup
 
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setApplicationName("mesh-duality")
     app.setOrganizationName("mesh-duality")
-    window = MainWindow()
-    window.show()
-    opened = window.open_mesh(Path(mesh_path)) if mesh_path else window.open_default()
-    if not opened and mesh_path:
-        window.open_default()
+    startup = Startup(Path(mesh_path) if mesh_path else None)
+    startup.start()  # a window at once; the views and the mesh follow
     return app.exec()

@@ -1,0 +1,181 @@
+"""A window at once: the start-up window shown before VTK, PyVista and the mesh are loaded.
+
+Importing the 3D stack (VTK, PyVista, pyvistaqt, matplotlib through PyVista) and reading,
+validating and giving the mesh its relations and dual take seconds on a slow machine. The
+:class:`StartupWindow` needs only Qt: it shows the main window's frame (title, menus, the
+tabs, a placeholder in place of the views and a progress line in the status bar) within a
+fraction of a second, while a worker thread imports the heavy modules and prepares the
+mesh. When both are ready the real :class:`~app.gui.main_window.MainWindow` takes its place
+at the same geometry and draws the mesh; the start-up window closes once the main window
+has painted, so the screen is never blank in between.
+
+This module must not import numpy, VTK, PyVista or the panels at module level.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from PySide6.QtCore import QObject, QSettings, Qt, QTimer, Signal
+from PySide6.QtGui import QIcon
+from PySide6.QtWidgets import QLabel, QMainWindow, QProgressBar, QTabWidget
+
+ICON = Path(__file__).resolve().parent.parent / "resources" / "mesh-duality.svg"
+TAB_TITLES = (
+    "Mesh && dual",
+    "Reconstruction",
+    "Noise",
+    "Smoothing",
+    "Inspector",
+    "Claims",
+    "Learn",
+)
+"""The main window's tabs, in order (shown greyed out until the views are ready)."""
+MENU_TITLES = ("&File", "&Edit", "&View", "&Help")
+STAGES = ("loading the 3D engine (VTK, PyVista)", "reading {name}", "showing {name}")
+"""The progress line's steps; the bar moves one step per stage."""
+
+
+class _Messenger(QObject):
+    """Carries the worker thread's news to the GUI thread (queued signals)."""
+
+    stage = Signal(int)
+    done = Signal(object)
+    failed = Signal(object)
+
+
+class StartupWindow(QMainWindow):
+    """The main window's frame with a progress line; replaced by the real window when ready."""
+
+    def __init__(self, settings: QSettings) -> None:
+        super().__init__()
+        self.setObjectName("startupWindow")
+        self.setWindowTitle("mesh-duality")
+        self.setWindowIcon(QIcon(str(ICON)))
+        self.resize(1600, 900)
+        geometry = settings.value("window/geometry")
+        if geometry is not None:
+            self.restoreGeometry(geometry)
+        for title in MENU_TITLES:
+            action = self.menuBar().addMenu(title).addAction("Loading…")
+            action.setEnabled(False)
+        self.tabs = QTabWidget()
+        self.placeholder = QLabel("Loading the 3D views…")
+        self.placeholder.setObjectName("startupPlaceholder")
+        self.placeholder.setAlignment(Qt.AlignmentFlag.AlignCenter)
+        self.placeholder.setStyleSheet("color: #555; font-size: 15pt; background: white;")
+        for i, title in enumerate(TAB_TITLES):
+            page = self.placeholder if i == 0 else QLabel()
+            self.tabs.addTab(page, title)
+            self.tabs.setTabEnabled(i, i == 0)
+        self.setCentralWidget(self.tabs)
+        self.stage_label = QLabel("starting…")
+        self.stage_label.setObjectName("startupStage")
+        self.progress = QProgressBar()
+        self.progress.setObjectName("startupProgress")
+        self.progress.setRange(0, len(STAGES))
+        self.progress.setValue(0)
+        self.progress.setFormat("%v / %m")
+        self.progress.setMinimumWidth(220)
+        self.statusBar().addWidget(self.stage_label, 1)
+        self.statusBar().addPermanentWidget(self.progress)
+        self.name = "the default mesh"
+
+    def set_stage(self, index: int) -> None:
+        """Show stage ``index`` of :data:`STAGES` in the progress line."""
+        text = STAGES[index].format(name=self.name)
+        self.stage_label.setText(f"{text}…")
+        self.placeholder.setText(f"Loading the 3D views…\n\n{text}")
+        self.progress.setValue(index)
+
+
+def _prepare(path: Path | None) -> tuple[Path, object]:
+    """Worker thread: read, validate and prepare the mesh (relations, dual).
+
+    Returns ``(path, (mesh, dual))``; a mesh error is returned as ``(path, exception)`` so
+    the main window reports it the way File → Open does."""
+    from app.assets import default_mesh_path
+    from app.loading import prepare_mesh
+    from core.errors import MeshError
+
+    path = Path(path) if path is not None else default_mesh_path()
+    try:
+        return path, prepare_mesh(path)
+    except MeshError as exc:
+        return path, exc
+
+
+class Startup:
+    """Show :class:`StartupWindow`, prepare everything in a thread, then hand over.
+
+    ``on_ready(window)`` is called with the shown :class:`MainWindow` (for tests and the
+    benchmark)."""
+
+    def __init__(
+        self,
+        mesh_path: str | Path | None,
+        settings: QSettings | None = None,
+        on_ready: Callable[[object], None] | None = None,
+    ) -> None:
+        self.started = time.perf_counter()
+        self.settings = settings or QSettings("mesh-duality", "mesh-duality")
+        self.mesh_path = Path(mesh_path) if mesh_path else None
+        self.on_ready = on_ready
+        self.shell = StartupWindow(self.settings)
+        if self.mesh_path is not None:
+            self.shell.name = self.mesh_path.name
+        self.window = None
+        self._messenger = _Messenger()
+        self._messenger.done.connect(self._hand_over)
+        self._messenger.failed.connect(self._crashed)
+        self._messenger.stage.connect(self.shell.set_stage)
+        self._thread: threading.Thread | None = None
+
+    def start(self) -> None:
+        self.shell.show()
+        self.shell.set_stage(0)
+        self._thread = threading.Thread(target=self._work, name="startup", daemon=True)
+        self._thread.start()
+
+    def _work(self) -> None:
+        try:
+            import app.gui.main_window  # noqa: F401  (VTK, PyVista, the panels: slow)
+
+            self._messenger.stage.emit(1)
+            result = _prepare(self.mesh_path)
+        except BaseException as exc:  # reported in the GUI thread, never lost
+            self._messenger.failed.emit(exc)
+            return
+        self._messenger.done.emit(result)
+
+    def _crashed(self, exc: BaseException) -> None:
+        raise exc
+
+    def _hand_over(self, result: tuple[Path, object]) -> None:
+        """GUI thread: the real window at the shell's place, then the mesh drawn in it."""
+        from app.gui.main_window import MainWindow
+
+        path, prepared = result
+        self.shell.set_stage(2)
+        self.shell.repaint()
+        window = MainWindow(self.settings)
+        if self.settings.value("window/geometry") is None:
+            window.setGeometry(self.shell.geometry())
+        window.show()
+        self.window = window
+        if isinstance(prepared, Exception):
+            window._open_failed(path, prepared)  # the dialog, then the default mesh
+        else:
+            mesh, dual = prepared
+            window._opened(path, mesh, dual, self.started)
+        # close the frame only after the real window has painted over it
+        QTimer.singleShot(0, self._close_shell)
+
+    def _close_shell(self) -> None:
+        self.shell.close()
+        self.shell.deleteLater()
+        if self.on_ready is not None:
+            self.on_ready(self.window)

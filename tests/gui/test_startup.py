@@ -1,0 +1,68 @@
+"""Start-up: a window with a progress line at once, then the real window with the mesh."""
+
+from __future__ import annotations
+
+import sys
+
+import pytest
+from PySide6.QtCore import QSettings
+
+pytestmark = pytest.mark.gui
+
+
+def _start(qtbot, tmp_path, mesh_path):
+    from app.gui.startup import Startup
+
+    settings = QSettings(str(tmp_path / "settings.ini"), QSettings.Format.IniFormat)
+    ready = []
+    startup = Startup(mesh_path, settings, on_ready=ready.append)
+    startup.start()
+    shell = startup.shell
+    return startup, shell, ready
+
+
+def test_the_startup_window_has_menus_tabs_and_a_progress_line(qtbot, tmp_path):
+    _startup, shell, ready = _start(qtbot, tmp_path, None)
+    qtbot.waitExposed(shell)
+    assert [a.text() for a in shell.menuBar().actions()] == ["&File", "&Edit", "&View", "&Help"]
+    assert shell.tabs.count() == 7 and shell.tabs.tabText(0) == "Mesh && dual"
+    assert shell.stage_label.isVisible() and shell.stage_label.text().endswith("…")
+    assert shell.progress.isVisible() and shell.progress.maximum() == 3
+    qtbot.waitUntil(lambda: bool(ready), timeout=120000)
+    window = ready[0]
+    try:
+        assert window.isVisible() and not shell.isVisible()
+        mesh = window.document.mesh
+        assert (mesh.n_vertices, mesh.n_faces) == (2904, 5804)  # the paper's cow
+        assert window.document.dual is not None and len(window.document.dual.barycenters) == 5804
+        primal = window.cameras.views[0]
+        assert primal.datasets["surface"].n_cells == 5804
+    finally:
+        window.confirm_discard = lambda: True
+        window.close()
+
+
+def test_a_bad_file_at_startup_gives_the_dialog_and_the_default_mesh(qtbot, tmp_path):
+    bad = tmp_path / "bad.off"
+    bad.write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")  # index 7 out of range
+    _startup, _shell, ready = _start(qtbot, tmp_path, bad)
+    qtbot.waitUntil(lambda: bool(ready), timeout=120000)
+    window = ready[0]
+    try:
+        assert window.last_error is not None and "outside 0..2" in window.last_error
+        assert window.document.mesh.n_faces == 5804  # the default mesh instead
+    finally:
+        window.confirm_discard = lambda: True
+        window.close()
+
+
+def test_the_startup_module_needs_only_qt():
+    import subprocess
+
+    code = (
+        "import sys; import app.gui.startup; "
+        "print(sorted(m for m in ('pyvista', 'vtkmodules', 'matplotlib', 'pyvistaqt') "
+        "if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

@@ -64,15 +64,15 @@ def test_cancel_keeps_the_loaded_mesh(window, wait_jobs, sphere_file, qtbot):
 
 
 def test_large_files_choose_the_background_by_themselves(window, wait_jobs, sphere_file):
-    import app.gui.main_window as main_window
+    import app.gui.file_actions as file_actions
 
     cow = window.document.mesh
-    threshold = main_window.BACKGROUND_BYTES
-    main_window.BACKGROUND_BYTES = sphere_file.stat().st_size - 1
+    threshold = file_actions.BACKGROUND_BYTES
+    file_actions.BACKGROUND_BYTES = sphere_file.stat().st_size - 1
     try:
         assert window.open_mesh(sphere_file)
         assert window.document.mesh is cow  # not yet: it went to the worker
     finally:
-        main_window.BACKGROUND_BYTES = threshold
+        file_actions.BACKGROUND_BYTES = threshold
     wait_jobs(window)
     assert window.document.mesh.n_faces == 5120

@@ -1,0 +1,309 @@
+"""File actions of the main window: open (in the background when large), repair, save the
+result, the dual, a screenshot or plot data, recent files, drag and drop.
+
+A file that fails to load shows the core's message in a dialog and leaves the current mesh.
+Every file is written atomically (``core.io``)."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+from PySide6.QtWidgets import (
+    QFileDialog,
+    QInputDialog,
+    QMessageBox,
+)
+
+from app.assets import default_mesh_path
+from app.gui.document import Document
+from app.loading import ensure_vtk_formats, load_mesh, prepare_mesh
+from core.dual_io import save_dual
+from core.errors import (
+    DegenerateFaceError,
+    DuplicateFaceError,
+    InconsistentOrientationError,
+    MeshError,
+    NonManifoldEdgeError,
+    NonManifoldVertexError,
+    NonTriangleFaceError,
+)
+from core.io import atomic_write, read_polygons
+
+REPAIRABLE = (
+    DegenerateFaceError,
+    DuplicateFaceError,
+    InconsistentOrientationError,
+    NonManifoldEdgeError,
+    NonManifoldVertexError,
+    NonTriangleFaceError,
+)
+"""Load failures that ``mesh-duality repair`` can fix; the GUI offers it for these."""
+MESH_FILTER = "Meshes (*.ply *.obj *.stl *.off *.vtk *.vtp *.npz);;All files (*)"
+MAX_RECENT = 8
+BACKGROUND_BYTES = 4 * 2**20
+"""Files larger than this open in a worker thread (about 2·10⁵ faces in binary PLY)."""
+
+
+def _file_size(path: Path) -> int:
+    try:
+        return path.stat().st_size
+    except OSError:
+        return 0  # missing: the synchronous path reports it
+
+
+class FileActions:
+    """File part of :class:`~app.gui.main_window.MainWindow` (a mixin)."""
+
+    # ------------------------------------------------------------------ files
+    def open_dialog(self) -> None:
+        path, _ = QFileDialog.getOpenFileName(self, "Open mesh", str(Path.cwd()), MESH_FILTER)
+        if path:
+            self.open_mesh(Path(path))
+
+    def open_mesh(self, path: Path, background: bool | None = None) -> bool:
+        """Load ``path``; on failure show the core's message and keep the current mesh.
+
+        A file above :data:`BACKGROUND_BYTES` (or ``background=True``) is read, validated
+        and given its dual in a worker thread, with progress and Cancel in the status bar;
+        the current mesh stays until the new one is ready. Returns False when the file
+        failed to open (synchronously), True when it opened or its loading started."""
+        path = Path(path)
+        if background is None:
+            background = _file_size(path) > BACKGROUND_BYTES
+        if background:
+            self.loading = path
+            self.statusBar().showMessage(f"opening {path.name}…")
+            start = time.perf_counter()
+            self.runner.submit(
+                "open",
+                lambda progress: prepare_mesh(path, progress),
+                on_done=lambda result: self._opened(path, *result, start),
+                on_error=lambda exc: self._open_failed(path, exc),
+            )
+            return True
+        start = time.perf_counter()
+        try:
+            mesh = load_mesh(path)
+        except MeshError as exc:
+            self._open_failed(path, exc)
+            return False
+        self._opened(path, mesh, None, start)
+        return True
+
+    def _opened(self, path: Path, mesh, dual, start: float) -> None:
+        self.loading = None
+        self.statusBar().clearMessage()
+        self.document.set_mesh(mesh, path, dual)
+        self.setWindowTitle(f"mesh-duality — {path.name}")
+        elapsed = (time.perf_counter() - start) * 1000
+        self.time_label.setText(f"open: {elapsed:.0f} ms")
+        self.log_dock.log(
+            f"opened {path} ({mesh.n_vertices:,} vertices, {mesh.n_faces:,} faces) "
+            f"in {elapsed:.0f} ms"
+        )
+        if mesh.n_faces > self.cameras.lod.face_threshold:
+            note = (
+                f"{mesh.n_faces:,} faces: edges and dual outlines are off (Mesh & dual → "
+                "Edges, Dual edges), and a coarse proxy is drawn while the camera moves"
+            )
+            self.log_dock.log(note)
+            self.statusBar().showMessage(note, 15000)
+        self._remember(path)
+
+    def _open_failed(self, path: Path, exc: Exception) -> None:
+        self.loading = None
+        self.statusBar().clearMessage()
+        if isinstance(exc, MeshError):
+            self.show_error("Cannot open mesh", str(exc))
+            if isinstance(exc, REPAIRABLE):
+                self._offer_repair(path)
+        else:  # a bug, not a bad file: still a dialog, and the current mesh stays
+            self.show_error("Cannot open mesh", f"{path.name}: {type(exc).__name__}: {exc}")
+        if self.document.mesh is None:
+            self.open_default()
+
+    def _offer_repair(self, path: Path) -> None:
+        """A "Repair…" button on the error dialog: never repaired silently (issue 8)."""
+        box = self.error_dialog
+        if box is None:
+            return
+        button = box.addButton("Repair…", QMessageBox.ButtonRole.ActionRole)
+        box.setInformativeText(
+            "mesh-duality can repair this file (the file itself is not changed)."
+        )
+        button.clicked.connect(lambda: self.repair_and_open(path))
+
+    def repair_and_open(self, path: Path) -> bool:
+        """Repair ``path`` in memory (core.repair), say what changed, and open the result."""
+        from core.repair import repair_polygons
+
+        try:
+            ensure_vtk_formats(path)
+            result = repair_polygons(read_polygons(path))
+            mesh = result.mesh()
+        except MeshError as exc:
+            self.show_error("Cannot repair mesh", str(exc))
+            return False
+        changes = {k: v for k, v in result.report.as_dict().items() if v}
+        self.document.set_mesh(mesh, None)
+        self.document.modified = True  # the repaired mesh exists only in memory
+        self.setWindowTitle(f"mesh-duality — {path.name} (repaired, unsaved)")
+        self.last_repair = changes
+        self.statusBar().showMessage(
+            "repaired: " + ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in changes.items()),
+            15000,
+        )
+        return True
+
+    def open_default(self) -> bool:
+        return self.open_mesh(default_mesh_path())
+
+    def save_dual_dialog(self) -> None:
+        if self.document.dual is None:
+            return
+        path, _ = QFileDialog.getSaveFileName(
+            self, "Save dual", "dual.npz", "Dual (*.npz *.ply *.obj *.vtp)"
+        )
+        if path:
+            self.save_dual(Path(path))
+
+    def save_dual(self, path: Path) -> bool:
+        try:
+            if path.suffix.lower() == ".vtp":
+                import app.dual_vtp  # noqa: F401
+            save_dual(path, self.document.dual)
+        except MeshError as exc:
+            self.show_error("Cannot save dual", str(exc))
+            return False
+        self.statusBar().showMessage(f"saved {path}", 5000)
+        return True
+
+    def screenshot_dialog(self) -> None:
+        path, _ = QFileDialog.getSaveFileName(self, "Export screenshot", "view.png", "PNG (*.png)")
+        if not path:
+            return
+        scale, ok = QInputDialog.getInt(self, "Export screenshot", "Scale (× view size)", 2, 1, 8)
+        if ok:
+            self.screenshot(Path(path), scale)
+
+    def save_result_dialog(self) -> None:
+        panel = self.current_panel()
+        result = panel.result_mesh() if panel else None
+        if result is None:
+            self.show_error("Nothing to save", "This tab has no computed mesh yet.")
+            return
+        path, _ = QFileDialog.getSaveFileName(
+            self,
+            "Save result",
+            f"{result.name}.ply",
+            "Meshes (*.ply *.npz *.vtp *.vtk *.obj *.off)",
+        )
+        if path:
+            self.save_result(Path(path))
+
+    def save_result(self, path: Path) -> bool:
+        """Write the current tab's mesh with its fields (PLY/NPZ/VTK keep them)."""
+        panel = self.current_panel()
+        result = panel.result_mesh() if panel else None
+        if result is None:
+            self.show_error("Nothing to save", "This tab has no computed mesh yet.")
+            return False
+        from core.io import write_mesh
+
+        with_fields = path.suffix.lower() in (".ply", ".npz", ".vtp", ".vtk")
+        try:
+            ensure_vtk_formats(path)
+            write_mesh(
+                path,
+                result.points,
+                result.faces,
+                point_data=result.point_data if with_fields else None,
+                face_data=result.face_data if with_fields else None,
+            )
+        except MeshError as exc:
+            self.show_error("Cannot save result", str(exc))
+            return False
+        if _is_document_mesh(result, self.document):
+            self.document.modified = False  # the edited or repaired mesh itself was written
+        self.statusBar().showMessage(f"saved {path}", 5000)
+        return True
+
+    def export_csv_dialog(self) -> None:
+        path, _ = QFileDialog.getSaveFileName(self, "Export plot data", "plot.csv", "CSV (*.csv)")
+        if path:
+            self.export_csv(Path(path))
+
+    def export_csv(self, path: Path) -> bool:
+        """The current tab's plot data as CSV; shorter columns are padded with blanks."""
+        panel = self.current_panel()
+        columns = panel.plot_data() if panel else {}
+        if not columns:
+            self.show_error("No plot data", "This tab has nothing to export yet.")
+            return False
+        names = list(columns)
+        rows = max(len(v) for v in columns.values())
+        lines = [",".join(names)]
+        for i in range(rows):
+            lines.append(
+                ",".join(
+                    repr(float(v[i]))
+                    if i < len(v) and not isinstance(v[i], str)
+                    else (str(v[i]) if i < len(v) else "")
+                    for v in columns.values()
+                )
+            )
+        try:
+            atomic_write(path, lambda tmp: tmp.write_text("\n".join(lines) + "\n"))
+        except OSError as exc:
+            self.show_error("Cannot export", f"{path}: {exc}")
+            return False
+        return True
+
+    def screenshot(self, path: Path, scale: int = 1) -> None:
+        """Save the current tab's views side by side (``scale`` × their size) as one PNG."""
+        from PIL import Image
+
+        panel = self.tabs.currentWidget()
+        images = [v.plotter.screenshot(None, return_img=True, scale=scale) for v in panel.views]
+        if not images:
+            self.grab().save(str(path))
+            return
+        height = max(i.shape[0] for i in images)
+        padded = [
+            np.pad(i, ((0, height - i.shape[0]), (0, 0), (0, 0)), constant_values=255)
+            for i in images
+        ]
+        Image.fromarray(np.concatenate(padded, axis=1)).save(str(path))
+
+    def _remember(self, path: Path) -> None:
+        recent = [str(path.resolve())]
+        recent += [p for p in self.settings.value("recent", [], list) if p != recent[0]]
+        self.settings.setValue("recent", recent[:MAX_RECENT])
+        self._refresh_recent()
+
+    def _refresh_recent(self) -> None:
+        self.recent_menu.clear()
+        for p in self.settings.value("recent", [], list):
+            self._action(self.recent_menu, p, lambda _=False, q=p: self.open_mesh(Path(q)))
+
+    def dragEnterEvent(self, event) -> None:
+        if event.mimeData().hasUrls():
+            event.acceptProposedAction()
+
+    def dropEvent(self, event) -> None:
+        urls = event.mimeData().urls()
+        if urls:
+            self.open_mesh(Path(urls[0].toLocalFile()))
+
+
+def _is_document_mesh(result, document: Document) -> bool:
+    """Whether ``result`` holds the document's own mesh (same points and faces), so that
+    writing it saves the document's unsaved edits; any other tab's result does not."""
+    mesh = document.mesh
+    return (
+        mesh is not None
+        and np.array_equal(np.asarray(result.faces), np.asarray(mesh.faces))
+        and np.array_equal(np.asarray(result.points), np.asarray(mesh.points))
+    )

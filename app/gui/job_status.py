@@ -1,0 +1,85 @@
+"""The main window's status bar: mesh counts, the running jobs' progress, Cancel, job log."""
+
+from __future__ import annotations
+
+import time
+
+from PySide6.QtWidgets import (
+    QLabel,
+    QProgressBar,
+    QPushButton,
+)
+
+LOGGED_JOB_SECONDS = 0.3
+QUIET_SECONDS = 2.0
+"""A job logged less than QUIET_SECONDS ago under the same key is logged again only when
+it took LOGGED_JOB_SECONDS or more (slider bursts give one line, slow jobs all theirs)."""
+
+
+class JobStatus:
+    """Status-bar part of :class:`~app.gui.main_window.MainWindow` (a mixin: it uses the
+    window's ``document``, ``runner``, ``log_dock`` and ``loading``)."""
+
+    def _build_status_bar(self) -> None:
+        bar = self.statusBar()
+        self.counts_label = QLabel("no mesh")
+        self.time_label = QLabel("")
+        self.progress = QProgressBar()
+        self.progress.setRange(0, 1000)
+        self.progress.setMaximumWidth(220)
+        self.progress.hide()
+        self.cancel_button = QPushButton("Cancel")
+        self.cancel_button.hide()
+        self.cancel_button.clicked.connect(self._cancel_jobs)
+        bar.addWidget(self.counts_label, 1)
+        bar.addPermanentWidget(self.time_label)
+        bar.addPermanentWidget(self.progress)
+        bar.addPermanentWidget(self.cancel_button)
+        self._running: set[str] = set()
+        self._job_logged: dict[str, float] = {}  # key -> when it was last logged
+        self._job_start: dict[str, float] = {}
+
+    def _update_status(self) -> None:
+        mesh = self.document.mesh
+        if mesh is None:
+            self.counts_label.setText("no mesh")
+            return
+        name = self.document.path.name if self.document.path else "mesh"
+        self.counts_label.setText(
+            f"{name}: {mesh.n_vertices} vertices, {mesh.n_edges} edges, {mesh.n_faces} faces"
+            f" | χ = {mesh.euler_characteristic}, genus {mesh.genus}, "
+            f"{mesh.n_boundary_loops} boundary loops"
+        )
+
+    def _job_started(self, key: str) -> None:
+        self._running.add(key)
+        self._job_start[key] = time.perf_counter()
+        self.progress.setValue(0)
+
+    def _job_progress(self, key: str, fraction: float) -> None:
+        if time.perf_counter() - self._job_start.get(key, 0.0) > 0.3:
+            self.progress.show()
+            self.cancel_button.show()
+        self.progress.setValue(int(1000 * fraction))
+
+    def _job_finished(self, key: str, seconds: float) -> None:
+        self._running.discard(key)
+        if seconds:
+            self.time_label.setText(f"{key}: {seconds * 1000:.0f} ms")
+            now = time.perf_counter()
+            quiet = now - self._job_logged.get(key, -QUIET_SECONDS) >= QUIET_SECONDS
+            if quiet or seconds >= LOGGED_JOB_SECONDS:
+                # a slider drag runs one job per step: log the burst once, not 50 lines
+                self._job_logged[key] = now
+                self.log_dock.log(f"{key}: {seconds * 1000:.0f} ms")
+        if not self._running:
+            self.progress.hide()
+            self.cancel_button.hide()
+
+    def _cancel_jobs(self) -> None:
+        for key in list(self._running):
+            self.runner.cancel(key)
+        if self.loading is not None:
+            self.statusBar().showMessage(f"opening {self.loading.name} cancelled", 5000)
+            self.log_dock.log(f"opening {self.loading} cancelled", "warning")
+            self.loading = None

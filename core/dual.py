@@ -202,7 +202,7 @@ def _faces_from_fans(
 ) -> np.ndarray:
     """F from G in one linear pass (numba) where available, else vectorized numpy; both
     return the same faces and raise the same errors."""
-    kernels = mesh_kernels()
+    kernels = mesh_kernels(int(n_faces))
     if kernels is None:
         return _faces_from_fans_numpy(offsets, indices, closed, labels, n_faces)
     faces, error, where = kernels.faces_from_fans(

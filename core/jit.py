@@ -20,9 +20,16 @@ AVAILABLE = os.environ.get("MESH_DUALITY_NO_JIT", "") not in ("1", "true", "yes"
 """Whether the numba kernels can be used (numba is installed and not switched off)."""
 
 
-def mesh_kernels() -> ModuleType | None:
-    """:mod:`core._mesh_kernels` (imported on first use), or None without numba."""
-    if not AVAILABLE:
+MIN_FACES = 100_000
+"""Below this many faces the relation and geometry passes take their numpy path: it needs
+milliseconds there, less than importing numba and loading a cached kernel (~0.3 s), so a
+small mesh (the window's default cow) never imports numba for them."""
+
+
+def mesh_kernels(n_faces: int | None = None) -> ModuleType | None:
+    """:mod:`core._mesh_kernels` (imported on first use) for a job on ``n_faces`` faces, or
+    None without numba or below :data:`MIN_FACES` (``None``: whatever the size)."""
+    if not AVAILABLE or (n_faces is not None and n_faces < MIN_FACES):
         return None
     from core import _mesh_kernels
 

@@ -358,7 +358,7 @@ class TriMesh:
         """The cross products of :attr:`_face_cross_scaled` and half their lengths, in one
         pass (numba) where available."""
         s = self.coordinate_scale
-        kernels = mesh_kernels()
+        kernels = mesh_kernels(self.n_faces)
         if kernels is not None:
             cross, area = kernels.face_cross(self._points, self._faces, s)
         else:

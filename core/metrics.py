@@ -74,7 +74,7 @@ def normal_angles_deg(mesh_a: TriMesh, mesh_b: TriMesh) -> np.ndarray:
 
 def _scaled_volume(mesh: TriMesh, s: float) -> float:
     """The signed volume of ``P / s`` (``s`` a power of two, so the division is exact)."""
-    kernels = mesh_kernels()
+    kernels = mesh_kernels(mesh.n_faces)
     if kernels is not None:
         return float(kernels.signed_volume6(mesh.points, mesh.faces, s) / 6.0)
     p = mesh.points[mesh.faces]

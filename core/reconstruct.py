@@ -163,7 +163,7 @@ def rotated_alternating_sum(
     One pass over the fans (numba) where available; the numpy path sums in the same order.
     """
     vf, vv = topology.vertex_faces, topology.vertex_vertices
-    kernels = mesh_kernels()
+    kernels = mesh_kernels(int(barycenters.shape[0]))
     if kernels is not None:
         return kernels.rotated_alternating_sums(
             vf.offsets,

@@ -150,7 +150,7 @@ class Topology:
     def _one_pass(self) -> dict[str, np.ndarray] | None:
         """The numba topology pass (:func:`core._mesh_kernels.topology_pass`): half-edges,
         fans, duplicates, FF and components at once, read-only; None without numba."""
-        kernels = mesh_kernels()
+        kernels = mesh_kernels(self.n_faces)
         if kernels is None:
             return None
         arrays = kernels.topology_pass(self.faces, self.n_vertices)

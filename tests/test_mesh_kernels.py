@@ -24,6 +24,12 @@ pytestmark = pytest.mark.skipif(KERNELS is None, reason="numba not installed or 
 ROOT = Path(__file__).resolve().parent.parent
 
 
+@pytest.fixture(autouse=True)
+def _kernels_at_every_size(monkeypatch):
+    """The kernels serve meshes of 10^5+ faces; here they run on small ones too."""
+    monkeypatch.setattr("core.jit.MIN_FACES", 0)
+
+
 def _meshes():
     return {
         "cow": read_mesh(ROOT / "assets" / "cow.off"),
@@ -73,7 +79,7 @@ def test_rotated_alternating_sums_equal_numpy_path(name, monkeypatch):
     e = topology.edges[internal[topology.edges[:, 0]] & internal[topology.edges[:, 1]]]
     b = MESHES[name].face_barycenters
     fast = rotated_alternating_sum(topology, b, e[:, 0], e[:, 1])
-    monkeypatch.setattr("core.reconstruct.mesh_kernels", lambda: None)
+    monkeypatch.setattr("core.reconstruct.mesh_kernels", lambda *_: None)
     slow = rotated_alternating_sum(topology, b, e[:, 0], e[:, 1])
     np.testing.assert_array_equal(fast, slow)
 
@@ -83,9 +89,23 @@ def test_geometry_kernels_equal_numpy(name, monkeypatch):
     mesh = MESHES[name]
     volume = metrics._scaled_volume(mesh, 1.0)
     cross, area = KERNELS.face_cross(mesh.points, mesh.faces, 1.0)
-    monkeypatch.setattr("core.metrics.mesh_kernels", lambda: None)
+    monkeypatch.setattr("core.metrics.mesh_kernels", lambda *_: None)
     np.testing.assert_allclose(metrics._scaled_volume(mesh, 1.0), volume, rtol=1e-13, atol=1e-15)
     p = mesh.points[mesh.faces]
     expected = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
     np.testing.assert_array_equal(cross, expected)
     np.testing.assert_array_equal(area, 0.5 * np.linalg.norm(expected, axis=1))
+
+
+def test_a_whole_reconstruction_is_the_same_with_and_without_kernels(monkeypatch):
+    from core.io import read_mesh as read
+    from core.reconstruct import reconstruct
+
+    results = []
+    for minimum in (0, 10**12):
+        monkeypatch.setattr("core.jit.MIN_FACES", minimum)
+        mesh = read(ROOT / "assets" / "cow.off")
+        assert (mesh.topology._one_pass is None) == (minimum > 0)
+        results.append(reconstruct(dual_mesh(mesh), "stable"))
+    np.testing.assert_array_equal(results[0].points, results[1].points)
+    np.testing.assert_array_equal(results[0].faces, results[1].faces)

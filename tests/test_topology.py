@@ -14,6 +14,14 @@ from core.io import read_polygons
 from core.jit import mesh_kernels
 
 ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture(autouse=True)
+def _kernels_at_every_size(monkeypatch):
+    """The kernels serve meshes of 10^5+ faces; here they run on small ones too."""
+    monkeypatch.setattr("core.jit.MIN_FACES", 0)
+
+
 ASSETS = sorted((ROOT / "assets").glob("*.off"))
 BAD = sorted((ROOT / "tests" / "data" / "bad").glob("*.off"))
 

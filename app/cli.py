@@ -18,7 +18,7 @@ import sys
 from collections.abc import Sequence
 
 from app import __version__
-from app.commands import COMMANDS
+from app.commands import NAMES, load, load_all
 from core.errors import MeshError
 
 EXIT_OK = 0
@@ -27,7 +27,8 @@ EXIT_USAGE = 2
 EXIT_REFUSED = 3
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The parser of every command, or of command ``only`` alone (imports only its module)."""
     parser = argparse.ArgumentParser(
         prog="mesh-duality",
         description=(
@@ -37,15 +38,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"mesh-duality {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for module in COMMANDS:
+    for module in load_all() if only is None else (load(only),):
         module.add_parser(sub)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     args_list = list(sys.argv[1:] if argv is None else argv)
-    parser = build_parser()
-    commands = [m.NAME for m in COMMANDS]
+    commands = list(NAMES)
     # `mesh-duality MESH` opens MESH in the GUI: route a bare path to the gui command.
     if args_list and not args_list[0].startswith("-") and args_list[0] not in commands:
         if not os.path.exists(args_list[0]):
@@ -54,6 +54,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         args_list = ["gui", *args_list]
     if not args_list:
         args_list = ["gui"]
+    parser = build_parser(args_list[0] if args_list[0] in commands else None)
     args = parser.parse_args(args_list)
     try:
         return int(args.run(args) or EXIT_OK)

@@ -22,7 +22,6 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
-import scipy.sparse as sp
 
 from core.errors import CoordinateTooLargeError, MeshError, ShapeError, describe, first_indices
 from core.jit import mesh_kernels
@@ -241,6 +240,8 @@ def _faces_from_fans_numpy(
         )
     # the three vertices of each face, unordered: group (face, vertex) pairs by face with
     # scipy's O(n) COO -> CSR conversion instead of a sort
+    import scipy.sparse as sp  # only this numpy path needs it (~0.3 s to import)
+
     grouped = sp.csr_matrix(
         (np.ones(indices.shape[0], dtype=np.int8), (indices, vertex)),
         shape=(n_faces, int(labels.max(initial=0)) + 1),

@@ -23,8 +23,6 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-import scipy.sparse as sp
-from scipy.sparse.csgraph import connected_components
 
 from core.chains import order_chains
 from core.errors import (
@@ -319,16 +317,7 @@ class Topology:
         one = self._one_pass
         if one is not None:
             return one["face_components"]
-        ff = self.face_faces
-        rows = np.repeat(np.arange(self.n_faces), 3)
-        cols = ff.ravel()
-        keep = cols >= 0
-        graph = sp.csr_matrix(
-            (np.ones(int(keep.sum()), dtype=np.int8), (rows[keep], cols[keep])),
-            shape=(self.n_faces, self.n_faces),
-        )
-        _, labels = connected_components(graph, directed=False)
-        labels = labels.astype(np.int64)
+        labels = components_numpy(self.face_faces)
         labels.flags.writeable = False
         return labels
 
@@ -418,6 +407,33 @@ class Topology:
                     )
                 )
         return found
+
+
+def components_numpy(neighbours: np.ndarray) -> np.ndarray:
+    """Connected components of a graph given as an (n, k) neighbour table (−1: none),
+    numbered by their smallest node, by min-label hooking and pointer jumping (O(log n)
+    vectorized rounds; no scipy import, which alone costs ~0.3 s)."""
+    n = neighbours.shape[0]
+    rows = np.repeat(np.arange(n, dtype=np.int64), neighbours.shape[1])
+    cols = neighbours.ravel()
+    keep = cols >= 0
+    u, v = rows[keep], cols[keep]
+    label = np.arange(n, dtype=np.int64)
+    while True:
+        lu, lv = label[u], label[v]
+        low = np.minimum(lu, lv)
+        hooked = label.copy()
+        np.minimum.at(hooked, lu, low)
+        np.minimum.at(hooked, lv, low)
+        while True:  # every label points to a smaller or equal node: jumping ends
+            jumped = hooked[hooked]
+            if np.array_equal(jumped, hooked):
+                break
+            hooked = jumped
+        if np.array_equal(hooked, label):
+            break
+        label = hooked
+    return np.unique(label, return_inverse=True)[1].astype(np.int64)
 
 
 def _fans_numpy(

@@ -1,16 +1,34 @@
-"""Sub-commands of ``mesh-duality``: each module has ``NAME``, ``add_parser`` and ``run``."""
+"""Sub-commands of ``mesh-duality``: each module has ``NAME``, ``add_parser`` and ``run``.
 
-from app.commands import (
-    claims,
-    dual,
-    figures,
-    generate,
-    gui,
-    info,
-    noise,
-    reconstruct,
-    repair,
-    smooth,
+Modules are imported by name when needed: ``mesh-duality info M`` imports the ``info``
+module alone, not the figures, claims or GUI machinery of the others (start-up time is
+part of every command a user runs).
+"""
+
+from __future__ import annotations
+
+import importlib
+from types import ModuleType
+
+NAMES = (
+    "gui",
+    "info",
+    "dual",
+    "reconstruct",
+    "noise",
+    "smooth",
+    "generate",
+    "figures",
+    "claims",
+    "repair",
 )
+"""Command names in the order ``--help`` lists them (each is a module of this package)."""
 
-COMMANDS = (gui, info, dual, reconstruct, noise, smooth, generate, figures, claims, repair)
+
+def load(name: str) -> ModuleType:
+    """The module of command ``name`` (one of :data:`NAMES`)."""
+    return importlib.import_module(f"app.commands.{name}")
+
+
+def load_all() -> tuple[ModuleType, ...]:
+    return tuple(load(name) for name in NAMES)

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from app.cli import main
+from core import TriMesh
 from core import generators as g
 from core.io import read_mesh, write_mesh
 from core.reconstruct import odd_odd_edges
@@ -211,3 +212,78 @@ def test_generate_from_a_real_mesh_restores_seeds_with_flips(tmp_path, capsys):
     mesh = read_mesh(flipped)
     assert mesh.n_faces == 4 * 3290 and mesh.genus == 1
     assert odd_odd_edges(mesh.topology).shape[0] > 50
+
+
+def _small_sphere(tmp_path) -> Path:
+    path = tmp_path / "sphere.npz"
+    write_mesh(path, g.jitter(g.random_edge_flips(g.icosphere(2), 0.1, 1), 0.1))
+    return path
+
+
+@pytest.mark.parametrize("method", ["paper", "stable", "least-squares", "regularized"])
+def test_noise_json_carries_method_alpha_and_amplification(tmp_path, capsys, method):
+    path = _small_sphere(tmp_path)
+    report = run_json(capsys, "noise", str(path), "--target", "all", "--method", method)
+    assert report["method"] == method
+    assert report["amplification"] == pytest.approx(
+        report["max_d_v"] / report["largest_input_perturbation"]
+    )
+    if method == "regularized":
+        assert report["alpha_choice"] == "l-curve" and report["alpha"] > 0
+    else:
+        assert report["alpha"] is None
+    if method in ("least-squares", "regularized"):
+        assert report["max_bfs_depth"] is None and report["operator_bound"] > 1
+    else:
+        assert report["max_bfs_depth"] >= 1
+
+
+def test_noise_regularized_uses_the_given_alpha_and_refuses_a_negative_one(tmp_path, capsys):
+    path = _small_sphere(tmp_path)
+    report = run_json(capsys, "noise", str(path), "--method", "regularized", "--alpha", "0.1")
+    assert (report["alpha"], report["alpha_choice"]) == (0.1, "given")
+    assert "VF(v) ∪ VF(w)" in report["perturbation"]
+    assert main(["noise", str(path), "--method", "regularized", "--alpha", "-1"]) == 3
+    err = capsys.readouterr().err
+    assert err.startswith("error:") and "--alpha" in err
+
+
+def test_noise_on_zero_area_faces_reports_them_and_null_max_d_n(tmp_path, capsys):
+    ico = g.icosahedron()
+    points = np.zeros_like(ico.points)
+    points[:, 0] = ico.points[:, 0] + np.arange(12) * 1e-3
+    path = tmp_path / "flat.npz"
+    write_mesh(path, TriMesh(points, ico.faces))
+    report = run_json(capsys, "noise", str(path))
+    assert report["max_d_n"] is None and report["skipped_zero_area_faces"] == 20
+    assert main(["noise", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "nan" not in out and "20 zero-area faces" in out
+
+
+def test_noise_text_never_prints_nan_growth_on_a_shallow_bfs(tmp_path, capsys):
+    tetra = TriMesh(
+        np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]),
+        np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]]),
+    )
+    path = tmp_path / "tetra.npz"
+    write_mesh(path, tetra)
+    assert main(["noise", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "nan" not in out and "fewer than 3 BFS depths" in out
+
+
+def test_noise_on_two_components_says_it_measures_only_the_seeds(tmp_path, capsys):
+    one = g.jitter(g.random_edge_flips(g.icosphere(2), 0.1, 1), 0.1)
+    two = TriMesh(
+        np.vstack([one.points, one.points + 5.0]),
+        np.vstack([one.faces, one.faces + one.n_vertices]),
+    )
+    path = tmp_path / "two.npz"
+    write_mesh(path, two)
+    report = run_json(capsys, "noise", str(path))
+    assert (report["components"], report["components_measured"]) == (2, 1)
+    assert main(["noise", str(path)]) == 0
+    assert "measured only on the 1 the method reaches (the seed's component)" in (
+        capsys.readouterr().out
+    )

@@ -1,4 +1,9 @@
-"""``mesh-duality noise MESH``: the noise-propagation experiments of Sec. 4.3 (Fig. 6)."""
+"""``mesh-duality noise MESH``: the noise-propagation experiments of Sec. 4.3 (Fig. 6).
+
+``--method`` sends the perturbed input through the paper's propagation (default), the stable
+one, least squares (eq. 6) or a Laplacian-regularized least squares (``--alpha``, else α from
+the L-curve); see :mod:`core.noise`.
+"""
 
 from __future__ import annotations
 
@@ -11,9 +16,12 @@ import numpy as np
 
 from app.commands.output import emit_json, warn
 from app.loading import load_mesh
+from core.dual import dual_mesh
 from core.errors import MeshFileError, ParameterError
 from core.io import atomic_write, write_error
-from core.noise import PAPER_EPSILON, TARGETS, NoiseResult, noise_propagation
+from core.noise import NOISE_METHODS, PAPER_EPSILON, TARGETS, NoiseResult, noise_propagation
+from core.reconstruct import dual_topology
+from core.regularized import DIRECT_MAX_VERTICES, smallest_singular_value
 
 NAME = "noise"
 
@@ -25,11 +33,24 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         description=(
             "Sec. 4.3 / Fig. 6: perturb the seeds v, w (seeds), one dual vertex "
             "(dual-vertex) or every dual vertex with Gaussian noise (all), propagate by "
-            "eqs. (3)-(4) and report d_v, d_n and the error against BFS depth."
+            "eqs. (3)-(4) (or another --method) and report d_v, d_n, the amplification and "
+            "the error against BFS depth."
         ),
     )
     p.add_argument("mesh", metavar="MESH")
     p.add_argument("--target", choices=TARGETS, default="seeds")
+    p.add_argument(
+        "--method",
+        choices=NOISE_METHODS,
+        default="paper",
+        help="the reconstruction the perturbed dual goes through (default: paper)",
+    )
+    p.add_argument(
+        "--alpha",
+        type=float,
+        metavar="A",
+        help="α >= 0 of --method regularized (default: chosen by the L-curve)",
+    )
     p.add_argument("--dual-vertex", type=int, metavar="I", help="the dual vertex b_I to move")
     p.add_argument("--seed-edge", nargs=2, type=int, metavar=("V", "W"))
     p.add_argument(
@@ -51,17 +72,28 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=run)
 
 
-def noise_report(result: NoiseResult) -> dict:
+def noise_report(result: NoiseResult, operator_bound: float | None = None) -> dict:
+    """The JSON object of ``noise --json`` (NaN and inf become null)."""
     return {
         "target": result.target,
+        "method": result.method,
+        "alpha": result.alpha,
+        "alpha_choice": result.alpha_choice,
+        "perturbation": result.perturbation,
         "epsilon": result.epsilon,
         "sigma": result.sigma,
         "dual_vertex": result.dual_vertex,
-        "seed_edge": result.seed_edge.tolist(),
+        "seed_edge": None if result.seed_edge is None else result.seed_edge.tolist(),
         "used_by_propagation": result.used_by_propagation,
         "max_d_v": result.c_v,
         "max_d_n": result.c_n,
-        "max_bfs_depth": result.max_bfs_depth,
+        "largest_input_perturbation": result.input_max,
+        "amplification": result.amplification,
+        "operator_bound": operator_bound,
+        "skipped_zero_area_faces": result.skipped_faces,
+        "components": result.components,
+        "components_measured": result.components_measured,
+        "max_bfs_depth": result.max_bfs_depth if result.has_depth else None,
         "growth_per_ring": result.growth_per_ring,
     }
 
@@ -122,6 +154,11 @@ def _parameters(args: argparse.Namespace) -> tuple[float, float | None, int | No
         if sigma is not None:
             notes.append("--sigma applies to --target all only; ignored")
             sigma = None
+    if args.alpha is not None:
+        if args.method != "regularized":
+            notes.append("--alpha applies to --method regularized only; ignored")
+        elif not math.isfinite(args.alpha) or args.alpha < 0:
+            raise ParameterError(f"--alpha must be a finite number >= 0, got {args.alpha:g}")
     if args.target != "dual-vertex" and dual_vertex is not None:
         notes.append("--dual-vertex applies to --target dual-vertex only; ignored")
         dual_vertex = None
@@ -144,8 +181,14 @@ def run(args: argparse.Namespace) -> int:
         seed_edge=args.seed_edge,
         sigma=sigma,
         seed=args.seed,
+        method=args.method,
+        alpha=args.alpha if args.method == "regularized" else None,
     )
-    report = noise_report(result)
+    bound = None
+    if args.method in ("least-squares", "regularized"):
+        s_min = smallest_singular_value(dual_topology(dual_mesh(mesh)))
+        bound = None if not s_min else 1.0 / s_min
+    report = noise_report(result, bound)
     if args.csv:
         write_csv(args.csv, result)
         report["csv"] = args.csv
@@ -160,25 +203,49 @@ def _print_text(result: NoiseResult, report: dict) -> None:
     if result.target == "all":
         assert result.sigma is not None
         size, unit = result.sigma, "σ"
-        print(
-            f"target            all (Gaussian noise, σ = {result.sigma:g} on every "
-            "coordinate of every dual vertex)"
-        )
     else:
         size, unit = result.epsilon, "e"
-        what = "both seed vertices" if result.target == "seeds" else "one dual vertex"
-        print(
-            f"target            {result.target} (e = {result.epsilon:g} added to x, y and z "
-            f"of {what})"
-        )
+    print(f"target            {result.target}: {result.perturbation}")
+    method = result.method
+    if method == "regularized":
+        how = "given" if result.alpha_choice == "given" else "chosen by the L-curve"
+        method += f" (α = {result.alpha:.3g}, {how})"
+    print(f"method            {method}")
     if result.target == "dual-vertex" and result.dual_vertex is not None:
         used = "used" if result.used_by_propagation else "NOT used"
-        print(f"dual vertex       b_{result.dual_vertex} ({used} by the propagation)")
-    print(f"seed edge         {report['seed_edge']}")
+        print(f"dual vertex       b_{result.dual_vertex} ({used} by the reconstruction)")
+    if report["seed_edge"] is not None:
+        print(f"seed edge         {report['seed_edge']}")
+    if result.components > 1:
+        print(
+            f"components        {result.components}; measured only on the "
+            f"{result.components_measured} the method reaches"
+            + (" (the seed's component)" if result.method == "paper" else "")
+            + f": {result.measured_vertices} vertices"
+        )
     print(f"max d_v           {result.c_v:.3e}  ({result.c_v / size:.3g} {unit})")
-    print(f"max d_n           {result.c_n:.3e}")
-    print(f"BFS depth         {result.max_bfs_depth}")
-    print(
-        f"growth per ring   {result.growth_per_ring:.4f}  "
-        f"(the error is linear in {unit}; the paper's 'proportional to e^k' does not hold)"
+    amplification = (
+        f"amplification     {result.amplification:.4g}  (max d_v / largest input coordinate)"
     )
+    if report.get("operator_bound") is not None:
+        amplification += f"; operator bound 1/σ_min(N_FV) = {report['operator_bound']:.4g}"
+    elif result.method in ("least-squares", "regularized"):
+        amplification += (
+            f"; 1/σ_min(N_FV) not computed (kernel, or over {DIRECT_MAX_VERTICES} vertices)"
+        )
+    print(amplification)
+    if math.isfinite(result.c_n):
+        print(f"max d_n           {result.c_n:.3e}")
+    else:
+        print("max d_n           — (every face is zero-area: no normal to compare)")
+    if result.skipped_faces:
+        print(f"skipped faces     {result.skipped_faces} zero-area faces have no normal for d_n")
+    if result.has_depth:
+        print(f"BFS depth         {result.max_bfs_depth}")
+        if math.isfinite(result.growth_per_ring):
+            print(
+                f"growth per ring   {result.growth_per_ring:.4f}  "
+                f"(the error is linear in {unit}; the paper's 'proportional to e^k' does not hold)"
+            )
+        else:
+            print("growth per ring   — (fewer than 3 BFS depths with an error)")

@@ -59,6 +59,7 @@ from core.reconstruct import (
     propagate,
     reconstruct,
 )
+from core.regularized import smallest_singular_value
 from core.smoothing import PAPER_LAMBDA, PAPER_MU
 from core.theorem import theorem1_residuals
 from core.topology import Topology
@@ -88,6 +89,8 @@ NOISE_FACTOR = 10.0
 """The noise claim runs the experiment at e and at this × e."""
 TIMING_REPEATS = 3
 """Rounds of a scaling run; the best time of each size is kept."""
+LSQ_NOISE_SIGMA = 1e-9
+"""σ of the least-squares noise measurement, relative to the bounding-box diagonal."""
 GAP_ITERATIONS = 20
 """k = 1..K for the measured gap between eq. (8) and Taubin smoothing."""
 
@@ -143,6 +146,27 @@ class ClaimResult:
 Judgement = tuple[Verdict, dict[str, Any], str]
 
 
+def finite_evidence(evidence: dict[str, Any]) -> dict[str, Any]:
+    """``evidence`` without the numbers that were not measured on this mesh.
+
+    A value that is None, NaN or ±inf (a growth rate with too few depths, an error that
+    overflowed) is left out and its key listed under ``"not_measured"``, so every number a
+    verdict carries is finite and JSON never holds null, NaN or Infinity.
+    """
+    kept: dict[str, Any] = {}
+    missing: list[str] = []
+    for key, value in evidence.items():
+        if value is None or (
+            isinstance(value, float | np.floating) and not math.isfinite(float(value))
+        ):
+            missing.append(key)
+        else:
+            kept[key] = value
+    if missing:
+        kept["not_measured"] = missing
+    return kept
+
+
 @dataclass(frozen=True)
 class Claim:
     """A registry entry: the paper's statement and the function that measures it."""
@@ -165,7 +189,7 @@ class Claim:
             verdict,
             self.statement,
             self.source,
-            evidence,
+            finite_evidence(evidence),
             summary,
             self.view,
             self.uses_parameters,
@@ -277,10 +301,17 @@ class _Measurements:
     def kernel(self) -> KernelInfo:
         return kernel_info(self.topology)
 
+    @cached_property
+    def sigma_min(self) -> float | None:
+        """σ_min(N_FV) (None above the size where it is computed)."""
+        return smallest_singular_value(self.topology)
+
     # ---------------------------------------------------------------- reconstructions
     def _max_error(self, rec: Reconstruction) -> float:
-        err = row_norms(rec.points - self.mesh.points)
-        err = np.where(rec.determined, err, np.inf)
+        """Max ‖p_i − p̃_i‖ over the vertices the method determined (an unreferenced vertex
+        is in no face, so no method determines it, and it counts for nothing)."""
+        ok = rec.determined & self.topology.is_referenced
+        err = row_norms(rec.points[ok] - self.mesh.points[ok])
         value = float(err.max(initial=0.0))
         return value if np.isfinite(value) else float("inf")
 
@@ -566,14 +597,15 @@ def _eq3_stability(m: _Measurements) -> Judgement:
             "no odd–odd seed: eq. (3) cannot start from the dual",
         )
     err = row_norms(paper.points - m.mesh.points)
-    err = np.where(paper.determined & np.isfinite(err), err, np.inf)
+    determined = paper.determined & m.topology.is_referenced
+    err = np.where(determined & np.isfinite(err), err, np.where(determined, np.inf, 0.0))
     max_error = float(err.max(initial=0.0))
     depth = int(paper.face_depth.max(initial=0))
     amplification = max_error / (ROUND_OFF * m.diagonal)
     allowed = STABLE_PER_RING * max(depth, 1)
     # growth of round-off per BFS ring: exp of the slope of log(max error) over depth
     vdepth = paper.vertex_depth
-    ok = (vdepth >= 0) & np.isfinite(err)
+    ok = (vdepth >= 0) & np.isfinite(err) & determined
     per_depth = np.zeros(int(vdepth.max(initial=0)) + 1)
     np.maximum.at(per_depth, vdepth[ok], err[ok])
     nonzero = np.flatnonzero(per_depth > 0)
@@ -681,6 +713,28 @@ def _lsq_approximate(m: _Measurements) -> Judgement:
         else f"error {error:.2g} of the diagonal"
     )
     return "holds", evidence, summary
+
+
+def _lsq_noise(m: _Measurements) -> Judgement:
+    sigma = LSQ_NOISE_SIGMA * m.diagonal
+    lsq = noise_propagation(m.mesh, "all", sigma=sigma, method="least-squares")
+    evidence: dict[str, Any] = {
+        "sigma": sigma,
+        "sigma_relative_to_diagonal": LSQ_NOISE_SIGMA,
+        "least_squares_max_d_v": lsq.c_v,
+        "least_squares_amplification": lsq.amplification,
+        "kernel_dimension": int(m.kernel.dimension),
+        "operator_bound": None if not m.sigma_min else 1.0 / m.sigma_min,
+        "paper_amplification": None,
+    }
+    summary = f"least squares amplifies Gaussian noise on B by {lsq.amplification:.3g}"
+    if evidence["operator_bound"] is not None:
+        summary += f" (1/σ_min(N_FV) = {evidence['operator_bound']:.3g})"
+    if m.seeds.shape[0]:
+        paper = noise_propagation(m.mesh, "all", sigma=sigma, method="paper")
+        evidence["paper_amplification"] = paper.amplification
+        summary += f"; eqs. (3)–(4) by {paper.amplification:.3g}"
+    return "not_applicable", evidence, summary + ": the paper makes no claim about it"
 
 
 def _check_premise(lam: float, mu: float) -> None:
@@ -855,6 +909,14 @@ CLAIMS: tuple[Claim, ...] = (
         "Sec. 4.3, Fig. 6",
         "noise",
         _noise,
+    ),
+    Claim(
+        "lsq_noise_amplification",
+        "Least-squares noise",
+        "Sec. 4.3 measures noise through eqs. (3)–(4) only; it says nothing of least squares (6).",
+        "Sec. 4.3, eq. (6)",
+        "noise",
+        _lsq_noise,
     ),
     Claim(
         "lsq_cubic_cost",

@@ -309,3 +309,79 @@ def test_claims_command_refuses_zero_mu(capsys):
 def test_claims_command_refuses_a_missing_file(capsys, tmp_path):
     assert main(["claims", str(tmp_path / "nope.ply")]) == 3
     assert issubclass(ParameterError, MeshError)
+
+
+def _all_finite(value) -> bool:
+    if isinstance(value, dict):
+        return all(_all_finite(v) for v in value.values())
+    if isinstance(value, list | tuple):
+        return all(_all_finite(v) for v in value)
+    if value is None:
+        return False
+    if isinstance(value, float | np.floating):
+        return bool(np.isfinite(value))
+    return True
+
+
+def _with_unreferenced_vertex(mesh):
+    from core import TriMesh
+
+    return TriMesh(np.vstack([mesh.points, [[7.0, 7.0, 7.0]]]), mesh.faces)
+
+
+def _two_components(a, b):
+    from core import TriMesh
+
+    return TriMesh(
+        np.vstack([a.points, b.points + 5.0]), np.vstack([a.faces, b.faces + a.n_vertices])
+    )
+
+
+FAST_IDS = [i for i in CLAIM_IDS if i not in ("linear_cost", "lsq_cubic_cost")]
+
+
+def test_an_unreferenced_vertex_changes_no_verdict_and_no_evidence_is_infinite():
+    mesh = g.jitter(g.random_edge_flips(g.icosphere(2), 0.1, seed=4), 0.1, seed=4)
+    plain = check_claims(mesh, ids=FAST_IDS)
+    extra = check_claims(_with_unreferenced_vertex(mesh), ids=FAST_IDS)
+    assert {k: r.verdict for k, r in extra.items()} == {k: r.verdict for k, r in plain.items()}
+    for r in extra.values():
+        assert _all_finite(r.evidence), (r.id, r.evidence)
+        assert "inf" not in r.summary and "overflow" not in r.summary, r.summary
+    assert extra["theorem2_condition"].verdict == "holds"
+    assert extra["lsq_approximate"].evidence["max_vertex_error_relative"] < 1e-9
+
+
+def test_several_components_give_finite_evidence_under_every_verdict():
+    seeded = g.jitter(g.random_edge_flips(g.icosphere(2), 0.1, seed=5), 0.1, seed=5)
+    results = check_claims(_two_components(seeded, g.icosphere(2)), ids=FAST_IDS)
+    for r in results.values():
+        assert _all_finite(r.evidence), (r.id, r.evidence)
+        assert "inf" not in r.summary and "overflow" not in r.summary, r.summary
+    assert results["theorem2_condition"].verdict == "fails"
+    assert results["theorem2_condition"].evidence["components_without_seed"] == 1
+
+
+def test_claims_json_holds_no_nan_infinity_or_null_evidence(tmp_path, capsys):
+    from app.cli import main
+    from core.io import write_mesh
+
+    mesh = g.jitter(g.random_edge_flips(g.icosphere(2), 0.1, seed=6), 0.1, seed=6)
+    path = tmp_path / "extra.npz"
+    write_mesh(path, _with_unreferenced_vertex(_two_components(mesh, g.icosphere(1))))
+    assert main(["claims", str(path), "--json"]) == 0
+    text = capsys.readouterr().out
+    assert "NaN" not in text and "Infinity" not in text
+    report = json.loads(text)
+    for claim_id, entry in report.items():
+        if claim_id != "schema_version" and entry["verdict"] in ("holds", "fails"):
+            assert _all_finite(entry["evidence"]), (claim_id, entry["evidence"])
+
+
+def test_least_squares_noise_is_measured_and_judged_not_applicable():
+    mesh = g.jitter(g.random_edge_flips(g.icosphere(2), 0.1, seed=4), 0.1, seed=4)
+    r = check_claims(mesh, ids=["lsq_noise_amplification"])["lsq_noise_amplification"]
+    assert r.verdict == "not_applicable" and r.view == "noise"
+    ev = r.evidence
+    assert 0 < ev["least_squares_amplification"] < ev["paper_amplification"]
+    assert ev["least_squares_amplification"] <= 1.5 * ev["operator_bound"]

@@ -52,7 +52,7 @@ from core.dual import dual_mesh
 from core.errors import NotReconstructibleError, ParameterError
 from core.kernel import solve_from_dual
 from core.mesh import TriMesh
-from core.metrics import compared_faces, normal_errors
+from core.metrics import compared_faces
 from core.numeric import row_norms
 from core.reconstruct import (
     NO_SEED_REASON,
@@ -78,6 +78,9 @@ DEPTH_METHODS: tuple[str, ...] = ("paper", "stable")
 
 PAPER_EPSILON = 5.0e-6
 """The paper's e in Fig. 6."""
+NOISE_CG_RTOL = 1e-10
+"""Relative residual of CG for the least-squares deviation on large meshes (the deviation
+is then known to about 1e-10 × 1/σ_min² of itself: far below anything plotted)."""
 
 
 @dataclass(frozen=True)
@@ -248,7 +251,7 @@ def noise_propagation(
             fans = _seed_fans(topology, seeds[0])
             used_by_propagation = bool(used[dual_vertex] or np.isin(dual_vertex, fans))
     elif method == "least-squares":
-        delta, _ = regularized_points(topology, delta_b, 0.0)
+        delta, _ = regularized_points(topology, delta_b, 0.0, rtol=NOISE_CG_RTOL, start="zero")
         known = topology.is_referenced.copy()
     else:
         noisy = b + delta_b
@@ -263,8 +266,9 @@ def noise_propagation(
     delta = np.where(known[:, None], delta, 0.0)
     d_v = row_norms(delta)  # ‖δ_i‖ itself, not ‖(p_i + δ_i) − p_i‖: no cancellation
     perturbed = mesh.with_points(mesh.points + delta)
-    d_n = normal_errors(mesh, perturbed)
-    skipped = int(mesh.n_faces - compared_faces(mesh, perturbed).shape[0])
+    faces = compared_faces(mesh, perturbed)
+    d_n = row_norms(mesh.face_normals[faces] - perturbed.face_normals[faces])  # as normal_errors
+    skipped = int(mesh.n_faces - faces.shape[0])
     depth_max, depth_mean = _per_depth(d_v, vertex_depth)
     c_v = float(d_v.max(initial=0.0))
     measured_faces = np.all(known[topology.faces], axis=1)
@@ -376,3 +380,48 @@ def _growth(depth_max: np.ndarray) -> float:
         return float("nan")
     slope = np.polyfit(depths, np.log(depth_max[depths]), 1)[0]
     return float(np.exp(slope))
+
+
+def compare_methods(
+    mesh: TriMesh, methods: tuple[str, ...] = NOISE_METHODS, **params
+) -> dict[str, NoiseResult]:
+    """The same experiment (``params`` of :func:`noise_propagation`) through each method.
+
+    A method that cannot run on this mesh (no seed for eqs. 3–4) is left out. The default
+    dual vertex is resolved once, so every method perturbs the same b_j.
+    """
+    results: dict[str, NoiseResult] = {}
+    for method in methods:
+        try:
+            result = noise_propagation(mesh, method=method, **params)
+        except NotReconstructibleError:
+            continue
+        if params.get("target") == "dual-vertex" and params.get("dual_vertex") is None:
+            params = dict(params, dual_vertex=result.dual_vertex)
+        results[method] = result
+    return results
+
+
+def sigma_sweep(
+    mesh: TriMesh,
+    sigmas: np.ndarray,
+    methods: tuple[str, ...] = NOISE_METHODS,
+    alpha: float | None = None,
+    seed: int = 0,
+) -> dict[str, np.ndarray]:
+    """max d_v against σ (Gaussian noise on every dual vertex, same random draw scaled) per
+    method; NaN where a method cannot run. ``alpha`` is the regularized method's (None: the
+    L-curve at every σ)."""
+    out: dict[str, np.ndarray] = {}
+    for method in methods:
+        values = np.full(len(sigmas), np.nan)
+        for i, sigma in enumerate(sigmas):
+            try:
+                r = noise_propagation(
+                    mesh, "all", sigma=float(sigma), seed=seed, method=method, alpha=alpha
+                )
+            except NotReconstructibleError:
+                break
+            values[i] = r.c_v
+        out[method] = values
+    return out

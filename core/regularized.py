@@ -93,6 +93,7 @@ def regularized_points(
     solver: str = "auto",
     rtol: float = CG_RTOL,
     maxiter: int = 20_000,
+    start: str = "dual",
 ) -> tuple[np.ndarray, dict]:
     """argmin_P ‖N_FV P − B‖² + α‖L P‖² (see the module docstring), sparse throughout.
 
@@ -100,12 +101,16 @@ def regularized_points(
     gradients) or ``"auto"`` (direct up to :data:`DIRECT_MAX_VERTICES`). A singular normal
     matrix (α = 0 on a mesh whose N_FV has a kernel) falls back to CG, which from the
     opposite-vertex start stays on that start's offsets along the kernel. Returns the
-    points (n_V, 3) and a dict saying how it was solved.
+    points (n_V, 3) and a dict saying how it was solved. ``start`` is CG's first iterate:
+    ``"dual"`` (the opposite-vertex solution, right for B near a dual) or ``"zero"`` (for
+    a B that is pure noise, where integrating it along a tree is a poor guess).
     """
     alpha = check_alpha(alpha)
+    if start not in ("dual", "zero"):
+        raise ParameterError(f"unknown start {start!r}; choose dual or zero")
     if solver not in ("auto", "direct", "cg"):
         raise ParameterError(f"unknown solver {solver!r}; choose auto, direct or cg")
-    return _System(topology).solve(barycenters, alpha, solver, rtol, maxiter)
+    return _System(topology).solve(barycenters, alpha, solver, rtol, maxiter, start)
 
 
 class _System:
@@ -127,7 +132,13 @@ class _System:
         return self._smooth_term
 
     def solve(
-        self, barycenters: np.ndarray, alpha: float, solver: str, rtol: float, maxiter: int
+        self,
+        barycenters: np.ndarray,
+        alpha: float,
+        solver: str,
+        rtol: float,
+        maxiter: int,
+        start: str = "dual",
     ) -> tuple[np.ndarray, dict]:
         b = np.asarray(barycenters, dtype=np.float64)
         ref = self.referenced
@@ -148,8 +159,8 @@ class _System:
             except RuntimeError:  # exactly singular: α = 0 with a kernel
                 pass
             info["direct_failed"] = "singular normal matrix"
-        start = solve_from_dual(self.topology, b)[ref]
-        solution, iterations = _block_cg(normal, rhs, start, rtol, maxiter)
+        first = solve_from_dual(self.topology, b)[ref] if start == "dual" else np.zeros_like(rhs)
+        solution, iterations = _block_cg(normal.tocsr(), rhs, first, rtol, maxiter)
         points[ref] = solution
         info.update(solver="conjugate gradients", cg_iterations=iterations)
         return points, info
@@ -159,12 +170,13 @@ def _block_cg(
     matrix: sp.spmatrix, rhs: np.ndarray, start: np.ndarray, rtol: float, maxiter: int
 ) -> tuple[np.ndarray, int]:
     """CG on the columns of ``rhs`` together (one sparse product per step for all three)."""
-    x = start.copy()
+    x = np.array(start, dtype=np.float64, order="C")
     r = rhs - matrix @ x
     p = r.copy()
     rs = np.einsum("ij,ij->j", r, r)
     target = (rtol**2) * np.maximum(np.einsum("ij,ij->j", rhs, rhs), np.finfo(float).tiny)
     iterations = 0
+    scratch = np.empty_like(p)
     while iterations < maxiter:
         active = rs > target
         if not active.any():
@@ -172,11 +184,14 @@ def _block_cg(
         ap = matrix @ p
         pap = np.einsum("ij,ij->j", p, ap)
         step = np.where(active & (pap > 0), rs / np.where(pap > 0, pap, 1.0), 0.0)
-        x += step * p
-        r -= step * ap
+        np.multiply(p, step, out=scratch)
+        x += scratch
+        np.multiply(ap, step, out=scratch)
+        r -= scratch
         rs_new = np.einsum("ij,ij->j", r, r)
         beta = np.where(active, rs_new / np.where(rs > 0, rs, 1.0), 0.0)
-        p = r + beta * p
+        p *= beta
+        p += r
         rs = np.where(active, rs_new, rs)
         iterations += 1
     return x, iterations

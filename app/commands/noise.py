@@ -185,7 +185,7 @@ def run(args: argparse.Namespace) -> int:
         alpha=args.alpha if args.method == "regularized" else None,
     )
     bound = None
-    if args.method in ("least-squares", "regularized"):
+    if args.method in ("least-squares", "regularized") and mesh.n_vertices <= DIRECT_MAX_VERTICES:
         s_min = smallest_singular_value(dual_topology(dual_mesh(mesh)))
         bound = None if not s_min else 1.0 / s_min
     report = noise_report(result, bound)

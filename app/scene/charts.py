@@ -244,3 +244,77 @@ def noise_chart(fig: Figure) -> pv.ChartMPL:
     redraws itself when the view is resized.
     """
     return pv.ChartMPL(fig, size=(1.0, 1.0), loc=(0.0, 0.0), redraw_on_render=False)
+
+
+# ---------------------------------------------------------------------- methods compared
+METHOD_COLOURS = {
+    "paper": "#d62728",
+    "stable": "#ff7f0e",
+    "least-squares": "#1f77b4",
+    "regularized": "#2ca02c",
+}
+"""One colour per reconstruction method in :func:`comparison_figure`."""
+
+
+def comparison_figure(dpi: float = 100.0, figsize: tuple[float, float] = (8.5, 3.4)) -> Figure:
+    """Every method on the same noise: (d) max d_v per BFS depth (paper, stable), (e) sorted
+    d_v of every method (least squares has no BFS), (f) max d_v against σ, log–log.
+
+    Lines are made by :func:`update_comparison_figure` with gids ``depth:M``, ``sorted:M``
+    and ``sweep:M`` for method M; :func:`comparison_lines` returns them.
+    """
+    fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
+    for title, xlabel in (
+        ("(d) max $d_v$ per BFS depth", "BFS depth $k$"),
+        ("(e) $d_v$ sorted, every method", "vertex rank / $n_V$"),
+        ("(f) max $d_v$ against σ (all $b_j$)", "σ"),
+    ):
+        ax = fig.add_subplot(1, 3, len(fig.axes) + 1)
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel(xlabel, fontsize=8)
+        ax.set_yscale("log", nonpositive="mask")
+        ax.grid(True, color="#dddddd", linewidth=0.6)
+        ax.tick_params(labelsize=7)
+    fig.axes[2].set_xscale("log")
+    return fig
+
+
+def comparison_lines(fig: Figure) -> dict[str, Line2D]:
+    """The lines of a :func:`comparison_figure` by gid (``depth:M``, ``sorted:M``, ``sweep:M``)."""
+    return {line.get_gid(): line for ax in fig.axes[:3] for line in ax.lines if line.get_gid()}
+
+
+def update_comparison_figure(
+    fig: Figure,
+    results: dict | None,
+    sigmas: np.ndarray | None = None,
+    sweep: dict[str, np.ndarray] | None = None,
+) -> None:
+    """Redraw ``fig`` from ``results`` (method → core.noise.NoiseResult on one perturbation)
+    and ``sweep`` (method → max d_v at each of ``sigmas``); the legend states each method's
+    amplification (max d_v over the largest input coordinate)."""
+    ax_d, ax_e, ax_f = fig.axes[:3]
+    for ax in (ax_d, ax_e, ax_f):
+        for line in list(ax.lines):
+            line.remove()
+        if ax.get_legend() is not None:
+            ax.get_legend().remove()
+    for method, result in (results or {}).items():
+        colour = METHOD_COLOURS.get(method, "#444444")
+        label = f"{method} (×{result.amplification:.3g})"
+        if result.has_depth:
+            depth = np.arange(result.depth_max.shape[0])
+            ax_d.plot(depth, _positive_or_nan(result.depth_max), "o-", markersize=2,
+                      linewidth=1.0, color=colour, gid=f"depth:{method}", label=method)  # fmt: skip
+        rank = np.linspace(0.0, 1.0, result.d_v.shape[0])
+        ax_e.plot(rank, _positive_or_nan(result.d_v_sorted), linewidth=1.2, color=colour,
+                  gid=f"sorted:{method}", label=label)  # fmt: skip
+    for method, values in (sweep or {}).items():
+        ax_f.plot(sigmas, _positive_or_nan(values), "o-", markersize=3, linewidth=1.0,
+                  color=METHOD_COLOURS.get(method, "#444444"), gid=f"sweep:{method}",
+                  label=method)  # fmt: skip
+    for ax in (ax_d, ax_e, ax_f):
+        ax.relim()
+        ax.autoscale_view()
+        if ax.lines:
+            ax.legend(fontsize=6.5, loc="best", framealpha=0.9)

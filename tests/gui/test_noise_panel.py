@@ -239,3 +239,40 @@ def test_the_amplification_is_given_in_units_of_e_like_the_cli(window, panel, wa
     _run(window, panel, wait_jobs)
     expected = noise_propagation(window.document.mesh, "seeds", PAPER_EPSILON)
     assert f"= {expected.c_v / PAPER_EPSILON:.4g} e" in panel.readout.text()
+
+
+def test_the_overlay_holds_one_curve_per_method_with_the_measured_errors(window, panel, wait_jobs):
+    """Every method on the same Gaussian noise: one sorted-d_v curve each, equal to an
+    independent core run, per-depth curves for the BFS methods, and a σ sweep per method."""
+    from core.noise import NOISE_METHODS
+
+    mesh = window.document.mesh
+    panel.sigma.setValue(1e-6)
+    _run(window, panel, wait_jobs, "all")
+    lines = panel.comparison_lines()
+    assert {k for k in lines if k.startswith("sorted:")} == {f"sorted:{m}" for m in NOISE_METHODS}
+    assert {k for k in lines if k.startswith("depth:")} == {"depth:paper", "depth:stable"}
+    alpha = panel.comparison["regularized"].alpha
+    for method in NOISE_METHODS:
+        expected = noise_propagation(
+            mesh, "all", sigma=1e-6, method=method, alpha=alpha if method == "regularized" else None
+        )
+        plotted = np.asarray(lines[f"sorted:{method}"].get_ydata(), dtype=float)
+        np.testing.assert_allclose(np.nan_to_num(plotted), np.sort(expected.d_v), rtol=1e-9)
+        assert f"×{expected.amplification:.3g}" in lines[f"sorted:{method}"].get_label()
+        sweep = np.asarray(lines[f"sweep:{method}"].get_ydata(), dtype=float)
+        assert sweep.shape == (8,) and np.all(sweep > 0)
+    # least squares amplifies far less than eq. (3) on the cow
+    paper, lsq = panel.comparison["paper"], panel.comparison["least-squares"]
+    assert paper.amplification > 1e3 * lsq.amplification
+
+
+def test_the_method_selector_drives_the_main_result(window, panel, wait_jobs):
+    panel.method.setCurrentIndex(panel.method.findData("least-squares"))
+    result = _run(window, panel, wait_jobs, "dual-vertex")
+    assert result.method == "least-squares" and not result.has_depth
+    expected = noise_propagation(
+        window.document.mesh, "dual-vertex", dual_vertex=result.dual_vertex, method="least-squares"
+    )
+    np.testing.assert_allclose(result.d_v, expected.d_v, rtol=1e-9)
+    assert "Amplification" in panel.readout.text() and "no BFS" in panel.readout.text()

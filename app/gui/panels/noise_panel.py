@@ -22,11 +22,9 @@ import math
 import numpy as np
 import pyvista as pv
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QValidator
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
-    QDoubleSpinBox,
     QFrame,
     QGridLayout,
     QHBoxLayout,
@@ -40,12 +38,29 @@ from PySide6.QtWidgets import (
 from vtkmodules.vtkRenderingCore import vtkCellPicker
 
 from app.gui.panels.base import Panel
+from app.gui.panels.noise_widgets import ScientificSpinBox, describe_result, input_size
 from app.gui.views import MeshView
-from app.scene.charts import noise_chart, noise_figure, noise_lines, update_noise_figure
+from app.scene.charts import (
+    comparison_figure,
+    comparison_lines,
+    noise_chart,
+    noise_figure,
+    noise_lines,
+    update_comparison_figure,
+    update_noise_figure,
+)
 from app.scene.palette import ERROR_CMAP
 from app.scene.primal import primal_polydata
 from core.errors import MeshError, NotReconstructibleError
-from core.noise import PAPER_EPSILON, TARGETS, NoiseResult, noise_propagation
+from core.noise import (
+    NOISE_METHODS,
+    PAPER_EPSILON,
+    TARGETS,
+    NoiseResult,
+    compare_methods,
+    noise_propagation,
+    sigma_sweep,
+)
 from core.reconstruct import NO_SEED_REASON
 
 TARGET_LABELS = {
@@ -60,6 +75,8 @@ ROUND_OFF_FRACTION = 1e-3
 """Errors below this fraction of the input perturbation are round-off of cancellations (the
 true error is the perturbation times integer multipliers, or exactly 0): log colours start
 there and draw them in the grey of zero, labelled below the bar."""
+SWEEP_SIGMAS = tuple(float(x) for x in np.logspace(-9, -2, 8))
+"""σ of the error-against-σ chart, as fractions of the bounding-box diagonal."""
 CLICK_TOLERANCE_PX = 4
 """A press and release closer than this (pixels) is a click (a pick), not a rotation."""
 
@@ -67,39 +84,6 @@ _MESSAGE_STYLE = {
     "error": "background:#fdecea;border:1px solid #d9534f;color:#7a1f1c;padding:6px;",
     "warning": "background:#fff6d5;border:1px solid #e0b000;color:#5c4700;padding:6px;",
 }
-
-
-class ScientificSpinBox(QDoubleSpinBox):
-    """A positive value in scientific notation (``5.000e-06``); the arrows halve / double it."""
-
-    def __init__(self, value: float, minimum: float = 1e-15, maximum: float = 1.0) -> None:
-        super().__init__()
-        self.setDecimals(300)  # QDoubleSpinBox rounds to `decimals`: keep every digit
-        self.setRange(minimum, maximum)
-        self.setKeyboardTracking(False)
-        self.setValue(value)
-        self.setToolTip("Scientific notation, e.g. 5e-6; the arrows halve or double it")
-        self.setMinimumWidth(110)
-
-    def textFromValue(self, value: float) -> str:
-        return f"{value:.3e}"
-
-    def valueFromText(self, text: str) -> float:
-        try:
-            return float(text)
-        except ValueError:
-            return self.value()
-
-    def validate(self, text: str, pos: int):
-        try:
-            value = float(text)
-        except ValueError:
-            return QValidator.State.Intermediate, text, pos
-        ok = math.isfinite(value) and self.minimum() <= value <= self.maximum()
-        return (QValidator.State.Acceptable if ok else QValidator.State.Intermediate), text, pos
-
-    def stepBy(self, steps: int) -> None:
-        self.setValue(min(self.maximum(), max(self.minimum(), self.value() * 2.0**steps)))
 
 
 class NoisePanel(Panel):
@@ -124,6 +108,14 @@ class NoisePanel(Panel):
         self.figure = noise_figure()
         self.chart: pv.ChartMPL | None = None  # drawn once the tab is first shown (0.5 s)
         self.chart_view.when_created(self._make_chart)
+        self.comparison: dict[str, NoiseResult] = {}
+        self.sweep_sigmas = np.zeros(0)
+        self.sweep: dict[str, np.ndarray] = {}
+        self.compare_view = MeshView("Every method on the same noise; error against σ", self)
+        self.views.append(self.compare_view)
+        self.compare_figure = comparison_figure()
+        self.compare_chart: pv.ChartMPL | None = None
+        self.compare_view.when_created(self._make_compare_chart)
         self._build_controls()
         self._build_layout()
         self._install_picking()
@@ -135,6 +127,17 @@ class NoisePanel(Panel):
         self.epsilon.setToolTip(
             "e, added to x, y and z of what is perturbed (paper: 5e-6); arrows halve/double"
         )
+        self.method = QComboBox()
+        for name in NOISE_METHODS:
+            self.method.addItem(name, name)
+        self.method.setToolTip("The reconstruction the perturbed dual goes through")
+        self.alpha = ScientificSpinBox(0.1, minimum=1e-12, maximum=1e3)
+        self.alpha.setToolTip("α of the regularized least squares min ‖N_FV P − B‖² + α‖LP‖²")
+        self.alpha_auto = QCheckBox("α by L-curve")
+        self.alpha_auto.setChecked(True)
+        self.method.currentIndexChanged.connect(self._target_changed)
+        self.alpha.valueChanged.connect(self._parameters_changed)
+        self.alpha_auto.toggled.connect(self._target_changed)
         self.target = QComboBox()
         for name in TARGETS:
             self.target.addItem(TARGET_LABELS.get(name, name), name)
@@ -174,12 +177,15 @@ class NoisePanel(Panel):
             ("j", self.dual_vertex),
             ("σ", self.sigma),
             ("Random seed", self.random_seed),
+            ("Method", self.method),
+            ("α", self.alpha),
         ):
             caption = QLabel(label)
             caption.setBuddy(widget)
             controls.addWidget(caption)
             controls.addWidget(widget)
             controls.addSpacing(6)
+        controls.addWidget(self.alpha_auto)
         controls.addWidget(self.run_button)
         controls.addStretch(1)
         controls.addWidget(self.log_colours)
@@ -209,7 +215,10 @@ class NoisePanel(Panel):
         left_layout.addWidget(readout_frame)
         splitter = QSplitter(Qt.Orientation.Horizontal)
         splitter.addWidget(left)
-        splitter.addWidget(self.chart_view)
+        charts = QSplitter(Qt.Orientation.Vertical)
+        charts.addWidget(self.chart_view)
+        charts.addWidget(self.compare_view)
+        splitter.addWidget(charts)
         splitter.setStretchFactor(0, 1)
         splitter.setStretchFactor(1, 1)
         splitter.setChildrenCollapsible(False)
@@ -225,6 +234,14 @@ class NoisePanel(Panel):
         self.sigma.setEnabled(target == "all")
         self.random_seed.setEnabled(target == "all")
         self.epsilon.setEnabled(target != "all")
+        self.alpha_auto.setEnabled(self.current_method == "regularized")
+        self.alpha.setEnabled(
+            self.current_method == "regularized" and not self.alpha_auto.isChecked()
+        )
+
+    @property
+    def current_method(self) -> str:
+        return str(self.method.currentData())
 
     @property
     def current_target(self) -> str:
@@ -234,6 +251,7 @@ class NoisePanel(Panel):
     def on_mesh_changed(self) -> None:
         mesh = self.document.mesh
         self.result, self.linearity, self.error_message = None, None, None
+        self.comparison, self.sweep = {}, {}
         self.runner.cancel("noise")
         self.view.clear()
         self._set_message("")
@@ -323,6 +341,8 @@ class NoisePanel(Panel):
         """The keyword arguments of core.noise.noise_propagation the controls stand for."""
         target = self.current_target
         params: dict = {"target": target, "epsilon": float(self.epsilon.value())}
+        if self.current_method == "regularized" and not self.alpha_auto.isChecked():
+            params["alpha"] = float(self.alpha.value())
         if target == "dual-vertex" and self.dual_vertex.value() >= 0:
             params["dual_vertex"] = int(self.dual_vertex.value())
         if target == "all":
@@ -338,28 +358,42 @@ class NoisePanel(Panel):
             return
         self._stale = False
         params = self.parameters()
+        method = self.current_method
+        alpha = params.pop("alpha", None)
+        diagonal = mesh.bounding_box_diagonal
 
         def job(progress):
-            result = noise_propagation(mesh, **params)
-            progress(0.5)
+            own = {"alpha": alpha} if method == "regularized" else {}
+            result = noise_propagation(mesh, method=method, **params, **own)
+            progress(0.2)
             doubled = dict(params, epsilon=2.0 * params["epsilon"])
             if "sigma" in doubled:
                 doubled["sigma"] = 2.0 * params["sigma"]
             if result.dual_vertex is not None:
                 doubled["dual_vertex"] = result.dual_vertex
-            twice = noise_propagation(mesh, **doubled)
-            progress(1.0)
+            twice = noise_propagation(mesh, method=method, **doubled, **own)
+            progress(0.4)
             ratio = twice.c_v / result.c_v if result.c_v > 0 else float("nan")
-            return mesh, result, ratio
+            same = dict(params, dual_vertex=result.dual_vertex) if result.dual_vertex else params
+            others = tuple(m for m in NOISE_METHODS if m != method)
+            compared = {method: result, **compare_methods(mesh, others, **same, alpha=alpha)}
+            compared = {m: compared[m] for m in NOISE_METHODS if m in compared}
+            progress(0.6)
+            reg = compared.get("regularized")
+            sigmas = np.asarray(SWEEP_SIGMAS) * diagonal
+            sweep = sigma_sweep(mesh, sigmas, alpha=reg.alpha if reg else alpha)
+            progress(1.0)
+            return mesh, result, ratio, compared, sigmas, sweep
 
         self.readout.setText(self.readout.text() or "running…")
         self.runner.submit("noise", job, self._on_done, self._on_error)
 
     def _on_done(self, value) -> None:
-        mesh, result, ratio = value
+        mesh, result, ratio, compared, sigmas, sweep = value
         if mesh is not self.document.mesh:
             return  # a result for a mesh that has since been replaced
         self.result, self.linearity, self.error_message = result, ratio, None
+        self.comparison, self.sweep_sigmas, self.sweep = compared, sigmas, sweep
         if result.target == "dual-vertex" and result.dual_vertex is not None:
             self.dual_vertex.blockSignals(True)
             self.dual_vertex.setValue(int(result.dual_vertex))
@@ -380,6 +414,7 @@ class NoisePanel(Panel):
 
     def _on_error(self, exc: Exception) -> None:
         self.result, self.linearity = None, None
+        self.comparison, self.sweep = {}, {}
         self.chart_message = "No experiment: see the message above the views"
         if isinstance(exc, NotReconstructibleError):
             reason = NO_SEED_REASON if NO_SEED_REASON in str(exc) else str(exc)
@@ -504,7 +539,7 @@ class NoisePanel(Panel):
         below = "0"
         if coloured and self.log_colours.isChecked():
             high = float(positive.max())
-            floor = ROUND_OFF_FRACTION * _input_size(self.result) if self.result else 0.0
+            floor = ROUND_OFF_FRACTION * input_size(self.result) if self.result else 0.0
             low = max(float(positive.min()), floor)
             if high <= low:
                 low = high / 10.0
@@ -536,10 +571,11 @@ class NoisePanel(Panel):
             return
         points = np.asarray(mesh.points)
         result = self.result
-        if result is not None:
+        has_seed = result is not None and result.seed_edge is not None
+        if has_seed:
             self.view.datasets["seed edge"].points[:] = points[result.seed_edge]
             self.view.datasets["seed edge"].Modified()
-        self.view.set_visible("seed edge", result is not None)
+        self.view.set_visible("seed edge", has_seed)
         if picked is None and result is not None and result.target == "dual-vertex":
             picked = result.dual_vertex
         if picked is not None:
@@ -580,12 +616,27 @@ class NoisePanel(Panel):
                 result.depth_mean,
                 result.growth_per_ring,
                 linearity=self.linearity,
-                title=f"Fig. 6: {_describe(result, plain=True)}",
+                title=f"Fig. 6: {describe_result(result, plain=True)}",
                 log_sorted=self.log_sorted.isChecked(),
             )
         if self.chart is not None:
             self.figure.canvas.draw()
             self.chart_view.render()
+        update_comparison_figure(
+            self.compare_figure, self.comparison, self.sweep_sigmas, self.sweep
+        )
+        if self.compare_chart is not None:
+            self.compare_figure.canvas.draw()
+            self.compare_view.render()
+
+    def _make_compare_chart(self) -> None:
+        self.compare_chart = noise_chart(self.compare_figure)
+        self.compare_view.plotter.add_chart(self.compare_chart)
+        self._draw_charts()
+
+    def comparison_lines(self) -> dict:
+        """The lines of the methods-compared chart by gid (depth:M, sorted:M, sweep:M)."""
+        return comparison_lines(self.compare_figure)
 
     def _update_readout(self) -> None:
         mesh, result = self.document.mesh, self.result
@@ -597,18 +648,17 @@ class NoisePanel(Panel):
                 "<i>no result</i>" if self.error_message is None else "<i>no experiment</i>"
             )
             return
-        v, w = (int(i) for i in result.seed_edge)
-        valence = mesh.vertex_valence
-        rows = [
-            (
-                "Seed edge (v, w)",
-                f"({v}, {w}); valences {valence[v]}, {valence[w]} (odd, internal)",
-            ),
-            ("Perturbed", _describe(result, plain=False)),
-        ]
+        rows = [("Perturbed", describe_result(result, plain=False))]
+        if result.seed_edge is not None:
+            v, w = (int(i) for i in result.seed_edge)
+            valence = mesh.vertex_valence
+            seed = f"({v}, {w}); valences {valence[v]}, {valence[w]} (odd, internal)"
+            rows.insert(0, ("Seed edge (v, w)", seed))
         if result.target == "dual-vertex":
             j = int(result.dual_vertex)
-            in_fans = j in set(mesh.vertex_faces.row(v)) | set(mesh.vertex_faces.row(w))
+            in_fans = result.seed_edge is not None and j in (
+                set(mesh.vertex_faces.row(v)) | set(mesh.vertex_faces.row(w))
+            )
             if not result.used_by_propagation:
                 used = "<b style='color:#a05a00'>not used</b> by the propagation: zero error"
             elif in_fans:
@@ -623,10 +673,18 @@ class NoisePanel(Panel):
                 f" ({result.c_v / (math.sqrt(3.0) * result.epsilon):.4g} × ‖e(1,1,1)‖)"
             )
         growth = result.growth_per_ring
+        method = result.method
+        if result.alpha is not None:
+            method += f" (α = {result.alpha:.3g}, {result.alpha_choice})"
+        d_n = f"{result.c_n:.4e}" if math.isfinite(result.c_n) else "— (no face with an area)"
+        if result.skipped_faces:
+            d_n += f"; {result.skipped_faces} zero-area faces skipped"
         rows += [
+            ("Method", method),
             ("max d<sub>v</sub> (C<sub>V</sub>)", f"{result.c_v:.4e}{amplification}"),
-            ("max d<sub>n</sub> (C<sub>N</sub>)", f"{result.c_n:.4e}"),
-            ("BFS depth", f"{result.max_bfs_depth} rings"),
+            ("Amplification", f"{result.amplification:.4g} (max d_v / largest input coordinate)"),
+            ("max d<sub>n</sub> (C<sub>N</sub>)", d_n),
+            ("BFS depth", f"{result.max_bfs_depth} rings" if result.has_depth else "— (no BFS)"),
             (
                 "Growth per ring r",
                 (f"{growth:.4f} (fit of max d<sub>v</sub> ≈ C·r<sup>k</sup>)")
@@ -634,6 +692,10 @@ class NoisePanel(Panel):
                 else "— (fewer than 3 depths with an error)",
             ),
         ]
+        if result.components > 1:
+            rows.append(
+                ("Components", f"{result.components}; measured on {result.components_measured}")
+            )
         if self.linearity is not None and np.isfinite(self.linearity):
             rows.append(
                 (
@@ -671,19 +733,3 @@ class NoisePanel(Panel):
     def chart_lines(self) -> dict:
         """The matplotlib lines of the charts by name (d_v, d_n, depth_max, depth_mean, fit)."""
         return noise_lines(self.figure)
-
-
-def _describe(result: NoiseResult, plain: bool) -> str:
-    if result.target == "seeds":
-        return f"seeds v, w moved by e = {result.epsilon:.3e} on x, y, z"
-    if result.target == "dual-vertex":
-        j = result.dual_vertex
-        name = f"b_{j}" if plain else f"b<sub>{j}</sub>"
-        return f"dual vertex {name} (face {j}) moved by e = {result.epsilon:.3e} on x, y, z"
-    return f"every dual vertex, Gaussian σ = {result.sigma:.3e}"
-
-
-def _input_size(result: NoiseResult) -> float:
-    """‖δ‖ of one perturbed point: √3·e for e on x, y, z; √3·σ for Gaussian noise."""
-    size = result.sigma if result.target == "all" and result.sigma is not None else result.epsilon
-    return math.sqrt(3.0) * float(size)

@@ -1,0 +1,64 @@
+"""Widgets of the Noise tab that are not the tab itself."""
+
+from __future__ import annotations
+
+import math
+
+from PySide6.QtGui import QValidator
+from PySide6.QtWidgets import QDoubleSpinBox
+
+from core.noise import NoiseResult
+
+
+class ScientificSpinBox(QDoubleSpinBox):
+    """A positive value in scientific notation (``5.000e-06``); the arrows halve / double it."""
+
+    def __init__(self, value: float, minimum: float = 1e-15, maximum: float = 1.0) -> None:
+        super().__init__()
+        self.setDecimals(300)  # QDoubleSpinBox rounds to `decimals`: keep every digit
+        self.setRange(minimum, maximum)
+        self.setKeyboardTracking(False)
+        self.setValue(value)
+        self.setToolTip("Scientific notation, e.g. 5e-6; the arrows halve or double it")
+        self.setMinimumWidth(110)
+
+    def textFromValue(self, value: float) -> str:
+        return f"{value:.3e}"
+
+    def valueFromText(self, text: str) -> float:
+        try:
+            return float(text)
+        except ValueError:
+            return self.value()
+
+    def validate(self, text: str, pos: int):
+        try:
+            value = float(text)
+        except ValueError:
+            return QValidator.State.Intermediate, text, pos
+        ok = math.isfinite(value) and self.minimum() <= value <= self.maximum()
+        return (QValidator.State.Acceptable if ok else QValidator.State.Intermediate), text, pos
+
+    def stepBy(self, steps: int) -> None:
+        self.setValue(min(self.maximum(), max(self.minimum(), self.value() * 2.0**steps)))
+
+
+def describe_result(result: NoiseResult, plain: bool) -> str:
+    """What was perturbed, in words (HTML unless ``plain``)."""
+    if result.target == "seeds":
+        if result.method != "paper":
+            return (
+                f"the dual vertices of the seed fans moved by e = {result.epsilon:.3e} on x, y, z"
+            )
+        return f"seeds v, w moved by e = {result.epsilon:.3e} on x, y, z"
+    if result.target == "dual-vertex":
+        j = result.dual_vertex
+        name = f"b_{j}" if plain else f"b<sub>{j}</sub>"
+        return f"dual vertex {name} (face {j}) moved by e = {result.epsilon:.3e} on x, y, z"
+    return f"every dual vertex, Gaussian σ = {result.sigma:.3e}"
+
+
+def input_size(result: NoiseResult) -> float:
+    """‖δ‖ of one perturbed point: √3·e for e on x, y, z; √3·σ for Gaussian noise."""
+    size = result.sigma if result.target == "all" and result.sigma is not None else result.epsilon
+    return math.sqrt(3.0) * float(size)

@@ -15,9 +15,18 @@ import numpy as np
 
 from app.figures.base import PLOT_WIDTH_INCHES, plot_dpi
 from app.figures.text import sci, sub
-from app.scene.charts import noise_axes, noise_figure, update_noise_figure
+from app.scene.charts import (
+    comparison_figure,
+    noise_axes,
+    noise_figure,
+    update_comparison_figure,
+    update_noise_figure,
+)
 from core.errors import NotReconstructibleError
-from core.noise import PAPER_EPSILON, NoiseResult, noise_propagation
+from core.noise import PAPER_EPSILON, NoiseResult, compare_methods, noise_propagation, sigma_sweep
+
+SWEEP = tuple(float(x) for x in np.logspace(-9, -2, 8))
+"""σ of panel (c), as fractions of the bounding-box diagonal."""
 
 NAME = "fig6"
 TITLE = "Noise propagation"
@@ -130,6 +139,29 @@ def make(run) -> None:
         "plotted data of (b): sorted d_v, d_n; d_v per depth",
         panel="b",
     )
+    run.status("comparing the methods")
+    sigma = 1e-9 * mesh.bounding_box_diagonal
+    compared = compare_methods(mesh, target="all", sigma=sigma)
+    sigmas = np.asarray(SWEEP) * mesh.bounding_box_diagonal
+    reg = compared.get("regularized")
+    sweep = sigma_sweep(mesh, sigmas, alpha=reg.alpha if reg else None)
+    size = run.settings.size
+    compare_fig = comparison_figure(
+        dpi=plot_dpi(size, run.scale),
+        figsize=(2 * PLOT_WIDTH_INCHES, 0.8 * PLOT_WIDTH_INCHES * size[1] / size[0]),
+    )
+    update_comparison_figure(compare_fig, compared, sigmas, sweep)
+    fig.plot(
+        "c",
+        f"every method, Gaussian σ = {sci(sigma)} on every dual vertex",
+        compare_fig,
+        "max d_v per BFS depth, sorted d_v and max d_v against σ for every method",
+    )
+    amplifications = ", ".join(f"{m} ×{r.amplification:.3g}" for m, r in compared.items())
+    fig.notes["methods"] = {
+        m: {"amplification": r.amplification, "max_d_v": r.c_v, "alpha": r.alpha}
+        for m, r in compared.items()
+    }
     fig.notes.update(
         {
             "seeds": {
@@ -159,7 +191,9 @@ def make(run) -> None:
         f"{sci(seeds.c_n)} and {sci(dual.c_n)}. The error is linear in e (doubling e "
         f"multiplies max d_v by {lin_s:.6g} and {lin_d:.6g}) and its multiplier grows by "
         f"×{seeds.growth_per_ring:.3g} (a) and ×{dual.growth_per_ring:.3g} (b) per BFS ring: "
-        f'geometric in the depth, not "proportional to e^k" as Sec. 4.3 says. '
-        f"{source.info.sentence}"
+        f'geometric in the depth, not "proportional to e^k" as Sec. 4.3 says. (c) The same '
+        f"Gaussian noise (σ = {sci(sigma)}) on every dual vertex through every method; "
+        f"amplification (max d_v over the largest coordinate perturbation): {amplifications}"
+        f"{' (α by the L-curve)' if reg else ''}. {source.info.sentence}"
     )
     fig.finish(caption, columns=2)

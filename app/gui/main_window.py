@@ -24,7 +24,7 @@ from PySide6.QtWidgets import (
 )
 
 from app import __version__
-from app.assets import ASSETS_DIR, default_mesh_path
+from app.assets import ASSETS_DIR, default_mesh_path, is_default_mesh
 from app.gui.docks import InfoDock, LogDock
 from app.gui.document import Document
 from app.gui.panels.base import Panel
@@ -422,8 +422,8 @@ class MainWindow(QMainWindow):
                 self._offer_repair(path)
         else:  # a bug, not a bad file: still a dialog, and the current mesh stays
             self.show_error("Cannot open mesh", f"{path.name}: {type(exc).__name__}: {exc}")
-        if self.document.mesh is None:
-            self.open_default()
+        if self.document.mesh is None and not is_default_mesh(path):
+            self.open_default()  # (never again after the default itself failed: no loop)
 
     def _offer_repair(self, path: Path) -> None:
         """A "Repair…" button on the error dialog: never repaired silently (issue 8)."""
@@ -459,7 +459,13 @@ class MainWindow(QMainWindow):
         return True
 
     def open_default(self) -> bool:
-        return self.open_mesh(default_mesh_path())
+        """Open the built-in mesh; if it is not installed, one dialog says so (False)."""
+        try:
+            path = default_mesh_path()
+        except MeshError as exc:
+            self.show_error("Cannot open the default mesh", str(exc))
+            return False
+        return self.open_mesh(path)
 
     def save_dual_dialog(self) -> None:
         if self.document.dual is None:

@@ -19,13 +19,14 @@ the paper's n'_E = n_E and n'_F = n_V hold on closed meshes only.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
 
+from core.coerce import MeshLike, as_mesh
 from core.errors import CoordinateTooLargeError, MeshError, ShapeError, describe, first_indices
-from core.mesh import MAX_COORDINATE, TOO_LARGE, TriMesh
+from core.frozen import frozen_cached_property as cached_property  # caches are read-only
+from core.mesh import MAX_COORDINATE, TOO_LARGE
 from core.numeric import unique
 from core.table1 import class_counts, valence_class
 
@@ -155,8 +156,9 @@ class DualMesh:
         )
 
 
-def dual_mesh(mesh: TriMesh) -> DualMesh:
+def dual_mesh(mesh: MeshLike) -> DualMesh:
     """The barycentric dual of ``mesh`` (Sec. 3): B = N_FV P and G from VF in fan order."""
+    mesh = as_mesh(mesh, "dual_mesh")
     vf = mesh.vertex_faces
     referenced = np.flatnonzero(mesh.vertex_valence > 0)
     counts = mesh.vertex_valence[referenced]

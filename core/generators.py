@@ -27,6 +27,7 @@ import math
 
 import numpy as np
 
+from core.coerce import MeshLike, as_mesh
 from core.errors import ParameterError
 from core.mesh import TriMesh
 
@@ -119,12 +120,13 @@ def octahedron(radius: float = 1.0) -> TriMesh:
     return TriMesh(points, faces)
 
 
-def subdivide(mesh: TriMesh, levels: int = 1) -> TriMesh:
+def subdivide(mesh: MeshLike, levels: int = 1) -> TriMesh:
     """Midpoint (1-to-4) subdivision, ``levels`` times, keeping the geometry piecewise flat.
 
     New vertices are edge midpoints (valence 6 inside, 4 on the boundary); old vertices
     keep their valence, so after one level no edge joins two odd-valence vertices.
     """
+    mesh = as_mesh(mesh, "subdivide")
     if levels < 0:
         raise ParameterError(f"subdivision levels must be >= 0, got {levels}")
     if levels > 0:
@@ -151,12 +153,13 @@ def subdivide(mesh: TriMesh, levels: int = 1) -> TriMesh:
     return mesh
 
 
-def split_faces(mesh: TriMesh) -> TriMesh:
+def split_faces(mesh: MeshLike) -> TriMesh:
     """1-to-3 split: a new vertex at every face's centroid joined to its three corners.
 
     Every new face has exactly one centroid vertex, so N_FV has a kernel of dimension 1
     (x = 1 on old vertices, −2 on centroids) unless it already had one of dimension 2.
     """
+    mesh = as_mesh(mesh, "split_faces")
     check_face_count(3 * mesh.n_faces, f"splitting {mesh.n_faces:,} faces in three")
     f = mesh.faces
     n = mesh.n_vertices
@@ -252,8 +255,9 @@ def grid(nx: int = 10, ny: int = 10, pattern: str = "regular", size: float = 1.0
     return TriMesh(points, faces)
 
 
-def jitter(mesh: TriMesh, sigma: float = 0.01, seed: int = 0) -> TriMesh:
+def jitter(mesh: MeshLike, sigma: float = 0.01, seed: int = 0) -> TriMesh:
     """Move every vertex by Gaussian noise of standard deviation ``sigma`` × mean edge length."""
+    mesh = as_mesh(mesh, "jitter")
     if not np.isfinite(sigma) or sigma < 0:
         raise ParameterError(f"jitter sigma must be finite and >= 0, got {sigma}")
     rng = np.random.default_rng(seed)
@@ -261,13 +265,14 @@ def jitter(mesh: TriMesh, sigma: float = 0.01, seed: int = 0) -> TriMesh:
     return mesh.with_points(mesh.points + noise)
 
 
-def random_edge_flips(mesh: TriMesh, fraction: float = 0.05, seed: int = 0) -> TriMesh:
+def random_edge_flips(mesh: MeshLike, fraction: float = 0.05, seed: int = 0) -> TriMesh:
     """Flip about ``fraction`` of the interior edges at random, keeping the mesh manifold.
 
     Flips are chosen in rounds of independent edges (no two in one face), never create an
     existing edge and never leave a vertex with fewer than three faces; ``fraction`` is a
     target, reached or approached within 20 rounds.
     """
+    mesh = as_mesh(mesh, "random_edge_flips")
     if not 0.0 <= fraction <= 1.0:
         raise ParameterError(f"flip fraction must be in [0, 1], got {fraction}")
     rng = np.random.default_rng(seed)

@@ -7,8 +7,6 @@ Points are (nV, 3) float64 and faces (nF, 3) int64, both read-only. Relations li
 
 from __future__ import annotations
 
-from functools import cached_property
-
 import numpy as np
 
 from core.errors import (
@@ -25,6 +23,7 @@ from core.errors import (
     first_indices,
     raise_first,
 )
+from core.frozen import frozen_cached_property as cached_property  # caches are read-only
 from core.numeric import power_of_two_scale
 from core.topology import CSR, Topology
 

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from core.coerce import MeshLike, as_mesh
 from core.errors import ShapeError
 from core.mesh import TriMesh
 from core.numeric import rms, row_norms
@@ -45,8 +46,10 @@ def _check_same_faces(mesh_a: TriMesh, mesh_b: TriMesh) -> None:
         raise ShapeError("the two meshes must have the same faces to be compared face by face")
 
 
-def compared_faces(mesh_a: TriMesh, mesh_b: TriMesh) -> np.ndarray:
+def compared_faces(mesh_a: MeshLike, mesh_b: MeshLike) -> np.ndarray:
     """Indices (increasing) of the faces that have a normal in both meshes."""
+    mesh_a = as_mesh(mesh_a, "compared_faces", "mesh_a")
+    mesh_b = as_mesh(mesh_b, "compared_faces", "mesh_b")
     _check_same_faces(mesh_a, mesh_b)
     ok = np.ones(mesh_a.n_faces, dtype=bool)
     ok[mesh_a.zero_area_faces] = False
@@ -54,19 +57,23 @@ def compared_faces(mesh_a: TriMesh, mesh_b: TriMesh) -> np.ndarray:
     return np.flatnonzero(ok)
 
 
-def normal_errors(mesh_a: TriMesh, mesh_b: TriMesh) -> np.ndarray:
+def normal_errors(mesh_a: MeshLike, mesh_b: MeshLike) -> np.ndarray:
     """``d_n``: ``‖n_f − ñ_f‖₂`` of unit face normals, for the faces of :func:`compared_faces`.
 
     Entry ``j`` belongs to face ``compared_faces(mesh_a, mesh_b)[j]``; faces that are
     zero-area in either mesh are skipped (``mesh_a.n_faces − len(result)`` of them), so
     the result never holds NaN. Values lie in [0, 2] (2 is a flipped face).
     """
+    mesh_a = as_mesh(mesh_a, "normal_errors", "mesh_a")
+    mesh_b = as_mesh(mesh_b, "normal_errors", "mesh_b")
     faces = compared_faces(mesh_a, mesh_b)
     return np.linalg.norm(mesh_a.face_normals[faces] - mesh_b.face_normals[faces], axis=1)
 
 
-def normal_angles_deg(mesh_a: TriMesh, mesh_b: TriMesh) -> np.ndarray:
+def normal_angles_deg(mesh_a: MeshLike, mesh_b: MeshLike) -> np.ndarray:
     """Angles in degrees between unit face normals, ``2 asin(d_n / 2)``, same faces as d_n."""
+    mesh_a = as_mesh(mesh_a, "normal_angles_deg", "mesh_a")
+    mesh_b = as_mesh(mesh_b, "normal_angles_deg", "mesh_b")
     d = normal_errors(mesh_a, mesh_b)
     return np.degrees(2.0 * np.arcsin(np.clip(d / 2.0, 0.0, 1.0)))
 
@@ -79,7 +86,7 @@ def _scaled_volume(mesh: TriMesh, s: float) -> float:
     return float(np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2])).sum() / 6.0)
 
 
-def signed_volume(mesh: TriMesh) -> float:
+def signed_volume(mesh: MeshLike) -> float:
     """Enclosed volume by the divergence theorem: ``Σ_f p_a · (p_b × p_c) / 6``.
 
     Meaningful for closed, consistently oriented meshes (positive for outward normals).
@@ -87,6 +94,7 @@ def signed_volume(mesh: TriMesh) -> float:
     volume float64 cannot hold (coordinates beyond ~1e102 or below ~1e-102) is ±inf or 0;
     :func:`volume_ratio` does not suffer from it.
     """
+    mesh = as_mesh(mesh, "signed_volume")
     s = mesh.coordinate_scale
     volume = _scaled_volume(mesh, s)
     if s == 1.0:
@@ -95,12 +103,14 @@ def signed_volume(mesh: TriMesh) -> float:
         return float(np.float64(volume) * s * s * s)
 
 
-def volume_ratio(mesh: TriMesh, reference: TriMesh) -> float | None:
+def volume_ratio(mesh: MeshLike, reference: MeshLike) -> float | None:
     """``V(mesh) / V(reference)`` for closed meshes; ``None`` if open or V(reference) = 0.
 
     Both volumes are computed on the points divided by the same power of two, so the ratio
     is finite whenever it is representable, however large or small the coordinates.
     """
+    mesh = as_mesh(mesh, "volume_ratio")
+    reference = as_mesh(reference, "volume_ratio", "reference")
     if not (mesh.is_closed and reference.is_closed):
         return None
     s = max(mesh.coordinate_scale, reference.coordinate_scale)
@@ -110,8 +120,10 @@ def volume_ratio(mesh: TriMesh, reference: TriMesh) -> float | None:
     return _scaled_volume(mesh, s) / ref
 
 
-def bounding_box_diagonal_ratio(mesh: TriMesh, reference: TriMesh) -> float | None:
+def bounding_box_diagonal_ratio(mesh: MeshLike, reference: MeshLike) -> float | None:
     """Ratio of bounding-box diagonals (``None`` when the reference's is 0)."""
+    mesh = as_mesh(mesh, "bounding_box_diagonal_ratio")
+    reference = as_mesh(reference, "bounding_box_diagonal_ratio", "reference")
     ref = reference.bounding_box_diagonal
     if ref == 0.0:
         return None
@@ -135,8 +147,10 @@ class MeshComparison:
     bounding_box_diagonal_ratio: float | None
 
 
-def compare(mesh: TriMesh, reference: TriMesh) -> MeshComparison:
+def compare(mesh: MeshLike, reference: MeshLike) -> MeshComparison:
     """RMS/max of d_v, mean/max normal angle, volume and bounding-box ratios vs ``reference``."""
+    mesh = as_mesh(mesh, "compare")
+    reference = as_mesh(reference, "compare", "reference")
     _check_same_faces(mesh, reference)
     d_v = vertex_errors(mesh.points, reference.points)
     angles = normal_angles_deg(mesh, reference)

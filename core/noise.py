@@ -26,9 +26,9 @@ from typing import Literal
 
 import numpy as np
 
+from core.coerce import MeshLike, as_mesh
 from core.dual import dual_mesh
 from core.errors import NotReconstructibleError, ParameterError
-from core.mesh import TriMesh
 from core.metrics import normal_errors
 from core.numeric import row_norms
 from core.reconstruct import (
@@ -109,7 +109,7 @@ class NoiseResult:
 
 
 def noise_propagation(
-    mesh: TriMesh,
+    mesh: MeshLike,
     target: Target = "seeds",
     epsilon: float = PAPER_EPSILON,
     dual_vertex: int | None = None,
@@ -124,6 +124,7 @@ def noise_propagation(
     face, which is always used); ``"all"`` adds Gaussian noise of ``sigma`` (default
     ``epsilon``) to every dual vertex, seeded by ``seed``.
     """
+    mesh = as_mesh(mesh, "noise_propagation")
     if target not in TARGETS:
         raise ParameterError(f"unknown noise target {target!r}; choose one of {TARGETS}")
     if not np.isfinite(epsilon):

@@ -36,6 +36,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from core.errors import ParameterError
+from core.frozen import freeze
 from core.mesh import TriMesh
 from core.numeric import power_of_two_scale, row_norms
 
@@ -50,7 +51,7 @@ def _cache(owner: object, key: tuple, build: Callable[[], sp.csr_matrix]) -> sp.
     if key not in store:
         matrix = build()
         matrix.sort_indices()
-        store[key] = matrix
+        store[key] = freeze(matrix)  # shared by every caller: .data/.indices/.indptr read-only
     return store[key]
 
 

@@ -45,6 +45,7 @@ import numpy as np
 import scipy.sparse.linalg as spla
 
 from core import numeric
+from core.coerce import DualLike, as_dual
 from core.dual import DualMesh
 from core.errors import MeshError, NotReconstructibleError, ParameterError, raise_first
 from core.kernel import KernelInfo, kernel_info, solve_from_dual, zero_kernel
@@ -316,12 +317,13 @@ class _Operators:
 
 # ---------------------------------------------------------------------- driver
 def reconstruct(
-    dual: DualMesh,
+    dual: DualLike,
     method: Method = "auto",
     seed_edge: tuple[int, int] | None = None,
     progress: Callable[[float], None] | None = None,
 ) -> Reconstruction:
     """Rebuild (P, F) from the dual ``(B, G)`` alone by ``method`` (see module docstring)."""
+    dual = as_dual(dual, "reconstruct")
     if method not in METHODS:
         raise ParameterError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
     t0 = time.perf_counter()
@@ -425,7 +427,7 @@ def reconstruct(
     return Reconstruction(
         method=method,
         points=points,
-        faces=topology.faces,
+        faces=topology.faces.copy(),  # the caller's own array, not the cached F
         determined=determined,
         reconstructed=reason is None,
         reason=reason,

@@ -45,6 +45,7 @@ from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from core import _fast_smoothing as _fast
 from core import operators
+from core.coerce import MeshLike, as_mesh
 from core.errors import ParameterError
 from core.mesh import TriMesh
 from core.operators import Weights
@@ -488,12 +489,13 @@ def _engine(mesh: TriMesh, dual: bool, weights: Weights, backend: str) -> _Engin
 
 
 def prepare(
-    mesh: TriMesh, method: Method = "dual", weights: Weights = "uniform", backend: Backend = "auto"
+    mesh: MeshLike, method: Method = "dual", weights: Weights = "uniform", backend: Backend = "auto"
 ) -> float:
     """Build and cache what ``method`` needs on ``mesh``; return the seconds it took.
 
     A second call (or any call with other λ, μ, k) finds everything cached and returns ~0.
     """
+    mesh = as_mesh(mesh, "prepare")
     if method not in METHODS:
         raise ParameterError(
             f"unknown smoothing method {method!r}; choose one of {', '.join(METHODS)}"
@@ -513,7 +515,7 @@ def _reset_rule(engine: _Engine, state: np.ndarray, params: SmoothingParameters)
 
 # --------------------------------------------------------------------------- one-shot API
 def smooth(
-    mesh: TriMesh,
+    mesh: MeshLike,
     method: Method = "dual",
     lam: float = PAPER_LAMBDA,
     mu: float | None = PAPER_MU,
@@ -555,6 +557,7 @@ def smooth(
     >>> result.points.shape
     (162, 3)
     """
+    mesh = as_mesh(mesh, "smooth")
     check_parameters(method, lam, mu, iterations)
     params = SmoothingParameters(method, lam, mu, weights, fix_boundary)
     chosen = resolve_backend(backend)
@@ -569,7 +572,6 @@ def smooth(
         state, _ = engine.iterate(state, second, params.factors, int(iterations), reset)
         result = engine.output(state, points, params.fix_boundary)
     seconds_smoothing = time.perf_counter() - start
-    result.flags.writeable = False
     return SmoothingResult(
         points=result,
         parameters=params,
@@ -581,7 +583,7 @@ def smooth(
 
 
 def laplacian_smooth(
-    mesh: TriMesh,
+    mesh: MeshLike,
     lam: float = PAPER_LAMBDA,
     iterations: int = PAPER_ITERATIONS,
     *,
@@ -590,6 +592,7 @@ def laplacian_smooth(
     backend: Backend = "auto",
 ) -> np.ndarray:
     """Eq. (7) k times: ``P ← (I − λL) P``, ``L = I − N_VV``. Returns (nV, 3) points."""
+    mesh = as_mesh(mesh, "laplacian_smooth")
     return smooth(
         mesh,
         "laplacian",
@@ -603,7 +606,7 @@ def laplacian_smooth(
 
 
 def taubin_smooth(
-    mesh: TriMesh,
+    mesh: MeshLike,
     lam: float = TAUBIN_LAMBDA,
     mu: float = TAUBIN_MU,
     iterations: int = PAPER_ITERATIONS,
@@ -613,6 +616,7 @@ def taubin_smooth(
     backend: Backend = "auto",
 ) -> np.ndarray:
     """Taubin's λ|μ (Sec. 5): ``P_Taubin^(k) = [f_λ(L) f_μ(L)]^k P``. Returns (nV, 3) points."""
+    mesh = as_mesh(mesh, "taubin_smooth")
     return smooth(
         mesh,
         "taubin",
@@ -626,7 +630,7 @@ def taubin_smooth(
 
 
 def dual_smooth(
-    mesh: TriMesh,
+    mesh: MeshLike,
     lam: float = PAPER_LAMBDA,
     mu: float = PAPER_MU,
     iterations: int = PAPER_ITERATIONS,
@@ -639,6 +643,7 @@ def dual_smooth(
 
     ``μ = 0`` gives the plain dual Laplacian ``N_VF f_λ^k(L') N_FV P``.
     """
+    mesh = as_mesh(mesh, "dual_smooth")
     return smooth(
         mesh,
         "dual",
@@ -742,10 +747,8 @@ class SmoothingRun:
         return self._current
 
     def points(self, k: int) -> np.ndarray:
-        """``P^(k)`` (nV, 3), read-only, in the input's vertex order."""
-        result = self._engine.output(self.state(k), self._points, self.parameters.fix_boundary)
-        result.flags.writeable = False
-        return result
+        """``P^(k)`` (nV, 3), a fresh writable array, in the input's vertex order."""
+        return self._engine.output(self.state(k), self._points, self.parameters.fix_boundary)
 
     def __iter__(self) -> Iterator[np.ndarray]:
         """``P^(0), P^(1), …`` without end; stop it yourself, e.g. ``zip(range(K + 1), run)``."""

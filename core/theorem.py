@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from core.mesh import TriMesh
+from core.coerce import MeshLike, as_mesh
 from core.numeric import row_norms
 
 
@@ -53,12 +53,13 @@ class Theorem1Residuals:
         return float(self.relative_residual.max(initial=0.0))
 
 
-def alternating_sums(mesh: TriMesh, barycenters: np.ndarray | None = None, start: int = 0):
+def alternating_sums(mesh: MeshLike, barycenters: np.ndarray | None = None, start: int = 0):
     """Σ_s (−1)^s b_{fan[(s + start) % k]} at every vertex, as (nV, 3).
 
     ``start = 0`` is convention 2 (the fan starts at the face after w); ``start = 1``
     starts one face later, which gives v + 2 a_2 instead of v + 2 w for odd k.
     """
+    mesh = as_mesh(mesh, "alternating_sums")
     b = mesh.face_barycenters if barycenters is None else np.asarray(barycenters)
     vf = mesh.vertex_faces
     k = vf.counts
@@ -75,7 +76,7 @@ def alternating_sums(mesh: TriMesh, barycenters: np.ndarray | None = None, start
 
 
 def theorem1_residuals(
-    mesh: TriMesh, barycenters: np.ndarray | None = None, start: int = 0
+    mesh: MeshLike, barycenters: np.ndarray | None = None, start: int = 0
 ) -> Theorem1Residuals:
     """Check eqs. (1)/(2) at every internal vertex of ``mesh``.
 
@@ -84,6 +85,7 @@ def theorem1_residuals(
     starts while w stays a_1: ``start=1`` demonstrates that starting at the wrong face
     breaks eq. (2), giving v + 2 a_2 instead of v + 2 w (convention 2).
     """
+    mesh = as_mesh(mesh, "theorem1_residuals")
     sums = alternating_sums(mesh, barycenters, start)
     vf, vv = mesh.vertex_faces, mesh.vertex_vertices
     internal = mesh.internal_vertices

@@ -20,7 +20,6 @@ Index conventions (PAPER-NOTES convention 1 and 2)
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -36,6 +35,7 @@ from core.errors import (
     describe,
     first_indices,
 )
+from core.frozen import frozen_cached_property as cached_property  # caches are read-only
 
 
 @dataclass(frozen=True)

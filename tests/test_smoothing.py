@@ -356,7 +356,9 @@ def test_smoothing_does_not_touch_its_input(noisy_sphere):
     before = noisy_sphere.points.copy()
     for method in METHODS:
         out = smooth(noisy_sphere, method, LAM, MU, 3).points
-        assert not out.flags.writeable
+        again = smooth(noisy_sphere, method, LAM, MU, 3).points.copy()
+        out += 1.0  # a fresh writable result: writing it changes neither input nor caches
+        np.testing.assert_array_equal(smooth(noisy_sphere, method, LAM, MU, 3).points, again)
     np.testing.assert_array_equal(noisy_sphere.points, before)
 
 

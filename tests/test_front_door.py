@@ -1,0 +1,147 @@
+"""``import core`` is the library: flat names, (points, faces) pairs, clear TypeErrors."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import core
+from core.errors import MeshError
+
+ROOT = Path(__file__).resolve().parent.parent
+FRONT_DOOR = (
+    "read_mesh write_mesh TriMesh dual_mesh reconstruct smooth noise_propagation "
+    "icosphere uv_torus grid octahedron icosahedron subdivide jitter random_edge_flips"
+).split()
+
+# a regular tetrahedron's corners, outward orientation: volume 1/3 of (2·2·2)/... = 8/3
+TETRA_POINTS = [[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]
+TETRA_FACES = [[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]]
+
+
+def test_the_front_door_names_are_functions_of_their_modules():
+    for name in FRONT_DOOR:
+        assert callable(getattr(core, name)), name
+    __import__("core.reconstruct")  # binding the submodule must not hide the function
+    assert core.reconstruct is sys.modules["core.reconstruct"].reconstruct
+    assert core.generators.icosphere is core.icosphere
+    assert set(FRONT_DOOR) <= set(core.__all__) <= set(dir(core))
+
+
+def test_import_core_loads_only_the_mesh_model():
+    code = "import core, sys; print(sorted(m for m in sys.modules if m.startswith('core')))"
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True
+    ).stdout
+    for heavy in ("core.reconstruct", "core.smoothing", "core.io", "core.noise"):
+        assert f"'{heavy}'" not in out
+
+
+@pytest.mark.parametrize(
+    "pair",
+    [
+        (TETRA_POINTS, TETRA_FACES),  # nested lists of int
+        [np.array(TETRA_POINTS, np.float32), np.array(TETRA_FACES, np.uint16)],
+        (np.array(TETRA_POINTS, np.int8), np.array(TETRA_FACES, np.float64)),
+    ],
+    ids=["lists", "float32-uint16", "int8-float64"],
+)
+def test_a_points_faces_pair_of_any_numeric_dtype_is_a_mesh(pair):
+    # |det| of three edge vectors / 6: edges (0,-2,-2), (-2,0,-2), (-2,-2,0) → 16/6
+    assert core.metrics.signed_volume(pair) == pytest.approx(8 / 3)
+    dual = core.dual_mesh(pair)
+    assert (dual.n_dual_vertices, dual.n_dual_faces) == (4, 4)  # self-dual: 4 triangles
+    np.testing.assert_allclose(dual.barycenters[0], np.mean(TETRA_POINTS[:3], axis=0))
+    rebuilt = core.reconstruct(pair, "least-squares")  # the dual of the pair
+    assert rebuilt.reconstructed
+    np.testing.assert_allclose(rebuilt.points, TETRA_POINTS, atol=1e-12)
+
+
+def test_every_front_door_function_takes_a_pair():
+    mesh = core.icosphere(1)
+    pair = (mesh.points.tolist(), mesh.faces.tolist())
+    np.testing.assert_array_equal(
+        core.smooth(pair, "dual", 0.5, -0.53, 3, backend="numpy").points,
+        core.smooth(mesh, "dual", 0.5, -0.53, 3, backend="numpy").points,
+    )
+    for run in (core.taubin_smooth, core.laplacian_smooth, core.dual_smooth):
+        np.testing.assert_array_equal(run(pair, iterations=2), run(mesh, iterations=2))
+    assert core.subdivide(pair).n_faces == 4 * mesh.n_faces
+    assert core.jitter(pair, 0.01, seed=1).n_vertices == mesh.n_vertices
+    assert core.random_edge_flips(pair, 0.1, seed=1).n_faces == mesh.n_faces
+    assert core.generators.split_faces(pair).n_faces == 3 * mesh.n_faces
+    assert core.theorem1_residuals(pair).relative_residual.max() < 1e-14
+    assert core.compare(pair, mesh).rms_vertex_error == 0.0
+    torus = core.random_edge_flips(core.icosphere(2), 0.1, seed=2)  # odd valences: seeds
+    result = core.noise_propagation((torus.points, torus.faces), "seeds", 1e-6)
+    assert result.d_v.shape == (torus.n_vertices,)
+
+
+@pytest.mark.parametrize(
+    ("value", "said"),
+    [
+        (np.zeros((4, 3)), "a numpy array of shape (4, 3) and dtype float64"),
+        (None, "None"),
+        ("cow.off", "a str"),
+        ((TETRA_POINTS, TETRA_FACES, None), "a tuple of 3 items"),
+        ([[0, 0, 0], [1, 0, 0]], "a list of 2 items of shapes (3,), (3,), not 2-D arrays"),
+        ((TETRA_POINTS, "faces"), "a pair of (a list of 4 items, a str)"),
+        ((TETRA_POINTS, [["a", "b", "c"]]), "hold <U1 values, not numbers"),
+    ],
+)
+def test_anything_else_is_a_type_error_naming_what_it_got(value, said):
+    for name in ("dual_mesh", "smooth", "taubin_smooth", "noise_propagation", "subdivide"):
+        with pytest.raises(TypeError) as caught:
+            getattr(core, name)(value)
+        message = str(caught.value)
+        assert message.startswith(f"{name}: mesh must be a TriMesh or a (points, faces) pair")
+        assert said in message
+    with pytest.raises(TypeError, match=r"reconstruct: dual must be a DualMesh, a TriMesh"):
+        core.reconstruct(value)
+
+
+def test_a_pyvista_mesh_is_refused_by_core_and_converted_by_app():
+    pv = pytest.importorskip("pyvista")
+    from app.interop import from_pyvista, to_pyvista
+
+    sphere = pv.Icosphere(nsub=1)
+    with pytest.raises(TypeError, match=r"got a pyvista\.\S*PolyData"):
+        core.dual_mesh(sphere)
+    mesh = from_pyvista(sphere)
+    assert (mesh.n_vertices, mesh.n_faces, mesh.euler_characteristic) == (42, 80, 2)
+    back = to_pyvista(mesh, point_data={"valence": mesh.vertex_valence})
+    np.testing.assert_array_equal(back.points, sphere.points)
+    np.testing.assert_array_equal(back.regular_faces, sphere.regular_faces)
+    back.points[0] = 5.0  # pyvista owns writable copies
+    assert mesh.points[0, 0] != 5.0
+    with pytest.raises(MeshError, match="triangulate"):
+        from_pyvista(pv.Plane(i_resolution=2, j_resolution=2))
+
+
+def test_trimesh_and_open3d_style_objects_convert_both_ways():
+    from app.interop import from_arrays_of, to_arrays
+
+    class Open3DLike:  # Open3D names the faces .triangles
+        vertices = TETRA_POINTS
+        triangles = TETRA_FACES
+
+    mesh = from_arrays_of(Open3DLike())
+    assert mesh.euler_characteristic == 2
+    points, faces = to_arrays(mesh)
+    points += 1.0  # writable, and the mesh's own arrays are untouched
+    faces[:] = faces[:, ::-1]
+    np.testing.assert_array_equal(mesh.points, TETRA_POINTS)
+    trimesh = pytest.importorskip("trimesh")
+    tm = trimesh.Trimesh(*to_arrays(mesh), process=False)
+    assert from_arrays_of(tm).n_faces == 4 and tm.is_watertight
+    with pytest.raises(TypeError, match="got int"):
+        from_arrays_of(3)
+
+
+def test_a_pair_with_the_wrong_shape_is_a_mesh_error_not_a_type_error():
+    with pytest.raises(MeshError, match=r"points must have shape \(n, 3\)"):
+        core.dual_mesh((np.zeros((4, 2)), TETRA_FACES))

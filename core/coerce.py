@@ -48,7 +48,7 @@ def _kind(value: object) -> str:
 
 def _pair_problem(value: tuple | list) -> str | None:
     """Why a two-item tuple/list is not ``(points, faces)`` (None when it may be one)."""
-    shapes = []
+    shapes: list[tuple[int, ...] | None] = []
     for item in value:
         if isinstance(item, str | bytes) or not isinstance(item, np.ndarray | tuple | list):
             return f"a pair of ({_kind(value[0])}, {_kind(value[1])})"

@@ -157,7 +157,27 @@ class DualMesh:
 
 
 def dual_mesh(mesh: MeshLike) -> DualMesh:
-    """The barycentric dual of ``mesh`` (Sec. 3): B = N_FV P and G from VF in fan order."""
+    """The barycentric dual of ``mesh`` (Sec. 3): B = N_FV P and G from VF in fan order.
+
+    Parameters
+    ----------
+    mesh : TriMesh or (points, faces)
+        The primal mesh M = (P, F); a pair of (nV, 3) points and (nF, 3) faces is
+        validated first.
+
+    Returns
+    -------
+    DualMesh
+        ``barycenters`` B (nF, 3), one per face, and one dual face per referenced vertex:
+        VF(v) in fan order (PAPER-NOTES conv. 2), open at boundary vertices.
+
+    Examples
+    --------
+    >>> from core import dual_mesh, icosahedron
+    >>> dual = dual_mesh(icosahedron())
+    >>> dual.n_dual_vertices, dual.n_dual_faces, dual.class_counts["cyan"]  # 12 pentagons
+    (20, 12, 12)
+    """
     mesh = as_mesh(mesh, "dual_mesh")
     vf = mesh.vertex_faces
     referenced = np.flatnonzero(mesh.vertex_valence > 0)

@@ -176,7 +176,26 @@ def split_faces(mesh: MeshLike) -> TriMesh:
 
 
 def icosphere(level: int = 2, radius: float = 1.0) -> TriMesh:
-    """Icosahedron subdivided ``level`` times and projected to the sphere (20·4^level faces)."""
+    """Icosahedron subdivided ``level`` times and projected to the sphere (20·4^level faces).
+
+    Parameters
+    ----------
+    level : int
+        Subdivision levels (0 is the icosahedron).
+    radius : float
+
+    Returns
+    -------
+    TriMesh
+        Closed, genus 0; valence 5 at the 12 original vertices, 6 elsewhere.
+
+    Examples
+    --------
+    >>> from core import icosphere
+    >>> sphere = icosphere(2)
+    >>> sphere.n_vertices, sphere.n_faces, sphere.euler_characteristic
+    (162, 320, 2)
+    """
     _check_level(level, 20, "icosphere")
     mesh = subdivide(icosahedron(), level)
     p = mesh.points / np.linalg.norm(mesh.points, axis=1, keepdims=True) * radius

@@ -134,7 +134,7 @@ def kernel_info(topology: Topology) -> KernelInfo:
     graph = opposite_graph(topology)
     patterns = _component_patterns(topology, graph)
     per_component = np.array([len(p) - 1 for p in patterns], dtype=np.int64)
-    columns = []
+    columns: list[np.ndarray] = []
     for pattern in patterns:
         if len(pattern) < 2:
             continue

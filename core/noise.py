@@ -123,6 +123,31 @@ def noise_propagation(
     b_{dual_vertex} by ``epsilon`` (default: the first face the BFS visits after the seed
     face, which is always used); ``"all"`` adds Gaussian noise of ``sigma`` (default
     ``epsilon``) to every dual vertex, seeded by ``seed``.
+
+    Parameters
+    ----------
+    mesh : TriMesh or (points, faces)
+        Its dual B is perturbed and the mesh rebuilt by eqs. (3)–(4) from one seed.
+    target : {"seeds", "dual-vertex", "all"}
+    epsilon : float
+        The perturbation (the paper's 5e-6 by default).
+    dual_vertex, seed_edge, sigma, seed
+        See above.
+
+    Returns
+    -------
+    NoiseResult
+        ``d_v`` (nV,) and ``d_n`` (nF,) against the exact reconstruction, the error per
+        BFS depth and ``growth_per_ring``.
+
+    Examples
+    --------
+    >>> from core import icosphere, noise_propagation, random_edge_flips
+    >>> mesh = random_edge_flips(icosphere(2), 0.1, seed=2)  # odd valences give a seed
+    >>> once = noise_propagation(mesh, "seeds", 1e-6)
+    >>> twice = noise_propagation(mesh, "seeds", 2e-6)
+    >>> round(float(twice.c_v / once.c_v), 6)  # linear in e, not e^k (Sec. 4.3)
+    2.0
     """
     mesh = as_mesh(mesh, "noise_propagation")
     if target not in TARGETS:
@@ -169,7 +194,7 @@ def noise_propagation(
     prop = propagate(topology, delta_b, start_face, known_delta, known)
     if target == "dual-vertex":
         in_seed_fans = np.isin(
-            dual_vertex,
+            dual_vertex,  # type: ignore[arg-type]  # (an int here: set above)
             np.concatenate([topology.vertex_faces.row(v), topology.vertex_faces.row(w)]),
         )
         used_by_propagation = bool(prop.used[dual_vertex] or in_seed_fans)

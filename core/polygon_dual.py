@@ -69,7 +69,7 @@ def polygon_propagation(
     face_offsets: np.ndarray,
     face_indices: np.ndarray,
     n_vertices: int,
-    seed_faces: np.ndarray | list[int] = (0,),
+    seed_faces: np.ndarray | list[int] | tuple[int, ...] = (0,),
 ) -> PolygonPropagation:
     """Propagate "l − 1 known vertices give the last" from fully known ``seed_faces``.
 

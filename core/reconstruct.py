@@ -322,7 +322,38 @@ def reconstruct(
     seed_edge: tuple[int, int] | None = None,
     progress: Callable[[float], None] | None = None,
 ) -> Reconstruction:
-    """Rebuild (P, F) from the dual ``(B, G)`` alone by ``method`` (see module docstring)."""
+    """Rebuild (P, F) from the dual ``(B, G)`` alone by ``method`` (see module docstring).
+
+    Parameters
+    ----------
+    dual : DualMesh, TriMesh or (points, faces)
+        The dual; a mesh stands for its barycentric dual (its points are not used beyond
+        B = N_FV P).
+    method : {"auto", "paper", "stable", "least-squares"}
+        ``paper``: eq. (4) at one seed edge, then eq. (3) face by face (Sec. 4.2);
+        ``stable``: seeds at every odd–odd edge; ``least-squares``: eq. (6) without a
+        seed; ``auto``: ``stable`` when every component has a seed, else least squares.
+    seed_edge : (v, w), optional
+        The seed of ``paper`` (default: the first odd–odd internal edge).
+    progress : callable, optional
+        Called with a fraction in [0, 1].
+
+    Returns
+    -------
+    Reconstruction
+        ``points`` (nV, 3) and ``faces`` (nF, 3), fresh arrays; ``reconstructed`` says
+        whether they are *the* mesh with this dual, ``reason`` why not.
+
+    Examples
+    --------
+    >>> from core import dual_mesh, icosphere, reconstruct, uv_torus
+    >>> sphere = icosphere(1)
+    >>> result = reconstruct(dual_mesh(sphere), "least-squares")
+    >>> bool(result.reconstructed), bool(abs(result.points - sphere.points).max() < 1e-12)
+    (True, True)
+    >>> reconstruct(uv_torus(6, 3)).kernel.dimension  # 3-colourable: a family shares the dual
+    2
+    """
     dual = as_dual(dual, "reconstruct")
     if method not in METHODS:
         raise ParameterError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")

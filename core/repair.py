@@ -145,7 +145,7 @@ def _as_csr(faces: object) -> tuple[np.ndarray, np.ndarray]:
             faces.ravel()
         )
     try:
-        rows = [np.asarray(f).ravel() for f in faces]  # type: ignore[union-attr]
+        rows = [np.asarray(f).ravel() for f in faces]  # type: ignore[attr-defined]
     except TypeError:
         raise ShapeError("faces must be an (m, k) array or a sequence of index sequences") from None
     sizes = np.array([r.size for r in rows], dtype=np.int64)
@@ -439,9 +439,11 @@ def repair(
     --------
     >>> from core.repair import repair
     >>> square = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]
-    >>> result = repair(square, [[0, 1, 2, 3], [0, 1, 2, 3]])
-    >>> result.faces.tolist(), result.report.dropped_duplicate_faces
-    ([[0, 1, 2], [0, 2, 3]], 1)
+    >>> result = repair(square, [[0, 1, 2, 3], [0, 1, 2, 3]])  # the same quad twice
+    >>> result.faces.tolist()  # quads are split into triangles (fans) first
+    [[0, 1, 2], [0, 2, 3]]
+    >>> result.report.dropped_duplicate_faces  # so the repeated quad's two triangles go
+    2
     """
     if not isinstance(tolerance, int | float | np.integer | np.floating) or not (
         np.isfinite(tolerance) and tolerance >= 0

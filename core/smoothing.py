@@ -481,7 +481,7 @@ _ENGINES = {
 def _engine(mesh: TriMesh, dual: bool, weights: Weights, backend: str) -> _Engine:
     domain = "dual" if dual else "primal"
     cls = _ENGINES[(domain, backend)]
-    return _cached(
+    return _cached(  # type: ignore[return-value]  # (the four classes are _Engines)
         _cache_owner(mesh, weights),
         ("engine", domain, weights, backend),
         lambda: cls(mesh, weights),
@@ -615,7 +615,33 @@ def taubin_smooth(
     fix_boundary: bool = False,
     backend: Backend = "auto",
 ) -> np.ndarray:
-    """Taubin's λ|μ (Sec. 5): ``P_Taubin^(k) = [f_λ(L) f_μ(L)]^k P``. Returns (nV, 3) points."""
+    """Taubin's λ|μ (Sec. 5): ``P_Taubin^(k) = [f_λ(L) f_μ(L)]^k P``.
+
+    Parameters
+    ----------
+    mesh : TriMesh or (points, faces)
+    lam, mu : float
+        λ > 0 > μ (Taubin's 0.6307, −0.6732 by default).
+    iterations : int
+        k.
+    weights, fix_boundary, backend
+        As in :func:`smooth`.
+
+    Returns
+    -------
+    numpy.ndarray
+        (nV, 3) smoothed points: a fresh, writable array.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from core import grid, taubin_smooth
+    >>> flat = grid(4, 4)
+    >>> points = taubin_smooth((flat.points, flat.faces), iterations=5)
+    >>> points += 0.0  # yours to change
+    >>> bool(np.allclose(points[:, 2], 0.0))  # a plane stays in its plane
+    True
+    """
     mesh = as_mesh(mesh, "taubin_smooth")
     return smooth(
         mesh,
@@ -642,6 +668,27 @@ def dual_smooth(
     """Eq. (8): ``P^(k) = N_VF f_{λ,μ}^k(L') N_FV P``, ``L' = I − N_FF``. Returns (nV, 3).
 
     ``μ = 0`` gives the plain dual Laplacian ``N_VF f_λ^k(L') N_FV P``.
+
+    Parameters
+    ----------
+    mesh : TriMesh or (points, faces)
+    lam, mu : float
+        The paper's λ = 0.6, μ = −0.5640 by default (Fig. 7).
+    iterations : int
+        k.
+    weights, fix_boundary, backend
+        As in :func:`smooth`.
+
+    Returns
+    -------
+    numpy.ndarray
+        (nV, 3) smoothed points: a fresh, writable array.
+
+    Examples
+    --------
+    >>> from core import dual_smooth, icosphere
+    >>> dual_smooth(icosphere(1), iterations=3).shape
+    (42, 3)
     """
     mesh = as_mesh(mesh, "dual_smooth")
     return smooth(

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Set up (if needed) and run the whole test suite: ruff lint, ruff format check, pytest.
+# Set up (if needed) and run the whole test suite: ruff lint, ruff format check, mypy on core,
+# the docstring examples of core (doctests), pytest.
 # GUI tests run in a virtual X server started by pytest-xvfb; no display is needed.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -10,5 +11,9 @@ echo "== ruff check"
 "$venv/ruff" check .
 echo "== ruff format --check"
 "$venv/ruff" format --check .
+echo "== mypy core"
+"$venv/python" -m mypy
+echo "== doctests of core"
+"$venv/python" -m pytest -q -p no:cacheprovider --doctest-modules core
 echo "== pytest"
 "$venv/python" -m pytest "$@"

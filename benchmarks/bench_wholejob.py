@@ -87,7 +87,11 @@ def cpu_name() -> str:
 def run_process(argv: list[str]) -> tuple[float, float]:
     """Wall seconds and peak RSS (MiB) of one child process; raises if it fails."""
     start = time.perf_counter()
-    child = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    # close_fds=False lets subprocess use posix_spawn: a forked child would count the
+    # parent's pages in its ru_maxrss until it execs
+    child = subprocess.Popen(
+        argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, close_fds=False
+    )
     _, status, usage = os.wait4(child.pid, 0)
     seconds = time.perf_counter() - start
     child.returncode = os.waitstatus_to_exitcode(status)
@@ -227,7 +231,11 @@ def main() -> int:
     parser.add_argument("--repeat", type=int, default=3, help="runs per program and pair")
     parser.add_argument("--quick", action="store_true", help="smaller meshes")
     parser.add_argument("--only", default="", help="comma-separated jobs: info,smooth,reconstruct")
+    parser.add_argument("--make", metavar="DIR", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.make:
+        make_meshes(Path(args.make), args.quick)
+        return 0
     jobs = set(args.only.split(",")) if args.only else {"info", "smooth", "reconstruct"}
     python = sys.executable
     command = [python, "-m", "app.cli"]
@@ -235,7 +243,12 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         start = time.perf_counter()
-        paths = make_meshes(folder, args.quick)
+        # in a child, so that this process stays small (see run_process)
+        subprocess.run(
+            [python, __file__, "--make", str(folder)] + (["--quick"] if args.quick else []),
+            check=True,
+        )
+        paths = {name: folder / f"{name}.ply" for name in ("cow", "cow-permuted", "hull")}
         print(f"meshes written in {time.perf_counter() - start:.1f} s: {', '.join(paths)}")
         out = folder / "out.ply"
         peer_out = folder / "peer.ply"

@@ -48,6 +48,7 @@ from typing import Literal
 
 import numpy as np
 
+from core.coerce import MeshLike, as_mesh
 from core.dual import dual_mesh
 from core.errors import NotReconstructibleError, ParameterError
 from core.kernel import solve_from_dual
@@ -177,7 +178,7 @@ def _check_method(method: str) -> None:
 
 
 def noise_propagation(
-    mesh: TriMesh,
+    mesh: MeshLike,
     target: Target = "seeds",
     epsilon: float = PAPER_EPSILON,
     dual_vertex: int | None = None,
@@ -195,7 +196,37 @@ def noise_propagation(
     face, which is always used; face 0 on a mesh without seed); ``"all"`` adds Gaussian
     noise of ``sigma`` (default ``epsilon``) to every dual vertex, seeded by ``seed``.
     ``alpha`` applies to ``method="regularized"`` only (None: chosen by the L-curve).
+
+    Parameters
+    ----------
+    mesh : TriMesh or (points, faces)
+        Its dual B is perturbed and the mesh rebuilt by ``method``.
+    target : {"seeds", "dual-vertex", "all"}
+    epsilon : float
+        The perturbation (the paper's 5e-6 by default).
+    dual_vertex, seed_edge, sigma, seed
+        See above.
+    method : {"paper", "stable", "least-squares", "regularized"}
+        How the perturbed dual is rebuilt (the paper's single-seed propagation by default).
+    alpha : float, optional
+        The Laplacian weight of ``"regularized"`` (None: chosen by the L-curve).
+
+    Returns
+    -------
+    NoiseResult
+        ``d_v`` (nV,) and ``d_n`` (nF,) against the exact reconstruction, the error per
+        BFS depth and ``growth_per_ring``.
+
+    Examples
+    --------
+    >>> from core import icosphere, noise_propagation, random_edge_flips
+    >>> mesh = random_edge_flips(icosphere(2), 0.1, seed=2)  # odd valences give a seed
+    >>> once = noise_propagation(mesh, "seeds", 1e-6)
+    >>> twice = noise_propagation(mesh, "seeds", 2e-6)
+    >>> round(float(twice.c_v / once.c_v), 6)  # linear in e, not e^k (Sec. 4.3)
+    2.0
     """
+    mesh = as_mesh(mesh, "noise_propagation")
     if target not in TARGETS:
         raise ParameterError(f"unknown noise target {target!r}; choose one of {TARGETS}")
     _check_method(method)

@@ -45,6 +45,7 @@ import scipy.sparse as sp
 
 from core import _fast_smoothing as _fast
 from core import operators
+from core.coerce import MeshLike, as_mesh
 from core.errors import ParameterError
 from core.jit import mesh_kernels
 from core.mesh import TriMesh
@@ -494,7 +495,7 @@ _ENGINES = {
 def _engine(mesh: TriMesh, dual: bool, weights: Weights, backend: str) -> _Engine:
     domain = "dual" if dual else "primal"
     cls = _ENGINES[(domain, backend)]
-    return _cached(
+    return _cached(  # type: ignore[return-value]  # (the four classes are _Engines)
         _cache_owner(mesh, weights),
         ("engine", domain, weights, backend),
         lambda: cls(mesh, weights),
@@ -502,12 +503,13 @@ def _engine(mesh: TriMesh, dual: bool, weights: Weights, backend: str) -> _Engin
 
 
 def prepare(
-    mesh: TriMesh, method: Method = "dual", weights: Weights = "uniform", backend: Backend = "auto"
+    mesh: MeshLike, method: Method = "dual", weights: Weights = "uniform", backend: Backend = "auto"
 ) -> float:
     """Build and cache what ``method`` needs on ``mesh``; return the seconds it took.
 
     A second call (or any call with other λ, μ, k) finds everything cached and returns ~0.
     """
+    mesh = as_mesh(mesh, "prepare")
     if method not in METHODS:
         raise ParameterError(
             f"unknown smoothing method {method!r}; choose one of {', '.join(METHODS)}"
@@ -527,7 +529,7 @@ def _reset_rule(engine: _Engine, state: np.ndarray, params: SmoothingParameters)
 
 # --------------------------------------------------------------------------- one-shot API
 def smooth(
-    mesh: TriMesh,
+    mesh: MeshLike,
     method: Method = "dual",
     lam: float = PAPER_LAMBDA,
     mu: float | None = PAPER_MU,
@@ -569,6 +571,7 @@ def smooth(
     >>> result.points.shape
     (162, 3)
     """
+    mesh = as_mesh(mesh, "smooth")
     check_parameters(method, lam, mu, iterations)
     params = SmoothingParameters(method, lam, mu, weights, fix_boundary)
     chosen = resolve_backend(backend)
@@ -583,7 +586,6 @@ def smooth(
         state, _ = engine.iterate(state, second, params.factors, int(iterations), reset)
         result = engine.output(state, points, params.fix_boundary)
     seconds_smoothing = time.perf_counter() - start
-    result.flags.writeable = False
     return SmoothingResult(
         points=result,
         parameters=params,
@@ -595,7 +597,7 @@ def smooth(
 
 
 def laplacian_smooth(
-    mesh: TriMesh,
+    mesh: MeshLike,
     lam: float = PAPER_LAMBDA,
     iterations: int = PAPER_ITERATIONS,
     *,
@@ -604,6 +606,7 @@ def laplacian_smooth(
     backend: Backend = "auto",
 ) -> np.ndarray:
     """Eq. (7) k times: ``P ← (I − λL) P``, ``L = I − N_VV``. Returns (nV, 3) points."""
+    mesh = as_mesh(mesh, "laplacian_smooth")
     return smooth(
         mesh,
         "laplacian",
@@ -617,7 +620,7 @@ def laplacian_smooth(
 
 
 def taubin_smooth(
-    mesh: TriMesh,
+    mesh: MeshLike,
     lam: float = TAUBIN_LAMBDA,
     mu: float = TAUBIN_MU,
     iterations: int = PAPER_ITERATIONS,
@@ -626,7 +629,34 @@ def taubin_smooth(
     fix_boundary: bool = False,
     backend: Backend = "auto",
 ) -> np.ndarray:
-    """Taubin's λ|μ (Sec. 5): ``P_Taubin^(k) = [f_λ(L) f_μ(L)]^k P``. Returns (nV, 3) points."""
+    """Taubin's λ|μ (Sec. 5): ``P_Taubin^(k) = [f_λ(L) f_μ(L)]^k P``.
+
+    Parameters
+    ----------
+    mesh : TriMesh or (points, faces)
+    lam, mu : float
+        λ > 0 > μ (Taubin's 0.6307, −0.6732 by default).
+    iterations : int
+        k.
+    weights, fix_boundary, backend
+        As in :func:`smooth`.
+
+    Returns
+    -------
+    numpy.ndarray
+        (nV, 3) smoothed points: a fresh, writable array.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from core import grid, taubin_smooth
+    >>> flat = grid(4, 4)
+    >>> points = taubin_smooth((flat.points, flat.faces), iterations=5)
+    >>> points += 0.0  # yours to change
+    >>> bool(np.allclose(points[:, 2], 0.0))  # a plane stays in its plane
+    True
+    """
+    mesh = as_mesh(mesh, "taubin_smooth")
     return smooth(
         mesh,
         "taubin",
@@ -640,7 +670,7 @@ def taubin_smooth(
 
 
 def dual_smooth(
-    mesh: TriMesh,
+    mesh: MeshLike,
     lam: float = PAPER_LAMBDA,
     mu: float = PAPER_MU,
     iterations: int = PAPER_ITERATIONS,
@@ -652,7 +682,29 @@ def dual_smooth(
     """Eq. (8): ``P^(k) = N_VF f_{λ,μ}^k(L') N_FV P``, ``L' = I − N_FF``. Returns (nV, 3).
 
     ``μ = 0`` gives the plain dual Laplacian ``N_VF f_λ^k(L') N_FV P``.
+
+    Parameters
+    ----------
+    mesh : TriMesh or (points, faces)
+    lam, mu : float
+        The paper's λ = 0.6, μ = −0.5640 by default (Fig. 7).
+    iterations : int
+        k.
+    weights, fix_boundary, backend
+        As in :func:`smooth`.
+
+    Returns
+    -------
+    numpy.ndarray
+        (nV, 3) smoothed points: a fresh, writable array.
+
+    Examples
+    --------
+    >>> from core import dual_smooth, icosphere
+    >>> dual_smooth(icosphere(1), iterations=3).shape
+    (42, 3)
     """
+    mesh = as_mesh(mesh, "dual_smooth")
     return smooth(
         mesh,
         "dual",
@@ -756,10 +808,8 @@ class SmoothingRun:
         return self._current
 
     def points(self, k: int) -> np.ndarray:
-        """``P^(k)`` (nV, 3), read-only, in the input's vertex order."""
-        result = self._engine.output(self.state(k), self._points, self.parameters.fix_boundary)
-        result.flags.writeable = False
-        return result
+        """``P^(k)`` (nV, 3), a fresh writable array, in the input's vertex order."""
+        return self._engine.output(self.state(k), self._points, self.parameters.fix_boundary)
 
     def __iter__(self) -> Iterator[np.ndarray]:
         """``P^(0), P^(1), …`` without end; stop it yourself, e.g. ``zip(range(K + 1), run)``."""

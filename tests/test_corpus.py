@@ -38,6 +38,7 @@ MESH_COMMANDS = ("info", "dual", "reconstruct", "noise", "smooth")
 DOCUMENTED_NAN = {
     "growth_per_ring": "core.noise.NoiseResult: NaN when fewer than 3 BFS depths have d_v > 0",
     "mean_normal_angle_deg": "core.metrics.MeshComparison: NaN when no face can be compared",
+    "max_d_n": "core.noise.NoiseResult: None when every face is zero-area (none compared)",
     "noisy_mean_normal_angle_deg": "core.metrics.MeshComparison: NaN when no face is compared",
 }
 """Payload keys core documents as NaN for 'not defined' (printed as null / n/a)."""

@@ -4,6 +4,7 @@ tables, the signed volume and the face cross products."""
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -79,7 +80,8 @@ def test_rotated_alternating_sums_equal_numpy_path(name, monkeypatch):
     e = topology.edges[internal[topology.edges[:, 0]] & internal[topology.edges[:, 1]]]
     b = MESHES[name].face_barycenters
     fast = rotated_alternating_sum(topology, b, e[:, 0], e[:, 1])
-    monkeypatch.setattr("core.reconstruct.mesh_kernels", lambda *_: None)
+    # (core.reconstruct is also the front door's function: patch the module itself)
+    monkeypatch.setattr(sys.modules["core.reconstruct"], "mesh_kernels", lambda *_: None)
     slow = rotated_alternating_sum(topology, b, e[:, 0], e[:, 1])
     np.testing.assert_array_equal(fast, slow)
 

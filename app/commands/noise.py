@@ -205,7 +205,8 @@ def _print_text(result: NoiseResult, report: dict) -> None:
         size, unit = result.sigma, "σ"
     else:
         size, unit = result.epsilon, "e"
-    print(f"target            {result.target}: {result.perturbation}")
+    amount = f"σ = {size:g}" if result.target == "all" else f"e = {size:g}"
+    print(f"target            {result.target} ({amount}): {result.perturbation}")
     method = result.method
     if method == "regularized":
         how = "given" if result.alpha_choice == "given" else "chosen by the L-curve"

@@ -16,7 +16,7 @@ from PySide6.QtWidgets import (
     QMessageBox,
 )
 
-from app.assets import default_mesh_path
+from app.assets import default_mesh_path, is_default_mesh
 from app.gui.document import Document
 from app.loading import ensure_vtk_formats, load_mesh, prepare_mesh
 from core.dual_io import save_dual
@@ -121,8 +121,8 @@ class FileActions:
                 self._offer_repair(path)
         else:  # a bug, not a bad file: still a dialog, and the current mesh stays
             self.show_error("Cannot open mesh", f"{path.name}: {type(exc).__name__}: {exc}")
-        if self.document.mesh is None:
-            self.open_default()
+        if self.document.mesh is None and not is_default_mesh(path):
+            self.open_default()  # (never again after the default itself failed: no loop)
 
     def _offer_repair(self, path: Path) -> None:
         """A "Repair…" button on the error dialog: never repaired silently (issue 8)."""
@@ -158,7 +158,13 @@ class FileActions:
         return True
 
     def open_default(self) -> bool:
-        return self.open_mesh(default_mesh_path())
+        """Open the built-in mesh; if it is not installed, one dialog says so (False)."""
+        try:
+            path = default_mesh_path()
+        except MeshError as exc:
+            self.show_error("Cannot open the default mesh", str(exc))
+            return False
+        return self.open_mesh(path)
 
     def save_dual_dialog(self) -> None:
         if self.document.dual is None:

@@ -234,3 +234,130 @@ def _fix_offsets(
         offsets[comps] = np.outer(m / (m @ m), mean_residual[c])
     referenced = graph.component >= 0
     points[referenced] += offsets[graph.component[referenced]]
+
+
+@dataclass(frozen=True)
+class ComponentKernel:
+    """What the dual determines on one face-connected component (PAPER-NOTES errata).
+
+    Attributes
+    ----------
+    component : int
+        Label in ``Topology.face_components``.
+    first_face : int
+        The smallest face index of the component (to find it in the mesh).
+    n_faces, n_vertices : int
+        Size of the component (referenced vertices only).
+    kernel_dim : int
+        Dimension of ker N_FV per coordinate on this component: 0, 1 or 2.
+    n_seed_edges : int
+        Edges joining two internal odd-valence vertices (the seeds of eq. (4)).
+    n_odd_internal : int
+        Internal vertices of odd valence.
+    determined : bool
+        True when the dual fixes every vertex of the component (``kernel_dim == 0``).
+    why : str
+        The reason in one sentence (2: 3-colourable; 1: two vertex classes; 0: a seed of
+        eq. (4), or no seed but still no kernel).
+    """
+
+    component: int
+    first_face: int
+    n_faces: int
+    n_vertices: int
+    kernel_dim: int
+    n_seed_edges: int
+    n_odd_internal: int
+    determined: bool
+    why: str
+
+    def as_dict(self) -> dict[str, int | bool | str]:
+        """Plain JSON-ready fields."""
+        return {
+            "component": self.component,
+            "first_face": self.first_face,
+            "n_faces": self.n_faces,
+            "n_vertices": self.n_vertices,
+            "kernel_dim": self.kernel_dim,
+            "determined": self.determined,
+            "n_seed_edges": self.n_seed_edges,
+            "n_odd_internal": self.n_odd_internal,
+            "why": self.why,
+        }
+
+
+WHY_SEEDED = "an edge joins two internal odd-valence vertices, which forces the kernel to 0"
+WHY_ZERO = (
+    "the kernel is 0 although no edge joins two internal odd-valence vertices: eq. (4) has no "
+    "seed here, least squares recovers it"
+)
+WHY_TWO_CLASSES = (
+    "the vertices fall into two classes, one meeting every face once and the other twice"
+)
+WHY_ODD_UNPAIRED = (
+    "; an internal odd-valence vertex forces its neighbours to −x_v/2, but no two of them "
+    "are adjacent"
+)
+WHY_THREE_COLOURS = "the vertices can be 3-coloured so that every face has all three colours"
+
+
+def _why(kernel_dim: int, n_seed_edges: int, n_odd_internal: int) -> str:
+    if kernel_dim == 0:
+        return WHY_SEEDED if n_seed_edges else WHY_ZERO
+    if kernel_dim == 1:
+        return WHY_TWO_CLASSES + (WHY_ODD_UNPAIRED if n_odd_internal else "")
+    return WHY_THREE_COLOURS
+
+
+def component_kernels(topology: Topology, kernel: KernelInfo) -> list[ComponentKernel]:
+    """Per face-connected component: kernel dimension, seeds and why it is (not) determined.
+
+    The counts are vectorized; the list has one entry per component, in the order of
+    ``kernel.per_component`` (labels of ``topology.face_components``).
+    """
+    faces = topology.faces
+    labels = topology.face_components
+    n_c = topology.n_components
+    vertex_component = np.full(topology.n_vertices, -1, dtype=np.int64)
+    vertex_component[faces.ravel()] = np.repeat(labels, 3)
+    referenced = vertex_component >= 0
+    n_faces = np.bincount(labels, minlength=n_c)
+    first_face = np.full(n_c, labels.shape[0], dtype=np.int64)
+    np.minimum.at(first_face, labels, np.arange(labels.shape[0]))
+    n_vertices = np.bincount(vertex_component[referenced], minlength=n_c)
+    odd = (topology.vertex_valence % 2 == 1) & ~topology.is_boundary_vertex
+    n_odd = np.bincount(vertex_component[odd & referenced], minlength=n_c)
+    e = topology.edges
+    seeds = e[odd[e[:, 0]] & odd[e[:, 1]]]
+    n_seeds = np.bincount(vertex_component[seeds[:, 0]], minlength=n_c)
+    dims = np.asarray(kernel.per_component, dtype=np.int64)
+    return [
+        ComponentKernel(
+            component=c,
+            first_face=int(first_face[c]),
+            n_faces=int(n_faces[c]),
+            n_vertices=int(n_vertices[c]),
+            kernel_dim=int(dims[c]),
+            n_seed_edges=int(n_seeds[c]),
+            n_odd_internal=int(n_odd[c]),
+            determined=bool(dims[c] == 0),
+            why=_why(int(dims[c]), int(n_seeds[c]), int(n_odd[c])),
+        )
+        for c in range(n_c)
+    ]
+
+
+def kernel_reason(kernel: KernelInfo) -> str:
+    """Why a non-zero kernel stops any reconstruction, with the dimension per component."""
+    dims = np.asarray(kernel.per_component, dtype=np.int64)
+    head = f"the kernel of N_FV has dimension {kernel.dimension} per coordinate"
+    if dims.shape[0] == 1:
+        cause = WHY_THREE_COLOURS if dims[0] == 2 else WHY_TWO_CLASSES
+        return f"{head}: {cause}, so a family of meshes shares this dual"
+    counts = np.bincount(dims, minlength=3)
+    parts = ", ".join(f"{d} on {counts[d]}" for d in (2, 1, 0) if counts[d])
+    return (
+        f"{head}, summed over {dims.shape[0]} face-connected components ({parts}): each "
+        f"of the {dims.shape[0] - counts[0]} with a non-zero kernel is shared by a family of "
+        "meshes with this dual"
+    )

@@ -47,7 +47,7 @@ import scipy.sparse.linalg as spla
 from core import numeric
 from core.dual import DualMesh
 from core.errors import MeshError, NotReconstructibleError, ParameterError, raise_first
-from core.kernel import KernelInfo, kernel_info, solve_from_dual, zero_kernel
+from core.kernel import KernelInfo, kernel_info, kernel_reason, solve_from_dual, zero_kernel
 from core.mesh import TriMesh
 from core.numeric import row_norms, unique
 from core.operators import average_fv
@@ -408,10 +408,7 @@ def reconstruct(
     if reason is None and not np.isfinite(relative):
         reason = "unstable: round-off overflowed during eq. (3) propagation"
     if reason is None and kernel.dimension > 0:
-        reason = (
-            f"the kernel of N_FV has dimension {kernel.dimension} per coordinate: the vertices "
-            "can be 3-coloured (or 2-classed) so that a family of meshes shares this dual"
-        )
+        reason = kernel_reason(kernel)
     if reason is None and relative > EXACT_TOLERANCE:
         depth = int(face_depth.max(initial=0))
         reason = (

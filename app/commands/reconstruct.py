@@ -14,8 +14,10 @@ from core.dual import dual_mesh
 from core.errors import ParameterError
 from core.io import check_write_format, write_mesh
 from core.io.dual import DUAL_SUFFIXES, load_dual
+from core.kernel import component_kernels
 from core.metrics import vertex_errors
-from core.reconstruct import METHODS, Reconstruction, reconstruct
+from core.reconstruct import METHODS, Reconstruction, dual_topology, reconstruct
+from core.topology import Topology
 
 NAME = "reconstruct"
 
@@ -77,6 +79,7 @@ def run(args: argparse.Namespace) -> int:
     _check_seed_edge(args.seed_edge, dual.n_primal_vertices)
     result = reconstruct(dual, args.method, seed_edge=args.seed_edge)
     report = reconstruction_report(result, reference)
+    report.update(component_report(result, dual_topology(dual), reference))
     if args.output:
         referenced = np.bincount(result.faces.ravel(), minlength=result.points.shape[0]) > 0
         if not result.determined[referenced].all():
@@ -118,6 +121,42 @@ def reconstruction_report(result: Reconstruction, reference=None) -> dict[str, A
     }
 
 
+def component_report(result: Reconstruction, topology: Topology, reference=None) -> dict[str, Any]:
+    """Kernel dimension and verdict per face-connected component (PAPER-NOTES errata).
+
+    ``determined`` says whether the dual fixes the component (kernel 0, whatever the
+    method); ``vertices_assigned`` whether the method gave every vertex of it a position
+    (with a non-zero kernel, one member of the family); ``max_error`` is measured against
+    ``reference`` when there is one.
+    """
+    entries = component_kernels(topology, result.kernel)
+    labels = topology.face_components
+    n_c = topology.n_components
+    open_faces = ~np.all(result.determined[topology.faces], axis=1)
+    unassigned = np.bincount(labels[open_faces], minlength=n_c)
+    errors = None
+    if reference is not None:
+        err = vertex_errors(result.points, reference.points)
+        corner_error = np.where(result.determined[topology.faces], err[topology.faces], 0.0)
+        errors = np.zeros(n_c)
+        np.maximum.at(errors, labels, corner_error.max(axis=1))
+    components = []
+    for entry in entries:
+        fields = entry.as_dict()
+        assigned = bool(unassigned[entry.component] == 0)
+        fields["vertices_assigned"] = assigned
+        fields["max_error"] = (
+            float(errors[entry.component]) if errors is not None and assigned else None
+        )
+        components.append(fields)
+    return {
+        "n_components": len(entries),
+        "n_determined_components": sum(e.determined for e in entries),
+        "kernel_dim_per_component": [e.kernel_dim for e in entries],
+        "components": components,
+    }
+
+
 def _write_result(path: str, result: Reconstruction, reference) -> None:
     point_data = {"bfs_depth": result.vertex_depth}
     if reference is not None:
@@ -137,7 +176,7 @@ def _print(report: dict[str, Any]) -> None:
         print(f"seed edge       {report['seed_edge']} ({report['n_seeds']} seeds)")
     if report["steps"] is not None:
         print(f"steps           {report['steps']} faces, BFS depth {report['max_bfs_depth']}")
-    print(f"kernel of N_FV  dimension {report['kernel_dim']} per coordinate")
+    _print_components(report)
     if report["residual"] is not None:
         print(
             f"residual        {report['residual']:.3e} (max |N_FV P - B|, "
@@ -151,3 +190,39 @@ def _print(report: dict[str, Any]) -> None:
     print(f"seconds         {report['seconds']:.3f}")
     if "output" in report:
         print(f"saved           {report['output']}")
+
+
+LISTED_COMPONENTS = 10
+"""Text output lists at most this many components (not determined first); JSON has all."""
+
+
+def _print_components(report: dict[str, Any]) -> None:
+    components = report["components"]
+    if len(components) == 1:
+        c = components[0]
+        verdict = "determined" if c["determined"] else "NOT determined"
+        print(f"kernel of N_FV  dimension {report['kernel_dim']} per coordinate: {verdict}")
+        print(f"                ({c['why']})")
+        return
+    dims = np.bincount(report["kernel_dim_per_component"], minlength=3)
+    split = ", ".join(f"{dims[d]} × {d}" for d in (2, 1, 0) if dims[d])
+    print(
+        f"kernel of N_FV  dimension {report['kernel_dim']} per coordinate, summed over "
+        f"{len(components)} face-connected components ({split})"
+    )
+    print(
+        f"components      {report['n_determined_components']} determined by the dual, "
+        f"{len(components) - report['n_determined_components']} not"
+    )
+    ordered = sorted(components, key=lambda c: (c["determined"], c["component"]))
+    for c in ordered[:LISTED_COMPONENTS]:
+        verdict = "determined" if c["determined"] else "NOT determined"
+        if not c["vertices_assigned"]:
+            verdict += " (not reached by this method)"
+        error = "" if c["max_error"] is None else f", error {c['max_error']:.1e}"
+        print(
+            f"  component {c['component']}: {c['n_faces']} faces, {c['n_vertices']} vertices, "
+            f"kernel {c['kernel_dim']}{error}, {verdict}: {c['why']}"
+        )
+    if len(ordered) > LISTED_COMPONENTS:
+        print(f"  … {len(ordered) - LISTED_COMPONENTS} more components (all in --json)")

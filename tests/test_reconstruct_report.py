@@ -1,0 +1,116 @@
+"""What `reconstruct` reports per face-connected component and about corner order."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from app.cli import main
+from core import TriMesh
+from core import generators as g
+from core.dual import dual_mesh
+from core.io import write_mesh
+from core.kernel import component_kernels
+from core.reconstruct import reconstruct
+
+
+def _dense_kernel_dim(faces: np.ndarray) -> int:
+    """Nullity of the dense N_FV of one component (1/3 per corner), by numpy's rank."""
+    used, local = np.unique(faces, return_inverse=True)
+    n_fv = np.zeros((faces.shape[0], used.shape[0]))
+    np.add.at(n_fv, (np.repeat(np.arange(faces.shape[0]), 3), local.ravel()), 1.0 / 3.0)
+    return used.shape[0] - int(np.linalg.matrix_rank(n_fv))
+
+
+def _disjoint(parts: list[TriMesh]) -> tuple[TriMesh, list[np.ndarray]]:
+    """The parts side by side, one unreferenced vertex between the first two."""
+    points, faces, offset = [], [], 0
+    for i, part in enumerate(parts):
+        points.append(part.points + 4.0 * i)
+        faces.append(part.faces + offset)
+        offset += part.n_vertices
+        if i == 0:
+            points.append(np.array([[9.0, 9.0, 9.0]]))
+            offset += 1
+    return TriMesh(np.vstack(points), np.vstack(faces)), faces
+
+
+PARTS = {
+    "octahedron": lambda: g.octahedron(),  # 3-colourable
+    "icosahedron": lambda: g.icosahedron(),  # valence 5 everywhere: seeds
+    "split icosphere": lambda: g.split_faces(g.icosphere(1)),  # valence-3 centres, no seed
+    "icosphere 1": lambda: g.icosphere(1),  # no seed, yet no kernel
+}
+
+
+def test_kernel_dimension_of_each_component_matches_its_dense_nullity():
+    mesh, part_faces = _disjoint([make() for make in PARTS.values()])
+    expected = [_dense_kernel_dim(f) for f in part_faces]
+    assert expected == [2, 0, 1, 0]  # the errata's three cases, and a seedless 0
+    result = reconstruct(dual_mesh(mesh))
+    entries = component_kernels(mesh.topology, result.kernel)
+    # a component is found by its first face: the parts' face blocks start at these rows
+    starts = np.cumsum([0] + [f.shape[0] for f in part_faces[:-1]]).tolist()
+    by_start = {e.first_face: e for e in entries}
+    assert sorted(by_start) == starts
+    for start, faces, dim, name in zip(starts, part_faces, expected, PARTS, strict=True):
+        entry = by_start[start]
+        assert entry.kernel_dim == dim, name
+        assert entry.determined == (dim == 0), name
+        assert (entry.n_faces, entry.n_vertices) == (faces.shape[0], np.unique(faces).size)
+    assert result.kernel.dimension == sum(expected) == 3
+    assert not result.reconstructed
+    assert "summed over 4 face-connected components (2 on 1, 1 on 1, 0 on 2)" in result.reason
+
+
+def test_reasons_name_the_cause_of_each_kernel():
+    mesh, _ = _disjoint([make() for make in PARTS.values()])
+    result = reconstruct(dual_mesh(mesh))
+    why = {e.first_face: e for e in component_kernels(mesh.topology, result.kernel)}
+    octa, ico, split, ico1 = (why[s] for s in (0, 8, 28, 268))
+    assert "3-coloured" in octa.why and octa.n_odd_internal == 0
+    assert ico.n_seed_edges == 30 and "two internal odd-valence" in ico.why
+    # the split centres have valence 3 and are never adjacent: odd, but no seed
+    assert split.n_seed_edges == 0 and split.n_odd_internal == 80
+    assert "two classes" in split.why and "no two of them are adjacent" in split.why
+    assert ico1.n_seed_edges == 0 and ico1.kernel_dim == 0 and "least squares" in ico1.why
+
+
+def _run_json(capsys, *argv) -> dict:
+    assert main([*argv, "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_cli_reports_each_component_in_json_and_text(tmp_path, capsys):
+    mesh, part_faces = _disjoint([g.jitter(g.octahedron(), 0.1, 1), g.icosahedron()])
+    path = tmp_path / "two.npz"
+    write_mesh(path, mesh)
+    report = _run_json(capsys, "reconstruct", str(path))
+    assert report["kernel_dim"] == 2 and report["n_components"] == 2  # old key kept
+    assert report["kernel_dim_per_component"] == [_dense_kernel_dim(f) for f in part_faces]
+    assert report["n_determined_components"] == 1
+    octa, ico = report["components"]
+    assert (octa["first_face"], octa["determined"], octa["kernel_dim"]) == (0, False, 2)
+    assert (ico["first_face"], ico["determined"], ico["kernel_dim"]) == (8, True, 0)
+    # the icosahedron is rebuilt exactly although the octahedron beside it is not
+    assert ico["max_error"] < 1e-12 < 1e-3 < octa["max_error"]
+    assert main(["reconstruct", str(path)]) == 0
+    text = capsys.readouterr().out
+    assert "summed over 2 face-connected components (1 × 2, 1 × 0)" in text
+    assert "1 determined by the dual, 1 not" in text
+    lines = [line for line in text.splitlines() if line.startswith("  component")]
+    assert "kernel 2" in lines[0] and "NOT determined" in lines[0] and "3-coloured" in lines[0]
+    assert "kernel 0" in lines[1] and ", determined" in lines[1]
+
+
+def test_a_method_that_skips_a_component_says_so(tmp_path, capsys):
+    # the paper's method needs a seed per component: the icosphere has none, kernel 0
+    mesh, _ = _disjoint([g.icosahedron(), g.jitter(g.icosphere(1), 0.1, 2)])
+    path = tmp_path / "two.npz"
+    write_mesh(path, mesh)
+    report = _run_json(capsys, "reconstruct", str(path), "--method", "paper")
+    ico, sphere = report["components"]
+    assert ico["vertices_assigned"] and not sphere["vertices_assigned"]
+    assert sphere["determined"] and sphere["max_error"] is None
+    assert report["n_determined_components"] == 2 and report["kernel_dim_per_component"] == [0, 0]

@@ -31,7 +31,18 @@ any mesh after one midpoint subdivision. Footnote 2 of the paper proposes splitt
 face to change a parity, but placing the new vertex at the midpoint of the opposite edge
 needs that edge's primal endpoints — positions the dual does not give — so it is not a
 dual-only step. When the kernel of N_FV is not 0 (3-colourable meshes), no method can
-recover the mesh from the dual: a whole family of meshes has the same dual.
+recover the mesh from the dual: a whole family of meshes has the same dual. The kernel is
+counted per face-connected component (0, 1 or 2 each, PAPER-NOTES errata; see
+:func:`core.kernel.component_kernels`), so one 3-colourable component beside others leaves
+only that one undetermined.
+
+Corner order: F is recovered from G up to a rotation of each face's corners. A dual face
+lists the primal faces around a vertex, so (i, j, k), (j, k, i) and (k, i, j) — the same
+oriented triangle — give the same dual, and which corner an input face listed first is not
+stored (on the cow 4,145 of 5,804 faces come back starting at another corner). Points and
+face order are kept; to compare with, or write in, the input's corner order, rotate each
+recovered face with :func:`core.corner_order.match_corner_order` (``reconstruct MESH`` does
+this when the primal is at hand).
 """
 
 from __future__ import annotations

@@ -5,14 +5,17 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from app.cli import main
 from core import TriMesh
 from core import generators as g
+from core.corner_order import corner_shifts, match_corner_order
 from core.dual import dual_mesh
-from core.io import write_mesh
+from core.io import read_mesh, write_mesh
 from core.kernel import component_kernels
 from core.reconstruct import reconstruct
+from tests.meshes import canonical_faces
 
 
 def _dense_kernel_dim(faces: np.ndarray) -> int:
@@ -114,3 +117,71 @@ def test_a_method_that_skips_a_component_says_so(tmp_path, capsys):
     assert ico["vertices_assigned"] and not sphere["vertices_assigned"]
     assert sphere["determined"] and sphere["max_error"] is None
     assert report["n_determined_components"] == 2 and report["kernel_dim_per_component"] == [0, 0]
+
+
+def test_corner_shifts_of_hand_rotated_triangles():
+    faces = np.array([[0, 1, 2], [1, 2, 0], [2, 0, 1], [0, 2, 1]])
+    reference = np.array([[0, 1, 2]] * 4)
+    shifts = corner_shifts(faces, reference)
+    assert shifts.tolist() == [0, 2, 1, -1]  # the last is the flipped triangle
+    rotated, _ = match_corner_order(faces, reference)
+    assert rotated.tolist() == [[0, 1, 2]] * 3 + [[0, 2, 1]]
+
+
+def _rotated(faces: np.ndarray, shifts: np.ndarray) -> np.ndarray:
+    index = (shifts[:, None] + np.arange(3)) % 3
+    return np.take_along_axis(faces, index, axis=1)
+
+
+@pytest.mark.parametrize("suffix", [".off", ".ply", ".npz"])
+def test_output_keeps_the_input_corner_order(tmp_path, capsys, suffix):
+    mesh = g.jitter(g.random_edge_flips(g.icosphere(2), 0.1, 1), 0.1, 3)
+    # faces as the dual gives them back, then a chosen set rotated by 1 or 2 corners
+    recovered = dual_mesh(mesh).primal_faces
+    shifts = np.random.default_rng(7).integers(0, 3, recovered.shape[0])
+    expected_rotated = int(np.count_nonzero(shifts))
+    assert 0 < expected_rotated < recovered.shape[0]
+    faces = _rotated(recovered, shifts)
+    path = tmp_path / "rotated.npz"
+    write_mesh(path, mesh.points, faces)
+    out = tmp_path / f"rebuilt{suffix}"
+    report = _run_json(capsys, "reconstruct", str(path), "-o", str(out))
+    assert report["reconstructed"] and report["faces_match_input"]
+    assert report["faces_rotated"] == report["faces_rotated_back"] == expected_rotated
+    assert report["corner_order"] == "input" and report["faces_differing"] == 0
+    rebuilt = read_mesh(out)
+    np.testing.assert_array_equal(rebuilt.faces, faces)
+    np.testing.assert_allclose(rebuilt.points, mesh.points, atol=1e-12)
+
+
+def test_output_keeps_a_canonical_corner_order_and_text_says_so(tmp_path, capsys):
+    # every face starting at its smallest index: an order the dual cannot know
+    mesh = g.jitter(g.icosahedron(), 0.1, 4)
+    faces = canonical_faces(mesh.faces)
+    path = tmp_path / "ico.off"
+    write_mesh(path, mesh.points, faces)
+    out = tmp_path / "rebuilt.off"
+    assert main(["reconstruct", str(path), "-o", str(out)]) == 0
+    text = capsys.readouterr().out
+    n_rotated = int(np.count_nonzero(dual_mesh(mesh).primal_faces[:, 0] != faces[:, 0]))
+    assert f"corners         {n_rotated} of 20 faces came back starting at another" in text
+    np.testing.assert_array_equal(read_mesh(out).faces, faces)
+
+
+def test_from_dual_keeps_the_fans_corner_order(tmp_path, capsys):
+    mesh = g.jitter(g.icosahedron(), 0.1, 4)
+    dual_path = tmp_path / "ico-dual.npz"
+    assert main(["dual", str(write_mesh_path(tmp_path, mesh)), "-o", str(dual_path)]) == 0
+    capsys.readouterr()
+    out = tmp_path / "rebuilt.npz"
+    report = _run_json(capsys, "reconstruct", str(dual_path), "--from-dual", "-o", str(out))
+    assert report["corner_order"] == "dual" and report["faces_rotated"] is None
+    rebuilt = read_mesh(out)
+    # the same oriented triangles, each possibly starting at another corner
+    np.testing.assert_array_equal(canonical_faces(rebuilt.faces), canonical_faces(mesh.faces))
+
+
+def write_mesh_path(folder, mesh):
+    path = folder / "mesh.npz"
+    write_mesh(path, mesh)
+    return path

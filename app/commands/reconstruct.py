@@ -10,6 +10,7 @@ import numpy as np
 
 from app.commands.output import emit_json, warn
 from app.loading import ensure_vtk_formats, load_mesh
+from core.corner_order import match_corner_order
 from core.dual import dual_mesh
 from core.errors import ParameterError
 from core.io import check_write_format, write_mesh
@@ -80,12 +81,18 @@ def run(args: argparse.Namespace) -> int:
     result = reconstruct(dual, args.method, seed_edge=args.seed_edge)
     report = reconstruction_report(result, reference)
     report.update(component_report(result, dual_topology(dual), reference))
+    faces = result.faces
+    if reference is not None:
+        faces, corners = corner_report(result.faces, reference.faces)
+        report.update(corners)
+    else:  # the dual alone: corners stay as G's fans give them
+        report.update(dict.fromkeys(CORNER_KEYS), corner_order="dual")
     if args.output:
         referenced = np.bincount(result.faces.ravel(), minlength=result.points.shape[0]) > 0
         if not result.determined[referenced].all():
             warn(f"not writing {args.output}: the method left vertices undetermined")
         else:
-            _write_result(args.output, result, reference)
+            _write_result(args.output, result, faces, reference)
             report["output"] = args.output
     if args.json:
         emit_json(report)
@@ -157,15 +164,36 @@ def component_report(result: Reconstruction, topology: Topology, reference=None)
     }
 
 
-def _write_result(path: str, result: Reconstruction, reference) -> None:
+CORNER_KEYS = ("faces_match_input", "faces_differing", "faces_rotated", "faces_rotated_back")
+
+
+def corner_report(faces: np.ndarray, reference: np.ndarray) -> tuple[np.ndarray, dict[str, Any]]:
+    """The recovered faces in the input's corner order, and how many had to be rotated.
+
+    The dual does not store which corner of a face came first (see :mod:`core.corner_order`),
+    so recovered faces may start at another corner than the input's; they are the same
+    oriented triangles and are rotated back.
+    """
+    rotated, shifts = match_corner_order(faces, reference)
+    n_rotated = int(np.count_nonzero(shifts > 0))
+    return rotated, {
+        "faces_match_input": bool(np.all(shifts >= 0)),
+        "faces_differing": int(np.count_nonzero(shifts < 0)),
+        "faces_rotated": n_rotated,
+        "faces_rotated_back": n_rotated,
+        "corner_order": "input",
+    }
+
+
+def _write_result(path: str, result: Reconstruction, faces: np.ndarray, reference) -> None:
     point_data = {"bfs_depth": result.vertex_depth}
     if reference is not None:
         point_data["error"] = vertex_errors(result.points, reference.points)
     face_data = {"bfs_depth": result.face_depth}
     if Path(path).suffix.lower() in (".obj", ".off", ".stl"):
-        write_mesh(path, result.points, result.faces)
+        write_mesh(path, result.points, faces)
     else:
-        write_mesh(path, result.points, result.faces, point_data=point_data, face_data=face_data)
+        write_mesh(path, result.points, faces, point_data=point_data, face_data=face_data)
 
 
 def _print(report: dict[str, Any]) -> None:
@@ -187,6 +215,20 @@ def _print(report: dict[str, Any]) -> None:
             f"error           {report['max_error']:.3e} "
             f"({report['relative_error']:.2e} of the diagonal)"
         )
+    if report["corner_order"] == "dual":
+        print("corners         as G's fans give them (a dual does not store first corners)")
+    else:
+        n_faces = sum(c["n_faces"] for c in report["components"])
+        print(
+            f"corners         {report['faces_rotated']} of {n_faces} faces came back starting at "
+            "another corner (the dual does not store the first one); rotated back to the "
+            "input's corner order"
+        )
+        if not report["faces_match_input"]:
+            print(
+                f"                {report['faces_differing']} faces differ from the input's "
+                "beyond a rotation"
+            )
     print(f"seconds         {report['seconds']:.3f}")
     if "output" in report:
         print(f"saved           {report['output']}")

@@ -15,11 +15,17 @@ opposite every interior edge. Let O be the graph on vertices joining those oppos
   step adds one rounded difference, so round-off grows like the square root of the tree
   depth, not exponentially as in eq. (3) — then fixing one offset per O-component from the
   face equations. Everything is O(n) numpy/scipy work; no dense or cubic step.
+* :func:`component_kernels` says, per face-connected component, whether the dual determines
+  it (kernel 0: always so when an edge joins two internal odd-valence vertices) and why not
+  (2: 3-colourable with rainbow faces; 1: two vertex classes). The dense kernel basis is
+  built only when asked for.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections import Counter
+from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -95,14 +101,57 @@ class KernelInfo:
         Kernel dimension of each face-connected component (0, 1 or 2).
     multiplicities : list of dict
         For each face-connected component, {O-component: copies per face}.
+    vertex_class : (nV,) int64
+        O-component of every vertex (-1 for unreferenced ones); kernel vectors are
+        constant on each.
     basis : (nV, dimension) float64
-        Orthonormal kernel vectors (the 3-colouring patterns); N_FV @ basis = 0.
+        Orthonormal kernel vectors (the 3-colouring patterns); N_FV @ basis = 0. Built
+        on first access (it is dense: nV × dimension).
     """
 
     dimension: int
     per_component: np.ndarray
     multiplicities: list[dict[int, int]]
-    basis: np.ndarray
+    vertex_class: np.ndarray = field(repr=False)
+
+    @cached_property
+    def basis(self) -> np.ndarray:
+        """Orthonormal kernel vectors, one block of columns per component with a kernel.
+
+        On a component with O-classes j (class sizes n_j, copies per face m_j) the kernel
+        is {x = t[class] : m·t = 0}; with T an orthonormal basis of m⊥ (k × (k−1)), the
+        vertex vectors T[class] have Gram matrix Tᵀ diag(n) T = RᵀR (QR of diag(√n) T),
+        so T R⁻¹ gives orthonormal columns without touching the vertices twice.
+        """
+        vertex_class = self.vertex_class
+        n = vertex_class.shape[0]
+        n_classes = int(vertex_class.max(initial=-1)) + 1
+        referenced = np.flatnonzero(vertex_class >= 0)
+        cls = vertex_class[referenced]
+        sizes = np.bincount(cls, minlength=n_classes).astype(float)
+        values = np.zeros((n_classes, 2))
+        start = np.zeros(n_classes, dtype=np.int64)
+        width = np.zeros(n_classes, dtype=np.int64)
+        column = 0
+        for pattern in self.multiplicities:
+            k = len(pattern)
+            if k < 2:
+                continue
+            comps = np.fromiter(pattern, dtype=np.int64, count=k)
+            m = np.array([pattern[c] for c in comps], dtype=float)
+            _, _, vt = np.linalg.svd(m[None, :])  # rows 1.. span {t : m·t = 0}
+            t = vt[1:].T
+            _, r = np.linalg.qr(np.sqrt(sizes[comps])[:, None] * t)
+            values[comps, : k - 1] = np.linalg.solve(r.T, t.T).T  # t R⁻¹
+            start[comps] = column
+            width[comps] = k - 1
+            column += k - 1
+        basis = np.zeros((n, column))
+        for i in range(2):
+            sel = width[cls] > i
+            basis[referenced[sel], start[cls[sel]] + i] = values[cls[sel], i]
+        basis.flags.writeable = False  # cached: callers copy before changing it
+        return basis
 
 
 def _component_patterns(topology: Topology, graph: OppositeGraph) -> list[dict[int, int]]:
@@ -111,12 +160,8 @@ def _component_patterns(topology: Topology, graph: OppositeGraph) -> list[dict[i
     n_c = topology.n_components
     first_face = np.full(n_c, -1, dtype=np.int64)
     first_face[labels[::-1]] = np.arange(labels.shape[0] - 1, -1, -1)
-    patterns = []
-    for f in first_face:
-        comps = graph.component[topology.faces[f]]
-        values, counts = np.unique(comps, return_counts=True)
-        patterns.append({int(v): int(c) for v, c in zip(values, counts, strict=True)})
-    return patterns
+    triples = np.sort(graph.component[topology.faces[first_face]], axis=1)
+    return [dict(Counter(row)) for row in triples.tolist()]
 
 
 def zero_kernel(topology: Topology) -> KernelInfo:
@@ -125,36 +170,20 @@ def zero_kernel(topology: Topology) -> KernelInfo:
         dimension=0,
         per_component=np.zeros(topology.n_components, dtype=np.int64),
         multiplicities=[],
-        basis=np.zeros((topology.n_vertices, 0)),
+        vertex_class=np.full(topology.n_vertices, -1, dtype=np.int64),
     )
 
 
 def kernel_info(topology: Topology) -> KernelInfo:
-    """Dimension and an orthonormal basis of ker N_FV, combinatorially (O(n))."""
+    """Dimension of ker N_FV per component, combinatorially (O(n)); the basis on demand."""
     graph = opposite_graph(topology)
     patterns = _component_patterns(topology, graph)
     per_component = np.array([len(p) - 1 for p in patterns], dtype=np.int64)
-    columns = []
-    for pattern in patterns:
-        if len(pattern) < 2:
-            continue
-        comps = np.array(list(pattern))
-        m = np.array([pattern[c] for c in comps], dtype=float)
-        # orthonormal basis of {t : m·t = 0}
-        _, _, vt = np.linalg.svd(m[None, :])
-        block = []
-        for t in vt[1:]:
-            lookup = np.zeros(graph.n_components + 1)
-            lookup[comps] = t
-            block.append(np.where(graph.component >= 0, lookup[graph.component], 0.0))
-        q, _ = np.linalg.qr(np.stack(block, axis=1))  # orthonormal over the vertices
-        columns.extend(q.T)
-    basis = np.stack(columns, axis=1) if columns else np.zeros((topology.n_vertices, 0))
     return KernelInfo(
         dimension=int(per_component.sum()),
         per_component=per_component,
         multiplicities=patterns,
-        basis=basis,
+        vertex_class=graph.component,
     )
 
 

@@ -185,3 +185,20 @@ def write_mesh_path(folder, mesh):
     path = folder / "mesh.npz"
     write_mesh(path, mesh)
     return path
+
+
+def test_kernel_basis_spans_the_dense_null_space_component_by_component():
+    mesh, part_faces = _disjoint([make() for make in PARTS.values()])
+    kernel = reconstruct(dual_mesh(mesh)).kernel
+    basis = kernel.basis
+    assert basis.shape == (mesh.n_vertices, 3)
+    np.testing.assert_allclose(basis.T @ basis, np.eye(3), atol=1e-12)
+    n_fv = np.zeros((mesh.n_faces, mesh.n_vertices))
+    np.add.at(n_fv, (np.repeat(np.arange(mesh.n_faces), 3), mesh.faces.ravel()), 1.0 / 3.0)
+    np.testing.assert_allclose(n_fv @ basis, 0.0, atol=1e-14)
+    # every column lives on one part; the unreferenced vertex (6) carries nothing
+    support = [np.unique(f) for f in part_faces]
+    for column in basis.T:
+        nonzero = np.flatnonzero(np.abs(column) > 1e-14)
+        assert sum(np.isin(nonzero, s).all() for s in support) == 1
+    assert not basis[6].any()

@@ -235,7 +235,8 @@ def _print(report: dict[str, Any]) -> None:
 
 
 LISTED_COMPONENTS = 10
-"""Text output lists at most this many components (not determined first); JSON has all."""
+"""Text output lists at most this many components (not determined first, largest first);
+JSON has all."""
 
 
 def _print_components(report: dict[str, Any]) -> None:
@@ -256,7 +257,7 @@ def _print_components(report: dict[str, Any]) -> None:
         f"components      {report['n_determined_components']} determined by the dual, "
         f"{len(components) - report['n_determined_components']} not"
     )
-    ordered = sorted(components, key=lambda c: (c["determined"], c["component"]))
+    ordered = sorted(components, key=lambda c: (c["determined"], -c["n_faces"], c["component"]))
     for c in ordered[:LISTED_COMPONENTS]:
         verdict = "determined" if c["determined"] else "NOT determined"
         if not c["vertices_assigned"]:

@@ -10,12 +10,15 @@ import numpy as np
 
 from app.commands.output import emit_json, warn
 from app.loading import ensure_vtk_formats, load_mesh
+from core.corner_order import match_corner_order
 from core.dual import dual_mesh
 from core.errors import ParameterError
 from core.io import check_write_format, write_mesh
 from core.io.dual import DUAL_SUFFIXES, load_dual
+from core.kernel import component_kernels
 from core.metrics import vertex_errors
-from core.reconstruct import METHODS, Reconstruction, reconstruct
+from core.reconstruct import METHODS, Reconstruction, dual_topology, reconstruct
+from core.topology import Topology
 
 NAME = "reconstruct"
 
@@ -77,12 +80,19 @@ def run(args: argparse.Namespace) -> int:
     _check_seed_edge(args.seed_edge, dual.n_primal_vertices)
     result = reconstruct(dual, args.method, seed_edge=args.seed_edge)
     report = reconstruction_report(result, reference)
+    report.update(component_report(result, dual_topology(dual), reference))
+    faces = result.faces
+    if reference is not None:
+        faces, corners = corner_report(result.faces, reference.faces)
+        report.update(corners)
+    else:  # the dual alone: corners stay as G's fans give them
+        report.update(dict.fromkeys(CORNER_KEYS), corner_order="dual")
     if args.output:
         referenced = np.bincount(result.faces.ravel(), minlength=result.points.shape[0]) > 0
         if not result.determined[referenced].all():
             warn(f"not writing {args.output}: the method left vertices undetermined")
         else:
-            _write_result(args.output, result, reference)
+            _write_result(args.output, result, faces, reference)
             report["output"] = args.output
     if args.json:
         emit_json(report)
@@ -118,15 +128,72 @@ def reconstruction_report(result: Reconstruction, reference=None) -> dict[str, A
     }
 
 
-def _write_result(path: str, result: Reconstruction, reference) -> None:
+def component_report(result: Reconstruction, topology: Topology, reference=None) -> dict[str, Any]:
+    """Kernel dimension and verdict per face-connected component (PAPER-NOTES errata).
+
+    ``determined`` says whether the dual fixes the component (kernel 0, whatever the
+    method); ``vertices_assigned`` whether the method gave every vertex of it a position
+    (with a non-zero kernel, one member of the family); ``max_error`` is measured against
+    ``reference`` when there is one.
+    """
+    entries = component_kernels(topology, result.kernel)
+    labels = topology.face_components
+    n_c = topology.n_components
+    open_faces = ~np.all(result.determined[topology.faces], axis=1)
+    unassigned = np.bincount(labels[open_faces], minlength=n_c)
+    errors = None
+    if reference is not None:
+        err = vertex_errors(result.points, reference.points)
+        corner_error = np.where(result.determined[topology.faces], err[topology.faces], 0.0)
+        errors = np.zeros(n_c)
+        np.maximum.at(errors, labels, corner_error.max(axis=1))
+    components = []
+    for entry in entries:
+        fields = entry.as_dict()
+        assigned = bool(unassigned[entry.component] == 0)
+        fields["vertices_assigned"] = assigned
+        fields["max_error"] = (
+            float(errors[entry.component]) if errors is not None and assigned else None
+        )
+        components.append(fields)
+    return {
+        "n_components": len(entries),
+        "n_determined_components": sum(e.determined for e in entries),
+        "kernel_dim_per_component": [e.kernel_dim for e in entries],
+        "components": components,
+    }
+
+
+CORNER_KEYS = ("faces_match_input", "faces_differing", "faces_rotated", "faces_rotated_back")
+
+
+def corner_report(faces: np.ndarray, reference: np.ndarray) -> tuple[np.ndarray, dict[str, Any]]:
+    """The recovered faces in the input's corner order, and how many had to be rotated.
+
+    The dual does not store which corner of a face came first (see :mod:`core.corner_order`),
+    so recovered faces may start at another corner than the input's; they are the same
+    oriented triangles and are rotated back.
+    """
+    rotated, shifts = match_corner_order(faces, reference)
+    n_rotated = int(np.count_nonzero(shifts > 0))
+    return rotated, {
+        "faces_match_input": bool(np.all(shifts >= 0)),
+        "faces_differing": int(np.count_nonzero(shifts < 0)),
+        "faces_rotated": n_rotated,
+        "faces_rotated_back": n_rotated,
+        "corner_order": "input",
+    }
+
+
+def _write_result(path: str, result: Reconstruction, faces: np.ndarray, reference) -> None:
     point_data = {"bfs_depth": result.vertex_depth}
     if reference is not None:
         point_data["error"] = vertex_errors(result.points, reference.points)
     face_data = {"bfs_depth": result.face_depth}
     if Path(path).suffix.lower() in (".obj", ".off", ".stl"):
-        write_mesh(path, result.points, result.faces)
+        write_mesh(path, result.points, faces)
     else:
-        write_mesh(path, result.points, result.faces, point_data=point_data, face_data=face_data)
+        write_mesh(path, result.points, faces, point_data=point_data, face_data=face_data)
 
 
 def _print(report: dict[str, Any]) -> None:
@@ -137,7 +204,7 @@ def _print(report: dict[str, Any]) -> None:
         print(f"seed edge       {report['seed_edge']} ({report['n_seeds']} seeds)")
     if report["steps"] is not None:
         print(f"steps           {report['steps']} faces, BFS depth {report['max_bfs_depth']}")
-    print(f"kernel of N_FV  dimension {report['kernel_dim']} per coordinate")
+    _print_components(report)
     if report["residual"] is not None:
         print(
             f"residual        {report['residual']:.3e} (max |N_FV P - B|, "
@@ -148,6 +215,57 @@ def _print(report: dict[str, Any]) -> None:
             f"error           {report['max_error']:.3e} "
             f"({report['relative_error']:.2e} of the diagonal)"
         )
+    if report["corner_order"] == "dual":
+        print("corners         as G's fans give them (a dual does not store first corners)")
+    else:
+        n_faces = sum(c["n_faces"] for c in report["components"])
+        print(
+            f"corners         {report['faces_rotated']} of {n_faces} faces came back starting at "
+            "another corner (the dual does not store the first one); rotated back to the "
+            "input's corner order"
+        )
+        if not report["faces_match_input"]:
+            print(
+                f"                {report['faces_differing']} faces differ from the input's "
+                "beyond a rotation"
+            )
     print(f"seconds         {report['seconds']:.3f}")
     if "output" in report:
         print(f"saved           {report['output']}")
+
+
+LISTED_COMPONENTS = 10
+"""Text output lists at most this many components (not determined first, largest first);
+JSON has all."""
+
+
+def _print_components(report: dict[str, Any]) -> None:
+    components = report["components"]
+    if len(components) == 1:
+        c = components[0]
+        verdict = "determined" if c["determined"] else "NOT determined"
+        print(f"kernel of N_FV  dimension {report['kernel_dim']} per coordinate: {verdict}")
+        print(f"                ({c['why']})")
+        return
+    dims = np.bincount(report["kernel_dim_per_component"], minlength=3)
+    split = ", ".join(f"{dims[d]} × {d}" for d in (2, 1, 0) if dims[d])
+    print(
+        f"kernel of N_FV  dimension {report['kernel_dim']} per coordinate, summed over "
+        f"{len(components)} face-connected components ({split})"
+    )
+    print(
+        f"components      {report['n_determined_components']} determined by the dual, "
+        f"{len(components) - report['n_determined_components']} not"
+    )
+    ordered = sorted(components, key=lambda c: (c["determined"], -c["n_faces"], c["component"]))
+    for c in ordered[:LISTED_COMPONENTS]:
+        verdict = "determined" if c["determined"] else "NOT determined"
+        if not c["vertices_assigned"]:
+            verdict += " (not reached by this method)"
+        error = "" if c["max_error"] is None else f", error {c['max_error']:.1e}"
+        print(
+            f"  component {c['component']}: {c['n_faces']} faces, {c['n_vertices']} vertices, "
+            f"kernel {c['kernel_dim']}{error}, {verdict}: {c['why']}"
+        )
+    if len(ordered) > LISTED_COMPONENTS:
+        print(f"  … {len(ordered) - LISTED_COMPONENTS} more components (all in --json)")

@@ -32,13 +32,21 @@ def _read_only(value):
     return view
 
 
-def _kernel(function):
-    """Compile ``function`` and call it with read-only views of its array arguments."""
+def _kernel(function=None, *, writes: int = 0):
+    """Compile ``function`` and call it with read-only views of its array arguments, but
+    for the last ``writes`` ones, which it fills in (they must be C-contiguous)."""
+    if function is None:
+        return functools.partial(_kernel, writes=writes)
     compiled = _jit(function)
 
     @functools.wraps(function)
     def call(*args):
-        return compiled(*[_read_only(a) for a in args])
+        split = len(args) - writes
+        inputs = [_read_only(a) for a in args[:split]]
+        for output in args[split:]:
+            if not output.flags.c_contiguous or not output.flags.writeable:
+                raise ValueError(f"{function.__name__}: outputs must be writable C arrays")
+        return compiled(*inputs, *args[split:])
 
     return call
 
@@ -274,10 +282,13 @@ def _face_components(face_faces):  # pragma: no cover - compiled
 @_kernel
 def topology_pass(faces, n_vertices):  # pragma: no cover - compiled
     """Everything :class:`core.topology.Topology` derives from the faces alone, in one call:
-    the half-edge fields, the fan order and fans per vertex, the duplicate faces and the
-    face components (FF through consistently oriented interior edges)."""
+    the half-edge fields, the corners in fan order (as their faces and their corner 0..2
+    in each face) and fans per vertex, the duplicate faces and the face components (FF
+    through consistently oriented interior edges)."""
     edges, edge_of, counts, twin, bad, by_edge, edge_starts = _half_edge_pass(faces, n_vertices)
     fan_order, fans = _fan_pass(faces, twin, n_vertices)
+    fan_faces = fan_order // 3
+    fan_corners = (fan_order % 3).astype(np.int8)
     duplicates = _duplicate_faces(faces, n_vertices)
     m = faces.shape[0]
     face_faces = np.empty((m, 3), dtype=np.int64)
@@ -293,7 +304,8 @@ def topology_pass(faces, n_vertices):  # pragma: no cover - compiled
         bad,
         by_edge,
         edge_starts,
-        fan_order,
+        fan_faces,
+        fan_corners,
         fans,
         duplicates,
         face_faces,
@@ -302,10 +314,11 @@ def topology_pass(faces, n_vertices):  # pragma: no cover - compiled
 
 
 @_kernel
-def face_cross(points, faces, scale):  # pragma: no cover - compiled
-    """``(p_j − p_i) × (p_k − p_i)`` of every face on ``P / scale``, and half its length."""
+def face_cross(points, faces, scale, with_cross):  # pragma: no cover - compiled
+    """``(p_j − p_i) × (p_k − p_i)`` of every face on ``P / scale`` (an empty array unless
+    ``with_cross``), and half its length."""
     m = faces.shape[0]
-    cross = np.empty((m, 3), dtype=np.float64)
+    cross = np.empty((m if with_cross else 0, 3), dtype=np.float64)
     area = np.empty(m, dtype=np.float64)
     inv = 1.0 / scale
     for f in range(m):
@@ -324,9 +337,10 @@ def face_cross(points, faces, scale):  # pragma: no cover - compiled
         cx = uy * vz - uz * vy
         cy = uz * vx - ux * vz
         cz = ux * vy - uy * vx
-        cross[f, 0] = cx
-        cross[f, 1] = cy
-        cross[f, 2] = cz
+        if with_cross:
+            cross[f, 0] = cx
+            cross[f, 1] = cy
+            cross[f, 2] = cz
         area[f] = 0.5 * np.sqrt(cx * cx + cy * cy + cz * cz)
     return cross, area
 
@@ -589,13 +603,108 @@ def rotated_alternating_sums(
     return out
 
 
+@_kernel(writes=4)
+def dual_tables(
+    faces,
+    face_faces,
+    vf_offsets,
+    vf_indices,
+    face_order,
+    vertex_order,
+    corners,
+    neighbours,
+    vf_indptr,
+    vf_rows_faces,
+):  # pragma: no cover - compiled
+    """The uniform dual engine's tables, written into the given arrays (their index dtype):
+    N_FV's three vertices of each face in ``face_order`` (ascending), N_FF's neighbours
+    renumbered by rank in ``face_order`` (ascending by original index, −1 padded) and
+    N_VF's faces of each vertex in ``vertex_order`` (renumbered, ascending by original
+    index): the same rows as the sparse operators of :mod:`core.operators`, permuted."""
+    m = faces.shape[0]
+    rank = np.empty(m, dtype=np.int64)
+    for i in range(m):
+        rank[face_order[i]] = i
+    for i in range(m):
+        f = face_order[i]
+        a = faces[f, 0]
+        b = faces[f, 1]
+        c = faces[f, 2]
+        if a > b:
+            a, b = b, a
+        if b > c:
+            b, c = c, b
+        if a > b:
+            a, b = b, a
+        corners[i, 0] = a
+        corners[i, 1] = b
+        corners[i, 2] = c
+        x = face_faces[f, 0]
+        y = face_faces[f, 1]
+        z = face_faces[f, 2]
+        big = m  # padding sorts last
+        x = big if x < 0 else x
+        y = big if y < 0 else y
+        z = big if z < 0 else z
+        if x > y:
+            x, y = y, x
+        if y > z:
+            y, z = z, y
+        if x > y:
+            x, y = y, x
+        neighbours[i, 0] = rank[x] if x < big else -1
+        neighbours[i, 1] = rank[y] if y < big else -1
+        neighbours[i, 2] = rank[z] if z < big else -1
+    n = vertex_order.shape[0]
+    vf_indptr[0] = 0
+    for i in range(n):
+        v = vertex_order[i]
+        start = vf_offsets[v]
+        stop = vf_offsets[v + 1]
+        out = vf_indptr[i]
+        for e in range(start, stop):  # insertion sort by original face index
+            f = vf_indices[e]
+            j = out + e - start
+            while j > out and face_order[vf_rows_faces[j - 1]] > f:
+                vf_rows_faces[j] = vf_rows_faces[j - 1]
+                j -= 1
+            vf_rows_faces[j] = rank[f]
+        vf_indptr[i + 1] = out + stop - start
+
+
+@_kernel
+def vertex_ring(faces, fan_faces, fan_corners, vf_offsets, is_boundary):  # pragma: no cover
+    """VV in fan order (:attr:`core.topology.Topology.vertex_vertices`): for the slot of
+    face ``f_l = (v, a_l, a_{l+1})`` the vertex ``a_l`` after ``v``, and for a boundary
+    vertex also ``a_{k+1}``, the vertex before ``v`` in its last face."""
+    n = vf_offsets.shape[0] - 1
+    offsets = np.empty(n + 1, dtype=np.int64)
+    offsets[0] = 0
+    for v in range(n):
+        k = vf_offsets[v + 1] - vf_offsets[v]
+        extra = 1 if (is_boundary[v] and k > 0) else 0
+        offsets[v + 1] = offsets[v] + k + extra
+    indices = np.empty(offsets[n], dtype=np.int64)
+    for v in range(n):
+        out = offsets[v]
+        start = vf_offsets[v]
+        stop = vf_offsets[v + 1]
+        for s in range(start, stop):
+            indices[out] = faces[fan_faces[s], (fan_corners[s] + 1) % 3]
+            out += 1
+        if is_boundary[v] and stop > start:
+            last = stop - 1
+            indices[out] = faces[fan_faces[last], (fan_corners[last] + 2) % 3]
+    return offsets, indices
+
+
 def warm_up() -> None:
     """Compile (or load from the disk cache) every kernel, with the argument types the
     callers pass (int64 indices, float64 coordinates, Python int and float scalars)."""
     faces = np.array([[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]], dtype=np.int64)
     points = np.eye(4, 3)
     topology_pass(faces, 4)
-    face_cross(points, faces, 1.0)
+    face_cross(points, faces, 1.0, True)
     signed_volume6(points, faces, 1.0)
     indptr = np.array([0, 1, 2], dtype=np.int64)
     indices = np.array([1, 0], dtype=np.int64)
@@ -609,3 +718,13 @@ def warm_up() -> None:
     faces_from_fans(offsets, fans, np.ones(4, dtype=np.bool_), labels, 4)
     pair = np.zeros(1, dtype=np.int64)
     rotated_alternating_sums(offsets, fans, offsets, fans, points, pair, pair)
+    corners = np.empty((4, 3), dtype=np.int32)
+    neighbours = np.empty((4, 3), dtype=np.int32)
+    vf_indptr = np.empty(5, dtype=np.int32)
+    vf_faces = np.empty(12, dtype=np.int32)
+    order = np.arange(4, dtype=np.int64)
+    ff = np.array([[1, 3, 2], [2, 3, 0], [0, 3, 1], [0, 1, 2]], dtype=np.int64)
+    dual_tables(faces, ff, offsets, fans, order, order, corners, neighbours, vf_indptr, vf_faces)
+    one = topology_pass(faces, 4)
+    vf_offsets = np.arange(0, 13, 3, dtype=np.int64)
+    vertex_ring(faces, one[7], one[8], vf_offsets, np.zeros(4, dtype=np.bool_))

@@ -73,7 +73,17 @@ def _as_faces(faces: object) -> np.ndarray:
             raise ShapeError("faces must be integer vertex indices")
         if np.any(raw != np.round(raw)):
             raise ShapeError("faces must be integer vertex indices, found fractions")
-    return raw.astype(np.int64)
+    return raw.astype(np.int64, copy=False)  # (np.array above already copied)
+
+
+def _is_shareable(array: np.ndarray, dtype: type) -> bool:
+    """A read-only, C-contiguous array of ``dtype``: safe to keep without a copy."""
+    return (
+        isinstance(array, np.ndarray)
+        and array.dtype == dtype
+        and not array.flags.writeable
+        and array.flags.c_contiguous
+    )
 
 
 TOO_LARGE = (
@@ -194,9 +204,16 @@ class TriMesh:
         *,
         validate: bool = True,
         _topology: Topology | None = None,
+        _share: bool = False,
     ) -> None:
-        pts = _as_points(points)
-        fcs = _as_faces(faces)
+        # ``_share``: internal callers (the readers) hand over read-only arrays they own;
+        # keeping them saves a copy of P and F (54 MB at 1.5·10⁶ faces)
+        share = _share and isinstance(points, np.ndarray) and isinstance(faces, np.ndarray)
+        share = share and _is_shareable(points, np.float64) and _is_shareable(faces, np.int64)
+        pts = points if share else _as_points(points)
+        fcs = faces if share else _as_faces(faces)
+        if share and (pts.ndim != 2 or pts.shape[1] != 3 or fcs.ndim != 2 or fcs.shape[1] != 3):
+            pts, fcs = _as_points(points), _as_faces(faces)
         if validate:
             problems = geometry_problems(pts, fcs)
             raise_first(problems)
@@ -350,16 +367,16 @@ class TriMesh:
     @cached_property
     def _face_cross_scaled(self) -> np.ndarray:
         """(nF, 3) ``(p_j − p_i) × (p_k − p_i)`` on ``P / s``: ``2 A_f n_f / s²``."""
-        return self._face_cross_and_area[0]
+        return self._face_cross(with_cross=True)[0]
 
-    @cached_property
-    def _face_cross_and_area(self) -> tuple[np.ndarray, np.ndarray]:
-        """The cross products of :attr:`_face_cross_scaled` and half their lengths, in one
-        pass (numba) where available."""
+    def _face_cross(self, with_cross: bool) -> tuple[np.ndarray, np.ndarray]:
+        """The cross products (or an empty array when not ``with_cross``: the zero-area scan
+        needs lengths only, and the (nF, 3) array costs 36 MB at 1.5·10⁶ faces) and half
+        their lengths, in one pass (numba, for 10⁵+ faces) or with numpy."""
         s = self.coordinate_scale
         kernels = mesh_kernels(self.n_faces)
         if kernels is not None:
-            cross, area = kernels.face_cross(self._points, self._faces, s)
+            cross, area = kernels.face_cross(self._points, self._faces, s, with_cross)
         else:
             p = self._points[self._faces]
             if s != 1.0:
@@ -377,7 +394,12 @@ class TriMesh:
         Proportional to the areas and never underflowing: use it for area weights (the true
         area of a face at 1e-300 is 1e-600, which float64 cannot hold).
         """
-        return self._face_cross_and_area[1]
+        if "_face_cross_scaled" in self.__dict__:
+            cross = self._face_cross_scaled
+            area = 0.5 * np.linalg.norm(cross, axis=1)
+            area.flags.writeable = False
+            return area
+        return self._face_cross(with_cross=False)[1]
 
     @cached_property
     def face_areas(self) -> np.ndarray:

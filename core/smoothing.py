@@ -418,8 +418,9 @@ class _PrimalNumba:
 class _DualNumba:
     """Eq. (8) with fused numba passes; faces in BFS order of N_FF, vertices by first face.
 
-    The tables are N_FV, N_FF and N_VF of :mod:`core.operators`, permuted once: N_FV's
-    three columns per row, N_FF's ≤ 3 neighbours per row (its weights for
+    The tables are the rows of N_FV, N_FF and N_VF of :mod:`core.operators`, permuted
+    once and built from the relations without the sparse matrices: N_FV's three columns,
+    N_FF's ≤ 3 neighbours per row (its weights for
     ``"inverse-distance"``; uniform weights 1/#FF(f) are recomputed in the kernel, which
     keeps a pass at ~120 bytes per face) and N_VF's faces per vertex (weights 1/m_i).
     """
@@ -428,21 +429,34 @@ class _DualNumba:
 
     def __init__(self, mesh: TriMesh, weights: Weights) -> None:
         face_order, vertex_order = _face_order(mesh)
-        face_rank = _inverse(face_order)
         index_f = _index_dtype(3 * mesh.n_faces + 1)
-        # N_FV's three columns of each face, ascending as in the sparse matrix
-        self.corners = np.sort(mesh.faces[face_order], axis=1).astype(index_f)
-        ff = _rows_in_order(operators.average_ff(mesh, weights), face_order, face_rank)
-        neighbours, ff_weights = _kernels().padded3(*ff)
-        self.neighbours = neighbours.astype(index_f)
         self.uniform = weights == "uniform"
-        self.weights = None if self.uniform else ff_weights
-        vf_indptr, vf_indices, _ = _rows_in_order(
-            operators.average_vf(mesh), vertex_order, face_rank
+        # the rows of N_FV, N_FF and N_VF permuted, straight from the relations (no sparse
+        # matrix is built: at 10^6 faces those would double the peak memory)
+        self.corners = np.empty((mesh.n_faces, 3), dtype=index_f)
+        self.neighbours = np.empty((mesh.n_faces, 3), dtype=index_f)
+        self.vf_indptr = np.empty(mesh.n_vertices + 1, dtype=index_f)
+        self.vf_indices = np.empty(3 * mesh.n_faces, dtype=index_f)
+        vf = mesh.vertex_faces
+        _kernels().dual_tables(
+            mesh.faces,
+            mesh.face_faces,
+            vf.offsets,
+            vf.indices,
+            face_order,
+            vertex_order,
+            self.corners,
+            self.neighbours,
+            self.vf_indptr,
+            self.vf_indices,
         )
-        referenced = np.diff(vf_indptr) > 0
-        self.vf_indptr = vf_indptr.astype(index_f)
-        self.vf_indices = vf_indices.astype(index_f)
+        self.weights = None
+        if not self.uniform:
+            face_rank = _inverse(face_order)
+            ff = _rows_in_order(operators.average_ff(mesh, weights), face_order, face_rank)
+            neighbours, self.weights = _kernels().padded3(*ff)
+            self.neighbours = neighbours.astype(index_f)
+        referenced = np.diff(self.vf_indptr) > 0
         self.vf_rows = vertex_order.astype(index_f)
         self.vertex_order = vertex_order
         self.boundary = mesh.boundary_vertices

@@ -123,7 +123,8 @@ def build_half_edges_numpy(faces: np.ndarray, n_vertices: int) -> HalfEdges:
 
 _PASS_FIELDS = (
     *HalfEdges.__dataclass_fields__,
-    "fan_order",
+    "fan_faces",
+    "fan_corners",
     "fans",
     "duplicates",
     "face_faces",
@@ -245,40 +246,43 @@ class Topology:
         return np.flatnonzero(self.is_referenced & ~self.is_boundary_vertex)
 
     @cached_property
-    def _fans(self) -> tuple[np.ndarray, np.ndarray]:
-        """Corners grouped by vertex in fan order, plus how many fans each vertex has."""
+    def _fans(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The corners grouped by vertex in fan order, as their faces (int64) and their
+        corner 0..2 in each face (int8), and how many fans each vertex has."""
         one = self._one_pass
         if one is None:
-            return _fans_numpy(self.faces, self.half_edges.twin, self.vertex_valence)
-        return one["fan_order"], one["fans"]
+            order, fans = _fans_numpy(self.faces, self.half_edges.twin, self.vertex_valence)
+            return order // 3, (order % 3).astype(np.int8), fans
+        return one["fan_faces"], one["fan_corners"], one["fans"]
 
     @cached_property
     def vertex_faces(self) -> CSR:
         """VF relation in fan order (convention 2): row ``v`` lists ``f_1 .. f_k``."""
-        order, _ = self._fans
+        fan_faces, _, _ = self._fans
         offsets = np.zeros(self.n_vertices + 1, dtype=np.int64)
         np.cumsum(self.vertex_valence, out=offsets[1:])
-        return CSR(offsets=offsets, indices=order // 3)
-
-    @cached_property
-    def vertex_face_corners(self) -> np.ndarray:
-        """Aligned with ``vertex_faces.indices``: the corner (0, 1, 2) of ``v`` in each face."""
-        order, _ = self._fans
-        return order % 3
+        return CSR(offsets=offsets, indices=fan_faces)
 
     @cached_property
     def vertex_vertices(self) -> CSR:
         """VV relation in fan order: ``a_1 .. a_k`` (``a_{k+1}`` too on the boundary)."""
-        order, _ = self._fans
+        fan_faces, fan_corners, _ = self._fans
+        is_bnd = self.is_boundary_vertex & self.is_referenced
+        vf_offsets = self.vertex_faces.offsets
+        kernels = mesh_kernels(self.n_faces)
+        if kernels is not None:
+            offsets, indices = kernels.vertex_ring(
+                self.faces, fan_faces, fan_corners, vf_offsets, is_bnd
+            )
+            return CSR(offsets=offsets, indices=indices)
+        order = 3 * fan_faces + fan_corners
         faces_flat = self.faces.ravel()
         n_vf = order.shape[0]
         corner_next = order - order % 3 + (order + 1) % 3
         ring = faces_flat[corner_next]  # a_l for each fan slot
-        is_bnd = self.is_boundary_vertex & self.is_referenced
         counts = self.vertex_valence + is_bnd
         offsets = np.zeros(self.n_vertices + 1, dtype=np.int64)
         np.cumsum(counts, out=offsets[1:])
-        vf_offsets = self.vertex_faces.offsets
         vertex_of_slot = np.repeat(np.arange(self.n_vertices), self.vertex_valence)
         slot_in_row = np.arange(n_vf) - vf_offsets[vertex_of_slot]
         indices = np.empty(offsets[-1], dtype=np.int64)
@@ -389,7 +393,7 @@ class Topology:
                 )
             )
         if not found:
-            _, fans = self._fans
+            _, _, fans = self._fans
             split = np.flatnonzero(fans > 1)
             if split.size:
                 found.append(

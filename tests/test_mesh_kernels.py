@@ -90,7 +90,7 @@ def test_rotated_alternating_sums_equal_numpy_path(name, monkeypatch):
 def test_geometry_kernels_equal_numpy(name, monkeypatch):
     mesh = MESHES[name]
     volume = metrics._scaled_volume(mesh, 1.0)
-    cross, area = KERNELS.face_cross(mesh.points, mesh.faces, 1.0)
+    cross, area = KERNELS.face_cross(mesh.points, mesh.faces, 1.0, True)
     monkeypatch.setattr("core.metrics.mesh_kernels", lambda *_: None)
     np.testing.assert_allclose(metrics._scaled_volume(mesh, 1.0), volume, rtol=1e-13, atol=1e-15)
     p = mesh.points[mesh.faces]

@@ -117,7 +117,7 @@ def test_half_edges_invariants(name):
 
 @needs_jit
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_numba_backend_equals_numpy_backend(name):
+def test_numba_backend_equals_numpy_backend(name, monkeypatch):
     faces, n = CASES[name]
     faces = np.ascontiguousarray(faces, dtype=np.int64)
     topo = T.Topology(faces, n)
@@ -127,7 +127,8 @@ def test_numba_backend_equals_numpy_backend(name):
     for field in fast.__dataclass_fields__:
         np.testing.assert_array_equal(getattr(fast, field), getattr(slow, field), err_msg=field)
     valence = np.bincount(faces.ravel(), minlength=n)
-    order, fans = topo._fans
+    fan_faces, fan_corners, fans = topo._fans
+    order = 3 * fan_faces + fan_corners
     order_np, fans_np = T._fans_numpy(faces, slow.twin, valence)
     np.testing.assert_array_equal(fans, fans_np)
     manifold = np.repeat(fans_np <= 1, valence)  # the order of a split vertex is unspecified
@@ -137,6 +138,12 @@ def test_numba_backend_equals_numpy_backend(name):
     np.testing.assert_array_equal(
         topo.face_faces, np.where(twin >= 0, twin // 3, -1).reshape(-1, 3)
     )
+    if np.all(fans_np <= 1):  # VV is defined for manifold vertices
+        ring = topo.vertex_vertices
+        monkeypatch.setattr("core.jit.MIN_FACES", 10**12)  # the numpy path
+        slow_topo = T.Topology(faces, n)
+        np.testing.assert_array_equal(ring.offsets, slow_topo.vertex_vertices.offsets)
+        np.testing.assert_array_equal(ring.indices, slow_topo.vertex_vertices.indices)
 
 
 @needs_jit
@@ -167,6 +174,7 @@ def test_cached_relations_are_read_only():
         topo.half_edges.edges,
         topo.face_components,
         topo._fans[0],
+        topo.vertex_vertices.indices,
     ):
         with pytest.raises(ValueError):
             array[0] = 1

@@ -189,15 +189,15 @@ def write_ply(
     uniform = m > 0 and bool(np.all(sizes == sizes[0]))
     if uniform:
         k = int(sizes[0])
-        face = np.empty(m, dtype=[("vertex_indices", "<i4", (k,)), *fields])
-        face["vertex_indices"] = poly.face_indices.reshape(m, k)
+        face = np.empty(0, dtype=[("vertex_indices", "<i4", (k,)), *fields])  # header only
     else:
         face = np.empty(m, dtype=[("vertex_indices", object), *fields])
         rows = np.split(poly.face_indices.astype("<i4"), poly.face_offsets[1:-1]) if m else []
         for f, row in enumerate(rows):
             face[f]["vertex_indices"] = row
-    for name, values in face_data.items():
-        face[name] = values
+    if not uniform:
+        for name, values in face_data.items():
+            face[name] = values
     comments = ["written by mesh-duality (core.io)"]
     elements = [
         plyfile.PlyElement.describe(vertex, "vertex"),
@@ -211,10 +211,15 @@ def write_ply(
     # instead (same bytes: count, then k indices, then the scalar properties).
     packed = np.empty(m, dtype=[("count", len_type), ("vertex_indices", "<i4", (k,)), *fields])
     packed["count"] = k
-    packed["vertex_indices"] = face["vertex_indices"]
-    for name, _ in fields:
-        packed[name] = face[name]
+    packed["vertex_indices"] = poly.face_indices.reshape(m, k)
+    for name, values in face_data.items():
+        packed[name] = values
+    # the face element was described with no rows (the rows are packed above, not
+    # copied into plyfile's array too): its count line is set to the real count
+    header = ply.header.replace("\nelement face 0\n", f"\nelement face {m}\n", 1)
+    if f"\nelement face {m}\n" not in header:  # pragma: no cover - plyfile's format changed
+        raise MeshFileError("cannot write the PLY header (unexpected plyfile header)")
     with open(path, "wb") as fh:
-        fh.write(ply.header.encode("ascii") + b"\n")
+        fh.write(header.encode("ascii") + b"\n")
         fh.write(vertex.tobytes())
         fh.write(packed.tobytes())

@@ -123,8 +123,17 @@ class PolygonMesh:
 
     @classmethod
     def from_trimesh(cls, mesh: TriMesh) -> PolygonMesh:
+        """The same points and faces, shared, not copied (a TriMesh is validated and its
+        arrays are read-only, so no check of :meth:`__post_init__` can fail)."""
         m = mesh.n_faces
-        return cls(mesh.points, np.arange(0, 3 * m + 1, 3), mesh.faces.ravel())
+        offsets = np.arange(0, 3 * m + 1, 3, dtype=np.int64)
+        offsets.flags.writeable = False
+        poly = object.__new__(cls)
+        object.__setattr__(poly, "points", mesh.points)
+        object.__setattr__(poly, "face_offsets", offsets)
+        object.__setattr__(poly, "face_indices", mesh.faces.ravel())
+        object.__setattr__(poly, "lines", empty_csr())
+        return poly
 
     # ------------------------------------------------------------------ queries
     @property
@@ -175,7 +184,8 @@ class PolygonMesh:
                 )
                 + "; a triangle mesh is required (read polygon meshes with core.io.read_polygons)"
             )
-        return TriMesh(self.points, self.face_indices.reshape(-1, 3))
+        # the arrays are read-only and this PolygonMesh's own: the mesh keeps them uncopied
+        return TriMesh(self.points, self.face_indices.reshape(-1, 3), _share=True)
 
     def __repr__(self) -> str:
         sizes = np.unique(self.face_sizes).tolist() if self.n_faces else []

@@ -104,8 +104,11 @@ def first_indices(indices: np.ndarray, limit: int = 5) -> tuple[int, ...]:
     return tuple(int(i) for i in np.asarray(indices).ravel()[:limit])
 
 
-def describe(noun: str, count: int, first: tuple[int, ...], what: str) -> str:
-    """Uniform wording: ``"3 faces repeat a vertex index (first: 4, 9, 12)"``."""
+def describe(noun: str, count: int, first: tuple[object, ...], what: str) -> str:
+    """Uniform wording: ``"3 faces repeat a vertex index (first: 4, 9, 12)"``.
+
+    ``first`` holds the first offenders as shown: indices, or labels such as ``"4-9"``.
+    """
     shown = ", ".join(str(i) for i in first)
     more = ", …" if count > len(first) else ""
     return f"{count} {noun} {what} (first: {shown}{more})"

@@ -364,7 +364,7 @@ class Topology:
                     describe(
                         "non-manifold edges",
                         int(heavy.size),
-                        tuple(f"{a}-{b}" for a, b in he.edges[heavy[:5]]),  # type: ignore[arg-type]
+                        tuple(f"{a}-{b}" for a, b in he.edges[heavy[:5]]),
                         "are shared by 3 or more faces (vertex pairs)",
                     ),
                     NonManifoldEdgeError,
@@ -381,7 +381,7 @@ class Topology:
                     describe(
                         "edges",
                         int(bad.size),
-                        tuple(f"{a}/{b}" for a, b in faces_on),  # type: ignore[arg-type]
+                        tuple(f"{a}/{b}" for a, b in faces_on),
                         "are traversed in the same direction by both faces, orientation "
                         "is inconsistent (face pairs)",
                     ),

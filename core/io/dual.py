@@ -41,6 +41,7 @@ Schemas
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -54,11 +55,16 @@ from core.io.ply import read_ply_header
 DUAL_KIND = "mesh-duality dual"
 DUAL_SUFFIXES = (".npz", ".ply", ".obj", ".vtp")
 
-_extra_writers: dict[str, object] = {}
-_extra_readers: dict[str, object] = {}
+DualReader = Callable[[Path], DualMesh]
+"""Reads the dual stored at a path (raises :class:`core.MeshError` for bad content)."""
+DualWriter = Callable[[Path, DualMesh], None]
+"""Writes a dual to a path (the temporary file of an atomic write)."""
+
+_extra_writers: dict[str, DualWriter] = {}
+_extra_readers: dict[str, DualReader] = {}
 
 
-def register_dual_format(suffix: str, reader, writer) -> None:
+def register_dual_format(suffix: str, reader: DualReader, writer: DualWriter) -> None:
     """Plug in a dual format the core cannot handle itself (the app's ``.vtp``)."""
     _extra_readers[suffix] = reader
     _extra_writers[suffix] = writer

@@ -123,4 +123,4 @@ def write_npz(
     arrays.update({f"point_data.{k}": v for k, v in point_data.items()})
     arrays.update({f"face_data.{k}": v for k, v in face_data.items()})
     with open(path, "wb") as fh:  # a file object: numpy would append '.npz' to a name
-        np.savez(fh, **arrays)
+        np.savez(fh, allow_pickle=False, **arrays)

@@ -175,7 +175,7 @@ def write_ply(
     plyfile = require("plyfile", "PLY")
     if poly.n_points > np.iinfo(np.int32).max:
         raise MeshFileError("PLY indices are 32-bit; too many vertices")
-    vdtype = [("x", "<f8"), ("y", "<f8"), ("z", "<f8")]
+    vdtype: list[tuple[str, str | np.dtype]] = [("x", "<f8"), ("y", "<f8"), ("z", "<f8")]
     vdtype += [(n, _ply_field_dtype(n, a)) for n, a in point_data.items()]
     vertex = np.empty(poly.n_points, dtype=vdtype)
     for c, column in zip("xyz", poly.points.T, strict=True):

@@ -6,8 +6,9 @@ Every reader of :mod:`core.io` returns one (with the fields it found, as :class:
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import NamedTuple, cast
 
 import numpy as np
 
@@ -119,7 +120,8 @@ class PolygonMesh:
         """From an ``(m, k)`` index array or a sequence of index sequences (any sizes)."""
         offsets, indices = to_csr(faces)
         line_csr = empty_csr() if lines is None else CSR(*to_csr(lines))
-        return cls(points, offsets, indices, line_csr)
+        # any array-like: __post_init__ converts it to (n, 3) float64 or raises ShapeError
+        return cls(cast(np.ndarray, points), offsets, indices, line_csr)
 
     @classmethod
     def from_trimesh(cls, mesh: TriMesh) -> PolygonMesh:
@@ -194,10 +196,13 @@ def to_csr(rows: object) -> tuple[np.ndarray, np.ndarray]:
         m, k = rows.shape
         offsets = np.arange(0, m * k + 1, k, dtype=np.int64) if k else np.zeros(m + 1, np.int64)
         return offsets, rows.ravel()
+    not_rows = "faces must be an (m, k) array or a sequence of index sequences"
+    if not isinstance(rows, Iterable):
+        raise ShapeError(not_rows)
     try:
-        seqs = [np.asarray(r).ravel() for r in rows]  # type: ignore[union-attr]
-    except TypeError:
-        raise ShapeError("faces must be an (m, k) array or a sequence of index sequences") from None
+        seqs = [np.asarray(r).ravel() for r in rows]
+    except TypeError:  # a 0-d array is Iterable by type but cannot be iterated
+        raise ShapeError(not_rows) from None
     sizes = np.array([s.size for s in seqs], dtype=np.int64)
     offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
     indices = np.concatenate(seqs) if seqs else np.zeros(0, dtype=np.int64)

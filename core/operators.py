@@ -24,7 +24,9 @@ coincident points give large finite weights, never NaN.
 
 Uniform operators depend on connectivity only and are cached on the mesh's
 :class:`~core.topology.Topology` (shared by ``with_points``); inverse-distance ones are
-cached on the mesh.
+cached on the mesh. Every public function also takes a ``(points, faces)`` pair
+(:mod:`core.coerce`); a pair is a new mesh each call, so keep a :class:`TriMesh` to reuse
+the cache. Cached matrices are read-only (``.data``, ``.indices``, ``.indptr``).
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ from typing import Literal
 import numpy as np
 import scipy.sparse as sp
 
+from core.coerce import MeshLike, as_mesh
 from core.errors import ParameterError
 from core.frozen import freeze
 from core.mesh import TriMesh
@@ -85,8 +88,9 @@ def _uniform_data(indptr: np.ndarray) -> np.ndarray:
     return np.repeat(inverse, counts)
 
 
-def incidence_vf(mesh: TriMesh) -> sp.csr_matrix:
+def incidence_vf(mesh: MeshLike) -> sp.csr_matrix:
     """I_VF (eq. 5): ``I_VF[i, j] = 1`` iff face ``j`` is in VF(v_i)."""
+    mesh = as_mesh(mesh, "incidence_vf")
 
     def build() -> sp.csr_matrix:
         vf = mesh.vertex_faces
@@ -96,8 +100,9 @@ def incidence_vf(mesh: TriMesh) -> sp.csr_matrix:
     return _cache(mesh.topology, ("I_VF",), build)
 
 
-def average_vf(mesh: TriMesh) -> sp.csr_matrix:
+def average_vf(mesh: MeshLike) -> sp.csr_matrix:
     """N_VF: ``1/m_i`` where face ``j`` is one of the ``m_i`` faces at vertex ``i``."""
+    mesh = as_mesh(mesh, "average_vf")
 
     def build() -> sp.csr_matrix:
         vf = mesh.vertex_faces
@@ -107,8 +112,9 @@ def average_vf(mesh: TriMesh) -> sp.csr_matrix:
     return _cache(mesh.topology, ("N_VF",), build)
 
 
-def average_fv(mesh: TriMesh) -> sp.csr_matrix:
+def average_fv(mesh: MeshLike) -> sp.csr_matrix:
     """N_FV: ``1/3`` at the vertices of each face, so that ``B = N_FV P`` (eq. 6)."""
+    mesh = as_mesh(mesh, "average_fv")
 
     def build() -> sp.csr_matrix:
         m = mesh.n_faces
@@ -119,15 +125,17 @@ def average_fv(mesh: TriMesh) -> sp.csr_matrix:
     return _cache(mesh.topology, ("N_FV",), build)
 
 
-def vertex_neighbours(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
+def vertex_neighbours(mesh: MeshLike) -> tuple[np.ndarray, np.ndarray]:
     """VV(v_i) as CSR ``(indptr, indices)``: the 1-ring of every vertex (fan order)."""
+    mesh = as_mesh(mesh, "vertex_neighbours")
     vv = mesh.vertex_vertices
     return vv.offsets, vv.indices
 
 
-def face_neighbours(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
+def face_neighbours(mesh: MeshLike) -> tuple[np.ndarray, np.ndarray]:
     """FF(f) as CSR ``(indptr, indices)``: the 1, 2 or 3 faces sharing an edge with f, in
     the order of f's edges (the dual 1-ring of Sec. 5)."""
+    mesh = as_mesh(mesh, "face_neighbours")
     ff = mesh.face_faces
     valid = ff >= 0
     indptr = np.zeros(mesh.n_faces + 1, dtype=np.int64)
@@ -166,18 +174,20 @@ def _neighbour_average(
     return _cache(owner, (name, weights), build)
 
 
-def average_vv(mesh: TriMesh, weights: Weights = "uniform") -> sp.csr_matrix:
+def average_vv(mesh: MeshLike, weights: Weights = "uniform") -> sp.csr_matrix:
     """N_VV: the weighted average of the 1-ring VV(v_i) (Sec. 5, eq. 7)."""
+    mesh = as_mesh(mesh, "average_vv")
     return _neighbour_average(
         mesh, "N_VV", vertex_neighbours, mesh.points, mesh.n_vertices, weights
     )
 
 
-def average_ff(mesh: TriMesh, weights: Weights = "uniform") -> sp.csr_matrix:
+def average_ff(mesh: MeshLike, weights: Weights = "uniform") -> sp.csr_matrix:
     """N_FF: the weighted average over the faces sharing an edge (the dual 1-ring, eq. 8).
 
     Inverse-distance weights use the barycenters (convention 8).
     """
+    mesh = as_mesh(mesh, "average_ff")
     positions = mesh.face_barycenters if weights != "uniform" else mesh.points
     return _neighbour_average(mesh, "N_FF", face_neighbours, positions, mesh.n_faces, weights)
 
@@ -187,13 +197,15 @@ def _laplacian(average: sp.csr_matrix) -> sp.csr_matrix:
     return sp.csr_matrix(sp.diags(has_neighbours.astype(float)) - average)
 
 
-def laplacian(mesh: TriMesh, weights: Weights = "uniform") -> sp.csr_matrix:
+def laplacian(mesh: MeshLike, weights: Weights = "uniform") -> sp.csr_matrix:
     """L = I − N_VV (Sec. 5); rows of isolated vertices are zero."""
+    mesh = as_mesh(mesh, "laplacian")
     owner = mesh.topology if weights == "uniform" else mesh
     return _cache(owner, ("L", weights), lambda: _laplacian(average_vv(mesh, weights)))
 
 
-def dual_laplacian(mesh: TriMesh, weights: Weights = "uniform") -> sp.csr_matrix:
+def dual_laplacian(mesh: MeshLike, weights: Weights = "uniform") -> sp.csr_matrix:
     """L' = I − N_FF (eq. 8); rows of isolated faces are zero."""
+    mesh = as_mesh(mesh, "dual_laplacian")
     owner = mesh.topology if weights == "uniform" else mesh
     return _cache(owner, ("L'", weights), lambda: _laplacian(average_ff(mesh, weights)))

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 import core
-from core.errors import MeshError
+from core import operators
+from core.errors import DuplicateFaceError, MeshError
 
 ROOT = Path(__file__).resolve().parent.parent
 FRONT_DOOR = (
@@ -21,6 +22,10 @@ FRONT_DOOR = (
 # a regular tetrahedron's corners, outward orientation: volume 1/3 of (2·2·2)/... = 8/3
 TETRA_POINTS = [[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]
 TETRA_FACES = [[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]]
+OPERATORS = (
+    "incidence_vf average_vf average_fv vertex_neighbours face_neighbours "
+    "average_vv average_ff laplacian dual_laplacian"
+).split()
 
 
 def test_the_front_door_names_are_functions_of_their_modules():
@@ -100,8 +105,105 @@ def test_anything_else_is_a_type_error_naming_what_it_got(value, said):
         message = str(caught.value)
         assert message.startswith(f"{name}: mesh must be a TriMesh or a (points, faces) pair")
         assert said in message
+    for name in OPERATORS:
+        with pytest.raises(TypeError) as caught:
+            getattr(operators, name)(value)
+        message = str(caught.value)
+        assert message.startswith(f"{name}: mesh must be a TriMesh or a (points, faces) pair")
+        assert said in message
     with pytest.raises(TypeError, match=r"reconstruct: dual must be a DualMesh, a TriMesh"):
         core.reconstruct(value)
+
+
+@pytest.mark.parametrize(
+    ("value", "said"),
+    [
+        (np.zeros((4, 3)), "a numpy array of shape (4, 3) and dtype float64"),  # points alone
+        (None, "None"),
+        ("cow.off", "a str"),
+        ((TETRA_POINTS, TETRA_FACES, None), "a tuple of 3 items"),
+        ((TETRA_POINTS, "faces"), "a pair of (a list of 4 items, a str)"),
+    ],
+)
+def test_write_mesh_refuses_anything_else_with_a_type_error_and_writes_nothing(
+    tmp_path, value, said
+):
+    path = tmp_path / "out.ply"
+    with pytest.raises(TypeError) as caught:
+        core.write_mesh(path, value)
+    message = str(caught.value)
+    assert message.startswith("write_mesh: mesh must be a TriMesh or a (points, faces) pair")
+    assert said in message
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("suffix", [".off", ".ply", ".obj", ".stl", ".npz"])
+@pytest.mark.parametrize(
+    "pair",
+    [
+        (TETRA_POINTS, TETRA_FACES),
+        [np.array(TETRA_POINTS, np.int8), np.array(TETRA_FACES, np.uint16)],
+    ],
+    ids=["lists", "int8-uint16"],
+)
+def test_write_mesh_takes_a_pair(tmp_path, suffix, pair):
+    path = tmp_path / f"tetra{suffix}"
+    core.write_mesh(path, pair)
+    back = core.read_mesh(path)
+    # the integer corners are exact in every format, float32 STL included
+    np.testing.assert_array_equal(back.points, np.array(TETRA_POINTS, float))
+    np.testing.assert_array_equal(back.faces, TETRA_FACES)
+    assert back.euler_characteristic == 2
+
+
+def test_write_mesh_validates_a_pair_and_writes_nothing_for_a_bad_one(tmp_path):
+    path = tmp_path / "out.ply"
+    with pytest.raises(DuplicateFaceError, match="1 faces repeat an earlier face"):
+        core.write_mesh(path, (TETRA_POINTS, [*TETRA_FACES, TETRA_FACES[0]]))
+    assert not path.exists()
+
+
+def _tetra_operators() -> dict[str, np.ndarray]:
+    """The regular tetrahedron's operators by hand: each vertex is on 3 of the 4 faces and
+    next to the 3 other vertices, each face borders the 3 other faces, and all edges (of the
+    tetrahedron and of its barycenters) have one length, so 1/distance weights are uniform."""
+    incidence = np.array([[float(v in face) for face in TETRA_FACES] for v in range(4)])
+    ring = (np.ones((4, 4)) - np.eye(4)) / 3
+    return {
+        "incidence_vf": incidence,
+        "average_vf": incidence / 3,
+        "average_fv": incidence.T / 3,
+        "average_vv": ring,
+        "average_ff": ring,
+        "laplacian": np.eye(4) - ring,
+        "dual_laplacian": np.eye(4) - ring,
+    }
+
+
+@pytest.mark.parametrize(
+    "pair",
+    [
+        (TETRA_POINTS, TETRA_FACES),
+        [np.array(TETRA_POINTS, np.float32), np.array(TETRA_FACES, np.int64)],
+    ],
+    ids=["lists", "float32-int64"],
+)
+def test_every_operator_takes_a_pair(pair):
+    weighted = {"average_vv", "average_ff", "laplacian", "dual_laplacian"}
+    for name, expected in _tetra_operators().items():
+        calls = [("uniform",), ("inverse-distance",)] if name in weighted else [()]
+        for args in calls:
+            matrix = getattr(operators, name)(pair, *args)
+            np.testing.assert_allclose(
+                matrix.toarray(), expected, atol=1e-15, err_msg=f"{name}{args}"
+            )
+    for name in ("vertex_neighbours", "face_neighbours"):  # every other element, once each
+        indptr, indices = getattr(operators, name)(pair)
+        np.testing.assert_array_equal(indptr, [0, 3, 6, 9, 12])
+        for row in range(4):
+            assert sorted(indices[indptr[row] : indptr[row + 1]]) == [
+                i for i in range(4) if i != row
+            ]
 
 
 def test_a_pyvista_mesh_is_refused_by_core_and_converted_by_app():

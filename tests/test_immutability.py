@@ -79,6 +79,27 @@ def test_cached_operators_refuse_writes_to_data_indices_and_indptr(disc, name):
             assert_unwritable(label, array)
 
 
+@pytest.mark.parametrize("name", OPERATORS + WEIGHTED)
+def test_operators_of_a_pair_are_read_only_and_leave_the_callers_arrays_alone(disc, name):
+    points, faces = disc.points.copy(), disc.faces.copy()
+    matrix = getattr(operators, name)((points, faces))
+    for label, array in arrays_in(matrix, f"{name}(pair)"):
+        assert_unwritable(label, array)
+    points[0] += 1.0  # the caller's arrays stay theirs: writable, not frozen by the call
+    faces[0] = faces[0, ::-1]
+    np.testing.assert_array_equal(getattr(operators, name)(disc).toarray(), matrix.toarray())
+
+
+def test_write_mesh_of_a_pair_leaves_the_callers_arrays_writable(disc, tmp_path):
+    from core.io import read_mesh, write_mesh
+
+    points, faces = disc.points.copy(), disc.faces.copy()
+    write_mesh(tmp_path / "disc.npz", (points, faces))
+    points[:] = 0.0
+    faces[:] = 0
+    np.testing.assert_array_equal(read_mesh(tmp_path / "disc.npz").points, disc.points)
+
+
 def test_writing_the_laplacian_raises_and_leaves_the_cache_right(disc):
     lap = operators.laplacian(disc)
     with pytest.raises(ValueError):

@@ -33,6 +33,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from core.coerce import as_mesh
 from core.errors import (
     DegenerateFaceError,
     DuplicateFaceError,
@@ -53,6 +54,10 @@ from core.io.polygons import Loaded, PolygonMesh
 from core.mesh import TriMesh
 
 if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from core.coerce import MeshLike
+
     SUPPORTED_READ: tuple[str, ...]
     SUPPORTED_WRITE: tuple[str, ...]
 
@@ -299,30 +304,63 @@ def check_write_format(path: PathLike) -> None:
 
 def write_mesh(
     path: PathLike,
-    mesh_or_points: TriMesh | object,
-    faces: object | None = None,
+    mesh: MeshLike | ArrayLike,
+    faces: ArrayLike | None = None,
     point_data: Fields | None = None,
     face_data: Fields | None = None,
 ) -> None:
-    """Write a triangle mesh (a TriMesh, or points and (m, 3) faces) atomically."""
+    """Write a triangle mesh atomically, in the format given by the suffix of ``path``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write (``.ply``, ``.obj``, ``.stl``, ``.off``, ``.npz``, or a format the
+        app registers); written to a temporary file in its folder, then renamed over it.
+    mesh : TriMesh or (points, faces), or points
+        A :class:`TriMesh` or a ``(points, faces)`` pair of plain arrays (any int/float
+        dtype, lists included), validated like a :class:`TriMesh`. With ``faces`` given,
+        ``mesh`` is the (n, 3) points alone and the faces are written as they are (only
+        shapes and index ranges are checked).
+    faces : array_like, optional
+        (m, 3) vertex indices, when ``mesh`` holds the points alone.
+    point_data, face_data : mapping of str to array_like, optional
+        Numeric fields, one row per vertex / per face (PLY and NPZ store them).
+
+    Raises
+    ------
+    TypeError
+        ``mesh`` is neither a :class:`TriMesh` nor a pair (the message says what it got).
+    core.errors.MeshError
+        A pair that is not a valid mesh; a :class:`MeshFileError` starting with the file
+        name when the format or the folder cannot take the mesh.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from core.io import read_mesh, write_mesh
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = os.path.join(folder, "triangle.off")
+    ...     write_mesh(path, ([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]]))
+    ...     read_mesh(path).n_faces
+    1
+    """
     path = Path(path)
-    with _file_errors(path, "write"):
-        if isinstance(mesh_or_points, TriMesh):
-            if faces is not None:
+    if faces is None and not isinstance(mesh, PolygonMesh):
+        # outside _file_errors: a wrong argument is a TypeError, a bad pair names no file
+        poly = PolygonMesh.from_trimesh(as_mesh(mesh, "write_mesh"))
+    else:
+        with _file_errors(path, "write"):
+            if isinstance(mesh, PolygonMesh):
+                raise ParameterError("write_mesh takes a TriMesh; use write_polygons for polygons")
+            if isinstance(mesh, TriMesh):
                 raise ParameterError("pass either a TriMesh or points and faces, not both")
-            poly = PolygonMesh.from_trimesh(mesh_or_points)
-        elif isinstance(mesh_or_points, PolygonMesh):
-            raise ParameterError("write_mesh takes a TriMesh; use write_polygons for polygons")
-        else:
-            if faces is None:
-                raise ParameterError("write_mesh needs faces when given points")
             tri = np.asarray(faces)
             if tri.ndim != 2 or tri.shape[1] != 3:
                 raise NonTriangleFaceError(
                     f"faces must have shape (m, 3), got {tri.shape}; "
                     "write polygon meshes with core.io.write_polygons"
                 )
-            poly = PolygonMesh.from_faces(mesh_or_points, tri)
+            poly = PolygonMesh.from_faces(mesh, tri)
     _write(path, poly, point_data, face_data, triangles=True)
 
 

@@ -4,7 +4,8 @@
 # A notebook-style tour of `core` (run it as a script, or cell by cell in Jupyter / VS Code):
 # load the paper's cow, build its dual, colour it by Table 1, rebuild the mesh from the dual
 # alone, perturb the reconstruction (Sec. 4.3) and smooth (Sec. 5, eq. 8). Every number is
-# printed; nothing here needs a display, Qt or VTK.
+# printed; nothing here needs a display, Qt or VTK. It uses the installed package
+# (`pip install .`, or the checkout's editable install), so it runs from any folder:
 #
 #     python examples/notebook.py [MESH]
 
@@ -16,32 +17,28 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))  # run from a checkout without installing
+import core
+from app.assets import default_mesh_path  # the shipped cow, installed or in a checkout
+from core import perturb, table1, transfer
 
-from core import generators, metrics, perturb  # noqa: E402
-from core.dual import dual_mesh  # noqa: E402
-from core.io import read_mesh  # noqa: E402
-from core.noise import PAPER_EPSILON, noise_propagation  # noqa: E402
-from core.reconstruct import reconstruct  # noqa: E402
-from core.smoothing import PAPER_ITERATIONS, PAPER_LAMBDA, PAPER_MU, smooth  # noqa: E402
-from core.table1 import CLASS_NAMES, CLASS_RANGES  # noqa: E402
-from core.theorem import theorem1_residuals  # noqa: E402
-from core.transfer import parameter_claims  # noqa: E402
+# the paper's parameters: the noise e (Sec. 4.3), lambda, mu and the iterations (Sec. 5)
+PAPER_EPSILON = core.noise.PAPER_EPSILON
+PAPER_LAMBDA, PAPER_MU = core.smoothing.PAPER_LAMBDA, core.smoothing.PAPER_MU
+PAPER_ITERATIONS = core.smoothing.PAPER_ITERATIONS
 
-path = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "assets" / "cow.off"
+path = Path(sys.argv[1]) if len(sys.argv) > 1 else default_mesh_path()
 
 # %% [markdown]
 # ## The mesh and its dual (Sec. 3, Fig. 4a)
 
 # %%
-mesh = read_mesh(path)
+mesh = core.read_mesh(path)
 print(
     f"mesh: {path.name}: {mesh.n_vertices} vertices, {mesh.n_faces} faces, "
     f"{mesh.n_edges} edges, genus {mesh.genus}"
 )
 
-dual = dual_mesh(mesh)
+dual = core.dual_mesh(mesh)
 print(
     f"dual: {dual.n_dual_vertices} vertices, {dual.n_dual_faces} faces, "
     f"{dual.n_dual_edges} edges, chi {dual.euler_characteristic} "
@@ -52,18 +49,18 @@ print(
 # ## Table 1: dual faces by their number of vertices k (Fig. 4b)
 
 # %%
-for name in CLASS_NAMES:
-    print(f"table1 {name:6s} {CLASS_RANGES[name]:10s} {dual.class_counts[name]}")
+for name in table1.CLASS_NAMES:
+    print(f"table1 {name:6s} {table1.CLASS_RANGES[name]:10s} {dual.class_counts[name]}")
 
 # %% [markdown]
 # ## Theorem 1 (eqs. 1–2) and the reconstruction from the dual alone (Sec. 4.2, Fig. 4c)
 
 # %%
-residuals = theorem1_residuals(mesh)
+residuals = core.theorem1_residuals(mesh)
 print(f"theorem1 max relative residual {residuals.max_relative:.3e}")
 
 for method in ("paper", "auto"):
-    rec = reconstruct(dual, method)
+    rec = core.reconstruct(dual, method)
     error = np.linalg.norm(rec.points - mesh.points, axis=1).max()
     print(
         f"reconstruct {method} -> {rec.method}: reconstructed {rec.reconstructed}, "
@@ -74,8 +71,8 @@ for method in ("paper", "auto"):
 # ## Noise on the reconstruction (Sec. 4.3, Fig. 6)
 
 # %%
-noise = noise_propagation(mesh, "seeds", epsilon=PAPER_EPSILON)
-doubled = noise_propagation(mesh, "seeds", epsilon=2 * PAPER_EPSILON)
+noise = core.noise_propagation(mesh, "seeds", epsilon=PAPER_EPSILON)
+doubled = core.noise_propagation(mesh, "seeds", epsilon=2 * PAPER_EPSILON)
 print(
     f"noise e {PAPER_EPSILON:g}: max d_v {noise.c_v:.6e}, max d_n {noise.c_n:.6e}, "
     f"depth {noise.max_bfs_depth}, growth per ring {noise.growth_per_ring:.4f}, "
@@ -88,18 +85,20 @@ print(
 # %%
 noisy = perturb.normal_noise(mesh, 0.3, seed=0)
 dual_smoothed = mesh.with_points(
-    smooth(noisy, "dual", PAPER_LAMBDA, PAPER_MU, PAPER_ITERATIONS).points
+    core.smooth(noisy, "dual", PAPER_LAMBDA, PAPER_MU, PAPER_ITERATIONS).points
 )
-taubin = mesh.with_points(smooth(noisy, "taubin", PAPER_LAMBDA, PAPER_MU, PAPER_ITERATIONS).points)
+taubin = mesh.with_points(
+    core.smooth(noisy, "taubin", PAPER_LAMBDA, PAPER_MU, PAPER_ITERATIONS).points
+)
 for name, result in (("noisy", noisy), ("dual", dual_smoothed), ("taubin", taubin)):
-    c = metrics.compare(result, mesh)
+    c = core.compare(result, mesh)
     print(
         f"smooth {name:6s} rms d_v {c.rms_vertex_error:.6e}, "
         f"mean normal angle {c.mean_normal_angle_deg:.3f} deg, volume ratio "
         f"{c.volume_ratio:.6f}"
     )
 
-claims = parameter_claims(PAPER_LAMBDA, PAPER_MU)
+claims = transfer.parameter_claims(PAPER_LAMBDA, PAPER_MU)
 print(
     f"paper lambda, mu: 1/l + 1/m = {claims.k_pb:.6f}, g = {claims.g:.6f}, failing: "
     f"{', '.join(c.name for c in claims.failing)}"
@@ -109,6 +108,6 @@ print(
 # ## A mesh the dual cannot identify (PAPER-NOTES errata)
 
 # %%
-octahedron = generators.octahedron()
-rec = reconstruct(dual_mesh(octahedron), "auto")
+octahedron = core.octahedron()
+rec = core.reconstruct(core.dual_mesh(octahedron), "auto")
 print(f"octahedron: kernel dimension {rec.kernel.dimension}, reconstructed {rec.reconstructed}")

@@ -15,12 +15,13 @@ EXAMPLE = ROOT / "examples" / "notebook.py"
 
 
 @pytest.fixture(scope="module")
-def output() -> str:
+def output(tmp_path_factory: pytest.TempPathFactory) -> str:
+    # from a folder outside the checkout: the example finds core and the cow as installed
     result = subprocess.run(
         [sys.executable, "-W", "error", str(EXAMPLE)],
         capture_output=True,
         text=True,
-        cwd=ROOT,
+        cwd=tmp_path_factory.mktemp("elsewhere"),
         timeout=180,
     )
     assert result.returncode == 0, result.stderr

@@ -78,12 +78,7 @@ def _as_faces(faces: object) -> np.ndarray:
 
 def _is_shareable(array: np.ndarray, dtype: type) -> bool:
     """A read-only, C-contiguous array of ``dtype``: safe to keep without a copy."""
-    return (
-        isinstance(array, np.ndarray)
-        and array.dtype == dtype
-        and not array.flags.writeable
-        and array.flags.c_contiguous
-    )
+    return array.dtype == dtype and not array.flags.writeable and array.flags.c_contiguous
 
 
 TOO_LARGE = (
@@ -208,11 +203,21 @@ class TriMesh:
     ) -> None:
         # ``_share``: internal callers (the readers) hand over read-only arrays they own;
         # keeping them saves a copy of P and F (54 MB at 1.5·10⁶ faces)
-        share = _share and isinstance(points, np.ndarray) and isinstance(faces, np.ndarray)
-        share = share and _is_shareable(points, np.float64) and _is_shareable(faces, np.int64)
-        pts = points if share else _as_points(points)
-        fcs = faces if share else _as_faces(faces)
-        if share and (pts.ndim != 2 or pts.shape[1] != 3 or fcs.ndim != 2 or fcs.shape[1] != 3):
+        pts: np.ndarray
+        fcs: np.ndarray
+        if (
+            _share
+            and isinstance(points, np.ndarray)
+            and isinstance(faces, np.ndarray)
+            and _is_shareable(points, np.float64)
+            and _is_shareable(faces, np.int64)
+            and points.ndim == 2
+            and points.shape[1] == 3
+            and faces.ndim == 2
+            and faces.shape[1] == 3
+        ):
+            pts, fcs = points, faces
+        else:
             pts, fcs = _as_points(points), _as_faces(faces)
         if validate:
             problems = geometry_problems(pts, fcs)

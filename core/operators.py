@@ -32,16 +32,18 @@ the cache. Cached matrices are read-only (``.data``, ``.indices``, ``.indptr``).
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-import scipy.sparse as sp
 
 from core.coerce import MeshLike, as_mesh
 from core.errors import ParameterError
 from core.frozen import freeze
 from core.mesh import TriMesh
 from core.numeric import power_of_two_scale, row_norms
+
+if TYPE_CHECKING:  # scipy.sparse is imported by the builders (~0.3 s a job may not need)
+    import scipy.sparse as sp
 
 Weights = Literal["uniform", "inverse-distance"]
 WEIGHTS: tuple[str, ...] = ("uniform", "inverse-distance")
@@ -69,6 +71,8 @@ def _csr(
     """A CSR matrix straight from its three arrays (no COO round trip). The arrays are
     copied: the cache sorts each row's indices in place, and the relations they come from
     (VF in fan order, the faces) must keep their order."""
+    import scipy.sparse as sp
+
     return sp.csr_matrix((data, indices, indptr), shape=shape, copy=True)
 
 
@@ -194,6 +198,8 @@ def average_ff(mesh: MeshLike, weights: Weights = "uniform") -> sp.csr_matrix:
 
 def _laplacian(average: sp.csr_matrix) -> sp.csr_matrix:
     has_neighbours = np.diff(average.indptr) > 0
+    import scipy.sparse as sp
+
     return sp.csr_matrix(sp.diags(has_neighbours.astype(float)) - average)
 
 

@@ -38,10 +38,9 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from types import ModuleType
-from typing import Literal, Protocol, TypeVar
+from typing import TYPE_CHECKING, Literal, Protocol, TypeVar
 
 import numpy as np
-import scipy.sparse as sp
 
 from core import _fast_smoothing as _fast
 from core import operators
@@ -50,6 +49,9 @@ from core.errors import ParameterError
 from core.jit import mesh_kernels
 from core.mesh import TriMesh
 from core.operators import Weights
+
+if TYPE_CHECKING:  # (the numba dual engine never needs scipy.sparse itself)
+    import scipy.sparse as sp
 
 Method = Literal["laplacian", "taubin", "dual"]
 METHODS: tuple[str, ...] = ("laplacian", "taubin", "dual")

@@ -22,16 +22,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
-from scipy.sparse.linalg import svds
 
 from core import numeric, operators
 from core.errors import ParameterError
 from core.mesh import TriMesh
 from core.operators import Weights
 from core.smoothing import PAPER_LAMBDA, PAPER_MU, Backend, SmoothingRun
+
+if TYPE_CHECKING:
+    import scipy.sparse as sp
 
 PASSBAND_TARGET = 0.1
 """The paper's "good results" value of 1/λ + 1/μ."""
@@ -217,6 +219,8 @@ def spectral_norm(matrix: sp.spmatrix) -> float:
     if min(rows, cols) <= 64:
         return float(np.linalg.norm(matrix.toarray(), 2))
     v0 = np.ones(min(rows, cols))
+    from scipy.sparse.linalg import svds  # imported when a norm is asked for (~0.3 s)
+
     value = svds(matrix.astype(np.float64), k=1, return_singular_vectors=False, v0=v0, tol=1e-8)
     return float(value[0])
 

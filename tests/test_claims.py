@@ -7,13 +7,13 @@ import json
 import numpy as np
 import pytest
 
+from app.claim_views import CLAIM_VIEWS, VIEWS, claim_view
 from app.cli import main
 from core import generators as g
 from core.claims import (
     CLAIM_IDS,
     PARAMETER_CLAIM_IDS,
     VERDICTS,
-    VIEWS,
     check_claims,
     claim,
     verdict_counts,
@@ -65,7 +65,7 @@ def test_registry_has_every_claim_of_the_brief_and_the_errata():
     assert len(set(CLAIM_IDS)) == len(CLAIM_IDS)
     assert set(PARAMETER_CLAIM_IDS) == {"taubin_rule", "g_bound", "dual_taubin_convergence"}
     for claim_id in CLAIM_IDS:
-        assert claim(claim_id).view in VIEWS
+        assert claim(claim_id).id == claim_id and CLAIM_VIEWS[claim_id] in VIEWS
 
 
 def test_unknown_claim_id_is_refused_by_name():
@@ -80,7 +80,7 @@ def test_every_result_has_a_verdict_statement_evidence_and_view(icosahedron):
         assert r.verdict in VERDICTS
         assert r.statement and r.summary and r.source
         assert isinstance(r.evidence, dict) and r.evidence
-        assert r.view in VIEWS
+        assert claim_view(r.id) in VIEWS
     assert sum(verdict_counts(results).values()) == len(CLAIM_IDS)
 
 
@@ -189,10 +189,13 @@ def test_reconstruction_visits_each_face_once(random_sphere):
     r = check_claims(random_sphere, ids=["linear_cost"])["linear_cost"]
     assert r.evidence["steps"] == random_sphere.n_faces
     assert r.evidence["each_face_once"]
-    # the scaling run compares a mesh with its midpoint subdivision: 4× the faces
+    # the scaling pair is a mesh and its midpoint subdivision: 4× the faces, each visited
+    # once, so the counted work grows with slope exactly 1
     assert r.evidence["scaling_faces_big"] == 4 * r.evidence["scaling_faces_small"]
     assert r.evidence["scaling_visits_big"] == r.evidence["scaling_faces_big"]
-    assert np.isfinite(r.evidence["scaling_slope"])
+    assert r.evidence["scaling_visits_small"] == r.evidence["scaling_faces_small"]
+    assert r.evidence["scaling_slope"] == pytest.approx(1.0, abs=1e-12)
+    assert r.verdict == "holds"
 
 
 def test_least_squares_scaling_run_reports_sizes_and_slope(icosphere2):
@@ -200,7 +203,32 @@ def test_least_squares_scaling_run_reports_sizes_and_slope(icosphere2):
     small, big = r.evidence["scaling_vertices_small"], r.evidence["scaling_vertices_big"]
     # midpoint subdivision of a closed mesh: nV + nE new vertices = 4 nV − 6 for χ = 2
     assert big == 4 * small - 6
-    assert np.isfinite(r.evidence["scaling_slope"])
+    # exact duals: no CG iteration, so the work is one pass over nnz(N_FV) = 3 n_F
+    assert r.evidence["scaling_cg_iterations_small"] == 0 == r.evidence["scaling_cg_iterations_big"]
+    n_faces_small = r.evidence["scaling_nnz_fv_small"] // 3
+    assert r.evidence["scaling_work_big"] == 3 * 4 * n_faces_small
+    expected = np.log(4.0) / np.log(big / small)  # 4× the faces against (4 nV − 6)/nV
+    assert r.evidence["scaling_slope"] == pytest.approx(expected, rel=1e-12)
+    assert r.verdict == "fails"  # ≈ 1, not the paper's cubic
+
+
+def test_every_verdict_and_number_is_the_same_on_a_second_run():
+    """No verdict rests on a stopwatch: two runs give identical evidence, costs included."""
+    mesh = g.random_edge_flips(g.icosphere(2), 0.1, seed=3)
+    first = check_claims(mesh, ids=["linear_cost", "lsq_cubic_cost"])
+    second = check_claims(mesh, ids=["linear_cost", "lsq_cubic_cost"])
+    for claim_id, r in first.items():
+        assert r.evidence == second[claim_id].evidence and r.summary == second[claim_id].summary
+        assert not any("second" in key for key in r.evidence), r.evidence
+
+
+def test_judges_read_no_clock():
+    import core.claims.judges as judges_module
+    import core.claims.measurements as measurements_module
+
+    for module in (judges_module, measurements_module):
+        names = set(vars(module))
+        assert "time" not in names and "perf_counter" not in names, module.__name__
 
 
 # ------------------------------------------------------------------------ λ, μ claims
@@ -381,7 +409,7 @@ def test_claims_json_holds_no_nan_infinity_or_null_evidence(tmp_path, capsys):
 def test_least_squares_noise_is_measured_and_judged_not_applicable():
     mesh = g.jitter(g.random_edge_flips(g.icosphere(2), 0.1, seed=4), 0.1, seed=4)
     r = check_claims(mesh, ids=["lsq_noise_amplification"])["lsq_noise_amplification"]
-    assert r.verdict == "not_applicable" and r.view == "noise"
+    assert r.verdict == "not_applicable" and claim_view(r.id) == "noise"
     ev = r.evidence
     assert 0 < ev["least_squares_amplification"] < ev["paper_amplification"]
     assert ev["least_squares_amplification"] <= 1.5 * ev["operator_bound"]

@@ -17,6 +17,7 @@ import argparse
 import shutil
 import textwrap
 
+from app.claim_views import claim_view
 from app.commands.generate import source_mesh
 from app.commands.output import emit_json
 from core.claims import GAP_ITERATIONS, ClaimResult, check_claims, verdict_counts
@@ -70,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
     mesh = source_mesh(args.mesh)
     results = check_claims(mesh, args.lam, args.mu, gap_iterations=args.iterations)
     if args.json:
-        emit_json({claim_id: r.as_dict() for claim_id, r in results.items()})
+        emit_json({i: {**r.as_dict(), "view": claim_view(i)} for i, r in results.items()})
         return 0
     counts = verdict_counts(results)
     print(

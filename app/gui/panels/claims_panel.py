@@ -7,7 +7,8 @@ when it is next shown). λ and μ re-check the three claims of Sec. 5 only: Taub
 and |g| < 1 at once (arithmetic), the measured dual–Taubin gap in the background.
 
 Clicking a claim's name (first column), double-clicking a row or "Show in tab" switches to
-the tab that shows the claim (its ``view``); a tab that does not exist is left alone.
+the tab that shows the claim (:data:`app.claim_views.CLAIM_VIEWS`); a tab that does not
+exist is left alone.
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from app.claim_views import claim_view
 from app.gui.panels.base import Panel
 from core.claims import (
     CLAIMS,
@@ -157,9 +159,9 @@ class ClaimsPanel(Panel):
         bold = QFont()
         bold.setBold(True)
         for row, c in enumerate(CLAIMS):
-            name = QTableWidgetItem(f"{c.title}\n{c.source}  → {VIEW_NAMES[c.view]}")
+            name = QTableWidgetItem(f"{c.title}\n{c.source}  → {VIEW_NAMES[claim_view(c.id)]}")
             name.setData(Qt.ItemDataRole.UserRole, c.id)
-            name.setToolTip(f"{c.id}: click to show it in the {VIEW_NAMES[c.view]} tab")
+            name.setToolTip(f"{c.id}: click to show it in the {VIEW_NAMES[claim_view(c.id)]} tab")
             name.setForeground(QBrush(QColor("#1a4f8b")))
             self.table.setItem(row, 0, name)
             verdict = QTableWidgetItem("")
@@ -270,8 +272,8 @@ class ClaimsPanel(Panel):
             return
         c = CLAIMS[row]
         result = self.results.get(c.id)
-        self.show_button.setEnabled(self._tab_index(c.view) is not None)
-        self.show_button.setText(f"Show in the {VIEW_NAMES[c.view]} tab")
+        self.show_button.setEnabled(self._tab_index(claim_view(c.id)) is not None)
+        self.show_button.setText(f"Show in the {VIEW_NAMES[claim_view(c.id)]} tab")
         head = (
             f"<b>{html.escape(c.title)}</b> ({html.escape(c.source)}; id <code>{c.id}</code>)"
             f"<br><i>{html.escape(c.statement)}</i>"
@@ -306,7 +308,7 @@ class ClaimsPanel(Panel):
         """Switch to the tab that shows ``claim_id``; False (and nothing) if it is absent."""
         if claim_id is None:
             return False
-        index = self._tab_index(next(c.view for c in CLAIMS if c.id == claim_id))
+        index = self._tab_index(claim_view(claim_id))
         if index is None:
             return False
         self.window().tabs.setCurrentIndex(index)
@@ -422,7 +424,7 @@ class ClaimsPanel(Panel):
         return {
             "claim": [r.id for r in rows],
             "verdict": [r.verdict for r in rows],
-            "view": [r.view for r in rows],
+            "view": [claim_view(r.id) for r in rows],
             "measured": [r.summary.replace(",", ";") for r in rows],
         }
 

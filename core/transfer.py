@@ -37,9 +37,27 @@ PASSBAND_TARGET = 0.1
 """The paper's "good results" value of 1/λ + 1/μ."""
 
 
+DIVERGENCE_RATIO = 10.0
+"""Smoothing whose bounding-box diagonal grows more than this many times (smoothed / input,
+or not finite) is reported as diverged: λ|μ smoothing keeps the size within a few per cent,
+so such growth means |f_{λ,μ}(t)| > 1 amplified the high frequencies. The one threshold of
+the CLI and the GUI."""
+
+
+def diverged(diagonal_ratio: float | None) -> bool:
+    """Whether a smoothed/input bounding-box diagonal ratio means divergence (None: no ratio)."""
+    return diagonal_ratio is not None and not (
+        math.isfinite(diagonal_ratio) and diagonal_ratio <= DIVERGENCE_RATIO
+    )
+
+
 @dataclass(frozen=True)
-class Claim:
-    """One statement of the paper, the number it rests on and whether it holds."""
+class Check:
+    """One rule of Sec. 5 checked on a number: the number and whether the rule holds.
+
+    A part of a claim, not a claim: the registry of the paper's claims and their verdicts
+    is :mod:`core.claims`, whose judges read these checks.
+    """
 
     name: str
     statement: str
@@ -123,13 +141,13 @@ class ParameterClaims:
     """max |f_{λ,μ}(t)| on t ∈ [0, 2] (≥ f(0) = 1)."""
     stopband_gain: float
     """|f_{λ,μ}(2)|, the gain at the highest frequency of L."""
-    claims: tuple[Claim, ...]
+    claims: tuple[Check, ...]
 
     @property
-    def failing(self) -> tuple[Claim, ...]:
+    def failing(self) -> tuple[Check, ...]:
         return tuple(c for c in self.claims if c.fails)
 
-    def claim(self, name: str) -> Claim:
+    def claim(self, name: str) -> Check:
         for c in self.claims:
             if c.name == name:
                 return c
@@ -158,21 +176,21 @@ def parameter_claims(lam: float, mu: float, tolerance: float = 1e-3) -> Paramete
     max_gain = float(np.max(np.abs(gains)))
     stop = float(abs((1 - 2 * lam_f) * (1 - 2 * mu_f)))
     claims = (
-        Claim(
+        Check(
             "taubin_order",
             "−μ > λ > 0 (Sec. 5, Taubin's condition)",
             bool(-mu_f > lam_f > 0),
             -mu_f - lam_f,
             f"−μ − λ = {-mu_f - lam_f:+.6g} (must be > 0, with λ = {lam_f:g} > 0)",
         ),
-        Claim(
+        Check(
             "passband_rule",
             "1/λ + 1/μ = 0.1 (Sec. 5, 'good results')",
             bool(abs(k_pb - PASSBAND_TARGET) <= tolerance),
             k_pb,
             f"k_PB = 1/λ + 1/μ = {k_pb:+.6g} (target 0.1 ± {tolerance:g})",
         ),
-        Claim(
+        Check(
             "g_below_one",
             "|g(λ, μ)| < 1 (Sec. 5, so that g^k → 0)",
             bool(abs(g_value) < 1.0),
@@ -180,14 +198,14 @@ def parameter_claims(lam: float, mu: float, tolerance: float = 1e-3) -> Paramete
             f"g = {g_value:.6g}; g − 1 = (λ+μ)²/(−4λμ) = {g_m1:.6g}"
             + (" ≥ 0 for every λ > 0 > μ" if lam_f * mu_f < 0 else ""),
         ),
-        Claim(
+        Check(
             "t_bar_in_0_1",
             "t̄ = (1/λ + 1/μ)/2 ∈ (0, 1) (footnote 3)",
             bool(0.0 < t_bar < 1.0),
             t_bar,
             f"t̄ = {t_bar:+.6g}",
         ),
-        Claim(
+        Check(
             "t_bar_is_minimum",
             "f_{λ,μ} has its minimum at t̄ (footnote 3)",
             bool(lam_f * mu_f > 0),
@@ -240,13 +258,13 @@ class GapReport:
     norm_vf: float
     g: float
     g_bar: float
-    claims: tuple[Claim, ...]
+    claims: tuple[Check, ...]
 
     @property
-    def failing(self) -> tuple[Claim, ...]:
+    def failing(self) -> tuple[Check, ...]:
         return tuple(c for c in self.claims if c.fails)
 
-    def claim(self, name: str) -> Claim:
+    def claim(self, name: str) -> Check:
         for c in self.claims:
             if c.name == name:
                 return c
@@ -283,14 +301,14 @@ def dual_taubin_gap(
     bound = norm_fv * norm_vf * g_value**ks + g_bar**ks
     k_last = int(ks[-1])
     claims = (
-        Claim(
+        Check(
             "bound_holds",
             "‖P_dual − P_Taubin‖/‖P‖ ≤ ‖N_FV‖‖N_VF‖ g^k(λ,μ) + g^k(λ̄,μ̄) (Sec. 5)",
             bool(np.all(gap <= bound)),
             float(np.max(gap - bound)),
             f"max over k of gap − bound = {np.max(gap - bound):+.4g}",
         ),
-        Claim(
+        Check(
             "bound_tends_to_zero",
             "the bound → 0 as k → ∞, since |g| < 1 (Sec. 5)",
             bool(g_value < 1.0 and g_bar < 1.0),
@@ -298,7 +316,7 @@ def dual_taubin_gap(
             f"g = {g_value:.6g}, ḡ = {g_bar:.6g} ≥ 1: bound at k={k_last} is {bound[-1]:.4g} "
             f"(at k=1: {bound[0]:.4g})",
         ),
-        Claim(
+        Check(
             "gap_decreases",
             "the measured gap decreases from k = 1 to k = K",
             bool(gap[-1] < gap[0]),
@@ -331,7 +349,7 @@ class StorageClaim:
     nnz_vv: int
     nnz_fv: int
     nnz_vf: int
-    claim: Claim
+    claim: Check
 
 
 def storage_claim(mesh: TriMesh) -> StorageClaim:
@@ -340,7 +358,7 @@ def storage_claim(mesh: TriMesh) -> StorageClaim:
     nnz_vv = int(operators.average_vv(mesh).nnz)
     nnz_fv = int(operators.average_fv(mesh).nnz)
     nnz_vf = int(operators.average_vf(mesh).nnz)
-    claim = Claim(
+    claim = Check(
         "dual_saves_storage",
         "N_FF (≤ 3 non-zeros per row) needs less storage than N_VV (Sec. 5.1)",
         nnz_ff < nnz_vv,

@@ -143,3 +143,12 @@ def test_n_ff_has_as_many_nonzeros_as_n_vv_on_a_closed_mesh():
     report = storage_claim(mesh)
     assert report.nnz_ff == report.nnz_vv == 2 * mesh.n_edges == 3 * mesh.n_faces
     assert report.claim.fails
+
+
+def test_divergence_is_growth_beyond_the_one_threshold_or_a_non_finite_size():
+    from core.transfer import DIVERGENCE_RATIO, diverged
+
+    assert DIVERGENCE_RATIO == 10.0
+    assert not diverged(None)  # no ratio (an empty mesh): nothing to report
+    assert not diverged(0.98) and not diverged(10.0)  # smoothing shrinks; the limit itself
+    assert diverged(10.5) and diverged(float("inf")) and diverged(float("nan"))

@@ -20,7 +20,7 @@ from core import metrics, numeric, perturb, smoothing
 from core.errors import ParameterError
 from core.io import check_write_format, write_mesh
 from core.mesh import MAX_COORDINATE
-from core.transfer import parameter_claims, transfer_function
+from core.transfer import DIVERGENCE_RATIO, parameter_claims, transfer_function
 
 NAME = "smooth"
 
@@ -28,12 +28,6 @@ PRESETS: dict[str, tuple[float, float, int]] = {
     "paper": (smoothing.PAPER_LAMBDA, smoothing.PAPER_MU, smoothing.PAPER_ITERATIONS),
     "taubin": (smoothing.TAUBIN_LAMBDA, smoothing.TAUBIN_MU, smoothing.PAPER_ITERATIONS),
 }
-
-
-DIVERGENCE_RATIO = 10.0
-"""The bounding-box diagonal growing more than this many times (smoothed / input) is
-reported as divergence: smoothing shrinks (λ|μ keeps the size within a few per cent), so
-such growth means |f(t)| > 1 amplified the high frequencies."""
 
 
 def note(message: str) -> None:

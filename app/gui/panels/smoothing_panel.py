@@ -68,6 +68,7 @@ from core.smoothing import (
     TAUBIN_MU,
     SmoothingRun,
 )
+from core.transfer import DIVERGENCE_RATIO, diverged
 
 TASK_KEY = "smoothing"
 GAP_KEY = "smoothing gap"
@@ -230,14 +231,8 @@ class SmoothingSession:
 
 
 # --------------------------------------------------------------------------- widgets
-DIVERGED_RATIO = 10.0
-"""A smoothed mesh whose bounding-box diagonal exceeds this many times the input's (or is
-not finite) is reported as diverged."""
-
-
 def _diverged(comparison) -> bool:
-    ratio = comparison.bounding_box_diagonal_ratio
-    return ratio is not None and not (np.isfinite(ratio) and ratio <= DIVERGED_RATIO)
+    return diverged(comparison.bounding_box_diagonal_ratio)
 
 
 class ValueControl(QWidget):
@@ -936,7 +931,7 @@ class SmoothingPanel(Panel):
         if self.diverged:
             alarm = (
                 f"<div style='color:#b42318'><b>Diverged</b>: {' and '.join(self.diverged)} "
-                f"grew over {DIVERGED_RATIO:g}× the input's size — f<sup>k</sup> amplifies "
+                f"grew over {DIVERGENCE_RATIO:g}× the input's size — f<sup>k</sup> amplifies "
                 "the frequencies t where |f(t)| &gt; 1 (see the transfer plot); these numbers "
                 "and colours describe a blow-up, not a smoothing.</div>"
             )

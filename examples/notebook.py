@@ -19,10 +19,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))  # run from a checkout without installing
 
-from core import generators, metrics, perturb  # noqa: E402
+from core import generators, metrics, perturbation  # noqa: E402
 from core.dual import dual_mesh  # noqa: E402
 from core.io import read_mesh  # noqa: E402
-from core.noise import PAPER_EPSILON, noise_propagation  # noqa: E402
+from core.noise_propagation import PAPER_EPSILON, noise_propagation  # noqa: E402
 from core.reconstruct import reconstruct  # noqa: E402
 from core.smoothing import PAPER_ITERATIONS, PAPER_LAMBDA, PAPER_MU, smooth  # noqa: E402
 from core.table1 import CLASS_NAMES, CLASS_RANGES  # noqa: E402
@@ -86,7 +86,7 @@ print(
 # ## Dual Laplacian smoothing against Taubin (Sec. 5, eq. 8, Figs. 7, 9)
 
 # %%
-noisy = perturb.normal_noise(mesh, 0.3, seed=0)
+noisy = perturbation.normal_noise(mesh, 0.3, seed=0)
 dual_smoothed = mesh.with_points(
     smooth(noisy, "dual", PAPER_LAMBDA, PAPER_MU, PAPER_ITERATIONS).points
 )

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from app.cli import main
-from core import generators, perturb
+from core import generators, perturbation
 from core.io import read_mesh, write_mesh
 from core.smoothing import PAPER_LAMBDA, PAPER_MU, TAUBIN_LAMBDA, TAUBIN_MU, smooth
 
@@ -105,7 +105,7 @@ def test_noise_adds_error_measures_against_the_clean_input(capsys, tmp_path, sph
         str(out),
     )
     clean = read_mesh(sphere_file)
-    noisy = perturb.normal_noise(clean, 0.2, seed=4)
+    noisy = perturbation.normal_noise(clean, 0.2, seed=4)
     expected = smooth(noisy, "dual", TAUBIN_LAMBDA, TAUBIN_MU, 10).points
     np.testing.assert_array_equal(read_mesh(out).points, expected)
     rms = np.sqrt(np.mean(np.sum((expected - clean.points) ** 2, axis=1)))

@@ -36,7 +36,10 @@ VALID = [e for e in CORPUS if e["valid"]]
 MESH_COMMANDS = ("info", "dual", "reconstruct", "noise", "smooth")
 
 DOCUMENTED_NAN = {
-    "growth_per_ring": "core.noise.NoiseResult: NaN when fewer than 3 BFS depths have d_v > 0",
+    "growth_per_ring": (
+        "core.noise_propagation.NoiseResult: NaN when fewer than 3 BFS depths have d_v > 0"
+    ),
+    "max_d_n": "core.noise_propagation.NoiseResult.c_n: NaN when every face has zero area",
     "mean_normal_angle_deg": "core.metrics.MeshComparison: NaN when no face can be compared",
     "noisy_mean_normal_angle_deg": "core.metrics.MeshComparison: NaN when no face is compared",
 }

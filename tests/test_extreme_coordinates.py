@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import core
-from core import TriMesh, metrics, numeric, operators, perturb
+from core import TriMesh, metrics, numeric, operators, perturbation
 from core.dual import dual_mesh
 from core.errors import CoordinateTooLargeError, NonFiniteError
 from core.io import read_mesh, write_mesh
@@ -141,9 +141,9 @@ def test_zero_area_faces_are_still_found_at_1e_minus_300():
 def test_vertex_normals_and_weights_do_not_depend_on_the_scale(scale):
     unit, scaled = ico(1.0), ico(scale)
     np.testing.assert_allclose(
-        perturb.vertex_normals(scaled), perturb.vertex_normals(unit), atol=1e-15
+        perturbation.vertex_normals(scaled), perturbation.vertex_normals(unit), atol=1e-15
     )
-    np.testing.assert_allclose(perturb.vertex_normals(unit), ICO_P / np.linalg.norm(ICO_P[0]))
+    np.testing.assert_allclose(perturbation.vertex_normals(unit), ICO_P / np.linalg.norm(ICO_P[0]))
     for average in (operators.average_vv, operators.average_ff):
         a = average(unit, "inverse-distance").toarray()
         b = average(scaled, "inverse-distance").toarray()
@@ -191,8 +191,8 @@ def test_theorem1_residuals_are_relative_to_the_mesh_not_absolute():
 
 def test_normal_noise_moves_a_tiny_mesh_by_sigma_edge_lengths():
     tiny, unit = ico(1e-300), ico(1.0)
-    moved = perturb.normal_noise(tiny, 0.1, seed=3).points - tiny.points
-    expected = perturb.normal_noise(unit, 0.1, seed=3).points - unit.points
+    moved = perturbation.normal_noise(tiny, 0.1, seed=3).points - tiny.points
+    expected = perturbation.normal_noise(unit, 0.1, seed=3).points - unit.points
     np.testing.assert_allclose(moved / 1e-300, expected, rtol=1e-12, atol=1e-15)
     assert metrics.compare(tiny.with_points(tiny.points + moved), tiny).rms_vertex_error > 0
 

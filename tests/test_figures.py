@@ -33,7 +33,7 @@ from app.scene.palette import PAPER_PALETTE, hex_to_rgb
 from core import generators as g
 from core.claims import CLAIM_IDS
 from core.io import read_polygons, write_mesh
-from core.noise import PAPER_EPSILON, noise_propagation
+from core.noise_propagation import PAPER_EPSILON, noise_propagation
 from core.reconstruct import odd_odd_edges
 from tests.meshes import bipyramid
 

@@ -19,7 +19,7 @@ from scipy.spatial.transform import Rotation
 from core import TriMesh, generators, validate
 from core.dual import dual_mesh
 from core.errors import NotReconstructibleError
-from core.noise import noise_propagation
+from core.noise_propagation import noise_propagation
 from core.reconstruct import reconstruct
 from core.smoothing import smooth
 from core.theorem import theorem1_residuals

@@ -21,7 +21,7 @@ from app.figures.fig2 import measured_residual
 from app.scene import reconstruction as rec
 from app.scene import smoothing as scene
 from app.scene.neighbourhood import ring_radius, vertex_neighbourhood, vertex_normal
-from core import generators, metrics, perturb
+from core import generators, metrics, perturbation
 from core.dual import dual_mesh
 from core.mesh import TriMesh
 from core.operators import average_fv, average_vf
@@ -114,7 +114,7 @@ def test_normal_errors_of_a_mirrored_mesh_follow_from_the_barycenters(scale):
         assert errors.comparison.volume_ratio == pytest.approx(-1.0, rel=1e-14)  # inside out
 
 
-NOISY_UNIT = perturb.normal_noise(generators.icosahedron(), 0.15, seed=2).points
+NOISY_UNIT = perturbation.normal_noise(generators.icosahedron(), 0.15, seed=2).points
 """The Smoothing tab's noisy input at scale 1; at scale t its points are t × these."""
 
 

@@ -15,7 +15,7 @@ import sys
 import numpy as np
 import pytest
 
-from core import TriMesh, generators, operators, perturb
+from core import TriMesh, generators, operators, perturbation
 from core import _fast_smoothing as fast
 from core.errors import ParameterError
 from core.smoothing import (
@@ -459,7 +459,7 @@ def test_zero_iterations_leave_primal_points_unchanged(noisy_sphere):
 # ------------------------------------------------------------------ noise inputs
 def test_vertex_normals_of_a_sphere_point_outwards():
     sphere = generators.icosphere(3)
-    normals = perturb.vertex_normals(sphere)
+    normals = perturbation.vertex_normals(sphere)
     radial = sphere.points / np.linalg.norm(sphere.points, axis=1, keepdims=True)
     assert np.all(np.einsum("ij,ij->i", normals, radial) > 0.999)
 
@@ -472,7 +472,7 @@ def test_vertex_normals_weight_faces_by_area_and_skip_zero_area_faces():
     )
     mesh = TriMesh(points, [[0, 1, 2], [0, 2, 3], [0, 3, 4]])
     assert list(mesh.zero_area_faces) == [2]
-    normals = perturb.vertex_normals(mesh)
+    normals = perturbation.vertex_normals(mesh)
     np.testing.assert_allclose(normals[0], np.array([1.0, 0.0, 2.0]) / np.sqrt(5.0))
     np.testing.assert_array_equal(normals[4], 0.0)  # only in the zero-area face
     np.testing.assert_array_equal(normals[5], 0.0)  # in no face
@@ -481,22 +481,22 @@ def test_vertex_normals_weight_faces_by_area_and_skip_zero_area_faces():
 
 def test_normal_noise_moves_vertices_along_their_normals_by_sigma_edges():
     sphere = generators.icosphere(4)
-    noisy = perturb.normal_noise(sphere, 0.2, seed=11)
+    noisy = perturbation.normal_noise(sphere, 0.2, seed=11)
     move = noisy.points - sphere.points
-    normals = perturb.vertex_normals(sphere)
+    normals = perturbation.vertex_normals(sphere)
     along = np.einsum("ij,ij->i", move, normals)
     np.testing.assert_allclose(move, along[:, None] * normals, atol=1e-15)
     assert abs(along.std() / (0.2 * sphere.mean_edge_length) - 1) < 0.05
-    again = perturb.perturb(sphere, "normal", 0.2, seed=11)
+    again = perturbation.perturb(sphere, "normal", 0.2, seed=11)
     np.testing.assert_array_equal(again.points, noisy.points)
     assert noisy.topology is sphere.topology
 
 
 def test_isotropic_noise_is_seeded_and_scaled_by_mean_edge_length():
     sphere = generators.icosphere(4)
-    a = perturb.isotropic_noise(sphere, 0.1, seed=2)
-    b = perturb.perturb(sphere, "iso", 0.1, seed=2)
-    c = perturb.perturb(sphere, "iso", 0.1, seed=3)
+    a = perturbation.isotropic_noise(sphere, 0.1, seed=2)
+    b = perturbation.perturb(sphere, "iso", 0.1, seed=2)
+    c = perturbation.perturb(sphere, "iso", 0.1, seed=3)
     np.testing.assert_array_equal(a.points, b.points)
     assert not np.array_equal(a.points, c.points)
     std = (a.points - sphere.points).std(axis=0) / (0.1 * sphere.mean_edge_length)
@@ -506,11 +506,11 @@ def test_isotropic_noise_is_seeded_and_scaled_by_mean_edge_length():
 @pytest.mark.parametrize("sigma", [-0.1, float("nan"), float("inf")])
 def test_invalid_noise_is_refused(sigma):
     with pytest.raises(ParameterError):
-        perturb.normal_noise(tetrahedron(), sigma)
+        perturbation.normal_noise(tetrahedron(), sigma)
     with pytest.raises(ParameterError):
-        perturb.isotropic_noise(tetrahedron(), sigma)
+        perturbation.isotropic_noise(tetrahedron(), sigma)
 
 
 def test_unknown_noise_kind_is_refused():
     with pytest.raises(ParameterError, match="noise kind"):
-        perturb.perturb(tetrahedron(), "uniform", 0.1)  # type: ignore[arg-type]
+        perturbation.perturb(tetrahedron(), "uniform", 0.1)  # type: ignore[arg-type]

@@ -2,7 +2,7 @@
 
 ``--method`` sends the perturbed input through the paper's propagation (default), the stable
 one, least squares (eq. 6) or a Laplacian-regularized least squares (``--alpha``, else α from
-the L-curve); see :mod:`core.noise`.
+the L-curve); see :mod:`core.noise_propagation`.
 """
 
 from __future__ import annotations
@@ -19,7 +19,13 @@ from app.loading import load_mesh
 from core.dual import dual_mesh
 from core.errors import MeshFileError, ParameterError
 from core.io import atomic_write, write_error
-from core.noise import NOISE_METHODS, PAPER_EPSILON, TARGETS, NoiseResult, noise_propagation
+from core.noise_propagation import (
+    NOISE_METHODS,
+    PAPER_EPSILON,
+    TARGETS,
+    NoiseResult,
+    noise_propagation,
+)
 from core.reconstruct import dual_topology
 from core.regularized import DIRECT_MAX_VERTICES, smallest_singular_value
 

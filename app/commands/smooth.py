@@ -16,7 +16,7 @@ import numpy as np
 
 from app.commands.output import emit_json, warn
 from app.loading import ensure_vtk_formats, load_mesh
-from core import metrics, numeric, perturb, smoothing
+from core import metrics, numeric, perturbation, smoothing
 from core.errors import ParameterError
 from core.io import check_write_format, write_mesh
 from core.mesh import MAX_COORDINATE
@@ -36,7 +36,7 @@ def note(message: str) -> None:
 
 def _noise(text: str) -> tuple[str, float]:
     kind, sep, value = text.partition(":")
-    if not sep or kind not in perturb.NOISE_KINDS:
+    if not sep or kind not in perturbation.NOISE_KINDS:
         raise argparse.ArgumentTypeError(f"expected normal:SIGMA or iso:SIGMA, got {text!r}")
     try:
         sigma = float(value)
@@ -129,7 +129,7 @@ def run(args: argparse.Namespace) -> int:
     ensure_vtk_formats(args.output)
     check_write_format(args.output)
     if args.noise is not None:
-        perturb.check_sigma(args.noise[1])
+        perturbation.check_sigma(args.noise[1])
     elif args.seed != 0:
         notes.append("--seed only applies with --noise (ignored)")
     clean = load_mesh(args.mesh)
@@ -140,7 +140,7 @@ def run(args: argparse.Namespace) -> int:
     source = clean
     if args.noise is not None:
         kind, sigma = args.noise
-        source = perturb.perturb(clean, kind, sigma, args.seed)
+        source = perturbation.perturb(clean, kind, sigma, args.seed)
 
     seconds_prepare = smoothing.prepare(source, args.method, args.weights)
     result = smoothing.smooth(

@@ -4,7 +4,7 @@
 first face the BFS visits after the seed face, which the propagation always uses). Each
 panel is the Noise tab's chart (:func:`app.scene.charts.noise_figure`): sorted d_v and d_n
 unnormalised (C_V = C_N = 1) as the paper plots them, and d_v against BFS depth with the
-fitted growth per ring, computed by :func:`core.noise.noise_propagation`.
+fitted growth per ring, computed by :func:`core.noise_propagation.noise_propagation`.
 """
 
 from __future__ import annotations
@@ -23,7 +23,13 @@ from app.scene.charts import (
     update_noise_figure,
 )
 from core.errors import NotReconstructibleError
-from core.noise import PAPER_EPSILON, NoiseResult, compare_methods, noise_propagation, sigma_sweep
+from core.noise_propagation import (
+    PAPER_EPSILON,
+    NoiseResult,
+    compare_methods,
+    noise_propagation,
+    sigma_sweep,
+)
 
 SWEEP = tuple(float(x) for x in np.logspace(-9, -2, 8))
 """σ of panel (c), as fractions of the bounding-box diagonal."""

@@ -1,7 +1,7 @@
 """The smoothing pipeline of Figs. 7, 9 and 10 (Sec. 5, eq. 8), shared by their recipes.
 
 Input P (Fig. 7: the cow as it is; Figs. 9–10: with "normal error", a Gaussian offset along
-each vertex normal, :func:`core.perturb.normal_noise`); the dual smoothed k times,
+each vertex normal, :func:`core.perturbation.normal_noise`); the dual smoothed k times,
 B^(k) = f_{λ,μ}^k(L') N_FV P (:class:`core.smoothing.SmoothingRun`, numpy backend so the
 state is B in face order); the average reconstruction P^(k) = N_VF B^(k) (eq. 8); Taubin's
 λ|μ with the same λ, μ, k on the primal (:func:`core.smoothing.smooth`). Errors against
@@ -25,7 +25,7 @@ from app.scene.primal import primal_polydata
 from core import metrics, operators
 from core.dual import dual_mesh
 from core.mesh import TriMesh
-from core.perturb import normal_noise
+from core.perturbation import normal_noise
 from core.smoothing import PAPER_LAMBDA, PAPER_MU, SmoothingRun, smooth
 from core.transfer import parameter_claims
 

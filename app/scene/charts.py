@@ -108,8 +108,8 @@ def noise_lines(fig: Figure) -> dict[str, Line2D]:
 def ring_growth_fit(depth_max: np.ndarray, growth_per_ring: float) -> np.ndarray | None:
     """C·r^k at every depth k = 0..D for the measured r = ``growth_per_ring``.
 
-    core.noise fits log(max d_v) = log C + k log r by least squares over the depths with a
-    non-zero error; with the slope log r fixed, the least-squares log C is the mean of
+    core.noise_propagation fits log(max d_v) = log C + k log r by least squares over the
+    depths with a non-zero error; with the slope log r fixed, the least-squares log C is the mean of
     log(max d_v) − k log r over those depths (the same line). None when r is NaN.
     """
     depth_max = np.asarray(depth_max, dtype=float)
@@ -290,9 +290,9 @@ def update_comparison_figure(
     sigmas: np.ndarray | None = None,
     sweep: dict[str, np.ndarray] | None = None,
 ) -> None:
-    """Redraw ``fig`` from ``results`` (method → core.noise.NoiseResult on one perturbation)
-    and ``sweep`` (method → max d_v at each of ``sigmas``); the legend states each method's
-    amplification (max d_v over the largest input coordinate)."""
+    """Redraw ``fig`` from ``results`` (method → core.noise_propagation.NoiseResult on one
+    perturbation) and ``sweep`` (method → max d_v at each of ``sigmas``); the legend states
+    each method's amplification (max d_v over the largest input coordinate)."""
     ax_d, ax_e, ax_f = fig.axes[:3]
     for ax in (ax_d, ax_e, ax_f):
         for line in list(ax.lines):

@@ -32,7 +32,7 @@ from core.dual import DualMesh, dual_mesh
 from core.errors import MeshError, NotReconstructibleError, ParameterError
 from core.kernel import KernelInfo, kernel_info
 from core.mesh import TriMesh
-from core.noise import PAPER_EPSILON, noise_propagation
+from core.noise_propagation import PAPER_EPSILON, noise_propagation
 from core.numeric import row_norms, unique
 from core.reconstruct import (
     EXACT_TOLERANCE,

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, Qt
 
-from core.noise import PAPER_EPSILON, noise_propagation
+from core.noise_propagation import PAPER_EPSILON, noise_propagation
 from core.reconstruct import reconstruct
 
 
@@ -42,7 +42,7 @@ def _paper_reconstruction(mesh):
 
 def _unused_and_used_faces(mesh):
     """Faces whose eq. (3) determined no vertex and which lie in neither seed fan, and the
-    faces that determined one (from the clean reconstruction, not from core.noise)."""
+    faces that determined one (from the clean reconstruction, not from core.noise_propagation)."""
     rec = _paper_reconstruction(mesh)
     v, w = (int(i) for i in rec.seed_edges[0])
     determining = np.zeros(mesh.n_faces, dtype=bool)
@@ -227,14 +227,14 @@ def test_ring_growth_fit_recovers_a_geometric_sequence():
     from app.scene.charts import ring_growth_fit
 
     depth_max = 3e-6 * 1.25 ** np.arange(12)
-    depth_max[4] = 0.0  # a depth without error is left out of the fit, as in core.noise
+    depth_max[4] = 0.0  # a depth without error is left out of the fit, as in core.noise_propagation
     fit = ring_growth_fit(depth_max, 1.25)
     np.testing.assert_allclose(fit, 3e-6 * 1.25 ** np.arange(12), rtol=1e-12)
     assert ring_growth_fit(depth_max, float("nan")) is None
 
 
 def test_the_amplification_is_given_in_units_of_e_like_the_cli(window, panel, wait_jobs):
-    from core.noise import noise_propagation
+    from core.noise_propagation import noise_propagation
 
     _run(window, panel, wait_jobs)
     expected = noise_propagation(window.document.mesh, "seeds", PAPER_EPSILON)
@@ -244,7 +244,7 @@ def test_the_amplification_is_given_in_units_of_e_like_the_cli(window, panel, wa
 def test_the_overlay_holds_one_curve_per_method_with_the_measured_errors(window, panel, wait_jobs):
     """Every method on the same Gaussian noise: one sorted-d_v curve each, equal to an
     independent core run, per-depth curves for the BFS methods, and a σ sweep per method."""
-    from core.noise import NOISE_METHODS
+    from core.noise_propagation import NOISE_METHODS
 
     mesh = window.document.mesh
     panel.sigma.setValue(1e-6)

@@ -1,6 +1,6 @@
 """The Smoothing tab (Sec. 5, eq. 8; Figs. 7, 9, 10) against independent runs of the core.
 
-Every expectation is computed here from core.smoothing / core.perturb / core.metrics /
+Every expectation is computed here from core.smoothing / core.perturbation / core.metrics /
 core.operators on the same inputs, never read back from the panel.
 """
 
@@ -11,7 +11,7 @@ import pytest
 import scipy.sparse as sp
 
 from app.assets import asset_path
-from core import metrics, operators, perturb, smoothing, transfer
+from core import metrics, operators, perturbation, smoothing, transfer
 from core.errors import ParameterError
 
 SIGMA = 0.3  # the panel's default normal error, in mean edge lengths
@@ -51,7 +51,7 @@ def _shown(view) -> np.ndarray:
 
 
 def _noisy(window, sigma=SIGMA, kind="normal", seed=0):
-    return perturb.perturb(window.document.mesh, kind, sigma, seed)
+    return perturbation.perturb(window.document.mesh, kind, sigma, seed)
 
 
 def _eq8_by_matrices(mesh, lam, mu, k):
@@ -130,7 +130,7 @@ def test_noise_controls_change_the_input(window, panel, qtbot):
     panel.noise.setCurrentIndex(panel.noise.findData("iso"))
     panel.seed.setValue(3)
     _settle(panel, qtbot)
-    noisy = perturb.isotropic_noise(mesh, SIGMA, 3)
+    noisy = perturbation.isotropic_noise(mesh, SIGMA, 3)
     np.testing.assert_array_equal(_shown(panel.input_view), noisy.points)
     np.testing.assert_allclose(
         _shown(panel.dual_view), smoothing.smooth(noisy, "dual", 0.6, -0.564, 10).points,
@@ -365,7 +365,7 @@ def test_fast_error_arrays_agree_with_core_metrics(backend):
     from core import generators
 
     closed = generators.icosphere(3)
-    noisy = perturb.normal_noise(closed, 0.4, 1)
+    noisy = perturbation.normal_noise(closed, 0.4, 1)
     fast = fast_error_arrays(noisy.points, ErrorReference(closed), backend)
     expected = metrics.compare(noisy, closed)
     np.testing.assert_allclose(fast.d_v, metrics.vertex_errors(noisy.points, closed.points))
@@ -410,7 +410,7 @@ def test_session_state_and_saved_result(window, panel, qtbot):
         0.6307, -0.6732, 7, "iso", 0.2, 4,
     )  # fmt: skip
     assert panel.error_mode == "normal"
-    noisy = perturb.isotropic_noise(window.document.mesh, 0.2, 4)
+    noisy = perturbation.isotropic_noise(window.document.mesh, 0.2, 4)
     result = panel.result_mesh()
     expected = smoothing.smooth(noisy, "dual", 0.6307, -0.6732, 7).points
     np.testing.assert_allclose(result.points, expected, atol=ATOL)

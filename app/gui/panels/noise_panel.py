@@ -1,8 +1,8 @@
 """The "Noise" tab (Sec. 4.3, Fig. 6): perturb the reconstruction's input, watch the error grow.
 
-The experiment of core.noise.noise_propagation: move the seeds v, w of eq. (4) by e (on x, y
-and z), or one dual vertex b_j, or every dual vertex (Gaussian σ), propagate by eqs. (3)–(4)
-and compare with the clean reconstruction. The tab shows
+The experiment of core.noise_propagation.noise_propagation: move the seeds v, w of eq. (4)
+by e (on x, y and z), or one dual vertex b_j, or every dual vertex (Gaussian σ), propagate
+by eqs. (3)–(4) and compare with the clean reconstruction. The tab shows
 
 - the mesh coloured by d_v = ‖p_i − p̃_i‖ (linear or log colour scale), the seed edge and the
   picked dual vertex; clicking a face picks its barycenter b_j as the perturbed dual vertex;
@@ -52,7 +52,7 @@ from app.scene.charts import (
 from app.scene.palette import ERROR_CMAP
 from app.scene.primal import primal_polydata
 from core.errors import MeshError, NotReconstructibleError
-from core.noise import (
+from core.noise_propagation import (
     NOISE_METHODS,
     PAPER_EPSILON,
     TARGETS,
@@ -156,7 +156,7 @@ class NoisePanel(Panel):
         self.random_seed.setKeyboardTracking(False)
         self.random_seed.setToolTip("Seed of the random generator for the Gaussian noise")
         self.run_button = QPushButton("Run")
-        self.run_button.setToolTip("Run core.noise.noise_propagation with these parameters")
+        self.run_button.setToolTip("Run core.noise_propagation with these parameters")
         self.log_colours = QCheckBox("Log colour scale")
         self.log_colours.setChecked(True)
         self.log_sorted = QCheckBox("Log y in (a), (b)")
@@ -338,7 +338,8 @@ class NoisePanel(Panel):
 
     # ------------------------------------------------------------------ running
     def parameters(self) -> dict:
-        """The keyword arguments of core.noise.noise_propagation the controls stand for."""
+        """The keyword arguments of core.noise_propagation.noise_propagation that the controls
+        stand for."""
         target = self.current_target
         params: dict = {"target": target, "epsilon": float(self.epsilon.value())}
         if self.current_method == "regularized" and not self.alpha_auto.isChecked():

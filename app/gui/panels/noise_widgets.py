@@ -7,7 +7,7 @@ import math
 from PySide6.QtGui import QValidator
 from PySide6.QtWidgets import QDoubleSpinBox
 
-from core.noise import NoiseResult
+from core.noise_propagation import NoiseResult
 
 
 class ScientificSpinBox(QDoubleSpinBox):

@@ -57,7 +57,7 @@ from app.gui.views import MeshView
 from app.scene import smoothing as scene
 from app.scene.figure_layout import SURFACE
 from app.scene.palette import ERROR_CMAP
-from core import operators, perturb, transfer
+from core import operators, perturbation, transfer
 from core.errors import MeshError
 from core.mesh import TriMesh
 from core.smoothing import (
@@ -190,7 +190,7 @@ class SmoothingSession:
     def noisy(self, request: SmoothingRequest) -> tuple[TriMesh, scene.ErrorArrays]:
         if request.noise_key != self._noise_key or self._noisy_errors is None:
             if request.sigma > 0:
-                noisy = perturb.perturb(self.clean, request.noise, request.sigma, request.seed)
+                noisy = perturbation.perturb(self.clean, request.noise, request.sigma, request.seed)
             else:
                 noisy = self.clean
             self._noisy, self._noise_key = noisy, request.noise_key
@@ -414,7 +414,7 @@ class SmoothingPanel(Panel):
     # ------------------------------------------------------------------ building
     def _build_controls(self) -> None:
         self.noise = QComboBox()
-        for name in perturb.NOISE_KINDS:
+        for name in perturbation.NOISE_KINDS:
             self.noise.addItem(NOISE_LABELS.get(name, name), name)
         self.noise.setToolTip(
             "Seeded Gaussian noise added to the loaded (clean) mesh: along the vertex normals "

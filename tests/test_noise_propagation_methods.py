@@ -10,7 +10,7 @@ import pytest
 from core import TriMesh
 from core import generators as g
 from core.io import read_mesh
-from core.noise import LINEAR_METHODS, NOISE_METHODS, noise_propagation
+from core.noise_propagation import LINEAR_METHODS, NOISE_METHODS, noise_propagation
 from tests.test_regularized import dense_n_fv
 
 ASSETS = Path(__file__).resolve().parent.parent / "assets"

@@ -8,7 +8,7 @@ import pytest
 from core import NotReconstructibleError
 from core import generators as g
 from core.dual import dual_mesh
-from core.noise import noise_propagation
+from core.noise_propagation import noise_propagation
 from core.reconstruct import reconstruct
 
 

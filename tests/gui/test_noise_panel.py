@@ -249,6 +249,8 @@ def test_the_overlay_holds_one_curve_per_method_with_the_measured_errors(window,
     mesh = window.document.mesh
     panel.sigma.setValue(1e-6)
     _run(window, panel, wait_jobs, "all")
+    panel.show_comparison()  # computed in the background once its chart is shown
+    wait_jobs(window)
     lines = panel.comparison_lines()
     assert {k for k in lines if k.startswith("sorted:")} == {f"sorted:{m}" for m in NOISE_METHODS}
     assert {k for k in lines if k.startswith("depth:")} == {"depth:paper", "depth:stable"}
@@ -276,3 +278,28 @@ def test_the_method_selector_drives_the_main_result(window, panel, wait_jobs):
     )
     np.testing.assert_allclose(result.d_v, expected.d_v, rtol=1e-9)
     assert "Amplification" in panel.readout.text() and "no BFS" in panel.readout.text()
+
+
+def test_the_method_comparison_waits_until_its_chart_is_shown(window, panel, wait_jobs):
+    """The main run computes one method; the other methods and the σ sweep run only once
+    their chart tab is shown, and a new run drops a comparison made for the old one."""
+    from core.noise_propagation import NOISE_METHODS
+
+    first = _run(window, panel, wait_jobs, "seeds")
+    assert panel.comparison == {} and panel.comparison_lines() == {}
+    panel.show_comparison()
+    wait_jobs(window)
+    assert set(panel.comparison) == set(NOISE_METHODS)
+    assert panel.comparison["paper"] is first  # the main result, not a second run
+    expected = noise_propagation(window.document.mesh, "seeds", PAPER_EPSILON, method="stable")
+    np.testing.assert_allclose(panel.comparison["stable"].d_v, expected.d_v, rtol=1e-9)
+    # the chart tab stays in front: a new run fills it again, for the new e
+    panel.epsilon.setValue(2 * PAPER_EPSILON)
+    wait_jobs(window)
+    assert panel.result is not first and panel.comparison["paper"] is panel.result
+    assert panel.comparison["stable"].epsilon == 2 * PAPER_EPSILON
+    # back on Fig. 6, a new run leaves the comparison empty until the tab is shown again
+    panel.chart_tabs.setCurrentIndex(0)
+    panel.epsilon.setValue(PAPER_EPSILON)
+    wait_jobs(window)
+    assert panel.result.epsilon == PAPER_EPSILON and panel.comparison == {}

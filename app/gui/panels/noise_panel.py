@@ -8,6 +8,9 @@ by eqs. (3)–(4) and compare with the clean reconstruction. The tab shows
   picked dual vertex; clicking a face picks its barycenter b_j as the perturbed dual vertex;
 - Fig. 6's sorted d_v and d_n (unnormalised, C_V = C_N = 1) and d_v against BFS depth with
   the fitted growth C·r^k (app.scene.charts, the same figure the off-screen renderer saves);
+- in a second chart tab, every reconstruction method on the same perturbation and max d_v
+  against σ (:mod:`app.gui.panels.noise_comparison`), computed in the background only once
+  that tab is shown;
 - readouts: seed edge, what was perturbed and whether the propagation uses it, max d_v,
   max d_n, BFS depth, growth per ring and the linearity check d_v(2e)/d_v(e).
 
@@ -16,8 +19,6 @@ multiplier that grows about r^k (PAPER-NOTES errata). The tab measures both on t
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 import pyvista as pv
@@ -32,21 +33,21 @@ from PySide6.QtWidgets import (
     QPushButton,
     QSpinBox,
     QSplitter,
+    QTabWidget,
     QVBoxLayout,
     QWidget,
 )
 from vtkmodules.vtkRenderingCore import vtkCellPicker
 
 from app.gui.panels.base import Panel
-from app.gui.panels.noise_widgets import ScientificSpinBox, describe_result, input_size
+from app.gui.panels.noise_comparison import MethodComparison
+from app.gui.panels.noise_readout import describe_result, input_size, readout_html
+from app.gui.panels.noise_widgets import ScientificSpinBox
 from app.gui.views import MeshView
 from app.scene.charts import (
-    comparison_figure,
-    comparison_lines,
     noise_chart,
     noise_figure,
     noise_lines,
-    update_comparison_figure,
     update_noise_figure,
 )
 from app.scene.palette import ERROR_CMAP
@@ -57,9 +58,7 @@ from core.noise_propagation import (
     PAPER_EPSILON,
     TARGETS,
     NoiseResult,
-    compare_methods,
     noise_propagation,
-    sigma_sweep,
 )
 from core.reconstruct import NO_SEED_REASON
 
@@ -75,8 +74,6 @@ ROUND_OFF_FRACTION = 1e-3
 """Errors below this fraction of the input perturbation are round-off of cancellations (the
 true error is the perturbation times integer multipliers, or exactly 0): log colours start
 there and draw them in the grey of zero, labelled below the bar."""
-SWEEP_SIGMAS = tuple(float(x) for x in np.logspace(-9, -2, 8))
-"""σ of the error-against-σ chart, as fractions of the bounding-box diagonal."""
 CLICK_TOLERANCE_PX = 4
 """A press and release closer than this (pixels) is a click (a pick), not a rotation."""
 
@@ -108,14 +105,10 @@ class NoisePanel(Panel):
         self.figure = noise_figure()
         self.chart: pv.ChartMPL | None = None  # drawn once the tab is first shown (0.5 s)
         self.chart_view.when_created(self._make_chart)
-        self.comparison: dict[str, NoiseResult] = {}
-        self.sweep_sigmas = np.zeros(0)
-        self.sweep: dict[str, np.ndarray] = {}
-        self.compare_view = MeshView("Every method on the same noise; error against σ", self)
-        self.views.append(self.compare_view)
-        self.compare_figure = comparison_figure()
-        self.compare_chart: pv.ChartMPL | None = None
-        self.compare_view.when_created(self._make_compare_chart)
+        self.chart_tabs = QTabWidget()
+        self.chart_tabs.setObjectName("noiseChartTabs")
+        self.chart_tabs.addTab(self.chart_view, "Fig. 6: this method")
+        self.comparer = MethodComparison(self, self.chart_tabs)
         self._build_controls()
         self._build_layout()
         self._install_picking()
@@ -215,10 +208,7 @@ class NoisePanel(Panel):
         left_layout.addWidget(readout_frame)
         splitter = QSplitter(Qt.Orientation.Horizontal)
         splitter.addWidget(left)
-        charts = QSplitter(Qt.Orientation.Vertical)
-        charts.addWidget(self.chart_view)
-        charts.addWidget(self.compare_view)
-        splitter.addWidget(charts)
+        splitter.addWidget(self.chart_tabs)
         splitter.setStretchFactor(0, 1)
         splitter.setStretchFactor(1, 1)
         splitter.setChildrenCollapsible(False)
@@ -251,7 +241,7 @@ class NoisePanel(Panel):
     def on_mesh_changed(self) -> None:
         mesh = self.document.mesh
         self.result, self.linearity, self.error_message = None, None, None
-        self.comparison, self.sweep = {}, {}
+        self.comparer.clear()
         self.runner.cancel("noise")
         self.view.clear()
         self._set_message("")
@@ -361,40 +351,30 @@ class NoisePanel(Panel):
         params = self.parameters()
         method = self.current_method
         alpha = params.pop("alpha", None)
-        diagonal = mesh.bounding_box_diagonal
 
         def job(progress):
             own = {"alpha": alpha} if method == "regularized" else {}
             result = noise_propagation(mesh, method=method, **params, **own)
-            progress(0.2)
+            progress(0.5)
             doubled = dict(params, epsilon=2.0 * params["epsilon"])
             if "sigma" in doubled:
                 doubled["sigma"] = 2.0 * params["sigma"]
             if result.dual_vertex is not None:
                 doubled["dual_vertex"] = result.dual_vertex
             twice = noise_propagation(mesh, method=method, **doubled, **own)
-            progress(0.4)
+            progress(1.0)
             ratio = twice.c_v / result.c_v if result.c_v > 0 else float("nan")
             same = dict(params, dual_vertex=result.dual_vertex) if result.dual_vertex else params
-            others = tuple(m for m in NOISE_METHODS if m != method)
-            compared = {method: result, **compare_methods(mesh, others, **same, alpha=alpha)}
-            compared = {m: compared[m] for m in NOISE_METHODS if m in compared}
-            progress(0.6)
-            reg = compared.get("regularized")
-            sigmas = np.asarray(SWEEP_SIGMAS) * diagonal
-            sweep = sigma_sweep(mesh, sigmas, alpha=reg.alpha if reg else alpha)
-            progress(1.0)
-            return mesh, result, ratio, compared, sigmas, sweep
+            return mesh, result, ratio, (mesh, method, result, same, alpha)
 
         self.readout.setText(self.readout.text() or "running…")
         self.runner.submit("noise", job, self._on_done, self._on_error)
 
     def _on_done(self, value) -> None:
-        mesh, result, ratio, compared, sigmas, sweep = value
+        mesh, result, ratio, compare_request = value
         if mesh is not self.document.mesh:
             return  # a result for a mesh that has since been replaced
         self.result, self.linearity, self.error_message = result, ratio, None
-        self.comparison, self.sweep_sigmas, self.sweep = compared, sigmas, sweep
         if result.target == "dual-vertex" and result.dual_vertex is not None:
             self.dual_vertex.blockSignals(True)
             self.dual_vertex.setValue(int(result.dual_vertex))
@@ -412,10 +392,11 @@ class NoisePanel(Panel):
         else:
             self._set_message("")
         self._show_result()
+        self.comparer.ask(compare_request)
 
     def _on_error(self, exc: Exception) -> None:
         self.result, self.linearity = None, None
-        self.comparison, self.sweep = {}, {}
+        self.comparer.clear()
         self.chart_message = "No experiment: see the message above the views"
         if isinstance(exc, NotReconstructibleError):
             reason = NO_SEED_REASON if NO_SEED_REASON in str(exc) else str(exc)
@@ -623,93 +604,36 @@ class NoisePanel(Panel):
         if self.chart is not None:
             self.figure.canvas.draw()
             self.chart_view.render()
-        update_comparison_figure(
-            self.compare_figure, self.comparison, self.sweep_sigmas, self.sweep
-        )
-        if self.compare_chart is not None:
-            self.compare_figure.canvas.draw()
-            self.compare_view.render()
+        self.comparer.draw()
 
-    def _make_compare_chart(self) -> None:
-        self.compare_chart = noise_chart(self.compare_figure)
-        self.compare_view.plotter.add_chart(self.compare_chart)
-        self._draw_charts()
+    # ------------------------------------------------------------------ every method
+    @property
+    def comparison(self) -> dict[str, NoiseResult]:
+        """Method → result on the main run's perturbation (empty until the chart is shown)."""
+        return self.comparer.results
+
+    def show_comparison(self) -> None:
+        """Bring the every-method chart to the front (it is computed when first shown)."""
+        self.chart_tabs.setCurrentWidget(self.comparer.view)
 
     def comparison_lines(self) -> dict:
         """The lines of the methods-compared chart by gid (depth:M, sorted:M, sweep:M)."""
-        return comparison_lines(self.compare_figure)
+        return self.comparer.lines()
 
     def _update_readout(self) -> None:
         mesh, result = self.document.mesh, self.result
         if mesh is None:
             self.readout.setText("")
-            return
-        if result is None:
+        elif result is None:
             self.readout.setText(
                 "<i>no result</i>" if self.error_message is None else "<i>no experiment</i>"
             )
-            return
-        rows = [("Perturbed", describe_result(result, plain=False))]
-        if result.seed_edge is not None:
-            v, w = (int(i) for i in result.seed_edge)
-            valence = mesh.vertex_valence
-            seed = f"({v}, {w}); valences {valence[v]}, {valence[w]} (odd, internal)"
-            rows.insert(0, ("Seed edge (v, w)", seed))
-        if result.target == "dual-vertex":
-            j = int(result.dual_vertex)
-            in_fans = result.seed_edge is not None and j in (
-                set(mesh.vertex_faces.row(v)) | set(mesh.vertex_faces.row(w))
-            )
-            if not result.used_by_propagation:
-                used = "<b style='color:#a05a00'>not used</b> by the propagation: zero error"
-            elif in_fans:
-                used = "used: in the seed fans, so it moves v, w through eq. (4)"
-            else:
-                used = "used: its eq. (3) determines a vertex"
-            rows.append((f"Dual vertex b<sub>{j}</sub>", used))
-        amplification = ""
-        if result.target != "all" and result.epsilon > 0:
-            amplification = (  # in units of e, as the CLI and the Claims tab say it
-                f" = {result.c_v / result.epsilon:.4g} e"
-                f" ({result.c_v / (math.sqrt(3.0) * result.epsilon):.4g} × ‖e(1,1,1)‖)"
-            )
-        growth = result.growth_per_ring
-        method = result.method
-        if result.alpha is not None:
-            method += f" (α = {result.alpha:.3g}, {result.alpha_choice})"
-        d_n = f"{result.c_n:.4e}" if math.isfinite(result.c_n) else "— (no face with an area)"
-        if result.skipped_faces:
-            d_n += f"; {result.skipped_faces} zero-area faces skipped"
-        rows += [
-            ("Method", method),
-            ("max d<sub>v</sub> (C<sub>V</sub>)", f"{result.c_v:.4e}{amplification}"),
-            ("Amplification", f"{result.amplification:.4g} (max d_v / largest input coordinate)"),
-            ("max d<sub>n</sub> (C<sub>N</sub>)", d_n),
-            ("BFS depth", f"{result.max_bfs_depth} rings" if result.has_depth else "— (no BFS)"),
-            (
-                "Growth per ring r",
-                (f"{growth:.4f} (fit of max d<sub>v</sub> ≈ C·r<sup>k</sup>)")
-                if np.isfinite(growth)
-                else "— (fewer than 3 depths with an error)",
-            ),
-        ]
-        if result.components > 1:
-            rows.append(
-                ("Components", f"{result.components}; measured on {result.components_measured}")
-            )
-        if self.linearity is not None and np.isfinite(self.linearity):
-            rows.append(
-                (
-                    "Linearity",
-                    f"max d<sub>v</sub>(2e) / max d<sub>v</sub>(e) = {self.linearity:.6f}: the "
-                    "error is linear in e, not ∝ e<sup>k</sup> as Sec. 4.3 says",
-                )
-            )
-        cells = "".join(
-            f"<tr><td style='padding-right:10px'><b>{k}</b></td><td>{val}</td></tr>"
-            for k, val in rows
-        )
-        self.readout.setText(f"<table cellspacing='0' cellpadding='1'>{cells}</table>")
+        else:
+            self.readout.setText(readout_html(mesh, result, self.linearity))
+
+    def show_message(self, html: str, kind: str = "warning") -> None:
+        """The message above the views (empty: hidden)."""
+        self._set_message(html, kind)
 
     def _set_message(self, html: str, kind: str = "warning") -> None:
         self.message.setText(html)

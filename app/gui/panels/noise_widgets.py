@@ -1,4 +1,4 @@
-"""Widgets of the Noise tab that are not the tab itself."""
+"""Widgets of the Noise tab that are not the tab itself (its text is in noise_readout)."""
 
 from __future__ import annotations
 
@@ -6,8 +6,6 @@ import math
 
 from PySide6.QtGui import QValidator
 from PySide6.QtWidgets import QDoubleSpinBox
-
-from core.noise_propagation import NoiseResult
 
 
 class ScientificSpinBox(QDoubleSpinBox):
@@ -41,24 +39,3 @@ class ScientificSpinBox(QDoubleSpinBox):
 
     def stepBy(self, steps: int) -> None:
         self.setValue(min(self.maximum(), max(self.minimum(), self.value() * 2.0**steps)))
-
-
-def describe_result(result: NoiseResult, plain: bool) -> str:
-    """What was perturbed, in words (HTML unless ``plain``)."""
-    if result.target == "seeds":
-        if result.method != "paper":
-            return (
-                f"the dual vertices of the seed fans moved by e = {result.epsilon:.3e} on x, y, z"
-            )
-        return f"seeds v, w moved by e = {result.epsilon:.3e} on x, y, z"
-    if result.target == "dual-vertex":
-        j = result.dual_vertex
-        name = f"b_{j}" if plain else f"b<sub>{j}</sub>"
-        return f"dual vertex {name} (face {j}) moved by e = {result.epsilon:.3e} on x, y, z"
-    return f"every dual vertex, Gaussian σ = {result.sigma:.3e}"
-
-
-def input_size(result: NoiseResult) -> float:
-    """‖δ‖ of one perturbed point: √3·e for e on x, y, z; √3·σ for Gaussian noise."""
-    size = result.sigma if result.target == "all" and result.sigma is not None else result.epsilon
-    return math.sqrt(3.0) * float(size)

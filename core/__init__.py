@@ -41,7 +41,7 @@ from core.errors import (
 from core.mesh import TriMesh, validate
 
 if TYPE_CHECKING:  # what the lazy names are, for type checkers and IDEs
-    from core import dual, generators, io, metrics, noise, smoothing
+    from core import dual, generators, io, metrics, smoothing
     from core.coerce import MeshLike, as_mesh
     from core.dual import DualMesh, dual_mesh
     from core.generators import (
@@ -58,7 +58,7 @@ if TYPE_CHECKING:  # what the lazy names are, for type checkers and IDEs
     )
     from core.io import read_mesh, read_polygons, write_mesh
     from core.metrics import compare
-    from core.noise import NoiseResult, noise_propagation
+    from core.noise_propagation import NoiseResult, noise_propagation
     from core.reconstruct import Reconstruction, reconstruct
     from core.smoothing import SmoothingResult, dual_smooth, laplacian_smooth, smooth, taubin_smooth
     from core.theorem import theorem1_residuals
@@ -79,8 +79,8 @@ _LAZY = {
     "taubin_smooth": "core.smoothing",
     "dual_smooth": "core.smoothing",
     "SmoothingResult": "core.smoothing",
-    "noise_propagation": "core.noise",
-    "NoiseResult": "core.noise",
+    "noise_propagation": "core.noise_propagation",
+    "NoiseResult": "core.noise_propagation",
     "theorem1_residuals": "core.theorem",
     "compare": "core.metrics",
     "MeshLike": "core.coerce",
@@ -97,7 +97,7 @@ _LAZY = {
     "jitter": "core.generators",
     "random_edge_flips": "core.generators",
 }
-_SUBMODULES = ("generators", "io", "dual", "reconstruct", "smoothing", "noise", "metrics")
+_SUBMODULES = ("generators", "io", "dual", "smoothing", "metrics")
 
 
 def __getattr__(name: str) -> object:
@@ -117,27 +117,36 @@ def __dir__() -> list[str]:
     return sorted({*globals(), *_LAZY, *_SUBMODULES})
 
 
-class _FrontDoor(types.ModuleType):
-    """``core.reconstruct`` is the function although ``core/reconstruct.py`` is a module.
+def _function_over_module(name: str) -> property:
+    """A property that is the function ``name`` of the module ``core.<name>``.
 
     Importing a submodule binds it as an attribute of its package, which would hide the
     lazily loaded function of the same name; a property of the module's class wins over
     that binding (and ``monkeypatch``-style assignments of non-modules still take effect).
     """
+    override_key = f"_{name}_override"
 
-    @property
-    def reconstruct(self) -> object:
-        override = self.__dict__.get("_reconstruct_override")
+    def get(self: types.ModuleType) -> object:
+        override = self.__dict__.get(override_key)
         if override is not None:
             return override
-        from core.reconstruct import reconstruct
+        import importlib
 
-        return reconstruct
+        return getattr(importlib.import_module(f"core.{name}"), name)
 
-    @reconstruct.setter
-    def reconstruct(self, value: object) -> None:
+    def set_(self: types.ModuleType, value: object) -> None:
         if not isinstance(value, types.ModuleType):
-            self.__dict__["_reconstruct_override"] = value
+            self.__dict__[override_key] = value
+
+    return property(get, set_)
+
+
+class _FrontDoor(types.ModuleType):
+    """``core.reconstruct`` and ``core.noise_propagation`` are the functions, although
+    ``core/reconstruct.py`` and ``core/noise_propagation.py`` are modules."""
+
+    reconstruct = _function_over_module("reconstruct")
+    noise_propagation = _function_over_module("noise_propagation")
 
 
 sys.modules[__name__].__class__ = _FrontDoor
@@ -180,7 +189,6 @@ __all__ = [
     "jitter",
     "laplacian_smooth",
     "metrics",
-    "noise",
     "noise_propagation",
     "octahedron",
     "random_edge_flips",

@@ -19,10 +19,11 @@ import numpy as np
 
 import core
 from app.assets import default_mesh_path  # the shipped cow, installed or in a checkout
-from core import perturb, table1, transfer
+from core import perturbation, table1, transfer
 
 # the paper's parameters: the noise e (Sec. 4.3), lambda, mu and the iterations (Sec. 5)
-PAPER_EPSILON = core.noise.PAPER_EPSILON
+from core.noise_propagation import PAPER_EPSILON
+
 PAPER_LAMBDA, PAPER_MU = core.smoothing.PAPER_LAMBDA, core.smoothing.PAPER_MU
 PAPER_ITERATIONS = core.smoothing.PAPER_ITERATIONS
 
@@ -83,7 +84,7 @@ print(
 # ## Dual Laplacian smoothing against Taubin (Sec. 5, eq. 8, Figs. 7, 9)
 
 # %%
-noisy = perturb.normal_noise(mesh, 0.3, seed=0)
+noisy = perturbation.normal_noise(mesh, 0.3, seed=0)
 dual_smoothed = mesh.with_points(
     core.smooth(noisy, "dual", PAPER_LAMBDA, PAPER_MU, PAPER_ITERATIONS).points
 )

@@ -42,7 +42,7 @@ def test_import_core_loads_only_the_mesh_model():
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True
     ).stdout
-    for heavy in ("core.reconstruct", "core.smoothing", "core.io", "core.noise"):
+    for heavy in ("core.reconstruct", "core.smoothing", "core.io", "core.noise_propagation"):
         assert f"'{heavy}'" not in out
 
 

@@ -16,11 +16,11 @@ import numpy as np
 
 from app.commands.output import emit_json, warn
 from app.loading import ensure_vtk_formats, load_mesh
-from core import metrics, numeric, perturb, smoothing
+from core import metrics, numeric, perturbation, smoothing
 from core.errors import ParameterError
 from core.io import check_write_format, write_mesh
 from core.mesh import MAX_COORDINATE
-from core.transfer import parameter_claims, transfer_function
+from core.transfer import DIVERGENCE_RATIO, parameter_claims, transfer_function
 
 NAME = "smooth"
 
@@ -30,19 +30,13 @@ PRESETS: dict[str, tuple[float, float, int]] = {
 }
 
 
-DIVERGENCE_RATIO = 10.0
-"""The bounding-box diagonal growing more than this many times (smoothed / input) is
-reported as divergence: smoothing shrinks (λ|μ keeps the size within a few per cent), so
-such growth means |f(t)| > 1 amplified the high frequencies."""
-
-
 def note(message: str) -> None:
     print(f"note: {message}", file=sys.stderr)
 
 
 def _noise(text: str) -> tuple[str, float]:
     kind, sep, value = text.partition(":")
-    if not sep or kind not in perturb.NOISE_KINDS:
+    if not sep or kind not in perturbation.NOISE_KINDS:
         raise argparse.ArgumentTypeError(f"expected normal:SIGMA or iso:SIGMA, got {text!r}")
     try:
         sigma = float(value)
@@ -135,7 +129,7 @@ def run(args: argparse.Namespace) -> int:
     ensure_vtk_formats(args.output)
     check_write_format(args.output)
     if args.noise is not None:
-        perturb.check_sigma(args.noise[1])
+        perturbation.check_sigma(args.noise[1])
     elif args.seed != 0:
         notes.append("--seed only applies with --noise (ignored)")
     clean = load_mesh(args.mesh)
@@ -146,7 +140,7 @@ def run(args: argparse.Namespace) -> int:
     source = clean
     if args.noise is not None:
         kind, sigma = args.noise
-        source = perturb.perturb(clean, kind, sigma, args.seed)
+        source = perturbation.perturb(clean, kind, sigma, args.seed)
 
     seconds_prepare = smoothing.prepare(source, args.method, args.weights)
     result = smoothing.smooth(

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, Qt
 
-from core.noise import PAPER_EPSILON, noise_propagation
+from core.noise_propagation import PAPER_EPSILON, noise_propagation
 from core.reconstruct import reconstruct
 
 
@@ -42,7 +42,7 @@ def _paper_reconstruction(mesh):
 
 def _unused_and_used_faces(mesh):
     """Faces whose eq. (3) determined no vertex and which lie in neither seed fan, and the
-    faces that determined one (from the clean reconstruction, not from core.noise)."""
+    faces that determined one (from the clean reconstruction, not from core.noise_propagation)."""
     rec = _paper_reconstruction(mesh)
     v, w = (int(i) for i in rec.seed_edges[0])
     determining = np.zeros(mesh.n_faces, dtype=bool)
@@ -227,14 +227,14 @@ def test_ring_growth_fit_recovers_a_geometric_sequence():
     from app.scene.charts import ring_growth_fit
 
     depth_max = 3e-6 * 1.25 ** np.arange(12)
-    depth_max[4] = 0.0  # a depth without error is left out of the fit, as in core.noise
+    depth_max[4] = 0.0  # a depth without error is left out of the fit, as in core.noise_propagation
     fit = ring_growth_fit(depth_max, 1.25)
     np.testing.assert_allclose(fit, 3e-6 * 1.25 ** np.arange(12), rtol=1e-12)
     assert ring_growth_fit(depth_max, float("nan")) is None
 
 
 def test_the_amplification_is_given_in_units_of_e_like_the_cli(window, panel, wait_jobs):
-    from core.noise import noise_propagation
+    from core.noise_propagation import noise_propagation
 
     _run(window, panel, wait_jobs)
     expected = noise_propagation(window.document.mesh, "seeds", PAPER_EPSILON)
@@ -244,11 +244,13 @@ def test_the_amplification_is_given_in_units_of_e_like_the_cli(window, panel, wa
 def test_the_overlay_holds_one_curve_per_method_with_the_measured_errors(window, panel, wait_jobs):
     """Every method on the same Gaussian noise: one sorted-d_v curve each, equal to an
     independent core run, per-depth curves for the BFS methods, and a σ sweep per method."""
-    from core.noise import NOISE_METHODS
+    from core.noise_propagation import NOISE_METHODS
 
     mesh = window.document.mesh
     panel.sigma.setValue(1e-6)
     _run(window, panel, wait_jobs, "all")
+    panel.show_comparison()  # computed in the background once its chart is shown
+    wait_jobs(window)
     lines = panel.comparison_lines()
     assert {k for k in lines if k.startswith("sorted:")} == {f"sorted:{m}" for m in NOISE_METHODS}
     assert {k for k in lines if k.startswith("depth:")} == {"depth:paper", "depth:stable"}
@@ -276,3 +278,28 @@ def test_the_method_selector_drives_the_main_result(window, panel, wait_jobs):
     )
     np.testing.assert_allclose(result.d_v, expected.d_v, rtol=1e-9)
     assert "Amplification" in panel.readout.text() and "no BFS" in panel.readout.text()
+
+
+def test_the_method_comparison_waits_until_its_chart_is_shown(window, panel, wait_jobs):
+    """The main run computes one method; the other methods and the σ sweep run only once
+    their chart tab is shown, and a new run drops a comparison made for the old one."""
+    from core.noise_propagation import NOISE_METHODS
+
+    first = _run(window, panel, wait_jobs, "seeds")
+    assert panel.comparison == {} and panel.comparison_lines() == {}
+    panel.show_comparison()
+    wait_jobs(window)
+    assert set(panel.comparison) == set(NOISE_METHODS)
+    assert panel.comparison["paper"] is first  # the main result, not a second run
+    expected = noise_propagation(window.document.mesh, "seeds", PAPER_EPSILON, method="stable")
+    np.testing.assert_allclose(panel.comparison["stable"].d_v, expected.d_v, rtol=1e-9)
+    # the chart tab stays in front: a new run fills it again, for the new e
+    panel.epsilon.setValue(2 * PAPER_EPSILON)
+    wait_jobs(window)
+    assert panel.result is not first and panel.comparison["paper"] is panel.result
+    assert panel.comparison["stable"].epsilon == 2 * PAPER_EPSILON
+    # back on Fig. 6, a new run leaves the comparison empty until the tab is shown again
+    panel.chart_tabs.setCurrentIndex(0)
+    panel.epsilon.setValue(PAPER_EPSILON)
+    wait_jobs(window)
+    assert panel.result.epsilon == PAPER_EPSILON and panel.comparison == {}

@@ -57,7 +57,7 @@ from app.gui.views import MeshView
 from app.scene import smoothing as scene
 from app.scene.figure_layout import SURFACE
 from app.scene.palette import ERROR_CMAP
-from core import operators, perturb, transfer
+from core import operators, perturbation, transfer
 from core.errors import MeshError
 from core.mesh import TriMesh
 from core.smoothing import (
@@ -68,6 +68,7 @@ from core.smoothing import (
     TAUBIN_MU,
     SmoothingRun,
 )
+from core.transfer import DIVERGENCE_RATIO, diverged
 
 TASK_KEY = "smoothing"
 GAP_KEY = "smoothing gap"
@@ -189,7 +190,7 @@ class SmoothingSession:
     def noisy(self, request: SmoothingRequest) -> tuple[TriMesh, scene.ErrorArrays]:
         if request.noise_key != self._noise_key or self._noisy_errors is None:
             if request.sigma > 0:
-                noisy = perturb.perturb(self.clean, request.noise, request.sigma, request.seed)
+                noisy = perturbation.perturb(self.clean, request.noise, request.sigma, request.seed)
             else:
                 noisy = self.clean
             self._noisy, self._noise_key = noisy, request.noise_key
@@ -230,14 +231,8 @@ class SmoothingSession:
 
 
 # --------------------------------------------------------------------------- widgets
-DIVERGED_RATIO = 10.0
-"""A smoothed mesh whose bounding-box diagonal exceeds this many times the input's (or is
-not finite) is reported as diverged."""
-
-
 def _diverged(comparison) -> bool:
-    ratio = comparison.bounding_box_diagonal_ratio
-    return ratio is not None and not (np.isfinite(ratio) and ratio <= DIVERGED_RATIO)
+    return diverged(comparison.bounding_box_diagonal_ratio)
 
 
 class ValueControl(QWidget):
@@ -419,7 +414,7 @@ class SmoothingPanel(Panel):
     # ------------------------------------------------------------------ building
     def _build_controls(self) -> None:
         self.noise = QComboBox()
-        for name in perturb.NOISE_KINDS:
+        for name in perturbation.NOISE_KINDS:
             self.noise.addItem(NOISE_LABELS.get(name, name), name)
         self.noise.setToolTip(
             "Seeded Gaussian noise added to the loaded (clean) mesh: along the vertex normals "
@@ -936,7 +931,7 @@ class SmoothingPanel(Panel):
         if self.diverged:
             alarm = (
                 f"<div style='color:#b42318'><b>Diverged</b>: {' and '.join(self.diverged)} "
-                f"grew over {DIVERGED_RATIO:g}× the input's size — f<sup>k</sup> amplifies "
+                f"grew over {DIVERGENCE_RATIO:g}× the input's size — f<sup>k</sup> amplifies "
                 "the frequencies t where |f(t)| &gt; 1 (see the transfer plot); these numbers "
                 "and colours describe a blow-up, not a smoothing.</div>"
             )

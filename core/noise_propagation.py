@@ -71,7 +71,7 @@ from core.topology import Topology
 Target = Literal["seeds", "dual-vertex", "all"]
 TARGETS: tuple[str, ...] = ("seeds", "dual-vertex", "all")
 NoiseMethod = Literal["paper", "stable", "least-squares", "regularized"]
-NOISE_METHODS: tuple[str, ...] = ("paper", "stable", "least-squares", "regularized")
+NOISE_METHODS: tuple[NoiseMethod, ...] = ("paper", "stable", "least-squares", "regularized")
 LINEAR_METHODS: tuple[str, ...] = ("paper", "stable", "least-squares")
 """The methods whose error is exactly linear in the perturbation."""
 DEPTH_METHODS: tuple[str, ...] = ("paper", "stable")
@@ -280,6 +280,7 @@ def noise_propagation(
         )
         if target == "dual-vertex":
             fans = _seed_fans(topology, seeds[0])
+            assert dual_vertex is not None  # resolved above for this target
             used_by_propagation = bool(used[dual_vertex] or np.isin(dual_vertex, fans))
     elif method == "least-squares":
         delta, _ = regularized_points(topology, delta_b, 0.0, rtol=NOISE_CG_RTOL, start="zero")
@@ -414,7 +415,7 @@ def _growth(depth_max: np.ndarray) -> float:
 
 
 def compare_methods(
-    mesh: TriMesh, methods: tuple[str, ...] = NOISE_METHODS, **params
+    mesh: TriMesh, methods: tuple[NoiseMethod, ...] = NOISE_METHODS, **params
 ) -> dict[str, NoiseResult]:
     """The same experiment (``params`` of :func:`noise_propagation`) through each method.
 
@@ -436,7 +437,7 @@ def compare_methods(
 def sigma_sweep(
     mesh: TriMesh,
     sigmas: np.ndarray,
-    methods: tuple[str, ...] = NOISE_METHODS,
+    methods: tuple[NoiseMethod, ...] = NOISE_METHODS,
     alpha: float | None = None,
     seed: int = 0,
 ) -> dict[str, np.ndarray]:

@@ -107,9 +107,10 @@ def scaling_meshes(mesh: TriMesh) -> tuple[TriMesh, TriMesh, str] | None:
     elif mesh.n_faces <= SCALING_FACE_CAP:
         small, how = mesh, "the mesh"
     else:
-        small = patch(mesh, SCALING_FACE_CAP)
-        if small is None:
+        piece = patch(mesh, SCALING_FACE_CAP)
+        if piece is None:
             return None
+        small = piece
         how = f"a face-connected patch of {small.n_faces} faces"
     return small, generators.subdivide(small, 1), how
 

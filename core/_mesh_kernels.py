@@ -373,6 +373,33 @@ def bfs_order(indptr, indices):  # pragma: no cover - compiled
 
 
 @_kernel
+def bfs_order_padded(neighbours):  # pragma: no cover - compiled
+    """:func:`bfs_order` of a graph given as an (n, k) neighbour table (−1: none), such as
+    FF: the same order as on its CSR rows, without building them."""
+    n = neighbours.shape[0]
+    order = np.empty(n, dtype=np.int64)
+    seen = np.zeros(n, dtype=np.bool_)
+    head = 0
+    tail = 0
+    for root in range(n):
+        if seen[root]:
+            continue
+        seen[root] = True
+        order[tail] = root
+        tail += 1
+        while head < tail:
+            node = order[head]
+            head += 1
+            for slot in range(neighbours.shape[1]):
+                j = neighbours[node, slot]
+                if j >= 0 and not seen[j]:
+                    seen[j] = True
+                    order[tail] = j
+                    tail += 1
+    return order
+
+
+@_kernel
 def rows_in_order(indptr, indices, data, order, rank):  # pragma: no cover - compiled
     """CSR arrays of the rows ``order`` of a matrix, columns renumbered by ``rank``
     (``rank[old] = new``), each row keeping its entries' order."""
@@ -709,6 +736,7 @@ def warm_up() -> None:
     indptr = np.array([0, 1, 2], dtype=np.int64)
     indices = np.array([1, 0], dtype=np.int64)
     order = bfs_order(indptr, indices)
+    bfs_order_padded(np.full((4, 3), -1, dtype=np.int64))
     gathered = rows_in_order(indptr, indices, np.ones(2), order, order)
     padded3(*gathered)
     vertices_by_first_face(faces, np.arange(4, dtype=np.int64), 4)

@@ -351,7 +351,9 @@ class TriMesh:
     @cached_property
     def _bounding_box(self) -> tuple[np.ndarray, np.ndarray]:
         """(lo, hi): per-coordinate min and max over the vertices that belong to a face."""
-        ref = self._points[self._topology.is_referenced]
+        referenced = self._topology.is_referenced
+        # (no copy of P when every vertex is in a face, as in nearly every file)
+        ref = self._points if referenced.all() else self._points[referenced]
         if ref.shape[0] == 0:
             return np.zeros(3), np.zeros(3)
         return ref.min(axis=0), ref.max(axis=0)

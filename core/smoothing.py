@@ -347,7 +347,7 @@ def _face_order(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
     """Faces in breadth-first order of FF, and vertices by their first face."""
 
     def build() -> tuple[np.ndarray, np.ndarray]:
-        face_order = _locality_order(*operators.face_neighbours(mesh))
+        face_order = _kernels().bfs_order_padded(mesh.face_faces)
         faces = np.ascontiguousarray(mesh.faces)
         vertex_order = _kernels().vertices_by_first_face(faces, face_order, mesh.n_vertices)
         return face_order, vertex_order

@@ -1,4 +1,5 @@
-"""Pay once, at set-up, for what the first session would otherwise wait for (issue 5).
+"""Pay once, at set-up, for what the first session would otherwise wait for (a
+first start-up and first slider move without compile pauses).
 
 ``scripts/setup.sh`` runs ``python -m app.warmup`` after installing: matplotlib builds its
 font cache, and numba compiles the smoothing kernels of ``core`` and the Smoothing tab's

@@ -1,10 +1,24 @@
-"""Shared fixtures: meshes with known answers."""
+"""Shared fixtures (meshes with known answers) and the ``gui`` marker of tests/gui."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import pytest
 
 from core import generators
+
+GUI_TESTS = Path(__file__).resolve().parent / "gui"
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark every test under tests/gui ``gui``, so ``-m "not gui"`` runs every other test.
+
+    (A ``pytestmark`` in a conftest marks nothing: only test modules' own marks count.)
+    """
+    for item in items:
+        if GUI_TESTS in Path(str(item.path)).resolve().parents:
+            item.add_marker(pytest.mark.gui)
 
 
 @pytest.fixture(scope="session")

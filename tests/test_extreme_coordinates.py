@@ -1,4 +1,4 @@
-"""Extreme coordinates (issue 8): |x| > 1e150 is refused by name, 1e-300 and 1e100 just work.
+"""Extreme coordinates: |x| > 1e150 is refused by name, 1e-300 and 1e100 just work.
 
 Expectations come from the geometry, not from the code under test: the regular icosahedron
 centred at the origin has every face normal along its barycenter, edge length 2, a bounding

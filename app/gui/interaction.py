@@ -1,5 +1,6 @@
 """Level of detail while the camera moves: large surfaces draw a decimated proxy, with
-edges and overlays off, and the full scene comes back once the mouse rests (issue 5).
+edges and overlays off, and the full scene comes back once the mouse rests (so a large mesh
+rotates at an interactive frame rate).
 
 Like ParaView's LOD rendering: a view whose surface has more than ``face_threshold``
 faces swaps each such surface's mapper input for :func:`app.scene.proxy.interaction_proxy`

@@ -1,4 +1,5 @@
-"""A coarse stand-in for a large surface, drawn while the camera moves (issue 5).
+"""A coarse stand-in for a large surface, drawn while the camera moves (interactive rotation of
+large meshes).
 
 Vertex clustering (Rossignac–Borrel): points are binned on a uniform grid, each occupied
 cell becomes one vertex at the mean of its points, and a triangle survives when its three

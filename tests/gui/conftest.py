@@ -7,8 +7,6 @@ import sys
 
 import pytest
 
-pytestmark = pytest.mark.gui
-
 
 @pytest.fixture
 def window(qtbot, tmp_path):

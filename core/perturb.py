@@ -16,30 +16,10 @@ import numpy as np
 
 from core.errors import ParameterError
 from core.mesh import TriMesh
+from core.normals import vertex_normals
 
 NoiseKind = Literal["normal", "iso"]
 NOISE_KINDS: tuple[str, ...] = ("normal", "iso")
-
-
-def vertex_normals(mesh: TriMesh) -> np.ndarray:
-    """(nV, 3) unit vertex normals: area-weighted averages of the incident face normals.
-
-    ``n_v ∝ Σ_{f ∈ VF(v)} A_f n_f`` over the faces at ``v`` (0-based vertex ``v``).
-    Zero-area faces are skipped (``TriMesh.face_normals`` is zero for them); a vertex whose
-    weighted sum vanishes (no face, or only zero-area faces) gets the zero vector.
-    """
-    weighted = mesh.face_normals * mesh.scaled_face_areas[:, None]  # ∝ A_f, no underflow
-    corners = mesh.faces.ravel()
-    per_corner = np.repeat(weighted, 3, axis=0)
-    sums = np.stack(
-        [np.bincount(corners, per_corner[:, c], minlength=mesh.n_vertices) for c in range(3)],
-        axis=1,
-    )
-    length = np.linalg.norm(sums, axis=1)
-    normals = np.zeros_like(sums)
-    ok = length > 0
-    normals[ok] = sums[ok] / length[ok, None]
-    return normals
 
 
 def check_sigma(sigma: float) -> float:

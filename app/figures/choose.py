@@ -14,7 +14,7 @@ import numpy as np
 
 from core import numeric
 from core.mesh import TriMesh
-from core.perturb import vertex_normals
+from core.normals import vertex_normals
 from core.reconstruct import odd_odd_edges
 
 

@@ -29,7 +29,11 @@ import pyvista as pv
 from core import numeric
 from core.errors import IndexOutOfRangeError
 from core.mesh import TriMesh
+from core.normals import vertex_normals
 from core.operators import Weights, average_ff, average_vv
+
+UP = (0.0, 0.0, 1.0)
+"""The normal given to a vertex without one (no face of non-zero area at it)."""
 
 
 @dataclass(frozen=True)
@@ -147,20 +151,9 @@ def vertex_neighbourhood(mesh: TriMesh, vertex: int, start: int = 0) -> VertexNe
 
 # ---------------------------------------------------------------------- geometry helpers
 def vertex_normal(mesh: TriMesh, vertex: int) -> np.ndarray:
-    """Area-weighted unit normal at ``vertex`` (+z if it has none).
-
-    Weighted by :attr:`TriMesh.scaled_face_areas` (proportional to the areas, which
-    underflow to 0 on a mesh at 1e-300): the same normal at every scale.
-    """
-    fan = mesh.vertex_faces.row(int(vertex))
-    n = (mesh.face_normals[fan] * mesh.scaled_face_areas[fan, None]).sum(axis=0)
-    length = float(np.linalg.norm(n))
-    return n / length if length > 0 else np.array([0.0, 0.0, 1.0])
-
-
-def vertex_normals(mesh: TriMesh, vertices: np.ndarray) -> np.ndarray:
-    """(n, 3) :func:`vertex_normal` of each of ``vertices`` (a handful: a neighbourhood)."""
-    return np.array([vertex_normal(mesh, i) for i in np.asarray(vertices)]).reshape(-1, 3)
+    """Area-weighted unit normal at ``vertex`` (+z if it has none):
+    :func:`core.normals.vertex_normals` of one vertex."""
+    return vertex_normals(mesh, [int(vertex)], fallback=UP)[0]
 
 
 def ring_radius(mesh: TriMesh, vertex: int) -> float:
@@ -220,7 +213,7 @@ def _lift(mesh: TriMesh, faces: np.ndarray, amount: float) -> np.ndarray:
 def _lift_vertices(mesh: TriMesh, vertices: np.ndarray, amount: float) -> np.ndarray:
     points = np.array(mesh.points[vertices], dtype=float)
     if amount:
-        points += amount * vertex_normals(mesh, vertices)
+        points += amount * vertex_normals(mesh, vertices, fallback=UP)
     return points
 
 
@@ -302,7 +295,7 @@ def segment_polydata(p: np.ndarray, q: np.ndarray) -> pv.PolyData:
 def markers_polydata(mesh: TriMesh, vertices: list[int], lift: float = 0.0) -> pv.PolyData:
     """Points at mesh ``vertices`` (lifted along their normals), point data ``vertex``."""
     idx = np.asarray(vertices, dtype=np.int64)
-    poly = pv.PolyData(mesh.points[idx] + lift * vertex_normals(mesh, idx))
+    poly = pv.PolyData(mesh.points[idx] + lift * vertex_normals(mesh, idx, fallback=UP))
     poly.point_data["vertex"] = idx
     return poly
 

@@ -10,16 +10,24 @@ A face whose area is zero (below round-off, ``TriMesh.zero_area_faces``) in eith
 has no normal; it is left out of ``d_n`` and counted, so no NaN ever appears. Shrinkage is
 measured by the ratio of enclosed volumes (closed meshes; signed volume by the divergence
 theorem) and of bounding-box diagonals. Pure numpy.
+
+Per element, for every slider move of the Smoothing tab: :class:`ErrorArrays` holds
+``d_v`` and a full-length ``d_n`` (NaN where a face has no normal) with the summary
+:class:`MeshComparison`; :func:`error_arrays` computes them through ``TriMesh``, and
+:func:`fast_error_arrays` from a precomputed :class:`ErrorReference` without building a
+mesh — numpy, or one numba pass over the vertices and one over the faces
+(:mod:`core._fast_metrics`, imported on first use).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from core import _fast_smoothing
 from core.errors import ShapeError
-from core.mesh import TriMesh
+from core.mesh import ZERO_AREA_RELATIVE, TriMesh
 from core.numeric import rms, row_norms
 
 
@@ -151,3 +159,236 @@ def compare(mesh: TriMesh, reference: TriMesh) -> MeshComparison:
         volume_ratio=volume_ratio(mesh, reference),
         bounding_box_diagonal_ratio=bounding_box_diagonal_ratio(mesh, reference),
     )
+
+
+# --------------------------------------------------------------------------- per element
+CLIP_PERCENTILE = 99.0
+"""Default percentile of :meth:`ErrorArrays.upper` (the GUI's colour ranges end there: a
+few outliers would otherwise paint everything else in the bottom colour)."""
+
+
+@dataclass(frozen=True)
+class ErrorArrays:
+    """Errors of one mesh against a reference with the same faces (Figs. 7e–f).
+
+    ``d_v[i] = ‖p_i − p̃_i‖₂`` for every vertex; ``d_n[f] = ‖n_f − ñ_f‖₂`` for every face,
+    NaN where either mesh has no normal (zero area, :func:`compared_faces`).
+    ``comparison`` is :func:`compare` on the same pair (RMS, angles, volume).
+    """
+
+    d_v: np.ndarray
+    d_n: np.ndarray
+    comparison: MeshComparison
+    _uppers: dict = field(default_factory=dict, compare=False, repr=False)
+
+    def values(self, mode: str) -> np.ndarray:
+        return self.d_v if mode == "vertex" else self.d_n
+
+    def maximum(self, mode: str) -> float:
+        return self.upper(mode, None)
+
+    def upper(self, mode: str, percentile: float | None = CLIP_PERCENTILE) -> float:
+        """The ``percentile``-th percentile of the finite values (None: their maximum).
+
+        Cached: a job computes it off the GUI thread, the GUI reads it.
+        """
+        key = (mode, percentile)
+        if key not in self._uppers:
+            values = self.values(mode)
+            finite = values if mode == "vertex" else values[np.isfinite(values)]
+            if finite.size == 0:
+                self._uppers[key] = 0.0
+            elif percentile is None:
+                self._uppers[key] = float(finite.max())
+            else:
+                rank = min(finite.size - 1, int(np.ceil(percentile / 100.0 * finite.size)) - 1)
+                self._uppers[key] = float(np.partition(finite, max(rank, 0))[max(rank, 0)])
+        return self._uppers[key]
+
+
+def error_arrays(mesh: TriMesh, reference: TriMesh) -> ErrorArrays:
+    """:class:`ErrorArrays` of ``mesh`` against ``reference`` (same faces, unnormalised)."""
+    comparison = compare(mesh, reference)
+    d_v = vertex_errors(mesh.points, reference.points)
+    d_n = np.full(mesh.n_faces, np.nan)
+    faces = compared_faces(mesh, reference)
+    d_n[faces] = normal_errors(mesh, reference)
+    return ErrorArrays(d_v, d_n, comparison)
+
+
+class ErrorReference:
+    """What every comparison with one clean mesh needs, computed once (normals, volume…).
+
+    ``scale`` is the reference's :attr:`TriMesh.coordinate_scale` (a power of two, 1 for
+    every ordinary mesh): :func:`fast_error_arrays` computes cross products, the zero-area
+    test, the diagonal and the volume on ``points / scale``, as ``TriMesh`` and
+    :func:`volume_ratio` do, so a mesh at 1e-300 or 1e149 gets the numbers of
+    the same mesh at 1 instead of zero areas, a zero diagonal or an infinite volume.
+    ``scaled_volume`` is the enclosed volume of ``P / scale`` (None for an open mesh).
+    """
+
+    def __init__(self, reference: TriMesh) -> None:
+        self.mesh = reference
+        faces = np.asarray(reference.faces)
+        self.faces = np.ascontiguousarray(faces, dtype=np.int64)
+        self.corners = tuple(np.ascontiguousarray(faces[:, c]) for c in range(3))
+        self.reference_points = np.ascontiguousarray(reference.points, dtype=np.float64)
+        self.normals = np.ascontiguousarray(reference.face_normals)
+        self.has_normal = np.ones(reference.n_faces, dtype=bool)
+        self.has_normal[reference.zero_area_faces] = False
+        self.referenced = reference.topology.is_referenced
+        self.all_referenced = bool(self.referenced.all())
+        self.closed = reference.is_closed
+        self.scale = reference.coordinate_scale
+        self.scaled_volume = (
+            _corner_volume(*(_scaled(self.reference_points, self.scale)[c] for c in self.corners))
+            if self.closed
+            else None
+        )
+        self.diagonal = reference.bounding_box_diagonal
+
+
+def _scaled(points: np.ndarray, scale: float) -> np.ndarray:
+    """``points / scale`` (``scale`` a power of two: exact); ``points`` itself for 1."""
+    return points if scale == 1.0 else points / scale
+
+
+def _corner_volume(q0: np.ndarray, q1: np.ndarray, q2: np.ndarray) -> float:
+    """``Σ_f q_a · (q_b × q_c) / 6`` (rows: the corners of each face): the divergence-theorem
+    volume of the points ``q`` (``P / scale``)."""
+    return float(np.einsum("ij,ij->i", q0, _cross(q1, q2)).sum() / 6.0)
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise a × b for (n, 3) arrays with the products of ``numpy.cross`` (same bits)."""
+    out = np.empty_like(a)
+    np.multiply(a[:, 1], b[:, 2], out=out[:, 0])
+    out[:, 0] -= a[:, 2] * b[:, 1]
+    np.multiply(a[:, 2], b[:, 0], out=out[:, 1])
+    out[:, 1] -= a[:, 0] * b[:, 2]
+    np.multiply(a[:, 0], b[:, 1], out=out[:, 2])
+    out[:, 2] -= a[:, 1] * b[:, 0]
+    return out
+
+
+def _row_norms(rows: np.ndarray) -> np.ndarray:
+    """‖row‖₂ of each row of an (n, 3) array."""
+    return np.sqrt(np.einsum("ij,ij->i", rows, rows))
+
+
+def _numba_kernels():
+    """``(vertex_pass, face_pass)`` of :mod:`core._fast_metrics`, imported on first use, or
+    None without numba (or with ``MESH_DUALITY_NO_JIT=1``): importing numba costs ~0.3 s."""
+    global _KERNELS
+    if _KERNELS is None:
+        _KERNELS = ()
+        if _fast_smoothing.AVAILABLE:
+            from core import _fast_metrics
+
+            _KERNELS = (_fast_metrics.vertex_pass, _fast_metrics.face_pass)
+    return _KERNELS or None
+
+
+_KERNELS: tuple | None = None
+
+
+def _fast_error_arrays_numba(points: np.ndarray, reference: ErrorReference, kernels):
+    vertex_pass, face_pass = kernels
+    s = reference.scale
+    inv = 1.0 / s
+    p = np.ascontiguousarray(points, dtype=np.float64)
+    d_v = np.empty(p.shape[0])
+    bounds = np.empty((2, 3))
+    bounds[0], bounds[1] = np.inf, -np.inf
+    total, top = vertex_pass(p, reference.reference_points, reference.referenced, inv, d_v, bounds)
+    used = bool(np.all(np.isfinite(bounds)))
+    scaled_diagonal = float(np.linalg.norm(bounds[1] - bounds[0])) if used else 0.0
+    threshold = ZERO_AREA_RELATIVE * max(scaled_diagonal, np.finfo(float).tiny) ** 2
+    d_n = np.empty(reference.faces.shape[0])
+    closed = bool(reference.closed and reference.scaled_volume)
+    angle_sum, angle_max, count, volume = face_pass(
+        p, reference.faces, reference.normals, reference.has_normal, threshold, closed, inv, d_n
+    )
+    diagonal = scaled_diagonal * s
+    comparison = MeshComparison(
+        rms_vertex_error=float(np.sqrt(total / p.shape[0])) * s if p.shape[0] else 0.0,
+        max_vertex_error=float(top) * s,
+        mean_normal_angle_deg=angle_sum / count if count else float("nan"),
+        max_normal_angle_deg=float(angle_max) if count else float("nan"),
+        n_faces_compared=int(count),
+        n_faces_skipped=int(reference.faces.shape[0] - count),
+        volume_ratio=volume / reference.scaled_volume if closed else None,
+        bounding_box_diagonal_ratio=diagonal / reference.diagonal if reference.diagonal else None,
+    )
+    return ErrorArrays(d_v, d_n, comparison)
+
+
+def fast_error_arrays(
+    points: np.ndarray, reference: ErrorReference, backend: str = "auto"
+) -> ErrorArrays:
+    """:func:`error_arrays` of ``points`` (the reference's faces), fast.
+
+    The same definitions as :func:`compare` and ``TriMesh`` (unit normals of the faces
+    whose area exceeds ``ZERO_AREA_RELATIVE`` × bbox diagonal², divergence-theorem volume),
+    computed without building a TriMesh and reusing the reference's normals and volume.
+    ``backend="auto"`` uses one numba pass over the vertices and one over the faces when
+    numba is installed (~1 ms at 10⁵ faces, ~20× the TriMesh route), ``"numpy"`` the
+    vectorised path. Both agree with :func:`error_arrays` to round-off, at every scale:
+    the geometry is computed on ``points / reference.scale`` (see :class:`ErrorReference`),
+    so the volume ratio of a mesh at 1e149 is finite and its faces at 1e-300 have normals.
+    """
+    kernels = _numba_kernels() if backend in ("auto", "numba") else None
+    if kernels is not None:
+        return _fast_error_arrays_numba(points, reference, kernels)
+    return _fast_error_arrays_numpy(points, reference)
+
+
+def _fast_error_arrays_numpy(points: np.ndarray, reference: ErrorReference) -> ErrorArrays:
+    """:func:`error_arrays` of ``points`` (the reference's faces) in one pass over the faces.
+
+    The same definitions as :func:`compare` and ``TriMesh`` (unit normals of the faces
+    whose area exceeds ``ZERO_AREA_RELATIVE`` × bbox diagonal², divergence-theorem volume),
+    computed without building a TriMesh and reusing the reference's normals and volume:
+    ~5× faster at 10⁵ faces, which keeps a slider move within its frame budget.
+    """
+    p = np.asarray(points, dtype=np.float64)
+    s = reference.scale
+    q = _scaled(p, s)  # geometry on P / s: no underflow at 1e-300, no inf volume at 1e149
+    q0, q1, q2 = (q[c] for c in reference.corners)
+    cross = _cross(q1 - q0, q2 - q0)
+    length = _row_norms(cross)
+    used = q if reference.all_referenced else q[reference.referenced]
+    scaled_diagonal = (
+        float(np.linalg.norm(used.max(axis=0) - used.min(axis=0))) if used.size else 0.0
+    )
+    diagonal = scaled_diagonal * s
+    area_scale = max(scaled_diagonal, np.finfo(float).tiny) ** 2
+    has_normal = 0.5 * length > ZERO_AREA_RELATIVE * area_scale
+    both = has_normal & reference.has_normal
+    d_n = np.full(q0.shape[0], np.nan)
+    if both.all():  # the usual case: no fancy indexing
+        compared = None
+        d_n[:] = _row_norms(cross / length[:, None] - reference.normals)
+        compared_d_n = d_n
+    else:
+        compared = np.flatnonzero(both)
+        normals = cross[compared] / length[compared, None]
+        compared_d_n = _row_norms(normals - reference.normals[compared])
+        d_n[compared] = compared_d_n
+    d_v = vertex_errors(p, reference.mesh.points)
+    angles = np.degrees(2.0 * np.arcsin(np.clip(compared_d_n / 2.0, 0.0, 1.0)))
+    volume_ratio = None
+    if reference.closed and reference.scaled_volume:
+        volume_ratio = _corner_volume(q0, q1, q2) / reference.scaled_volume
+    n_compared = int(angles.shape[0])
+    comparison = MeshComparison(
+        rms_vertex_error=rms(d_v),
+        max_vertex_error=float(d_v.max(initial=0.0)),
+        mean_normal_angle_deg=float(angles.mean()) if n_compared else float("nan"),
+        max_normal_angle_deg=float(angles.max()) if n_compared else float("nan"),
+        n_faces_compared=n_compared,
+        n_faces_skipped=q0.shape[0] - n_compared,
+        volume_ratio=volume_ratio,
+        bounding_box_diagonal_ratio=diagonal / reference.diagonal if reference.diagonal else None,
+    )
+    return ErrorArrays(d_v, d_n, comparison)

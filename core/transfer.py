@@ -21,6 +21,7 @@ The paper's claims about λ|μ smoothing and the dual Laplacian, each with a mea
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -253,6 +254,45 @@ class GapReport:
         raise KeyError(name)
 
 
+def relative_gap(
+    mesh: TriMesh,
+    lam: float,
+    mu: float,
+    iterations: int,
+    *,
+    lam_bar: float | None = None,
+    mu_bar: float | None = None,
+    primal_method: str = "taubin",
+    weights: Weights = "uniform",
+    fix_boundary: bool = False,
+    backend: Backend = "auto",
+    progress: Callable[[float], None] | None = None,
+) -> np.ndarray:
+    """``‖P_dual^(k) − P_primal^(k)‖_F / ‖P‖_F`` for k = 1..K: the gap of Sec. 5, measured.
+
+    ``primal_method="taubin"`` compares eq. (8) with λ|μ against Taubin with λ̄|μ̄
+    (default λ, μ); ``"laplacian"`` compares eq. (8) with μ = 0 against eq. (7).
+    Frobenius norms are scale-safe (:func:`core.numeric.norm`). ``progress(fraction)`` is
+    called every few k (it may raise to cancel).
+    """
+    if int(iterations) != iterations or iterations < 1:
+        raise ParameterError(f"the number of iterations K must be >= 1, got {iterations}")
+    laplacian = primal_method == "laplacian"
+    lam_bar = lam if lam_bar is None else lam_bar
+    mu_bar = mu if mu_bar is None else mu_bar
+    options = {"weights": weights, "fix_boundary": fix_boundary, "backend": backend}
+    dual = SmoothingRun(mesh, "dual", lam, 0.0 if laplacian else mu, **options)
+    primal = SmoothingRun(mesh, primal_method, lam_bar, None if laplacian else mu_bar, **options)  # type: ignore[arg-type]
+    scale = max(numeric.norm(mesh.points), np.finfo(float).tiny)
+    n = int(iterations)
+    gap = np.empty(n)
+    for i in range(n):
+        gap[i] = numeric.norm(dual.points(i + 1) - primal.points(i + 1)) / scale
+        if progress is not None and (i % 4 == 3 or i == n - 1):
+            progress((i + 1) / n)
+    return gap
+
+
 def dual_taubin_gap(
     mesh: TriMesh,
     lam: float = PAPER_LAMBDA,
@@ -263,10 +303,12 @@ def dual_taubin_gap(
     *,
     weights: Weights = "uniform",
     backend: Backend = "auto",
+    progress: Callable[[float], None] | None = None,
 ) -> GapReport:
     """Measure the Sec. 5 comparison of eq. (8) with Taubin on ``mesh`` for k = 1..K.
 
     ``λ̄, μ̄`` default to ``λ, μ`` (the paper compares "with previous λ, μ, k").
+    ``progress(fraction)`` follows :func:`relative_gap` (it may raise to cancel).
     """
     lam_bar = lam if lam_bar is None else lam_bar
     mu_bar = mu if mu_bar is None else mu_bar
@@ -275,11 +317,9 @@ def dual_taubin_gap(
     g_value, g_bar = g(lam, mu), g(lam_bar, mu_bar)
     norm_fv = spectral_norm(operators.average_fv(mesh))
     norm_vf = spectral_norm(operators.average_vf(mesh))
-    dual = SmoothingRun(mesh, "dual", lam, mu, weights=weights, backend=backend)
-    taubin = SmoothingRun(mesh, "taubin", lam_bar, mu_bar, weights=weights, backend=backend)
-    scale = max(numeric.norm(mesh.points), np.finfo(float).tiny)
     ks = np.arange(1, int(iterations) + 1)
-    gap = np.array([numeric.norm(dual.points(int(k)) - taubin.points(int(k))) / scale for k in ks])
+    gap = relative_gap(mesh, lam, mu, iterations, lam_bar=lam_bar, mu_bar=mu_bar,
+                       weights=weights, backend=backend, progress=progress)  # fmt: skip
     bound = norm_fv * norm_vf * g_value**ks + g_bar**ks
     k_last = int(ks[-1])
     claims = (

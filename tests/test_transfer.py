@@ -143,3 +143,23 @@ def test_n_ff_has_as_many_nonzeros_as_n_vv_on_a_closed_mesh():
     report = storage_claim(mesh)
     assert report.nnz_ff == report.nnz_vv == 2 * mesh.n_edges == 3 * mesh.n_faces
     assert report.claim.fails
+
+
+def test_relative_gap_reports_progress_up_to_one_and_stops_when_progress_raises():
+    from core.generators import icosphere
+    from core.transfer import relative_gap
+
+    class Stop(Exception):
+        pass
+
+    sphere = icosphere(2)
+    seen: list[float] = []
+    gap = relative_gap(sphere, 0.6, -0.564, 10, progress=seen.append)
+    assert seen == sorted(seen) and seen[-1] == 1.0 and len(seen) == 3  # k = 4, 8, 10
+    assert gap.shape == (10,) and np.all(gap > 0)  # eq. (8) and Taubin differ at every k
+
+    def stop(fraction):
+        raise Stop
+
+    with pytest.raises(Stop):
+        relative_gap(sphere, 0.6, -0.564, 10, progress=stop)

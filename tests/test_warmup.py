@@ -10,11 +10,11 @@ from core import _fast_smoothing as fast
 
 @pytest.mark.skipif(not fast.AVAILABLE, reason="numba is not installed or MESH_DUALITY_NO_JIT")
 def test_warm_up_compiles_the_smoothing_and_error_kernels():
-    from app.scene import smoothing as scene
+    from core import metrics
 
     steps = warm_up()
     assert set(steps) == {"matplotlib font cache", "numba kernels"}
     for kernel in (fast.step_pad3_uniform, fast.step_pad3_weighted, fast.step_csr):
         assert kernel.signatures, kernel  # compiled for at least one signature
-    kernels = scene._numba_kernels()
+    kernels = metrics._numba_kernels()
     assert kernels and all(k.signatures for k in kernels)

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import pyvista as pv
@@ -33,19 +33,18 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from app.scene.palette import ERROR_CMAP
-from core import metrics, numeric
-from core.mesh import ZERO_AREA_RELATIVE, TriMesh
+from core import metrics
+from core.mesh import TriMesh
 from core.operators import Weights
-from core.smoothing import SmoothingRun
 from core.transfer import g as g_value
-from core.transfer import transfer_function
+from core.transfer import relative_gap, transfer_function
 
 ERROR_MODES: tuple[str, ...] = ("vertex", "normal")
 ERROR_ARRAYS = {"vertex": "d_v", "normal": "d_n"}
 """Array holding each error: ``d_v`` in point data, ``d_n`` in cell data."""
 ERROR_TITLES = {"vertex": "d_v", "normal": "d_n"}
 """Scalar-bar titles (plain text: VTK's font lacks ‖ and ˜)."""
-CLIP_PERCENTILE = 99.0
+CLIP_PERCENTILE = metrics.CLIP_PERCENTILE
 """Default top of the shared colour range: this percentile of the errors of every compared
 mesh (a few outliers would otherwise paint everything else in the bottom colour)."""
 ABOVE_COLOUR = "#ff4fa0"
@@ -65,302 +64,12 @@ _BOX = {"boxstyle": "round,pad=0.35", "facecolor": "#f7f7f7", "edgecolor": "#999
 
 
 # --------------------------------------------------------------------------- errors
-@dataclass(frozen=True)
-class ErrorArrays:
-    """Errors of one mesh against a reference with the same faces (Figs. 7e–f).
-
-    ``d_v[i] = ‖p_i − p̃_i‖₂`` for every vertex; ``d_n[f] = ‖n_f − ñ_f‖₂`` for every face,
-    NaN where either mesh has no normal (zero area, :func:`core.metrics.compared_faces`).
-    ``comparison`` is :func:`core.metrics.compare` on the same pair (RMS, angles, volume).
-    """
-
-    d_v: np.ndarray
-    d_n: np.ndarray
-    comparison: metrics.MeshComparison
-    _uppers: dict = field(default_factory=dict, compare=False, repr=False)
-
-    def values(self, mode: str) -> np.ndarray:
-        return self.d_v if mode == "vertex" else self.d_n
-
-    def maximum(self, mode: str) -> float:
-        return self.upper(mode, None)
-
-    def upper(self, mode: str, percentile: float | None = CLIP_PERCENTILE) -> float:
-        """The ``percentile``-th percentile of the finite values (None: their maximum).
-
-        Cached: a job computes it off the GUI thread, the GUI reads it.
-        """
-        key = (mode, percentile)
-        if key not in self._uppers:
-            values = self.values(mode)
-            finite = values if mode == "vertex" else values[np.isfinite(values)]
-            if finite.size == 0:
-                self._uppers[key] = 0.0
-            elif percentile is None:
-                self._uppers[key] = float(finite.max())
-            else:
-                rank = min(finite.size - 1, int(np.ceil(percentile / 100.0 * finite.size)) - 1)
-                self._uppers[key] = float(np.partition(finite, max(rank, 0))[max(rank, 0)])
-        return self._uppers[key]
-
-
-def error_arrays(mesh: TriMesh, reference: TriMesh) -> ErrorArrays:
-    """:class:`ErrorArrays` of ``mesh`` against ``reference`` (same faces, unnormalised)."""
-    comparison = metrics.compare(mesh, reference)
-    d_v = metrics.vertex_errors(mesh.points, reference.points)
-    d_n = np.full(mesh.n_faces, np.nan)
-    faces = metrics.compared_faces(mesh, reference)
-    d_n[faces] = metrics.normal_errors(mesh, reference)
-    return ErrorArrays(d_v, d_n, comparison)
-
-
-class ErrorReference:
-    """What every comparison with one clean mesh needs, computed once (normals, volume…).
-
-    ``scale`` is the reference's :attr:`TriMesh.coordinate_scale` (a power of two, 1 for
-    every ordinary mesh): :func:`fast_error_arrays` computes cross products, the zero-area
-    test, the diagonal and the volume on ``points / scale``, as ``TriMesh`` and
-    :func:`core.metrics.volume_ratio` do, so a mesh at 1e-300 or 1e149 gets the numbers of
-    the same mesh at 1 instead of zero areas, a zero diagonal or an infinite volume.
-    ``scaled_volume`` is the enclosed volume of ``P / scale`` (None for an open mesh).
-    """
-
-    def __init__(self, reference: TriMesh) -> None:
-        self.mesh = reference
-        faces = np.asarray(reference.faces)
-        self.faces = np.ascontiguousarray(faces, dtype=np.int64)
-        self.corners = tuple(np.ascontiguousarray(faces[:, c]) for c in range(3))
-        self.reference_points = np.ascontiguousarray(reference.points, dtype=np.float64)
-        self.normals = np.ascontiguousarray(reference.face_normals)
-        self.has_normal = np.ones(reference.n_faces, dtype=bool)
-        self.has_normal[reference.zero_area_faces] = False
-        self.referenced = reference.topology.is_referenced
-        self.all_referenced = bool(self.referenced.all())
-        self.closed = reference.is_closed
-        self.scale = reference.coordinate_scale
-        self.scaled_volume = (
-            _scaled_volume(*(_scaled(self.reference_points, self.scale)[c] for c in self.corners))
-            if self.closed
-            else None
-        )
-        self.diagonal = reference.bounding_box_diagonal
-
-
-def _scaled(points: np.ndarray, scale: float) -> np.ndarray:
-    """``points / scale`` (``scale`` a power of two: exact); ``points`` itself for 1."""
-    return points if scale == 1.0 else points / scale
-
-
-def _scaled_volume(q0: np.ndarray, q1: np.ndarray, q2: np.ndarray) -> float:
-    """``Σ_f q_a · (q_b × q_c) / 6`` (rows: the corners of each face): the divergence-theorem
-    volume of the points ``q`` (``P / scale``)."""
-    return float(np.einsum("ij,ij->i", q0, _cross(q1, q2)).sum() / 6.0)
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise a × b for (n, 3) arrays with the products of ``numpy.cross`` (same bits)."""
-    out = np.empty_like(a)
-    np.multiply(a[:, 1], b[:, 2], out=out[:, 0])
-    out[:, 0] -= a[:, 2] * b[:, 1]
-    np.multiply(a[:, 2], b[:, 0], out=out[:, 1])
-    out[:, 1] -= a[:, 0] * b[:, 2]
-    np.multiply(a[:, 0], b[:, 1], out=out[:, 2])
-    out[:, 2] -= a[:, 1] * b[:, 0]
-    return out
-
-
-def _row_norms(rows: np.ndarray) -> np.ndarray:
-    """‖row‖₂ of each row of an (n, 3) array."""
-    return np.sqrt(np.einsum("ij,ij->i", rows, rows))
-
-
-def _numba_kernels():
-    """The one-pass kernels of :func:`fast_error_arrays`, compiled on first use (or None).
-
-    Same formulas and operation order as the numpy path, except that sums (volume, mean
-    angle) accumulate sequentially instead of pairwise (differences of ~1e-15 relative).
-    """
-    global _KERNELS
-    if _KERNELS is not None:
-        return _KERNELS or None
-    try:
-        import numba
-    except ImportError:  # pragma: no cover - numpy path below
-        _KERNELS = ()
-        return None
-    jit = numba.njit(cache=True, nogil=True, boundscheck=False)
-
-    @jit
-    def vertex_pass(points, reference, referenced, inv, d_v, bounds):  # pragma: no cover
-        # on P / s (inv = 1 / s, a power of two): d_v = s ‖·‖, total and top of ‖·‖ / s,
-        # bounds of P / s; inv = 1 for ordinary meshes (the same bits as unscaled)
-        s = 1.0 / inv
-        total = 0.0
-        top = 0.0
-        for i in range(points.shape[0]):
-            dx = (points[i, 0] - reference[i, 0]) * inv
-            dy = (points[i, 1] - reference[i, 1]) * inv
-            dz = (points[i, 2] - reference[i, 2]) * inv
-            d = np.sqrt(dx * dx + dy * dy + dz * dz)
-            d_v[i] = d * s
-            total += d * d
-            top = max(top, d)
-            if referenced[i]:
-                for c in range(3):
-                    q = points[i, c] * inv
-                    bounds[0, c] = min(bounds[0, c], q)
-                    bounds[1, c] = max(bounds[1, c], q)
-        return total, top
-
-    @jit
-    def face_pass(
-        points, corners, ref_normals, ref_has, threshold, closed, inv, d_n
-    ):  # pragma: no cover
-        # on P / s (inv = 1 / s): cross products, threshold and volume of the scaled points
-        angle_sum = 0.0
-        angle_max = -1.0
-        count = 0
-        volume = 0.0
-        for f in range(corners.shape[0]):
-            a, b, c = corners[f, 0], corners[f, 1], corners[f, 2]
-            pa0, pa1, pa2 = points[a, 0] * inv, points[a, 1] * inv, points[a, 2] * inv
-            pb0, pb1, pb2 = points[b, 0] * inv, points[b, 1] * inv, points[b, 2] * inv
-            pc0, pc1, pc2 = points[c, 0] * inv, points[c, 1] * inv, points[c, 2] * inv
-            e10 = pb0 - pa0
-            e11 = pb1 - pa1
-            e12 = pb2 - pa2
-            e20 = pc0 - pa0
-            e21 = pc1 - pa1
-            e22 = pc2 - pa2
-            c0 = e11 * e22 - e12 * e21
-            c1 = e12 * e20 - e10 * e22
-            c2 = e10 * e21 - e11 * e20
-            length = np.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
-            if 0.5 * length > threshold and ref_has[f]:
-                n0 = c0 / length - ref_normals[f, 0]
-                n1 = c1 / length - ref_normals[f, 1]
-                n2 = c2 / length - ref_normals[f, 2]
-                d = np.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
-                d_n[f] = d
-                angle = np.degrees(2.0 * np.arcsin(min(max(d / 2.0, 0.0), 1.0)))
-                angle_sum += angle
-                angle_max = max(angle_max, angle)
-                count += 1
-            else:
-                d_n[f] = np.nan
-            if closed:
-                volume += pa0 * (pb1 * pc2 - pb2 * pc1)
-                volume += pa1 * (pb2 * pc0 - pb0 * pc2)
-                volume += pa2 * (pb0 * pc1 - pb1 * pc0)
-        return angle_sum, angle_max, count, volume / 6.0
-
-    _KERNELS = (vertex_pass, face_pass)
-    return _KERNELS
-
-
-_KERNELS: tuple | None = None
-
-
-def _fast_error_arrays_numba(points: np.ndarray, reference: ErrorReference, kernels):
-    vertex_pass, face_pass = kernels
-    s = reference.scale
-    inv = 1.0 / s
-    p = np.ascontiguousarray(points, dtype=np.float64)
-    d_v = np.empty(p.shape[0])
-    bounds = np.empty((2, 3))
-    bounds[0], bounds[1] = np.inf, -np.inf
-    total, top = vertex_pass(p, reference.reference_points, reference.referenced, inv, d_v, bounds)
-    used = bool(np.all(np.isfinite(bounds)))
-    scaled_diagonal = float(np.linalg.norm(bounds[1] - bounds[0])) if used else 0.0
-    threshold = ZERO_AREA_RELATIVE * max(scaled_diagonal, np.finfo(float).tiny) ** 2
-    d_n = np.empty(reference.faces.shape[0])
-    closed = bool(reference.closed and reference.scaled_volume)
-    angle_sum, angle_max, count, volume = face_pass(
-        p, reference.faces, reference.normals, reference.has_normal, threshold, closed, inv, d_n
-    )
-    diagonal = scaled_diagonal * s
-    comparison = metrics.MeshComparison(
-        rms_vertex_error=float(np.sqrt(total / p.shape[0])) * s if p.shape[0] else 0.0,
-        max_vertex_error=float(top) * s,
-        mean_normal_angle_deg=angle_sum / count if count else float("nan"),
-        max_normal_angle_deg=float(angle_max) if count else float("nan"),
-        n_faces_compared=int(count),
-        n_faces_skipped=int(reference.faces.shape[0] - count),
-        volume_ratio=volume / reference.scaled_volume if closed else None,
-        bounding_box_diagonal_ratio=diagonal / reference.diagonal if reference.diagonal else None,
-    )
-    return ErrorArrays(d_v, d_n, comparison)
-
-
-def fast_error_arrays(
-    points: np.ndarray, reference: ErrorReference, backend: str = "auto"
-) -> ErrorArrays:
-    """:func:`error_arrays` of ``points`` (the reference's faces), fast.
-
-    The same definitions as :mod:`core.metrics` and ``TriMesh`` (unit normals of the faces
-    whose area exceeds ``ZERO_AREA_RELATIVE`` × bbox diagonal², divergence-theorem volume),
-    computed without building a TriMesh and reusing the reference's normals and volume.
-    ``backend="auto"`` uses one numba pass over the vertices and one over the faces when
-    numba is installed (~1 ms at 10⁵ faces, ~20× the TriMesh route), ``"numpy"`` the
-    vectorised path. Both agree with :func:`error_arrays` to round-off, at every scale:
-    the geometry is computed on ``points / reference.scale`` (see :class:`ErrorReference`),
-    so the volume ratio of a mesh at 1e149 is finite and its faces at 1e-300 have normals.
-    """
-    kernels = _numba_kernels() if backend in ("auto", "numba") else None
-    if kernels is not None:
-        return _fast_error_arrays_numba(points, reference, kernels)
-    return _fast_error_arrays_numpy(points, reference)
-
-
-def _fast_error_arrays_numpy(points: np.ndarray, reference: ErrorReference) -> ErrorArrays:
-    """:func:`error_arrays` of ``points`` (the reference's faces) in one pass over the faces.
-
-    The same definitions as :mod:`core.metrics` and ``TriMesh`` (unit normals of the faces
-    whose area exceeds ``ZERO_AREA_RELATIVE`` × bbox diagonal², divergence-theorem volume),
-    computed without building a TriMesh and reusing the reference's normals and volume:
-    ~5× faster at 10⁵ faces, which keeps a slider move within its frame budget.
-    """
-    p = np.asarray(points, dtype=np.float64)
-    s = reference.scale
-    q = _scaled(p, s)  # geometry on P / s: no underflow at 1e-300, no inf volume at 1e149
-    q0, q1, q2 = (q[c] for c in reference.corners)
-    cross = _cross(q1 - q0, q2 - q0)
-    length = _row_norms(cross)
-    used = q if reference.all_referenced else q[reference.referenced]
-    scaled_diagonal = (
-        float(np.linalg.norm(used.max(axis=0) - used.min(axis=0))) if used.size else 0.0
-    )
-    diagonal = scaled_diagonal * s
-    area_scale = max(scaled_diagonal, np.finfo(float).tiny) ** 2
-    has_normal = 0.5 * length > ZERO_AREA_RELATIVE * area_scale
-    both = has_normal & reference.has_normal
-    d_n = np.full(q0.shape[0], np.nan)
-    if both.all():  # the usual case: no fancy indexing
-        compared = None
-        d_n[:] = _row_norms(cross / length[:, None] - reference.normals)
-        compared_d_n = d_n
-    else:
-        compared = np.flatnonzero(both)
-        normals = cross[compared] / length[compared, None]
-        compared_d_n = _row_norms(normals - reference.normals[compared])
-        d_n[compared] = compared_d_n
-    d_v = metrics.vertex_errors(p, reference.mesh.points)
-    angles = np.degrees(2.0 * np.arcsin(np.clip(compared_d_n / 2.0, 0.0, 1.0)))
-    volume_ratio = None
-    if reference.closed and reference.scaled_volume:
-        volume_ratio = _scaled_volume(q0, q1, q2) / reference.scaled_volume
-    n_compared = int(angles.shape[0])
-    comparison = metrics.MeshComparison(
-        rms_vertex_error=numeric.rms(d_v),
-        max_vertex_error=float(d_v.max(initial=0.0)),
-        mean_normal_angle_deg=float(angles.mean()) if n_compared else float("nan"),
-        max_normal_angle_deg=float(angles.max()) if n_compared else float("nan"),
-        n_faces_compared=n_compared,
-        n_faces_skipped=q0.shape[0] - n_compared,
-        volume_ratio=volume_ratio,
-        bounding_box_diagonal_ratio=diagonal / reference.diagonal if reference.diagonal else None,
-    )
-    return ErrorArrays(d_v, d_n, comparison)
+# One home: core.metrics (a numba backend in core._fast_metrics). Re-exported here for the
+# Smoothing tab and the figures, which take their scene objects from this module.
+ErrorArrays = metrics.ErrorArrays
+ErrorReference = metrics.ErrorReference
+error_arrays = metrics.error_arrays
+fast_error_arrays = metrics.fast_error_arrays
 
 
 # --------------------------------------------------------------------------- pyvista
@@ -564,28 +273,17 @@ def gap_series(
     fix_boundary: bool = False,
     progress: Callable[[float], None] | None = None,
 ) -> GapSeries:
-    """The numbers of :func:`core.transfer.dual_taubin_gap`, with precomputed norms.
+    """:func:`core.transfer.relative_gap` beside Sec. 5's bound from precomputed norms.
 
     ``norms`` = (‖N_FV‖₂, ‖N_VF‖₂) (:func:`core.transfer.spectral_norm`; they depend on
     the connectivity only, so a caller caches them per mesh). ``primal_method`` is
     ``"taubin"`` (dual λ|μ against Taubin λ|μ) or ``"laplacian"`` (dual with μ = 0 against
     eq. (7)). ``progress(fraction)`` is called every few k (it may raise to cancel).
     """
-    dual_mu = 0.0 if primal_method == "laplacian" else mu
-    primal_mu = None if primal_method == "laplacian" else mu
-    dual = SmoothingRun(mesh, "dual", lam, dual_mu, weights=weights, fix_boundary=fix_boundary)
-    primal = SmoothingRun(
-        mesh, primal_method, lam, primal_mu, weights=weights, fix_boundary=fix_boundary
-    )  # type: ignore[arg-type]
-    # scale-safe Frobenius norms (np.linalg.norm is 0 at 1e-300 and its ratio NaN)
-    scale = max(numeric.norm(mesh.points), np.finfo(float).tiny)
-    ks = np.arange(1, int(iterations) + 1)
-    gap = np.empty(ks.shape[0])
-    for i, k in enumerate(ks):
-        gap[i] = numeric.norm(dual.points(int(k)) - primal.points(int(k))) / scale
-        if progress is not None and (i % 4 == 3 or i == ks.shape[0] - 1):
-            progress((i + 1) / ks.shape[0])
-    if dual_mu == 0.0:
+    gap = relative_gap(mesh, lam, mu, iterations, primal_method=primal_method, weights=weights,
+                       fix_boundary=fix_boundary, progress=progress)  # fmt: skip
+    ks = np.arange(1, gap.shape[0] + 1)
+    if primal_method == "laplacian" or mu == 0.0:
         return GapSeries(ks, gap, None, None)
     g = g_value(lam, mu)
     bound = norms[0] * norms[1] * g**ks + g**ks

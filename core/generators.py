@@ -320,3 +320,68 @@ def random_edge_flips(mesh: TriMesh, fraction: float = 0.05, seed: int = 0) -> T
             faces[sel_f[idx]] = np.stack([x, p, o], axis=1)
         flipped += idx.size
     return TriMesh(mesh.points, faces)
+
+
+# --------------------------------------------------------------------------- specs
+SPECS = {
+    "icosahedron": lambda: icosahedron(),
+    "octahedron": lambda: octahedron(),
+    "icosphere": lambda level="2": icosphere(int(level)),
+    "octasphere": lambda level="1": subdivided_octahedron(int(level)),
+    "torus": lambda size="24x12": uv_torus(*map(int, size.split("x"))),
+    "grid": lambda size="10x10", pattern="regular": grid(
+        *map(int, size.split("x")), pattern=pattern
+    ),
+}
+"""Generators by spec name: ``NAME[:PARAM[:PARAM]]`` (``icosphere:3``, ``torus:24x12``,
+``grid:10x10:alternating``), as ``mesh-duality generate`` and the lessons name them."""
+
+SPEC_FACES = {
+    "icosahedron": lambda: 20,
+    "octahedron": lambda: 8,
+    "icosphere": lambda level="2": (20, int(level)),
+    "octasphere": lambda level="1": (8, int(level)),
+    "torus": lambda size="24x12": 2 * _size_product(size),
+    "grid": lambda size="10x10", pattern="regular": 2 * _size_product(size),
+}
+"""Faces of every spec, from its parameters alone: a count, or (base faces, levels)."""
+
+
+def _size_product(size: str) -> int:
+    n, m = map(int, size.split("x"))
+    return n * m
+
+
+def is_spec(source: str) -> bool:
+    """Whether ``source`` names a generator of :data:`SPECS` (anything else is a file)."""
+    return source.split(":")[0] in SPECS
+
+
+def check_spec_size(source: str, subdivide: int = 0) -> None:
+    """Refuse a spec (with ``subdivide`` more levels) beyond :data:`MAX_FACES` before
+    building anything; a file is checked by :func:`subdivide` once read."""
+    name, *params = source.split(":")
+    if name not in SPEC_FACES:
+        return
+    try:
+        count = SPEC_FACES[name](*params)
+    except (TypeError, ValueError):
+        return  # the spec itself is malformed: mesh_from_spec says how
+    base, levels = count if isinstance(count, tuple) else (count, 0)
+    if levels < 0 or subdivide < 0:
+        return  # the generator names the negative level
+    what = source if not subdivide else f"{source} with --subdivide {subdivide}"
+    check_subdivided_face_count(base, levels + subdivide, what)
+
+
+def mesh_from_spec(spec: str) -> TriMesh:
+    """The mesh a spec of :data:`SPECS` names; :class:`~core.errors.ParameterError` for an
+    unknown name, malformed parameters or too many faces."""
+    name, *params = spec.split(":")
+    if name not in SPECS:
+        raise ParameterError(f"unknown generator {name!r}: one of {', '.join(SPECS)}")
+    check_spec_size(spec)
+    try:
+        return SPECS[name](*params)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"cannot make {spec!r}: {exc}") from None

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Set up (if needed) and run the whole test suite: ruff lint, ruff format check, pytest.
-# GUI tests run in a virtual X server started by pytest-xvfb; no display is needed.
+# Set up (if needed) and run the whole test suite: ruff lint, ruff format check, the import
+# contracts (lint-imports), pytest on parallel workers (pytest-xdist, one per CPU; set
+# PYTEST_WORKERS=0 to run serially). GUI tests run in a virtual X server started by
+# pytest-xvfb, one per worker; no display is needed.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh"
@@ -10,5 +12,7 @@ echo "== ruff check"
 "$venv/ruff" check .
 echo "== ruff format --check"
 "$venv/ruff" format --check .
+echo "== lint-imports"
+"$venv/lint-imports"
 echo "== pytest"
-"$venv/python" -m pytest "$@"
+"$venv/python" -m pytest -n "${PYTEST_WORKERS:-auto}" "$@"

@@ -247,14 +247,14 @@ def test_every_command_handles_valid_unusual_files_without_nan(
     entry, tmp_path, capsys, monkeypatch
 ):
     payloads: list = []
-    plain = output._plain
+    plain = output.plain
 
     def recording_plain(value):
         if not payloads or payloads[-1] is not value:
             payloads.append(value)
         return plain(value)
 
-    monkeypatch.setattr(output, "_plain", recording_plain)
+    monkeypatch.setattr(output, "plain", recording_plain)
     for command, options in COMMAND_VARIANTS:
         payloads.clear()
         argv = [*_command_argv(command, BAD / entry["file"], tmp_path), *options]

@@ -7,7 +7,6 @@ import textwrap
 
 import pytest
 
-from app.commands.generate import source_mesh
 from app.lessons import LESSONS_DIR, builtin_lessons
 from app.lessons.loader import (
     CAMERA_PRESETS,
@@ -20,7 +19,7 @@ from app.lessons.loader import (
 )
 from app.loading import load_mesh
 from core.errors import MeshError
-from core.generators import octahedron
+from core.generators import mesh_from_spec, octahedron
 from core.io import write_mesh
 
 GOOD_STEP = """
@@ -75,7 +74,7 @@ def test_every_builtin_step_declares_the_counts_of_its_mesh(path):
     lesson = load_lesson(path)
     for number, step in enumerate(lesson.steps, start=1):
         source = resolve_mesh(step.mesh, path.parent)
-        mesh = load_mesh(source.path) if source.kind == "file" else source_mesh(source.spec)
+        mesh = load_mesh(source.path) if source.kind == "file" else mesh_from_spec(source.spec)
         have = {"vertices": mesh.n_vertices, "faces": mesh.n_faces, "edges": mesh.n_edges}
         for key, value in step.counts.items():
             assert have[key] == value, f"step {number}: {key}"

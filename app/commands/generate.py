@@ -17,22 +17,10 @@ from app.commands.info import mesh_info
 from app.commands.output import emit_json
 from app.loading import ensure_vtk_formats, load_mesh
 from core import generators
-from core.errors import ParameterError
 from core.io import check_write_format, write_mesh
 from core.mesh import TriMesh
 
 NAME = "generate"
-
-SPECS = {
-    "icosahedron": lambda: generators.icosahedron(),
-    "octahedron": lambda: generators.octahedron(),
-    "icosphere": lambda level="2": generators.icosphere(int(level)),
-    "octasphere": lambda level="1": generators.subdivided_octahedron(int(level)),
-    "torus": lambda size="24x12": generators.uv_torus(*map(int, size.split("x"))),
-    "grid": lambda size="10x10", pattern="regular": generators.grid(
-        *map(int, size.split("x")), pattern=pattern
-    ),
-}
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -57,54 +45,17 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=run)
 
 
-SPEC_FACES = {
-    "icosahedron": lambda: 20,
-    "octahedron": lambda: 8,
-    "icosphere": lambda level="2": (20, int(level)),
-    "octasphere": lambda level="1": (8, int(level)),
-    "torus": lambda size="24x12": 2 * _product(size),
-    "grid": lambda size="10x10", pattern="regular": 2 * _product(size),
-}
-"""Faces of every spec, from its parameters alone: a count, or (base faces, levels)."""
-
-
-def _product(size: str) -> int:
-    n, m = map(int, size.split("x"))
-    return n * m
-
-
-def check_spec_size(source: str, subdivide: int = 0) -> None:
-    """Refuse a spec (with ``--subdivide``) beyond ``generators.MAX_FACES`` before building
-    anything; files are checked by ``generators.subdivide`` once read."""
-    name, *params = source.split(":")
-    if name not in SPEC_FACES:
-        return
-    try:
-        count = SPEC_FACES[name](*params)
-    except (TypeError, ValueError):
-        return  # the spec itself is malformed: source_mesh says how
-    base, levels = count if isinstance(count, tuple) else (count, 0)
-    if levels < 0 or subdivide < 0:
-        return  # the generator names the negative level
-    what = source if not subdivide else f"{source} with --subdivide {subdivide}"
-    generators.check_subdivided_face_count(base, levels + subdivide, what)
-
-
 def source_mesh(source: str) -> TriMesh:
-    name, *params = source.split(":")
-    if name in SPECS:
-        check_spec_size(source)
-        try:
-            return SPECS[name](*params)
-        except (TypeError, ValueError) as exc:
-            raise ParameterError(f"cannot make {source!r}: {exc}") from None
+    """The mesh of a generator spec (:data:`core.generators.SPECS`) or of a mesh file."""
+    if generators.is_spec(source):
+        return generators.mesh_from_spec(source)
     return load_mesh(source)
 
 
 def run(args: argparse.Namespace) -> int:
     ensure_vtk_formats(args.output)
     check_write_format(args.output)  # a bad suffix is refused before the work
-    check_spec_size(args.source, args.subdivide)
+    generators.check_spec_size(args.source, args.subdivide)
     mesh = source_mesh(args.source)
     mesh = generators.subdivide(mesh, args.subdivide)
     if args.flip:

@@ -21,6 +21,7 @@ from app import __version__
 from app.figures import FIGURE_NAMES, FIGURES, recipe_module
 from app.figures.base import FigureWriter, MeshInfo
 from app.figures.meshes import MeshSource
+from app.json_values import plain
 from core.errors import ParameterError
 from core.io import atomic_write
 
@@ -195,8 +196,8 @@ def _manifest(
             "title": FIGURES[w.name],
             "caption": w.caption,
             "mesh": mesh,
-            "parameters": _plain(w.parameters),
-            "measured": _plain(w.notes),
+            "parameters": plain(w.parameters),
+            "measured": plain(w.notes),
             "seconds": round(w.seconds, 3),
             "files": [r.path for r in w.records],
         }
@@ -209,7 +210,7 @@ def _manifest(
                     "panel": r.panel,
                     "description": r.description,
                     "mesh": mesh,
-                    "parameters": _plain(w.parameters),
+                    "parameters": plain(w.parameters),
                 }
             )
     return {
@@ -228,9 +229,3 @@ def _manifest(
         "figures": figures,
         "files": files,
     }
-
-
-def _plain(value: Any) -> Any:
-    from app.commands.output import _plain as plain
-
-    return plain(value)

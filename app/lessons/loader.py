@@ -38,8 +38,8 @@ from pathlib import Path
 from typing import Any
 
 from app.assets import ASSETS_DIR
-from app.commands.generate import SPECS
 from core.errors import MeshError
+from core.generators import SPECS
 
 TABS: tuple[str, ...] = (
     "mesh",
@@ -120,7 +120,7 @@ class Lesson:
 
 @dataclass(frozen=True)
 class MeshSource:
-    """Where a step's mesh comes from: a file, or a generator spec for source_mesh()."""
+    """Where a step's mesh comes from: a file, or a spec of core.generators.mesh_from_spec."""
 
     kind: str
     """``"file"`` or ``"generator"``."""

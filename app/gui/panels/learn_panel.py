@@ -49,13 +49,13 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.commands.generate import source_mesh
 from app.gui.panels.base import Panel
 from app.gui.views import MeshView
 from app.lessons import builtin_lessons
 from app.lessons.loader import Lesson, LessonError, Step, is_mathtext, load_lesson, resolve_mesh
 from app.loading import load_mesh
 from core.errors import MeshError
+from core.generators import mesh_from_spec
 
 LESSON_FILTER = "Lessons (*.toml);;All files (*)"
 SETTLE_ROUNDS = 3
@@ -564,7 +564,7 @@ class LearnPanel(Panel):
                     return False
         else:
             try:
-                mesh = source_mesh(source.spec)
+                mesh = mesh_from_spec(source.spec)
             except MeshError as exc:
                 self._error("Cannot make mesh", f"step {self.index + 1}: {exc}")
                 return False

@@ -27,346 +27,47 @@ a slider is held.
 
 from __future__ import annotations
 
-import threading
-import time
-from dataclasses import dataclass, field
-
 import numpy as np
-from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
-from matplotlib.figure import Figure
-from PySide6.QtCore import Qt, QTimer, Signal
-from PySide6.QtWidgets import (
-    QCheckBox,
-    QComboBox,
-    QDoubleSpinBox,
-    QFrame,
-    QHBoxLayout,
-    QLabel,
-    QPushButton,
-    QSizePolicy,
-    QSlider,
-    QSpinBox,
-    QSplitter,
-    QVBoxLayout,
-    QWidget,
-)
+from PySide6.QtCore import QTimer
+from PySide6.QtWidgets import QSizePolicy
 
 from app.gui.panels.base import Panel
 from app.gui.panels.base import guarded as _guarded
+from app.gui.panels.smoothing_layout import K_MAX, SmoothingControls
 from app.gui.views import MeshView
 from app.scene import smoothing as scene
 from app.scene.figure_layout import SURFACE
 from app.scene.palette import ERROR_CMAP
-from core import operators, perturb, transfer
+from app.scene.smoothing_session import (
+    SmoothingOutcome,
+    SmoothingRequest,
+    SmoothingSession,
+    one_numba_thread,
+    readout_html,
+    rules_html,
+)
+from core import operators, transfer
 from core.errors import MeshError
 from core.mesh import TriMesh
-from core.smoothing import (
-    PAPER_ITERATIONS,
-    PAPER_LAMBDA,
-    PAPER_MU,
-    TAUBIN_LAMBDA,
-    TAUBIN_MU,
-    SmoothingRun,
-)
+from core.smoothing import PAPER_ITERATIONS, PAPER_LAMBDA, PAPER_MU, TAUBIN_LAMBDA, TAUBIN_MU
 
 TASK_KEY = "smoothing"
 GAP_KEY = "smoothing gap"
 SPARSITY_KEY = "smoothing sparsity"
-K_MAX = 100
-"""Largest k of the slider, and the K of the gap chart (k = 1..K)."""
-SIGMA_MAX = 2.0
-DEFAULT_SIGMA = 0.3
-"""Normal error σ (mean edge lengths) shown by default, as the Figs. 9–10 recipes use."""
-LAMBDA_STEPS = 10000
-"""λ and μ move in steps of 1e-4 (the paper gives 4 decimals)."""
-SIGMA_STEPS = 100
-CHUNK = 16
-"""Iterations between two progress reports (a superseded job stops there)."""
 SUPERSEDE_MS = 250
 """A job in flight longer than this is cancelled by a newer request instead of awaited."""
 GAP_DELAY_MS = 400
 """The gap chart is recomputed this long after the last parameter change (not mid-drag)."""
-NOISE_LABELS = {"normal": "normal error (Figs. 9–10)", "iso": "isotropic"}
-METHOD_LABELS = {"taubin": "dual vs Taubin λ|μ", "laplacian": "dual vs Laplacian (μ = 0)"}
 PRIMAL_TITLES = {"taubin": "Taubin λ|μ: f^k(L) P", "laplacian": "Laplacian, eq. (7): f_λ^k(L) P"}
 DUAL_TITLES = {
     "taubin": "Dual smoothing, eq. (8): N_VF f^k(L′) N_FV P",
     "laplacian": "Dual Laplacian (μ = 0): N_VF f_λ^k(L′) N_FV P",
 }
-_WARNING_STYLE = "background:#fff6d5;border:1px solid #e0b000;color:#5c4700;padding:5px;"
-
-
-def one_numba_thread() -> None:
-    """Run the core's numba loops on the calling (pool) thread only.
-
-    Numba's setting is per thread. A parallel loop that also needs a second core stalls
-    whenever the GUI thread or the software rasteriser holds it; one thread per job keeps
-    an iteration at its single-core cost (~0.5 ms per 10⁵ faces) while the views render.
-    """
-    try:
-        import numba
-    except ImportError:  # pragma: no cover - the core then uses its numpy path
-        return
-    numba.set_num_threads(1)
-
-
-# --------------------------------------------------------------------------- requests
-@dataclass(frozen=True)
-class SmoothingRequest:
-    """Everything the views depend on; the controls stand for one of these."""
-
-    noise: str
-    sigma: float
-    seed: int
-    method: str
-    """``"taubin"`` or ``"laplacian"`` (the primal method; the dual uses the same λ, μ)."""
-    weights: str
-    fix_boundary: bool
-    lam: float
-    mu: float
-    k: int
-    colour: str = field(default="vertex", compare=False)
-    """What the job prepares the colour range for (not part of the smoothing)."""
-    percentile: float | None = field(default=None, compare=False)
-
-    @property
-    def dual_mu(self) -> float:
-        return 0.0 if self.method == "laplacian" else self.mu
-
-    @property
-    def primal_mu(self) -> float | None:
-        return None if self.method == "laplacian" else self.mu
-
-    @property
-    def noise_key(self) -> tuple:
-        return (self.noise, self.sigma, self.seed) if self.sigma > 0 else ("none",)
-
-    @property
-    def run_key(self) -> tuple:
-        return (*self.noise_key, self.method, self.weights, self.fix_boundary, self.lam,
-                self.dual_mu)  # fmt: skip
-
-
-@dataclass(frozen=True)
-class SmoothingOutcome:
-    """One computed state of the tab (made in a pool thread, shown on the GUI thread)."""
-
-    request: SmoothingRequest
-    clean: TriMesh
-    noisy: TriMesh
-    noisy_errors: scene.ErrorArrays
-    dual_points: np.ndarray
-    primal_points: np.ndarray
-    dual_errors: scene.ErrorArrays
-    primal_errors: scene.ErrorArrays
-    seconds: float
-
-
-class SmoothingSession:
-    """The noisy input and the two :class:`SmoothingRun` of the current parameters.
-
-    Used only inside task-runner jobs, one at a time (``lock``): the runs keep their
-    checkpointed iterates between jobs, so a k move advances from the nearest one.
-    """
-
-    def __init__(self, clean: TriMesh) -> None:
-        self.clean = clean
-        self.lock = threading.Lock()
-        self._noise_key: tuple | None = None
-        self._noisy: TriMesh = clean
-        self._noisy_errors: scene.ErrorArrays | None = None
-        self._run_key: tuple | None = None
-        self._runs: tuple[SmoothingRun, SmoothingRun] | None = None
-        self._reference: scene.ErrorReference | None = None
-
-    @property
-    def reference(self) -> scene.ErrorReference:
-        """The clean mesh's normals, volume and bbox, computed once (in a job)."""
-        if self._reference is None:
-            self._reference = scene.ErrorReference(self.clean)
-        return self._reference
-
-    def noisy(self, request: SmoothingRequest) -> tuple[TriMesh, scene.ErrorArrays]:
-        if request.noise_key != self._noise_key or self._noisy_errors is None:
-            if request.sigma > 0:
-                noisy = perturb.perturb(self.clean, request.noise, request.sigma, request.seed)
-            else:
-                noisy = self.clean
-            self._noisy, self._noise_key = noisy, request.noise_key
-            self._noisy_errors = scene.error_arrays(noisy, self.clean)
-        return self._noisy, self._noisy_errors
-
-    def runs(self, request: SmoothingRequest, noisy: TriMesh) -> tuple[SmoothingRun, SmoothingRun]:
-        if request.run_key != self._run_key or self._runs is None:
-            options = {"weights": request.weights, "fix_boundary": request.fix_boundary}
-            dual = SmoothingRun(noisy, "dual", request.lam, request.dual_mu, **options)
-            primal = SmoothingRun(noisy, request.method, request.lam, request.primal_mu, **options)
-            self._runs, self._run_key = (dual, primal), request.run_key
-        return self._runs
-
-    def compute(self, request: SmoothingRequest, progress) -> SmoothingOutcome:
-        one_numba_thread()
-        with self.lock:
-            start = time.perf_counter()
-            progress(0.0)  # a superseded job stops here, before any work
-            noisy, noisy_errors = self.noisy(request)
-            runs = self.runs(request, noisy)
-            k = int(request.k)
-            for i, run in enumerate(runs):
-                base = max(c for c in run.checkpoint_iterations if c <= k)
-                for target in range(base + CHUNK, k, CHUNK):
-                    run.state(target)
-                    progress((i + target / max(k, 1)) / 2.5)
-            dual_points, primal_points = (run.points(k) for run in runs)
-            progress(0.85)
-            reference = self.reference
-            dual_errors = scene.fast_error_arrays(dual_points, reference)
-            primal_errors = scene.fast_error_arrays(primal_points, reference)
-            for errors in (dual_errors, primal_errors):  # the colour range, off the GUI thread
-                errors.upper(request.colour, request.percentile)
-            return SmoothingOutcome(request, self.clean, noisy, noisy_errors, dual_points,
-                                    primal_points, dual_errors, primal_errors,
-                                    time.perf_counter() - start)  # fmt: skip
 
 
 # --------------------------------------------------------------------------- widgets
-DIVERGED_RATIO = 10.0
-"""A smoothed mesh whose bounding-box diagonal exceeds this many times the input's (or is
-not finite) is reported as diverged."""
-
-
-def _diverged(comparison) -> bool:
-    ratio = comparison.bounding_box_diagonal_ratio
-    return ratio is not None and not (np.isfinite(ratio) and ratio <= DIVERGED_RATIO)
-
-
-class ValueControl(QWidget):
-    """A slider and a spin box for one number; ``changed(value)`` fires on either."""
-
-    changed = Signal(float)
-
-    def __init__(
-        self,
-        minimum: float,
-        maximum: float,
-        value: float,
-        steps_per_unit: int = 1,
-        decimals: int = 0,
-        tooltip: str = "",
-    ) -> None:
-        super().__init__()
-        self.scale = steps_per_unit
-        self.slider = QSlider(Qt.Orientation.Horizontal)
-        self.slider.setRange(round(minimum * self.scale), round(maximum * self.scale))
-        self.slider.setMinimumWidth(70)
-        if decimals > 0:
-            self.spin: QDoubleSpinBox | QSpinBox = QDoubleSpinBox()
-            self.spin.setDecimals(decimals)
-            self.spin.setSingleStep(1.0 / self.scale if self.scale > 1 else 1.0)
-        else:
-            self.spin = QSpinBox()
-        self.spin.setRange(minimum, maximum)
-        self.spin.setKeyboardTracking(False)
-        self.spin.setMinimumWidth(72)
-        for widget in (self.slider, self.spin):
-            widget.setToolTip(tooltip)
-        layout = QHBoxLayout(self)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.setSpacing(3)
-        layout.addWidget(self.slider, 1)
-        layout.addWidget(self.spin)
-        self.set_value(value, emit=False)
-        self.slider.valueChanged.connect(self._from_slider)
-        self.spin.valueChanged.connect(self._from_spin)
-
-    def value(self) -> float:
-        return float(self.spin.value())
-
-    def set_value(self, value: float, emit: bool = True) -> None:
-        for widget in (self.slider, self.spin):
-            widget.blockSignals(True)
-        self.spin.setValue(value)
-        self.slider.setValue(round(float(self.spin.value()) * self.scale))
-        for widget in (self.slider, self.spin):
-            widget.blockSignals(False)
-        if emit:
-            self.changed.emit(self.value())
-
-    def _from_slider(self, position: int) -> None:
-        self.spin.blockSignals(True)
-        self.spin.setValue(position / self.scale if self.scale > 1 else position)
-        self.spin.blockSignals(False)
-        self.changed.emit(self.value())
-
-    def _from_spin(self, value: float) -> None:
-        self.slider.blockSignals(True)
-        self.slider.setValue(round(float(value) * self.scale))
-        self.slider.blockSignals(False)
-        self.changed.emit(self.value())
-
-
-class ChartCanvas(FigureCanvasQTAgg):
-    """A matplotlib canvas that redraws only what moves.
-
-    The layout is solved once per size (constrained layout), not on every draw. Artists
-    passed as ``animated`` are left out of full draws and drawn over a saved background by
-    :meth:`update_animated` (blitting): a slider move redraws two lines and a text, not the
-    axes, ticks and legend.
-    """
-
-    def __init__(self, figure: Figure, animated: list | None = None) -> None:
-        super().__init__(figure)
-        self._relayout = True
-        self._background = None
-        self.animated = list(animated or [])
-        for artist in self.animated:
-            artist.set_animated(True)
-        self.setMinimumSize(200, 170)
-        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
-        self.mpl_connect("draw_event", self._on_draw)
-
-    def resizeEvent(self, event) -> None:
-        self._relayout = True
-        self._background = None
-        super().resizeEvent(event)
-
-    def draw(self) -> None:
-        if self._relayout:
-            self.figure.set_layout_engine("constrained")
-            super().draw()
-            self.figure.set_layout_engine("none")
-            self._relayout = False
-        super().draw()
-
-    def _on_draw(self, _event) -> None:
-        self._background = self.copy_from_bbox(self.figure.bbox)
-        self._draw_animated()
-
-    def _draw_animated(self) -> None:
-        for artist in self.animated:
-            self.figure.draw_artist(artist)
-
-    def blit(self, bbox=None) -> None:
-        """Like matplotlib's, but schedule the repaint instead of painting now: under Xvfb
-        every synchronous repaint flushes the window (~20 ms); scheduled ones merge into
-        one flush after the views have rendered."""
-        if bbox is None:
-            bbox = self.figure.bbox
-        left, bottom, width, height = (int(v / self.device_pixel_ratio) for v in bbox.bounds)
-        self.update(left, self.rect().height() - (bottom + height), width, height)
-
-    def update_animated(self) -> None:
-        """Redraw the animated artists over the background (a full draw if there is none)."""
-        if self._background is None or self._relayout:
-            self.draw_idle()
-            return
-        self.restore_region(self._background)
-        self._draw_animated()
-        self.blit(self.figure.bbox)
-
-
 # --------------------------------------------------------------------------- panel
-class SmoothingPanel(Panel):
+class SmoothingPanel(SmoothingControls, Panel):
     """Sec. 5: noise, dual Laplacian smoothing (eq. 8) against Taubin, errors, claims."""
 
     title = "Smoothing (Figs. 7, 9, 10)"
@@ -415,171 +116,6 @@ class SmoothingPanel(Panel):
         self._gap_timer.timeout.connect(self._run_gap)
         self._update_rules()
         self._update_transfer()
-
-    # ------------------------------------------------------------------ building
-    def _build_controls(self) -> None:
-        self.noise = QComboBox()
-        for name in perturb.NOISE_KINDS:
-            self.noise.addItem(NOISE_LABELS.get(name, name), name)
-        self.noise.setToolTip(
-            "Seeded Gaussian noise added to the loaded (clean) mesh: along the vertex normals "
-            "(the 'normal error' of Figs. 9–10) or on x, y, z"
-        )
-        self.sigma = ValueControl(
-            0.0, SIGMA_MAX, DEFAULT_SIGMA, SIGMA_STEPS, 2,
-            "σ of the noise in mean edge lengths (0: smooth the loaded mesh itself, Fig. 7)",
-        )  # fmt: skip
-        self.seed = QSpinBox()
-        self.seed.setRange(0, 2**31 - 1)
-        self.seed.setKeyboardTracking(False)
-        self.seed.setToolTip("Seed of the noise generator (the same seed gives the same noise)")
-        self.method = QComboBox()
-        for name in METHOD_LABELS:
-            self.method.addItem(METHOD_LABELS[name], name)
-        self.method.setToolTip(
-            "λ|μ: eq. (8) with f_λ f_μ on L′ against Taubin's f_λ f_μ on L (same λ, μ, k)\n"
-            "Laplacian: μ = 0, the plain dual Laplacian against eq. (7)"
-        )
-        self.weights = QComboBox()
-        for name in operators.WEIGHTS:
-            self.weights.addItem(name, name)
-        self.weights.setToolTip(
-            "uniform: eq. (7)'s constant weights; inverse-distance: 1/‖p_i − p_j‖ in N_VV and "
-            "1/‖b_i − b_j‖ in N_FF, from the noisy input (PAPER-NOTES convention 8)"
-        )
-        self.fix_boundary = QCheckBox("Fix boundary")
-        self.fix_boundary.setToolTip("Keep the boundary vertices at their input positions")
-        self.colour = QComboBox()
-        self.colour.addItem("d_v (Fig. 7e)", "vertex")
-        self.colour.addItem("d_n (Fig. 7f)", "normal")
-        self.colour.setToolTip(
-            "d_v = ‖p_i − p̃_i‖ per vertex, d_n = ‖n_f − ñ_f‖ per face, against the clean mesh;"
-            " one colour range for both compared views"
-        )
-        self.clip_range = QCheckBox("Clip at p99")
-        self.clip_range.setChecked(True)
-        self.clip_range.setToolTip(
-            "End the shared colour range at the 99th percentile of both views' errors "
-            "(larger ones in pink); off: at the largest error"
-        )
-        self.hold_range = QCheckBox("Hold range")
-        self.hold_range.setToolTip(
-            "Keep the current colour range while parameters change (compare across λ, μ, k)"
-        )
-        self.show_edges = QCheckBox("Edges")
-        self.lam = ValueControl(
-            1.0 / LAMBDA_STEPS, 1.0, PAPER_LAMBDA, LAMBDA_STEPS, 4,
-            "λ > 0, the shrinking step f_λ(L) = I − λL",
-        )  # fmt: skip
-        self.mu = ValueControl(
-            -1.0, 0.0, PAPER_MU, LAMBDA_STEPS, 4,
-            "μ ≤ 0, the inflating step f_μ(L) = I − μL (Taubin: −μ > λ)",
-        )  # fmt: skip
-        self.k = ValueControl(0, K_MAX, PAPER_ITERATIONS, 1, 0, "k, the number of iterations")
-        self.paper_button = QPushButton("Paper values")
-        self.paper_button.setToolTip("λ = 0.6, μ = −0.5640, k = 10 (Figs. 7, 10)")
-        self.taubin_button = QPushButton("Taubin preset")
-        self.taubin_button.setToolTip(
-            "λ = 0.6307, μ = −0.6732: −μ > λ > 0 and k_PB = 1/λ + 1/μ ≈ 0.1 (Taubin [17])"
-        )
-
-    def _build_charts(self) -> None:
-        transfer = scene.transfer_figure(Figure(dpi=100), readout=False)  # k_PB, g: below
-        gap = scene.gap_figure(Figure(dpi=100))
-        self.transfer_canvas = ChartCanvas(
-            transfer, scene.artists_by_gid(transfer, scene.TRANSFER_ANIMATED)
-        )
-        self.gap_canvas = ChartCanvas(gap, scene.artists_by_gid(gap, scene.GAP_ANIMATED))
-        self.sparsity_canvas = ChartCanvas(Figure(dpi=100))
-        scene.update_gap(self.gap_canvas.figure, None, "measuring…")
-
-    def _build_layout(self) -> None:
-        row1 = QHBoxLayout()
-        row2 = QHBoxLayout()
-
-        def add(row, label, widget, stretch=0):
-            caption = QLabel(label)
-            caption.setBuddy(widget)
-            row.addWidget(caption)
-            row.addWidget(widget, stretch)
-            row.addSpacing(8)
-
-        add(row1, "Noise", self.noise)
-        add(row1, "σ", self.sigma, 1)
-        add(row1, "Seed", self.seed)
-        add(row1, "Method", self.method)
-        add(row1, "Weights", self.weights)
-        row1.addWidget(self.fix_boundary)
-        row1.addSpacing(8)
-        row1.addWidget(self.paper_button)
-        row1.addWidget(self.taubin_button)
-        row1.addStretch(1)
-        add(row2, "λ", self.lam, 2)
-        add(row2, "μ", self.mu, 2)
-        add(row2, "k", self.k, 2)
-        add(row2, "Colour", self.colour)
-        row2.addWidget(self.clip_range)
-        row2.addWidget(self.hold_range)
-        row2.addWidget(self.show_edges)
-
-        self.warning = QLabel()
-        self.warning.setObjectName("smoothingWarning")
-        self.warning.setWordWrap(True)
-        self.warning.setTextFormat(Qt.TextFormat.RichText)
-        self.warning.setStyleSheet(_WARNING_STYLE)
-        self.warning.hide()
-
-        views = QWidget()
-        views_layout = QHBoxLayout(views)
-        views_layout.setContentsMargins(0, 0, 0, 0)
-        for view in self.views:
-            views_layout.addWidget(view, 1)
-
-        self.readout = QLabel("")
-        self.readout.setObjectName("smoothingReadout")
-        self.readout.setTextFormat(Qt.TextFormat.RichText)
-        self.readout.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
-        self.readout.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
-        self.readout.setWordWrap(True)
-        self.readout.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
-        self.rules = QLabel("")
-        self.rules.setObjectName("smoothingRules")
-        self.rules.setTextFormat(Qt.TextFormat.RichText)
-        self.rules.setWordWrap(True)
-        self.rules.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
-        self.rules.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
-        frame = QFrame()
-        frame.setFrameShape(QFrame.Shape.StyledPanel)
-        frame.setMinimumWidth(430)
-        frame_layout = QVBoxLayout(frame)
-        frame_layout.setContentsMargins(6, 4, 6, 4)
-        frame_layout.addWidget(self.readout)
-        frame_layout.addWidget(self.rules)
-        frame_layout.addStretch(1)
-
-        bottom = QSplitter(Qt.Orientation.Horizontal)
-        bottom.addWidget(frame)
-        for canvas in (self.transfer_canvas, self.gap_canvas, self.sparsity_canvas):
-            bottom.addWidget(canvas)
-        for i, stretch in enumerate((5, 4, 4, 4)):
-            bottom.setStretchFactor(i, stretch)
-        bottom.setChildrenCollapsible(False)
-
-        main = QSplitter(Qt.Orientation.Vertical)
-        main.addWidget(views)
-        main.addWidget(bottom)
-        main.setStretchFactor(0, 2)
-        main.setStretchFactor(1, 1)
-        main.setChildrenCollapsible(False)
-        main.setSizes([560, 270])
-        self.splitter = main
-
-        layout = QVBoxLayout(self)
-        layout.setContentsMargins(4, 4, 4, 4)
-        layout.addLayout(row1)
-        layout.addLayout(row2)
-        layout.addWidget(self.warning)
-        layout.addWidget(main, 1)
 
     def _connect(self) -> None:
         for control in (self.sigma, self.lam, self.mu, self.k):
@@ -900,53 +436,11 @@ class SmoothingPanel(Panel):
 
     # ------------------------------------------------------------------ readouts
     def _update_readout(self) -> None:
-        outcome = self.outcome
-        if outcome is None:
+        if self.outcome is None:
             self.readout.setText("")
             return
-        request = outcome.request
-        primal_name = "Taubin λ|μ" if request.method == "taubin" else "Laplacian (7)"
-        rows = (
-            ("input" if request.sigma <= 0 else "noisy input", outcome.noisy_errors),
-            ("dual (eq. 8)", outcome.dual_errors),
-            (primal_name, outcome.primal_errors),
-        )
-        head = "".join(
-            f"<th align='right' style='padding:0 6px'>{h}</th>"
-            for h in ("RMS d<sub>v</sub>", "max d<sub>v</sub>", "mean ∠n", "vol. ratio")
-        )
-        body = ""
-        for name, errors in rows:
-            c = errors.comparison
-            volume = "n/a" if c.volume_ratio is None else f"{c.volume_ratio:.6f}"
-            cells = (
-                f"{c.rms_vertex_error:.4e}",
-                f"{c.max_vertex_error:.4e}",
-                f"{c.mean_normal_angle_deg:.3f}°",
-                volume,
-            )
-            body += f"<tr><td style='white-space:nowrap'><b>{name}</b></td>" + "".join(
-                f"<td align='right' style='padding:0 6px'>{v}</td>" for v in cells
-            ) + "</tr>"  # fmt: skip
-        reference = "the loaded mesh" if request.sigma > 0 else "the input"
-        if outcome.dual_errors.comparison.volume_ratio is None:
-            reference += " (open mesh: no volume)"
-        self.diverged = [name for name, errors in rows[1:] if _diverged(errors.comparison)]
-        alarm = ""
-        if self.diverged:
-            alarm = (
-                f"<div style='color:#b42318'><b>Diverged</b>: {' and '.join(self.diverged)} "
-                f"grew over {DIVERGED_RATIO:g}× the input's size — f<sup>k</sup> amplifies "
-                "the frequencies t where |f(t)| &gt; 1 (see the transfer plot); these numbers "
-                "and colours describe a blow-up, not a smoothing.</div>"
-            )
-        self.readout.setText(
-            f"{alarm}"
-            f"<table cellspacing='0' cellpadding='1'><tr><th></th>{head}</tr>{body}</table>"
-            f"<div style='color:#555'>errors against {reference}; k = {request.k}, "
-            f"{request.weights} weights{', boundary fixed' if request.fix_boundary else ''}; "
-            f"computed in {outcome.seconds * 1000:.0f} ms</div>"
-        )
+        text, self.diverged = readout_html(self.outcome)
+        self.readout.setText(text)
 
     def _update_rules(self) -> None:
         """k_PB, g and the paper's rules for the current λ, μ; the warning when broken."""
@@ -955,37 +449,13 @@ class SmoothingPanel(Panel):
         if key == self._rules_key:
             return
         self._rules_key = key
-        if self.method.currentData() == "laplacian" or mu == 0.0:
-            self.rules.setText(
-                f"Laplacian filter f<sub>λ</sub>(t) = 1 − λt, λ = {lam:g}: "
-                "−μ &gt; λ &gt; 0 and 1/λ + 1/μ = 0.1 do not apply (μ = 0)."
-            )
+        rules, warning = rules_html(lam, mu, self.method.currentData())
+        self.rules.setText(rules)
+        if warning is None:
             self.warning.hide()
-            return
-        claims = transfer.parameter_claims(lam, mu)
-        order, passband = claims.claim("taubin_order"), claims.claim("passband_rule")
-        mark = {True: "<span style='color:#1a7f37'>✓</span>",
-                False: "<span style='color:#b42318'>✗</span>"}  # fmt: skip
-        self.rules.setText(
-            f"k<sub>PB</sub> = 1/λ + 1/μ = <b>{claims.k_pb:+.4f}</b> {mark[passband.holds]} "
-            f"(rule: 0.1) &nbsp; −μ − λ = {-mu - lam:+.4f} {mark[order.holds]} (rule: &gt; 0)"
-            f"<br>g(λ, μ) = (λ − μ)²/(−4λμ) = <b>{claims.g:.6g}</b> at t̄ = {claims.t_bar:+.4f}: "
-            "the maximum of f<sub>λ,μ</sub> (footnote 3 says minimum), and g ≥ 1 for every "
-            "λ &gt; 0 &gt; μ, so Sec. 5's bound never shrinks"
-        )
-        broken = [c for c in (order, passband) if c.fails]
-        if not broken:
-            self.warning.hide()
-            return
-        paper = (lam, mu) == (PAPER_LAMBDA, PAPER_MU)
-        which = " and ".join(c.statement.split(" (")[0] for c in broken)
-        self.warning.setText(
-            f"<b>λ = {lam:g}, μ = {mu:g}{' (the paper’s values)' if paper else ''} break the "
-            f"paper’s own rule{'s' if len(broken) > 1 else ''} {which}</b>: "
-            f"k<sub>PB</sub> = {claims.k_pb:+.4f}, −μ − λ = {-mu - lam:+.4f}. "
-            "“Taubin preset” sets λ = 0.6307, μ = −0.6732 (k<sub>PB</sub> ≈ 0.1)."
-        )
-        self.warning.show()
+        else:
+            self.warning.setText(warning)
+            self.warning.show()
 
     def _update_transfer(self) -> None:
         request = self.request()

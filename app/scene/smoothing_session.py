@@ -1,0 +1,260 @@
+"""The Smoothing tab's model, without Qt: requests, the computed outcome and its texts.
+
+A :class:`SmoothingRequest` holds every parameter the views depend on (noise, σ, seed,
+method, weights, λ, μ, k); a :class:`SmoothingSession` turns it into a
+:class:`SmoothingOutcome` inside task-runner jobs: the noisy input, the dual (eq. 8)
+``P^(k) = N_VF f_{λ,μ}^k(L′) N_FV P`` and Taubin (or eq. 7) results and their errors
+against the clean mesh (:mod:`core.metrics`), from checkpointed
+:class:`core.smoothing.SmoothingRun` iterates, so a k move costs |Δk| iterations.
+:func:`readout_html` and :func:`rules_html` give the readout table and the parameter rules
+of Sec. 5 (k_PB = 1/λ + 1/μ, g(λ, μ)) as rich text for the tab's labels.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from core import perturb, transfer
+from core.mesh import TriMesh
+from core.metrics import (
+    ErrorArrays,
+    ErrorReference,
+    MeshComparison,
+    error_arrays,
+    fast_error_arrays,
+)
+from core.smoothing import PAPER_LAMBDA, PAPER_MU, SmoothingRun
+
+CHUNK = 16
+"""Iterations between two progress reports (a superseded job stops there)."""
+
+
+def one_numba_thread() -> None:
+    """Run the core's numba loops on the calling (pool) thread only.
+
+    Numba's setting is per thread. A parallel loop that also needs a second core stalls
+    whenever the GUI thread or the software rasteriser holds it; one thread per job keeps
+    an iteration at its single-core cost (~0.5 ms per 10⁵ faces) while the views render.
+    """
+    try:
+        import numba
+    except ImportError:  # pragma: no cover - the core then uses its numpy path
+        return
+    numba.set_num_threads(1)
+
+
+@dataclass(frozen=True)
+class SmoothingRequest:
+    """Everything the views depend on; the controls stand for one of these."""
+
+    noise: str
+    sigma: float
+    seed: int
+    method: str
+    """``"taubin"`` or ``"laplacian"`` (the primal method; the dual uses the same λ, μ)."""
+    weights: str
+    fix_boundary: bool
+    lam: float
+    mu: float
+    k: int
+    colour: str = field(default="vertex", compare=False)
+    """What the job prepares the colour range for (not part of the smoothing)."""
+    percentile: float | None = field(default=None, compare=False)
+
+    @property
+    def dual_mu(self) -> float:
+        return 0.0 if self.method == "laplacian" else self.mu
+
+    @property
+    def primal_mu(self) -> float | None:
+        return None if self.method == "laplacian" else self.mu
+
+    @property
+    def noise_key(self) -> tuple:
+        return (self.noise, self.sigma, self.seed) if self.sigma > 0 else ("none",)
+
+    @property
+    def run_key(self) -> tuple:
+        return (*self.noise_key, self.method, self.weights, self.fix_boundary, self.lam,
+                self.dual_mu)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class SmoothingOutcome:
+    """One computed state of the tab (made in a pool thread, shown on the GUI thread)."""
+
+    request: SmoothingRequest
+    clean: TriMesh
+    noisy: TriMesh
+    noisy_errors: ErrorArrays
+    dual_points: np.ndarray
+    primal_points: np.ndarray
+    dual_errors: ErrorArrays
+    primal_errors: ErrorArrays
+    seconds: float
+
+
+class SmoothingSession:
+    """The noisy input and the two :class:`SmoothingRun` of the current parameters.
+
+    Used only inside task-runner jobs, one at a time (``lock``): the runs keep their
+    checkpointed iterates between jobs, so a k move advances from the nearest one.
+    """
+
+    def __init__(self, clean: TriMesh) -> None:
+        self.clean = clean
+        self.lock = threading.Lock()
+        self._noise_key: tuple | None = None
+        self._noisy: TriMesh = clean
+        self._noisy_errors: ErrorArrays | None = None
+        self._run_key: tuple | None = None
+        self._runs: tuple[SmoothingRun, SmoothingRun] | None = None
+        self._reference: ErrorReference | None = None
+
+    @property
+    def reference(self) -> ErrorReference:
+        """The clean mesh's normals, volume and bbox, computed once (in a job)."""
+        if self._reference is None:
+            self._reference = ErrorReference(self.clean)
+        return self._reference
+
+    def noisy(self, request: SmoothingRequest) -> tuple[TriMesh, ErrorArrays]:
+        if request.noise_key != self._noise_key or self._noisy_errors is None:
+            if request.sigma > 0:
+                noisy = perturb.perturb(self.clean, request.noise, request.sigma, request.seed)
+            else:
+                noisy = self.clean
+            self._noisy, self._noise_key = noisy, request.noise_key
+            self._noisy_errors = error_arrays(noisy, self.clean)
+        return self._noisy, self._noisy_errors
+
+    def runs(self, request: SmoothingRequest, noisy: TriMesh) -> tuple[SmoothingRun, SmoothingRun]:
+        if request.run_key != self._run_key or self._runs is None:
+            options = {"weights": request.weights, "fix_boundary": request.fix_boundary}
+            dual = SmoothingRun(noisy, "dual", request.lam, request.dual_mu, **options)
+            primal = SmoothingRun(noisy, request.method, request.lam, request.primal_mu, **options)
+            self._runs, self._run_key = (dual, primal), request.run_key
+        return self._runs
+
+    def compute(self, request: SmoothingRequest, progress) -> SmoothingOutcome:
+        one_numba_thread()
+        with self.lock:
+            start = time.perf_counter()
+            progress(0.0)  # a superseded job stops here, before any work
+            noisy, noisy_errors = self.noisy(request)
+            runs = self.runs(request, noisy)
+            k = int(request.k)
+            for i, run in enumerate(runs):
+                base = max(c for c in run.checkpoint_iterations if c <= k)
+                for target in range(base + CHUNK, k, CHUNK):
+                    run.state(target)
+                    progress((i + target / max(k, 1)) / 2.5)
+            dual_points, primal_points = (run.points(k) for run in runs)
+            progress(0.85)
+            reference = self.reference
+            dual_errors = fast_error_arrays(dual_points, reference)
+            primal_errors = fast_error_arrays(primal_points, reference)
+            for errors in (dual_errors, primal_errors):  # the colour range, off the GUI thread
+                errors.upper(request.colour, request.percentile)
+            return SmoothingOutcome(request, self.clean, noisy, noisy_errors, dual_points,
+                                    primal_points, dual_errors, primal_errors,
+                                    time.perf_counter() - start)  # fmt: skip
+
+
+# --------------------------------------------------------------------------- texts
+DIVERGED_RATIO = 10.0
+"""A smoothed mesh whose bounding-box diagonal exceeds this many times the input's (or is
+not finite) is reported as diverged."""
+
+
+def diverged(comparison: MeshComparison) -> bool:
+    """Whether a smoothed mesh blew up: its bbox diagonal ratio is not finite or exceeds
+    :data:`DIVERGED_RATIO`."""
+    ratio = comparison.bounding_box_diagonal_ratio
+    return ratio is not None and not (np.isfinite(ratio) and ratio <= DIVERGED_RATIO)
+
+
+def readout_html(outcome: SmoothingOutcome) -> tuple[str, list[str]]:
+    """The readout table (RMS and max d_v, mean normal angle, volume ratio of the input and
+    of both results) as rich text, and the names of the results that diverged."""
+    request = outcome.request
+    primal_name = "Taubin λ|μ" if request.method == "taubin" else "Laplacian (7)"
+    rows = (
+        ("input" if request.sigma <= 0 else "noisy input", outcome.noisy_errors),
+        ("dual (eq. 8)", outcome.dual_errors),
+        (primal_name, outcome.primal_errors),
+    )
+    head = "".join(
+        f"<th align='right' style='padding:0 6px'>{h}</th>"
+        for h in ("RMS d<sub>v</sub>", "max d<sub>v</sub>", "mean ∠n", "vol. ratio")
+    )
+    body = ""
+    for name, errors in rows:
+        c = errors.comparison
+        volume = "n/a" if c.volume_ratio is None else f"{c.volume_ratio:.6f}"
+        cells = (
+            f"{c.rms_vertex_error:.4e}",
+            f"{c.max_vertex_error:.4e}",
+            f"{c.mean_normal_angle_deg:.3f}°",
+            volume,
+        )
+        body += f"<tr><td style='white-space:nowrap'><b>{name}</b></td>" + "".join(
+            f"<td align='right' style='padding:0 6px'>{v}</td>" for v in cells
+        ) + "</tr>"  # fmt: skip
+    reference = "the loaded mesh" if request.sigma > 0 else "the input"
+    if outcome.dual_errors.comparison.volume_ratio is None:
+        reference += " (open mesh: no volume)"
+    names = [name for name, errors in rows[1:] if diverged(errors.comparison)]
+    alarm = ""
+    if names:
+        alarm = (
+            f"<div style='color:#b42318'><b>Diverged</b>: {' and '.join(names)} "
+            f"grew over {DIVERGED_RATIO:g}× the input's size — f<sup>k</sup> amplifies "
+            "the frequencies t where |f(t)| &gt; 1 (see the transfer plot); these numbers "
+            "and colours describe a blow-up, not a smoothing.</div>"
+        )
+    text = (
+        f"{alarm}"
+        f"<table cellspacing='0' cellpadding='1'><tr><th></th>{head}</tr>{body}</table>"
+        f"<div style='color:#555'>errors against {reference}; k = {request.k}, "
+        f"{request.weights} weights{', boundary fixed' if request.fix_boundary else ''}; "
+        f"computed in {outcome.seconds * 1000:.0f} ms</div>"
+    )
+    return text, names
+
+
+def rules_html(lam: float, mu: float, method: str) -> tuple[str, str | None]:
+    """k_PB, g and the paper's rules for λ, μ as rich text, and the warning when the rules
+    (−μ > λ > 0, 1/λ + 1/μ = 0.1, Sec. 5) are broken (None when they hold)."""
+    if method == "laplacian" or mu == 0.0:
+        return (
+            f"Laplacian filter f<sub>λ</sub>(t) = 1 − λt, λ = {lam:g}: "
+            "−μ &gt; λ &gt; 0 and 1/λ + 1/μ = 0.1 do not apply (μ = 0)."
+        ), None
+    claims = transfer.parameter_claims(lam, mu)
+    order, passband = claims.claim("taubin_order"), claims.claim("passband_rule")
+    mark = {True: "<span style='color:#1a7f37'>✓</span>",
+            False: "<span style='color:#b42318'>✗</span>"}  # fmt: skip
+    rules = (
+        f"k<sub>PB</sub> = 1/λ + 1/μ = <b>{claims.k_pb:+.4f}</b> {mark[passband.holds]} "
+        f"(rule: 0.1) &nbsp; −μ − λ = {-mu - lam:+.4f} {mark[order.holds]} (rule: &gt; 0)"
+        f"<br>g(λ, μ) = (λ − μ)²/(−4λμ) = <b>{claims.g:.6g}</b> at t̄ = {claims.t_bar:+.4f}: "
+        "the maximum of f<sub>λ,μ</sub> (footnote 3 says minimum), and g ≥ 1 for every "
+        "λ &gt; 0 &gt; μ, so Sec. 5's bound never shrinks"
+    )
+    broken = [c for c in (order, passband) if c.fails]
+    if not broken:
+        return rules, None
+    paper = (lam, mu) == (PAPER_LAMBDA, PAPER_MU)
+    which = " and ".join(c.statement.split(" (")[0] for c in broken)
+    warning = (
+        f"<b>λ = {lam:g}, μ = {mu:g}{' (the paper’s values)' if paper else ''} break the "
+        f"paper’s own rule{'s' if len(broken) > 1 else ''} {which}</b>: "
+        f"k<sub>PB</sub> = {claims.k_pb:+.4f}, −μ − λ = {-mu - lam:+.4f}. "
+        "“Taubin preset” sets λ = 0.6307, μ = −0.6732 (k<sub>PB</sub> ≈ 0.1)."
+    )
+    return rules, warning

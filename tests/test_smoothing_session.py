@@ -1,0 +1,68 @@
+"""The Smoothing tab's Qt-free model: requests, outcomes and the texts of its labels."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from app.scene.smoothing_session import (
+    SmoothingRequest,
+    SmoothingSession,
+    diverged,
+    readout_html,
+    rules_html,
+)
+from core import generators, metrics
+
+
+def _request(**changes) -> SmoothingRequest:
+    values = {
+        "noise": "normal",
+        "sigma": 0.0,
+        "seed": 0,
+        "method": "taubin",
+        "weights": "uniform",
+        "fix_boundary": False,
+        "lam": 0.6307,
+        "mu": -0.6732,
+        "k": 0,
+    }
+    values.update(changes)  # fmt: skip
+    return SmoothingRequest(**values)
+
+
+def test_k_zero_without_noise_leaves_taubin_at_the_input_and_dual_off_it():
+    sphere = generators.icosphere(2)
+    session = SmoothingSession(sphere)
+    seen: list[float] = []
+    outcome = session.compute(_request(), seen.append)
+    assert seen[0] == 0.0  # a superseded job stops before any work
+    np.testing.assert_array_equal(outcome.primal_points, sphere.points)  # f^0(L) = I
+    assert outcome.primal_errors.comparison.rms_vertex_error == 0.0
+    # eq. (8) at k = 0 is N_VF N_FV P: the barycenters' averages, off the sphere
+    assert outcome.dual_errors.comparison.rms_vertex_error > 0
+    assert outcome.dual_errors.comparison.volume_ratio < 1.0
+    text, names = readout_html(outcome)
+    assert names == [] and "Taubin λ|μ" in text and "dual (eq. 8)" in text
+
+
+def test_a_k_move_reuses_the_noisy_input_and_the_runs():
+    session = SmoothingSession(generators.icosphere(2))
+    first = session.compute(_request(sigma=0.3, k=4), lambda f: None)
+    again = session.compute(_request(sigma=0.3, k=9), lambda f: None)
+    assert again.noisy is first.noisy  # same noise: not drawn again
+    assert again.noisy_errors.comparison.rms_vertex_error > 0
+
+
+def test_the_paper_values_break_both_rules_and_the_taubin_preset_none():
+    rules, warning = rules_html(0.6, -0.564, "taubin")
+    assert "k<sub>PB</sub>" in rules
+    assert warning is not None and "the paper’s values" in warning and "rules" in warning
+    assert rules_html(0.6307, -0.6732, "taubin")[1] is None  # k_PB ≈ 0.1, −μ > λ
+    assert rules_html(0.6, 0.0, "laplacian")[1] is None  # the rules do not apply
+
+
+def test_a_mesh_ten_times_larger_than_the_input_has_diverged():
+    sphere = generators.icosphere(1)
+    grown = sphere.with_points(sphere.points * 11.0)
+    assert diverged(metrics.compare(grown, sphere))
+    assert not diverged(metrics.compare(sphere.with_points(sphere.points * 9.0), sphere))

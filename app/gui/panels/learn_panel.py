@@ -18,41 +18,36 @@ its file, line, step and key, and the current lesson stays.
 from __future__ import annotations
 
 import html
-import io
 import time
 import traceback
-from functools import lru_cache
 from pathlib import Path
-from typing import Any
 
 from PySide6.QtCore import Qt, QTimer
-from PySide6.QtGui import QColor, QFont, QPixmap
+from PySide6.QtGui import QColor, QFont
 from PySide6.QtWidgets import (
-    QAbstractButton,
-    QAbstractSlider,
-    QComboBox,
-    QDockWidget,
-    QDoubleSpinBox,
     QFileDialog,
-    QFrame,
     QGraphicsDropShadowEffect,
-    QGridLayout,
     QHBoxLayout,
     QLabel,
-    QLineEdit,
     QListWidget,
     QListWidgetItem,
     QPushButton,
-    QSizePolicy,
-    QSpinBox,
     QVBoxLayout,
     QWidget,
 )
 
 from app.gui.panels.base import Panel
+from app.gui.panels.lesson_guide import LessonGuide
+from app.gui.panels.lesson_steps import (
+    apply_parameter,
+    describe_value,
+    panel_module,
+    resolve,
+    set_equation,
+)
 from app.gui.views import MeshView
 from app.lessons import builtin_lessons
-from app.lessons.loader import Lesson, LessonError, Step, is_mathtext, load_lesson, resolve_mesh
+from app.lessons.loader import Lesson, LessonError, Step, load_lesson, resolve_mesh
 from app.loading import load_mesh
 from core.errors import MeshError
 from core.generators import mesh_from_spec
@@ -72,175 +67,6 @@ TAB_LABELS = {
     "claims": "Claims",
     "learn": "Learn",
 }
-
-
-def _plain(value: Any) -> str:
-    if isinstance(value, dict):
-        return "(" + ", ".join(f"{k} = {_plain(v)}" for k, v in value.items()) + ")"
-    if isinstance(value, bool):
-        return "on" if value else "off"
-    return str(value)
-
-
-def panel_module(tab: str) -> str:
-    return f"app.gui.panels.{tab}_panel"
-
-
-# ---------------------------------------------------------------------- equations
-@lru_cache(maxsize=128)
-def _equation_png(equation: str, dpi: int) -> bytes | None:
-    import matplotlib
-    from matplotlib import mathtext
-
-    buffer = io.BytesIO()
-    try:
-        with matplotlib.rc_context(
-            {"mathtext.fontset": "cm", "text.color": "#111111", "savefig.transparent": True}
-        ):
-            mathtext.math_to_image(equation, buffer, dpi=dpi, format="png")
-    except ValueError:
-        return None
-    return buffer.getvalue()
-
-
-def set_equation(label: QLabel, equation: str, dpi: int = 110) -> None:
-    """Show ``equation`` in ``label``: typeset when it is mathtext, else as Unicode text."""
-    png = _equation_png(equation, dpi) if is_mathtext(equation) else None
-    if png is not None:
-        pixmap = QPixmap()
-        pixmap.loadFromData(png, "PNG")
-        label.setPixmap(pixmap)
-        label.setToolTip(equation)
-        label.setProperty("equation", equation)
-        return
-    label.setText(equation.strip("$"))
-    label.setProperty("equation", equation)
-
-
-# ---------------------------------------------------------------------- parameters
-def resolve(target: object, key: str) -> object | None:
-    """``key`` on ``target``: an attribute, or a dotted path with list indices
-    (``"kernel_sliders.0"``); None when any part is missing."""
-    obj = target
-    for part in key.split("."):
-        if part.isdigit():
-            try:
-                obj = obj[int(part)]  # type: ignore[index]
-            except (IndexError, KeyError, TypeError):
-                return None
-        else:
-            obj = getattr(obj, part, None)
-            if obj is None:
-                return None
-    return obj
-
-
-def _set_widget(widget: QWidget, value: Any) -> bool:
-    if isinstance(widget, QComboBox):
-        index = widget.findData(value)
-        if index < 0:
-            index = widget.findText(str(value))
-        if index < 0:
-            return False
-        widget.setCurrentIndex(index)
-        return True
-    if isinstance(widget, QAbstractButton):
-        if widget.isCheckable():
-            widget.setChecked(bool(value))
-        elif value is True:
-            widget.click()
-        else:
-            return False
-        return True
-    if isinstance(widget, QDoubleSpinBox):
-        widget.setValue(float(value))
-        return True
-    if isinstance(widget, QSpinBox | QAbstractSlider):
-        widget.setValue(int(value))
-        return True
-    if isinstance(widget, QLineEdit):
-        widget.setText(str(value))
-        return True
-    setter = getattr(widget, "set_value", None)
-    if callable(setter):
-        setter(value)
-        return True
-    return False
-
-
-def apply_parameter(target: object, key: str, value: Any) -> bool:
-    """Set ``key`` to ``value`` on a panel (see :mod:`app.lessons.loader`); False if the
-    panel has no such method or control."""
-    obj = resolve(target, key)
-    if obj is None:
-        return False
-    if isinstance(obj, QWidget):
-        return _set_widget(obj, value)
-    if callable(obj):
-        if isinstance(value, dict):
-            obj(**value)
-        elif isinstance(value, list):
-            obj(*value)
-        elif value is True:
-            obj()
-        else:
-            obj(value)
-        return True
-    return False
-
-
-# ---------------------------------------------------------------------- the lesson bar
-class LessonGuide(QDockWidget):
-    """The current step's text, equation and Previous / Next, docked under other tabs.
-
-    Compact on purpose (no title bar, one block of text): it shares the height with the
-    tab it explains.
-    """
-
-    def __init__(self, panel: LearnPanel) -> None:
-        super().__init__("Lesson")
-        self.setObjectName("lessonGuide")
-        self.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetClosable)
-        self.setTitleBarWidget(QWidget())
-        self.panel = panel
-        body = QFrame()
-        body.setObjectName("lessonGuideBody")
-        body.setStyleSheet(
-            "#lessonGuideBody { background: #fff8ec; border-top: 2px solid #f0b45a; }"
-        )
-        self.text = QLabel()
-        self.text.setObjectName("lessonGuideText")
-        self.text.setWordWrap(True)
-        self.text.setTextFormat(Qt.TextFormat.RichText)
-        self.text.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Preferred)
-        self.text.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
-        self.equation = QLabel()
-        self.equation.setObjectName("lessonGuideEquation")
-        self.equation.setAlignment(Qt.AlignmentFlag.AlignCenter)
-        self.equation.setMinimumWidth(260)
-        self.previous_button = QPushButton("◀ Previous")
-        self.next_button = QPushButton("Next ▶")
-        self.lesson_button = QPushButton("All steps")
-        self.lesson_button.setToolTip("Back to the Learn tab: every step of the lesson")
-        self.close_button = QPushButton("Hide")
-        self.close_button.setToolTip("Hide the lesson bar (Learn → Show this step brings it back)")
-        self.previous_button.clicked.connect(panel.previous_step)
-        self.next_button.clicked.connect(panel.next_step)
-        self.lesson_button.clicked.connect(panel.show_learn_tab)
-        self.close_button.clicked.connect(self.hide)
-        buttons = QGridLayout()
-        buttons.setSpacing(4)
-        buttons.addWidget(self.previous_button, 0, 0)
-        buttons.addWidget(self.next_button, 0, 1)
-        buttons.addWidget(self.lesson_button, 1, 0)
-        buttons.addWidget(self.close_button, 1, 1)
-        layout = QHBoxLayout(body)
-        layout.setContentsMargins(10, 5, 10, 5)
-        layout.addWidget(self.text, 3)
-        layout.addWidget(self.equation, 2)
-        layout.addLayout(buttons)
-        self.setWidget(body)
-        self.setMaximumHeight(150)
 
 
 # ---------------------------------------------------------------------- the panel
@@ -694,7 +520,7 @@ class LearnPanel(Panel):
         if step.camera:
             meta += f" · view <b>{html.escape(step.camera)}</b>"
         self.step_meta.setText(meta)
-        sets = [f"{k.replace('_', ' ')} = {_plain(v)}" for k, v in step.params.items()]
+        sets = [f"{k.replace('_', ' ')} = {describe_value(v)}" for k, v in step.params.items()]
         looks = [h.replace("_", " ") for h in step.highlight]
         sets_text = ("Sets " + ", ".join(sets) + ". ") if sets else ""
         sets_text += ("Look at: " + ", ".join(looks) + ".") if looks else ""

@@ -28,6 +28,7 @@ from PySide6.QtWidgets import (
 
 from app.gui.panels.base import Panel, ResultMesh
 from app.gui.panels.base import guarded as _guarded
+from app.scene import reconstruction_readouts as readouts
 from app.scene.palette import ERROR_CMAP
 from app.scene.reconstruction import (
     DISPLAY_CAP,
@@ -68,14 +69,6 @@ OTHER_SEEDS_COLOUR = "#ff7f00"
 VISITED_COLOUR = "#4a90c2"
 NEWEST_COLOUR = "#ff7f00"
 TASK_KEY = "reconstruction"
-
-
-def _fmt(value: float) -> str:
-    if value is None or np.isnan(value):
-        return "n/a"
-    if not np.isfinite(value):
-        return "inf"
-    return f"{value:.3g}"
 
 
 class ReconstructionPanel(Panel):
@@ -617,97 +610,25 @@ class ReconstructionPanel(Panel):
         self.refresh_geometry()
 
     def _update_residual_readout(self) -> None:
-        result = self.result
-        if result is None or self.offsets.shape[0] == 0:
-            self.residual_label.setText("")
-            return
-        moved = float(np.abs(self.offsets).max(initial=0.0)) > 0
-        finite = self.errors[np.isfinite(self.errors)]
-        max_error = float(finite.max()) if finite.size else float("nan")
-        verdict = (
-            "round-off: this mesh has the same dual"
-            if self.residual <= 1e-9 * self.diagonal
-            else "not round-off: this is not a mesh with the input dual"
-        )
-        self.residual_label.setText(
-            f"dual residual max‖N_FV P − B‖ = {_fmt(self.residual)} ({verdict}); "
-            f"max ‖p − p_input‖ = {_fmt(max_error)}"
-            + (" — a different mesh, the same dual." if moved else ".")
-            + f" Kernel dimension {result.kernel.dimension} per coordinate."
-        )
+        text = ""
+        if self.result is not None and self.offsets.shape[0]:
+            text = readouts.residual_text(
+                self.result, self.offsets, self.errors, self.residual, self.diagonal
+            )
+        self.residual_label.setText(text)
 
     # ------------------------------------------------------------------ readouts
     def _update_verdict(self) -> None:
-        result = self.result
-        assert result is not None
-        asked = self.method_name
-        used = result.method if asked != "auto" else f"{result.method} (auto)"
-        kernel = result.kernel.dimension
-        if result.reconstructed:
-            text = (
-                f"<b>Reconstructed</b> by {used}: the mesh is recovered from its dual alone "
-                f"(kernel dimension {kernel}: the mesh is the only one with this dual)."
-            )
-        else:
-            text = f"<b>Not reconstructed</b> by {used}: {result.reason}."
-            if "kernel" not in (result.reason or ""):
-                text += f" Kernel dimension {kernel} per coordinate."
-            if kernel:
-                text += " Move the kernel sliders to walk through meshes with this same dual."
-            elif result.method != "least-squares":
-                text += " Least squares (eq. 6) needs no seed: choose it, or auto."
-        self.verdict.setText(text)
+        assert self.result is not None
+        self.verdict.setText(readouts.verdict_html(self.result, self.method_name))
 
     def _update_stats(self) -> None:
-        result = self.result
-        if result is None:
+        if self.result is None:
             return
-        display = self.error_display
-        depth = int(np.max(result.face_depth, initial=-1))
-        parts = [f"method used: {result.method}"]
-        if result.method != "least-squares":
-            parts.append(f"seed edges: {result.seed_edges.shape[0]}")
-            if result.seed_edges.shape[0]:
-                v, w = result.seed_edges[0]
-                parts.append(f"first seed (v, w) = ({v}, {w})")
-            parts.append(f"BFS steps: {result.visiting_order.shape[0]} of {result.faces.shape[0]}")
-            parts.append(f"max BFS depth: {depth}" if depth >= 0 else "max BFS depth: none")
-        else:
-            parts.append(f"CG iterations: {result.details.get('cg_iterations', 0)}")
-        if np.isfinite(display.max_error):
-            parts.append(
-                f"max error ‖p − p_input‖: {_fmt(display.max_error)} "
-                f"({_fmt(display.max_error / self.diagonal)} × bbox diagonal)"
-            )
-        elif display.n_nonfinite:
-            parts.append("max error ‖p − p_input‖: inf")
-        else:
-            parts.append("max error ‖p − p_input‖: n/a (no vertex determined)")
-        parts.append(f"dual residual max‖N_FV P − B‖: {_fmt(self.residual)}")
-        parts.append(f"time: {result.seconds * 1000:.1f} ms")
-        notes = []
-        if display.n_undetermined:
-            notes.append(
-                f"{display.n_undetermined} vertices undetermined (grey, at input position)"
-            )
-        if display.n_nonfinite:
-            notes.append(f"{display.n_nonfinite} vertices non-finite (magenta)")
-        if self.n_pulled_in:
-            notes.append(
-                f"{self.n_pulled_in} vertices off by more than {DISPLAY_CAP:g} × the bbox "
-                "diagonal, drawn at that distance (colour shows the true error)"
-            )
-        exploded = display.n_nonfinite > 0 or (
-            np.isfinite(display.max_error) and display.max_error > 1e-9 * self.diagonal
-        )
-        if result.method == "paper" and result.visiting_order.shape[0] and exploded:
-            notes.append(
-                f"eq. (3) amplified round-off over {depth} BFS layers: the paper's propagation "
-                "is unstable on this mesh"
-            )
-        if display.log:
-            notes.append(f"zero errors drawn as {ERROR_FLOOR:g}")
-        self.stats.setText(" | ".join(parts) + ("\n" + "; ".join(notes) if notes else ""))
+        self.stats.setText(
+            readouts.stats_text(self.result, self.error_display, self.diagonal, self.residual,
+                                self.n_pulled_in)
+        )  # fmt: skip
 
     @_guarded
     def refresh_visibility(self, render: bool = True) -> None:

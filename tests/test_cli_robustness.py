@@ -278,7 +278,13 @@ def test_write_errors_name_the_target_and_the_reason_only(capsys, tmp_path, comm
 def test_a_refused_rename_names_the_target_not_the_temporary(
     capsys, tmp_path, monkeypatch, command
 ):
+    real_replace = core_io.os.replace
+
     def read_only(src, dst):
+        # only the command's output is refused: ``os`` is one module, and numba renames
+        # its cache files with it when a kernel compiles during the run
+        if Path(dst).parent != tmp_path:
+            return real_replace(src, dst)
         raise OSError(errno.EROFS, "Read-only file system", src)
 
     monkeypatch.setattr(core_io.os, "replace", read_only)

@@ -145,10 +145,25 @@ def test_paper_method_is_unstable_on_a_long_mesh_and_says_so():
 
 
 @settings(max_examples=20, deadline=None)
-@given(seed=st.integers(0, 10_000), fraction=st.floats(0.05, 0.3), genus=st.sampled_from([0, 1]))
-def test_property_reconstruct_after_dual_is_identity(seed, fraction, genus):
+@given(
+    seed=st.integers(0, 10_000),
+    fraction=st.floats(0.05, 0.3),
+    genus=st.sampled_from([0, 1]),
+    split=st.booleans(),
+)
+def test_property_reconstruct_after_dual_is_identity_up_to_the_kernel(seed, fraction, genus, split):
     base = g.icosphere(2) if genus == 0 else g.uv_torus(15, 8)
     mesh = g.jitter(g.random_edge_flips(base, fraction, seed), 0.2, seed)
+    if split:  # a centre vertex in every face: N_FV gains a kernel (generators docstring)
+        mesh = g.split_faces(mesh)
     result = reconstruct(dual_mesh(mesh), "auto")
     if result.kernel.dimension == 0:
         assert result.reconstructed and _error(result, mesh) < 1e-11
+    else:
+        assert not result.reconstructed and "kernel" in result.reason
+        # the input differs from the result by a kernel vector: same dual, other mesh
+        diff = mesh.points - result.points
+        basis = result.kernel.basis
+        coeffs, *_ = np.linalg.lstsq(basis, diff, rcond=None)
+        np.testing.assert_allclose(basis @ coeffs, diff, atol=1e-10)
+    assert result.relative_residual < 1e-12  # a mesh with exactly this dual, either way

@@ -52,13 +52,28 @@ def test_a_bad_file_opened_in_the_background_shows_the_dialog_and_keeps_the_mesh
     assert window.loading is None
 
 
-def test_cancel_keeps_the_loaded_mesh(window, wait_jobs, sphere_file, qtbot):
+def test_cancel_keeps_the_loaded_mesh(window, wait_jobs, sphere_file, qtbot, monkeypatch):
+    import threading
+
+    import app.gui.main_window as main_window
+
     cow = window.document.mesh
+    release = threading.Event()
+    prepare = main_window.prepare_mesh
+
+    def held_prepare(path, progress):
+        # the worker finishes only after Cancel, without a progress call that would stop
+        # it: its result does arrive, and must be dropped
+        assert release.wait(30)
+        return prepare(path, lambda fraction: None)
+
+    monkeypatch.setattr(main_window, "prepare_mesh", held_prepare)
     window.open_mesh(sphere_file, background=True)
     window.cancel_button.click()
-    window.runner.wait(30000)  # the worker finishes; its result must be dropped
-    qtbot.wait(50)
-    assert window.document.mesh is cow
+    with qtbot.waitSignal(window.runner.signals.done, timeout=30000) as delivered:
+        release.set()
+    assert delivered.args[0] == "open"  # the stale result reached the GUI thread…
+    assert window.document.mesh is cow  # …and was dropped
     assert window.loading is None
     assert "cancelled" in window.statusBar().currentMessage()
 

@@ -88,11 +88,11 @@ def test_reset_to_paper_defaults_and_undo(window):
     smoothing = _panel(window, "SmoothingPanel")
     recon = _panel(window, "ReconstructionPanel")
     noise = _panel(window, "NoisePanel")
-    if smoothing is None or recon is None:
-        pytest.skip("smoothing / reconstruction panels not present")
+    assert smoothing is not None and recon is not None
     smoothing.set_parameters(0.5, -0.53, 4)
-    recon.set_state({"method": "least_squares"} if recon.method.findData("least_squares") >= 0
-                    else {"method": "paper"})  # fmt: skip
+    assert recon.method.findData("least-squares") >= 0  # the method's name in core
+    recon.set_state({"method": "least-squares"})
+    assert recon.get_state() == {"method": "least-squares"}
     if noise is not None:
         noise.epsilon.setValue(1e-3)
     history.watcher.flush()

@@ -36,10 +36,6 @@ def as_image(panel: np.ndarray | Image.Image) -> Image.Image:
     return Image.fromarray(np.asarray(panel, dtype=np.uint8)[..., :3], "RGB")
 
 
-def text_width(text: str, face: ImageFont.FreeTypeFont) -> float:
-    return face.getlength(text)
-
-
 def wrap(text: str, face: ImageFont.FreeTypeFont, width: float) -> list[str]:
     """Greedy word wrap of ``text`` (paragraphs separated by newlines) to ``width`` pixels."""
     lines: list[str] = []

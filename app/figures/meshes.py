@@ -161,10 +161,6 @@ class MeshSource:
             )
         return self._cache[key]  # type: ignore[return-value]
 
-    @property
-    def user_note(self) -> str:
-        return "" if self._user is None else f"MESH = {self.mesh_path}"
-
 
 def describe_default(figure: str) -> str:
     """One line for --help: which asset a figure uses by default."""

@@ -44,14 +44,6 @@ def class_rgb(classes: np.ndarray, palette: dict[str, str] = PAPER_PALETTE) -> n
     return table[np.where(classes >= 0, classes, len(CLASS_NAMES))]
 
 
-def legend_entries(counts: dict[str, int], palette: dict[str, str] = PAPER_PALETTE):
-    """``[(label, colour), …]`` for a legend: class, its k range and its count."""
-    return [
-        (f"{name}  {CLASS_RANGES[name]}  ({counts.get(name, 0)})", palette[name])
-        for name in CLASS_NAMES
-    ]
-
-
 def legend_html(counts: dict[str, int], palette: dict[str, str] = PAPER_PALETTE) -> str:
     """A one-line HTML legend (swatch, class, k range, count) for Qt labels."""
     cells = [

@@ -3,16 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import io
 import math
 from pathlib import Path
 
-import numpy as np
-
 from app.commands.output import emit_json, warn
+from app.csv_columns import write_columns_csv
 from app.loading import load_mesh
 from core.errors import MeshFileError, ParameterError
-from core.io import atomic_write, write_error
+from core.io import write_error
 from core.noise import PAPER_EPSILON, TARGETS, NoiseResult, noise_propagation
 
 NAME = "noise"
@@ -70,21 +68,16 @@ def write_csv(path: str | Path, result: NoiseResult) -> None:
     """Columns: rank, d_v sorted, d_n sorted, and per BFS depth the max and mean of d_v."""
     dv, dn = result.d_v_sorted, result.d_n_sorted
     rows = max(dv.shape[0], dn.shape[0], result.depth_max.shape[0])
-    out = io.StringIO()
-    out.write("rank,d_v_sorted,d_n_sorted,depth,d_v_max_at_depth,d_v_mean_at_depth\n")
-
-    def cell(a: np.ndarray, i: int) -> str:
-        return repr(float(a[i])) if i < a.shape[0] else ""
-
-    for i in range(rows):
-        depth = str(i) if i < result.depth_max.shape[0] else ""
-        out.write(
-            f"{i},{cell(dv, i)},{cell(dn, i)},{depth},"
-            f"{cell(result.depth_max, i)},{cell(result.depth_mean, i)}\n"
-        )
-    text = out.getvalue()
+    columns = {
+        "rank": range(rows),
+        "d_v_sorted": dv,
+        "d_n_sorted": dn,
+        "depth": range(result.depth_max.shape[0]),
+        "d_v_max_at_depth": result.depth_max,
+        "d_v_mean_at_depth": result.depth_mean,
+    }
     try:
-        atomic_write(Path(path), lambda tmp: tmp.write_text(text))
+        write_columns_csv(path, columns)
     except OSError as exc:
         raise write_error(path, exc) from None
 

@@ -15,7 +15,6 @@ Each file is recorded with its figure, kind, panel, the mesh and the parameters,
 
 from __future__ import annotations
 
-import csv
 import io
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -29,6 +28,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from PIL import Image
 
+from app.csv_columns import write_columns_csv as write_csv
 from app.figures import compose
 from core.mesh import TriMesh
 
@@ -248,40 +248,6 @@ def plot_figure(size: tuple[int, int], scale: float, height_ratio: float = 1.0) 
     """An empty matplotlib figure of ``size`` × ``scale`` pixels (height × ``height_ratio``)."""
     inches = (PLOT_WIDTH_INCHES, PLOT_WIDTH_INCHES * size[1] / size[0] * height_ratio)
     return Figure(figsize=inches, dpi=plot_dpi(size, scale), layout="constrained")
-
-
-def _cell(value: Any) -> str:
-    if isinstance(value, float | np.floating):
-        return repr(float(value))
-    if isinstance(value, np.integer):
-        return str(int(value))
-    if isinstance(value, np.bool_ | bool):
-        return "1" if value else "0"
-    return str(value)
-
-
-def write_csv(path: Path, columns: Mapping[str, Sequence[Any] | np.ndarray]) -> None:
-    names = list(columns)
-    data = [
-        list(np.asarray(columns[n]).tolist())
-        if isinstance(columns[n], np.ndarray)
-        else list(columns[n])
-        for n in names
-    ]
-    rows = max((len(c) for c in data), default=0)
-    with open(path, "w", newline="", encoding="utf-8") as fh:
-        writer = csv.writer(fh, lineterminator="\n")
-        writer.writerow(names)
-        for i in range(rows):
-            writer.writerow([_cell(c[i]) if i < len(c) else "" for c in data])
-
-
-def read_csv(path: Path) -> dict[str, list[str]]:
-    """Columns of a CSV written by :func:`write_csv` (empty cells dropped)."""
-    with open(path, newline="", encoding="utf-8") as fh:
-        rows = list(csv.reader(fh))
-    names = rows[0]
-    return {n: [r[i] for r in rows[1:] if i < len(r) and r[i] != ""] for i, n in enumerate(names)}
 
 
 ProgressCallback = Callable[[str], None]

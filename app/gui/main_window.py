@@ -25,6 +25,7 @@ from PySide6.QtWidgets import (
 
 from app import __version__
 from app.assets import ASSETS_DIR, default_mesh_path
+from app.csv_columns import write_columns_csv
 from app.gui.docks import InfoDock, LogDock
 from app.gui.document import Document
 from app.gui.panels.base import Panel
@@ -547,20 +548,8 @@ class MainWindow(QMainWindow):
         if not columns:
             self.show_error("No plot data", "This tab has nothing to export yet.")
             return False
-        names = list(columns)
-        rows = max(len(v) for v in columns.values())
-        lines = [",".join(names)]
-        for i in range(rows):
-            lines.append(
-                ",".join(
-                    repr(float(v[i]))
-                    if i < len(v) and not isinstance(v[i], str)
-                    else (str(v[i]) if i < len(v) else "")
-                    for v in columns.values()
-                )
-            )
         try:
-            atomic_write(path, lambda tmp: tmp.write_text("\n".join(lines) + "\n"))
+            write_columns_csv(path, columns)
         except OSError as exc:
             self.show_error("Cannot export", f"{path}: {exc}")
             return False

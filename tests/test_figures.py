@@ -28,8 +28,8 @@ from PIL import Image
 from app.cli import main
 from app.commands.figures import ProgressBar
 from app.commands.gui import HEADLESS_HINT
+from app.csv_columns import read_columns_csv as read_csv
 from app.figures import FIGURE_NAMES
-from app.figures.base import read_csv
 from app.scene.palette import PAPER_PALETTE, hex_to_rgb
 from core import generators as g
 from core.claims import CLAIM_IDS

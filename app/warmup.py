@@ -30,11 +30,12 @@ def warm_up() -> dict[str, float]:
     start = time.perf_counter()
     from app.scene import smoothing as scene
     from core.generators import icosphere
+    from core.operators import WEIGHTS
     from core.smoothing import SmoothingRun
 
     clean = icosphere(2)
     for method in ("dual", "taubin"):
-        for weights in ("uniform", "inverse-distance"):
+        for weights in WEIGHTS:
             run = SmoothingRun(clean, method, 0.6307, -0.6732, weights=weights)
             scene.fast_error_arrays(run.points(3), scene.ErrorReference(clean))
     seconds["numba kernels"] = time.perf_counter() - start

@@ -54,7 +54,8 @@ def _cache(owner: object, key: tuple, build: Callable[[], sp.csr_matrix]) -> sp.
     return store[key]
 
 
-def _check_weights(weights: str) -> None:
+def check_weights(weights: str) -> None:
+    """:class:`~core.errors.ParameterError` unless ``weights`` is one of :data:`WEIGHTS`."""
     if weights not in WEIGHTS:
         raise ParameterError(f"unknown weights {weights!r}; choose one of {', '.join(WEIGHTS)}")
 
@@ -117,7 +118,7 @@ def _neighbour_average(
     mesh: TriMesh, name: str, pairs, positions: np.ndarray, n: int, weights: Weights
 ) -> sp.csr_matrix:
     """Row-normalised adjacency over ``pairs`` (uniform or 1/distance between ``positions``)."""
-    _check_weights(weights)
+    check_weights(weights)
 
     def build() -> sp.csr_matrix:
         rows, cols = pairs(mesh)

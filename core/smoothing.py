@@ -99,13 +99,6 @@ def _is_real(value: object) -> bool:
     return isinstance(value, int | float | np.integer | np.floating) and not isinstance(value, bool)
 
 
-def _check_weights(weights: str) -> None:
-    if weights not in operators.WEIGHTS:
-        raise ParameterError(
-            f"unknown weights {weights!r}; choose one of {', '.join(operators.WEIGHTS)}"
-        )
-
-
 def resolve_backend(backend: str = "auto") -> str:
     """``"numba"`` or ``"numpy"`` for a requested backend (``"auto"`` means :data:`BACKEND`)."""
     if backend not in BACKENDS:
@@ -129,7 +122,7 @@ class SmoothingParameters:
 
     def __post_init__(self) -> None:
         check_parameters(self.method, self.lam, self.mu, 0)
-        _check_weights(self.weights)
+        operators.check_weights(self.weights)
         object.__setattr__(self, "lam", float(self.lam))
         if self.method == "laplacian":
             object.__setattr__(self, "mu", None)
@@ -498,7 +491,7 @@ def prepare(
         raise ParameterError(
             f"unknown smoothing method {method!r}; choose one of {', '.join(METHODS)}"
         )
-    _check_weights(weights)
+    operators.check_weights(weights)
     chosen = resolve_backend(backend)
     start = time.perf_counter()
     _engine(mesh, method == "dual", weights, chosen)

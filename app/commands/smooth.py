@@ -16,7 +16,7 @@ import numpy as np
 
 from app.commands.output import emit_json, warn
 from app.loading import ensure_vtk_formats, load_mesh
-from core import metrics, numeric, perturb, smoothing
+from core import metrics, numeric, operators, perturb, smoothing
 from core.errors import ParameterError
 from core.io import check_write_format, write_mesh
 from core.mesh import MAX_COORDINATE
@@ -80,7 +80,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="μ <= 0 (0 with --method dual: the plain dual Laplacian)",
     )
     p.add_argument("--iterations", "-k", type=int, default=None, metavar="K", help="k >= 0")
-    p.add_argument("--weights", choices=("uniform", "inverse-distance"), default="uniform")
+    p.add_argument("--weights", choices=operators.WEIGHTS, default="uniform")
     p.add_argument(
         "--fix-boundary",
         action="store_true",

@@ -33,6 +33,16 @@ def _error(result, mesh) -> float:
     return float(np.abs(result.points - mesh.points).max() / mesh.bounding_box_diagonal)
 
 
+def _assert_same_dual_other_mesh(result, mesh, atol: float) -> None:
+    """Not reconstructed because of the kernel, and the input differs from the result by a
+    kernel vector of N_FV: the same dual, another mesh."""
+    assert not result.reconstructed and "kernel" in result.reason
+    diff = mesh.points - result.points
+    basis = result.kernel.basis
+    coeffs, *_ = np.linalg.lstsq(basis, diff, rcond=None)
+    np.testing.assert_allclose(basis @ coeffs, diff, atol=atol)
+
+
 @pytest.mark.parametrize("name", list(WITH_SEEDS))
 @pytest.mark.parametrize("method", ["paper", "stable", "least-squares", "auto"])
 def test_reconstruct_of_dual_is_the_mesh(name, method):
@@ -112,13 +122,8 @@ def test_meshes_without_seed_are_reported_with_their_kernel(name):
         assert lsq.reconstructed and _error(lsq, mesh) < 1e-12
         assert reconstruct(d, "auto").method == "least-squares"
     else:
-        assert not lsq.reconstructed and "kernel" in lsq.reason
-        # the input differs from the result by a kernel vector: same dual, other mesh
-        diff = mesh.points - lsq.points
-        basis = lsq.kernel.basis
-        coeffs, *_ = np.linalg.lstsq(basis, diff, rcond=None)
-        np.testing.assert_allclose(basis @ coeffs, diff, atol=1e-12)
-        assert np.abs(diff).max() > 1e-3
+        _assert_same_dual_other_mesh(lsq, mesh, atol=1e-12)
+        assert np.abs(mesh.points - lsq.points).max() > 1e-3
 
 
 def test_a_named_seed_must_be_an_odd_odd_edge():
@@ -160,10 +165,5 @@ def test_property_reconstruct_after_dual_is_identity_up_to_the_kernel(seed, frac
     if result.kernel.dimension == 0:
         assert result.reconstructed and _error(result, mesh) < 1e-11
     else:
-        assert not result.reconstructed and "kernel" in result.reason
-        # the input differs from the result by a kernel vector: same dual, other mesh
-        diff = mesh.points - result.points
-        basis = result.kernel.basis
-        coeffs, *_ = np.linalg.lstsq(basis, diff, rcond=None)
-        np.testing.assert_allclose(basis @ coeffs, diff, atol=1e-10)
+        _assert_same_dual_other_mesh(result, mesh, atol=1e-10)
     assert result.relative_residual < 1e-12  # a mesh with exactly this dual, either way

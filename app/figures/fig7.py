@@ -26,24 +26,7 @@ def make(run) -> None:
     camera = fl.principal_view(mesh.points, aspect=run.aspect)
     run.status("rendering (a)–(d)")
     fig.panel("a", "input", r.render(sf.surface(run, mesh), camera), "the input mesh")
-    fig.panel(
-        "b",
-        f"dual mesh smoothed, k = {p.k}",
-        r.render(sf.dual_surface(run, mesh, p.dual_points), camera),
-        "the dual mesh after k lambda|mu iterations on L'",
-    )
-    fig.panel(
-        "c",
-        "average reconstruction N_VF B",
-        r.render(sf.surface(run, p.smoothed), camera),
-        "P = N_VF B^(k), eq. (8)",
-    )
-    fig.panel(
-        "d",
-        "Taubin, same λ, μ, k",
-        r.render(sf.surface(run, p.taubin), camera),
-        "Taubin lambda|mu on the primal, same parameters",
-    )
+    sf.result_panels(fig, run, mesh, p, camera, "bcd")
     run.status("plotting the errors")
     fig.plot(
         "e",

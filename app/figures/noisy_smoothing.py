@@ -37,24 +37,7 @@ def make_noisy(run, name: str, k: int) -> None:
         r.render(sf.surface(run, p.input), camera),
         "the input with normal noise",
     )
-    fig.panel(
-        "c",
-        f"dual mesh smoothed, k = {k}",
-        r.render(sf.dual_surface(run, mesh, p.dual_points), camera),
-        "the dual mesh after k lambda|mu iterations on L'",
-    )
-    fig.panel(
-        "d",
-        "average reconstruction N_VF B",
-        r.render(sf.surface(run, p.smoothed), camera),
-        "P = N_VF B^(k), eq. (8)",
-    )
-    fig.panel(
-        "e",
-        "Taubin, same λ, μ, k",
-        r.render(sf.surface(run, p.taubin), camera),
-        "Taubin lambda|mu on the primal, same parameters",
-    )
+    sf.result_panels(fig, run, mesh, p, camera, "cde")
     run.status("plotting")
     fig.plot(
         "f",

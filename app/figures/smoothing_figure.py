@@ -184,6 +184,31 @@ def dual_surface(run, mesh: TriMesh, barycenters: np.ndarray):
     return build
 
 
+def result_panels(fig, run, mesh: TriMesh, p: Pipeline, camera, letters: str) -> None:
+    """The three smoothed panels of Figs. 7, 9 and 10, labelled by ``letters``: the dual mesh
+    after k λ|μ iterations on L′, the average reconstruction N_VF B^(k) (eq. 8) and Taubin
+    with the same λ, μ, k."""
+    r = run.renderer
+    fig.panel(
+        letters[0],
+        f"dual mesh smoothed, k = {p.k}",
+        r.render(dual_surface(run, mesh, p.dual_points), camera),
+        "the dual mesh after k lambda|mu iterations on L'",
+    )
+    fig.panel(
+        letters[1],
+        "average reconstruction N_VF B",
+        r.render(surface(run, p.smoothed), camera),
+        "P = N_VF B^(k), eq. (8)",
+    )
+    fig.panel(
+        letters[2],
+        "Taubin, same λ, μ, k",
+        r.render(surface(run, p.taubin), camera),
+        "Taubin lambda|mu on the primal, same parameters",
+    )
+
+
 def parameters(p: Pipeline) -> dict:
     out = {
         "lambda": p.lam,

@@ -35,6 +35,12 @@ def _declared_value_shown(widget, value) -> bool:
     return True  # methods: their effect is the panel's business
 
 
+def _lesson(path, text: str):
+    """Write a lesson file (``text`` dedented, UTF-8) and return its path."""
+    path.write_text(textwrap.dedent(text), encoding="utf-8")
+    return path
+
+
 def _counts(mesh) -> dict[str, int]:
     return {"vertices": mesh.n_vertices, "faces": mesh.n_faces, "edges": mesh.n_edges}
 
@@ -124,10 +130,9 @@ def test_a_lesson_file_with_an_error_names_the_file_and_line(window, learn, tmp_
 
 
 def test_a_missing_key_is_reported_with_its_step(window, learn, tmp_path):
-    path = tmp_path / "missing.toml"
-    path.write_text(
-        textwrap.dedent(
-            """\
+    path = _lesson(
+        tmp_path / "missing.toml",
+        """\
             title = "Missing"
 
             [[step]]
@@ -135,8 +140,7 @@ def test_a_missing_key_is_reported_with_its_step(window, learn, tmp_path):
             mesh = "cow.off"
             text = "One. Two."
             equation = "x"
-            """
-        )
+        """,
     )
     assert not learn.open_lesson(path)
     assert "line 3 (step 1): missing required key 'tab'" in window.last_error
@@ -149,10 +153,9 @@ def test_a_teachers_lesson_with_its_own_mesh_and_a_generator_plays(
     from app.gui.panels.reconstruction_panel import ReconstructionPanel
 
     write_mesh(tmp_path / "octa.ply", octahedron())
-    path = tmp_path / "mine.toml"
-    path.write_text(
-        textwrap.dedent(
-            """\
+    path = _lesson(
+        tmp_path / "mine.toml",
+        """\
             title = "My lesson"
 
             [[step]]
@@ -171,9 +174,7 @@ def test_a_teachers_lesson_with_its_own_mesh_and_a_generator_plays(
             camera = "iso"
             text = "From a generator. No file."
             equation = "$\\\\chi = 2$"
-            """
-        ),
-        encoding="utf-8",
+        """,
     )
     assert learn.open_lesson(path)
     assert learn.step_list.count() == 2

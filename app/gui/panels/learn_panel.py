@@ -69,6 +69,18 @@ TAB_LABELS = {
 }
 
 
+def _heading(object_name: str, scale: float, text: str = "") -> QLabel:
+    """A bold, word-wrapped label ``scale`` times the default font size."""
+    label = QLabel(text)
+    label.setObjectName(object_name)
+    label.setWordWrap(True)
+    font = label.font()
+    font.setPointSizeF(font.pointSizeF() * scale)
+    font.setBold(True)
+    label.setFont(font)
+    return label
+
+
 # ---------------------------------------------------------------------- the panel
 class LearnPanel(Panel):
     """Plays a lesson: mesh, tab, parameters, camera and highlights of each step."""
@@ -117,13 +129,7 @@ class LearnPanel(Panel):
 
     # ------------------------------------------------------------------ widgets
     def _build(self) -> None:
-        self.lesson_title = QLabel("no lesson")
-        self.lesson_title.setObjectName("lessonTitle")
-        self.lesson_title.setWordWrap(True)
-        font = self.lesson_title.font()
-        font.setPointSizeF(font.pointSizeF() * 1.35)
-        font.setBold(True)
-        self.lesson_title.setFont(font)
+        self.lesson_title = _heading("lessonTitle", 1.35, "no lesson")
         self.lesson_description = QLabel()
         self.lesson_description.setWordWrap(True)
         self.lesson_file = QLabel()
@@ -156,13 +162,7 @@ class LearnPanel(Panel):
         left_layout.addLayout(files)
         left_layout.addWidget(self.lesson_file)
 
-        self.step_heading = QLabel()
-        self.step_heading.setObjectName("stepHeading")
-        self.step_heading.setWordWrap(True)
-        heading_font = self.step_heading.font()
-        heading_font.setPointSizeF(heading_font.pointSizeF() * 1.6)
-        heading_font.setBold(True)
-        self.step_heading.setFont(heading_font)
+        self.step_heading = _heading("stepHeading", 1.6)
         self.step_meta = QLabel()
         self.step_meta.setObjectName("stepMeta")
         self.step_meta.setWordWrap(True)

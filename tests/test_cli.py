@@ -110,6 +110,7 @@ def test_dual_reports_counts_and_chi_with_boundary(tmp_path, capsys):
     assert report["theorem1_max_relative_residual"] < 1e-14
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("suffix", [".npz", ".ply", ".obj", ".vtp"])
 def test_dual_file_reconstructs_in_a_fresh_process(tmp_path, suffix):
     mesh = g.jitter(g.random_edge_flips(g.uv_torus(20, 9), 0.15, 3), 0.1, 3)

@@ -333,6 +333,7 @@ def test_atomic_write_raises_the_same_os_error_naming_the_target(tmp_path):
     ],
     ids=["smooth", "generate", "reconstruct", "repair"],
 )
+@pytest.mark.slow
 @pytest.mark.parametrize("suffix", [".vtp", ".vtk"])
 def test_every_mesh_writer_writes_vtk_formats_in_a_fresh_process(
     capsys, monkeypatch, tmp_path, argv, suffix

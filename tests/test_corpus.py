@@ -157,6 +157,7 @@ def test_every_command_exits_3_with_one_line_naming_the_problem(entry, tmp_path,
         assert list(tmp_path.iterdir()) == []  # nothing half-written
 
 
+@pytest.mark.slow
 def test_the_installed_command_exits_3_without_traceback():
     """A real process (not main() in-process): exit status and stderr as a user sees them."""
     files = ["billion_faces.ply", "bowtie.off", "nan_coordinates.obj", "quads.ply"]

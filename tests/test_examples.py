@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
+
+pytestmark = pytest.mark.slow  # runs the notebook example in a fresh process
 EXAMPLE = ROOT / "examples" / "notebook.py"
 
 

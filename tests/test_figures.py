@@ -375,6 +375,7 @@ def test_claims_report_every_claim_of_the_registry(small):
 
 
 # ---------------------------------------------------------------------- command
+@pytest.mark.slow
 def test_runs_without_a_display(tmp_path):
     """pytest-xvfb sets DISPLAY for the session: the subprocess gets none."""
     path = tmp_path / "mesh.npz"

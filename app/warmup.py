@@ -28,8 +28,8 @@ def warm_up() -> dict[str, float]:
     seconds["matplotlib font cache"] = time.perf_counter() - start
 
     start = time.perf_counter()
-    from app.scene import smoothing as scene
     from core.generators import icosphere
+    from core.metrics import ErrorReference, fast_error_arrays
     from core.operators import WEIGHTS
     from core.smoothing import SmoothingRun
 
@@ -37,7 +37,7 @@ def warm_up() -> dict[str, float]:
     for method in ("dual", "taubin"):
         for weights in WEIGHTS:
             run = SmoothingRun(clean, method, 0.6307, -0.6732, weights=weights)
-            scene.fast_error_arrays(run.points(3), scene.ErrorReference(clean))
+            fast_error_arrays(run.points(3), ErrorReference(clean))
     seconds["numba kernels"] = time.perf_counter() - start
     return seconds
 

@@ -75,7 +75,7 @@ def main(argv: list[str]) -> int:
 
     from app.assets import asset_path
     from app.gui.main_window import MainWindow
-    from app.gui.panels.smoothing_panel import TASK_KEY, SmoothingPanel
+    from app.gui.panels.smoothing_panel import SmoothingPanel
     from app.loading import load_mesh
     from core.generators import subdivide
     from core.io import write_mesh
@@ -102,15 +102,7 @@ def main(argv: list[str]) -> int:
             app.processEvents()
             time.sleep(0.0005)
 
-    def settled() -> bool:
-        outcome = panel.outcome
-        return (
-            panel._inflight is None
-            and panel._pending is None
-            and not panel.runner.busy(TASK_KEY)
-            and outcome is not None
-            and outcome.request == panel.request()
-        )
+    settled = panel.settled
 
     first = time.perf_counter()
     pump(settled, 120.0)

@@ -5,12 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core import TriMesh, generators
+from core import TriMesh, generators, metrics, perturb
 from core.errors import ShapeError
 from core.metrics import (
+    ErrorReference,
     bounding_box_diagonal_ratio,
     compare,
     compared_faces,
+    fast_error_arrays,
     normal_angles_deg,
     normal_errors,
     signed_volume,
@@ -100,3 +102,40 @@ def test_volume_ratio_is_none_for_open_meshes():
     assert volume_ratio(grid, grid) is None
     assert compare(grid, grid).volume_ratio is None
     assert compare(grid, grid).bounding_box_diagonal_ratio == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("backend", ["auto", "numpy"])
+def test_fast_error_arrays_agree_with_the_trimesh_route(backend):
+    closed = generators.icosphere(3)
+    noisy = perturb.normal_noise(closed, 0.4, 1)
+    fast = fast_error_arrays(noisy.points, ErrorReference(closed), backend)
+    expected = metrics.compare(noisy, closed)
+    np.testing.assert_allclose(fast.d_v, metrics.vertex_errors(noisy.points, closed.points))
+    np.testing.assert_allclose(fast.d_n, metrics.normal_errors(noisy, closed), atol=1e-14)
+    got = fast.comparison
+    assert got.volume_ratio == pytest.approx(expected.volume_ratio, rel=1e-12)
+    assert got.rms_vertex_error == pytest.approx(expected.rms_vertex_error, rel=1e-12)
+    assert got.mean_normal_angle_deg == pytest.approx(expected.mean_normal_angle_deg, rel=1e-12)
+    assert got.max_normal_angle_deg == pytest.approx(expected.max_normal_angle_deg, rel=1e-12)
+
+    # an open mesh where one face collapses to a segment: no normal, skipped, NaN in d_n
+    flat = generators.grid(6, 6)
+    bumps = flat.points.copy()
+    bumps[:, 2] = 0.1 * np.sin(7.0 * bumps[:, 0]) * np.cos(5.0 * bumps[:, 1])
+    clean = flat.with_points(bumps)
+    points = np.array(clean.points)
+    a, b, c = clean.faces[7]
+    points[c] = 0.5 * (points[a] + points[b])
+    moved = clean.with_points(points)
+    fast = fast_error_arrays(points, ErrorReference(clean), backend)
+    skipped = set(moved.zero_area_faces.tolist())
+    assert 7 in skipped
+    assert set(np.flatnonzero(np.isnan(fast.d_n)).tolist()) == skipped
+    faces = metrics.compared_faces(moved, clean)
+    np.testing.assert_allclose(fast.d_n[faces], metrics.normal_errors(moved, clean), atol=1e-14)
+    expected = metrics.compare(moved, clean)
+    assert fast.comparison.volume_ratio is None and expected.volume_ratio is None
+    assert fast.comparison.n_faces_skipped == expected.n_faces_skipped == len(skipped)
+    assert fast.comparison.mean_normal_angle_deg == pytest.approx(
+        expected.mean_normal_angle_deg, rel=1e-12
+    )

@@ -60,11 +60,13 @@ def _finite_comparison(c: metrics.MeshComparison) -> None:
     assert c.n_faces_skipped == 0 and c.n_faces_compared == 20
 
 
-def _all_error_arrays(points: np.ndarray, reference: TriMesh) -> list[scene.ErrorArrays]:
+def _all_error_arrays(points: np.ndarray, reference: TriMesh) -> list[metrics.ErrorArrays]:
     """What the Smoothing tab computes (the fast path, both back ends) and its slow twin."""
     moved = reference.with_points(points)
-    fast = [scene.fast_error_arrays(points, scene.ErrorReference(reference), b) for b in BACKENDS]
-    return [*fast, scene.error_arrays(moved, reference)]
+    fast = [
+        metrics.fast_error_arrays(points, metrics.ErrorReference(reference), b) for b in BACKENDS
+    ]
+    return [*fast, metrics.error_arrays(moved, reference)]
 
 
 # ------------------------------------------------------------------ Smoothing tab
@@ -80,7 +82,7 @@ def test_the_volume_ratio_of_the_unchanged_mesh_is_one_and_nothing_is_nan(scale)
         assert c.mean_normal_angle_deg == pytest.approx(0.0, abs=1e-6)
         assert np.all(errors.d_v == 0.0)
         assert np.all(np.isfinite(errors.d_n)) and np.all(errors.d_n < 1e-14)
-    numpy_path = scene.fast_error_arrays(mesh.points, scene.ErrorReference(mesh), "numpy")
+    numpy_path = metrics.fast_error_arrays(mesh.points, metrics.ErrorReference(mesh), "numpy")
     assert numpy_path.comparison.volume_ratio == 1.0  # the same sums on the same points
 
 

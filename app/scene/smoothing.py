@@ -5,7 +5,8 @@ save the same objects.
 
 - :func:`smoothing_polydata` / :func:`update_smoothing_polydata`: a smoothed mesh with its
   errors against the clean input, ``d_v`` per vertex (point data) and ``d_n`` per face
-  (cell data) — Figs. 7(e–f), 9(f–g), 10(f–g) — updated in place on a slider move.
+  (cell data) — Figs. 7(e–f), 9(f–g), 10(f–g) — updated in place on a slider move. The
+  errors themselves are :class:`core.metrics.ErrorArrays` (computed by core.metrics).
 - :func:`error_lookup_table` / :func:`colour_by_error`: ONE lookup table and ONE colour
   range for every compared view, so equal colours mean equal errors.
 - :func:`transfer_figure` / :func:`update_transfer`: ``f_{λ,μ}^k(t) = [(1 − λt)(1 − μt)]^k``
@@ -63,15 +64,6 @@ BOUND_COLOUR = "#444444"
 _BOX = {"boxstyle": "round,pad=0.35", "facecolor": "#f7f7f7", "edgecolor": "#999999"}
 
 
-# --------------------------------------------------------------------------- errors
-# One home: core.metrics (a numba backend in core._fast_metrics). Re-exported here for the
-# Smoothing tab and the figures, which take their scene objects from this module.
-ErrorArrays = metrics.ErrorArrays
-ErrorReference = metrics.ErrorReference
-error_arrays = metrics.error_arrays
-fast_error_arrays = metrics.fast_error_arrays
-
-
 # --------------------------------------------------------------------------- pyvista
 def smoothing_polydata(mesh: TriMesh) -> pv.PolyData:
     """The triangles of ``mesh`` with zero ``d_v`` (point data) and ``d_n`` (cell data).
@@ -87,7 +79,7 @@ def smoothing_polydata(mesh: TriMesh) -> pv.PolyData:
 
 
 def update_smoothing_polydata(
-    poly: pv.PolyData, points: np.ndarray, errors: ErrorArrays | None = None
+    poly: pv.PolyData, points: np.ndarray, errors: metrics.ErrorArrays | None = None
 ) -> None:
     """Write ``points`` (and the errors) into ``poly`` in place: no new cells, no new actor."""
     poly.points[:] = points
@@ -123,7 +115,7 @@ def nice_ceiling(value: float) -> float:
 
 
 def shared_range(
-    errors: list[ErrorArrays], mode: str, percentile: float | None = CLIP_PERCENTILE
+    errors: list[metrics.ErrorArrays], mode: str, percentile: float | None = CLIP_PERCENTILE
 ) -> tuple[float, float]:
     """``(0, nice_ceiling(top))``, top = the largest ``percentile``-th percentile (None: the
     largest maximum) over every compared mesh: one range for all views."""

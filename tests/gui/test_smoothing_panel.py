@@ -30,19 +30,7 @@ def panel(window, qtbot):
 
 def _settle(panel, qtbot, timeout=30000):
     """Wait until the views show the controls' current request."""
-    from app.gui.panels.smoothing_panel import TASK_KEY
-
-    def done():
-        outcome = panel.outcome
-        return (
-            panel._inflight is None
-            and panel._pending is None
-            and not panel.runner.busy(TASK_KEY)
-            and outcome is not None
-            and outcome.request == panel.request()
-        )
-
-    qtbot.waitUntil(done, timeout=timeout)
+    qtbot.waitUntil(panel.settled, timeout=timeout)
     return panel.outcome
 
 
@@ -358,47 +346,7 @@ def test_meshes_are_updated_in_place(panel, qtbot):
     assert all(v.datasets["surface"] is d for v, d in zip(panel.views, datasets, strict=True))
 
 
-# ---------------------------------------------------------------------- fast errors, state
-@pytest.mark.parametrize("backend", ["auto", "numpy"])
-def test_fast_error_arrays_agree_with_core_metrics(backend):
-    from app.scene.smoothing import ErrorReference, fast_error_arrays
-    from core import generators
-
-    closed = generators.icosphere(3)
-    noisy = perturb.normal_noise(closed, 0.4, 1)
-    fast = fast_error_arrays(noisy.points, ErrorReference(closed), backend)
-    expected = metrics.compare(noisy, closed)
-    np.testing.assert_allclose(fast.d_v, metrics.vertex_errors(noisy.points, closed.points))
-    np.testing.assert_allclose(fast.d_n, metrics.normal_errors(noisy, closed), atol=1e-14)
-    got = fast.comparison
-    assert got.volume_ratio == pytest.approx(expected.volume_ratio, rel=1e-12)
-    assert got.rms_vertex_error == pytest.approx(expected.rms_vertex_error, rel=1e-12)
-    assert got.mean_normal_angle_deg == pytest.approx(expected.mean_normal_angle_deg, rel=1e-12)
-    assert got.max_normal_angle_deg == pytest.approx(expected.max_normal_angle_deg, rel=1e-12)
-
-    # an open mesh where one face collapses to a segment: no normal, skipped, NaN in d_n
-    flat = generators.grid(6, 6)
-    bumps = flat.points.copy()
-    bumps[:, 2] = 0.1 * np.sin(7.0 * bumps[:, 0]) * np.cos(5.0 * bumps[:, 1])
-    clean = flat.with_points(bumps)
-    points = np.array(clean.points)
-    a, b, c = clean.faces[7]
-    points[c] = 0.5 * (points[a] + points[b])
-    moved = clean.with_points(points)
-    fast = fast_error_arrays(points, ErrorReference(clean), backend)
-    skipped = set(moved.zero_area_faces.tolist())
-    assert 7 in skipped
-    assert set(np.flatnonzero(np.isnan(fast.d_n)).tolist()) == skipped
-    faces = metrics.compared_faces(moved, clean)
-    np.testing.assert_allclose(fast.d_n[faces], metrics.normal_errors(moved, clean), atol=1e-14)
-    expected = metrics.compare(moved, clean)
-    assert fast.comparison.volume_ratio is None and expected.volume_ratio is None
-    assert fast.comparison.n_faces_skipped == expected.n_faces_skipped == len(skipped)
-    assert fast.comparison.mean_normal_angle_deg == pytest.approx(
-        expected.mean_normal_angle_deg, rel=1e-12
-    )
-
-
+# ---------------------------------------------------------------------- state
 def test_session_state_and_saved_result(window, panel, qtbot):
     state = panel.get_state()
     assert state["lambda"] == 0.6 and state["mu"] == -0.564 and state["k"] == 10

@@ -135,6 +135,17 @@ class SmoothingPanel(SmoothingControls, Panel):
         self.runner.finished.connect(self._job_finished)
 
     # ------------------------------------------------------------------ parameters
+    def settled(self) -> bool:
+        """Whether the views show the controls' current request, with no job left to run."""
+        outcome = self.outcome
+        return (
+            self._inflight is None
+            and self._pending is None
+            and not self.runner.busy(TASK_KEY)
+            and outcome is not None
+            and outcome.request == self.request()
+        )
+
     def request(self) -> SmoothingRequest:
         """The request the controls stand for."""
         return SmoothingRequest(

@@ -11,8 +11,6 @@ from core.io import read_mesh
 from core.mesh import TriMesh
 
 VTK_SUFFIXES = (".vtk", ".vtp")
-_BARE_SPECS = ("icosahedron", "octahedron", "icosphere", "octasphere", "torus", "grid")
-"""Generator names that are specs without parameters (see ``mesh-duality generate``)."""
 
 
 def ensure_vtk_formats(path: str | Path) -> None:
@@ -26,15 +24,11 @@ def load_mesh(path: str | Path) -> TriMesh:
     generator spec such as ``icosphere:2`` when no such file exists (core errors propagate;
     a polygon mesh is refused with a pointer to ``mesh-duality repair``)."""
     text = str(path)
-    if ":" in text and not Path(text).exists():
-        from app.commands import generate  # imported here: generate reads files through us
+    if not Path(text).exists():
+        from core import generators
 
-        if text.split(":", 1)[0] in generate.SPECS:
-            return generate.source_mesh(text)
-    if text in _BARE_SPECS and not Path(text).exists():
-        from app.commands import generate
-
-        return generate.source_mesh(text)
+        if generators.is_spec(text):
+            return generators.mesh_from_spec(text)
     ensure_vtk_formats(path)
     try:
         return read_mesh(path)

@@ -1,4 +1,5 @@
-"""Pay once, at set-up, for what the first session would otherwise wait for (issue 5).
+"""Pay once, at set-up, for what the first session would otherwise wait for (a
+first start-up and first slider move without compile pauses).
 
 ``scripts/setup.sh`` runs ``python -m app.warmup`` after installing: matplotlib builds its
 font cache, and numba compiles the smoothing kernels of ``core`` and the Smoothing tab's
@@ -27,15 +28,16 @@ def warm_up() -> dict[str, float]:
     seconds["matplotlib font cache"] = time.perf_counter() - start
 
     start = time.perf_counter()
-    from app.scene import smoothing as scene
     from core.generators import icosphere
+    from core.metrics import ErrorReference, fast_error_arrays
+    from core.operators import WEIGHTS
     from core.smoothing import SmoothingRun
 
     clean = icosphere(2)
     for method in ("dual", "taubin"):
-        for weights in ("uniform", "inverse-distance"):
+        for weights in WEIGHTS:
             run = SmoothingRun(clean, method, 0.6307, -0.6732, weights=weights)
-            scene.fast_error_arrays(run.points(3), scene.ErrorReference(clean))
+            fast_error_arrays(run.points(3), ErrorReference(clean))
     from core.jit import mesh_kernels
 
     kernels = mesh_kernels()

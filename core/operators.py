@@ -60,7 +60,8 @@ def _cache(owner: object, key: tuple, build: Callable[[], sp.csr_matrix]) -> sp.
     return store[key]
 
 
-def _check_weights(weights: str) -> None:
+def check_weights(weights: str) -> None:
+    """:class:`~core.errors.ParameterError` unless ``weights`` is one of :data:`WEIGHTS`."""
     if weights not in WEIGHTS:
         raise ParameterError(f"unknown weights {weights!r}; choose one of {', '.join(WEIGHTS)}")
 
@@ -163,7 +164,7 @@ def _neighbour_average(
 ) -> sp.csr_matrix:
     """Row-normalised adjacency over ``pattern`` (uniform or 1/distance between
     ``positions``), built straight from the cached relations."""
-    _check_weights(weights)
+    check_weights(weights)
 
     def build() -> sp.csr_matrix:
         indptr, indices = pattern(mesh)

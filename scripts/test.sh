@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Set up (if needed) and run the whole test suite: ruff lint, ruff format check, mypy on core,
-# the docstring examples of core (doctests), pytest.
-# GUI tests run in a virtual X server started by pytest-xvfb; no display is needed.
+# the import contracts (lint-imports), the docstring examples of core (doctests), pytest on
+# parallel workers (pytest-xdist, one per CPU; set PYTEST_WORKERS=0 to run serially). GUI
+# tests run in a virtual X server started by pytest-xvfb, one per worker; no display needed.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh"
@@ -15,5 +16,7 @@ echo "== mypy core"
 "$venv/python" -m mypy
 echo "== doctests of core"
 "$venv/python" -m pytest -q -p no:cacheprovider --doctest-modules core
+echo "== lint-imports"
+"$venv/lint-imports"
 echo "== pytest"
-"$venv/python" -m pytest "$@"
+"$venv/python" -m pytest -n "${PYTEST_WORKERS:-auto}" "$@"

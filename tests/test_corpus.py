@@ -160,6 +160,7 @@ def test_every_command_exits_3_with_one_line_naming_the_problem(entry, tmp_path,
         assert list(tmp_path.iterdir()) == []  # nothing half-written
 
 
+@pytest.mark.slow
 def test_the_installed_command_exits_3_without_traceback():
     """A real process (not main() in-process): exit status and stderr as a user sees them."""
     files = ["billion_faces.ply", "bowtie.off", "nan_coordinates.obj", "quads.ply"]
@@ -250,14 +251,14 @@ def test_every_command_handles_valid_unusual_files_without_nan(
     entry, tmp_path, capsys, monkeypatch
 ):
     payloads: list = []
-    plain = output._plain
+    plain = output.plain
 
     def recording_plain(value):
         if not payloads or payloads[-1] is not value:
             payloads.append(value)
         return plain(value)
 
-    monkeypatch.setattr(output, "_plain", recording_plain)
+    monkeypatch.setattr(output, "plain", recording_plain)
     for command, options in COMMAND_VARIANTS:
         payloads.clear()
         argv = [*_command_argv(command, BAD / entry["file"], tmp_path), *options]

@@ -152,3 +152,23 @@ def test_divergence_is_growth_beyond_the_one_threshold_or_a_non_finite_size():
     assert not diverged(None)  # no ratio (an empty mesh): nothing to report
     assert not diverged(0.98) and not diverged(10.0)  # smoothing shrinks; the limit itself
     assert diverged(10.5) and diverged(float("inf")) and diverged(float("nan"))
+
+
+def test_relative_gap_reports_progress_up_to_one_and_stops_when_progress_raises():
+    from core.generators import icosphere
+    from core.transfer import relative_gap
+
+    class Stop(Exception):
+        pass
+
+    sphere = icosphere(2)
+    seen: list[float] = []
+    gap = relative_gap(sphere, 0.6, -0.564, 10, progress=seen.append)
+    assert seen == sorted(seen) and seen[-1] == 1.0 and len(seen) == 3  # k = 4, 8, 10
+    assert gap.shape == (10,) and np.all(gap > 0)  # eq. (8) and Taubin differ at every k
+
+    def stop(fraction):
+        raise Stop
+
+    with pytest.raises(Stop):
+        relative_gap(sphere, 0.6, -0.564, 10, progress=stop)

@@ -17,6 +17,7 @@ from PySide6.QtWidgets import (
 )
 
 from app.assets import default_mesh_path, is_default_mesh
+from app.csv_columns import write_columns_csv
 from app.gui.document import Document
 from app.loading import ensure_vtk_formats, load_mesh, prepare_mesh
 from core.dual_io import save_dual
@@ -29,7 +30,7 @@ from core.errors import (
     NonManifoldVertexError,
     NonTriangleFaceError,
 )
-from core.io import atomic_write, read_polygons
+from core.io import read_polygons
 
 REPAIRABLE = (
     DegenerateFaceError,
@@ -125,7 +126,7 @@ class FileActions:
             self.open_default()  # (never again after the default itself failed: no loop)
 
     def _offer_repair(self, path: Path) -> None:
-        """A "Repair…" button on the error dialog: never repaired silently (issue 8)."""
+        """A "Repair…" button on the error dialog: a file is never repaired silently."""
         box = self.error_dialog
         if box is None:
             return
@@ -248,20 +249,8 @@ class FileActions:
         if not columns:
             self.show_error("No plot data", "This tab has nothing to export yet.")
             return False
-        names = list(columns)
-        rows = max(len(v) for v in columns.values())
-        lines = [",".join(names)]
-        for i in range(rows):
-            lines.append(
-                ",".join(
-                    repr(float(v[i]))
-                    if i < len(v) and not isinstance(v[i], str)
-                    else (str(v[i]) if i < len(v) else "")
-                    for v in columns.values()
-                )
-            )
         try:
-            atomic_write(path, lambda tmp: tmp.write_text("\n".join(lines) + "\n"))
+            write_columns_csv(path, columns)
         except OSError as exc:
             self.show_error("Cannot export", f"{path}: {exc}")
             return False

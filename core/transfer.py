@@ -301,8 +301,6 @@ def relative_gap(
         raise ParameterError(f"the number of iterations K must be >= 1, got {iterations}")
     if primal_method not in ("taubin", "laplacian"):
         raise ParameterError(f"primal_method is 'taubin' or 'laplacian', got {primal_method!r}")
-            f"primal_method must be 'taubin' or 'laplacian', got {primal_method!r}"
-        )
     laplacian = primal_method == "laplacian"
     lam_bar = lam if lam_bar is None else lam_bar
     mu_bar = mu if mu_bar is None else mu_bar

@@ -39,7 +39,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from core import TriMesh, generators
 from core import _fast_smoothing as fast
-from core.smoothing import BACKEND, _engine, prepare, smooth
+from core.smoothing import BACKEND, prepare, smooth
+from core.smoothing_engines import engine as _engine
 
 LAM, MU, K = 0.6, -0.5640, 10
 WEIGHTS = ("uniform", "inverse-distance")

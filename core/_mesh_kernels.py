@@ -1,5 +1,5 @@
 """numba kernels of the one-pass relations (:mod:`core.topology`), the geometry reductions
-of :class:`core.TriMesh` and the smoothing engines' tables; imported on first use.
+of :class:`core.TriMesh`, F from G and eq. (4)'s sums; imported on first use.
 
 Each kernel is a linear pass with counting sorts (bucketing by vertex) in place of the
 int64 argsorts of the numpy path, and returns exactly what that path returns, so the two
@@ -10,45 +10,17 @@ and is also the corner of face ``f`` at ``faces[f, c]`` (:mod:`core.topology`).
 The kernels are serial (``parallel=False``): they are memory-bound, and a serial kernel
 loads from numba's disk cache several times faster than a parallel one, which matters for
 a command that runs once. Every array argument is passed as a read-only C-contiguous view
-(:func:`_kernel`), so each kernel has exactly one compiled signature, the one
-:func:`warm_up` puts in the disk cache at set-up.
+(:mod:`core._kernel_support`), so each kernel has exactly one compiled signature, the one
+:func:`warm_up` puts in the disk cache at set-up. The smoothing engines' table kernels are
+in :mod:`core._engine_kernels`.
 """
 
 from __future__ import annotations
 
-import functools
-
-import numba as _nb
 import numpy as np
 
-_jit = _nb.njit(cache=True, boundscheck=False, nogil=True)
-
-
-def _read_only(value):
-    if not isinstance(value, np.ndarray):
-        return value
-    view = np.ascontiguousarray(value).view()
-    view.flags.writeable = False
-    return view
-
-
-def _kernel(function=None, *, writes: int = 0):
-    """Compile ``function`` and call it with read-only views of its array arguments, but
-    for the last ``writes`` ones, which it fills in (they must be C-contiguous)."""
-    if function is None:
-        return functools.partial(_kernel, writes=writes)
-    compiled = _jit(function)
-
-    @functools.wraps(function)
-    def call(*args):
-        split = len(args) - writes
-        inputs = [_read_only(a) for a in args[:split]]
-        for output in args[split:]:
-            if not output.flags.c_contiguous or not output.flags.writeable:
-                raise ValueError(f"{function.__name__}: outputs must be writable C arrays")
-        return compiled(*inputs, *args[split:])
-
-    return call
+from core._kernel_support import jit as _jit
+from core._kernel_support import kernel as _kernel
 
 
 @_jit
@@ -346,128 +318,6 @@ def face_cross(points, faces, scale, with_cross):  # pragma: no cover - compiled
 
 
 @_kernel
-def bfs_order(indptr, indices):  # pragma: no cover - compiled
-    """Breadth-first order of a graph given as CSR rows (each component from its smallest
-    node): a Cuthill–McKee-like locality order in one linear pass."""
-    n = indptr.shape[0] - 1
-    order = np.empty(n, dtype=np.int64)
-    seen = np.zeros(n, dtype=np.bool_)
-    head = 0
-    tail = 0
-    for root in range(n):
-        if seen[root]:
-            continue
-        seen[root] = True
-        order[tail] = root
-        tail += 1
-        while head < tail:
-            node = order[head]
-            head += 1
-            for e in range(indptr[node], indptr[node + 1]):
-                j = indices[e]
-                if not seen[j]:
-                    seen[j] = True
-                    order[tail] = j
-                    tail += 1
-    return order
-
-
-@_kernel
-def bfs_order_padded(neighbours):  # pragma: no cover - compiled
-    """:func:`bfs_order` of a graph given as an (n, k) neighbour table (−1: none), such as
-    FF: the same order as on its CSR rows, without building them."""
-    n = neighbours.shape[0]
-    order = np.empty(n, dtype=np.int64)
-    seen = np.zeros(n, dtype=np.bool_)
-    head = 0
-    tail = 0
-    for root in range(n):
-        if seen[root]:
-            continue
-        seen[root] = True
-        order[tail] = root
-        tail += 1
-        while head < tail:
-            node = order[head]
-            head += 1
-            for slot in range(neighbours.shape[1]):
-                j = neighbours[node, slot]
-                if j >= 0 and not seen[j]:
-                    seen[j] = True
-                    order[tail] = j
-                    tail += 1
-    return order
-
-
-@_kernel
-def rows_in_order(indptr, indices, data, order, rank):  # pragma: no cover - compiled
-    """CSR arrays of the rows ``order`` of a matrix, columns renumbered by ``rank``
-    (``rank[old] = new``), each row keeping its entries' order."""
-    n = order.shape[0]
-    new_indptr = np.empty(n + 1, dtype=np.int64)
-    new_indptr[0] = 0
-    for i in range(n):
-        r = order[i]
-        new_indptr[i + 1] = new_indptr[i] + indptr[r + 1] - indptr[r]
-    nnz = new_indptr[n]
-    new_indices = np.empty(nnz, dtype=np.int64)
-    new_data = np.empty(nnz, dtype=np.float64)
-    for i in range(n):
-        r = order[i]
-        out = new_indptr[i]
-        for e in range(indptr[r], indptr[r + 1]):
-            new_indices[out] = rank[indices[e]]
-            new_data[out] = data[e]
-            out += 1
-    return new_indptr, new_indices, new_data
-
-
-@_kernel
-def padded3(indptr, indices, data):  # pragma: no cover - compiled
-    """CSR rows with at most 3 entries as (n, 3) columns (−1 padded) and weights (0)."""
-    n = indptr.shape[0] - 1
-    columns = np.full((n, 3), -1, dtype=np.int64)
-    weights = np.zeros((n, 3), dtype=np.float64)
-    for i in range(n):
-        slot = 0
-        for e in range(indptr[i], indptr[i + 1]):
-            columns[i, slot] = indices[e]
-            weights[i, slot] = data[e]
-            slot += 1
-    return columns, weights
-
-
-@_kernel
-def vertices_by_first_face(faces, face_order, n_vertices):  # pragma: no cover - compiled
-    """Vertices ordered by the rank of their first face in ``face_order`` (ties by index),
-    then the vertices in no face by index: the dual engine's vertex order."""
-    order = np.empty(n_vertices, dtype=np.int64)
-    seen = np.zeros(n_vertices, dtype=np.bool_)
-    out = 0
-    for i in range(face_order.shape[0]):
-        f = face_order[i]
-        a = faces[f, 0]
-        b = faces[f, 1]
-        c = faces[f, 2]
-        if a > b:
-            a, b = b, a
-        if b > c:
-            b, c = c, b
-        if a > b:
-            a, b = b, a
-        for v in (a, b, c):
-            if not seen[v]:
-                seen[v] = True
-                order[out] = v
-                out += 1
-    for v in range(n_vertices):
-        if not seen[v]:
-            order[out] = v
-            out += 1
-    return order
-
-
-@_kernel
 def signed_volume6(points, faces, scale):  # pragma: no cover - compiled
     """``Σ_f p_a · (p_b × p_c)`` on ``P / scale`` (six times the signed volume), summed
     with Neumaier's compensation so the result does not depend on the face count."""
@@ -630,75 +480,6 @@ def rotated_alternating_sums(
     return out
 
 
-@_kernel(writes=4)
-def dual_tables(
-    faces,
-    face_faces,
-    vf_offsets,
-    vf_indices,
-    face_order,
-    vertex_order,
-    corners,
-    neighbours,
-    vf_indptr,
-    vf_rows_faces,
-):  # pragma: no cover - compiled
-    """The uniform dual engine's tables, written into the given arrays (their index dtype):
-    N_FV's three vertices of each face in ``face_order`` (ascending), N_FF's neighbours
-    renumbered by rank in ``face_order`` (ascending by original index, −1 padded) and
-    N_VF's faces of each vertex in ``vertex_order`` (renumbered, ascending by original
-    index): the same rows as the sparse operators of :mod:`core.operators`, permuted."""
-    m = faces.shape[0]
-    rank = np.empty(m, dtype=np.int64)
-    for i in range(m):
-        rank[face_order[i]] = i
-    for i in range(m):
-        f = face_order[i]
-        a = faces[f, 0]
-        b = faces[f, 1]
-        c = faces[f, 2]
-        if a > b:
-            a, b = b, a
-        if b > c:
-            b, c = c, b
-        if a > b:
-            a, b = b, a
-        corners[i, 0] = a
-        corners[i, 1] = b
-        corners[i, 2] = c
-        x = face_faces[f, 0]
-        y = face_faces[f, 1]
-        z = face_faces[f, 2]
-        big = m  # padding sorts last
-        x = big if x < 0 else x
-        y = big if y < 0 else y
-        z = big if z < 0 else z
-        if x > y:
-            x, y = y, x
-        if y > z:
-            y, z = z, y
-        if x > y:
-            x, y = y, x
-        neighbours[i, 0] = rank[x] if x < big else -1
-        neighbours[i, 1] = rank[y] if y < big else -1
-        neighbours[i, 2] = rank[z] if z < big else -1
-    n = vertex_order.shape[0]
-    vf_indptr[0] = 0
-    for i in range(n):
-        v = vertex_order[i]
-        start = vf_offsets[v]
-        stop = vf_offsets[v + 1]
-        out = vf_indptr[i]
-        for e in range(start, stop):  # insertion sort by original face index
-            f = vf_indices[e]
-            j = out + e - start
-            while j > out and face_order[vf_rows_faces[j - 1]] > f:
-                vf_rows_faces[j] = vf_rows_faces[j - 1]
-                j -= 1
-            vf_rows_faces[j] = rank[f]
-        vf_indptr[i + 1] = out + stop - start
-
-
 @_kernel
 def vertex_ring(faces, fan_faces, fan_corners, vf_offsets, is_boundary):  # pragma: no cover
     """VV in fan order (:attr:`core.topology.Topology.vertex_vertices`): for the slot of
@@ -730,29 +511,17 @@ def warm_up() -> None:
     callers pass (int64 indices, float64 coordinates, Python int and float scalars)."""
     faces = np.array([[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]], dtype=np.int64)
     points = np.eye(4, 3)
-    topology_pass(faces, 4)
     face_cross(points, faces, 1.0, True)
     signed_volume6(points, faces, 1.0)
-    indptr = np.array([0, 1, 2], dtype=np.int64)
-    indices = np.array([1, 0], dtype=np.int64)
-    order = bfs_order(indptr, indices)
-    bfs_order_padded(np.full((4, 3), -1, dtype=np.int64))
-    gathered = rows_in_order(indptr, indices, np.ones(2), order, order)
-    padded3(*gathered)
-    vertices_by_first_face(faces, np.arange(4, dtype=np.int64), 4)
     offsets = np.array([0, 3, 6, 9, 12], dtype=np.int64)
     fans = np.array([0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3], dtype=np.int64)
     labels = np.arange(4, dtype=np.int64)
     faces_from_fans(offsets, fans, np.ones(4, dtype=np.bool_), labels, 4)
     pair = np.zeros(1, dtype=np.int64)
     rotated_alternating_sums(offsets, fans, offsets, fans, points, pair, pair)
-    corners = np.empty((4, 3), dtype=np.int32)
-    neighbours = np.empty((4, 3), dtype=np.int32)
-    vf_indptr = np.empty(5, dtype=np.int32)
-    vf_faces = np.empty(12, dtype=np.int32)
-    order = np.arange(4, dtype=np.int64)
-    ff = np.array([[1, 3, 2], [2, 3, 0], [0, 3, 1], [0, 1, 2]], dtype=np.int64)
-    dual_tables(faces, ff, offsets, fans, order, order, corners, neighbours, vf_indptr, vf_faces)
     one = topology_pass(faces, 4)
     vf_offsets = np.arange(0, 13, 3, dtype=np.int64)
     vertex_ring(faces, one[7], one[8], vf_offsets, np.zeros(4, dtype=np.bool_))
+    from core import _engine_kernels
+
+    _engine_kernels.warm_up()

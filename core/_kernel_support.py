@@ -1,0 +1,39 @@
+"""How the numba kernels of :mod:`core._mesh_kernels` and :mod:`core._engine_kernels`
+are compiled and called: cached on disk, serial, each with exactly one signature (its array
+arguments are passed as read-only C-contiguous views, but for the outputs it fills in)."""
+
+from __future__ import annotations
+
+import functools
+
+import numba as _nb
+import numpy as np
+
+jit = _nb.njit(cache=True, boundscheck=False, nogil=True)
+
+
+def read_only(value):
+    if not isinstance(value, np.ndarray):
+        return value
+    view = np.ascontiguousarray(value).view()
+    view.flags.writeable = False
+    return view
+
+
+def kernel(function=None, *, writes: int = 0):
+    """Compile ``function`` and call it with read-only views of its array arguments, but
+    for the last ``writes`` ones, which it fills in (they must be C-contiguous)."""
+    if function is None:
+        return functools.partial(kernel, writes=writes)
+    compiled = jit(function)
+
+    @functools.wraps(function)
+    def call(*args):
+        split = len(args) - writes
+        inputs = [read_only(a) for a in args[:split]]
+        for output in args[split:]:
+            if not output.flags.c_contiguous or not output.flags.writeable:
+                raise ValueError(f"{function.__name__}: outputs must be writable C arrays")
+        return compiled(*inputs, *args[split:])
+
+    return call

@@ -1,0 +1,386 @@
+"""The engines behind :mod:`core.smoothing`: one implementation of one domain each.
+
+An engine holds what one method needs on one mesh, built once and cached (on the
+:class:`~core.topology.Topology` for uniform weights, which depend on connectivity only; on
+the mesh for inverse-distance weights): the primal engines iterate ``X ← X − c L X`` on
+the vertices (eq. 7, Taubin), the dual ones ``B ← B − c L' B`` on the barycenters and
+average back with N_VF (eq. 8). Two implementations compute the same numbers (to
+round-off, checked to 1e-12 in the tests):
+
+* ``numpy``: scipy sparse products with the operators of :mod:`core.operators`;
+* ``numba``: fused passes of :mod:`core._fast_kernels` over tables permuted once into a
+  breadth-first locality order; the uniform dual tables are built straight from the
+  relations, without the sparse matrices (at 10⁶ faces those would double the peak memory).
+
+Rows are 0-based (the paper numbers them from 1).
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from types import ModuleType
+from typing import TYPE_CHECKING, Protocol, TypeVar
+
+import numpy as np
+
+from core import _fast_smoothing as _fast
+from core import operators
+from core.mesh import TriMesh
+from core.operators import Weights
+
+if TYPE_CHECKING:  # (the numba dual engine never needs scipy.sparse itself)
+    import scipy.sparse as sp
+
+
+T = TypeVar("T")
+ResetRule = tuple[np.ndarray, np.ndarray] | None
+"""Rows of the state to put back after every iteration, and their values."""
+
+
+class Engine(Protocol):
+    """One implementation of one domain (primal or dual): state in, state out."""
+
+    is_dual: bool
+    boundary: np.ndarray
+    workspace: _Workspace | None
+
+    def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray: ...
+
+    def iterate(
+        self,
+        state: np.ndarray,
+        scratch: np.ndarray | None,
+        factors: tuple[float, ...],
+        n: int,
+        reset: ResetRule,
+    ) -> tuple[np.ndarray, np.ndarray | None]: ...
+
+    def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray: ...
+
+
+class _Workspace:
+    """Two reusable (rows, 3) buffers for one-shot calls, so a call does not page in fresh
+    memory; a caller that finds them in use (another thread) allocates its own."""
+
+    def __init__(self, rows: int) -> None:
+        self.rows = rows
+        self._lock = threading.Lock()
+        self._buffers: tuple[np.ndarray, np.ndarray] | None = None
+
+    @contextmanager
+    def borrow(self) -> Iterator[tuple[np.ndarray | None, np.ndarray | None]]:
+        if not self._lock.acquire(blocking=False):
+            yield None, None
+            return
+        try:
+            if self._buffers is None:
+                self._buffers = (np.empty((self.rows, 3)), np.empty((self.rows, 3)))
+            yield self._buffers
+        finally:
+            self._lock.release()
+
+
+@contextmanager
+def no_workspace() -> Iterator[tuple[None, None]]:
+    yield None, None
+
+
+def _index_dtype(limit: int) -> type[np.integer]:
+    return np.int32 if limit < np.iinfo(np.int32).max else np.int64
+
+
+def _cache_owner(mesh: TriMesh, weights: str) -> object:
+    """Uniform structures depend on connectivity only (Topology); weighted ones on P."""
+    return mesh.topology if weights == "uniform" else mesh
+
+
+def _cached(owner: object, key: tuple, build: Callable[[], T]) -> T:
+    store = owner.__dict__.setdefault("_smoothing_cache", {})
+    if key not in store:
+        store[key] = build()
+    return store[key]
+
+
+def _inverse(order: np.ndarray) -> np.ndarray:
+    inverse = np.empty_like(order)
+    inverse[order] = np.arange(order.shape[0], dtype=order.dtype)
+    return inverse
+
+
+def _read_only(points: np.ndarray) -> np.ndarray:
+    """A C-contiguous float64 read-only view (one compiled kernel signature for inputs)."""
+    view = np.ascontiguousarray(points, dtype=np.float64).view()
+    view.flags.writeable = False
+    return view
+
+
+class _PrimalScipy:
+    """Eq. (7) and Taubin with ``X ← X − c (L @ X)`` on the cached L (numpy/scipy path)."""
+
+    is_dual = False
+
+    workspace = None
+
+    def __init__(self, mesh: TriMesh, weights: Weights) -> None:
+        self.laplacian = operators.laplacian(mesh, weights)
+        self.boundary = mesh.boundary_vertices
+
+    def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        return np.array(points, dtype=np.float64, copy=True)
+
+    def iterate(
+        self,
+        state: np.ndarray,
+        scratch: np.ndarray | None,
+        factors: tuple[float, ...],
+        n: int,
+        reset: ResetRule,
+    ) -> tuple[np.ndarray, np.ndarray | None]:
+        for _ in range(n):
+            for c in factors:
+                state = state - c * (self.laplacian @ state)
+            if reset is not None:
+                state[reset[0]] = reset[1]
+        return state, scratch
+
+    def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
+        return state.copy()
+
+
+class _DualScipy:
+    """Eq. (8): B = N_FV P, B ← B − c (L' @ B), P = N_VF B (numpy/scipy path)."""
+
+    is_dual = True
+    workspace = None
+
+    def __init__(self, mesh: TriMesh, weights: Weights) -> None:
+        self.average_fv = operators.average_fv(mesh)
+        self.average_vf = operators.average_vf(mesh)
+        self.laplacian = operators.dual_laplacian(mesh, weights)
+        self.boundary = mesh.boundary_vertices
+        self.unreferenced = np.flatnonzero(~mesh.topology.is_referenced)
+
+    def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        return np.asarray(self.average_fv @ points)
+
+    def iterate(
+        self,
+        state: np.ndarray,
+        scratch: np.ndarray | None,
+        factors: tuple[float, ...],
+        n: int,
+        reset: ResetRule,
+    ) -> tuple[np.ndarray, np.ndarray | None]:
+        for _ in range(n):
+            for c in factors:
+                state = state - c * (self.laplacian @ state)
+        return state, scratch
+
+    def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
+        result = np.asarray(self.average_vf @ state)
+        result[self.unreferenced] = points[self.unreferenced]
+        if fix_boundary:
+            result[self.boundary] = points[self.boundary]
+        return result
+
+
+def _kernels() -> ModuleType:
+    """The table kernels (only the numba engines call this, so numba is there)."""
+    from core import _engine_kernels
+
+    return _engine_kernels
+
+
+def _locality_order(indptr: np.ndarray, indices: np.ndarray) -> np.ndarray:
+    """Breadth-first order of a graph (Cuthill–McKee without its degree sort, one linear
+    pass): neighbours get nearby rows, so a smoothing pass reads memory almost in order."""
+    return _kernels().bfs_order(
+        np.ascontiguousarray(indptr, dtype=np.int64), np.ascontiguousarray(indices, dtype=np.int64)
+    )
+
+
+def _vertex_order(mesh: TriMesh) -> np.ndarray:
+    """Vertices in breadth-first order of VV (the primal engine's row order)."""
+
+    def build() -> np.ndarray:
+        return _locality_order(*operators.vertex_neighbours(mesh))
+
+    return _cached(mesh.topology, ("vertex_order",), build)
+
+
+def _face_order(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
+    """Faces in breadth-first order of FF, and vertices by their first face."""
+
+    def build() -> tuple[np.ndarray, np.ndarray]:
+        face_order = _locality_order(*operators.face_neighbours(mesh))
+        faces = np.ascontiguousarray(mesh.faces)
+        vertex_order = _kernels().vertices_by_first_face(faces, face_order, mesh.n_vertices)
+        return face_order, vertex_order
+
+    return _cached(mesh.topology, ("face_order",), build)
+
+
+def _rows_in_order(
+    matrix: sp.csr_matrix, order: np.ndarray, column_rank: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """CSR arrays of ``matrix[order]`` with columns renumbered by ``column_rank``, each row
+    keeping its entries' order: one linear gather, no sparse indexing."""
+    return _kernels().rows_in_order(
+        matrix.indptr.astype(np.int64, copy=False),
+        matrix.indices.astype(np.int64, copy=False),
+        matrix.data,
+        order,
+        column_rank,
+    )
+
+
+class _PrimalNumba:
+    """Eq. (7) and Taubin with one fused numba pass per factor, vertices in BFS order."""
+
+    is_dual = False
+
+    def __init__(self, mesh: TriMesh, weights: Weights) -> None:
+        order = _vertex_order(mesh)
+        rank = _inverse(order)
+        indptr, indices, data = _rows_in_order(operators.average_vv(mesh, weights), order, rank)
+        index = _index_dtype(max(indices.shape[0], mesh.n_vertices) + 1)
+        self.indptr = indptr.astype(index)
+        self.indices = indices.astype(index)
+        self.data = np.ascontiguousarray(data, dtype=np.float64)
+        self.order = order.astype(index)
+        self.rank = rank
+        self.boundary = self.rank[mesh.boundary_vertices]
+        self.workspace = _Workspace(mesh.n_vertices)
+        _fast.warm_up(("step_csr", "gather_rows", "scatter_rows"))
+
+    def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        state = np.empty((self.order.shape[0], 3)) if out is None else out
+        _fast.gather_rows(_read_only(points), self.order, state)
+        return state
+
+    def iterate(
+        self,
+        state: np.ndarray,
+        scratch: np.ndarray | None,
+        factors: tuple[float, ...],
+        n: int,
+        reset: ResetRule,
+    ) -> tuple[np.ndarray, np.ndarray | None]:
+        if scratch is None:
+            scratch = np.empty_like(state)
+        for _ in range(n):
+            for c in factors:
+                _fast.step_csr(self.indptr, self.indices, self.data, state, scratch, c)
+                state, scratch = scratch, state
+            if reset is not None:
+                state[reset[0]] = reset[1]
+        return state, scratch
+
+    def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
+        result = np.empty_like(state)
+        _fast.scatter_rows(state, self.order, result)
+        return result
+
+
+class _DualNumba:
+    """Eq. (8) with fused numba passes; faces in BFS order of N_FF, vertices by first face.
+
+    The tables are the rows of N_FV, N_FF and N_VF of :mod:`core.operators`, permuted
+    once and built from the relations without the sparse matrices: N_FV's three columns,
+    N_FF's ≤ 3 neighbours per row (its weights for
+    ``"inverse-distance"``; uniform weights 1/#FF(f) are recomputed in the kernel, which
+    keeps a pass at ~120 bytes per face) and N_VF's faces per vertex (weights 1/m_i).
+    """
+
+    is_dual = True
+
+    def __init__(self, mesh: TriMesh, weights: Weights) -> None:
+        face_order, vertex_order = _face_order(mesh)
+        index_f = _index_dtype(3 * mesh.n_faces + 1)
+        self.uniform = weights == "uniform"
+        # the rows of N_FV, N_FF and N_VF permuted, straight from the relations (no sparse
+        # matrix is built: at 10^6 faces those would double the peak memory)
+        self.corners = np.empty((mesh.n_faces, 3), dtype=index_f)
+        self.neighbours = np.empty((mesh.n_faces, 3), dtype=index_f)
+        self.vf_indptr = np.empty(mesh.n_vertices + 1, dtype=index_f)
+        self.vf_indices = np.empty(3 * mesh.n_faces, dtype=index_f)
+        vf = mesh.vertex_faces
+        _kernels().dual_tables(
+            mesh.faces,
+            mesh.face_faces,
+            vf.offsets,
+            vf.indices,
+            face_order,
+            vertex_order,
+            self.corners,
+            self.neighbours,
+            self.vf_indptr,
+            self.vf_indices,
+        )
+        self.weights = None
+        if not self.uniform:
+            face_rank = _inverse(face_order)
+            ff = _rows_in_order(operators.average_ff(mesh, weights), face_order, face_rank)
+            neighbours, self.weights = _kernels().padded3(*ff)
+            self.neighbours = neighbours.astype(index_f)
+        referenced = np.diff(self.vf_indptr) > 0
+        self.vf_rows = vertex_order.astype(index_f)
+        self.vertex_order = vertex_order
+        self.boundary = mesh.boundary_vertices
+        self.unreferenced = vertex_order[~referenced]
+        self.workspace = _Workspace(mesh.n_faces)
+        step = "step_pad3_uniform" if self.uniform else "step_pad3_weighted"
+        _fast.warm_up(("face_means", step, "vertex_means"))
+
+    def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        state = np.empty((self.corners.shape[0], 3)) if out is None else out
+        _fast.face_means(self.corners, _read_only(points), state)
+        return state
+
+    def iterate(
+        self,
+        state: np.ndarray,
+        scratch: np.ndarray | None,
+        factors: tuple[float, ...],
+        n: int,
+        reset: ResetRule,
+    ) -> tuple[np.ndarray, np.ndarray | None]:
+        if scratch is None:
+            scratch = np.empty_like(state)
+        for _ in range(n):
+            for c in factors:
+                if self.uniform:
+                    _fast.step_pad3_uniform(self.neighbours, state, scratch, c)
+                else:
+                    _fast.step_pad3_weighted(self.neighbours, self.weights, state, scratch, c)
+                state, scratch = scratch, state
+        return state, scratch
+
+    def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
+        result = np.empty((points.shape[0], 3))
+        _fast.vertex_means(self.vf_indptr, self.vf_indices, state, self.vf_rows, result)
+        result[self.unreferenced] = points[self.unreferenced]
+        if fix_boundary:
+            result[self.boundary] = points[self.boundary]
+        return result
+
+
+_ENGINES = {
+    ("primal", "numpy"): _PrimalScipy,
+    ("dual", "numpy"): _DualScipy,
+    ("primal", "numba"): _PrimalNumba,
+    ("dual", "numba"): _DualNumba,
+}
+
+
+def engine(mesh: TriMesh, dual: bool, weights: Weights, backend: str) -> Engine:
+    """The cached engine of ``dual`` (eq. 8) or primal smoothing on ``mesh``."""
+    domain = "dual" if dual else "primal"
+    cls = _ENGINES[(domain, backend)]
+    return _cached(  # type: ignore[return-value]  # (the four classes are _Engines)
+        _cache_owner(mesh, weights),
+        ("engine", domain, weights, backend),
+        lambda: cls(mesh, weights),
+    )

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from core._kernel_support import kernel as _kernel
+from core._kernel_support import sort3
 
 
 @_kernel
@@ -83,15 +84,7 @@ def vertices_by_first_face(faces, face_order, n_vertices):  # pragma: no cover -
     out = 0
     for i in range(face_order.shape[0]):
         f = face_order[i]
-        a = faces[f, 0]
-        b = faces[f, 1]
-        c = faces[f, 2]
-        if a > b:
-            a, b = b, a
-        if b > c:
-            b, c = c, b
-        if a > b:
-            a, b = b, a
+        a, b, c = sort3(faces[f, 0], faces[f, 1], faces[f, 2])
         for v in (a, b, c):
             if not seen[v]:
                 seen[v] = True
@@ -128,15 +121,7 @@ def dual_tables(
         rank[face_order[i]] = i
     for i in range(m):
         f = face_order[i]
-        a = faces[f, 0]
-        b = faces[f, 1]
-        c = faces[f, 2]
-        if a > b:
-            a, b = b, a
-        if b > c:
-            b, c = c, b
-        if a > b:
-            a, b = b, a
+        a, b, c = sort3(faces[f, 0], faces[f, 1], faces[f, 2])
         corners[i, 0] = a
         corners[i, 1] = b
         corners[i, 2] = c
@@ -144,15 +129,7 @@ def dual_tables(
         y = face_faces[f, 1]
         z = face_faces[f, 2]
         big = m  # padding sorts last
-        x = big if x < 0 else x
-        y = big if y < 0 else y
-        z = big if z < 0 else z
-        if x > y:
-            x, y = y, x
-        if y > z:
-            y, z = z, y
-        if x > y:
-            x, y = y, x
+        x, y, z = sort3(big if x < 0 else x, big if y < 0 else y, big if z < 0 else z)
         neighbours[i, 0] = rank[x] if x < big else -1
         neighbours[i, 1] = rank[y] if y < big else -1
         neighbours[i, 2] = rank[z] if z < big else -1

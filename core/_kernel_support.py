@@ -37,3 +37,15 @@ def kernel(function=None, *, writes: int = 0):
         return compiled(*inputs, *args[split:])
 
     return call
+
+
+@jit
+def sort3(a, b, c):  # pragma: no cover - compiled
+    """Three integers in ascending order (the vertices of a face as a key)."""
+    if a > b:
+        a, b = b, a
+    if b > c:
+        b, c = c, b
+    if a > b:
+        a, b = b, a
+    return a, b, c

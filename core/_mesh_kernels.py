@@ -21,6 +21,7 @@ import numpy as np
 
 from core._kernel_support import jit as _jit
 from core._kernel_support import kernel as _kernel
+from core._kernel_support import sort3
 
 
 @_jit
@@ -114,6 +115,17 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
 
 
 @_jit
+def _walk(c, fan_next, visited, order, out):  # pragma: no cover - compiled
+    """Append the fan from corner ``c`` to ``order[out:]``; return the new end."""
+    while c >= 0 and not visited[c]:
+        visited[c] = True
+        order[out] = c
+        out += 1
+        c = fan_next[c]
+    return out
+
+
+@_jit
 def _fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
     """Corners grouped by vertex in fan order (convention 2), and the fans per vertex.
 
@@ -154,23 +166,13 @@ def _fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
         out = s
         # chains first (each starts at a corner without predecessor), then cycles
         for i in range(s, e):
-            c = corners[i]
-            if not has_prev[c]:
+            if not has_prev[corners[i]]:
                 fans[v] += 1
-                while c >= 0 and not visited[c]:
-                    visited[c] = True
-                    order[out] = c
-                    out += 1
-                    c = fan_next[c]
+                out = _walk(corners[i], fan_next, visited, order, out)
         for i in range(s, e):
-            c = corners[i]
-            if not visited[c]:
+            if not visited[corners[i]]:
                 fans[v] += 1
-                while c >= 0 and not visited[c]:
-                    visited[c] = True
-                    order[out] = c
-                    out += 1
-                    c = fan_next[c]
+                out = _walk(corners[i], fan_next, visited, order, out)
     return order, fans
 
 
@@ -181,15 +183,7 @@ def _duplicate_faces(faces, n_vertices):  # pragma: no cover - compiled
     sorted_faces = np.empty((m, 3), dtype=np.int64)
     start = np.zeros(n_vertices + 1, dtype=np.int64)
     for f in range(m):
-        a = faces[f, 0]
-        b = faces[f, 1]
-        c = faces[f, 2]
-        if a > b:
-            a, b = b, a
-        if b > c:
-            b, c = c, b
-        if a > b:
-            a, b = b, a
+        a, b, c = sort3(faces[f, 0], faces[f, 1], faces[f, 2])
         sorted_faces[f, 0] = a
         sorted_faces[f, 1] = b
         sorted_faces[f, 2] = c
@@ -380,12 +374,7 @@ def faces_from_fans(offsets, indices, closed, labels, n_faces):  # pragma: no co
         c = triple[f, 2]
         if a == b or b == c or a == c:
             return faces, 2, f
-        if a > b:
-            a, b = b, a
-        if b > c:
-            b, c = c, b
-        if a > b:
-            a, b = b, a
+        a, b, c = sort3(a, b, c)
         faces[f, 0] = a
         faces[f, 1] = b
         faces[f, 2] = c

@@ -236,7 +236,33 @@ def _rows_in_order(
     )
 
 
-class _PrimalNumba:
+class _FusedPasses:
+    """The iteration of the numba engines: one fused pass (``step``) per factor, two
+    buffers swapped, the reset rows put back after each iteration (primal only)."""
+
+    def step(self, src: np.ndarray, dst: np.ndarray, c: float) -> None:
+        raise NotImplementedError
+
+    def iterate(
+        self,
+        state: np.ndarray,
+        scratch: np.ndarray | None,
+        factors: tuple[float, ...],
+        n: int,
+        reset: ResetRule,
+    ) -> tuple[np.ndarray, np.ndarray | None]:
+        if scratch is None:
+            scratch = np.empty_like(state)
+        for _ in range(n):
+            for c in factors:
+                self.step(state, scratch, c)
+                state, scratch = scratch, state
+            if reset is not None:
+                state[reset[0]] = reset[1]
+        return state, scratch
+
+
+class _PrimalNumba(_FusedPasses):
     """Eq. (7) and Taubin with one fused numba pass per factor, vertices in BFS order."""
 
     is_dual = False
@@ -260,23 +286,8 @@ class _PrimalNumba:
         _fast.gather_rows(_read_only(points), self.order, state)
         return state
 
-    def iterate(
-        self,
-        state: np.ndarray,
-        scratch: np.ndarray | None,
-        factors: tuple[float, ...],
-        n: int,
-        reset: ResetRule,
-    ) -> tuple[np.ndarray, np.ndarray | None]:
-        if scratch is None:
-            scratch = np.empty_like(state)
-        for _ in range(n):
-            for c in factors:
-                _fast.step_csr(self.indptr, self.indices, self.data, state, scratch, c)
-                state, scratch = scratch, state
-            if reset is not None:
-                state[reset[0]] = reset[1]
-        return state, scratch
+    def step(self, src: np.ndarray, dst: np.ndarray, c: float) -> None:
+        _fast.step_csr(self.indptr, self.indices, self.data, src, dst, c)
 
     def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
         result = np.empty_like(state)
@@ -284,7 +295,7 @@ class _PrimalNumba:
         return result
 
 
-class _DualNumba:
+class _DualNumba(_FusedPasses):
     """Eq. (8) with fused numba passes; faces in BFS order of N_FF, vertices by first face.
 
     The tables are the rows of N_FV, N_FF and N_VF of :mod:`core.operators`, permuted
@@ -339,24 +350,11 @@ class _DualNumba:
         _fast.face_means(self.corners, _read_only(points), state)
         return state
 
-    def iterate(
-        self,
-        state: np.ndarray,
-        scratch: np.ndarray | None,
-        factors: tuple[float, ...],
-        n: int,
-        reset: ResetRule,
-    ) -> tuple[np.ndarray, np.ndarray | None]:
-        if scratch is None:
-            scratch = np.empty_like(state)
-        for _ in range(n):
-            for c in factors:
-                if self.uniform:
-                    _fast.step_pad3_uniform(self.neighbours, state, scratch, c)
-                else:
-                    _fast.step_pad3_weighted(self.neighbours, self.weights, state, scratch, c)
-                state, scratch = scratch, state
-        return state, scratch
+    def step(self, src: np.ndarray, dst: np.ndarray, c: float) -> None:
+        if self.weights is None:
+            _fast.step_pad3_uniform(self.neighbours, src, dst, c)
+        else:
+            _fast.step_pad3_weighted(self.neighbours, self.weights, src, dst, c)
 
     def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
         result = np.empty((points.shape[0], 3))

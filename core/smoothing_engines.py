@@ -116,19 +116,11 @@ def _read_only(points: np.ndarray) -> np.ndarray:
     return view
 
 
-class _PrimalScipy:
-    """Eq. (7) and Taubin with ``X ← X − c (L @ X)`` on the cached L (numpy/scipy path)."""
+class _SparseProducts:
+    """The iteration of the numpy/scipy engines: ``X ← X − c (L @ X)`` per factor, the
+    reset rows put back after each iteration (primal only)."""
 
-    is_dual = False
-
-    workspace = None
-
-    def __init__(self, mesh: TriMesh, weights: Weights) -> None:
-        self.laplacian = operators.laplacian(mesh, weights)
-        self.boundary = mesh.boundary_vertices
-
-    def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-        return np.array(points, dtype=np.float64, copy=True)
+    laplacian: sp.csr_matrix
 
     def iterate(
         self,
@@ -145,11 +137,26 @@ class _PrimalScipy:
                 state[reset[0]] = reset[1]
         return state, scratch
 
+
+class _PrimalScipy(_SparseProducts):
+    """Eq. (7) and Taubin with ``X ← X − c (L @ X)`` on the cached L (numpy/scipy path)."""
+
+    is_dual = False
+
+    workspace = None
+
+    def __init__(self, mesh: TriMesh, weights: Weights) -> None:
+        self.laplacian = operators.laplacian(mesh, weights)
+        self.boundary = mesh.boundary_vertices
+
+    def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        return np.array(points, dtype=np.float64, copy=True)
+
     def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
         return state.copy()
 
 
-class _DualScipy:
+class _DualScipy(_SparseProducts):
     """Eq. (8): B = N_FV P, B ← B − c (L' @ B), P = N_VF B (numpy/scipy path)."""
 
     is_dual = True
@@ -164,19 +171,6 @@ class _DualScipy:
 
     def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         return np.asarray(self.average_fv @ points)
-
-    def iterate(
-        self,
-        state: np.ndarray,
-        scratch: np.ndarray | None,
-        factors: tuple[float, ...],
-        n: int,
-        reset: ResetRule,
-    ) -> tuple[np.ndarray, np.ndarray | None]:
-        for _ in range(n):
-            for c in factors:
-                state = state - c * (self.laplacian @ state)
-        return state, scratch
 
     def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
         result = np.asarray(self.average_vf @ state)

@@ -124,8 +124,24 @@ def transfer_function(
     return ts, ((1.0 - lam * ts) * (1.0 - mu * ts)) ** int(k)
 
 
+class _CheckList:
+    """Look-ups over the ``claims`` of a report (a tuple of :class:`Check`)."""
+
+    claims: tuple[Check, ...]
+
+    @property
+    def failing(self) -> tuple[Check, ...]:
+        return tuple(c for c in self.claims if c.fails)
+
+    def claim(self, name: str) -> Check:
+        for c in self.claims:
+            if c.name == name:
+                return c
+        raise KeyError(name)
+
+
 @dataclass(frozen=True)
-class ParameterClaims:
+class ParameterClaims(_CheckList):
     """Every Sec. 5 rule and claim about one (λ, μ), with its numbers and verdicts."""
 
     lam: float
@@ -145,16 +161,6 @@ class ParameterClaims:
     stopband_gain: float
     """|f_{λ,μ}(2)|, the gain at the highest frequency of L."""
     claims: tuple[Check, ...]
-
-    @property
-    def failing(self) -> tuple[Check, ...]:
-        return tuple(c for c in self.claims if c.fails)
-
-    def claim(self, name: str) -> Check:
-        for c in self.claims:
-            if c.name == name:
-                return c
-        raise KeyError(name)
 
 
 def parameter_claims(lam: float, mu: float, tolerance: float = 1e-3) -> ParameterClaims:
@@ -245,7 +251,7 @@ def spectral_norm(matrix: sp.spmatrix) -> float:
 
 
 @dataclass(frozen=True)
-class GapReport:
+class GapReport(_CheckList):
     """Measured ‖P_dual^(k) − P_Taubin^(k)‖_F / ‖P‖_F next to the paper's bound, k = 1..K."""
 
     lam: float
@@ -264,16 +270,6 @@ class GapReport:
     g: float
     g_bar: float
     claims: tuple[Check, ...]
-
-    @property
-    def failing(self) -> tuple[Check, ...]:
-        return tuple(c for c in self.claims if c.fails)
-
-    def claim(self, name: str) -> Check:
-        for c in self.claims:
-            if c.name == name:
-                return c
-        raise KeyError(name)
 
 
 def relative_gap(

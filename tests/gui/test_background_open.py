@@ -55,11 +55,11 @@ def test_a_bad_file_opened_in_the_background_shows_the_dialog_and_keeps_the_mesh
 def test_cancel_keeps_the_loaded_mesh(window, wait_jobs, sphere_file, qtbot, monkeypatch):
     import threading
 
-    import app.gui.main_window as main_window
+    import app.gui.file_actions as file_actions  # where the window calls prepare_mesh
 
     cow = window.document.mesh
     release = threading.Event()
-    prepare = main_window.prepare_mesh
+    prepare = file_actions.prepare_mesh
 
     def held_prepare(path, progress):
         # the worker finishes only after Cancel, without a progress call that would stop
@@ -67,7 +67,7 @@ def test_cancel_keeps_the_loaded_mesh(window, wait_jobs, sphere_file, qtbot, mon
         assert release.wait(30)
         return prepare(path, lambda fraction: None)
 
-    monkeypatch.setattr(main_window, "prepare_mesh", held_prepare)
+    monkeypatch.setattr(file_actions, "prepare_mesh", held_prepare)
     window.open_mesh(sphere_file, background=True)
     window.cancel_button.click()
     with qtbot.waitSignal(window.runner.signals.done, timeout=30000) as delivered:

@@ -49,7 +49,12 @@ class MethodComparison:
             "Every method on the same noise, and max d_v against σ: computed in the "
             "background when this tab is shown",
         )
-        tabs.currentChanged.connect(lambda _: self.maybe_run())
+        tabs.currentChanged.connect(lambda _: self._on_tab_changed())
+
+    def _on_tab_changed(self) -> None:
+        if self.shown() and self.chart is not None:
+            self.draw()
+        self.maybe_run()
 
     def shown(self) -> bool:
         """Whether the chart is on screen (its tab current and the panel shown)."""
@@ -103,7 +108,9 @@ class MethodComparison:
 
     def draw(self) -> None:
         update_comparison_figure(self.figure, self.results, self.sigmas, self.sweep)
-        if self.chart is not None:
+        # a hidden chart has no size yet (matplotlib's layout would collapse): it is drawn
+        # when its tab is shown
+        if self.chart is not None and self.shown():
             self.figure.canvas.draw()
             self.view.render()
 

@@ -153,7 +153,8 @@ def stages(kind: str, path: Path, out: Path) -> dict[str, float]:
         t = {{}}
         s = time.perf_counter()
         from app.loading import load_mesh
-        from core import dual, smoothing, reconstruct, io, metrics
+        from core import dual, smoothing, io, metrics
+        from core.reconstruct import dual_topology, reconstruct
         t["import"] = time.perf_counter() - s
         s = time.perf_counter()
         import core.io as cio
@@ -185,10 +186,10 @@ def stages(kind: str, path: Path, out: Path) -> dict[str, float]:
             d = dual.dual_mesh(mesh)
             t["dual"] = time.perf_counter() - s
             s = time.perf_counter()
-            top = reconstruct.dual_topology(d)
+            top = dual_topology(d)
             t["F from G + its topology"] = time.perf_counter() - s
             s = time.perf_counter()
-            res = reconstruct.reconstruct(d, "auto")
+            res = reconstruct(d, "auto")
             t["seeds + propagation + check"] = time.perf_counter() - s
         print(json.dumps(t))
         """

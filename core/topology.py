@@ -212,6 +212,8 @@ class Topology:
     def boundary_half_edges(self) -> np.ndarray:
         """Half-edges on the boundary (their edge has one face), oriented as in their face."""
         he = self.half_edges
+        if not np.any(he.edge_counts == 1):  # a closed mesh: no pass over the half-edges
+            return np.zeros(0, dtype=np.int64)
         return np.flatnonzero(he.edge_counts[he.edge_of] == 1)
 
     @cached_property

@@ -200,7 +200,10 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _representable(points: np.ndarray) -> bool:
-    return bool(np.isfinite(points).all() and np.abs(points).max(initial=0.0) <= MAX_COORDINATE)
+    if points.size == 0:
+        return True
+    lo, hi = float(points.min()), float(points.max())  # NaN propagates through both
+    return bool(np.isfinite(lo) and np.isfinite(hi) and max(-lo, hi) <= MAX_COORDINATE)
 
 
 def transfer_gain_text(lam: float, mu: float | None, k: int) -> str:

@@ -177,11 +177,14 @@ def write_ply(
         raise MeshFileError("PLY indices are 32-bit; too many vertices")
     vdtype: list[tuple[str, str | np.dtype]] = [("x", "<f8"), ("y", "<f8"), ("z", "<f8")]
     vdtype += [(n, _ply_field_dtype(n, a)) for n, a in point_data.items()]
-    vertex = np.empty(poly.n_points, dtype=vdtype)
-    for c, column in zip("xyz", poly.points.T, strict=True):
-        vertex[c] = column
-    for name, values in point_data.items():
-        vertex[name] = values
+    if point_data:
+        vertex = np.empty(poly.n_points, dtype=vdtype)
+        for c, column in zip("xyz", poly.points.T, strict=True):
+            vertex[c] = column
+        for name, values in point_data.items():
+            vertex[name] = values
+    else:  # x, y, z doubles alone: the point array's own bytes, no copy
+        vertex = np.ascontiguousarray(poly.points, dtype="<f8").view(vdtype).ravel()
     fields = [(n, _ply_field_dtype(n, a)) for n, a in face_data.items()]
     sizes = poly.face_sizes
     m = poly.n_faces
@@ -221,5 +224,5 @@ def write_ply(
         raise MeshFileError("cannot write the PLY header (unexpected plyfile header)")
     with open(path, "wb") as fh:
         fh.write(header.encode("ascii") + b"\n")
-        fh.write(vertex.tobytes())
+        fh.write(memoryview(np.ascontiguousarray(vertex)).cast("B"))
         fh.write(packed.tobytes())

@@ -18,29 +18,21 @@ import shutil
 import textwrap
 
 from app.claim_views import claim_view
+from app.commands import options
 from app.commands.generate import source_mesh
 from app.commands.output import emit_json
 from core.claims import GAP_ITERATIONS, ClaimResult, check_claims, verdict_counts
 from core.smoothing import PAPER_LAMBDA, PAPER_MU
 
 NAME = "claims"
+HELP = "measure every claim of the paper on a mesh: holds, fails or not applicable"
 
 MARK = {"holds": "holds", "fails": "FAILS", "not_applicable": "n/a"}
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        NAME,
-        help="measure every claim of the paper on a mesh: holds, fails or not applicable",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument(
-        "mesh",
-        metavar="MESH",
-        help="a mesh file, or a generator spec: icosahedron, octahedron, icosphere:LEVEL, "
-        "octasphere:LEVEL, torus:NxM, grid:NxM",
-    )
+    p = options.command_parser(sub, NAME, run, HELP, __doc__, keep_line_breaks=True)
+    options.add_mesh_argument(p, f"a mesh file, or a generator spec: {options.GENERATOR_SPECS}")
     p.add_argument("--lam", type=float, default=PAPER_LAMBDA, metavar="L", help="λ (default: 0.6)")
     p.add_argument("--mu", type=float, default=PAPER_MU, metavar="M", help="μ (default: −0.5640)")
     p.add_argument(
@@ -50,8 +42,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         metavar="K",
         help=f"k = 1..K for the dual–Taubin gap (default: {GAP_ITERATIONS})",
     )
-    p.add_argument("--json", action="store_true")
-    p.set_defaults(run=run)
+    options.add_json_option(p, help=None)
 
 
 def format_table(results: dict[str, ClaimResult], width: int | None = None) -> str:

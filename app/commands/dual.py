@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from app.commands import options
 from app.commands.output import emit_json, warn
 from app.loading import load_mesh
 from core.dual import DualMesh, dual_mesh
@@ -15,6 +16,12 @@ from core.table1 import CLASS_NAMES, CLASS_RANGES
 from core.theorem import theorem1_residuals
 
 NAME = "dual"
+HELP = "build the barycentric dual, report its counts and Table 1 classes, save it"
+DESCRIPTION = (
+    "Build the barycentric dual M' = (B, G) of MESH (Sec. 3): one dual vertex per "
+    "face (its barycenter), one dual face per vertex (its fan, in order). With -o, "
+    "save it so it can be reconstructed from alone (reconstruct --from-dual)."
+)
 
 COUNTING = (
     "convention 6: n'_V = faces, n'_E = interior edges, n'_F = closed dual faces "
@@ -23,21 +30,10 @@ COUNTING = (
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        NAME,
-        help="build the barycentric dual, report its counts and Table 1 classes, save it",
-        description=(
-            "Build the barycentric dual M' = (B, G) of MESH (Sec. 3): one dual vertex per "
-            "face (its barycenter), one dual face per vertex (its fan, in order). With -o, "
-            "save it so it can be reconstructed from alone (reconstruct --from-dual)."
-        ),
-    )
-    p.add_argument("mesh", metavar="MESH", help="a triangle mesh")
-    p.add_argument(
-        "-o", "--output", metavar="DUAL", help=f"save the dual ({', '.join(DUAL_SUFFIXES)})"
-    )
-    p.add_argument("--json", action="store_true", help="print JSON for scripts")
-    p.set_defaults(run=run)
+    p = options.command_parser(sub, NAME, run, HELP, DESCRIPTION)
+    options.add_mesh_argument(p, "a triangle mesh")
+    options.add_output_option(p, f"save the dual ({', '.join(DUAL_SUFFIXES)})", metavar="DUAL")
+    options.add_json_option(p)
 
 
 def dual_report(mesh: TriMesh, dual: DualMesh) -> dict[str, Any]:

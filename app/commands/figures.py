@@ -15,11 +15,20 @@ import sys
 import time
 from pathlib import Path
 
+from app.commands import options
 from app.commands.output import emit_json
 from app.figures import FIGURE_NAMES, FIGURES
 from core.errors import MeshFileError
 
 NAME = "figures"
+HELP = "render every figure and table of the paper off-screen (no display needed)"
+DESCRIPTION = (
+    "Render the paper's figures and tables without a display and write, per figure, "
+    "a composed PNG with panel letters and caption, the single panels, plots as SVG, "
+    "the plotted data as CSV, and manifest.json. Without MESH each figure uses the "
+    "shipped asset that fits it (cow.off; cross_quad.off for fig5; knot1.off "
+    "subdivided once for fig9, elk.off subdivided twice for fig10)."
+)
 
 BAR_WIDTH = 28
 
@@ -44,16 +53,12 @@ def _only(text: str) -> list[str]:
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     listing = ", ".join(FIGURE_NAMES)
-    p = sub.add_parser(
+    p = options.command_parser(
+        sub,
         NAME,
-        help="render every figure and table of the paper off-screen (no display needed)",
-        description=(
-            "Render the paper's figures and tables without a display and write, per figure, "
-            "a composed PNG with panel letters and caption, the single panels, plots as SVG, "
-            "the plotted data as CSV, and manifest.json. Without MESH each figure uses the "
-            "shipped asset that fits it (cow.off; cross_quad.off for fig5; knot1.off "
-            "subdivided once for fig9, elk.off subdivided twice for fig10)."
-        ),
+        run,
+        HELP,
+        DESCRIPTION,
         epilog="figures: " + "; ".join(f"{k}: {v}" for k, v in FIGURES.items()),
     )
     p.add_argument(
@@ -74,12 +79,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="multiply pixels, fonts and line widths (2 for print)",
     )
     p.add_argument("--seed", metavar="N", type=int, default=0, help="seed of the random noise")
-    p.add_argument(
-        "--json",
-        action="store_true",
-        help="print a summary of manifest.json as JSON (figures, their files, seconds)",
+    options.add_json_option(
+        p, "print a summary of manifest.json as JSON (figures, their files, seconds)"
     )
-    p.set_defaults(run=run)
 
 
 def check_output_directory(out: Path) -> None:

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 
+from app.commands import options
 from app.commands.info import mesh_info
 from app.commands.output import emit_json
 from app.loading import ensure_vtk_formats, load_mesh
@@ -21,28 +22,23 @@ from core.io import check_write_format, write_mesh
 from core.mesh import TriMesh
 
 NAME = "generate"
+HELP = "make a test mesh, or a big one from a real mesh (subdivide, flip, jitter)"
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        NAME,
-        help="make a test mesh, or a big one from a real mesh (subdivide, flip, jitter)",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument(
-        "source",
+    p = options.command_parser(sub, NAME, run, HELP, __doc__, keep_line_breaks=True)
+    options.add_mesh_argument(
+        p,
+        f"a mesh file, or one of: {options.GENERATOR_SPECS}[:regular|alternating|union-jack]",
+        dest="source",
         metavar="SOURCE",
-        help="a mesh file, or one of: icosahedron, octahedron, icosphere:LEVEL, "
-        "octasphere:LEVEL, torus:NxM, grid:NxM[:regular|alternating|union-jack]",
     )
     p.add_argument("--subdivide", type=int, default=0, metavar="N", help="midpoint levels (×4^N)")
     p.add_argument("--flip", type=float, default=0.0, metavar="F", help="fraction of edges flipped")
     p.add_argument("--jitter", type=float, default=0.0, metavar="S", help="noise × mean edge")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("-o", "--output", required=True, metavar="OUT")
-    p.add_argument("--json", action="store_true")
-    p.set_defaults(run=run)
+    options.add_output_option(p, required=True)
+    options.add_json_option(p, help=None)
 
 
 def source_mesh(source: str) -> TriMesh:

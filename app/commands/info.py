@@ -5,25 +5,21 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from app.commands import options
 from app.commands.output import emit_json, warn
 from app.loading import load_mesh
 from core.mesh import TriMesh
 from core.table1 import CLASS_NAMES, CLASS_RANGES, class_counts
 
 NAME = "info"
+HELP = "counts, Euler characteristic, genus, boundary and Table 1 classes of a mesh"
+DESCRIPTION = "Print counts, topology and the Table 1 colour-class histogram of MESH."
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        NAME,
-        help="counts, Euler characteristic, genus, boundary and Table 1 classes of a mesh",
-        description="Print counts, topology and the Table 1 colour-class histogram of MESH.",
-    )
-    p.add_argument(
-        "mesh", metavar="MESH", help="a triangle mesh (PLY, OBJ, STL, OFF, VTK, VTP, NPZ)"
-    )
-    p.add_argument("--json", action="store_true", help="print JSON for scripts")
-    p.set_defaults(run=run)
+    p = options.command_parser(sub, NAME, run, HELP, DESCRIPTION)
+    options.add_mesh_argument(p)
+    options.add_json_option(p)
 
 
 def mesh_info(mesh: TriMesh) -> dict[str, Any]:

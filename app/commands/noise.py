@@ -11,6 +11,7 @@ import argparse
 import math
 from pathlib import Path
 
+from app.commands import options
 from app.commands.output import emit_json, warn
 from app.csv_columns import write_columns_csv
 from app.loading import load_mesh
@@ -28,20 +29,18 @@ from core.reconstruct import dual_topology
 from core.regularized import DIRECT_MAX_VERTICES, smallest_singular_value
 
 NAME = "noise"
+HELP = "perturb the reconstruction's input and measure how the error propagates"
+DESCRIPTION = (
+    "Sec. 4.3 / Fig. 6: perturb the seeds v, w (seeds), one dual vertex "
+    "(dual-vertex) or every dual vertex with Gaussian noise (all), propagate by "
+    "eqs. (3)-(4) (or another --method) and report d_v, d_n, the amplification and "
+    "the error against BFS depth."
+)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        NAME,
-        help="perturb the reconstruction's input and measure how the error propagates",
-        description=(
-            "Sec. 4.3 / Fig. 6: perturb the seeds v, w (seeds), one dual vertex "
-            "(dual-vertex) or every dual vertex with Gaussian noise (all), propagate by "
-            "eqs. (3)-(4) (or another --method) and report d_v, d_n, the amplification and "
-            "the error against BFS depth."
-        ),
-    )
-    p.add_argument("mesh", metavar="MESH")
+    p = options.command_parser(sub, NAME, run, HELP, DESCRIPTION)
+    options.add_mesh_argument(p, help=None)
     p.add_argument("--target", choices=TARGETS, default="seeds")
     p.add_argument(
         "--method",
@@ -72,8 +71,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--seed", type=int, default=0, help="random seed for --target all")
     p.add_argument("--csv", metavar="FILE", help="write sorted d_v, d_n and per-depth errors")
-    p.add_argument("--json", action="store_true")
-    p.set_defaults(run=run)
+    options.add_json_option(p, help=None)
 
 
 def noise_report(result: NoiseResult, operator_bound: float | None = None) -> dict:

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from app.commands import options
 from app.commands.output import emit_json, warn
 from app.loading import ensure_vtk_formats, load_mesh
 from core.corner_order import match_corner_order
@@ -21,19 +22,17 @@ from core.reconstruct import METHODS, Reconstruction, dual_topology, reconstruct
 from core.topology import Topology
 
 NAME = "reconstruct"
+HELP = "rebuild a mesh from its dual alone and say whether it worked"
+DESCRIPTION = (
+    "Rebuild (P, F) from a dual (B, G). Given a primal mesh, its dual is built first "
+    "and the result compared with the input. A dual file is read only with "
+    "--from-dual (a dual cannot be told from a primal by its shape)."
+)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        NAME,
-        help="rebuild a mesh from its dual alone and say whether it worked",
-        description=(
-            "Rebuild (P, F) from a dual (B, G). Given a primal mesh, its dual is built first "
-            "and the result compared with the input. A dual file is read only with "
-            "--from-dual (a dual cannot be told from a primal by its shape)."
-        ),
-    )
-    p.add_argument("input", metavar="DUAL_OR_MESH")
+    p = options.command_parser(sub, NAME, run, HELP, DESCRIPTION)
+    options.add_mesh_argument(p, help=None, dest="input", metavar="DUAL_OR_MESH")
     p.add_argument(
         "--from-dual",
         action="store_true",
@@ -50,9 +49,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--seed-edge", nargs=2, type=int, metavar=("V", "W"), help="seed edge for eq. (4)"
     )
-    p.add_argument("-o", "--output", metavar="OUT", help="write the reconstructed mesh")
-    p.add_argument("--json", action="store_true", help="print JSON for scripts")
-    p.set_defaults(run=run)
+    options.add_output_option(p, "write the reconstructed mesh")
+    options.add_json_option(p)
 
 
 def _check_seed_edge(seed_edge: list[int] | None, n_vertices: int) -> None:

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from app.commands import options
 from app.commands.output import emit_json, warn
 from app.loading import ensure_vtk_formats
 from core.errors import MeshError
@@ -23,22 +24,20 @@ from core.io import check_write_format, read_polygons, write_mesh
 from core.repair import ACTIONS, repair_polygons
 
 NAME = "repair"
+HELP = "repair a mesh the other commands refuse and report every change"
+DESCRIPTION = (
+    "Read MESH without validation, triangulate polygons, merge duplicate vertices, "
+    "drop degenerate, duplicate and extra non-manifold faces, orient every component "
+    "consistently (outward when closed), cut non-orientable strips and split "
+    "non-manifold vertices; write the valid triangle mesh to OUT and print the "
+    "count of every change."
+)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        NAME,
-        help="repair a mesh the other commands refuse and report every change",
-        description=(
-            "Read MESH without validation, triangulate polygons, merge duplicate vertices, "
-            "drop degenerate, duplicate and extra non-manifold faces, orient every component "
-            "consistently (outward when closed), cut non-orientable strips and split "
-            "non-manifold vertices; write the valid triangle mesh to OUT and print the "
-            "count of every change."
-        ),
-    )
-    p.add_argument("mesh", metavar="MESH", help="a mesh (PLY, OBJ, STL, OFF, VTK, VTP, NPZ)")
-    p.add_argument("-o", "--output", metavar="OUT", required=True, help="the repaired mesh")
+    p = options.command_parser(sub, NAME, run, HELP, DESCRIPTION)
+    options.add_mesh_argument(p, "a mesh (PLY, OBJ, STL, OFF, VTK, VTP, NPZ)")
+    options.add_output_option(p, "the repaired mesh", required=True)
     p.add_argument(
         "--tolerance",
         type=float,
@@ -51,8 +50,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         action="store_true",
         help="also drop vertices that are in no face (kept by default: they are valid)",
     )
-    p.add_argument("--json", action="store_true", help="print JSON for scripts")
-    p.set_defaults(run=run)
+    options.add_json_option(p)
 
 
 def run(args: argparse.Namespace) -> int:

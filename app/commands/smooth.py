@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from app.commands import options
 from app.commands.output import emit_json, warn
 from app.loading import ensure_vtk_formats, load_mesh
 from core import metrics, numeric, operators, perturbation, smoothing
@@ -23,6 +24,11 @@ from core.mesh import MAX_COORDINATE
 from core.transfer import DIVERGENCE_RATIO, parameter_claims, transfer_function
 
 NAME = "smooth"
+HELP = "smooth a mesh: Laplacian (eq. 7), Taubin λ|μ or dual Laplacian (eq. 8)"
+DESCRIPTION = (
+    "Smooth MESH and write the result to OUT (same vertex order and faces). "
+    "Defaults are the paper's λ = 0.6, μ = -0.5640, k = 10 (--preset paper)."
+)
 
 PRESETS: dict[str, tuple[float, float, int]] = {
     "paper": (smoothing.PAPER_LAMBDA, smoothing.PAPER_MU, smoothing.PAPER_ITERATIONS),
@@ -46,18 +52,9 @@ def _noise(text: str) -> tuple[str, float]:
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        NAME,
-        help="smooth a mesh: Laplacian (eq. 7), Taubin λ|μ or dual Laplacian (eq. 8)",
-        description=(
-            "Smooth MESH and write the result to OUT (same vertex order and faces). "
-            "Defaults are the paper's λ = 0.6, μ = -0.5640, k = 10 (--preset paper)."
-        ),
-    )
-    p.add_argument(
-        "mesh", metavar="MESH", help="a triangle mesh (PLY, OBJ, STL, OFF, VTK, VTP, NPZ)"
-    )
-    p.add_argument("-o", "--output", metavar="OUT", required=True, help="output mesh file")
+    p = options.command_parser(sub, NAME, run, HELP, DESCRIPTION)
+    options.add_mesh_argument(p)
+    options.add_output_option(p, "output mesh file", required=True)
     p.add_argument("--method", choices=smoothing.METHODS, default="dual")
     p.add_argument(
         "--preset",
@@ -88,8 +85,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="perturb the input first (σ × mean edge length), seeded by --seed",
     )
     p.add_argument("--seed", type=int, default=0, metavar="S", help="noise seed (default 0)")
-    p.add_argument("--json", action="store_true", help="print JSON for scripts")
-    p.set_defaults(run=run)
+    options.add_json_option(p)
 
 
 def _parameters(args: argparse.Namespace) -> tuple[float, float | None, int, list[str]]:

@@ -16,17 +16,15 @@ from __future__ import annotations
 import os
 import re
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 os.environ.setdefault("QT_API", "pyside6")
 
-from PySide6.QtCore import QSettings, QTimer
-from PySide6.QtWidgets import QApplication
+from _window import open_window, show_panel
+from PySide6.QtCore import QTimer
 
-from app.gui.main_window import MainWindow
 from app.gui.panels.inspector_panel import InspectorPanel
 from core.mesh import TriMesh
 
@@ -52,14 +50,8 @@ def best_shaped_vertex(mesh: TriMesh, valence: int) -> int:
 
 
 def main() -> int:
-    app = QApplication(sys.argv[:1])
-    work = Path(tempfile.mkdtemp(prefix="md-shots-"))
-    window = MainWindow(QSettings(str(work / "settings.ini"), QSettings.Format.IniFormat))
-    window.resize(1600, 900)
-    window.show()
-    assert window.open_default()
-    panel = window.panel(InspectorPanel)
-    window.tabs.setCurrentWidget(panel)
+    app, window = open_window()
+    panel = show_panel(window, InspectorPanel)
     failures: list[str] = []
 
     def inspect() -> None:

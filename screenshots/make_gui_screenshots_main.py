@@ -16,10 +16,9 @@ the mouse rests: full detail).
 from __future__ import annotations
 
 import sys
-import tempfile
 from pathlib import Path
 
-from _window import open_window
+from _window import open_window, scratch_dir
 
 HERE = Path(__file__).resolve().parent
 
@@ -34,9 +33,7 @@ def main(argv: list[str]) -> int:
     from core.io import write_mesh
 
     app, window = open_window()
-    if window is None:
-        return 1
-    tmp = Path(tempfile.mkdtemp())
+    tmp = scratch_dir()
     panel = window.panel(MeshPanel)
     panel.overlay.setChecked(True)
     window.info_dock.show()

@@ -14,12 +14,11 @@ DIR/gui-noise-icosphere.png (a mesh with no odd–odd seed edge).
 from __future__ import annotations
 
 import sys
-import tempfile
+from functools import partial
 from pathlib import Path
 
 import numpy as np
-from _window import open_window
-from PySide6.QtCore import QTimer
+from _window import extra_dir, open_window, run_steps, scratch_dir, shot, show_panel
 
 HERE = Path(__file__).resolve().parent
 SETTLE_MS = 1500
@@ -52,22 +51,11 @@ def main(argv: list[str]) -> int:
     from core.generators import icosphere
     from core.io import write_mesh
 
-    extra = Path(argv[argv.index("--extra") + 1]) if "--extra" in argv else None
+    extra = extra_dir(argv)
     app, window = open_window()
-    if window is None:
-        return 1
-    tmp = Path(tempfile.mkdtemp())
-    panel = window.panel(NoisePanel)
-    window.tabs.setCurrentWidget(panel)
-
-    def shoot(path: Path):
-        def action():
-            window.runner.wait(30000)
-            app.processEvents()
-            window.grab().save(str(path))
-            print(f"wrote {path}")
-
-        return action
+    tmp = scratch_dir()
+    panel = show_panel(window, NoisePanel)
+    shoot = partial(shot, app, window)
 
     def seeds():
         panel.target.setCurrentIndex(panel.target.findData("seeds"))
@@ -76,7 +64,6 @@ def main(argv: list[str]) -> int:
 
     steps = [seeds, shoot(HERE / "gui-noise.png")]
     if extra is not None:
-        extra.mkdir(parents=True, exist_ok=True)
         faces = {}
         steps += [
             lambda: faces.update(zip(("used", "unused"), _faces(window, panel), strict=True)),
@@ -87,10 +74,7 @@ def main(argv: list[str]) -> int:
             lambda: (write_mesh(tmp / "ico.ply", icosphere(2)), window.open_mesh(tmp / "ico.ply")),
             shoot(extra / "gui-noise-icosphere.png"),
         ]
-    steps.append(lambda: (window.close(), app.quit()))
-    for i, action in enumerate(steps):
-        QTimer.singleShot(SETTLE_MS * (i + 1), action)
-    app.exec()
+    run_steps(app, window, steps, SETTLE_MS)
     return 0
 
 

@@ -12,27 +12,19 @@ cow: its incident barycenters and dual face follow) and screenshots/gui-presenta
 
 from __future__ import annotations
 
-import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
-from PySide6.QtCore import QSettings, QTimer
-from PySide6.QtWidgets import QApplication
+from _window import open_window
+from PySide6.QtCore import QTimer
 
 OUT = Path(__file__).resolve().parent
 
 
 def main() -> None:
-    app = QApplication(sys.argv[:1])
-    from app.gui.main_window import MainWindow
+    app, window = open_window()
     from app.gui.panels.mesh_panel import MeshPanel
 
-    ini = Path(tempfile.mkdtemp()) / "settings.ini"
-    window = MainWindow(QSettings(str(ini), QSettings.Format.IniFormat))
-    window.resize(1600, 900)
-    window.show()
-    window.open_default()
     panel = window.panel(MeshPanel)
     panel.show_vertices.setChecked(True)
 

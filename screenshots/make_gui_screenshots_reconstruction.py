@@ -14,17 +14,14 @@ dual as the input on the right). Prints the reconstruction times measured in the
 from __future__ import annotations
 
 import os
-import sys
-import tempfile
 import time
 from pathlib import Path
 
 os.environ.setdefault("QT_API", "pyside6")
 
-from PySide6.QtCore import QSettings, QTimer
-from PySide6.QtWidgets import QApplication
+from _window import open_window, scratch_dir, show_panel
+from PySide6.QtCore import QTimer
 
-from app.gui.main_window import MainWindow
 from app.gui.panels.reconstruction_panel import ReconstructionPanel
 from core import generators
 from core.io import write_mesh
@@ -35,13 +32,9 @@ SETTLE_MS = 2500
 
 
 def main() -> int:
-    app = QApplication(sys.argv[:1])
-    work = Path(tempfile.mkdtemp(prefix="md-shots-"))
-    window = MainWindow(QSettings(str(work / "settings.ini"), QSettings.Format.IniFormat))
-    window.resize(1600, 900)
-    window.show()
-    panel = window.panel(ReconstructionPanel)
-    window.tabs.setCurrentWidget(panel)
+    app, window = open_window(open_default=False)
+    work = scratch_dir()
+    panel = show_panel(window, ReconstructionPanel)
 
     def settle() -> None:
         """Let background jobs deliver their results to the GUI thread."""

@@ -17,8 +17,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from _window import open_window
-from PySide6.QtCore import QTimer
+from _window import extra_dir, open_window, run_steps, shot, show_panel
 
 HERE = Path(__file__).resolve().parent
 SETTLE_MS = 2500
@@ -28,21 +27,14 @@ def main(argv: list[str]) -> int:
     from app.assets import asset_path
     from app.gui.panels.smoothing_panel import SmoothingPanel
 
-    extra = Path(argv[argv.index("--extra") + 1]) if "--extra" in argv else None
+    extra = extra_dir(argv)
     app, window = open_window()
-    if window is None:
-        return 1
-    panel = window.panel(SmoothingPanel)
-    window.tabs.setCurrentWidget(panel)
+    panel = show_panel(window, SmoothingPanel)
 
     def shoot(path: Path):
-        def action():
-            window.runner.wait(30000)
-            app.processEvents()
-            window.grab().save(str(path))
-            print(f"wrote {path}" + (f" (error: {panel.last_error})" if panel.last_error else ""))
-
-        return action
+        return shot(
+            app, window, path, lambda: f" (error: {panel.last_error})" if panel.last_error else ""
+        )
 
     def paper_defaults():
         panel.noise.setCurrentIndex(panel.noise.findData("normal"))
@@ -53,7 +45,6 @@ def main(argv: list[str]) -> int:
 
     steps = [paper_defaults, shoot(HERE / "gui-smoothing.png")]
     if extra is not None:
-        extra.mkdir(parents=True, exist_ok=True)
 
         def taubin_normals():
             panel.colour.setCurrentIndex(panel.colour.findData("normal"))
@@ -72,17 +63,7 @@ def main(argv: list[str]) -> int:
             shoot(extra / "gui-smoothing-boundary.png"),
         ]
 
-    def finish():
-        window.document.modified = False
-        if hasattr(window, "confirm_discard"):
-            window.confirm_discard = lambda: True
-        window.close()
-        app.quit()
-
-    steps.append(finish)
-    for i, action in enumerate(steps):
-        QTimer.singleShot(SETTLE_MS * (i + 1), action)
-    app.exec()
+    run_steps(app, window, steps, SETTLE_MS)
     return 0
 
 

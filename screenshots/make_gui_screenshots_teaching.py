@@ -14,10 +14,10 @@ DIR/gui-learn-bar.png: the reconstruction replay step with the lesson bar under 
 from __future__ import annotations
 
 import sys
+from functools import partial
 from pathlib import Path
 
-from _window import open_window
-from PySide6.QtCore import QTimer
+from _window import extra_dir, open_window, run_steps, shot
 
 HERE = Path(__file__).resolve().parent
 SETTLE_MS = 1500
@@ -27,24 +27,15 @@ def main(argv: list[str]) -> int:
     from app.gui.panels.claims_panel import ClaimsPanel
     from app.gui.panels.learn_panel import LearnPanel
 
-    extra = Path(argv[argv.index("--extra") + 1]) if "--extra" in argv else None
+    extra = extra_dir(argv)
     app, window = open_window()
-    if window is None:
-        return 1
     claims = window.panel(ClaimsPanel)
     learn = window.panel(LearnPanel)
     steps = learn.lesson.steps
     odd_step = next(i for i, s in enumerate(steps) if s.tab == "inspector" and "odd" in s.title)
     replay = next(i for i, s in enumerate(steps) if "step_slider" in s.params)
 
-    def shoot(path: Path):
-        def action():
-            window.runner.wait(30000)
-            app.processEvents()
-            window.grab().save(str(path))
-            print(f"wrote {path}")
-
-        return action
+    shoot = partial(shot, app, window)
 
     def show_claims():
         window.tabs.setCurrentWidget(claims)
@@ -69,18 +60,9 @@ def main(argv: list[str]) -> int:
         shoot(HERE / "gui-learn.png"),
     ]
     if extra is not None:
-        extra.mkdir(parents=True, exist_ok=True)
         actions += [lambda: learn.go_to(replay), lambda: None, shoot(extra / "gui-learn-bar.png")]
 
-    def finish():
-        window.document.modified = False
-        window.close()
-        app.quit()
-
-    actions.append(finish)
-    for i, action in enumerate(actions):
-        QTimer.singleShot(SETTLE_MS * (i + 1), action)
-    app.exec()
+    run_steps(app, window, actions, SETTLE_MS)
     return 0
 
 

@@ -133,29 +133,32 @@ def test_icosphere_99_is_refused_at_once_with_its_order_of_magnitude(capsys, tmp
     assert code == 3 and "limit of 50,000,000" in one_error(err)
 
 
-def test_the_limit_applies_to_the_face_count_the_parameters_give(monkeypatch):
+@pytest.mark.parametrize(
+    ("make", "faces", "largest", "smallest_refused"),
+    [
+        pytest.param(g.icosphere, lambda n: 20 * 4**n, 3, 4, id="icosphere(n)"),
+        pytest.param(g.subdivided_octahedron, lambda n: 8 * 4**n, 3, 4, id="octahedron(n)"),
+        pytest.param(lambda n: g.uv_torus(32, n), lambda n: 2 * 32 * n, 20, 21, id="torus(32,n)"),
+        pytest.param(lambda n: g.grid(n, 20), lambda n: 2 * n * 20, 32, 33, id="grid(n,20)"),
+        pytest.param(
+            lambda n: g.subdivide(g.icosahedron(), n), lambda n: 20 * 4**n, 3, 4, id="subdivide"
+        ),
+        pytest.param(
+            lambda n: g.split_faces(g.icosphere(n)), lambda n: 3 * 20 * 4**n, 2, 3, id="split"
+        ),
+    ],
+)
+def test_the_limit_applies_to_the_face_count_the_parameters_give(
+    monkeypatch, make, faces, largest, smallest_refused
+):
+    """With a limit of 1,280 faces, the largest size within it is made (with the face count
+    the construction gives) and the next one is refused, naming its face count."""
     monkeypatch.setattr(g, "MAX_FACES", 1280)
-    ok = {
-        "icosphere(3)": (lambda: g.icosphere(3), 20 * 4**3),
-        "subdivided_octahedron(3)": (lambda: g.subdivided_octahedron(3), 8 * 4**3),
-        "uv_torus(32, 20)": (lambda: g.uv_torus(32, 20), 2 * 32 * 20),
-        "grid(32, 20)": (lambda: g.grid(32, 20), 2 * 32 * 20),
-        "subdivide(icosahedron, 3)": (lambda: g.subdivide(g.icosahedron(), 3), 20 * 4**3),
-        "split_faces(icosphere(2))": (lambda: g.split_faces(g.icosphere(2)), 3 * 320),
-    }
-    for name, (make, faces) in ok.items():
-        assert faces <= 1280 and make().n_faces == faces, name
-    refused = {
-        "icosphere(4)": (lambda: g.icosphere(4), 20 * 4**4),
-        "subdivided_octahedron(4)": (lambda: g.subdivided_octahedron(4), 8 * 4**4),
-        "uv_torus(32, 21)": (lambda: g.uv_torus(32, 21), 2 * 32 * 21),
-        "grid(33, 20)": (lambda: g.grid(33, 20), 2 * 33 * 20),
-        "subdivide(icosahedron, 4)": (lambda: g.subdivide(g.icosahedron(), 4), 20 * 4**4),
-        "split_faces(icosphere(3))": (lambda: g.split_faces(g.icosphere(3)), 3 * 1280),
-    }
-    for make, faces in refused.values():
-        with pytest.raises(ParameterError, match=f"{faces:,} faces, more than the limit of 1,280"):
-            make()
+    assert faces(largest) <= 1280 < faces(smallest_refused)
+    assert make(largest).n_faces == faces(largest)
+    refused = faces(smallest_refused)
+    with pytest.raises(ParameterError, match=f"{refused:,} faces, more than the limit of 1,280"):
+        make(smallest_refused)
 
 
 # ================================================================ 2. internal errors

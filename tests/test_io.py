@@ -68,9 +68,11 @@ def no_temp_files(directory: Path) -> bool:
 
 
 # ============================================================================ round trips
-@pytest.mark.parametrize("suffix", [".npz", ".ply"])
+@pytest.mark.parametrize("suffix", [".npz", ".ply", ".obj", ".off"])
 @pytest.mark.parametrize("name", ["icosphere", "torus", "grid"])
-def test_npz_and_ply_round_trips_are_exact(tmp_path, meshes, name, suffix):
+def test_npz_ply_obj_and_off_round_trips_are_exact(tmp_path, meshes, name, suffix):
+    """npz and ply store float64 bytes; obj and off write %.17g, which numpy.loadtxt reads
+    back correctly rounded: every format gives the same points and faces back."""
     mesh = meshes[name]
     path = tmp_path / f"{name}{suffix}"
     write_mesh(path, mesh)
@@ -79,19 +81,6 @@ def test_npz_and_ply_round_trips_are_exact(tmp_path, meshes, name, suffix):
     assert np.array_equal(back.points, mesh.points)
     assert np.array_equal(back.faces, mesh.faces)
     assert back.genus == mesh.genus and back.n_boundary_loops == mesh.n_boundary_loops
-
-
-@pytest.mark.parametrize("suffix", [".obj", ".off"])
-@pytest.mark.parametrize("name", ["icosphere", "torus", "grid"])
-def test_obj_and_off_round_trips_to_1e_15(tmp_path, meshes, name, suffix):
-    mesh = meshes[name]
-    path = tmp_path / f"{name}{suffix}"
-    write_mesh(path, mesh)
-    back = read_mesh(path)
-    assert np.array_equal(back.faces, mesh.faces)
-    np.testing.assert_allclose(back.points, mesh.points, rtol=1e-15, atol=0)
-    # stronger: %.17g text read by numpy.loadtxt (correctly rounded) is exact
-    assert np.array_equal(back.points, mesh.points)
 
 
 def test_ply_is_binary_little_endian_float64(tmp_path, meshes):

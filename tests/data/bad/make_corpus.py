@@ -174,6 +174,22 @@ def moebius(n: int = 6) -> tuple[np.ndarray, np.ndarray]:
     return pts, np.array(faces)
 
 
+def with_entry(array: np.ndarray, index: Any, value: Any) -> np.ndarray:
+    """A copy of ``array`` with ``array[index] = value``: one broken index or coordinate."""
+    changed = array.copy()
+    changed[index] = value
+    return changed
+
+
+def seam_icosahedron() -> tuple[np.ndarray, np.ndarray]:
+    """The icosahedron with vertex 0 stored twice (the copy is vertex 12) and faces 2-4 on
+    the copy: a slit that merging vertices closes."""
+    points = np.vstack([ICO_POINTS, ICO_POINTS[:1]])
+    faces = ICO_FACES.copy()
+    faces[2:5][faces[2:5] == 0] = 12
+    return points, faces
+
+
 def _cube_triangles() -> np.ndarray:
     return np.array([t for q in CUBE_QUADS for t in ([q[0], q[1], q[2]], [q[0], q[2], q[3]])])
 
@@ -335,17 +351,14 @@ def build() -> tuple[dict[str, bytes], list[dict[str, Any]]]:
         "outside 0..11",
         "OBJ face 'f 1 12 99' with 12 vertices",
     )
-    faces = ico_f.copy()
-    faces[4, 2] = 99
     bad(
         "out_of_range_index.ply",
-        ply_binary(ico_p, faces),
+        ply_binary(ico_p, with_entry(ico_f, (4, 2), 99)),
         "IndexOutOfRangeError",
         "outside 0..11",
         "binary PLY face using vertex 99 of 12",
     )
-    faces = ico_f.copy()
-    faces[7, 1] = -1
+    faces = with_entry(ico_f, (7, 1), -1)
     bad(
         "negative_index.ply",
         ply_binary(ico_p, faces),
@@ -384,8 +397,7 @@ def build() -> tuple[dict[str, bytes], list[dict[str, Any]]]:
     )
 
     # ---- coordinates
-    points = ico_p.copy()
-    points[3, 1] = np.nan
+    points = with_entry(ico_p, (3, 1), np.nan)
     bad(
         "nan_coordinates.ply",
         ply_binary(points, ico_f),
@@ -400,11 +412,9 @@ def build() -> tuple[dict[str, bytes], list[dict[str, Any]]]:
         "NaN or inf",
         "OBJ with 'nan' as a coordinate of vertex 3",
     )
-    points = ico_p.copy()
-    points[8, 2] = np.inf
     bad(
         "inf_coordinates.off",
-        off_text(points, ico_f),
+        off_text(with_entry(ico_p, (8, 2), np.inf), ico_f),
         "NonFiniteError",
         "NaN or inf",
         "OFF with 'inf' as a coordinate of vertex 8",
@@ -417,11 +427,9 @@ def build() -> tuple[dict[str, bytes], list[dict[str, Any]]]:
         "too large",
         "icosahedron scaled by 1e200: finite, but its squared lengths overflow float64",
     )
-    points = ico_p.copy()
-    points[7, 0] = -3e151
     bad(
         "huge_coordinate_vertex.ply",
-        ply_binary(points, ico_f),
+        ply_binary(with_entry(ico_p, (7, 0), -3e151), ico_f),
         "CoordinateTooLargeError",
         "too large",
         "binary PLY icosahedron whose vertex 7 has x = -3e151 (beyond the ±1e150 bound)",
@@ -481,9 +489,7 @@ def build() -> tuple[dict[str, bytes], list[dict[str, Any]]]:
         repair={"cut_edges": 1, "split_vertices": 2},
         repaired={"vertices": 14, "faces": 12, "euler": 1},
     )
-    points = np.vstack([ico_p, ico_p[:1]])  # vertex 12 duplicates vertex 0
-    faces = ico_f.copy()
-    faces[2:5][faces[2:5] == 0] = 12
+    points, faces = seam_icosahedron()
     faces = np.vstack([faces, faces[10][::-1]])  # face 10 again, reversed
     bad(
         "duplicate_vertices_and_faces.ply",
@@ -529,22 +535,18 @@ def build() -> tuple[dict[str, bytes], list[dict[str, Any]]]:
         "icosahedron with unreferenced vertices 0, 13 and 14",
         repaired={"vertices": 15, "faces": 20, "euler": 2},
     )
-    points = ico_p.copy()
-    points[5] = points[0]  # edge 0-5 collapses: faces 0 and 1 have zero area
+    # edge 0-5 collapses: faces 0 and 1 have zero area
     valid(
         "zero_area_faces.off",
-        off_text(points, ico_f),
+        off_text(with_entry(ico_p, 5, ico_p[0]), ico_f),
         "zero area",
         "icosahedron with vertex 5 moved onto vertex 0 (two zero-area faces, coincident points)",
         repair={"merged_vertices": 1, "dropped_degenerate_faces": 2},
         repaired={"vertices": 11, "faces": 18, "euler": 2},
     )
-    points = np.vstack([ico_p, ico_p[:1]])
-    faces = ico_f.copy()
-    faces[2:5][faces[2:5] == 0] = 12
     valid(
         "duplicate_vertices_seam.off",
-        off_text(points, faces),
+        off_text(*seam_icosahedron()),
         None,
         "icosahedron with vertex 0 stored twice, faces 2-4 on the copy (a slit)",
         repair={"merged_vertices": 1},

@@ -16,7 +16,6 @@ Runs alternate between the programs (A B A B …) and medians are reported.
 from __future__ import annotations
 
 import os
-import platform
 import shutil
 import statistics
 import subprocess
@@ -28,16 +27,6 @@ import numpy as np
 
 SCREEN = (1600, 900)
 SAME_FRACTION = 0.003
-
-
-def cpu_name() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
 
 
 class Xvfb:

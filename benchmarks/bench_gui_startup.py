@@ -21,7 +21,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from bench_gui_screen import Xvfb, cpu_name, interleaved, median, meshlab  # noqa: E402
+from _common import cpu_name  # noqa: E402
+from bench_gui_screen import Xvfb, interleaved, median, meshlab  # noqa: E402
 
 ENTRY_POINT = "import sys; from app.cli import main; sys.exit(main())"
 """What the ``mesh-duality`` console script runs."""

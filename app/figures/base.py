@@ -18,7 +18,7 @@ from __future__ import annotations
 import io
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -96,17 +96,8 @@ class MeshInfo:
         return f"Mesh: {self.label} ({self.counts})."
 
     def as_dict(self) -> dict[str, Any]:
-        return {
-            "name": self.name,
-            "path": self.path,
-            "derivation": self.derivation,
-            "n_vertices": self.n_vertices,
-            "n_faces": self.n_faces,
-            "n_edges": self.n_edges,
-            "genus": self.genus,
-            "boundary_loops": self.boundary_loops,
-            "face_sizes": self.face_sizes,
-        }
+        """Every field by name, in the order declared (the manifest's ``mesh`` entry)."""
+        return asdict(self)
 
 
 @dataclass(frozen=True)

@@ -14,16 +14,7 @@ from app.figures.choose import choose_vertex_pair
 from app.figures.neighbourhood_scene import add_surface
 from app.figures.render import coincident_offset
 from app.scene import figure_layout as fl
-from app.scene.neighbourhood import (
-    dual_face_polydata,
-    dual_mask_faces,
-    dual_mask_polydata,
-    faces_polydata,
-    markers_polydata,
-    primal_mask_polydata,
-    ring_radius,
-    vertex_neighbourhood,
-)
+from app.scene import neighbourhood
 from core.operators import average_ff, average_vv
 
 NAME = "fig8"
@@ -34,20 +25,20 @@ def make(run) -> None:
     source = run.meshes.triangle(NAME)
     mesh = source.mesh
     v = choose_vertex_pair(mesh).v
-    nb = vertex_neighbourhood(mesh, v)
+    nb = neighbourhood.vertex_neighbourhood(mesh, v)
     r = run.renderer
     camera = fl.close_up_view(mesh, v, rings=2.7)
-    lift = 0.03 * ring_radius(mesh, v)
-    primal = primal_mask_polydata(mesh, v)
-    faces = dual_mask_faces(mesh, v)
+    lift = 0.03 * neighbourhood.ring_radius(mesh, v)
+    primal = neighbourhood.primal_mask_polydata(mesh, v)
+    faces = neighbourhood.dual_mask_faces(mesh, v)
     role = (~np.isin(faces, nb.fan_faces)).astype(np.int64)
-    dual = dual_mask_polydata(mesh, v, lift=lift)
-    centre = markers_polydata(mesh, [v], lift)
+    dual = neighbourhood.dual_mask_polydata(mesh, v, lift=lift)
+    centre = neighbourhood.markers_polydata(mesh, [v], lift)
     fig = run.writer(NAME, source.info, {"vertex_v": v, "k": nb.k, "weights": "uniform"})
 
     def primal_scene(pl):
         add_surface(pl, mesh, r)
-        fan = faces_polydata(mesh, nb.fan_faces)
+        fan = neighbourhood.faces_polydata(mesh, nb.fan_faces)
         coincident_offset(pl.add_mesh(fan, color=fl.FAN_FACE, show_edges=False, lighting=False))
         pl.add_mesh(primal, color=fl.PRIMAL_MASK_COLOUR, line_width=r.px(5))
         if primal.n_points > 1:
@@ -61,7 +52,7 @@ def make(run) -> None:
 
     def dual_scene(pl):
         add_surface(pl, mesh, r)
-        tinted = faces_polydata(mesh, faces, role)
+        tinted = neighbourhood.faces_polydata(mesh, faces, role)
         tinted.cell_data["rgb"] = np.where(
             role[:, None] == 1, fl.hex_rgb(fl.OUTER_FACE)[None], fl.hex_rgb(fl.FAN_FACE)[None]
         )
@@ -78,7 +69,9 @@ def make(run) -> None:
             pl.add_mesh(
                 pts[roles == 1], color="#6a3d9a", point_size=r.px(13), render_points_as_spheres=True
             )
-        pl.add_mesh(dual_face_polydata(mesh, nb, lift), color="#003f6b", line_width=r.px(2))
+        pl.add_mesh(
+            neighbourhood.dual_face_polydata(mesh, nb, lift), color="#003f6b", line_width=r.px(2)
+        )
         pl.add_mesh(centre, color="black", point_size=r.px(18), render_points_as_spheres=True)
 
     run.status("rendering the primal mask")

@@ -93,28 +93,28 @@ def _uniform_data(indptr: np.ndarray) -> np.ndarray:
     return np.repeat(inverse, counts)
 
 
-def incidence_vf(mesh: MeshLike) -> sp.csr_matrix:
-    """I_VF (eq. 5): ``I_VF[i, j] = 1`` iff face ``j`` is in VF(v_i)."""
-    mesh = as_mesh(mesh, "incidence_vf")
+def _vf_matrix(
+    mesh: TriMesh, key: str, data_of: Callable[[np.ndarray], np.ndarray]
+) -> sp.csr_matrix:
+    """The nV × nF matrix on VF's pattern with ``data_of(VF offsets)`` as its values."""
 
     def build() -> sp.csr_matrix:
         vf = mesh.vertex_faces
-        data = np.ones(vf.indices.shape[0])
-        return _csr(vf.offsets, vf.indices, data, (mesh.n_vertices, mesh.n_faces))
+        return _csr(vf.offsets, vf.indices, data_of(vf.offsets), (mesh.n_vertices, mesh.n_faces))
 
-    return _cache(mesh.topology, ("I_VF",), build)
+    return _cache(mesh.topology, (key,), build)
+
+
+def incidence_vf(mesh: MeshLike) -> sp.csr_matrix:
+    """I_VF (eq. 5): ``I_VF[i, j] = 1`` iff face ``j`` is in VF(v_i)."""
+    mesh = as_mesh(mesh, "incidence_vf")
+    return _vf_matrix(mesh, "I_VF", lambda offsets: np.ones(int(offsets[-1])))
 
 
 def average_vf(mesh: MeshLike) -> sp.csr_matrix:
     """N_VF: ``1/m_i`` where face ``j`` is one of the ``m_i`` faces at vertex ``i``."""
     mesh = as_mesh(mesh, "average_vf")
-
-    def build() -> sp.csr_matrix:
-        vf = mesh.vertex_faces
-        data = _uniform_data(vf.offsets)
-        return _csr(vf.offsets, vf.indices, data, (mesh.n_vertices, mesh.n_faces))
-
-    return _cache(mesh.topology, ("N_VF",), build)
+    return _vf_matrix(mesh, "N_VF", _uniform_data)
 
 
 def average_fv(mesh: MeshLike) -> sp.csr_matrix:

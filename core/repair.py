@@ -316,10 +316,12 @@ def _tree_flips(
     return flip[:n_faces]
 
 
-def _orient(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int]:
-    """Flip mask making each component consistent, outward when closed (steps 6 and 7)."""
-    n_faces = faces.shape[0]
-    origin, _, key = _edge_groups(faces, points.shape[0])
+def _half_edge_pairs(
+    faces: np.ndarray, n_vertices: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Origins and destinations of the half-edges, and the two half-edges of every edge
+    with exactly two (in half-edge order): the manifold pairs steps 6–8 work on."""
+    origin, dest, key = _edge_groups(faces, n_vertices)
     order = np.argsort(key, kind="stable")
     sk = key[order]
     start = np.ones(sk.shape[0], dtype=bool)
@@ -327,7 +329,13 @@ def _orient(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int]:
     starts = np.flatnonzero(start)
     size = np.diff(np.append(starts, sk.shape[0]))
     pair = starts[size == 2]
-    h1, h2 = order[pair], order[pair + 1]
+    return origin, dest, order[pair], order[pair + 1]
+
+
+def _orient(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int]:
+    """Flip mask making each component consistent, outward when closed (steps 6 and 7)."""
+    n_faces = faces.shape[0]
+    origin, _, h1, h2 = _half_edge_pairs(faces, points.shape[0])
     f, g = h1 // 3, h2 // 3
     same_direction = origin[h1] == origin[h2]  # consistent faces traverse the edge oppositely
     graph = sp.csr_matrix((np.ones(f.shape[0], dtype=np.int8), (f, g)), shape=(n_faces, n_faces))
@@ -363,15 +371,7 @@ def _orient(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int]:
 def _split_fans(faces: np.ndarray, n_vertices: int) -> tuple[np.ndarray, np.ndarray]:
     """New index of every corner (step 8) and the input vertex of every output vertex."""
     n_corners = faces.size
-    origin, dest, key = _edge_groups(faces, n_vertices)
-    order = np.argsort(key, kind="stable")
-    sk = key[order]
-    start = np.ones(sk.shape[0], dtype=bool)
-    start[1:] = sk[1:] != sk[:-1]
-    starts = np.flatnonzero(start)
-    size = np.diff(np.append(starts, sk.shape[0]))
-    pair = starts[size == 2]
-    h1, h2 = order[pair], order[pair + 1]
+    origin, dest, h1, h2 = _half_edge_pairs(faces, n_vertices)
     consistent = origin[h1] == dest[h2]
     h1, h2 = h1[consistent], h2[consistent]
     twin = np.full(n_corners, -1, dtype=np.int64)

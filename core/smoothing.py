@@ -249,6 +249,29 @@ def smooth(
     )
 
 
+def _smoothed_points(
+    mesh: TriMesh,
+    method: Method,
+    lam: float,
+    mu: float | None,
+    iterations: int,
+    weights: Weights,
+    fix_boundary: bool,
+    backend: Backend,
+) -> np.ndarray:
+    """:func:`smooth`'s points, for the one-method shortcuts below."""
+    return smooth(
+        mesh,
+        method,
+        lam,
+        mu,
+        iterations,
+        weights=weights,
+        fix_boundary=fix_boundary,
+        backend=backend,
+    ).points
+
+
 def laplacian_smooth(
     mesh: MeshLike,
     lam: float = PAPER_LAMBDA,
@@ -259,17 +282,16 @@ def laplacian_smooth(
     backend: Backend = "auto",
 ) -> np.ndarray:
     """Eq. (7) k times: ``P ← (I − λL) P``, ``L = I − N_VV``. Returns (nV, 3) points."""
-    mesh = as_mesh(mesh, "laplacian_smooth")
-    return smooth(
-        mesh,
+    return _smoothed_points(
+        as_mesh(mesh, "laplacian_smooth"),
         "laplacian",
         lam,
         None,
         iterations,
-        weights=weights,
-        fix_boundary=fix_boundary,
-        backend=backend,
-    ).points
+        weights,
+        fix_boundary,
+        backend,
+    )
 
 
 def taubin_smooth(
@@ -309,17 +331,16 @@ def taubin_smooth(
     >>> bool(np.allclose(points[:, 2], 0.0))  # a plane stays in its plane
     True
     """
-    mesh = as_mesh(mesh, "taubin_smooth")
-    return smooth(
-        mesh,
+    return _smoothed_points(
+        as_mesh(mesh, "taubin_smooth"),
         "taubin",
         lam,
         mu,
         iterations,
-        weights=weights,
-        fix_boundary=fix_boundary,
-        backend=backend,
-    ).points
+        weights,
+        fix_boundary,
+        backend,
+    )
 
 
 def dual_smooth(
@@ -357,17 +378,9 @@ def dual_smooth(
     >>> dual_smooth(icosphere(1), iterations=3).shape
     (42, 3)
     """
-    mesh = as_mesh(mesh, "dual_smooth")
-    return smooth(
-        mesh,
-        "dual",
-        lam,
-        mu,
-        iterations,
-        weights=weights,
-        fix_boundary=fix_boundary,
-        backend=backend,
-    ).points
+    return _smoothed_points(
+        as_mesh(mesh, "dual_smooth"), "dual", lam, mu, iterations, weights, fix_boundary, backend
+    )
 
 
 # --------------------------------------------------------------------------- slider

@@ -116,11 +116,15 @@ def _read_only(points: np.ndarray) -> np.ndarray:
     return view
 
 
-class _SparseProducts:
-    """The iteration of the numpy/scipy engines: ``X ← X − c (L @ X)`` per factor, the
-    reset rows put back after each iteration (primal only)."""
+class _Iteration:
+    """The iteration every engine shares: one pass per factor ``c`` of ``I − c L`` (or
+    ``L'``), the reset rows put back after each iteration (primal only)."""
 
-    laplacian: sp.csr_matrix
+    def advance(
+        self, state: np.ndarray, scratch: np.ndarray | None, c: float
+    ) -> tuple[np.ndarray, np.ndarray | None]:
+        """One pass ``state ← (I − c L) state``; returns the new state and a spare buffer."""
+        raise NotImplementedError
 
     def iterate(
         self,
@@ -132,10 +136,21 @@ class _SparseProducts:
     ) -> tuple[np.ndarray, np.ndarray | None]:
         for _ in range(n):
             for c in factors:
-                state = state - c * (self.laplacian @ state)
+                state, scratch = self.advance(state, scratch, c)
             if reset is not None:
                 state[reset[0]] = reset[1]
         return state, scratch
+
+
+class _SparseProducts(_Iteration):
+    """The numpy/scipy engines' pass: ``X ← X − c (L @ X)``."""
+
+    laplacian: sp.csr_matrix
+
+    def advance(
+        self, state: np.ndarray, scratch: np.ndarray | None, c: float
+    ) -> tuple[np.ndarray, np.ndarray | None]:
+        return state - c * (self.laplacian @ state), scratch
 
 
 class _PrimalScipy(_SparseProducts):
@@ -230,30 +245,19 @@ def _rows_in_order(
     )
 
 
-class _FusedPasses:
-    """The iteration of the numba engines: one fused pass (``step``) per factor, two
-    buffers swapped, the reset rows put back after each iteration (primal only)."""
+class _FusedPasses(_Iteration):
+    """The numba engines' pass: one fused kernel (``step``) into the spare buffer, then the
+    two buffers swap."""
 
     def step(self, src: np.ndarray, dst: np.ndarray, c: float) -> None:
         raise NotImplementedError
 
-    def iterate(
-        self,
-        state: np.ndarray,
-        scratch: np.ndarray | None,
-        factors: tuple[float, ...],
-        n: int,
-        reset: ResetRule,
+    def advance(
+        self, state: np.ndarray, scratch: np.ndarray | None, c: float
     ) -> tuple[np.ndarray, np.ndarray | None]:
-        if scratch is None:
-            scratch = np.empty_like(state)
-        for _ in range(n):
-            for c in factors:
-                self.step(state, scratch, c)
-                state, scratch = scratch, state
-            if reset is not None:
-                state[reset[0]] = reset[1]
-        return state, scratch
+        spare = np.empty_like(state) if scratch is None else scratch
+        self.step(state, spare, c)
+        return spare, state
 
 
 class _PrimalNumba(_FusedPasses):

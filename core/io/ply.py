@@ -224,5 +224,5 @@ def write_ply(
         raise MeshFileError("cannot write the PLY header (unexpected plyfile header)")
     with open(path, "wb") as fh:
         fh.write(header.encode("ascii") + b"\n")
-        fh.write(memoryview(np.ascontiguousarray(vertex)).cast("B"))
-        fh.write(packed.tobytes())
+        np.ascontiguousarray(vertex).tofile(fh)  # (the array's bytes, no copy)
+        packed.tofile(fh)

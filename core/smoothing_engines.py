@@ -21,7 +21,7 @@ import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from types import ModuleType
-from typing import TYPE_CHECKING, Protocol, TypeVar
+from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
 
@@ -37,27 +37,6 @@ if TYPE_CHECKING:  # (the numba dual engine never needs scipy.sparse itself)
 T = TypeVar("T")
 ResetRule = tuple[np.ndarray, np.ndarray] | None
 """Rows of the state to put back after every iteration, and their values."""
-
-
-class Engine(Protocol):
-    """One implementation of one domain (primal or dual): state in, state out."""
-
-    is_dual: bool
-    boundary: np.ndarray
-    workspace: _Workspace | None
-
-    def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray: ...
-
-    def iterate(
-        self,
-        state: np.ndarray,
-        scratch: np.ndarray | None,
-        factors: tuple[float, ...],
-        n: int,
-        reset: ResetRule,
-    ) -> tuple[np.ndarray, np.ndarray | None]: ...
-
-    def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray: ...
 
 
 class _Workspace:
@@ -116,14 +95,29 @@ def _read_only(points: np.ndarray) -> np.ndarray:
     return view
 
 
-class _Iteration:
-    """The iteration every engine shares: one pass per factor ``c`` of ``I − c L`` (or
-    ``L'``), the reset rows put back after each iteration (primal only)."""
+class Engine:
+    """One implementation of one domain (primal or dual): state in, state out.
+
+    Every engine iterates the same way: one pass per factor ``c`` of ``I − c L`` (or
+    ``L'``, :meth:`advance`), the reset rows put back after each iteration (primal only).
+    """
+
+    is_dual: bool
+    boundary: np.ndarray
+    workspace: _Workspace | None = None
+
+    def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """The state of P (the points, or B = N_FV P for the dual) in the engine's order."""
+        raise NotImplementedError
 
     def advance(
         self, state: np.ndarray, scratch: np.ndarray | None, c: float
     ) -> tuple[np.ndarray, np.ndarray | None]:
         """One pass ``state ← (I − c L) state``; returns the new state and a spare buffer."""
+        raise NotImplementedError
+
+    def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
+        """The (nV, 3) points of a state, in the input's vertex order."""
         raise NotImplementedError
 
     def iterate(
@@ -142,7 +136,7 @@ class _Iteration:
         return state, scratch
 
 
-class _SparseProducts(_Iteration):
+class _SparseProducts(Engine):
     """The numpy/scipy engines' pass: ``X ← X − c (L @ X)``."""
 
     laplacian: sp.csr_matrix
@@ -245,7 +239,7 @@ def _rows_in_order(
     )
 
 
-class _FusedPasses(_Iteration):
+class _FusedPasses(Engine):
     """The numba engines' pass: one fused kernel (``step``) into the spare buffer, then the
     two buffers swap."""
 
@@ -375,7 +369,7 @@ def engine(mesh: TriMesh, dual: bool, weights: Weights, backend: str) -> Engine:
     """The cached engine of ``dual`` (eq. 8) or primal smoothing on ``mesh``."""
     domain = "dual" if dual else "primal"
     cls = _ENGINES[(domain, backend)]
-    return _cached(  # type: ignore[return-value]  # (the four classes are _Engines)
+    return _cached(
         _cache_owner(mesh, weights),
         ("engine", domain, weights, backend),
         lambda: cls(mesh, weights),

@@ -70,18 +70,24 @@ def register_dual_format(suffix: str, reader: DualReader, writer: DualWriter) ->
     _extra_writers[suffix] = writer
 
 
+def _dual_suffix(path: Path, formats: dict, doing: str) -> str:
+    """``path``'s suffix if ``formats`` has it, else the one-line error naming the choices."""
+    suffix = path.suffix.lower()
+    if suffix not in formats:
+        raise MeshFileError(
+            f"{path}: cannot {doing} {suffix or 'a file without suffix'}; "
+            f"use one of {', '.join(DUAL_SUFFIXES)}"
+        )
+    return suffix
+
+
 def save_dual(path: str | os.PathLike[str], dual: DualMesh) -> None:
     """Write ``dual`` atomically in the format given by the suffix (see module docstring)."""
     path = Path(path)
-    suffix = path.suffix.lower()
     writers = {".npz": _write_npz, ".ply": _write_ply, ".obj": _write_obj, **_extra_writers}
-    if suffix not in writers:
-        raise MeshFileError(
-            f"{path}: cannot write a dual as {suffix or 'a file without suffix'}; "
-            f"use one of {', '.join(DUAL_SUFFIXES)}"
-        )
+    write = writers[_dual_suffix(path, writers, "write a dual as")]
     try:
-        atomic_write(path, lambda tmp: writers[suffix](tmp, dual))
+        atomic_write(path, lambda tmp: write(tmp, dual))
     except MeshError:
         raise
     except OSError as exc:
@@ -91,13 +97,8 @@ def save_dual(path: str | os.PathLike[str], dual: DualMesh) -> None:
 def load_dual(path: str | os.PathLike[str]) -> DualMesh:
     """Read a dual file written by :func:`save_dual` (or a compatible polygon file)."""
     path = Path(path)
-    suffix = path.suffix.lower()
     readers = {".npz": _read_npz, ".ply": _read_ply, ".obj": _read_obj, **_extra_readers}
-    if suffix not in readers:
-        raise MeshFileError(
-            f"{path}: cannot read a dual from {suffix or 'a file without suffix'}; "
-            f"use one of {', '.join(DUAL_SUFFIXES)}"
-        )
+    suffix = _dual_suffix(path, readers, "read a dual from")
     if not path.is_file():
         raise MeshFileError(f"{path}: no such file")
     if path.stat().st_size == 0:

@@ -35,33 +35,29 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
     """
     m = faces.shape[0]
     n_half = 3 * m
-    low = np.empty(n_half, dtype=np.int64)
-    high = np.empty(n_half, dtype=np.int64)
+    # count the half-edges of every low vertex (no per-half-edge low/high arrays: they
+    # are recomputed from the faces, read in order, instead of stored and re-read)
     start = np.zeros(n_vertices + 1, dtype=np.int64)
     for f in range(m):
         for c in range(3):
-            a = faces[f, c]
-            b = faces[f, (c + 1) % 3]
-            h = 3 * f + c
-            if a < b:
-                low[h] = a
-                high[h] = b
-            else:
-                low[h] = b
-                high[h] = a
-            start[low[h] + 1] += 1
+            start[min(faces[f, c], faces[f, (c + 1) % 3]) + 1] += 1
     for v in range(n_vertices):
         start[v + 1] += start[v]
     fill = start[:-1].copy()
     bucket = np.empty(n_half, dtype=np.int64)
     bucket_high = np.empty(n_half, dtype=np.int64)
-    for h in range(n_half):
-        lo = low[h]
-        slot = fill[lo]
-        bucket[slot] = h
-        bucket_high[slot] = high[h]
-        fill[lo] = slot + 1
-    # within a bucket (one low vertex), a stable insertion sort by the high vertex
+    for f in range(m):
+        for c in range(3):
+            a = faces[f, c]
+            b = faces[f, (c + 1) % 3]
+            lo = min(a, b)
+            slot = fill[lo]
+            bucket[slot] = 3 * f + c
+            bucket_high[slot] = max(a, b)
+            fill[lo] = slot + 1
+    # within a bucket (one low vertex), a stable insertion sort by the high vertex, then
+    # the number of distinct edges, so every edge array is allocated at its size
+    n_edges = 0
     for v in range(n_vertices):
         s = start[v]
         e = start[v + 1]
@@ -75,43 +71,48 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
                 j -= 1
             bucket[j + 1] = h
             bucket_high[j + 1] = key
-    edge_of = np.empty(n_half, dtype=np.int64)
-    edge_starts = np.empty(n_half + 1, dtype=np.int64)
-    edge_low = np.empty(n_half, dtype=np.int64)
-    n_edges = 0
-    for v in range(n_vertices):
-        for i in range(start[v], start[v + 1]):
-            if i == start[v] or bucket_high[i] != bucket_high[i - 1]:
-                edge_starts[n_edges] = i
-                edge_low[n_edges] = v
+        for i in range(s, e):
+            if i == s or bucket_high[i] != bucket_high[i - 1]:
                 n_edges += 1
-            edge_of[bucket[i]] = n_edges - 1
-    edge_starts[n_edges] = n_half
-    edge_starts = edge_starts[: n_edges + 1].copy()
+    edge_of = np.empty(n_half, dtype=np.int64)
+    edge_starts = np.empty(n_edges + 1, dtype=np.int64)
     edges = np.empty((n_edges, 2), dtype=np.int64)
     edge_counts = np.empty(n_edges, dtype=np.int64)
     twin = np.full(n_half, -1, dtype=np.int64)
-    misoriented = np.empty(n_edges, dtype=np.int64)
+    is_misoriented = np.zeros(n_edges, dtype=np.bool_)
     n_bad = 0
+    e = -1
+    for v in range(n_vertices):
+        for i in range(start[v], start[v + 1]):
+            if i == start[v] or bucket_high[i] != bucket_high[i - 1]:
+                e += 1
+                edge_starts[e] = i
+                edges[e, 0] = v
+                edges[e, 1] = bucket_high[i]
+            edge_of[bucket[i]] = e
+    edge_starts[n_edges] = n_half
     for e in range(n_edges):
         s = edge_starts[e]
-        first = bucket[s]
-        edges[e, 0] = edge_low[e]
-        edges[e, 1] = bucket_high[s]
         count = edge_starts[e + 1] - s
         edge_counts[e] = count
         if count == 2:
+            first = bucket[s]
             second = bucket[s + 1]
             # consistent iff the two half-edges run in opposite directions
-            if (faces[first // 3, first % 3] == edge_low[e]) != (
-                faces[second // 3, second % 3] == edge_low[e]
-            ):
+            v = edges[e, 0]
+            if (faces[first // 3, first % 3] == v) != (faces[second // 3, second % 3] == v):
                 twin[first] = second
                 twin[second] = first
             else:
-                misoriented[n_bad] = e
+                is_misoriented[e] = True
                 n_bad += 1
-    return edges, edge_of, edge_counts, twin, misoriented[:n_bad].copy(), bucket, edge_starts
+    misoriented = np.empty(n_bad, dtype=np.int64)
+    k = 0
+    for e in range(n_edges):
+        if is_misoriented[e]:
+            misoriented[k] = e
+            k += 1
+    return edges, edge_of, edge_counts, twin, misoriented, bucket, edge_starts
 
 
 @_jit

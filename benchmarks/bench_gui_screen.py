@@ -2,8 +2,10 @@
 
 Shared by ``bench_gui_startup.py`` and ``bench_gui_large.py``: one private Xvfb server
 (1600×900×24, software OpenGL) for all runs; each run starts the program's process and
-grabs the whole screen (Pillow's XCB grab) as fast as it can, until the picture has not
-changed for ``settle`` seconds. From the grabs:
+grabs the whole screen (Pillow's XCB grab) every ``period`` seconds (0.1 s: a grab takes
+~40 ms of CPU, and a poller grabbing flat out would take one of a 2-core machine's cores
+from the program it times), until the picture has not changed for ``settle`` seconds.
+From the grabs:
 
 * **first window**: the first grab that differs from the empty screen;
 * **drawn**: the first grab equal to the final, settled picture (fewer than 0.3 % of the
@@ -20,14 +22,16 @@ import platform
 import shutil
 import statistics
 import subprocess
+import tempfile
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 SCREEN = (1600, 900)
 SAME_FRACTION = 0.003
+NO_TCP = ("-nolisten", "tcp")
 
 
 def cpu_name() -> str:
@@ -41,23 +45,30 @@ def cpu_name() -> str:
 
 
 class Xvfb:
-    """A private X server for the whole benchmark (``with Xvfb() as display:``)."""
+    """A private X server for the whole benchmark (``with Xvfb() as display:``).
 
-    def __init__(self, number: int = 87) -> None:
-        self.display = f":{number}"
+    The server picks a free display number itself (``-displayfd``), so two benchmarks run
+    at once never share a screen."""
+
+    def __init__(self) -> None:
+        self.display = ""
         self.process: subprocess.Popen | None = None
 
     def __enter__(self) -> str:
         w, h = SCREEN
+        read_end, write_end = os.pipe()
         self.process = subprocess.Popen(
-            ["Xvfb", self.display, "-screen", "0", f"{w}x{h}x24", "-nolisten", "tcp"],
+            ["Xvfb", "-displayfd", str(write_end), "-screen", "0", f"{w}x{h}x24", *NO_TCP],
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
+            pass_fds=(write_end,),
         )
-        for _ in range(100):
-            if Path(f"/tmp/.X11-unix/X{self.display[1:]}").exists():
-                break
-            time.sleep(0.05)
+        os.close(write_end)
+        with os.fdopen(read_end) as pipe:
+            number = pipe.readline().strip()
+        if not number.isdigit():
+            raise RuntimeError("Xvfb did not start")
+        self.display = f":{number}"
         time.sleep(0.3)
         return self.display
 
@@ -83,6 +94,13 @@ class ScreenRun:
     drawn: float | None
     final: np.ndarray | None
     frames: list[tuple[float, np.ndarray]]
+    changes: list[tuple[float, float]] = field(default_factory=list)
+    """Each change of the picture: (seconds after start, fraction of pixels off the final)."""
+    exit_code: int | None = None
+    """The program's exit status if it ended by itself before the screen settled."""
+
+    def timeline(self) -> str:
+        return " ".join(f"{t:.2f}:{off:.3f}" for t, off in self.changes)
 
 
 def time_program(
@@ -93,6 +111,7 @@ def time_program(
     timeout: float = 90.0,
     env: dict | None = None,
     keep: tuple[float, ...] = (),
+    period: float = 0.1,
 ) -> ScreenRun:
     """Start ``argv`` on ``display``; poll the screen until it settles; kill the program.
 
@@ -101,41 +120,52 @@ def time_program(
     child_env = dict(os.environ, DISPLAY=display, **(env or {}))
     child_env.pop("WAYLAND_DISPLAY", None)
     start = time.perf_counter()
-    process = subprocess.Popen(
-        argv, env=child_env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
-    )
+    errors = tempfile.TemporaryFile()
+    process = subprocess.Popen(argv, env=child_env, stdout=subprocess.DEVNULL, stderr=errors)
     changes: list[tuple[float, np.ndarray]] = []  # each distinct picture and when it came
     frames: list[tuple[float, np.ndarray]] = []
     wanted = sorted(keep)
     last = empty
     last_change = start
     first_window = None
+    exit_code = None
     try:
         while True:
+            wait = period - (time.perf_counter() - start) % period
+            time.sleep(wait)
             image = grab(display)
             now = time.perf_counter() - start
             if wanted and now >= wanted[0]:
                 frames.append((now, image))
                 wanted.pop(0)
-            if first_window is None and _differs(image, empty) > 0:
+            if first_window is None and not np.array_equal(image, empty):
                 first_window = now
-            if _differs(image, last) > 0:
+            if not np.array_equal(image, last):
                 changes.append((now, image))
                 last = image
                 last_change = now
             elif first_window is not None and now - last_change >= settle:
                 break
-            if now > timeout or process.poll() is not None:
+            if now > timeout:
+                break
+            if process.poll() is not None:
+                exit_code = process.returncode
                 break
     finally:
         process.kill()
         process.wait(10)
     time.sleep(0.5)  # the server clears the screen
+    if exit_code is not None:
+        errors.seek(0)
+        tail = errors.read().decode(errors="replace").strip().splitlines()[-3:]
+        print(f"    ({argv[0]} exited with {exit_code}: {' | '.join(tail)})")
+    errors.close()
     if not changes:
-        return ScreenRun(first_window, None, None, frames)
+        return ScreenRun(first_window, None, None, frames, exit_code=exit_code)
     final = changes[-1][1]
-    drawn = next(t for t, img in changes if _differs(img, final) < SAME_FRACTION)
-    return ScreenRun(first_window, drawn, final, frames)
+    offs = [(t, _differs(img, final)) for t, img in changes]
+    drawn = next(t for t, off in offs if off < SAME_FRACTION)
+    return ScreenRun(first_window, drawn, final, frames, offs, exit_code)
 
 
 def interleaved(

@@ -43,6 +43,9 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--mesh", default=str(ROOT / "assets" / "cow.off"))
     parser.add_argument("--shots", type=Path, default=None)
     parser.add_argument("--timeout", type=float, default=90.0)
+    parser.add_argument(
+        "--timeline", action="store_true", help="print every change of the screen of each run"
+    )
     args = parser.parse_args(argv)
     programs = {"mesh-duality": [sys.executable, "-c", ENTRY_POINT, args.mesh]}
     lab = meshlab()
@@ -70,6 +73,9 @@ def main(argv: list[str]) -> int:
             f"{name:>13}: first window median {median(first):.2f} s {_fmt(first)}; "
             f"drawn median {drawn[name]:.2f} s {_fmt(done)}"
         )
+        if args.timeline:
+            for r in runs:
+                print(f"    exit {r.exit_code}; (s:fraction off the final) {r.timeline()}")
         if args.shots:
             save_shots(name.replace(" ", "_"), runs[0], args.shots)
     if drawn.get("MeshLab"):

@@ -227,6 +227,14 @@ class StateWatcher(QObject):
             w.valueChanged.connect(schedule)
             w.sliderReleased.connect(schedule)
 
+    def add_panel(self, panel: Panel) -> None:
+        """Watch a panel built after the window (its state so far is the baseline)."""
+        self._connect(panel)
+        try:
+            self.states[type(panel).__name__] = panel_state(panel)
+        except Exception:  # as in snapshot: a panel mid-rebuild must not break undo
+            pass
+
     def schedule(self, *_) -> None:
         if not self.history.applying:
             self.timer.start()

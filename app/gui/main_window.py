@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from PySide6.QtCore import QSettings, Qt
+from PySide6.QtCore import QSettings, Qt, QTimer
 from PySide6.QtGui import QIcon
 from PySide6.QtWidgets import (
+    QLabel,
     QMainWindow,
     QMessageBox,
     QTabWidget,
@@ -22,16 +23,50 @@ from app.gui.menus import MenusAndToolbar
 from app.gui.panels.base import Panel
 from app.gui.panels.mesh_panel import MeshPanel
 from app.gui.sessions import Sessions
+from app.gui.startup import TAB_TITLES
 from app.gui.views import CameraLink
 from app.gui.worker import TaskRunner
 
 ICON = Path(__file__).resolve().parent.parent / "resources" / "mesh-duality.svg"
+LATER_PANELS = tuple(
+    (f"app.gui.panels.{module}_panel", name, title)
+    for (module, name), title in zip(
+        (
+            ("reconstruction", "ReconstructionPanel"),
+            ("noise", "NoisePanel"),
+            ("smoothing", "SmoothingPanel"),
+            ("inspector", "InspectorPanel"),
+            ("claims", "ClaimsPanel"),
+            ("learn", "LearnPanel"),
+        ),
+        TAB_TITLES[1:],
+        strict=True,
+    )
+)
+"""The tabs after "Mesh & dual": module, class and tab title (the class's ``title``)."""
+
+
+class PendingPanel(QLabel):
+    """The page of a tab whose panel is not built yet (a window opened with
+    ``defer_panels``): it is replaced by the real panel in the background, or at once when
+    the tab is shown or the panel is asked for."""
+
+    def __init__(self, module: str, name: str, title: str) -> None:
+        super().__init__("Loading…")
+        self.setObjectName("pendingPanel")
+        self.setAlignment(Qt.AlignmentFlag.AlignCenter)
+        self.setStyleSheet("color: #555; font-size: 15pt;")
+        self.module, self.name, self.title = module, name, title
+        self.views: list = []
 
 
 class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow):
     """Shows the document in tabs; a file that fails to load leaves the current mesh."""
 
-    def __init__(self, settings: QSettings | None = None) -> None:
+    def __init__(self, settings: QSettings | None = None, defer_panels: bool = False) -> None:
+        """``defer_panels``: build only the first tab now and the others once the window has
+        drawn (their modules import scipy, matplotlib charts and more; the start-up path),
+        each as soon as its tab is shown or :meth:`panel` asks for it."""
         super().__init__()
         self.setWindowTitle("mesh-duality")
         self.setWindowIcon(QIcon(str(ICON)))
@@ -49,8 +84,13 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
         self.tabs = QTabWidget()
         self.setCentralWidget(self.tabs)
         self.panels: list[Panel] = []
-        for panel_class in self.panel_classes():
-            self.add_panel(panel_class(self.document, self.runner, self.cameras))
+        if defer_panels:
+            self.add_panel(MeshPanel(self.document, self.runner, self.cameras))
+            for module, name, title in LATER_PANELS:
+                self.tabs.addTab(PendingPanel(module, name, title), title)
+        else:
+            for panel_class in self.panel_classes():
+                self.add_panel(panel_class(self.document, self.runner, self.cameras))
         self._build_status_bar()
         self._build_docks()
         self._build_teaching()
@@ -63,6 +103,7 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
         self.runner.started.connect(self._job_started)
         self.runner.finished.connect(self._job_finished)
         self.runner.progressed.connect(self._job_progress)
+        self.tabs.currentChanged.connect(self._tab_changed)
         for view in self.tabs.currentWidget().views:
             view.ensure_created()  # see MeshView.ensure_created; other tabs make theirs later
         state = self.settings.value("window/state")
@@ -77,14 +118,7 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
     def panel_classes() -> list[type[Panel]]:
         """The tabs, in order; panels that are not written yet are simply absent."""
         classes: list[type[Panel]] = [MeshPanel]
-        for module, name in (
-            ("app.gui.panels.reconstruction_panel", "ReconstructionPanel"),
-            ("app.gui.panels.noise_panel", "NoisePanel"),
-            ("app.gui.panels.smoothing_panel", "SmoothingPanel"),
-            ("app.gui.panels.inspector_panel", "InspectorPanel"),
-            ("app.gui.panels.claims_panel", "ClaimsPanel"),
-            ("app.gui.panels.learn_panel", "LearnPanel"),
-        ):
+        for module, name, _title in LATER_PANELS:
             try:
                 mod = __import__(module, fromlist=[name])
             except ModuleNotFoundError as exc:
@@ -100,7 +134,78 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
         self.tabs.addTab(panel, panel.title)
 
     def panel(self, panel_type: type) -> Panel:
+        for i in range(self.tabs.count()):
+            page = self.tabs.widget(i)
+            if isinstance(page, PendingPanel) and page.name == panel_type.__name__:
+                self.build_pending(i)
         return next(p for p in self.panels if isinstance(p, panel_type))
+
+    def pending_panels(self) -> list[PendingPanel]:
+        """Tabs whose panel is not built yet (see ``defer_panels``)."""
+        pages = (self.tabs.widget(i) for i in range(self.tabs.count()))
+        return [page for page in pages if isinstance(page, PendingPanel)]
+
+    def build_pending(self, index: int) -> Panel | None:
+        """Build the panel of tab ``index`` if it is still pending, in its place."""
+        page = self.tabs.widget(index)
+        if not isinstance(page, PendingPanel):
+            return None
+        import importlib
+
+        panel_class = getattr(importlib.import_module(page.module), page.name)
+        panel = panel_class(self.document, self.runner, self.cameras)
+        panel.allow_narrow_controls()
+        if self.document.mesh is not None:
+            panel._stale = "mesh"  # drawn when first shown
+        before = sum(1 for i in range(index) if isinstance(self.tabs.widget(i), Panel))
+        self.panels.insert(before, panel)
+        was_current = self.tabs.currentIndex() == index
+        self.tabs.insertTab(index, panel, panel.title)  # the placeholder moves to index + 1
+        self.tabs.setTabToolTip(index, self.tabs.tabToolTip(index + 1))
+        if was_current:
+            self.tabs.setCurrentIndex(index)
+        self.tabs.removeTab(index + 1)
+        page.deleteLater()
+        if hasattr(self, "history"):
+            self.history.watcher.add_panel(panel)
+        return panel
+
+    def build_pending_later(self) -> None:
+        """Build the pending panels one per event-loop turn, their modules imported in a
+        thread first, so the window stays responsive meanwhile."""
+        import threading
+
+        modules = [page.module for page in self.pending_panels()]
+        if not modules:
+            return
+        self._imported = []
+        self._import_timer = QTimer(self)
+        self._import_timer.setInterval(50)
+        self._import_timer.timeout.connect(self._build_imported)
+        self._import_timer.start()
+
+        def work() -> None:
+            import importlib
+
+            for module in modules:
+                importlib.import_module(module)
+                self._imported.append(module)
+
+        threading.Thread(target=work, name="panel-imports", daemon=True).start()
+
+    def _build_imported(self) -> None:
+        pending = self.pending_panels()
+        if not pending:
+            self._import_timer.stop()
+            return
+        for page in pending:
+            if page.module in self._imported:
+                self.build_pending(self.tabs.indexOf(page))
+                return  # one panel per turn
+
+    def _tab_changed(self, index: int) -> None:
+        if isinstance(self.tabs.widget(index), PendingPanel):
+            self.build_pending(index)
 
     # ------------------------------------------------------------------ docks, toolbar
     def _build_docks(self) -> None:

@@ -27,13 +27,14 @@ ICON = Path(__file__).resolve().parent.parent / "resources" / "mesh-duality.svg"
 TAB_TITLES = (
     "Mesh && dual",
     "Reconstruction",
-    "Noise",
-    "Smoothing",
+    "Noise (Fig. 6)",
+    "Smoothing (Figs. 7, 9, 10)",
     "Inspector",
     "Claims",
     "Learn",
 )
-"""The main window's tabs, in order (shown greyed out until the views are ready)."""
+"""The main window's tabs, in order, as its panels title them (shown greyed out until the
+views are ready)."""
 MENU_TITLES = ("&File", "&Edit", "&View", "&Help")
 STAGES = ("loading the 3D engine (VTK, PyVista)", "reading {name}", "showing {name}")
 """The progress line's steps; the bar moves one step per stage."""
@@ -161,21 +162,25 @@ class Startup:
         path, prepared = result
         self.shell.set_stage(2)
         self.shell.repaint()
-        window = MainWindow(self.settings)
+        window = MainWindow(self.settings, defer_panels=True)  # the other tabs follow
         if self.settings.value("window/geometry") is None:
             window.setGeometry(self.shell.geometry())
-        window.show()
         self.window = window
         if isinstance(prepared, Exception):
+            window.show()
             window._open_failed(path, prepared)  # the dialog, then the default mesh
         else:
             mesh, dual = prepared
+            # the mesh first: the first paint of the views draws it (one render each,
+            # not an empty one first)
             window._opened(path, mesh, dual, self.started)
+            window.show()
         # close the frame only after the real window has painted over it
         QTimer.singleShot(0, self._close_shell)
 
     def _close_shell(self) -> None:
         self.shell.close()
         self.shell.deleteLater()
+        self.window.build_pending_later()
         if self.on_ready is not None:
             self.on_ready(self.window)

@@ -7,6 +7,8 @@ with just the views of the visible tab (the window opens on the default mesh in 
 
 from __future__ import annotations
 
+import functools
+import weakref
 from collections.abc import Callable
 
 import numpy as np
@@ -26,6 +28,80 @@ VIEW_PRESETS = {
     "iso": ((1, 1, 1), (0, 0, 1)),
 }
 """Camera direction (from the focal point towards the eye) and view-up of each preset."""
+
+
+def scene_stamp(render_window) -> tuple:
+    """What a frame of ``render_window`` depends on, as VTK modification times: its size,
+    every renderer, camera and light, and every prop with its mapper and the mapper's
+    input. VTK's modification times come from one global counter, so a change to any of
+    them (a moved camera, a toggled actor, ``dataset.Modified()``) changes the stamp."""
+    parts: list = [render_window.GetSize(), render_window.GetMTime()]
+    renderers = render_window.GetRenderers()
+    renderers.InitTraversal()
+    for _ in range(renderers.GetNumberOfItems()):
+        renderer = renderers.GetNextItem()
+        parts += [renderer.GetMTime(), renderer.GetActiveCamera().GetMTime()]
+        lights = renderer.GetLights()
+        lights.InitTraversal()
+        parts += [lights.GetNextItem().GetMTime() for _ in range(lights.GetNumberOfItems())]
+        props = renderer.GetViewProps()
+        props.InitTraversal()
+        for _ in range(props.GetNumberOfItems()):
+            prop = props.GetNextProp()
+            parts.append(prop.GetMTime())
+            mapper = prop.GetMapper() if hasattr(prop, "GetMapper") else None
+            if mapper is not None:
+                data = mapper.GetInputDataObject(0, 0)
+                parts += [mapper.GetMTime(), data.GetMTime() if data is not None else 0]
+    return tuple(parts)
+
+
+class _Interactor(QtInteractor):
+    """A QtInteractor that does not render a frame it already shows.
+
+    pyvistaqt renders on every paint but the one a render schedules (an expose, the
+    window's second paint after it is shown, a tab shown again), because PyVista changes
+    the scene without telling the widget. Here a paint renders only when
+    :func:`scene_stamp` differs from the frame last shown (or the GL context or the size is
+    new); otherwise it only blits VTK's framebuffer. On a 10⁶-face mesh in software
+    OpenGL a render takes seconds: the window's first picture is rendered once, not
+    twice."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        self._shown_stamp: tuple | None = None
+        super().__init__(*args, **kwargs)
+        # a weak reference: VTK holds its observers strongly and would pin the widget
+        self.render_window.AddObserver(
+            "WindowFrameEvent", functools.partial(_frame_shown, weakref.ref(self))
+        )
+
+    def initializeGL(self) -> None:
+        self._shown_stamp = None  # a new context: VTK's framebuffer is gone
+        super().initializeGL()
+
+    def resizeGL(self, w: int, h: int) -> None:
+        self._shown_stamp = None
+        super().resizeGL(w, h)
+
+    def paintGL(self) -> None:
+        render_window = self._RenderWindow
+        if (
+            self._shown_stamp is not None
+            and render_window is not None
+            and scene_stamp(render_window) == self._shown_stamp
+        ):
+            self._frame_fresh = True  # pyvistaqt then blits without rendering
+        super().paintGL()
+
+
+def _frame_shown(widget_ref, render_window, _event) -> None:
+    widget = widget_ref()
+    if widget is None:
+        return
+    if render_window.GetDoubleBuffer() and not render_window.GetSwapBuffers():
+        widget._shown_stamp = None  # a back-buffer render (picking): not what is shown
+    else:
+        widget._shown_stamp = scene_stamp(render_window)
 
 
 class MeshView(QWidget):
@@ -76,7 +152,7 @@ class MeshView(QWidget):
             raise RuntimeError(f"view {self.title.text()!r} used while its interactor is made")
         self._creating = True
         try:
-            plotter = QtInteractor(self, auto_update=False)
+            plotter = _Interactor(self, auto_update=False)
         finally:
             self._creating = False
         self._plotter = plotter

@@ -105,6 +105,14 @@ class ChartCanvas(FigureCanvasQTAgg):
         self._background = None
         super().resizeEvent(event)
 
+    def _draw_idle(self) -> None:
+        """matplotlib's idle draw, skipped while the canvas is hidden (a tab not shown yet
+        gets resize events too): the draw stays pending, and the first paint when the tab
+        is shown does it."""
+        if not self.isVisible():
+            return
+        super()._draw_idle()
+
     def draw(self) -> None:
         if self._relayout:
             self.figure.set_layout_engine("constrained")

@@ -11,6 +11,9 @@ from core.io import read_mesh
 from core.mesh import TriMesh
 
 VTK_SUFFIXES = (".vtk", ".vtp")
+EAGER_OVERLAY_FACES = 250_000
+"""Up to this many faces the overlays' arrays are made with the mesh (the window's
+level-of-detail threshold, above which it opens with edges and dual edges off)."""
 
 
 def ensure_vtk_formats(path: str | Path) -> None:
@@ -55,8 +58,10 @@ def prepare_mesh(
     dual = dual_mesh(mesh)
     progress(0.95)
     # what the first tab draws, so the GUI thread only wraps arrays: the dual graph, and
-    # the face normals and barycenters of the normals overlay
-    _ = (dual.dual_edges, mesh.face_normals, mesh.face_barycenters, mesh.mean_edge_length)
+    # the face normals and barycenters of the normals overlay; above EAGER_OVERLAY_FACES
+    # the window opens with those off (0.8 s at 1.5·10⁶ faces), built when switched on
+    if mesh.n_faces <= EAGER_OVERLAY_FACES:
+        _ = (dual.dual_edges, mesh.face_normals, mesh.face_barycenters, mesh.mean_edge_length)
     _ = (mesh.zero_area_faces, mesh.bounding_box_diagonal)  # the information panel
     progress(1.0)
     return mesh, dual

@@ -142,13 +142,28 @@ class Startup:
         self._thread.start()
 
     def _work(self) -> None:
-        try:
-            import app.gui.main_window  # noqa: F401  (VTK, PyVista, the panels: slow)
+        """Import the 3D stack here while another thread reads and prepares the mesh: on
+        two cores the two overlap (numpy and the compiled kernels release the GIL)."""
+        prepared: list = []
 
-            self._messenger.stage.emit(1)
-            result = _prepare(self.mesh_path)
-        except BaseException as exc:  # reported in the GUI thread, never lost
+        def prepare() -> None:
+            try:
+                prepared.append(_prepare(self.mesh_path))
+            except BaseException as exc:  # reported in the GUI thread, never lost
+                prepared.append(exc)
+
+        reader = threading.Thread(target=prepare, name="startup-read", daemon=True)
+        reader.start()
+        try:
+            import app.gui.main_window  # noqa: F401  (VTK, PyVista, the first tab: slow)
+        except BaseException as exc:
             self._messenger.failed.emit(exc)
+            return
+        self._messenger.stage.emit(1)
+        reader.join()
+        result = prepared[0]
+        if isinstance(result, BaseException):
+            self._messenger.failed.emit(result)
             return
         self._messenger.done.emit(result)
 

@@ -125,6 +125,7 @@ class MeshView(QWidget):
         self._creating = False
         self.datasets: dict[str, pv.DataSet] = {}
         self.actors: dict[str, object] = {}
+        self._default_samples: int | None = None
 
     # ------------------------------------------------------------------ lazy interactor
     @property
@@ -208,6 +209,15 @@ class MeshView(QWidget):
             self.plotter.remove_legend(render=False)
         for title in list(self.plotter.scalar_bars.keys()):
             self.plotter.remove_scalar_bar(title, render=False)
+
+    def set_multisampling(self, on: bool) -> None:
+        """Multisample anti-aliasing on (the interactor's default) or off. Off for meshes
+        above the level-of-detail threshold: their triangles are smaller than a pixel, so
+        MSAA changes almost nothing but costs ~2× per frame in software OpenGL."""
+        window = self.plotter.render_window
+        if self._default_samples is None:
+            self._default_samples = window.GetMultiSamples()
+        window.SetMultiSamples(self._default_samples if on else 0)
 
     def render(self) -> None:
         """Render, if the interactor exists (a view never shown has nothing to draw)."""

@@ -9,15 +9,20 @@ from app.scene.palette import PAPER_PALETTE, class_rgb
 from core.dual import DualMesh
 
 
-def _cell_array(sizes: np.ndarray, indices: np.ndarray) -> np.ndarray:
-    """VTK's flat cell array [n, i0 .. i_{n-1}, n, …] from sizes and concatenated indices."""
-    out = np.empty(sizes.shape[0] + indices.shape[0], dtype=np.int64)
-    starts = np.cumsum(sizes + 1) - (sizes + 1)
-    out[starts] = sizes
-    mask = np.ones(out.shape[0], dtype=bool)
-    mask[starts] = False
-    out[mask] = indices
-    return out
+def _group_cells(dual: DualMesh, rows: np.ndarray | None) -> pv.CellArray:
+    """The dual faces ``rows`` (all when ``None``) as a VTK cell array made straight from
+    offsets and connectivity (no legacy ``[n, i0 .. i_{n-1}, …]`` array to convert); all
+    faces share ``dual.face_indices`` without a copy (VTK only reads the cells)."""
+    offsets, indices = dual.face_offsets, dual.face_indices
+    if rows is None:
+        return pv.CellArray.from_arrays(offsets, indices)
+    sizes = offsets[rows + 1] - offsets[rows]
+    group_offsets = np.zeros(rows.shape[0] + 1, dtype=np.int64)
+    np.cumsum(sizes, out=group_offsets[1:])
+    # slot j of the group lies at offsets[row] + (j - group_offsets[row's place])
+    place = np.repeat(np.arange(rows.shape[0]), sizes)
+    slots = offsets[rows][place] + np.arange(group_offsets[-1]) - group_offsets[place]
+    return pv.CellArray.from_arrays(group_offsets, indices[slots])
 
 
 def dual_polydata(dual: DualMesh, palette: dict[str, str] = PAPER_PALETTE) -> pv.PolyData:
@@ -29,28 +34,31 @@ def dual_polydata(dual: DualMesh, palette: dict[str, str] = PAPER_PALETTE) -> pv
     """
     sizes = dual.dual_face_sizes
     closed = dual.face_closed
-    groups = {
-        "verts": np.flatnonzero(~closed & (sizes == 1)),
-        "lines": np.flatnonzero(~closed & (sizes >= 2)),
-        "faces": np.flatnonzero(closed),
-    }
-    row_of_slot = np.repeat(np.arange(sizes.shape[0]), sizes)
-    cells = {}
-    for name, rows in groups.items():
-        mask = np.zeros(sizes.shape[0], dtype=bool)
-        mask[rows] = True
-        cells[name] = _cell_array(sizes[rows], dual.face_indices[mask[row_of_slot]])
-    poly = pv.PolyData(
-        np.array(dual.barycenters, copy=True), **{k: v for k, v in cells.items() if v.size}
-    )
-    if not cells["verts"].size:
+    points = np.array(dual.barycenters, copy=True)  # views update points in place
+    if closed.all():  # a closed mesh: every dual face is a polygon, in fan order
+        poly = pv.PolyData(points, faces=_group_cells(dual, None))
         poly.verts = np.zeros(0, dtype=np.int64)
-    order = np.concatenate([groups["verts"], groups["lines"], groups["faces"]])
-    classes = dual.valence_classes[order]
-    poly.cell_data["primal_vertex"] = dual.dual_face_vertex[order]
-    poly.cell_data["k"] = sizes[order]
+        order = None
+    else:
+        groups = {
+            "verts": np.flatnonzero(~closed & (sizes == 1)),
+            "lines": np.flatnonzero(~closed & (sizes >= 2)),
+            "faces": np.flatnonzero(closed),
+        }
+        cells = {name: _group_cells(dual, rows) for name, rows in groups.items() if rows.size}
+        poly = pv.PolyData(points, **cells)
+        if "verts" not in cells:
+            poly.verts = np.zeros(0, dtype=np.int64)
+        order = np.concatenate([groups["verts"], groups["lines"], groups["faces"]])
+
+    def in_order(values: np.ndarray) -> np.ndarray:
+        return values if order is None else values[order]
+
+    classes = in_order(dual.valence_classes)
+    poly.cell_data["primal_vertex"] = in_order(dual.dual_face_vertex)
+    poly.cell_data["k"] = in_order(sizes)
     poly.cell_data["table1_class"] = classes
-    poly.cell_data["closed"] = closed[order].astype(np.uint8)
+    poly.cell_data["closed"] = in_order(closed).astype(np.uint8)
     poly.cell_data["rgb"] = class_rgb(classes, palette)
     poly.field_data["n_primal_vertices"] = np.array([dual.n_primal_vertices])
     return poly

@@ -40,7 +40,8 @@ def hex_to_rgb(colour: str) -> np.ndarray:
 
 def class_rgb(classes: np.ndarray, palette: dict[str, str] = PAPER_PALETTE) -> np.ndarray:
     """(n, 3) uint8 colours for Table 1 class indices (grey for ``-1``)."""
-    table = np.array([hex_to_rgb(palette[name]) for name in CLASS_NAMES] + [[128, 128, 128]])
+    rows = [hex_to_rgb(palette[name]) for name in CLASS_NAMES] + [[128, 128, 128]]
+    table = np.array(rows, dtype=np.uint8)
     return table[np.where(classes >= 0, classes, len(CLASS_NAMES))]
 
 

@@ -119,12 +119,13 @@ def test_views_with_labels_keep_them_and_simplify_the_rest(window, qtbot, recwar
     assert callback_errors == []
 
 
-def test_a_large_mesh_opens_with_edges_and_outlines_off(window, mesh_panel):
+def test_a_large_mesh_opens_with_edges_and_outlines_off(window, mesh_panel, qtbot):
     lod = window.cameras.lod
     lod.face_threshold = 1_000  # the cow counts as large
     assert mesh_panel.show_edges.isChecked()
     assert window.open_default()
     assert not mesh_panel.show_edges.isChecked() and not mesh_panel.show_dual_edges.isChecked()
+    qtbot.waitUntil(lambda: not mesh_panel.dual_pending(), timeout=5000)  # dual after primal
     surface = mesh_panel.primal.actors["surface"].GetProperty()
     assert not surface.GetEdgeVisibility()
     assert not mesh_panel.dual_view.actors["dual faces"].GetProperty().GetEdgeVisibility()
@@ -142,6 +143,7 @@ def test_proxies_are_built_in_the_background_before_the_first_drag(
     lod.face_threshold, lod.proxy_faces = 1_000, 800
     assert window.open_default()  # a new mesh: the panel asks the pool for its proxies
     window.runner.wait(30000)
+    qtbot.waitUntil(lambda: not mesh_panel.dual_pending(), timeout=5000)  # dual after primal
     primal = mesh_panel.primal
     surface = _mapped(primal, "surface")
     dual_faces = _mapped(mesh_panel.dual_view, "dual faces")
@@ -158,3 +160,25 @@ def test_proxies_are_built_in_the_background_before_the_first_drag(
     _release(primal)
     lod.restore()
     assert [w for w in recwarn if "Encountered issue in callback" in str(w.message)] == []
+
+
+def test_a_large_mesh_shows_its_primal_first_and_its_dual_in_the_next_turn(
+    window, mesh_panel, qtbot
+):
+    lod = window.cameras.lod
+    lod.face_threshold = 1_000  # the cow counts as large
+    assert window.open_default()
+    primal, dual = mesh_panel.primal, mesh_panel.dual_view
+    assert primal.datasets["surface"].n_cells == 5804
+    assert mesh_panel.dual_pending() and "dual faces" not in dual.actors
+    qtbot.waitUntil(lambda: not mesh_panel.dual_pending(), timeout=5000)
+    assert dual.datasets["dual faces"].n_cells == 2904  # one dual face per cow vertex
+    # a newer mesh before the dual arrived: only the newest dual is built
+    built = []
+    show_dual = mesh_panel._show_dual
+    mesh_panel._show_dual = lambda: (built.append(window.document.dual), show_dual())
+    assert window.open_default()
+    assert window.open_default()
+    qtbot.waitUntil(lambda: not mesh_panel.dual_pending(), timeout=5000)
+    qtbot.wait(100)
+    assert built == [window.document.dual]

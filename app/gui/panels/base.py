@@ -66,6 +66,10 @@ class Panel(QWidget):
 
     def _refresh(self, what: str) -> None:
         if what == "mesh":
+            mesh = self.document.mesh
+            large = mesh is not None and mesh.n_faces > self.cameras.lod.face_threshold
+            for view in self.views:
+                view.when_created(lambda view=view: view.set_multisampling(not large))
             self.on_mesh_changed()
             self.cameras.lod.prepare(self.views)  # proxies of a large mesh, in the pool
         else:

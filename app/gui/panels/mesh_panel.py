@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from PySide6.QtCore import QTimer
 from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QVBoxLayout
 
 from app.gui.panels.base import Panel, ResultMesh
@@ -58,6 +59,7 @@ class MeshPanel(Panel):
         layout.addLayout(controls)
         layout.addLayout(views, 1)
         layout.addWidget(self.legend)
+        self._dual_generation = 0
 
     @property
     def current_palette(self) -> dict[str, str]:
@@ -74,6 +76,7 @@ class MeshPanel(Panel):
 
     def on_mesh_changed(self, rebuild: bool = True) -> None:
         mesh, dual = self.document.mesh, self.document.dual
+        self._dual_generation += 1  # a dual still to come for an older mesh is dropped
         if rebuild:
             for view in (self.primal, self.dual_view):
                 view.clear()
@@ -95,8 +98,37 @@ class MeshPanel(Panel):
             smooth_shading=False,
         )
         self._show_overlays()
-        palette = self.current_palette
-        poly = dual_polydata(dual, palette)
+        self.legend.setText(legend_html(dual.class_counts, self.current_palette))
+        if rebuild and self.large():
+            # the primal on screen first (a render of seconds in software OpenGL), the
+            # dual in the next turn of the event loop, so the window answers in between
+            self.refresh_visibility(render=False)
+            self.primal.plotter.reset_camera(render=False)
+            self.primal.render()
+            generation = self._dual_generation
+            QTimer.singleShot(10, lambda: self._show_dual_later(generation))
+            return
+        self._show_dual()
+        self.refresh_visibility(render=not rebuild)  # a drag re-renders only these two views
+        if rebuild:
+            self.primal.plotter.reset_camera(render=False)
+            self.cameras.render_all()  # once: every linked view has the new camera
+
+    def dual_pending(self) -> bool:
+        """Whether the dual view still waits for the dual of the mesh shown (large meshes)."""
+        return self.document.dual is not None and "dual faces" not in self.dual_view.actors
+
+    def _show_dual_later(self, generation: int) -> None:
+        if generation != self._dual_generation or self.document.dual is None:
+            return
+        self._show_dual()
+        self.refresh_visibility(render=False)
+        self.dual_view.render()
+        self.cameras.lod.prepare([self.dual_view])
+
+    def _show_dual(self) -> None:
+        dual = self.document.dual
+        poly = dual_polydata(dual, self.current_palette)
         self.dual_view.show(
             "dual faces",
             poly,
@@ -115,11 +147,6 @@ class MeshPanel(Panel):
             )
         else:
             self.dual_view.remove("dual edges")  # built when first switched on
-        self.legend.setText(legend_html(dual.class_counts, palette))
-        self.refresh_visibility(render=not rebuild)  # a drag re-renders only these two views
-        if rebuild:
-            self.primal.plotter.reset_camera(render=False)
-            self.cameras.render_all()  # once: every linked view has the new camera
 
     def result_mesh(self) -> ResultMesh | None:
         mesh = self.document.mesh

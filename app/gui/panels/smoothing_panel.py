@@ -202,7 +202,7 @@ class SmoothingPanel(SmoothingControls, Panel):
         if self._dragging == 1:
             for view in self.views:
                 window = view.plotter.render_window
-                self._multi_samples.setdefault(id(view), window.GetMultiSamples())
+                self._multi_samples[id(view)] = window.GetMultiSamples()
                 window.SetMultiSamples(0)
 
     @_guarded

@@ -1,11 +1,23 @@
-"""The window on a large mesh: opening it in the background, Cancel, and camera drags with
-and without the decimated proxy (issues 5 and 8).
+"""The window on a large mesh: from process start to the mesh on screen against MeshLab,
+then, in one window, opening it in the background, Cancel, and camera drags with and
+without the decimated proxy.
 
     python benchmarks/bench_gui_large.py               # camel ×4³: 1,250,304 faces
     python benchmarks/bench_gui_large.py --levels 4    # camel ×4⁴: 5,001,216 faces
+    python benchmarks/bench_gui_large.py --screen-only --runs 5
     xvfb-run -a -s "-screen 0 1600x900x24" python benchmarks/bench_gui_large.py
 
-Opens the real MainWindow at 1600×900 (software OpenGL under Xvfb) on the cow, then opens
+**Screen** (first, unless ``--no-screen``): ``mesh-duality BIG.ply`` and ``meshlab BIG.ply``
+(skipped with a line when MeshLab is not installed), A B A B on one private Xvfb, timed by
+polling the screen the same way (``bench_gui_screen.py``). BIG.ply is ``--big`` or, by
+default, the cow subdivided 4 times with 1 % of its edges flipped (1,485,824 faces, made
+with ``mesh-duality generate`` once and kept in the temporary folder). The settle rule
+needs the program's mesh on screen (mesh-duality: the dual's Table 1 colours in the
+right-hand view; MeshLab: its grey mesh in the 3D area), so the start-up window, shown
+for seconds on this file, is never taken for the final picture.
+
+**In one window** (unless ``--screen-only``): opens the real MainWindow at 1600×900
+(software OpenGL under Xvfb) on the cow, then opens
 ``subdivide^levels(assets/camel.off)`` from an ``.npz`` the way a user does (File → Open:
 files over 4 MiB load in a worker thread). It prints
 
@@ -24,7 +36,9 @@ files over 4 MiB load in a worker thread). It prints
 from __future__ import annotations
 
 import argparse
+import os
 import resource
+import subprocess
 import sys
 import tempfile
 import time
@@ -35,17 +49,74 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from bench_gui_screen import (  # noqa: E402
+    Xvfb,
+    cpu_name,
+    dual_drawn,
+    interleaved,
+    meshlab,
+    meshlab_mesh_drawn,
+    report,
+)
 from bench_gui_smoothing import _percentiles, _under_xvfb  # noqa: E402
 
 MOVES = 30
+ENTRY_POINT = "import sys; from app.cli import main; sys.exit(main())"
+"""What the ``mesh-duality`` console script runs."""
+BIG = Path(tempfile.gettempdir()) / "mesh-duality-bench-cow-x256.ply"
+
+
+def big_mesh(path: Path | None) -> Path:
+    """``path``, or the 1,485,824-face cow (made once with ``mesh-duality generate``)."""
+    if path is not None:
+        return path
+    if not BIG.exists():
+        command = [sys.executable, "-c", ENTRY_POINT, "generate", str(ROOT / "assets/cow.off")]
+        command += ["--subdivide", "4", "--flip", "0.01", "-o", str(BIG)]
+        subprocess.run(command, check=True, env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    return BIG
+
+
+def screen(path: Path, runs: int, timeline: bool) -> None:
+    """Process start to the big mesh drawn, mesh-duality against MeshLab."""
+    programs = {"mesh-duality": [sys.executable, "-c", ENTRY_POINT, str(path)]}
+    lab = meshlab()
+    if lab is None:
+        print("meshlab not installed (apt-get install meshlab): MeshLab comparison skipped")
+    else:
+        programs["MeshLab"] = [lab, str(path)]
+    print(f"screen: CPU {cpu_name()}; {path.name}; {runs} runs each, interleaved")
+    with Xvfb() as display:
+        results = interleaved(
+            programs,
+            display,
+            runs,
+            ready={"mesh-duality": dual_drawn, "MeshLab": meshlab_mesh_drawn},
+            env={"PYTHONPATH": str(ROOT)},
+            timeout=180.0,
+        )
+    drawn = report(results, timeline)
+    if drawn.get("MeshLab") and drawn.get("mesh-duality"):
+        print(f"drawn: mesh-duality / MeshLab = {drawn['mesh-duality'] / drawn['MeshLab']:.2f}×")
 
 
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--levels", type=int, default=3, help="midpoint subdivisions of camel")
     parser.add_argument("--moves", type=int, default=MOVES)
+    parser.add_argument("--big", type=Path, default=None, help="mesh for the screen timing")
+    parser.add_argument("--runs", type=int, default=3, help="screen runs of each program")
+    parser.add_argument("--timeline", action="store_true", help="every screen change")
+    parser.add_argument("--no-screen", action="store_true")
+    parser.add_argument("--screen-only", action="store_true")
     args = parser.parse_args(argv)
-    _under_xvfb(argv)
+    if not args.no_screen:
+        screen(big_mesh(args.big), args.runs, args.timeline)
+        if args.screen_only:
+            return 0
+    _under_xvfb([*argv, "--no-screen"])
 
     from PySide6.QtCore import QSettings, QTimer
     from PySide6.QtWidgets import QApplication

@@ -8,9 +8,15 @@ from the program it times), until the picture has not changed for ``settle`` sec
 From the grabs:
 
 * **first window**: the first grab that differs from the empty screen;
-* **drawn**: the first grab equal to the final, settled picture (fewer than 0.3 % of the
-  pixels differ, so a status-bar text or a blinking cursor does not count) — the time the
-  user sees the mesh as it stays.
+* **drawn**: the first grab equal to the final, settled picture (fewer than 2 % of the
+  pixels differ: a status-bar text, a progress bar being hidden or a blinking cursor,
+  about 1 % of the screen, does not count; a view's mesh, 5–15 %, does) — the time the
+  user sees the mesh as it stays. (MeshLab shows the cow at ~0.6 s and clears its
+  "Loading..." status line at ~1.3 s: with 0.3 % the clearing counted as the drawing.)
+  With a ``ready`` test (a picture → bool, e.g. "the dual's
+  colours are in the right-hand view", :func:`dual_drawn`), the screen counts as settled
+  only once a grab passes it: a start-up window waiting for seconds is never taken for the
+  final picture, and a run whose screen never passes is reported as not drawn.
 
 Runs alternate between the programs (A B A B …) and medians are reported.
 """
@@ -24,13 +30,14 @@ import statistics
 import subprocess
 import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 SCREEN = (1600, 900)
-SAME_FRACTION = 0.003
+SAME_FRACTION = 0.02
 NO_TCP = ("-nolisten", "tcp")
 
 
@@ -112,6 +119,7 @@ def time_program(
     env: dict | None = None,
     keep: tuple[float, ...] = (),
     period: float = 0.1,
+    ready: Callable[[np.ndarray], bool] | None = None,
 ) -> ScreenRun:
     """Start ``argv`` on ``display``; poll the screen until it settles; kill the program.
 
@@ -128,6 +136,7 @@ def time_program(
     last = empty
     last_change = start
     first_window = None
+    ready_at = None  # when a grab first passed ``ready``
     exit_code = None
     try:
         while True:
@@ -144,7 +153,9 @@ def time_program(
                 changes.append((now, image))
                 last = image
                 last_change = now
-            elif first_window is not None and now - last_change >= settle:
+                if ready_at is None and (ready is None or ready(image)):
+                    ready_at = now
+            elif ready_at is not None and now - last_change >= settle:
                 break
             if now > timeout:
                 break
@@ -160,23 +171,55 @@ def time_program(
         tail = errors.read().decode(errors="replace").strip().splitlines()[-3:]
         print(f"    ({argv[0]} exited with {exit_code}: {' | '.join(tail)})")
     errors.close()
-    if not changes:
+    if not changes or ready_at is None:
         return ScreenRun(first_window, None, None, frames, exit_code=exit_code)
     final = changes[-1][1]
     offs = [(t, _differs(img, final)) for t, img in changes]
-    drawn = next(t for t, off in offs if off < SAME_FRACTION)
+    drawn = next(t for t, off in offs if off < SAME_FRACTION and t >= ready_at)
     return ScreenRun(first_window, drawn, final, frames, offs, exit_code)
 
 
 def interleaved(
-    programs: dict[str, list[str]], display: str, runs: int, **kwargs
+    programs: dict[str, list[str]],
+    display: str,
+    runs: int,
+    ready: dict[str, Callable[[np.ndarray], bool]] | None = None,
+    **kwargs,
 ) -> dict[str, list[ScreenRun]]:
-    """A B A B …: ``runs`` runs of each program, alternating."""
+    """A B A B …: ``runs`` runs of each program, alternating; ``ready[name]`` is that
+    program's ready test (see :func:`time_program`)."""
     results: dict[str, list[ScreenRun]] = {name: [] for name in programs}
     for _ in range(runs):
         for name, argv in programs.items():
-            results[name].append(time_program(argv, display, **kwargs))
+            test = (ready or {}).get(name)
+            results[name].append(time_program(argv, display, ready=test, **kwargs))
     return results
+
+
+def report(results: dict[str, list[ScreenRun]], timeline: bool = False) -> dict[str, float | None]:
+    """Print each program's medians (and every run's screen changes with ``timeline``);
+    return the median drawn times."""
+    drawn = {}
+    for name, runs in results.items():
+        first = [r.first_window for r in runs]
+        done = [r.drawn for r in runs]
+        drawn[name] = median(done)
+        print(
+            f"{name:>13}: first window median {_fmt(median(first))} s {_fmt_all(first)}; "
+            f"drawn median {_fmt(drawn[name])} s {_fmt_all(done)}"
+        )
+        if timeline:
+            for r in runs:
+                print(f"    exit {r.exit_code}; (s:fraction off the final) {r.timeline()}")
+    return drawn
+
+
+def _fmt(value: float | None) -> str:
+    return "—" if value is None else f"{value:.2f}"
+
+
+def _fmt_all(values) -> str:
+    return "[" + ", ".join(_fmt(v) for v in values) + "]"
 
 
 def median(values: list[float | None]) -> float | None:
@@ -187,3 +230,27 @@ def median(values: list[float | None]) -> float | None:
 def meshlab() -> str | None:
     """The ``meshlab`` executable, or None (the comparison is then skipped with a line)."""
     return shutil.which("meshlab")
+
+
+def _region(image: np.ndarray, box: tuple[float, float, float, float]) -> np.ndarray:
+    """``box`` = (left, top, right, bottom) as fractions of the screen."""
+    h, w = image.shape[:2]
+    left, top, right, bottom = box
+    return image[int(top * h) : int(bottom * h), int(left * w) : int(right * w), :3]
+
+
+def dual_drawn(image: np.ndarray, fraction: float = 0.005) -> bool:
+    """mesh-duality's window shows its dual: Table 1's saturated colours (red, blue, cyan…)
+    in the middle of the right-hand view. Neither the start-up window (grey text on white)
+    nor the primal (grey) has them, so this cannot pass before the last view is drawn."""
+    region = _region(image, (0.55, 0.25, 0.95, 0.8)).astype(np.int16)
+    saturated = region.max(axis=-1) - region.min(axis=-1) > 100
+    return float(saturated.mean()) > fraction
+
+
+def meshlab_mesh_drawn(image: np.ndarray, fraction: float = 0.01) -> bool:
+    """MeshLab's 3D area (left of its layer dialog, on a blue gradient) shows a light-grey
+    mesh: pixels with r ≈ g ≈ b > 150 in the middle of the area."""
+    region = _region(image, (0.05, 0.15, 0.35, 0.55)).astype(np.int16)
+    grey = (region.min(axis=-1) > 150) & (region.max(axis=-1) - region.min(axis=-1) < 25)
+    return float(grey.mean()) > fraction

@@ -52,7 +52,8 @@ def _under_xvfb(argv: list[str]) -> None:
     if xvfb is None:
         sys.exit("no DISPLAY and no xvfb-run: run under a virtual X server")
     env = dict(os.environ, BENCH_GUI_NO_XVFB="1", PYTHONPATH=str(ROOT))
-    os.execvpe(xvfb, [xvfb, "-a", "-s", SCREEN, sys.executable, __file__, *argv], env)
+    script = str(Path(sys.argv[0]).resolve())  # the benchmark that was run, not this module
+    os.execvpe(xvfb, [xvfb, "-a", "-s", SCREEN, sys.executable, script, *argv], env)
 
 
 def _percentiles(values: list[float]) -> str:

@@ -6,8 +6,9 @@ Starts a private Xvfb (1600×900×24, software OpenGL) and there, alternately (A
 the ``mesh-duality`` command's entry point (: the GUI on ``assets/cow.off``) and
 ``meshlab assets/cow.off`` when MeshLab is installed (skipped with a line otherwise). Both
 are timed by polling the screen the same way (``bench_gui_screen.py``): **first window**
-(the first pixels that differ from the empty screen) and **drawn** (the first grab equal
-to the settled picture). Prints the medians, their ratio and the CPU name. ``--shots DIR``
+(the first pixels that differ from the empty screen) and **drawn** (the first grab
+equal to the settled picture, once the dual's colours, or MeshLab's grey mesh, are
+on screen). Prints the medians, their ratio and the CPU name. ``--shots DIR``
 keeps grabs at 0.5, 1.0, 2.0 s and the final picture of the first run of each, to check
 that the early window is a real window with a progress line.
 """
@@ -21,7 +22,15 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from bench_gui_screen import Xvfb, cpu_name, interleaved, median, meshlab  # noqa: E402
+from bench_gui_screen import (  # noqa: E402
+    Xvfb,
+    cpu_name,
+    dual_drawn,
+    interleaved,
+    meshlab,
+    meshlab_mesh_drawn,
+    report,
+)
 
 ENTRY_POINT = "import sys; from app.cli import main; sys.exit(main())"
 """What the ``mesh-duality`` console script runs."""
@@ -63,28 +72,15 @@ def main(argv: list[str]) -> int:
             env=env,
             timeout=args.timeout,
             keep=(0.5, 1.0, 2.0) if args.shots else (),
+            ready={"mesh-duality": dual_drawn, "MeshLab": meshlab_mesh_drawn},
         )
-    drawn = {}
-    for name, runs in results.items():
-        first = [r.first_window for r in runs]
-        done = [r.drawn for r in runs]
-        drawn[name] = median(done)
-        print(
-            f"{name:>13}: first window median {median(first):.2f} s {_fmt(first)}; "
-            f"drawn median {drawn[name]:.2f} s {_fmt(done)}"
-        )
-        if args.timeline:
-            for r in runs:
-                print(f"    exit {r.exit_code}; (s:fraction off the final) {r.timeline()}")
-        if args.shots:
+    drawn = report(results, args.timeline)
+    if args.shots:
+        for name, runs in results.items():
             save_shots(name.replace(" ", "_"), runs[0], args.shots)
-    if drawn.get("MeshLab"):
+    if drawn.get("MeshLab") and drawn.get("mesh-duality"):
         print(f"drawn: mesh-duality / MeshLab = {drawn['mesh-duality'] / drawn['MeshLab']:.2f}×")
     return 0
-
-
-def _fmt(values) -> str:
-    return "[" + ", ".join("—" if v is None else f"{v:.2f}" for v in values) + "]"
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""Latency of the Smoothing tab on a ~100k-face mesh: slider move → last render of the views.
+"""Latency of the Smoothing and Reconstruction sliders on a ~100k-face mesh against the
+bare-VTK render floor of the views they update.
 
     python benchmarks/bench_gui_smoothing.py            # re-runs itself under xvfb-run
     xvfb-run -a -s "-screen 0 1600x900x24" python benchmarks/bench_gui_smoothing.py
@@ -18,8 +19,22 @@ drag does; anti-aliasing is off while a slider is held). For every step it times
 
 Each step waits for the previous one to finish, so a step is the full pipeline: the job in
 the task runner (SmoothingRun from its checkpoints, errors against the clean mesh),
-in-place array updates, one render per view. Prints p50 / p95 / max of each, and the
-budget verdict (p95 of views ≤ 150 ms).
+in-place array updates, one render per view. Prints p50 / p95 / max of each.
+
+Then the Reconstruction tab (least squares, the default) on the same mesh: its BFS step
+slider dragged 50 steps, each timed from ``setValue`` to the end of the step view's render
+(the step updates the propagation colours in place; the result view does not change).
+
+**Render floor**: what VTK alone takes to draw the same views on this machine: for each
+view a step updates, an off-screen ``vtkRenderWindow`` of the view's size and
+multisampling (as set while the slider is held), a renderer with the view's background,
+lights and camera, and a new mapper and actor per 3D actor of the view on the *same*
+PolyData, with the view's property (2D text and scalar bars are left out); each of 20
+repeats marks what a step changes as modified (points and point arrays for Smoothing, cell
+arrays for Reconstruction: VTK uploads them again) and renders. The floor of a step is the
+sum over its views (they render one after the other); the verdict is the slider's p95 of
+views as a multiple of the floor's median (target ≤ 1.3×), not an absolute budget, which
+does not travel between machines.
 """
 
 from __future__ import annotations
@@ -37,7 +52,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-BUDGET_MS = 150.0
+TARGET_RATIO = 1.3
+"""Slider p95 at most this × the bare-VTK render floor of the views it updates."""
+FLOOR_REPEATS = 20
 STEPS = 50
 PAUSE_MS = 16
 """Between two steps (a mouse drag moves about once a frame)."""
@@ -54,6 +71,66 @@ def _under_xvfb(argv: list[str]) -> None:
     env = dict(os.environ, BENCH_GUI_NO_XVFB="1", PYTHONPATH=str(ROOT))
     script = str(Path(sys.argv[0]).resolve())  # the benchmark that was run, not this module
     os.execvpe(xvfb, [xvfb, "-a", "-s", SCREEN, sys.executable, script, *argv], env)
+
+
+def render_floor(views, changed: str, repeats: int = FLOOR_REPEATS) -> list[float]:
+    """Seconds per repeat to render ``views`` with bare VTK (see the module docstring);
+    ``changed`` is ``"points"`` or ``"cells"``: what is marked modified before each render."""
+    import vtk
+
+    windows, datasets = [], []
+    for view in views:
+        source = view.plotter.renderer
+        window = vtk.vtkRenderWindow()
+        window.SetOffScreenRendering(True)
+        window.SetSize(*view.plotter.window_size)
+        window.SetMultiSamples(view.plotter.render_window.GetMultiSamples())
+        renderer = vtk.vtkRenderer()
+        renderer.SetBackground(source.GetBackground())
+        renderer.SetAutomaticLightCreation(False)
+        lights = source.GetLights()
+        lights.InitTraversal()
+        for _ in range(lights.GetNumberOfItems()):
+            renderer.AddLight(lights.GetNextItem())
+        renderer.SetActiveCamera(source.GetActiveCamera())
+        renderer.SetUseDepthPeeling(source.GetUseDepthPeeling())
+        actors = source.GetActors()
+        actors.InitTraversal()
+        for _ in range(actors.GetNumberOfItems()):
+            actor = actors.GetNextActor()
+            mapper = actor.GetMapper()
+            if mapper is None or not actor.GetVisibility():
+                continue
+            copy = mapper.NewInstance()
+            copy.ShallowCopy(mapper)  # colour mode, scalars, lookup table, range
+            data = mapper.GetInputDataObject(0, 0)
+            copy.SetInputDataObject(data)
+            datasets.append(data)
+            twin = vtk.vtkActor()
+            twin.SetMapper(copy)
+            twin.SetProperty(actor.GetProperty())
+            renderer.AddActor(twin)
+        window.AddRenderer(renderer)
+        window.Render()  # first upload and shader compile: not part of a step
+        windows.append(window)
+    times = []
+    for _ in range(repeats):
+        for data in datasets:
+            if changed == "points":
+                data.GetPoints().Modified()
+                arrays = data.GetPointData()
+            else:
+                arrays = data.GetCellData()
+            for i in range(arrays.GetNumberOfArrays()):
+                arrays.GetAbstractArray(i).Modified()
+            data.Modified()
+        start = time.perf_counter()
+        for window in windows:
+            window.Render()
+        times.append(time.perf_counter() - start)
+    for window in windows:
+        window.Finalize()
+    return times
 
 
 def _percentiles(values: list[float]) -> str:
@@ -186,13 +263,81 @@ def main(argv: list[str]) -> int:
     lam_values = [lam0 - 10 * (i + 1) for i in range(args.steps)]  # 0.599, 0.598, …
     k_values = [panel.k.slider.value() + i + 1 for i in range(args.steps)]  # 11, 12, …
     results = {"λ slider": drag(panel.lam, lam_values), "k slider": drag(panel.k, k_values)}
+    compared_views = [panel.dual_view, panel.primal_view]
+    panel.k.slider.setSliderDown(True)  # the floor with the drag's multisampling (off)
+    smoothing_floor = render_floor(compared_views, "points")
+    panel.k.slider.setSliderDown(False)
     print()
+    ratios = {}
+    floor_ms = float(np.median(smoothing_floor)) * 1000
+    print(
+        f"Smoothing floor (bare VTK, {len(compared_views)} views) {_percentiles(smoothing_floor)}"
+    )
     for name, (views_ms, charts_ms) in results.items():
         print(f"{name:9s} views  {_percentiles(views_ms)}")
         print(f"{'':9s} all    {_percentiles(charts_ms)}")
-    worst = max(float(np.percentile(np.asarray(v) * 1000, 95)) for v, _ in results.values())
-    verdict = "within" if worst <= BUDGET_MS else "OVER"
-    print(f"\nbudget: p95 of views ≤ {BUDGET_MS:.0f} ms — worst p95 {worst:.1f} ms: {verdict}")
+        ratios[f"Smoothing {name}"] = float(np.percentile(views_ms, 95)) * 1000 / floor_ms
+
+    # ---------------------------------------------------------------- Reconstruction
+    from app.gui.panels.mesh_panel import MeshPanel
+    from app.gui.panels.reconstruction_panel import ReconstructionPanel
+
+    # eq. (3) starts from an edge between two odd-valence vertices, and midpoint
+    # subdivision leaves none: the same mesh with 1 % of its edges flipped
+    from core.generators import random_edge_flips
+
+    flipped = tmp / f"{Path(args.mesh).stem}-x4-flipped.npz"
+    write_mesh(flipped, random_edge_flips(mesh, 0.01, seed=0))
+    recon = window.panel(ReconstructionPanel)
+    window.tabs.setCurrentWidget(window.panel(MeshPanel))
+    if not window.open_mesh(flipped):
+        return 1
+    pump(lambda: window.document.path == flipped and not window._running, 120.0)
+    window.tabs.setCurrentWidget(recon)
+    start = time.perf_counter()
+    # the propagation of eq. (3) in BFS order (least squares, "auto" here, has no steps)
+    recon.method.setCurrentIndex(recon.method.findData("paper"))
+
+    def reconstructed() -> bool:
+        result = recon.result
+        return result is not None and result.method == "paper"
+
+    pump(lambda: reconstructed() and not window.runner.busy("reconstruction"), 600.0)
+    window.runner.wait(120000)
+    pump(lambda: True)
+    size = tuple(recon.step_view.plotter.window_size)
+    print(f"\nReconstruction: result in {time.perf_counter() - start:.2f} s "
+          f"({recon.result.method}); step view {size}")  # fmt: skip
+    slider = recon.step_slider
+    if slider.maximum() < 2:
+        print("Reconstruction: no propagation to replay (step slider disabled): skipped")
+    else:
+        step_ends: list[float] = []
+        recon.step_view.plotter.render_window.AddObserver(
+            "EndEvent", lambda *_a: step_ends.append(time.perf_counter())
+        )
+        top = slider.maximum()
+        values = [top - (i + 1) * max(top // (2 * args.steps), 1) for i in range(args.steps)]
+        step_ms = []
+        slider.setSliderDown(True)
+        for value in values:
+            step_ends.clear()
+            begin = time.perf_counter()
+            slider.setValue(value)  # set_step updates the colours and renders, in place
+            pump(lambda: bool(step_ends))
+            step_ms.append(step_ends[-1] - begin)
+            app.processEvents()
+        floor = render_floor([recon.step_view], "cells")
+        slider.setSliderDown(False)
+        print(f"Reconstruction floor (bare VTK, 1 view) {_percentiles(floor)}")
+        print(f"step slider views  {_percentiles(step_ms)}")
+        ratios["Reconstruction step slider"] = float(np.percentile(step_ms, 95)) / float(
+            np.median(floor)
+        )
+    print()
+    for name, ratio in ratios.items():
+        verdict = "within" if ratio <= TARGET_RATIO else "OVER"
+        print(f"{name}: p95 = {ratio:.2f}× the render floor (target ≤ {TARGET_RATIO}×): {verdict}")
     window.document.modified = False
     if hasattr(window, "confirm_discard"):
         window.confirm_discard = lambda: True

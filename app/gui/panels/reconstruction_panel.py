@@ -202,6 +202,8 @@ class ReconstructionPanel(Panel):
         self.show_all_seeds.toggled.connect(lambda _: self.refresh_visibility())
         self.colour_by.currentIndexChanged.connect(lambda _: self.refresh_propagation(True))
         self.step_slider.valueChanged.connect(self.set_step)
+        self.step_slider.sliderPressed.connect(lambda: self._step_drag(True))
+        self.step_slider.sliderReleased.connect(lambda: self._step_drag(False))
         self.axis.currentIndexChanged.connect(lambda _: self._sync_kernel_sliders())
         self.reset_kernel.clicked.connect(self.reset_kernel_offsets)
         self.snap_kernel.clicked.connect(self.snap_kernel_to_input)
@@ -506,6 +508,16 @@ class ReconstructionPanel(Panel):
         self._update_step_label()
         if render:
             view.render()
+
+    def _step_drag(self, dragging: bool) -> None:
+        """No multisampling in the step view while its slider is held (each step is then
+        one plain render, ~2× cheaper in software OpenGL); back on release."""
+        mesh = self.document.mesh
+        large = mesh is not None and mesh.n_faces > self.cameras.lod.face_threshold
+        if self.step_view.is_created:
+            self.step_view.set_multisampling(not dragging and not large)
+            if not dragging:
+                self.step_view.render()
 
     @_guarded
     def set_step(self, step: int) -> None:

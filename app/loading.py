@@ -50,11 +50,22 @@ def prepare_mesh(
 
     ``progress(fraction)`` is called between the stages (read and validate, relations,
     dual); it may raise to stop the work there (the GUI's Cancel)."""
+    mesh = prepare_primal(path, progress)
+    return mesh, prepare_dual(mesh, progress)
+
+
+def prepare_primal(path: str | Path, progress: Callable[[float], None] = lambda _: None) -> TriMesh:
+    """The first part of :func:`prepare_mesh`: the mesh read, validated, with relations."""
     progress(0.0)
     mesh = load_mesh(path)
     progress(0.6)
     _ = (mesh.n_boundary_loops, mesh.genus, mesh.vertex_valence)  # relations (status bar)
     progress(0.8)
+    return mesh
+
+
+def prepare_dual(mesh: TriMesh, progress: Callable[[float], None] = lambda _: None) -> DualMesh:
+    """The second part of :func:`prepare_mesh`: the dual and what the first tab draws."""
     dual = dual_mesh(mesh)
     progress(0.95)
     # what the first tab draws, so the GUI thread only wraps arrays: the dual graph, and
@@ -64,4 +75,4 @@ def prepare_mesh(
         _ = (dual.dual_edges, mesh.face_normals, mesh.face_barycenters, mesh.mean_edge_length)
     _ = (mesh.zero_area_faces, mesh.bounding_box_diagonal)  # the information panel
     progress(1.0)
-    return mesh, dual
+    return dual

@@ -38,7 +38,9 @@ import numpy as np
 
 SCREEN = (1600, 900)
 SAME_FRACTION = 0.02
-NO_TCP = ("-nolisten", "tcp")
+NO_TCP = ("-nolisten", "tcp", "-noreset")
+"""No TCP; and no server reset when the last client leaves (a program starting during a
+reset cannot connect: Qt then aborts with "no Qt platform plugin could be initialized")."""
 
 
 def cpu_name() -> str:

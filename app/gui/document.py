@@ -8,6 +8,7 @@ linked views cannot drift apart.
 
 from __future__ import annotations
 
+from concurrent.futures import Future
 from pathlib import Path
 from typing import Any
 
@@ -32,7 +33,7 @@ class Document(QObject):
         self._mesh: TriMesh | None = None
         self.path: Path | None = None
         self.results: dict[str, Any] = {}
-        self._dual: DualMesh | None = None
+        self._dual: DualMesh | Future | None = None
         self.modified = False
 
     @property
@@ -41,15 +42,19 @@ class Document(QObject):
 
     @property
     def dual(self) -> DualMesh | None:
-        """The barycentric dual of the current mesh, built once per mesh."""
+        """The barycentric dual of the current mesh, built once per mesh (waiting for it
+        if a thread is still building it)."""
+        if isinstance(self._dual, Future):
+            self._dual = self._dual.result()
         if self._mesh is not None and self._dual is None:
             self._dual = dual_mesh(self._mesh)
         return self._dual
 
     def set_mesh(
-        self, mesh: TriMesh, path: Path | None = None, dual: DualMesh | None = None
+        self, mesh: TriMesh, path: Path | None = None, dual: DualMesh | Future | None = None
     ) -> None:
-        """Replace the mesh (``dual``: its dual, when already built off the GUI thread)."""
+        """Replace the mesh. ``dual``: its dual, when already built off the GUI thread, or
+        a future of it still being built there (the primal can be drawn meanwhile)."""
         self._mesh = mesh
         self._dual = dual
         self.path = path

@@ -9,7 +9,9 @@ mesh. When both are ready the real :class:`~app.gui.main_window.MainWindow` take
 at the same geometry and draws the mesh; the start-up window closes once the main window
 has painted, so the screen is never blank in between.
 
-This module must not import numpy, VTK, PyVista or the panels at module level.
+The mesh's dual is still being built in the worker thread while the window draws the
+primal (the document holds a future of it). This module must not import numpy, VTK,
+PyVista or the panels at module level.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from __future__ import annotations
 import threading
 import time
 from collections.abc import Callable
+from concurrent.futures import Future
 from pathlib import Path
 
 from PySide6.QtCore import QObject, QSettings, Qt, QTimer, Signal
@@ -94,19 +97,30 @@ class StartupWindow(QMainWindow):
 
 
 def _prepare(path: Path | None) -> tuple[Path, object]:
-    """Worker thread: read, validate and prepare the mesh (relations, dual).
+    """Worker thread: read and validate the mesh and give it its relations; its dual is
+    left to :func:`_prepare_dual` (the window draws the primal meanwhile).
 
-    Returns ``(path, (mesh, dual))``; a mesh error is returned as ``(path, exception)`` so
-    the main window reports it the way File → Open does."""
+    Returns ``(path, mesh)``; a mesh error is returned as ``(path, exception)`` so the
+    main window reports it the way File → Open does (``dual`` then stays unset)."""
     from app.assets import default_mesh_path
-    from app.loading import prepare_mesh
+    from app.loading import prepare_primal
     from core.errors import MeshError
 
     path = Path(path) if path is not None else default_mesh_path()
     try:
-        return path, prepare_mesh(path)
+        return path, prepare_primal(path)
     except MeshError as exc:
         return path, exc
+
+
+def _prepare_dual(mesh, dual: Future) -> None:
+    """Worker thread: the dual of ``mesh`` into ``dual`` (an error goes there too)."""
+    from app.loading import prepare_dual
+
+    try:
+        dual.set_result(prepare_dual(mesh))
+    except BaseException as exc:  # raised again where the GUI reads the dual
+        dual.set_exception(exc)
 
 
 class Startup:
@@ -143,14 +157,21 @@ class Startup:
 
     def _work(self) -> None:
         """Import the 3D stack here while another thread reads and prepares the mesh: on
-        two cores the two overlap (numpy and the compiled kernels release the GIL)."""
+        two cores the two overlap (numpy and the compiled kernels release the GIL). The
+        reader goes on with the dual after handing the mesh over."""
         prepared: list = []
+        mesh_ready = threading.Event()
+        dual: Future = Future()
 
         def prepare() -> None:
             try:
                 prepared.append(_prepare(self.mesh_path))
             except BaseException as exc:  # reported in the GUI thread, never lost
                 prepared.append(exc)
+            mesh_ready.set()
+            result = prepared[0]
+            if isinstance(result, tuple) and not isinstance(result[1], Exception):
+                _prepare_dual(result[1], dual)
 
         reader = threading.Thread(target=prepare, name="startup-read", daemon=True)
         reader.start()
@@ -160,21 +181,21 @@ class Startup:
             self._messenger.failed.emit(exc)
             return
         self._messenger.stage.emit(1)
-        reader.join()
+        mesh_ready.wait()
         result = prepared[0]
         if isinstance(result, BaseException):
             self._messenger.failed.emit(result)
             return
-        self._messenger.done.emit(result)
+        self._messenger.done.emit((*result, dual))
 
     def _crashed(self, exc: BaseException) -> None:
         raise exc
 
-    def _hand_over(self, result: tuple[Path, object]) -> None:
+    def _hand_over(self, result: tuple[Path, object, Future]) -> None:
         """GUI thread: the real window at the shell's place, then the mesh drawn in it."""
         from app.gui.main_window import MainWindow
 
-        path, prepared = result
+        path, prepared, dual = result
         self.shell.set_stage(2)
         self.shell.repaint()
         window = MainWindow(self.settings, defer_panels=True)  # the other tabs follow
@@ -185,7 +206,7 @@ class Startup:
             window.show()
             window._open_failed(path, prepared)  # the dialog, then the default mesh
         else:
-            mesh, dual = prepared
+            mesh = prepared
             # the mesh first: the first paint of the views draws it (one render each,
             # not an empty one first)
             window._opened(path, mesh, dual, self.started)

@@ -140,3 +140,21 @@ def test_deferred_panels_are_all_built_in_the_background(qtbot, tmp_path):
     finally:
         win.runner.wait(30000)
         win.close()
+
+
+def test_the_document_waits_for_a_dual_still_being_built_in_a_thread():
+    import threading
+    from concurrent.futures import Future
+
+    from app.gui.document import Document
+    from core.dual import dual_mesh
+    from core.generators import octahedron
+
+    mesh = octahedron()
+    future: Future = Future()
+    document = Document()
+    document.set_mesh(mesh, None, future)
+    assert document.mesh is mesh and not future.done()
+    threading.Timer(0.2, lambda: future.set_result(dual_mesh(mesh))).start()
+    dual = document.dual  # blocks until the thread has delivered
+    assert len(dual.barycenters) == 8 and document.dual is dual  # one per face, kept

@@ -75,12 +75,14 @@ class MeshPanel(Panel):
         return mesh is not None and mesh.n_faces > self.cameras.lod.face_threshold
 
     def on_mesh_changed(self, rebuild: bool = True) -> None:
-        mesh, dual = self.document.mesh, self.document.dual
+        # the dual is read only once the primal is on screen: on a large mesh at start-up
+        # it may still be being built in a thread
+        mesh = self.document.mesh
         self._dual_generation += 1  # a dual still to come for an older mesh is dropped
         if rebuild:
             for view in (self.primal, self.dual_view):
                 view.clear()
-        if mesh is None or dual is None:
+        if mesh is None:
             return
         if rebuild and self.large():
             # at 10⁵+ faces on screen, edges and dual outlines paint the surface grey: off
@@ -98,7 +100,6 @@ class MeshPanel(Panel):
             smooth_shading=False,
         )
         self._show_overlays()
-        self.legend.setText(legend_html(dual.class_counts, self.current_palette))
         if rebuild and self.large():
             # the primal on screen first (a render of seconds in software OpenGL), the
             # dual in the next turn of the event loop, so the window answers in between
@@ -116,10 +117,10 @@ class MeshPanel(Panel):
 
     def dual_pending(self) -> bool:
         """Whether the dual view still waits for the dual of the mesh shown (large meshes)."""
-        return self.document.dual is not None and "dual faces" not in self.dual_view.actors
+        return self.document.mesh is not None and "dual faces" not in self.dual_view.actors
 
     def _show_dual_later(self, generation: int) -> None:
-        if generation != self._dual_generation or self.document.dual is None:
+        if generation != self._dual_generation or self.document.mesh is None:
             return
         self._show_dual()
         self.refresh_visibility(render=False)
@@ -128,6 +129,7 @@ class MeshPanel(Panel):
 
     def _show_dual(self) -> None:
         dual = self.document.dual
+        self.legend.setText(legend_html(dual.class_counts, self.current_palette))
         poly = dual_polydata(dual, self.current_palette)
         self.dual_view.show(
             "dual faces",
@@ -183,7 +185,7 @@ class MeshPanel(Panel):
 
     def _overlays(self) -> dict[str, tuple[QCheckBox, object]]:
         """Primal overlays by key: their toggle and a builder of their dataset and style."""
-        mesh, dual = self.document.mesh, self.document.dual
+        mesh, document = self.document.mesh, self.document
         return {
             "vertices": (
                 self.show_vertices,
@@ -200,7 +202,8 @@ class MeshPanel(Panel):
             ),
             "dual graph": (
                 self.overlay,
-                lambda: (dual_edges_polydata(dual), {"color": "#2ca02c", "line_width": 2}),
+                lambda: (dual_edges_polydata(document.dual),
+                         {"color": "#2ca02c", "line_width": 2}),
             ),
         }  # fmt: skip
 
@@ -216,8 +219,8 @@ class MeshPanel(Panel):
                 self.primal.remove(key)
 
     def refresh_visibility(self, render: bool = True) -> None:
-        mesh, dual = self.document.mesh, self.document.dual
-        if mesh is not None and dual is not None:
+        mesh = self.document.mesh
+        if mesh is not None:
             for key, (toggle, build) in self._overlays().items():
                 if toggle.isChecked() and key not in self.primal.actors:
                     dataset, style = build()
@@ -225,7 +228,10 @@ class MeshPanel(Panel):
                 self.primal.set_visible(key, toggle.isChecked())
             if self.show_dual_edges.isChecked() and "dual edges" not in self.dual_view.actors:
                 self.dual_view.show(
-                    "dual edges", dual_edges_polydata(dual), color="#444444", line_width=1
+                    "dual edges",
+                    dual_edges_polydata(self.document.dual),
+                    color="#444444",
+                    line_width=1,
                 )
         surface = self.primal.actors.get("surface")
         if surface is not None:

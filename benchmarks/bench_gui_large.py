@@ -65,6 +65,8 @@ from bench_gui_smoothing import _percentiles, _under_xvfb  # noqa: E402
 MOVES = 30
 ENTRY_POINT = "import sys; from app.cli import main; sys.exit(main())"
 """What the ``mesh-duality`` console script runs."""
+FRESH_SETTINGS = ("env", f"XDG_CONFIG_HOME={tempfile.mkdtemp()}")
+"""A first start: no window geometry or docks saved by an earlier session."""
 BIG = Path(tempfile.gettempdir()) / "mesh-duality-bench-cow-x256.ply"
 
 
@@ -81,7 +83,7 @@ def big_mesh(path: Path | None) -> Path:
 
 def screen(path: Path, runs: int, timeline: bool) -> None:
     """Process start to the big mesh drawn, mesh-duality against MeshLab."""
-    programs = {"mesh-duality": [sys.executable, "-c", ENTRY_POINT, str(path)]}
+    programs = {"mesh-duality": [*FRESH_SETTINGS, sys.executable, "-c", ENTRY_POINT, str(path)]}
     lab = meshlab()
     if lab is None:
         print("meshlab not installed (apt-get install meshlab): MeshLab comparison skipped")

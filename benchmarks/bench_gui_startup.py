@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -34,6 +35,8 @@ from bench_gui_screen import (  # noqa: E402
 
 ENTRY_POINT = "import sys; from app.cli import main; sys.exit(main())"
 """What the ``mesh-duality`` console script runs."""
+FRESH_SETTINGS = ("env", f"XDG_CONFIG_HOME={tempfile.mkdtemp()}")
+"""A first start: no window geometry or docks saved by an earlier session."""
 
 
 def save_shots(name: str, run, folder: Path) -> None:
@@ -56,7 +59,7 @@ def main(argv: list[str]) -> int:
         "--timeline", action="store_true", help="print every change of the screen of each run"
     )
     args = parser.parse_args(argv)
-    programs = {"mesh-duality": [sys.executable, "-c", ENTRY_POINT, args.mesh]}
+    programs = {"mesh-duality": [*FRESH_SETTINGS, sys.executable, "-c", ENTRY_POINT, args.mesh]}
     lab = meshlab()
     if lab is None:
         print("meshlab not installed (apt-get install meshlab): MeshLab comparison skipped")

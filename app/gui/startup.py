@@ -211,6 +211,11 @@ class Startup:
             # not an empty one first)
             window._opened(path, mesh, dual, self.started)
             window.show()
+            status = window.statusBar()
+            message = status.currentMessage()
+            if message:  # set before show, when it could not hide the mesh counts yet
+                status.clearMessage()
+                status.showMessage(message, 15000)
         # close the frame only after the real window has painted over it
         QTimer.singleShot(0, self._close_shell)
 

@@ -9,7 +9,9 @@ mesh. When both are ready the real :class:`~app.gui.main_window.MainWindow` take
 at the same geometry and draws the mesh; the start-up window closes once the main window
 has painted, so the screen is never blank in between.
 
-This module must not import numpy, VTK, PyVista or the panels at module level.
+The mesh's dual is still being built in the worker thread while the window draws the
+primal (the document holds a future of it). This module must not import numpy, VTK,
+PyVista or the panels at module level.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from __future__ import annotations
 import threading
 import time
 from collections.abc import Callable
+from concurrent.futures import Future
 from pathlib import Path
 
 from PySide6.QtCore import QObject, QSettings, Qt, QTimer, Signal
@@ -27,13 +30,14 @@ ICON = Path(__file__).resolve().parent.parent / "resources" / "mesh-duality.svg"
 TAB_TITLES = (
     "Mesh && dual",
     "Reconstruction",
-    "Noise",
-    "Smoothing",
+    "Noise (Fig. 6)",
+    "Smoothing (Figs. 7, 9, 10)",
     "Inspector",
     "Claims",
     "Learn",
 )
-"""The main window's tabs, in order (shown greyed out until the views are ready)."""
+"""The main window's tabs, in order, as its panels title them (shown greyed out until the
+views are ready)."""
 MENU_TITLES = ("&File", "&Edit", "&View", "&Help")
 STAGES = ("loading the 3D engine (VTK, PyVista)", "reading {name}", "showing {name}")
 """The progress line's steps; the bar moves one step per stage."""
@@ -93,19 +97,30 @@ class StartupWindow(QMainWindow):
 
 
 def _prepare(path: Path | None) -> tuple[Path, object]:
-    """Worker thread: read, validate and prepare the mesh (relations, dual).
+    """Worker thread: read and validate the mesh and give it its relations; its dual is
+    left to :func:`_prepare_dual` (the window draws the primal meanwhile).
 
-    Returns ``(path, (mesh, dual))``; a mesh error is returned as ``(path, exception)`` so
-    the main window reports it the way File → Open does."""
+    Returns ``(path, mesh)``; a mesh error is returned as ``(path, exception)`` so the
+    main window reports it the way File → Open does (``dual`` then stays unset)."""
     from app.assets import default_mesh_path
-    from app.loading import prepare_mesh
+    from app.loading import prepare_primal
     from core.errors import MeshError
 
     path = Path(path) if path is not None else default_mesh_path()
     try:
-        return path, prepare_mesh(path)
+        return path, prepare_primal(path)
     except MeshError as exc:
         return path, exc
+
+
+def _prepare_dual(mesh, dual: Future) -> None:
+    """Worker thread: the dual of ``mesh`` into ``dual`` (an error goes there too)."""
+    from app.loading import prepare_dual
+
+    try:
+        dual.set_result(prepare_dual(mesh))
+    except BaseException as exc:  # raised again where the GUI reads the dual
+        dual.set_exception(exc)
 
 
 class Startup:
@@ -141,41 +156,72 @@ class Startup:
         self._thread.start()
 
     def _work(self) -> None:
-        try:
-            import app.gui.main_window  # noqa: F401  (VTK, PyVista, the panels: slow)
+        """Import the 3D stack here while another thread reads and prepares the mesh: on
+        two cores the two overlap (numpy and the compiled kernels release the GIL). The
+        reader goes on with the dual after handing the mesh over."""
+        prepared: list = []
+        mesh_ready = threading.Event()
+        dual: Future = Future()
 
-            self._messenger.stage.emit(1)
-            result = _prepare(self.mesh_path)
-        except BaseException as exc:  # reported in the GUI thread, never lost
+        def prepare() -> None:
+            try:
+                prepared.append(_prepare(self.mesh_path))
+            except BaseException as exc:  # reported in the GUI thread, never lost
+                prepared.append(exc)
+            mesh_ready.set()
+            result = prepared[0]
+            if isinstance(result, tuple) and not isinstance(result[1], Exception):
+                _prepare_dual(result[1], dual)
+
+        reader = threading.Thread(target=prepare, name="startup-read", daemon=True)
+        reader.start()
+        try:
+            import app.gui.main_window  # noqa: F401  (VTK, PyVista, the first tab: slow)
+        except BaseException as exc:
             self._messenger.failed.emit(exc)
             return
-        self._messenger.done.emit(result)
+        self._messenger.stage.emit(1)
+        mesh_ready.wait()
+        result = prepared[0]
+        if isinstance(result, BaseException):
+            self._messenger.failed.emit(result)
+            return
+        self._messenger.done.emit((*result, dual))
 
     def _crashed(self, exc: BaseException) -> None:
         raise exc
 
-    def _hand_over(self, result: tuple[Path, object]) -> None:
+    def _hand_over(self, result: tuple[Path, object, Future]) -> None:
         """GUI thread: the real window at the shell's place, then the mesh drawn in it."""
         from app.gui.main_window import MainWindow
 
-        path, prepared = result
+        path, prepared, dual = result
         self.shell.set_stage(2)
         self.shell.repaint()
-        window = MainWindow(self.settings)
+        window = MainWindow(self.settings, defer_panels=True)  # the other tabs follow
         if self.settings.value("window/geometry") is None:
             window.setGeometry(self.shell.geometry())
-        window.show()
         self.window = window
         if isinstance(prepared, Exception):
+            window.show()
             window._open_failed(path, prepared)  # the dialog, then the default mesh
         else:
-            mesh, dual = prepared
+            mesh = prepared
+            # the mesh first: the first paint of the views draws it (one render each,
+            # not an empty one first)
             window._opened(path, mesh, dual, self.started)
+            window.show()
+            status = window.statusBar()
+            message = status.currentMessage()
+            if message:  # set before show, when it could not hide the mesh counts yet
+                status.clearMessage()
+                status.showMessage(message, 15000)
         # close the frame only after the real window has painted over it
         QTimer.singleShot(0, self._close_shell)
 
     def _close_shell(self) -> None:
         self.shell.close()
         self.shell.deleteLater()
+        self.window.build_pending_later()
         if self.on_ready is not None:
             self.on_ready(self.window)

@@ -23,8 +23,10 @@ files over 4 MiB load in a worker thread). It prints
 
 * **open**: seconds until the new mesh is in the document, and the longest the event loop
   went without running (a 10 ms QTimer's largest gap) while the worker read, validated and
-  built the relations and dual — what "the window stays responsive" means — and apart
-  from it the one GUI-thread stall that follows (views rebuilt and rendered);
+  built the relations and dual — what "the window stays responsive" means — then the
+  GUI thread's share: the primal shown, the dual drawn in a later turn of the event
+  loop, and every event-loop gap over 0.2 s from the start to the dual drawn (the
+  renders: one VTK render of a 10⁶-face view takes longer than that in software GL);
 * **cancel**: the file opened again and cancelled after 0.5 s: time from Cancel to an
   idle window, and whether the mesh shown is still the one that was there;
 * **drag**: 30 mouse moves rotating the linked primal and dual views of the Mesh tab, each
@@ -175,17 +177,26 @@ def main(argv: list[str]) -> int:
     window.open_mesh(path)
     pump(lambda: len(delivered) == 2)
     arrived, built = delivered
-    for view in window.cameras.created_views():
-        view.render()
+    mesh_panel = window.panel(MeshPanel)
+    pump(lambda: not mesh_panel.dual_pending())  # the dual follows the primal, rendered
     shown = time.perf_counter()
+    pump(lambda: time.perf_counter() > shown + 0.1)
     timer.stop()
     window.document.set_mesh = set_mesh
-    during = np.diff([start, *[t for t in ticks if t < arrived]])
+    gaps = np.diff([start, *ticks])
+    ends = np.asarray(ticks)
+    during = gaps[: int(np.searchsorted(ends, arrived))]
+    long_gaps = [
+        f"{gap:.2f} s at +{end - gap - start:.2f} s"
+        for gap, end in zip(gaps, ends, strict=True)
+        if gap > 0.2
+    ]
     print(
         f"open: the worker read, validated and built relations and dual in "
         f"{arrived - start:.2f} s; longest event-loop gap meanwhile {during.max() * 1000:.0f} ms "
         f"(median tick {np.median(during) * 1000:.0f} ms); then on the GUI thread "
-        f"{built - arrived:.2f} s building the views and {shown - built:.2f} s rendering them"
+        f"{built - arrived:.2f} s showing the primal and {shown - built:.2f} s until the dual "
+        f"is drawn; event-loop gaps over 0.2 s: {', '.join(long_gaps) or 'none'}"
     )  # fmt: skip
     if window.document.mesh.n_faces != n_faces:
         print("error: the large mesh did not open")

@@ -2,7 +2,8 @@
 
 A view creates its interactor (a render window and an OpenGL context, ~0.1 s each under
 software GL) only when its tab is first shown or it is first used, so the window opens
-with just the views of the visible tab (the window opens on the default mesh in 3 s).
+with just the views of the visible tab; and it renders a frame only when its scene
+changed (:class:`_Interactor`), so an expose or a tab shown again costs a blit.
 """
 
 from __future__ import annotations

@@ -170,6 +170,11 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
             self.history.watcher.add_panel(panel)
         return panel
 
+    def build_all_pending(self) -> None:
+        """Build every pending panel now (a session saved or opened needs them all)."""
+        for i in range(self.tabs.count()):
+            self.build_pending(i)
+
     def build_pending_later(self) -> None:
         """Build the pending panels one per event-loop turn, their modules imported in a
         thread first, so the window stays responsive meanwhile."""

@@ -94,7 +94,7 @@ class MenusAndToolbar:
         self.undo_action = self._action(edit_menu, "&Undo", self.history.undo, "Ctrl+Z")
         self.redo_action = self._action(edit_menu, "&Redo", self.history.redo, "Ctrl+Shift+Z")
         edit_menu.addSeparator()
-        self._action(edit_menu, "Reset to &paper defaults", self.history.reset_to_paper_defaults)
+        self._action(edit_menu, "Reset to &paper defaults", self._reset_to_paper_defaults)
         edit_menu.addAction(self.editor.displace_button.text(), self.editor.displace_dialog)
         for action in (self.presentation_action, self.undo_action, self.redo_action):
             self.addAction(action)  # shortcuts work with the menu bar hidden
@@ -136,3 +136,7 @@ class MenusAndToolbar:
         self.open_action.setIconText("Open")
         self.save_result_action.setIconText("Save")
         self.addToolBar(Qt.ToolBarArea.TopToolBarArea, bar)
+
+    def _reset_to_paper_defaults(self) -> None:
+        self.build_all_pending()  # also the tabs not built yet
+        self.history.reset_to_paper_defaults()

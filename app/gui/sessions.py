@@ -18,6 +18,7 @@ class Sessions:
     """Session part of :class:`~app.gui.main_window.MainWindow` (a mixin)."""
 
     def session_state(self) -> dict:
+        self.build_all_pending()  # every tab's parameters, also of tabs not built yet
         camera = self.cameras.views[0].plotter.camera if self.cameras.views else None
         mesh_path = self.document.path
         return {
@@ -74,6 +75,7 @@ class Sessions:
                 self.statusBar().showMessage(
                     f"warning: {mesh.name} changed since the session was saved", 10000
                 )
+        self.build_all_pending()
         for panel in self.panels:
             panel.set_state(state.get("panels", {}).get(type(panel).__name__, {}))
         for i in range(self.tabs.count()):

@@ -158,3 +158,28 @@ def test_the_document_waits_for_a_dual_still_being_built_in_a_thread():
     threading.Timer(0.2, lambda: future.set_result(dual_mesh(mesh))).start()
     dual = document.dual  # blocks until the thread has delivered
     assert len(dual.barycenters) == 8 and document.dual is dual  # one per face, kept
+
+
+def test_a_session_of_a_deferred_window_holds_every_tab_and_claims_find_pending_tabs(
+    qtbot, tmp_path
+):
+    from app.gui.panels.claims_panel import ClaimsPanel
+
+    win = _deferred_window(qtbot, tmp_path)
+    try:
+        claims = win.panel(ClaimsPanel)
+        assert claims._tab_index("smoothing") == 3  # still pending: found by its module
+        state = win.session_state()
+        assert set(state["panels"]) == {
+            "MeshPanel",
+            "ReconstructionPanel",
+            "NoisePanel",
+            "SmoothingPanel",
+            "InspectorPanel",
+            "ClaimsPanel",
+            "LearnPanel",
+        }
+        assert win.pending_panels() == []
+    finally:
+        win.runner.wait(30000)
+        win.close()

@@ -300,7 +300,8 @@ class ClaimsPanel(Panel):
         if tabs is None or module is None:
             return None
         for i in range(tabs.count()):
-            if type(tabs.widget(i)).__module__ == module:
+            widget = tabs.widget(i)  # a tab not built yet names its panel's module
+            if getattr(widget, "module", type(widget).__module__) == module:
                 return i
         return None
 

@@ -365,6 +365,8 @@ class LearnPanel(Panel):
             widget = window.tabs.widget(i)
             if type(widget).__module__ == module:
                 return widget
+            if getattr(widget, "module", None) == module:  # a tab not built yet: build it
+                return window.build_pending(i)
         return None
 
     def _load_mesh(self, step: Step) -> bool:

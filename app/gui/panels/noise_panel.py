@@ -163,26 +163,37 @@ class NoisePanel(Panel):
         self.log_sorted.toggled.connect(lambda _: self._draw_charts())
 
     def _build_layout(self) -> None:
-        controls = QHBoxLayout()
-        for label, widget in (
-            ("e", self.epsilon),
-            ("Target", self.target),
-            ("j", self.dual_vertex),
-            ("σ", self.sigma),
-            ("Random seed", self.random_seed),
-            ("Method", self.method),
-            ("α", self.alpha),
+        # two rows, the perturbation then the method and the views, so that the tab fits a
+        # 1600-px window with its side panels open
+        perturbation_row, method_row = QHBoxLayout(), QHBoxLayout()
+        for row, pairs in (
+            (
+                perturbation_row,
+                (
+                    ("e", self.epsilon),
+                    ("Target", self.target),
+                    ("j", self.dual_vertex),
+                    ("σ", self.sigma),
+                    ("Random seed", self.random_seed),
+                ),
+            ),
+            (method_row, (("Method", self.method), ("α", self.alpha))),
         ):
-            caption = QLabel(label)
-            caption.setBuddy(widget)
-            controls.addWidget(caption)
-            controls.addWidget(widget)
-            controls.addSpacing(6)
-        controls.addWidget(self.alpha_auto)
-        controls.addWidget(self.run_button)
-        controls.addStretch(1)
-        controls.addWidget(self.log_colours)
-        controls.addWidget(self.log_sorted)
+            for label, widget in pairs:
+                caption = QLabel(label)
+                caption.setBuddy(widget)
+                row.addWidget(caption)
+                row.addWidget(widget)
+                row.addSpacing(6)
+        perturbation_row.addWidget(self.run_button)
+        perturbation_row.addStretch(1)
+        method_row.addWidget(self.alpha_auto)
+        method_row.addStretch(1)
+        method_row.addWidget(self.log_colours)
+        method_row.addWidget(self.log_sorted)
+        controls = QVBoxLayout()
+        controls.addLayout(perturbation_row)
+        controls.addLayout(method_row)
 
         self.message = QLabel()
         self.message.setObjectName("noiseMessage")

@@ -19,9 +19,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from core._kernel_support import counting_sort, sort3
 from core._kernel_support import jit as _jit
 from core._kernel_support import kernel as _kernel
-from core._kernel_support import sort3
 
 
 @_jit
@@ -137,19 +137,8 @@ def _fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
     smallest index). A vertex is manifold iff its corners form one chain or one cycle;
     ``fans`` counts chains plus cycles, as the numpy path does.
     """
-    m = faces.shape[0]
-    n_half = 3 * m
-    start = np.zeros(n_vertices + 1, dtype=np.int64)
-    for h in range(n_half):
-        start[faces[h // 3, h % 3] + 1] += 1
-    for v in range(n_vertices):
-        start[v + 1] += start[v]
-    fill = start[:-1].copy()
-    corners = np.empty(n_half, dtype=np.int64)
-    for h in range(n_half):
-        v = faces[h // 3, h % 3]
-        corners[fill[v]] = h
-        fill[v] += 1
+    n_half = 3 * faces.shape[0]
+    start, corners = counting_sort(faces.ravel(), n_vertices)
     has_prev = np.zeros(n_half, dtype=np.bool_)
     fan_next = np.full(n_half, -1, dtype=np.int64)
     for h in range(n_half):
@@ -182,21 +171,12 @@ def _duplicate_faces(faces, n_vertices):  # pragma: no cover - compiled
     """Faces that repeat an earlier face (the same three vertices in any order), ascending."""
     m = faces.shape[0]
     sorted_faces = np.empty((m, 3), dtype=np.int64)
-    start = np.zeros(n_vertices + 1, dtype=np.int64)
     for f in range(m):
         a, b, c = sort3(faces[f, 0], faces[f, 1], faces[f, 2])
         sorted_faces[f, 0] = a
         sorted_faces[f, 1] = b
         sorted_faces[f, 2] = c
-        start[a + 1] += 1
-    for v in range(n_vertices):
-        start[v + 1] += start[v]
-    fill = start[:-1].copy()
-    bucket = np.empty(m, dtype=np.int64)
-    for f in range(m):
-        a = sorted_faces[f, 0]
-        bucket[fill[a]] = f
-        fill[a] += 1
+    start, bucket = counting_sort(sorted_faces[:, 0].copy(), n_vertices)
     is_dup = np.zeros(m, dtype=np.bool_)
     n_dup = 0
     for v in range(n_vertices):

@@ -88,9 +88,11 @@ TOO_LARGE = (
 """The wording of :class:`CoordinateTooLargeError` after ``"<count> vertices "``."""
 
 
-def _all_representable(points: np.ndarray) -> bool:
+def all_representable(points: np.ndarray) -> bool:
     """Every coordinate finite and within ±:data:`MAX_COORDINATE` (NaN propagates through
-    min and max, so two reductions decide it)."""
+    min and max, so two reductions decide it); True for no points."""
+    if points.size == 0:
+        return True
     lo, hi = float(points.min()), float(points.max())
     return bool(np.isfinite(lo) and np.isfinite(hi) and max(-lo, hi) <= MAX_COORDINATE)
 
@@ -98,7 +100,7 @@ def _all_representable(points: np.ndarray) -> bool:
 def coordinate_problems(points: np.ndarray) -> list[Problem]:
     """NaN/inf coordinates, and finite ones beyond ±:data:`MAX_COORDINATE` (every vertex)."""
     found: list[Problem] = []
-    if points.size == 0 or _all_representable(points):
+    if all_representable(points):
         return found  # (two reductions, no temporary array: the common case at 10⁶ points)
     non_finite = ~np.all(np.isfinite(points), axis=1)
     bad_rows = np.flatnonzero(non_finite)

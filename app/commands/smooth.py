@@ -20,7 +20,7 @@ from app.loading import ensure_vtk_formats, load_mesh
 from core import metrics, numeric, operators, perturbation, smoothing
 from core.errors import ParameterError
 from core.io import check_write_format, write_mesh
-from core.mesh import MAX_COORDINATE
+from core.mesh import MAX_COORDINATE, all_representable
 from core.transfer import DIVERGENCE_RATIO, parameter_claims, transfer_function
 
 NAME = "smooth"
@@ -143,7 +143,7 @@ def run(args: argparse.Namespace) -> int:
         source, args.method, lam, mu, k, weights=args.weights, fix_boundary=args.fix_boundary
     )
     seconds_operators = seconds_prepare + result.seconds_operators
-    if not _representable(result.points):
+    if not all_representable(result.points):
         raise ParameterError(
             "the iteration diverged: the smoothed points overflowed (NaN, inf or beyond "
             f"±{MAX_COORDINATE:.0e}); {transfer_gain_text(lam, mu, k)}; nothing written"
@@ -193,13 +193,6 @@ def run(args: argparse.Namespace) -> int:
         return 0
     _print_text(facts)
     return 0
-
-
-def _representable(points: np.ndarray) -> bool:
-    if points.size == 0:
-        return True
-    lo, hi = float(points.min()), float(points.max())  # NaN propagates through both
-    return bool(np.isfinite(lo) and np.isfinite(hi) and max(-lo, hi) <= MAX_COORDINATE)
 
 
 def transfer_gain_text(lam: float, mu: float | None, k: int) -> str:

@@ -209,9 +209,6 @@ class ClaimsPanel(Panel):
         row = self.table.currentRow()
         return self.claim_id(row) if row >= 0 else None
 
-    def verdict_text(self, claim_id: str) -> str:
-        return self.table.item(self.row_of(claim_id), 1).text()
-
     def _set_verdict(self, row: int, verdict: str, text: str | None = None) -> None:
         item = self.table.item(row, 1)
         fg, bg = VERDICT_COLOURS[verdict]

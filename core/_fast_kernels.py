@@ -7,8 +7,11 @@ pay for it. See :mod:`core._fast_smoothing` for what each kernel computes.
 
 from __future__ import annotations
 
-import numba as _nb
 import numpy as np
+
+from core.jit import import_numba
+
+_nb = import_numba()
 
 _jit = _nb.njit(parallel=True, cache=True, boundscheck=False, nogil=True)
 

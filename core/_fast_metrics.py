@@ -17,8 +17,11 @@ unscaled); vertex and face indices are 0-based.
 
 from __future__ import annotations
 
-import numba as _nb
 import numpy as np
+
+from core.jit import import_numba
+
+_nb = import_numba()
 
 _jit = _nb.njit(cache=True, nogil=True, boundscheck=False)
 

@@ -6,8 +6,11 @@ from __future__ import annotations
 
 import functools
 
-import numba as _nb
 import numpy as np
+
+from core.jit import import_numba
+
+_nb = import_numba()
 
 jit = _nb.njit(cache=True, boundscheck=False, nogil=True)
 

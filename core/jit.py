@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import sys
 from types import ModuleType
 
 AVAILABLE = os.environ.get("MESH_DUALITY_NO_JIT", "") not in ("1", "true", "yes") and (
@@ -34,3 +35,24 @@ def mesh_kernels(n_faces: int | None = None) -> ModuleType | None:
     from core import _mesh_kernels
 
     return _mesh_kernels
+
+
+def import_numba() -> ModuleType:
+    """``numba``, imported without letting it import ``scipy.linalg``.
+
+    When numba's compiler first initialises (a kernel compiled or loaded from the cache),
+    ``numba.np.arraymath`` imports ``scipy.linalg.cython_blas`` only to learn whether
+    ``np.dot`` can call BLAS inside kernels: 0.25 s of a process's start, for nothing, as
+    no kernel of the core uses BLAS. So the module is imported here with ``scipy.linalg``
+    hidden (numba then records "no BLAS" for ``np.dot`` in kernels), and put back at
+    once; a ``scipy.linalg`` that is already imported is left as it is.
+    """
+    import numba
+
+    if "numba.np.arraymath" not in sys.modules and "scipy.linalg" not in sys.modules:
+        sys.modules["scipy.linalg"] = None  # type: ignore[assignment]  # import -> ImportError
+        try:
+            import numba.np.arraymath  # noqa: F401
+        finally:
+            del sys.modules["scipy.linalg"]
+    return numba

@@ -108,7 +108,7 @@ def read_ply(path: Path) -> Loaded:
         extracted = _ply_arrays(data)
         del data
     points, offsets, indices, point_data, face_data = extracted
-    return Loaded(PolygonMesh(points, offsets, indices), point_data, face_data)
+    return Loaded(PolygonMesh.adopt(points, offsets, indices), point_data, face_data)
 
 
 def _ply_arrays(data: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict, dict]:

@@ -35,30 +35,35 @@ def _readonly(array: np.ndarray) -> np.ndarray:
     return array
 
 
-def _check_csr(offsets: object, indices: object, n_points: int, what: str, min_size: int) -> CSR:
-    off = np.array(offsets, copy=True)
-    idx = np.array(indices, copy=True)
+def _check_csr(
+    offsets: object, indices: object, n_points: int, what: str, min_size: int, copy: bool = True
+) -> CSR:
+    """Offsets and indices as read-only int64 arrays (copies unless ``copy`` is False and
+    they already are int64), or the error that names what is wrong with them."""
+    off = np.array(offsets, copy=copy) if copy else np.asarray(offsets)
+    idx = np.array(indices, copy=copy) if copy else np.asarray(indices)
     for name, arr in (("offsets", off), ("indices", idx)):
         if arr.ndim != 1:
             raise ShapeError(f"{what} {name} must be one-dimensional, got shape {arr.shape}")
         if arr.size and not np.issubdtype(arr.dtype, np.integer):
             raise ShapeError(f"{what} {name} must be integers, got dtype {arr.dtype}")
-    off = off.astype(np.int64)
-    idx = idx.astype(np.int64)
+    off = off.astype(np.int64, copy=False)
+    idx = idx.astype(np.int64, copy=False)
     if off.size == 0 or off[0] != 0 or off[-1] != idx.size:
         raise ShapeError(
             f"{what} offsets must start at 0 and end at the number of indices ({idx.size})"
         )
     sizes = np.diff(off)
-    bad = np.flatnonzero(sizes < min_size)
-    if bad.size:
+    if sizes.size and sizes.min() < min_size:
+        bad = np.flatnonzero(sizes < min_size)
         raise ShapeError(
             describe(
                 what, int(bad.size), first_indices(bad), f"have fewer than {min_size} vertices"
             )
         )
-    outside = np.flatnonzero((idx < 0) | (idx >= n_points))
-    if outside.size:
+    # two reductions decide the common case; the masks are built only to name the rows
+    if idx.size and (idx.min() < 0 or idx.max() >= n_points):
+        outside = np.flatnonzero((idx < 0) | (idx >= n_points))
         rows = np.unique(np.searchsorted(off, outside, side="right") - 1)
         raise IndexOutOfRangeError(
             describe(
@@ -88,28 +93,51 @@ class PolygonMesh:
     lines: CSR = field(default_factory=empty_csr)
 
     def __post_init__(self) -> None:
+        self._check(copy=True)
+
+    def _check(self, copy: bool) -> None:
         try:
-            pts = np.array(self.points, dtype=np.float64, copy=True)
+            pts = np.array(self.points, dtype=np.float64, copy=copy or None)
         except (TypeError, ValueError) as exc:
             raise ShapeError(f"points cannot be read as numbers: {exc}") from None
         if pts.ndim != 2 or pts.shape[1] != 3:
             raise ShapeError(f"points must have shape (n, 3), got {pts.shape}")
-        bad = np.flatnonzero(~np.all(np.isfinite(pts), axis=1))
-        if bad.size:
+        # NaN and inf propagate through min and max: two reductions, no (n, 3) temporary
+        if pts.size and not (np.isfinite(pts.min()) and np.isfinite(pts.max())):
+            bad = np.flatnonzero(~np.all(np.isfinite(pts), axis=1))
             raise NonFiniteError(
                 describe("vertices", int(bad.size), first_indices(bad), "have NaN or inf")
             )
-        faces = _check_csr(self.face_offsets, self.face_indices, pts.shape[0], "faces", 3)
+        faces = _check_csr(self.face_offsets, self.face_indices, pts.shape[0], "faces", 3, copy)
         lines = self.lines if self.lines is not None else empty_csr()
         if not isinstance(lines, CSR):
             lines = CSR(*lines)
-        lines = _check_csr(lines.offsets, lines.indices, pts.shape[0], "lines", 2)
+        lines = _check_csr(lines.offsets, lines.indices, pts.shape[0], "lines", 2, copy)
         object.__setattr__(self, "points", _readonly(pts))
         object.__setattr__(self, "face_offsets", faces.offsets)
         object.__setattr__(self, "face_indices", faces.indices)
         object.__setattr__(self, "lines", lines)
 
     # ------------------------------------------------------------------ construction
+    @classmethod
+    def adopt(
+        cls,
+        points: np.ndarray,
+        face_offsets: np.ndarray,
+        face_indices: np.ndarray,
+        lines: CSR | None = None,
+    ) -> PolygonMesh:
+        """A reader's own, freshly made arrays, checked as the constructor checks them but
+        kept without a copy (they become read-only): at 10⁶ faces the copies cost ~0.1 s
+        and 60 MB. Nothing else may hold a reference to them."""
+        poly = object.__new__(cls)
+        object.__setattr__(poly, "points", points)
+        object.__setattr__(poly, "face_offsets", face_offsets)
+        object.__setattr__(poly, "face_indices", face_indices)
+        object.__setattr__(poly, "lines", empty_csr() if lines is None else lines)
+        poly._check(copy=False)
+        return poly
+
     @classmethod
     def from_faces(
         cls,

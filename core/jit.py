@@ -52,7 +52,7 @@ def import_numba() -> ModuleType:
     if "numba.np.arraymath" not in sys.modules and "scipy.linalg" not in sys.modules:
         sys.modules["scipy.linalg"] = None  # type: ignore[assignment]  # import -> ImportError
         try:
-            import numba.np.arraymath  # noqa: F401
+            import numba.np.arraymath
         finally:
             del sys.modules["scipy.linalg"]
     return numba

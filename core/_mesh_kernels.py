@@ -116,38 +116,38 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
 
 
 @_jit
-def _walk(c, fan_next, visited, order, out):  # pragma: no cover - compiled
-    """Append the fan from corner ``c`` to ``order[out:]``; return the new end."""
+def _walk(c, twin, visited, fan_faces, fan_corners, out):  # pragma: no cover - compiled
+    """Append the fan from corner ``c`` to ``fan_faces[out:]``, ``fan_corners[out:]``;
+    return the new end. The corner after ``c`` is the twin of the half-edge arriving at
+    ``c``'s vertex in ``c``'s face (the previous half-edge of that face)."""
     while c >= 0 and not visited[c]:
         visited[c] = True
-        order[out] = c
+        f = c // 3
+        k = c - 3 * f
+        fan_faces[out] = f
+        fan_corners[out] = k
         out += 1
-        c = fan_next[c]
+        c = twin[3 * f + (k + 2) % 3]
     return out
 
 
 @_jit
 def _fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
-    """Corners grouped by vertex in fan order (convention 2), and the fans per vertex.
+    """Corners grouped by vertex in fan order (convention 2), as their faces and their
+    corner 0..2 in each face, and the fans per vertex.
 
     Around vertex ``v`` the corner after corner ``c`` (face ``(v, a_l, a_{l+1})``) is the
     twin of the half-edge arriving at ``v`` in that face: the corner of ``v`` in
-    ``(v, a_{l+1}, a_{l+2})``. A boundary vertex's fan starts at the corner with no
-    predecessor; an internal vertex's at its corner of smallest index (its face of
-    smallest index). A vertex is manifold iff its corners form one chain or one cycle;
-    ``fans`` counts chains plus cycles, as the numpy path does.
+    ``(v, a_{l+1}, a_{l+2})``. So a corner has a predecessor iff its own half-edge has a
+    twin (the predecessor is the corner after that twin). A boundary vertex's fan starts
+    at the corner with no predecessor; an internal vertex's at its corner of smallest
+    index (its face of smallest index). A vertex is manifold iff its corners form one
+    chain or one cycle; ``fans`` counts chains plus cycles, as the numpy path does.
     """
     n_half = 3 * faces.shape[0]
     start, corners = counting_sort(faces.ravel(), n_vertices)
-    has_prev = np.zeros(n_half, dtype=np.bool_)
-    fan_next = np.full(n_half, -1, dtype=np.int64)
-    for h in range(n_half):
-        prev_in_face = h - h % 3 + (h + 2) % 3
-        t = twin[prev_in_face]
-        fan_next[h] = t
-        if t >= 0:
-            has_prev[t] = True
-    order = np.empty(n_half, dtype=np.int64)
+    fan_faces = np.empty(n_half, dtype=np.int64)
+    fan_corners = np.empty(n_half, dtype=np.int8)
     fans = np.zeros(n_vertices, dtype=np.int64)
     visited = np.zeros(n_half, dtype=np.bool_)
     for v in range(n_vertices):
@@ -156,14 +156,14 @@ def _fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
         out = s
         # chains first (each starts at a corner without predecessor), then cycles
         for i in range(s, e):
-            if not has_prev[corners[i]]:
+            if twin[corners[i]] < 0:
                 fans[v] += 1
-                out = _walk(corners[i], fan_next, visited, order, out)
+                out = _walk(corners[i], twin, visited, fan_faces, fan_corners, out)
         for i in range(s, e):
             if not visited[corners[i]]:
                 fans[v] += 1
-                out = _walk(corners[i], fan_next, visited, order, out)
-    return order, fans
+                out = _walk(corners[i], twin, visited, fan_faces, fan_corners, out)
+    return fan_faces, fan_corners, fans
 
 
 @_jit
@@ -233,9 +233,7 @@ def topology_pass(faces, n_vertices):  # pragma: no cover - compiled
     in each face) and fans per vertex, the duplicate faces and the face components (FF
     through consistently oriented interior edges)."""
     edges, edge_of, counts, twin, bad, by_edge, edge_starts = _half_edge_pass(faces, n_vertices)
-    fan_order, fans = _fan_pass(faces, twin, n_vertices)
-    fan_faces = fan_order // 3
-    fan_corners = (fan_order % 3).astype(np.int8)
+    fan_faces, fan_corners, fans = _fan_pass(faces, twin, n_vertices)
     duplicates = _duplicate_faces(faces, n_vertices)
     m = faces.shape[0]
     face_faces = np.empty((m, 3), dtype=np.int64)

@@ -270,7 +270,8 @@ class TriMesh:
         if pts.shape != self._points.shape:
             raise ShapeError(f"new points have shape {pts.shape}, expected {self._points.shape}")
         raise_first(coordinate_problems(pts))
-        return TriMesh(pts, self._faces, validate=False, _topology=self._topology)
+        pts.flags.writeable = False  # our own copy: shared with the new mesh, like F
+        return TriMesh(pts, self._faces, validate=False, _topology=self._topology, _share=True)
 
     def __repr__(self) -> str:
         return (

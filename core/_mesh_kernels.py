@@ -44,8 +44,12 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
     for v in range(n_vertices):
         start[v + 1] += start[v]
     fill = start[:-1].copy()
+    # each bucket slot: the half-edge, its high vertex (int32: half the bytes of the
+    # pass's largest scratch array; callers pass fewer than 2**31 vertices) and whether
+    # it runs upward
     bucket = np.empty(n_half, dtype=np.int64)
-    bucket_high = np.empty(n_half, dtype=np.int64)
+    bucket_high = np.empty(n_half, dtype=np.int32)
+    upward = np.empty(n_half, dtype=np.bool_)  # runs from its low vertex to its high one
     for f in range(m):
         for c in range(3):
             a = faces[f, c]
@@ -54,6 +58,7 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
             slot = fill[lo]
             bucket[slot] = 3 * f + c
             bucket_high[slot] = max(a, b)
+            upward[slot] = a < b
             fill[lo] = slot + 1
     # within a bucket (one low vertex), a stable insertion sort by the high vertex, then
     # the number of distinct edges, so every edge array is allocated at its size
@@ -64,16 +69,21 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
         for i in range(s + 1, e):
             h = bucket[i]
             key = bucket_high[i]
+            up = upward[i]
             j = i - 1
             while j >= s and bucket_high[j] > key:
                 bucket[j + 1] = bucket[j]
                 bucket_high[j + 1] = bucket_high[j]
+                upward[j + 1] = upward[j]
                 j -= 1
             bucket[j + 1] = h
             bucket_high[j + 1] = key
+            upward[j + 1] = up
         for i in range(s, e):
             if i == s or bucket_high[i] != bucket_high[i - 1]:
                 n_edges += 1
+    # one sweep over the sorted slots: every run of equal (low, high) is an edge; a run
+    # of two is a twin pair when its half-edges run in opposite directions
     edge_of = np.empty(n_half, dtype=np.int64)
     edge_starts = np.empty(n_edges + 1, dtype=np.int64)
     edges = np.empty((n_edges, 2), dtype=np.int64)
@@ -81,31 +91,31 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
     twin = np.full(n_half, -1, dtype=np.int64)
     is_misoriented = np.zeros(n_edges, dtype=np.bool_)
     n_bad = 0
-    e = -1
+    e = 0
     for v in range(n_vertices):
-        for i in range(start[v], start[v + 1]):
-            if i == start[v] or bucket_high[i] != bucket_high[i - 1]:
-                e += 1
-                edge_starts[e] = i
-                edges[e, 0] = v
-                edges[e, 1] = bucket_high[i]
-            edge_of[bucket[i]] = e
+        i = start[v]
+        stop = start[v + 1]
+        while i < stop:
+            high = bucket_high[i]
+            j = i + 1
+            while j < stop and bucket_high[j] == high:
+                j += 1
+            edge_starts[e] = i
+            edges[e, 0] = v
+            edges[e, 1] = high
+            edge_counts[e] = j - i
+            for k in range(i, j):
+                edge_of[bucket[k]] = e
+            if j - i == 2:
+                if upward[i] != upward[i + 1]:
+                    twin[bucket[i]] = bucket[i + 1]
+                    twin[bucket[i + 1]] = bucket[i]
+                else:
+                    is_misoriented[e] = True
+                    n_bad += 1
+            e += 1
+            i = j
     edge_starts[n_edges] = n_half
-    for e in range(n_edges):
-        s = edge_starts[e]
-        count = edge_starts[e + 1] - s
-        edge_counts[e] = count
-        if count == 2:
-            first = bucket[s]
-            second = bucket[s + 1]
-            # consistent iff the two half-edges run in opposite directions
-            v = edges[e, 0]
-            if (faces[first // 3, first % 3] == v) != (faces[second // 3, second % 3] == v):
-                twin[first] = second
-                twin[second] = first
-            else:
-                is_misoriented[e] = True
-                n_bad += 1
     misoriented = np.empty(n_bad, dtype=np.int64)
     k = 0
     for e in range(n_edges):

@@ -150,7 +150,7 @@ class Topology:
         """The numba topology pass (:func:`core._mesh_kernels.topology_pass`): half-edges,
         fans, duplicates, FF and components at once, read-only; None without numba."""
         kernels = mesh_kernels(self.n_faces)
-        if kernels is None:
+        if kernels is None or self.n_vertices >= 2**31:  # (the pass keeps int32 vertices)
             return None
         arrays = kernels.topology_pass(self.faces, self.n_vertices)
         for array in arrays:

@@ -213,14 +213,11 @@ def _vertex_order(mesh: TriMesh) -> np.ndarray:
     return _cached(mesh.topology, ("vertex_order",), build)
 
 
-def _face_order(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
-    """Faces in breadth-first order of FF, and vertices by their first face."""
+def _face_order(mesh: TriMesh) -> np.ndarray:
+    """Faces in breadth-first order of FF (its table read as stored: no CSR)."""
 
-    def build() -> tuple[np.ndarray, np.ndarray]:
-        face_order = _locality_order(*operators.face_neighbours(mesh))
-        faces = np.ascontiguousarray(mesh.faces)
-        vertex_order = _kernels().vertices_by_first_face(faces, face_order, mesh.n_vertices)
-        return face_order, vertex_order
+    def build() -> np.ndarray:
+        return _kernels().bfs_order_table(np.ascontiguousarray(mesh.face_faces))
 
     return _cached(mesh.topology, ("face_order",), build)
 
@@ -300,25 +297,23 @@ class _DualNumba(_FusedPasses):
     is_dual = True
 
     def __init__(self, mesh: TriMesh, weights: Weights) -> None:
-        face_order, vertex_order = _face_order(mesh)
+        face_order = _face_order(mesh)
         index_f = _index_dtype(3 * mesh.n_faces + 1)
         self.uniform = weights == "uniform"
         # the rows of N_FV, N_FF and N_VF permuted, straight from the relations (no sparse
         # matrix is built: at 10^6 faces those would double the peak memory)
         self.corners = np.empty((mesh.n_faces, 3), dtype=index_f)
         self.neighbours = np.empty((mesh.n_faces, 3), dtype=index_f)
+        vertex_order = np.empty(mesh.n_vertices, dtype=np.int64)
         self.vf_indptr = np.empty(mesh.n_vertices + 1, dtype=index_f)
         self.vf_indices = np.empty(3 * mesh.n_faces, dtype=index_f)
-        vf = mesh.vertex_faces
         _kernels().dual_tables(
             mesh.faces,
             mesh.face_faces,
-            vf.offsets,
-            vf.indices,
             face_order,
-            vertex_order,
             self.corners,
             self.neighbours,
+            vertex_order,
             self.vf_indptr,
             self.vf_indices,
         )

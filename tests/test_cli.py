@@ -3,9 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +13,7 @@ from core import TriMesh
 from core import generators as g
 from core.io import read_mesh, write_mesh
 from core.reconstruct import odd_odd_edges
+from tests.cli_process import headless_env, run_cli
 
 ASSETS = Path(__file__).resolve().parent.parent / "assets"
 MANIFEST = json.loads((ASSETS / "manifest.json").read_text())
@@ -24,17 +22,6 @@ MANIFEST = json.loads((ASSETS / "manifest.json").read_text())
 def run_json(capsys, *argv) -> dict:
     assert main([*argv, "--json"]) == 0
     return json.loads(capsys.readouterr().out)
-
-
-def run_cli(*argv, env=None) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "app.cli", *argv],
-        capture_output=True,
-        text=True,
-        env=env,
-        cwd=Path(__file__).resolve().parent.parent,
-        timeout=120,
-    )
 
 
 def test_version(capsys):
@@ -163,9 +150,7 @@ def test_reconstruct_json_keys_and_verdicts(tmp_path, capsys):
 
 
 def test_no_display_prints_one_line_and_exits_0():
-    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    env.pop("QT_QPA_PLATFORM", None)
-    result = run_cli(env=env)
+    result = run_cli(env=headless_env("QT_QPA_PLATFORM"))
     assert result.returncode == 0
     lines = result.stdout.strip().splitlines()
     assert len(lines) == 1 and "no display" in lines[0]

@@ -11,8 +11,6 @@ import json
 import math
 import os
 import stat
-import subprocess
-import sys
 import tempfile
 import time
 import tracemalloc
@@ -28,6 +26,7 @@ from core.dual import dual_mesh
 from core.errors import ParameterError
 from core.io import atomic_write, read_mesh, write_mesh
 from core.reconstruct import odd_odd_edges, reconstruct
+from tests.cli_process import run_cli
 
 ROOT = Path(__file__).resolve().parent.parent
 COW = ROOT / "assets" / "cow.off"
@@ -38,20 +37,6 @@ def run(capsys, *argv: str) -> tuple[int, str, list[str]]:
     code = main(list(argv))
     captured = capsys.readouterr()
     return code, captured.out, captured.err.splitlines()
-
-
-def run_cli(*argv: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
-    """A fresh process: nothing registered by other tests (e.g. the VTK formats)."""
-    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    env["PYTHONPATH"] = str(ROOT)
-    return subprocess.run(
-        [sys.executable, "-m", "app.cli", *argv],
-        capture_output=True,
-        text=True,
-        env=env,
-        cwd=cwd,
-        timeout=180,
-    )
 
 
 def one_error(lines: list[str]) -> str:

@@ -9,6 +9,17 @@ from PySide6.QtCore import QSettings
 
 pytestmark = pytest.mark.gui
 
+PANELS = (
+    "MeshPanel",
+    "ReconstructionPanel",
+    "NoisePanel",
+    "SmoothingPanel",
+    "InspectorPanel",
+    "ClaimsPanel",
+    "LearnPanel",
+)
+"""The window's panels in tab order."""
+
 
 def _start(qtbot, tmp_path, mesh_path):
     from app.gui.startup import Startup
@@ -68,7 +79,10 @@ def test_the_startup_module_needs_only_qt():
     assert out.stdout.strip() == "[]"
 
 
-def _deferred_window(qtbot, tmp_path):
+@pytest.fixture
+def win(qtbot, tmp_path):
+    """A window with its panels deferred and the default mesh open; closed after the test
+    once its background jobs have finished."""
     from app.gui.main_window import MainWindow
 
     settings = QSettings(str(tmp_path / "settings.ini"), QSettings.Format.IniFormat)
@@ -78,68 +92,47 @@ def _deferred_window(qtbot, tmp_path):
     win.show()
     qtbot.waitExposed(win)
     assert win.open_default()
-    return win
+    yield win
+    win.runner.wait(30000)
+    win.close()
 
 
 def test_a_deferred_window_has_the_same_tabs_and_builds_a_panel_when_its_tab_is_shown(
-    qtbot, tmp_path, window
+    qtbot, window, win
 ):
     from app.gui.panels.reconstruction_panel import ReconstructionPanel
 
     full_titles = [window.tabs.tabText(i) for i in range(window.tabs.count())]
-    win = _deferred_window(qtbot, tmp_path)
-    try:
-        assert [win.tabs.tabText(i) for i in range(win.tabs.count())] == full_titles
-        assert len(win.panels) == 1 and len(win.pending_panels()) == 6
-        win.tabs.setCurrentIndex(1)  # Reconstruction
-        page = win.tabs.currentWidget()
-        assert isinstance(page, ReconstructionPanel) and win.tabs.tabText(1) == full_titles[1]
-        assert win.panels[1] is page and len(win.pending_panels()) == 5
-        qtbot.waitUntil(lambda: not win._running, timeout=60000)
-        # built after the mesh was opened, it still shows that mesh once visible
-        shown = [ds.n_cells for view in page.views for ds in view.datasets.values()]
-        assert win.document.mesh.n_faces in shown
-    finally:
-        win.runner.wait(30000)
-        win.close()
+    assert [win.tabs.tabText(i) for i in range(win.tabs.count())] == full_titles
+    assert len(win.panels) == 1 and len(win.pending_panels()) == 6
+    win.tabs.setCurrentIndex(1)  # Reconstruction
+    page = win.tabs.currentWidget()
+    assert isinstance(page, ReconstructionPanel) and win.tabs.tabText(1) == full_titles[1]
+    assert win.panels[1] is page and len(win.pending_panels()) == 5
+    qtbot.waitUntil(lambda: not win._running, timeout=60000)
+    # built after the mesh was opened, it still shows that mesh once visible
+    shown = [ds.n_cells for view in page.views for ds in view.datasets.values()]
+    assert win.document.mesh.n_faces in shown
 
 
-def test_asking_for_a_deferred_panel_builds_it_and_undo_watches_it(qtbot, tmp_path):
+def test_asking_for_a_deferred_panel_builds_it_and_undo_watches_it(qtbot, win):
     from app.gui.panels.smoothing_panel import SmoothingPanel
 
-    win = _deferred_window(qtbot, tmp_path)
-    try:
-        panel = win.panel(SmoothingPanel)
-        assert win.tabs.widget(3) is panel and win.tabs.currentIndex() == 0
-        assert [type(p).__name__ for p in win.panels] == ["MeshPanel", "SmoothingPanel"]
-        before = len(win.history.undo_stack)
-        panel.set_state({**panel.get_state(), "k": panel.get_state()["k"] + 1})
-        win.history.watcher.flush()
-        assert len(win.history.undo_stack) == before + 1
-    finally:
-        win.runner.wait(30000)
-        win.close()
+    panel = win.panel(SmoothingPanel)
+    assert win.tabs.widget(3) is panel and win.tabs.currentIndex() == 0
+    assert [type(p).__name__ for p in win.panels] == ["MeshPanel", "SmoothingPanel"]
+    before = len(win.history.undo_stack)
+    panel.set_state({**panel.get_state(), "k": panel.get_state()["k"] + 1})
+    win.history.watcher.flush()
+    assert len(win.history.undo_stack) == before + 1
 
 
-def test_deferred_panels_are_all_built_in_the_background(qtbot, tmp_path):
-    win = _deferred_window(qtbot, tmp_path)
-    try:
-        win.build_pending_later()
-        qtbot.waitUntil(lambda: not win.pending_panels(), timeout=120000)
-        assert [type(p).__name__ for p in win.panels] == [
-            "MeshPanel",
-            "ReconstructionPanel",
-            "NoisePanel",
-            "SmoothingPanel",
-            "InspectorPanel",
-            "ClaimsPanel",
-            "LearnPanel",
-        ]
-        assert [win.tabs.widget(i) for i in range(win.tabs.count())] == win.panels
-        assert win.tabs.currentIndex() == 0
-    finally:
-        win.runner.wait(30000)
-        win.close()
+def test_deferred_panels_are_all_built_in_the_background(qtbot, win):
+    win.build_pending_later()
+    qtbot.waitUntil(lambda: not win.pending_panels(), timeout=120000)
+    assert [type(p).__name__ for p in win.panels] == list(PANELS)
+    assert [win.tabs.widget(i) for i in range(win.tabs.count())] == win.panels
+    assert win.tabs.currentIndex() == 0
 
 
 def test_the_document_waits_for_a_dual_still_being_built_in_a_thread():
@@ -160,26 +153,11 @@ def test_the_document_waits_for_a_dual_still_being_built_in_a_thread():
     assert len(dual.barycenters) == 8 and document.dual is dual  # one per face, kept
 
 
-def test_a_session_of_a_deferred_window_holds_every_tab_and_claims_find_pending_tabs(
-    qtbot, tmp_path
-):
+def test_a_session_of_a_deferred_window_holds_every_tab_and_claims_find_pending_tabs(win):
     from app.gui.panels.claims_panel import ClaimsPanel
 
-    win = _deferred_window(qtbot, tmp_path)
-    try:
-        claims = win.panel(ClaimsPanel)
-        assert claims._tab_index("smoothing") == 3  # still pending: found by its module
-        state = win.session_state()
-        assert set(state["panels"]) == {
-            "MeshPanel",
-            "ReconstructionPanel",
-            "NoisePanel",
-            "SmoothingPanel",
-            "InspectorPanel",
-            "ClaimsPanel",
-            "LearnPanel",
-        }
-        assert win.pending_panels() == []
-    finally:
-        win.runner.wait(30000)
-        win.close()
+    claims = win.panel(ClaimsPanel)
+    assert claims._tab_index("smoothing") == 3  # still pending: found by its module
+    state = win.session_state()
+    assert set(state["panels"]) == set(PANELS)
+    assert win.pending_panels() == []

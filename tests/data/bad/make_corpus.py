@@ -377,24 +377,29 @@ def build() -> tuple[dict[str, bytes], list[dict[str, Any]]]:
     # ---- polygons
     mixed = [*CUBE_QUADS[:5], [3, 0, 4], [3, 4, 7]]
     cube = {"vertices": 8, "faces": 12, "euler": 2}
-    bad(
-        "mixed_polygons.obj",
-        obj_text(CUBE_POINTS, mixed),
-        "NonTriangleFaceError",
-        "not triangles",
-        "a cube as 5 quads and 2 triangles",
-        repair={"triangulated_polygons": 5},
-        repaired=cube,
-    )
-    bad(
-        "quads.ply",
-        ply_binary(CUBE_POINTS, CUBE_QUADS),
-        "NonTriangleFaceError",
-        "not triangles",
-        "a cube as 6 quads (binary PLY): Open3D reads it as a mesh without triangles",
-        repair={"triangulated_polygons": 6},
-        repaired=cube,
-    )
+    for name, content, description, quads in (
+        (
+            "mixed_polygons.obj",
+            obj_text(CUBE_POINTS, mixed),
+            "a cube as 5 quads and 2 triangles",
+            5,
+        ),
+        (
+            "quads.ply",
+            ply_binary(CUBE_POINTS, CUBE_QUADS),
+            "a cube as 6 quads (binary PLY): Open3D reads it as a mesh without triangles",
+            6,
+        ),
+    ):
+        bad(
+            name,
+            content,
+            "NonTriangleFaceError",
+            "not triangles",
+            description,
+            repair={"triangulated_polygons": quads},
+            repaired=cube,
+        )
 
     # ---- coordinates
     points = with_entry(ico_p, (3, 1), np.nan)

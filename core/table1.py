@@ -23,15 +23,28 @@ import numpy as np
 CLASS_NAMES: tuple[str, ...] = ("yellow", "cyan", "blue", "red", "black")
 """Class names in increasing k; a class index is a position in this tuple."""
 
-CLASS_RANGES: dict[str, str] = {
-    "yellow": "k = 1",
-    "cyan": "2 ≤ k ≤ 5",
-    "blue": "k = 6",
-    "red": "7 ≤ k ≤ 9",
-    "black": "k ≥ 10",
-}
+LOWER_BOUNDS: tuple[int, ...] = (1, 2, 6, 7, 10)
+"""The smallest ``k`` of each class, in the order of :data:`CLASS_NAMES` (the table's one
+home: the class of a ``k`` and the ranges shown are both read from it)."""
 
-_LOWER_BOUNDS = np.array([1, 2, 6, 7, 10])
+
+def _range_text(low: int, next_low: int | None) -> str:
+    """How a class whose smallest ``k`` is ``low`` reads, the next class starting at
+    ``next_low`` (``None``: no class above)."""
+    if next_low is None:
+        return f"k ≥ {low}"
+    if next_low == low + 1:
+        return f"k = {low}"
+    return f"{low} ≤ k ≤ {next_low - 1}"
+
+
+CLASS_RANGES: dict[str, str] = {
+    name: _range_text(low, high)
+    for name, low, high in zip(CLASS_NAMES, LOWER_BOUNDS, (*LOWER_BOUNDS[1:], None), strict=True)
+}
+"""Class name → its range of ``k`` as text (``"2 ≤ k ≤ 5"``)."""
+
+_LOWER_BOUNDS = np.array(LOWER_BOUNDS)
 
 
 def valence_class(k: np.ndarray) -> np.ndarray:

@@ -7,7 +7,7 @@ import pytest
 
 from core import generators as g
 from core.dual import dual_mesh
-from core.table1 import CLASS_NAMES
+from core.table1 import CLASS_NAMES, CLASS_RANGES, valence_class
 from tests.meshes import bipyramid, canonical_faces
 
 
@@ -70,6 +70,19 @@ def test_table1_class_of_bipyramid_apexes(n, apex_class):
     expected["cyan"] += n  # equator vertices have 4 faces
     expected[apex_class] += 2
     assert d.class_counts == expected
+
+
+def test_table1_ranges_read_as_the_papers_table_and_agree_with_the_classes():
+    assert CLASS_RANGES == {  # Table 1 of the paper, k an integer
+        "yellow": "k = 1",
+        "cyan": "2 ≤ k ≤ 5",
+        "blue": "k = 6",
+        "red": "7 ≤ k ≤ 9",
+        "black": "k ≥ 10",
+    }
+    k = np.arange(0, 14)
+    expected = [-1, 0, 1, 1, 1, 1, 2, 3, 3, 3, 4, 4, 4, 4]
+    assert valence_class(k).tolist() == expected
 
 
 def test_boundary_vertices_have_open_chains():

@@ -33,8 +33,9 @@ MARK = {"holds": "holds", "fails": "FAILS", "not_applicable": "n/a"}
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = options.command_parser(sub, NAME, run, HELP, __doc__, keep_line_breaks=True)
     options.add_mesh_argument(p, f"a mesh file, or a generator spec: {options.GENERATOR_SPECS}")
-    p.add_argument("--lam", type=float, default=PAPER_LAMBDA, metavar="L", help="λ (default: 0.6)")
-    p.add_argument("--mu", type=float, default=PAPER_MU, metavar="M", help="μ (default: −0.5640)")
+    options.add_filter_options(
+        p, "λ (default: 0.6)", "μ (default: −0.5640)", lam=PAPER_LAMBDA, mu=PAPER_MU
+    )
     p.add_argument(
         "--iterations",
         type=int,

@@ -7,12 +7,11 @@ from pathlib import Path
 from typing import Any
 
 from app.commands import options
-from app.commands.output import emit_json, warn
+from app.commands.output import emit_json, print_table1, warn_problems
 from app.loading import load_mesh
 from core.dual import DualMesh, dual_mesh
 from core.io.dual import DUAL_SUFFIXES, save_dual
 from core.mesh import TriMesh
-from core.table1 import CLASS_NAMES, CLASS_RANGES
 from core.theorem import theorem1_residuals
 
 NAME = "dual"
@@ -54,8 +53,7 @@ def dual_report(mesh: TriMesh, dual: DualMesh) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     mesh = load_mesh(args.mesh)
-    for problem in mesh.warnings():
-        warn(problem.message)
+    warn_problems(mesh)
     dual = dual_mesh(mesh)
     report = dual_report(mesh, dual)
     if args.output:
@@ -74,9 +72,7 @@ def run(args: argparse.Namespace) -> int:
         f"chi(M')        {report['euler_characteristic']}  "
         f"(chi(M) = {report['primal_euler_characteristic']}; {COUNTING})"
     )
-    print("Table 1 classes of the dual faces:")
-    for name in CLASS_NAMES:
-        print(f"  {name:<7} {CLASS_RANGES[name]:<10} {report['valence_classes'][name]}")
+    print_table1("Table 1 classes of the dual faces:", report["valence_classes"])
     print(
         f"Theorem 1      max relative residual {report['theorem1_max_relative_residual']:.2e} "
         f"over {report['internal_vertices_checked']} internal vertices"

@@ -6,10 +6,10 @@ import argparse
 from typing import Any
 
 from app.commands import options
-from app.commands.output import emit_json, warn
+from app.commands.output import emit_json, print_table1, warn_problems
 from app.loading import load_mesh
 from core.mesh import TriMesh
-from core.table1 import CLASS_NAMES, CLASS_RANGES, class_counts
+from core.table1 import class_counts
 
 NAME = "info"
 HELP = "counts, Euler characteristic, genus, boundary and Table 1 classes of a mesh"
@@ -41,8 +41,7 @@ def mesh_info(mesh: TriMesh) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     mesh = load_mesh(args.mesh)
-    for problem in mesh.warnings():
-        warn(problem.message)
+    warn_problems(mesh)
     facts = mesh_info(mesh)
     if args.json:
         emit_json(facts)
@@ -56,7 +55,5 @@ def run(args: argparse.Namespace) -> int:
     print(f"Euler char.     {facts['euler_characteristic']}  (V - E + F, referenced vertices)")
     print(f"genus           {facts['genus']}")
     print(f"closed          {'yes' if facts['is_closed'] else 'no'}")
-    print("Table 1 classes (k = faces at a vertex):")
-    for name in CLASS_NAMES:
-        print(f"  {name:<7} {CLASS_RANGES[name]:<10} {facts['valence_classes'][name]}")
+    print_table1("Table 1 classes (k = faces at a vertex):", facts["valence_classes"])
     return 0

@@ -1,4 +1,4 @@
-"""What the commands' parsers share: the sub-parser itself, MESH, ``-o/--output``, ``--json``.
+"""What the commands' parsers share: the sub-parser, MESH, ``-o/--output``, λ|μ, ``--json``.
 
 Every command module states its ``NAME``, ``HELP`` (its line in ``mesh-duality --help``) and
 ``DESCRIPTION``, calls :func:`command_parser` in its ``add_parser`` and adds its own
@@ -61,6 +61,20 @@ def add_output_option(
 ) -> None:
     """``-o/--output``, ``args.output``: the file the command writes."""
     p.add_argument("-o", "--output", metavar=metavar, required=required, help=help)
+
+
+def add_filter_options(
+    p: argparse.ArgumentParser,
+    lam_help: str,
+    mu_help: str,
+    *,
+    lam: float | None = None,
+    mu: float | None = None,
+) -> None:
+    """``--lam L`` and ``--mu M``, ``args.lam`` and ``args.mu``: the λ and μ of the smoothing
+    filters (eqs. 7-8, Taubin's λ|μ); ``None`` by default, for a command with presets."""
+    p.add_argument("--lam", type=float, default=lam, metavar="L", help=lam_help)
+    p.add_argument("--mu", type=float, default=mu, metavar="M", help=mu_help)
 
 
 def add_json_option(p: argparse.ArgumentParser, help: str | None = JSON_HELP) -> None:

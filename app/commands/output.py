@@ -7,6 +7,8 @@ import sys
 from typing import Any
 
 from app.json_values import plain
+from core.mesh import TriMesh
+from core.table1 import CLASS_NAMES, CLASS_RANGES
 
 SCHEMA_VERSION = 1
 """Every ``--json`` output carries this; bump it when a key changes meaning."""
@@ -21,3 +23,16 @@ def emit_json(payload: dict[str, Any]) -> None:
 
 def warn(message: str) -> None:
     print(f"warning: {message}", file=sys.stderr)
+
+
+def warn_problems(mesh: TriMesh, prefix: str = "") -> None:
+    """One ``warning:`` line for each of ``mesh.warnings()`` (suspicious but valid)."""
+    for problem in mesh.warnings():
+        warn(prefix + problem.message)
+
+
+def print_table1(heading: str, counts: dict[str, int]) -> None:
+    """``heading``, then one line per Table 1 class: its name, its range of k, ``counts``."""
+    print(heading)
+    for name in CLASS_NAMES:
+        print(f"  {name:<7} {CLASS_RANGES[name]:<10} {counts[name]}")

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from app.commands import options
-from app.commands.output import emit_json, warn
+from app.commands.output import emit_json, warn_problems
 from app.loading import ensure_vtk_formats
 from core.errors import MeshError
 from core.io import check_write_format, read_polygons, write_mesh
@@ -86,8 +86,7 @@ def run(args: argparse.Namespace) -> int:
         },
         "output_file": str(args.output),
     }
-    for problem in mesh.warnings():
-        warn(f"repaired mesh: {problem.message}")
+    warn_problems(mesh, "repaired mesh: ")
     if args.json:
         emit_json(report)
         return 0

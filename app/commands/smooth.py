@@ -62,13 +62,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default="paper",
         help="paper: λ=0.6, μ=-0.5640, k=10; taubin: λ=0.6307, μ=-0.6732, k=10",
     )
-    p.add_argument("--lam", type=float, default=None, metavar="L", help="λ > 0")
-    p.add_argument(
-        "--mu",
-        type=float,
-        default=None,
-        metavar="M",
-        help="μ <= 0 (0 with --method dual: the plain dual Laplacian)",
+    options.add_filter_options(
+        p, "λ > 0", "μ <= 0 (0 with --method dual: the plain dual Laplacian)"
     )
     p.add_argument("--iterations", "-k", type=int, default=None, metavar="K", help="k >= 0")
     p.add_argument("--weights", choices=operators.WEIGHTS, default="uniform")

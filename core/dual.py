@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from core.coerce import MeshLike, as_mesh
-from core.errors import CoordinateTooLargeError, MeshError, ShapeError, describe, first_indices
+from core.errors import CoordinateTooLargeError, MeshError, ShapeError, describe_indices
 from core.frozen import frozen_cached_property as cached_property  # caches are read-only
 from core.jit import mesh_kernels
 from core.mesh import MAX_COORDINATE, TOO_LARGE
@@ -74,9 +74,7 @@ class DualMesh:
             raise MeshError(f"{bad.size} dual vertices have NaN or inf (first: {bad[0]})")
         huge = np.flatnonzero(np.any(np.abs(b) > MAX_COORDINATE, axis=1))
         if huge.size:  # a dual read from a file: the same bound as a mesh's points
-            raise CoordinateTooLargeError(
-                describe("dual vertices", int(huge.size), first_indices(huge), TOO_LARGE)
-            )
+            raise CoordinateTooLargeError(describe_indices("dual vertices", huge, TOO_LARGE))
         for name in ("barycenters", "face_offsets", "face_indices", "face_closed"):
             getattr(self, name).flags.writeable = False
 

@@ -114,6 +114,18 @@ def describe(noun: str, count: int, first: tuple[object, ...], what: str) -> str
     return f"{count} {noun} {what} (first: {shown}{more})"
 
 
+def describe_indices(noun: str, indices: np.ndarray, what: str) -> str:
+    """:func:`describe` for an array of offending indices: how many, and the first few."""
+    return describe(noun, int(np.asarray(indices).size), first_indices(indices), what)
+
+
+def describe_rows(noun: str, offsets: np.ndarray, positions: np.ndarray, what: str) -> str:
+    """:func:`describe_indices` for the rows of a CSR array (row ``r`` holds the flat
+    positions ``offsets[r]:offsets[r+1]``) that hold the offending ``positions``."""
+    rows = np.unique(np.searchsorted(offsets, positions, side="right") - 1)
+    return describe_indices(noun, rows, what)
+
+
 def raise_first(problems: list[Problem], context: str = "") -> None:
     """Raise the first fatal problem's error, its message also naming the others."""
     fatal = [p for p in problems if p.is_fatal]

@@ -59,8 +59,8 @@ from core.errors import (
     NonFiniteError,
     ParameterError,
     ShapeError,
-    describe,
-    first_indices,
+    describe_indices,
+    describe_rows,
 )
 from core.mesh import TriMesh, coordinate_problems
 from core.numeric import power_of_two_scale, unique
@@ -171,9 +171,7 @@ def _checked(points: object, faces: object) -> tuple[np.ndarray, np.ndarray, np.
     sizes = np.diff(offsets)
     small = np.flatnonzero(sizes < 3)
     if small.size:
-        raise ShapeError(
-            describe("faces", int(small.size), first_indices(small), "have fewer than 3 vertices")
-        )
+        raise ShapeError(describe_indices("faces", small, "have fewer than 3 vertices"))
     if pts.shape[0] == 0 or sizes.size == 0:
         raise EmptyMeshError(f"nothing to repair: {pts.shape[0]} vertices and {sizes.size} faces")
     for problem in coordinate_problems(pts):  # NaN/inf first, then |x| > MAX_COORDINATE
@@ -182,12 +180,11 @@ def _checked(points: object, faces: object) -> tuple[np.ndarray, np.ndarray, np.
         raise problem.error(f"{problem.message}; repair does not {does_not} coordinates")
     outside = np.flatnonzero((indices < 0) | (indices >= pts.shape[0]))
     if outside.size:
-        rows = np.unique(np.searchsorted(offsets, outside, side="right") - 1)
         raise IndexOutOfRangeError(
-            describe(
+            describe_rows(
                 "faces",
-                int(rows.size),
-                first_indices(rows),
+                offsets,
+                outside,
                 f"use a vertex index outside 0..{pts.shape[0] - 1}; repair cannot guess it",
             )
         )

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from core.errors import MeshFileError, describe, first_indices
+from core.errors import MeshFileError, describe_indices
 from core.io.files import require, write_index_rows
 from core.io.polygons import Loaded, PolygonMesh
 from core.topology import CSR
@@ -81,9 +81,7 @@ def obj_coordinates(path: Path, parsed: np.ndarray) -> np.ndarray:
     off = np.abs(points - parsed) > 1e-9 * (1.0 + np.abs(points))
     bad = np.flatnonzero(np.any(off & both, axis=1))
     if bad.size:
-        raise MeshFileError(
-            describe("vertices", int(bad.size), first_indices(bad), "were read inconsistently")
-        )
+        raise MeshFileError(describe_indices("vertices", bad, "were read inconsistently"))
     return points
 
 

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from core.errors import MeshFileError, describe, first_indices
+from core.errors import MeshFileError, describe_indices, describe_rows
 from core.io.files import check_claims, write_index_rows
 from core.io.polygons import Loaded, PolygonMesh
 
@@ -163,28 +163,24 @@ def _faces(rows: list[str]) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarra
     sizes_float = values[starts]
     if not np.all(sizes_float == np.floor(sizes_float)) or np.any(sizes_float < 0):
         bad = np.flatnonzero((sizes_float != np.floor(sizes_float)) | (sizes_float < 0))
-        raise MeshFileError(
-            describe("OFF face lines", int(bad.size), first_indices(bad), "start with no count")
-        )
+        raise MeshFileError(describe_indices("OFF face lines", bad, "start with no count"))
     sizes = sizes_float.astype(np.int64)
     extra = counts - 1 - sizes
     short = np.flatnonzero(extra < 0)
     if short.size:
         raise MeshFileError(
-            describe(
+            describe_indices(
                 "OFF face lines",
-                int(short.size),
-                first_indices(short),
+                short,
                 "declare a vertex count different from the indices they list (more)",
             )
         )
     odd = np.flatnonzero(~np.isin(extra, (0, 3, 4)))
     if odd.size:
         raise MeshFileError(
-            describe(
+            describe_indices(
                 "OFF face lines",
-                int(odd.size),
-                first_indices(odd),
+                odd,
                 "declare a vertex count different from the indices they list "
                 "(the numbers after the indices are no colour of 3 or 4 values)",
             )
@@ -195,13 +191,9 @@ def _faces(rows: list[str]) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarra
     index_values = values[np.repeat(starts + 1, sizes) + within]
     fractional = np.flatnonzero(index_values != np.floor(index_values))
     if fractional.size:
-        rows_bad = np.unique(np.searchsorted(offsets, fractional, side="right") - 1)
         raise MeshFileError(
-            describe(
-                "OFF face lines",
-                int(rows_bad.size),
-                first_indices(rows_bad),
-                "have a vertex index that is not an integer",
+            describe_rows(
+                "OFF face lines", offsets, fractional, "have a vertex index that is not an integer"
             )
         )
     face_data: dict[str, np.ndarray] = {}

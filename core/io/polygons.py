@@ -17,8 +17,8 @@ from core.errors import (
     NonFiniteError,
     NonTriangleFaceError,
     ShapeError,
-    describe,
-    first_indices,
+    describe_indices,
+    describe_rows,
 )
 from core.mesh import TriMesh
 from core.topology import CSR
@@ -52,19 +52,14 @@ def _check_csr(offsets: object, indices: object, n_points: int, what: str, min_s
     sizes = np.diff(off)
     bad = np.flatnonzero(sizes < min_size)
     if bad.size:
-        raise ShapeError(
-            describe(
-                what, int(bad.size), first_indices(bad), f"have fewer than {min_size} vertices"
-            )
-        )
+        raise ShapeError(describe_indices(what, bad, f"have fewer than {min_size} vertices"))
     outside = np.flatnonzero((idx < 0) | (idx >= n_points))
     if outside.size:
-        rows = np.unique(np.searchsorted(off, outside, side="right") - 1)
         raise IndexOutOfRangeError(
-            describe(
+            describe_rows(
                 what,
-                int(rows.size),
-                first_indices(rows),
+                off,
+                outside,
                 f"use a vertex index outside 0..{n_points - 1} (negative or too large)",
             )
         )
@@ -96,9 +91,7 @@ class PolygonMesh:
             raise ShapeError(f"points must have shape (n, 3), got {pts.shape}")
         bad = np.flatnonzero(~np.all(np.isfinite(pts), axis=1))
         if bad.size:
-            raise NonFiniteError(
-                describe("vertices", int(bad.size), first_indices(bad), "have NaN or inf")
-            )
+            raise NonFiniteError(describe_indices("vertices", bad, "have NaN or inf"))
         faces = _check_csr(self.face_offsets, self.face_indices, pts.shape[0], "faces", 3)
         lines = self.lines if self.lines is not None else empty_csr()
         if not isinstance(lines, CSR):
@@ -178,11 +171,8 @@ class PolygonMesh:
         if bad.size:
             found = ", ".join(str(int(s)) for s in np.unique(sizes[bad])[:6])
             raise NonTriangleFaceError(
-                describe(
-                    "faces",
-                    int(bad.size),
-                    first_indices(bad),
-                    f"of {self.n_faces} are not triangles (sizes {found})",
+                describe_indices(
+                    "faces", bad, f"of {self.n_faces} are not triangles (sizes {found})"
                 )
                 + "; a triangle mesh is required (read polygon meshes with core.io.read_polygons)"
             )

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from core.errors import MeshFileError, describe, first_indices
+from core.errors import MeshFileError, describe_indices
 from core.io.files import require
 from core.io.polygons import Loaded, PolygonMesh
 from core.numeric import power_of_two_scale
@@ -129,10 +129,9 @@ def _check_float32_range(points: np.ndarray, fmt: str) -> None:
     beyond = np.flatnonzero(np.any(magnitude > f32.max, axis=1))
     if beyond.size:
         raise MeshFileError(
-            describe(
+            describe_indices(
                 "vertices",
-                int(beyond.size),
-                first_indices(beyond),
+                beyond,
                 f"have a coordinate beyond ±{float(f32.max):.3g}, the float32 range of {fmt}",
             )
             + instead

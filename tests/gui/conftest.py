@@ -8,14 +8,15 @@ import sys
 import pytest
 
 
-@pytest.fixture
-def window(qtbot, tmp_path):
+def _open_window(qtbot, tmp_path, **options):
+    """A real MainWindow (``options`` as for it) with the default mesh open; closed once
+    its background jobs have finished."""
     from PySide6.QtCore import QSettings
 
     from app.gui.main_window import MainWindow
 
     settings = QSettings(str(tmp_path / "settings.ini"), QSettings.Format.IniFormat)
-    win = MainWindow(settings)
+    win = MainWindow(settings, **options)
     win.confirm_discard = lambda: True  # tests never answer a blocking question
     qtbot.addWidget(win)
     win.show()
@@ -24,6 +25,17 @@ def window(qtbot, tmp_path):
     yield win
     win.runner.wait(30000)
     win.close()
+
+
+@pytest.fixture
+def window(qtbot, tmp_path):
+    yield from _open_window(qtbot, tmp_path)
+
+
+@pytest.fixture
+def deferred_window(qtbot, tmp_path):
+    """A window whose panels other than the first are built when first needed."""
+    yield from _open_window(qtbot, tmp_path, defer_panels=True)
 
 
 @pytest.fixture(autouse=True)

@@ -80,21 +80,8 @@ def test_the_startup_module_needs_only_qt():
 
 
 @pytest.fixture
-def win(qtbot, tmp_path):
-    """A window with its panels deferred and the default mesh open; closed after the test
-    once its background jobs have finished."""
-    from app.gui.main_window import MainWindow
-
-    settings = QSettings(str(tmp_path / "settings.ini"), QSettings.Format.IniFormat)
-    win = MainWindow(settings, defer_panels=True)
-    win.confirm_discard = lambda: True
-    qtbot.addWidget(win)
-    win.show()
-    qtbot.waitExposed(win)
-    assert win.open_default()
-    yield win
-    win.runner.wait(30000)
-    win.close()
+def win(deferred_window):
+    return deferred_window
 
 
 def test_a_deferred_window_has_the_same_tabs_and_builds_a_panel_when_its_tab_is_shown(

@@ -130,6 +130,25 @@ def _naming(exc: OSError, path: PathLike) -> OSError:
         return exc
 
 
+def write_text_mesh(
+    path: Path,
+    header: str,
+    points: np.ndarray,
+    point_tag: str,
+    index_rows: list[tuple[str, np.ndarray, np.ndarray]],
+) -> None:
+    """An ASCII mesh file (OBJ, OFF): ``header``, one line per point (``point_tag``, then
+    its three coordinates to 17 digits, which read back bit for bit), then each
+    ``(tag, offsets, indices)`` of ``index_rows`` as :func:`write_index_rows` writes it."""
+    lead = point_tag + " " if point_tag else ""
+    with open(path, "w", encoding="ascii", newline="\n") as fh:
+        fh.write(header)
+        if points.shape[0]:
+            np.savetxt(fh, points, fmt=lead + "%.17g %.17g %.17g")
+        for tag, offsets, indices in index_rows:
+            write_index_rows(fh, tag, offsets, indices)
+
+
 def write_index_rows(fh: Any, prefix: str, offsets: np.ndarray, indices: np.ndarray) -> None:
     m = offsets.shape[0] - 1
     if m == 0:

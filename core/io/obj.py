@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from core.errors import MeshFileError, describe_indices
-from core.io.files import require, write_index_rows
+from core.io.files import require, write_text_mesh
 from core.io.polygons import Loaded, PolygonMesh
 from core.topology import CSR
 
@@ -88,10 +88,12 @@ def obj_coordinates(path: Path, parsed: np.ndarray) -> np.ndarray:
 def write_obj(
     path: Path, poly: PolygonMesh, point_data: dict, face_data: dict, triangles: bool
 ) -> None:
-    with open(path, "w", encoding="ascii", newline="\n") as fh:
-        fh.write(f"# written by mesh-duality (core.io): {poly.n_points} vertices, ")
-        fh.write(f"{poly.n_faces} faces, {poly.n_lines} polylines\n")
-        if poly.n_points:
-            np.savetxt(fh, poly.points, fmt="v %.17g %.17g %.17g")
-        write_index_rows(fh, "f", poly.face_offsets, poly.face_indices + 1)
-        write_index_rows(fh, "l", poly.lines.offsets, poly.lines.indices + 1)
+    header = (
+        f"# written by mesh-duality (core.io): {poly.n_points} vertices, "
+        f"{poly.n_faces} faces, {poly.n_lines} polylines\n"
+    )
+    rows = [
+        ("f", poly.face_offsets, poly.face_indices + 1),
+        ("l", poly.lines.offsets, poly.lines.indices + 1),
+    ]
+    write_text_mesh(path, header, poly.points, "v", rows)

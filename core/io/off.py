@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from core.errors import MeshFileError, describe_indices, describe_rows
-from core.io.files import check_claims, write_index_rows
+from core.io.files import check_claims, write_text_mesh
 from core.io.polygons import Loaded, PolygonMesh
 
 __all__ = ["read_off", "write_off"]
@@ -215,11 +215,6 @@ def _is_number(word: str) -> bool:
 def write_off(
     path: Path, poly: PolygonMesh, point_data: dict, face_data: dict, triangles: bool
 ) -> None:
-    with open(path, "w", encoding="ascii", newline="\n") as fh:
-        fh.write(f"OFF\n{poly.n_points} {poly.n_faces} 0\n")
-        if poly.n_points:
-            np.savetxt(fh, poly.points, fmt="%.17g %.17g %.17g")
-        if poly.n_faces:
-            sizes = poly.face_sizes
-            counted = np.insert(poly.face_indices, poly.face_offsets[:-1], sizes)
-            write_index_rows(fh, "", poly.face_offsets + np.arange(poly.n_faces + 1), counted)
+    counted = np.insert(poly.face_indices, poly.face_offsets[:-1], poly.face_sizes)
+    rows = ("", poly.face_offsets + np.arange(poly.n_faces + 1), counted)
+    write_text_mesh(path, f"OFF\n{poly.n_points} {poly.n_faces} 0\n", poly.points, "", [rows])

@@ -22,6 +22,7 @@ residual, one per CG iteration on N_FVᵀ N_FV).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from functools import cached_property
 from typing import Any
 
@@ -226,48 +227,56 @@ class Measurements:
     def scaling_meshes(self) -> tuple[TriMesh, TriMesh, str] | None:
         return scaling_meshes(self.mesh)
 
-    @cached_property
-    def propagation_counts(self) -> dict[str, Any]:
-        """Face visits and BFS layers of eq. (3) over the small and the big mesh."""
+    def _scaling_counts(
+        self, count: Callable[[TriMesh], dict[str, int]], work: str, size: str, ratio: str
+    ) -> dict[str, Any]:
+        """``count`` on the small and the big scaling mesh (keys ending ``_small``, ``_big``),
+        the ``ratio`` big/small of ``work`` and its log–log ``slope`` against ``size``."""
         meshes = self.scaling_meshes
         if meshes is None:
             return {"measured": False}
         small, big, how = meshes
         out: dict[str, Any] = {"measured": True, "small_mesh": how}
         for name, mesh in (("small", small), ("big", big)):
-            prop = propagate(*propagation_arguments(mesh))
-            out[f"faces_{name}"] = int(mesh.n_faces)
-            out[f"visits_{name}"] = int(prop.visiting_order.shape[0])
-            out[f"layers_{name}"] = int(prop.face_depth.max(initial=0)) + 1
-        out["visit_ratio"] = out["visits_big"] / max(out["visits_small"], 1)
+            out.update({f"{key}_{name}": value for key, value in count(mesh).items()})
+        out[ratio] = out[f"{work}_big"] / max(out[f"{work}_small"], 1)
         out["slope"] = log_slope(
-            out["visits_small"], out["visits_big"], out["faces_small"], out["faces_big"]
+            out[f"{work}_small"], out[f"{work}_big"], out[f"{size}_small"], out[f"{size}_big"]
         )
         return out
+
+    @cached_property
+    def propagation_counts(self) -> dict[str, Any]:
+        """Face visits and BFS layers of eq. (3) over the small and the big mesh."""
+
+        def count(mesh: TriMesh) -> dict[str, int]:
+            prop = propagate(*propagation_arguments(mesh))
+            return {
+                "faces": int(mesh.n_faces),
+                "visits": int(prop.visiting_order.shape[0]),
+                "layers": int(prop.face_depth.max(initial=0)) + 1,
+            }
+
+        return self._scaling_counts(count, "visits", "faces", "visit_ratio")
 
     @cached_property
     def least_squares_counts(self) -> dict[str, Any]:
         """Sparse work of eq. (6) by core's least squares on the small and the big mesh,
         in units of nnz(N_FV): 1 + the CG iterations (0 when B is exactly a dual)."""
-        meshes = self.scaling_meshes
-        if meshes is None:
-            return {"measured": False}
-        small, big, how = meshes
-        out: dict[str, Any] = {"measured": True, "small_mesh": how}
-        for name, mesh in (("small", small), ("big", big)):
+
+        def count(mesh: TriMesh) -> dict[str, int]:
             topo = Topology(mesh.faces, mesh.n_vertices)
             _, info = least_squares_points(topo, mesh.face_barycenters)
             nnz = int(operators.average_fv(mesh).nnz)
             iterations = int(info.get("cg_iterations", 0))
-            out[f"vertices_{name}"] = int(mesh.n_vertices)
-            out[f"nnz_fv_{name}"] = nnz
-            out[f"cg_iterations_{name}"] = iterations
-            out[f"work_{name}"] = nnz * (1 + iterations)
-        out["work_ratio"] = out["work_big"] / max(out["work_small"], 1)
-        out["slope"] = log_slope(
-            out["work_small"], out["work_big"], out["vertices_small"], out["vertices_big"]
-        )
-        return out
+            return {
+                "vertices": int(mesh.n_vertices),
+                "nnz_fv": nnz,
+                "cg_iterations": iterations,
+                "work": nnz * (1 + iterations),
+            }
+
+        return self._scaling_counts(count, "work", "vertices", "work_ratio")
 
 
 # ---------------------------------------------------------------------------- per claim

@@ -145,13 +145,7 @@ class DualMesh:
         face f. The orientation follows from the fan order: around vertex v,
         f_l = (v, a_l, a_{l+1}) and the next face f_{l+1} shares the edge (v, a_{l+1}).
         """
-        return _faces_from_fans(
-            self.face_offsets,
-            self.face_indices,
-            self.face_closed,
-            self.dual_face_vertex,
-            self.n_dual_vertices,
-        )
+        return _faces_from_fans(self)
 
 
 def dual_mesh(mesh: MeshLike) -> DualMesh:
@@ -212,52 +206,43 @@ _FAN_ERRORS = {
 }
 
 
-def _faces_from_fans(
-    offsets: np.ndarray,
-    indices: np.ndarray,
-    closed: np.ndarray,
-    labels: np.ndarray,
-    n_faces: int,
-) -> np.ndarray:
+def _not_in_three_faces(count: np.ndarray, first: int) -> MeshError:
+    """The error for dual vertices in other than three dual faces (``count`` of each)."""
+    return MeshError(
+        f"{int(np.count_nonzero(count != 3))} dual vertices are not in exactly three dual "
+        f"faces (first: {first} is in {count[first]}); this is not the dual of a triangle mesh"
+    )
+
+
+def _faces_from_fans(dual: DualMesh) -> np.ndarray:
     """F from G in one linear pass (numba) where available, else vectorized numpy; both
     return the same faces and raise the same errors."""
-    kernels = mesh_kernels(int(n_faces))
+    n_faces = dual.n_dual_vertices
+    kernels = mesh_kernels(n_faces)
     if kernels is None:
-        return _faces_from_fans_numpy(offsets, indices, closed, labels, n_faces)
+        return _faces_from_fans_numpy(dual)
     faces, error, where = kernels.faces_from_fans(
-        np.asarray(offsets, dtype=np.int64),
-        np.asarray(indices, dtype=np.int64),
-        np.asarray(closed, dtype=np.bool_),
-        np.asarray(labels, dtype=np.int64),
-        int(n_faces),
+        np.asarray(dual.face_offsets, dtype=np.int64),
+        np.asarray(dual.face_indices, dtype=np.int64),
+        np.asarray(dual.face_closed, dtype=np.bool_),
+        np.asarray(dual.dual_face_vertex, dtype=np.int64),
+        n_faces,
     )
     if error == 1:
-        count = np.bincount(indices, minlength=n_faces)
-        raise MeshError(
-            f"{int(np.count_nonzero(count != 3))} dual vertices are not in exactly three dual "
-            f"faces (first: {where} is in {count[where]}); this is not the dual of a triangle mesh"
-        )
+        raise _not_in_three_faces(np.bincount(dual.face_indices, minlength=n_faces), where)
     if error:
         raise MeshError(_FAN_ERRORS[int(error)])
     return faces
 
 
-def _faces_from_fans_numpy(
-    offsets: np.ndarray,
-    indices: np.ndarray,
-    closed: np.ndarray,
-    labels: np.ndarray,
-    n_faces: int,
-) -> np.ndarray:
+def _faces_from_fans_numpy(dual: DualMesh) -> np.ndarray:
+    offsets, indices, closed = dual.face_offsets, dual.face_indices, dual.face_closed
+    labels, n_faces = dual.dual_face_vertex, dual.n_dual_vertices
     row = np.repeat(np.arange(closed.shape[0]), np.diff(offsets))
     vertex = labels[row]
     count = np.bincount(indices, minlength=n_faces)
     if np.any(count != 3):
-        bad = np.flatnonzero(count != 3)
-        raise MeshError(
-            f"{bad.size} dual vertices are not in exactly three dual faces "
-            f"(first: {bad[0]} is in {count[bad[0]]}); this is not the dual of a triangle mesh"
-        )
+        raise _not_in_three_faces(count, int(np.flatnonzero(count != 3)[0]))
     # the three vertices of each face, unordered: group (face, vertex) pairs by face with
     # scipy's O(n) COO -> CSR conversion instead of a sort
     import scipy.sparse as sp  # only this numpy path needs it (~0.3 s to import)
@@ -267,7 +252,7 @@ def _faces_from_fans_numpy(
         shape=(n_faces, int(labels.max(initial=0)) + 1),
     )
     if grouped.indices.shape[0] != 3 * n_faces:
-        raise MeshError("a dual vertex appears twice in one dual face: G is not a fan")
+        raise MeshError(_FAN_ERRORS[2])
     triple = grouped.indices.astype(np.int64).reshape(n_faces, 3)
     succ, succ_ok = _successors(offsets, closed)
     pred = np.empty_like(succ)

@@ -12,7 +12,7 @@ import pytest
 
 from core import dual as dual_module
 from core import metrics
-from core.dual import dual_mesh
+from core.dual import DualMesh, dual_mesh
 from core.errors import MeshError
 from core.generators import grid, icosphere, jitter, random_edge_flips, uv_torus
 from core.io import read_mesh
@@ -43,15 +43,11 @@ def _meshes():
 MESHES = _meshes()
 
 
-def _fan_arrays(d):
-    return d.face_offsets, d.face_indices, d.face_closed, d.dual_face_vertex, d.n_dual_vertices
-
-
 @pytest.mark.parametrize("name", sorted(MESHES))
 def test_faces_from_fans_equals_numpy_path(name):
     d = dual_mesh(MESHES[name])
-    fast = dual_module._faces_from_fans(*_fan_arrays(d))
-    slow = dual_module._faces_from_fans_numpy(*_fan_arrays(d))
+    fast = dual_module._faces_from_fans(d)
+    slow = dual_module._faces_from_fans_numpy(d)
     np.testing.assert_array_equal(fast, slow)
     # and it is F up to a rotation of each face's corners
     f = np.asarray(MESHES[name].faces)
@@ -61,14 +57,14 @@ def test_faces_from_fans_equals_numpy_path(name):
 
 def test_broken_duals_give_the_same_errors():
     d = dual_mesh(MESHES["cow"])
-    offsets, indices, closed, labels, n = _fan_arrays(d)
-    broken = indices.copy()
+    broken = d.face_indices.copy()
     broken[0] = broken[1]  # a dual vertex twice in one dual face, another in two only
-    for variant in (broken, np.roll(indices, 1)):
+    for variant in (broken, np.roll(d.face_indices, 1)):
+        fans = (d.face_offsets, variant, d.face_closed, d.dual_face_vertex)
         messages = []
         for solver in (dual_module._faces_from_fans, dual_module._faces_from_fans_numpy):
             with pytest.raises(MeshError) as info:
-                solver(offsets, variant, closed, labels, n)
+                solver(DualMesh(d.barycenters, *fans, d.n_primal_vertices))
             messages.append(str(info.value))
         assert messages[0] == messages[1]
 

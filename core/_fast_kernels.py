@@ -13,96 +13,79 @@ import numpy as np
 _jit = _nb.njit(parallel=True, cache=True, boundscheck=False, nogil=True)
 
 
+_inline = _nb.njit(cache=True, boundscheck=False, nogil=True, inline="always")
+
+
+@_inline
+def _filter_row(src, dst, i, c, s0, s1, s2, scale, has_neighbour):  # pragma: no cover
+    """``dst[i] = src[i] + c · (scale · s − src[i])``, or ``src[i]`` with no neighbour:
+    the row update every pass below shares (``s`` the weighted sum of the neighbours)."""
+    x0 = src[i, 0]
+    x1 = src[i, 1]
+    x2 = src[i, 2]
+    if has_neighbour:
+        dst[i, 0] = x0 + c * (s0 * scale - x0)
+        dst[i, 1] = x1 + c * (s1 * scale - x1)
+        dst[i, 2] = x2 + c * (s2 * scale - x2)
+    else:
+        dst[i, 0] = x0
+        dst[i, 1] = x1
+        dst[i, 2] = x2
+
+
+@_inline
+def _pad3_row(neighbours, weights, src, dst, i, c):  # pragma: no cover - compiled
+    """One row of ``I − c L'`` over the (n, 3) neighbour table; ``weights`` None: uniform
+    (1/number of neighbours, compiled without the weight loads)."""
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    count = 0
+    for slot in range(3):
+        j = neighbours[i, slot]
+        if j >= 0:
+            w = 1.0 if weights is None else weights[i, slot]
+            s0 += w * src[j, 0]
+            s1 += w * src[j, 1]
+            s2 += w * src[j, 2]
+            count += 1
+    scale = (1.0 / count if count > 0 else 0.0) if weights is None else 1.0
+    _filter_row(src, dst, i, c, s0, s1, s2, scale, count > 0)
+
+
 @_jit
 def step_pad3_uniform(neighbours, src, dst, c):  # pragma: no cover - compiled
     """One pass of ``I − c L'`` with uniform weights (1/number of neighbours).
 
     ``neighbours``: (n, 3) int32, ``-1`` where a face has no neighbour across an edge.
     """
-    n = src.shape[0]
-    for i in _nb.prange(n):
-        s0 = 0.0
-        s1 = 0.0
-        s2 = 0.0
-        count = 0
-        for slot in range(3):
-            j = neighbours[i, slot]
-            if j >= 0:
-                s0 += src[j, 0]
-                s1 += src[j, 1]
-                s2 += src[j, 2]
-                count += 1
-        x0 = src[i, 0]
-        x1 = src[i, 1]
-        x2 = src[i, 2]
-        if count > 0:
-            inv = 1.0 / count
-            dst[i, 0] = x0 + c * (s0 * inv - x0)
-            dst[i, 1] = x1 + c * (s1 * inv - x1)
-            dst[i, 2] = x2 + c * (s2 * inv - x2)
-        else:
-            dst[i, 0] = x0
-            dst[i, 1] = x1
-            dst[i, 2] = x2
+    for i in _nb.prange(src.shape[0]):
+        _pad3_row(neighbours, None, src, dst, i, c)
 
 
 @_jit
 def step_pad3_weighted(neighbours, weights, src, dst, c):  # pragma: no cover - compiled
     """One pass of ``I − c L'`` with stored row-stochastic weights (0 where padded)."""
-    n = src.shape[0]
-    for i in _nb.prange(n):
-        s0 = 0.0
-        s1 = 0.0
-        s2 = 0.0
-        count = 0
-        for slot in range(3):
-            j = neighbours[i, slot]
-            if j >= 0:
-                w = weights[i, slot]
-                s0 += w * src[j, 0]
-                s1 += w * src[j, 1]
-                s2 += w * src[j, 2]
-                count += 1
-        x0 = src[i, 0]
-        x1 = src[i, 1]
-        x2 = src[i, 2]
-        if count > 0:
-            dst[i, 0] = x0 + c * (s0 - x0)
-            dst[i, 1] = x1 + c * (s1 - x1)
-            dst[i, 2] = x2 + c * (s2 - x2)
-        else:
-            dst[i, 0] = x0
-            dst[i, 1] = x1
-            dst[i, 2] = x2
+    for i in _nb.prange(src.shape[0]):
+        _pad3_row(neighbours, weights, src, dst, i, c)
 
 
 @_jit
 def step_csr(indptr, indices, data, src, dst, c):  # pragma: no cover - compiled
     """One pass of ``I − c L`` for a row-stochastic CSR average ``N`` (primal N_VV)."""
-    n = src.shape[0]
-    for i in _nb.prange(n):
+    for i in _nb.prange(src.shape[0]):
         start = indptr[i]
         stop = indptr[i + 1]
-        x0 = src[i, 0]
-        x1 = src[i, 1]
-        x2 = src[i, 2]
-        if stop > start:
-            s0 = 0.0
-            s1 = 0.0
-            s2 = 0.0
-            for e in range(start, stop):
-                j = indices[e]
-                w = data[e]
-                s0 += w * src[j, 0]
-                s1 += w * src[j, 1]
-                s2 += w * src[j, 2]
-            dst[i, 0] = x0 + c * (s0 - x0)
-            dst[i, 1] = x1 + c * (s1 - x1)
-            dst[i, 2] = x2 + c * (s2 - x2)
-        else:
-            dst[i, 0] = x0
-            dst[i, 1] = x1
-            dst[i, 2] = x2
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        for e in range(start, stop):
+            j = indices[e]
+            w = data[e]
+            s0 += w * src[j, 0]
+            s1 += w * src[j, 1]
+            s2 += w * src[j, 2]
+        _filter_row(src, dst, i, c, s0, s1, s2, 1.0, stop > start)
 
 
 @_jit

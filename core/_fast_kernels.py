@@ -129,24 +129,26 @@ def vertex_means(indptr, indices, src, rows, dst):  # pragma: no cover - compile
             dst[r, 2] = s2 * inv
 
 
+@_inline
+def _copy_row(src, i, dst, j):  # pragma: no cover - compiled
+    """``dst[j] = src[i]`` for one (3,) row."""
+    dst[j, 0] = src[i, 0]
+    dst[j, 1] = src[i, 1]
+    dst[j, 2] = src[i, 2]
+
+
 @_jit
 def gather_rows(src, index, dst):  # pragma: no cover - compiled
     """``dst[i] = src[index[i]]`` (into the engine's vertex order)."""
     for i in _nb.prange(index.shape[0]):
-        j = index[i]
-        dst[i, 0] = src[j, 0]
-        dst[i, 1] = src[j, 1]
-        dst[i, 2] = src[j, 2]
+        _copy_row(src, index[i], dst, i)
 
 
 @_jit
 def scatter_rows(src, index, dst):  # pragma: no cover - compiled
     """``dst[index[i]] = src[i]`` (back to the input's vertex order)."""
     for i in _nb.prange(index.shape[0]):
-        j = index[i]
-        dst[j, 0] = src[i, 0]
-        dst[j, 1] = src[i, 1]
-        dst[j, 2] = src[i, 2]
+        _copy_row(src, i, dst, index[i])
 
 
 def warm_up(names: tuple[str, ...] | None = None) -> None:

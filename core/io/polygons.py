@@ -17,8 +17,8 @@ from core.errors import (
     NonFiniteError,
     NonTriangleFaceError,
     ShapeError,
-    describe,
-    first_indices,
+    describe_indices,
+    describe_rows,
 )
 from core.mesh import TriMesh
 from core.topology import CSR
@@ -56,20 +56,15 @@ def _check_csr(
     sizes = np.diff(off)
     if sizes.size and sizes.min() < min_size:
         bad = np.flatnonzero(sizes < min_size)
-        raise ShapeError(
-            describe(
-                what, int(bad.size), first_indices(bad), f"have fewer than {min_size} vertices"
-            )
-        )
-    # two reductions decide the common case; the masks are built only to name the rows
+        raise ShapeError(describe_indices(what, bad, f"have fewer than {min_size} vertices"))
+    # two reductions decide the common case; the mask is built only to name the rows
     if idx.size and (idx.min() < 0 or idx.max() >= n_points):
         outside = np.flatnonzero((idx < 0) | (idx >= n_points))
-        rows = np.unique(np.searchsorted(off, outside, side="right") - 1)
         raise IndexOutOfRangeError(
-            describe(
+            describe_rows(
                 what,
-                int(rows.size),
-                first_indices(rows),
+                off,
+                outside,
                 f"use a vertex index outside 0..{n_points - 1} (negative or too large)",
             )
         )
@@ -105,9 +100,7 @@ class PolygonMesh:
         # NaN and inf propagate through min and max: two reductions, no (n, 3) temporary
         if pts.size and not (np.isfinite(pts.min()) and np.isfinite(pts.max())):
             bad = np.flatnonzero(~np.all(np.isfinite(pts), axis=1))
-            raise NonFiniteError(
-                describe("vertices", int(bad.size), first_indices(bad), "have NaN or inf")
-            )
+            raise NonFiniteError(describe_indices("vertices", bad, "have NaN or inf"))
         faces = _check_csr(self.face_offsets, self.face_indices, pts.shape[0], "faces", 3, copy)
         lines = self.lines if self.lines is not None else empty_csr()
         if not isinstance(lines, CSR):
@@ -206,11 +199,8 @@ class PolygonMesh:
         if bad.size:
             found = ", ".join(str(int(s)) for s in np.unique(sizes[bad])[:6])
             raise NonTriangleFaceError(
-                describe(
-                    "faces",
-                    int(bad.size),
-                    first_indices(bad),
-                    f"of {self.n_faces} are not triangles (sizes {found})",
+                describe_indices(
+                    "faces", bad, f"of {self.n_faces} are not triangles (sizes {found})"
                 )
                 + "; a triangle mesh is required (read polygon meshes with core.io.read_polygons)"
             )

@@ -13,7 +13,8 @@ from core._kernel_support import sort3
 @_kernel
 def bfs_order(indptr, indices):  # pragma: no cover - compiled
     """Breadth-first order of a graph given as CSR rows (each component from its smallest
-    node): a Cuthill–McKee-like locality order in one linear pass."""
+    node): a Cuthill–McKee-like locality order in one linear pass. Negative entries are
+    no neighbour, so a padded (n, k) table is its ravel with ``indptr = 0, k, 2k, …``."""
     n = indptr.shape[0] - 1
     order = np.empty(n, dtype=np.int64)
     seen = np.zeros(n, dtype=np.bool_)
@@ -30,33 +31,6 @@ def bfs_order(indptr, indices):  # pragma: no cover - compiled
             head += 1
             for e in range(indptr[node], indptr[node + 1]):
                 j = indices[e]
-                if not seen[j]:
-                    seen[j] = True
-                    order[tail] = j
-                    tail += 1
-    return order
-
-
-@_kernel
-def bfs_order_table(neighbours):  # pragma: no cover - compiled
-    """:func:`bfs_order` of a graph given as an (n, k) table of neighbours (−1: none), each
-    row's neighbours taken in column order (FF as it is stored: no CSR needed)."""
-    n = neighbours.shape[0]
-    order = np.empty(n, dtype=np.int64)
-    seen = np.zeros(n, dtype=np.bool_)
-    head = 0
-    tail = 0
-    for root in range(n):
-        if seen[root]:
-            continue
-        seen[root] = True
-        order[tail] = root
-        tail += 1
-        while head < tail:
-            node = order[head]
-            head += 1
-            for slot in range(neighbours.shape[1]):
-                j = neighbours[node, slot]
                 if j >= 0 and not seen[j]:
                     seen[j] = True
                     order[tail] = j
@@ -169,6 +143,6 @@ def warm_up() -> None:
     vf_indptr = np.empty(5, dtype=np.int32)
     vf_faces = np.empty(12, dtype=np.int32)
     ff = np.array([[1, 3, 2], [2, 3, 0], [0, 3, 1], [0, 1, 2]], dtype=np.int64)
-    face_order = bfs_order_table(ff)
+    face_order = bfs_order(np.arange(0, 13, 3, dtype=np.int64), ff.ravel())
     vertex_order = np.empty(4, dtype=np.int64)
     dual_tables(faces, ff, face_order, corners, neighbours, vertex_order, vf_indptr, vf_faces)

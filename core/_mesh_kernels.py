@@ -25,6 +25,18 @@ from core._kernel_support import kernel as _kernel
 
 
 @_jit
+def _true_indices(mask, count):  # pragma: no cover - compiled
+    """``np.flatnonzero(mask)``, whose length ``count`` the caller has counted."""
+    result = np.empty(count, dtype=np.int64)
+    k = 0
+    for i in range(mask.shape[0]):
+        if mask[i]:
+            result[k] = i
+            k += 1
+    return result
+
+
+@_jit
 def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
     """Group the ``3 m`` half-edges into undirected edges (lexicographic), with twins.
 
@@ -116,12 +128,7 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
             e += 1
             i = j
     edge_starts[n_edges] = n_half
-    misoriented = np.empty(n_bad, dtype=np.int64)
-    k = 0
-    for e in range(n_edges):
-        if is_misoriented[e]:
-            misoriented[k] = e
-            k += 1
+    misoriented = _true_indices(is_misoriented, n_bad)
     return edges, edge_of, edge_counts, twin, misoriented, bucket, edge_starts
 
 
@@ -200,13 +207,7 @@ def _duplicate_faces(faces, n_vertices):  # pragma: no cover - compiled
                     is_dup[f] = True
                     n_dup += 1
                     break
-    result = np.empty(n_dup, dtype=np.int64)
-    k = 0
-    for f in range(m):
-        if is_dup[f]:
-            result[k] = f
-            k += 1
-    return result
+    return _true_indices(is_dup, n_dup)
 
 
 @_jit

@@ -43,9 +43,11 @@ computed on points divided by a power of two (:attr:`TriMesh.coordinate_scale`).
 """
 
 
-def _as_points(points: object) -> np.ndarray:
+def points_array(points: object, copy: bool = True) -> np.ndarray:
+    """``points`` as an (n, 3) float64 array (a copy unless ``copy`` is False and it
+    already is one), or the ShapeError that says why it cannot be."""
     try:
-        array = np.array(points, dtype=np.float64, copy=True)
+        array = np.array(points, dtype=np.float64, copy=copy or None)
     except (TypeError, ValueError) as exc:
         raise ShapeError(f"points cannot be read as numbers: {exc}") from None
     if array.ndim != 2 or array.shape[1] != 3:
@@ -229,7 +231,7 @@ class TriMesh:
         ):
             pts, fcs = points, faces
         else:
-            pts, fcs = _as_points(points), _as_faces(faces)
+            pts, fcs = points_array(points), _as_faces(faces)
         if validate:
             problems = geometry_problems(pts, fcs)
             raise_first(problems)
@@ -266,7 +268,7 @@ class TriMesh:
 
     def with_points(self, points: object) -> TriMesh:
         """A mesh with the same faces and cached relations and new positions ``points``."""
-        pts = _as_points(points)
+        pts = points_array(points)
         if pts.shape != self._points.shape:
             raise ShapeError(f"new points have shape {pts.shape}, expected {self._points.shape}")
         raise_first(coordinate_problems(pts))
@@ -521,7 +523,7 @@ class TriMesh:
 def validate(points: object, faces: object) -> list[Problem]:
     """Every problem of ``(points, faces)``, fatal ones and warnings, without raising."""
     try:
-        pts = _as_points(points)
+        pts = points_array(points)
         fcs = _as_faces(faces)
     except MeshError as exc:
         return [Problem("shape", 0, (), str(exc), type(exc))]

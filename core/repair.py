@@ -62,7 +62,7 @@ from core.errors import (
     describe_indices,
     describe_rows,
 )
-from core.mesh import TriMesh, coordinate_problems
+from core.mesh import TriMesh, coordinate_problems, points_array
 from core.numeric import power_of_two_scale, unique
 
 __all__ = ["RepairReport", "RepairResult", "repair", "repair_polygons"]
@@ -156,12 +156,7 @@ def _as_csr(faces: object) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _checked(points: object, faces: object) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    try:
-        pts = np.array(points, dtype=np.float64, copy=True)
-    except (TypeError, ValueError) as exc:
-        raise ShapeError(f"points cannot be read as numbers: {exc}") from None
-    if pts.ndim != 2 or pts.shape[1] != 3:
-        raise ShapeError(f"points must have shape (n, 3), got {pts.shape}")
+    pts = points_array(points)
     offsets, indices = _as_csr(faces)
     if indices.size and not np.issubdtype(indices.dtype, np.integer):
         raise ShapeError(f"face indices must be integers, got dtype {indices.dtype}")

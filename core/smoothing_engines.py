@@ -217,7 +217,8 @@ def _face_order(mesh: TriMesh) -> np.ndarray:
     """Faces in breadth-first order of FF (its table read as stored: no CSR)."""
 
     def build() -> np.ndarray:
-        return _kernels().bfs_order_table(np.ascontiguousarray(mesh.face_faces))
+        table = np.ascontiguousarray(mesh.face_faces)
+        return _locality_order(np.arange(0, table.size + 1, 3, dtype=np.int64), table.ravel())
 
     return _cached(mesh.topology, ("face_order",), build)
 

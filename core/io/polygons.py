@@ -20,7 +20,7 @@ from core.errors import (
     describe_indices,
     describe_rows,
 )
-from core.mesh import TriMesh
+from core.mesh import TriMesh, points_array
 from core.topology import CSR
 
 __all__ = ["Loaded", "PolygonMesh", "empty_csr", "to_csr"]
@@ -91,12 +91,7 @@ class PolygonMesh:
         self._check(copy=True)
 
     def _check(self, copy: bool) -> None:
-        try:
-            pts = np.array(self.points, dtype=np.float64, copy=copy or None)
-        except (TypeError, ValueError) as exc:
-            raise ShapeError(f"points cannot be read as numbers: {exc}") from None
-        if pts.ndim != 2 or pts.shape[1] != 3:
-            raise ShapeError(f"points must have shape (n, 3), got {pts.shape}")
+        pts = points_array(self.points, copy)
         # NaN and inf propagate through min and max: two reductions, no (n, 3) temporary
         if pts.size and not (np.isfinite(pts.min()) and np.isfinite(pts.max())):
             bad = np.flatnonzero(~np.all(np.isfinite(pts), axis=1))

@@ -17,9 +17,12 @@ in :mod:`core._engine_kernels`.
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 
-from core._kernel_support import counting_sort, sort3
+from core._kernel_support import counting_sort, read_only, sort3
 from core._kernel_support import jit as _jit
 from core._kernel_support import kernel as _kernel
 
@@ -237,35 +240,51 @@ def _face_components(face_faces):  # pragma: no cover - compiled
     return labels
 
 
-@_kernel
-def topology_pass(faces, n_vertices):  # pragma: no cover - compiled
-    """Everything :class:`core.topology.Topology` derives from the faces alone, in one call:
-    the half-edge fields, the corners in fan order (as their faces and their corner 0..2
-    in each face) and fans per vertex, the duplicate faces and the face components (FF
-    through consistently oriented interior edges)."""
-    edges, edge_of, counts, twin, bad, by_edge, edge_starts = _half_edge_pass(faces, n_vertices)
-    fan_faces, fan_corners, fans = _fan_pass(faces, twin, n_vertices)
-    duplicates = _duplicate_faces(faces, n_vertices)
-    m = faces.shape[0]
+@_jit
+def _face_faces_and_components(twin):  # pragma: no cover - compiled
+    """FF from the twins (the face across each half-edge, −1 where it has none) and the
+    edge-connected components of faces through them."""
+    m = twin.shape[0] // 3
     face_faces = np.empty((m, 3), dtype=np.int64)
     for h in range(3 * m):
         t = twin[h]
         face_faces[h // 3, h % 3] = t // 3 if t >= 0 else -1
-    labels = _face_components(face_faces)
+    return face_faces, _face_components(face_faces)
+
+
+def _two_workers() -> bool:
+    try:
+        return len(os.sched_getaffinity(0)) > 1
+    except AttributeError:  # pragma: no cover - not on Linux
+        return (os.cpu_count() or 1) > 1
+
+
+def topology_pass(faces, n_vertices):
+    """Everything :class:`core.topology.Topology` derives from the faces alone: the
+    half-edge fields, the corners in fan order (as their faces and their corner 0..2 in
+    each face) and fans per vertex, the duplicate faces, FF and the face components
+    (through consistently oriented interior edges).
+
+    Four compiled passes; the kernels release the GIL, so with two cores the duplicate
+    scan runs beside the half-edge pass, and FF with the components beside the fan pass
+    (0.60 -> 0.45 s at 1.5·10⁶ faces)."""
+    faces = read_only(faces)
+    n_vertices = int(n_vertices)
+    if _two_workers():
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            duplicates = pool.submit(_duplicate_faces, faces, n_vertices)
+            half = _half_edge_pass(faces, n_vertices)
+            twin = half[3]
+            face_faces = pool.submit(_face_faces_and_components, twin)
+            fan = _fan_pass(faces, twin, n_vertices)
+            return (*half, *fan, duplicates.result(), *face_faces.result())
+    half = _half_edge_pass(faces, n_vertices)
+    fan = _fan_pass(faces, half[3], n_vertices)
     return (
-        edges,
-        edge_of,
-        counts,
-        twin,
-        bad,
-        by_edge,
-        edge_starts,
-        fan_faces,
-        fan_corners,
-        fans,
-        duplicates,
-        face_faces,
-        labels,
+        *half,
+        *fan,
+        _duplicate_faces(faces, n_vertices),
+        *_face_faces_and_components(half[3]),
     )
 
 

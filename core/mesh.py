@@ -148,8 +148,9 @@ def geometry_problems(points: np.ndarray, faces: np.ndarray) -> list[Problem]:
         )
         return found
     found += coordinate_problems(points)
-    out = np.flatnonzero(np.any((faces < 0) | (faces >= points.shape[0]), axis=1))
-    if out.size:
+    # two reductions decide the common case; the mask is built only to name the faces
+    if faces.min() < 0 or faces.max() >= points.shape[0]:
+        out = np.flatnonzero(np.any((faces < 0) | (faces >= points.shape[0]), axis=1))
         found.append(
             Problem(
                 "index_out_of_range",

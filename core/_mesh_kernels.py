@@ -154,7 +154,7 @@ def _walk(c, twin, visited, fan_faces, fan_corners, out):  # pragma: no cover - 
 @_jit
 def _fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
     """Corners grouped by vertex in fan order (convention 2), as their faces and their
-    corner 0..2 in each face, and the fans per vertex.
+    corner 0..2 in each face, the fans per vertex and the valence (faces per vertex).
 
     Around vertex ``v`` the corner after corner ``c`` (face ``(v, a_l, a_{l+1})``) is the
     twin of the half-edge arriving at ``v`` in that face: the corner of ``v`` in
@@ -169,8 +169,10 @@ def _fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
     fan_faces = np.empty(n_half, dtype=np.int64)
     fan_corners = np.empty(n_half, dtype=np.int8)
     fans = np.zeros(n_vertices, dtype=np.int64)
+    valence = np.empty(n_vertices, dtype=np.int64)
     visited = np.zeros(n_half, dtype=np.bool_)
     for v in range(n_vertices):
+        valence[v] = start[v + 1] - start[v]
         s = start[v]
         e = start[v + 1]
         out = s
@@ -183,7 +185,7 @@ def _fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
             if not visited[corners[i]]:
                 fans[v] += 1
                 out = _walk(corners[i], twin, visited, fan_faces, fan_corners, out)
-    return fan_faces, fan_corners, fans
+    return fan_faces, fan_corners, fans, valence
 
 
 @_jit

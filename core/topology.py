@@ -126,6 +126,7 @@ _PASS_FIELDS = (
     "fan_faces",
     "fan_corners",
     "fans",
+    "valence",
     "duplicates",
     "face_faces",
     "face_components",
@@ -225,6 +226,9 @@ class Topology:
     @cached_property
     def vertex_valence(self) -> np.ndarray:
         """(nV,) number of faces incident to each vertex (``k`` of Table 1)."""
+        one = self._one_pass
+        if one is not None:
+            return one["valence"]
         return np.bincount(self.faces.ravel(), minlength=self.n_vertices).astype(np.int64)
 
     @cached_property

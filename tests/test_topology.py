@@ -127,6 +127,7 @@ def test_numba_backend_equals_numpy_backend(name, monkeypatch):
     for field in fast.__dataclass_fields__:
         np.testing.assert_array_equal(getattr(fast, field), getattr(slow, field), err_msg=field)
     valence = np.bincount(faces.ravel(), minlength=n)
+    np.testing.assert_array_equal(topo.vertex_valence, valence)
     fan_faces, fan_corners, fans = topo._fans
     order = 3 * fan_faces + fan_corners
     order_np, fans_np = T._fans_numpy(faces, slow.twin, valence)

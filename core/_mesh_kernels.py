@@ -17,12 +17,9 @@ in :mod:`core._engine_kernels`.
 
 from __future__ import annotations
 
-import os
-from concurrent.futures import ThreadPoolExecutor
-
 import numpy as np
 
-from core._kernel_support import counting_sort, read_only, sort3
+from core._kernel_support import counting_sort, read_only, side_by_side, sort3
 from core._kernel_support import jit as _jit
 from core._kernel_support import kernel as _kernel
 
@@ -254,40 +251,25 @@ def _face_faces_and_components(twin):  # pragma: no cover - compiled
     return face_faces, _face_components(face_faces)
 
 
-def _two_workers() -> bool:
-    try:
-        return len(os.sched_getaffinity(0)) > 1
-    except AttributeError:  # pragma: no cover - not on Linux
-        return (os.cpu_count() or 1) > 1
-
-
 def topology_pass(faces, n_vertices):
     """Everything :class:`core.topology.Topology` derives from the faces alone: the
     half-edge fields, the corners in fan order (as their faces and their corner 0..2 in
-    each face) and fans per vertex, the duplicate faces, FF and the face components
-    (through consistently oriented interior edges).
+    each face), fans and valence per vertex, the duplicate faces, FF and the face
+    components (through consistently oriented interior edges).
 
-    Four compiled passes; the kernels release the GIL, so with two cores the duplicate
-    scan runs beside the half-edge pass, and FF with the components beside the fan pass
-    (0.60 -> 0.45 s at 1.5·10⁶ faces)."""
+    Four compiled passes, two at a time where two cores are there: the duplicate scan
+    beside the half-edge pass, then FF with the components beside the fan pass (0.60 ->
+    0.45 s at 1.5·10⁶ faces)."""
     faces = read_only(faces)
     n_vertices = int(n_vertices)
-    if _two_workers():
-        with ThreadPoolExecutor(max_workers=1) as pool:
-            duplicates = pool.submit(_duplicate_faces, faces, n_vertices)
-            half = _half_edge_pass(faces, n_vertices)
-            twin = half[3]
-            face_faces = pool.submit(_face_faces_and_components, twin)
-            fan = _fan_pass(faces, twin, n_vertices)
-            return (*half, *fan, duplicates.result(), *face_faces.result())
-    half = _half_edge_pass(faces, n_vertices)
-    fan = _fan_pass(faces, half[3], n_vertices)
-    return (
-        *half,
-        *fan,
-        _duplicate_faces(faces, n_vertices),
-        *_face_faces_and_components(half[3]),
+    half, duplicates = side_by_side(
+        lambda: _half_edge_pass(faces, n_vertices), lambda: _duplicate_faces(faces, n_vertices)
     )
+    twin = half[3]
+    fan, face_faces = side_by_side(
+        lambda: _fan_pass(faces, twin, n_vertices), lambda: _face_faces_and_components(twin)
+    )
+    return (*half, *fan, duplicates, *face_faces)
 
 
 @_kernel

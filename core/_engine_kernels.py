@@ -76,36 +76,22 @@ def padded3(indptr, indices, data):  # pragma: no cover - compiled
     return columns, weights
 
 
-@_kernel(writes=5)
-def dual_tables(
-    faces, face_faces, face_order, corners, neighbours, vertex_order, vf_indptr, vf_faces
+@_kernel(writes=2)
+def dual_face_rows(
+    faces, face_faces, face_order, rank, start, stop, corners, neighbours
 ):  # pragma: no cover - compiled
-    """The uniform dual engine's tables, written into the given arrays (their index dtype),
-    faces taken in ``face_order``: N_FV's three vertices of each face (ascending), N_FF's
-    neighbours renumbered by rank in ``face_order`` (ascending by original index, −1
-    padded), the vertex order (by the rank of their first face, ties by index, then the
-    vertices in no face by index) and N_VF's rows in that order (each vertex's faces by
-    rank): the rows of the sparse operators of :mod:`core.operators`, permuted."""
+    """Rows ``start .. stop − 1`` of the uniform dual engine's face tables (faces taken in
+    ``face_order``, ``rank`` its inverse), written into the given arrays (their index
+    dtype): N_FV's three vertices of each face (ascending) and N_FF's neighbours by rank
+    (ascending by original index, −1 padded): the rows of :mod:`core.operators`'s sparse
+    operators, permuted. Disjoint row ranges can be filled at once."""
     m = faces.shape[0]
-    n = vertex_order.shape[0]
-    rank = np.empty(m, dtype=np.int64)
-    for i in range(m):
-        rank[face_order[i]] = i
-    vertex_rank = np.full(n, -1, dtype=np.int64)
-    count = np.zeros(n + 1, dtype=np.int64)
-    out = 0
-    for i in range(m):
+    for i in range(start, stop):
         f = face_order[i]
         a, b, c = sort3(faces[f, 0], faces[f, 1], faces[f, 2])
         corners[i, 0] = a
         corners[i, 1] = b
         corners[i, 2] = c
-        for v in (a, b, c):
-            if vertex_rank[v] < 0:
-                vertex_rank[v] = out
-                vertex_order[out] = v
-                out += 1
-            count[vertex_rank[v] + 1] += 1
         x = face_faces[f, 0]
         y = face_faces[f, 1]
         z = face_faces[f, 2]
@@ -114,11 +100,31 @@ def dual_tables(
         neighbours[i, 0] = rank[x] if x < big else -1
         neighbours[i, 1] = rank[y] if y < big else -1
         neighbours[i, 2] = rank[z] if z < big else -1
+
+
+@_kernel(writes=3)
+def dual_vertex_rows(corners, vertex_order, vf_indptr, vf_faces):  # pragma: no cover
+    """From the face table ``corners`` (:func:`dual_face_rows`): the vertex order (by the
+    rank of their first face, ties by index, then the vertices in no face by index) and
+    N_VF's rows in that order (each vertex's faces by rank, a counting scatter), written
+    into the given arrays."""
+    m = corners.shape[0]
+    n = vertex_order.shape[0]
+    vertex_rank = np.full(n, -1, dtype=np.int64)
+    count = np.zeros(n + 1, dtype=np.int64)
+    out = 0
+    for i in range(m):
+        for k in range(3):
+            v = corners[i, k]
+            if vertex_rank[v] < 0:
+                vertex_rank[v] = out
+                vertex_order[out] = v
+                out += 1
+            count[vertex_rank[v] + 1] += 1
     for v in range(n):
         if vertex_rank[v] < 0:
             vertex_order[out] = v
             out += 1
-    # N_VF's rows: a counting scatter of the faces, read in rank order
     vf_indptr[0] = 0
     for r in range(n):
         count[r + 1] += count[r]
@@ -145,4 +151,5 @@ def warm_up() -> None:
     ff = np.array([[1, 3, 2], [2, 3, 0], [0, 3, 1], [0, 1, 2]], dtype=np.int64)
     face_order = bfs_order(np.arange(0, 13, 3, dtype=np.int64), ff.ravel())
     vertex_order = np.empty(4, dtype=np.int64)
-    dual_tables(faces, ff, face_order, corners, neighbours, vertex_order, vf_indptr, vf_faces)
+    dual_face_rows(faces, ff, face_order, face_order, 0, 4, corners, neighbours)
+    dual_vertex_rows(corners, vertex_order, vf_indptr, vf_faces)

@@ -308,16 +308,20 @@ class _DualNumba(_FusedPasses):
         vertex_order = np.empty(mesh.n_vertices, dtype=np.int64)
         self.vf_indptr = np.empty(mesh.n_vertices + 1, dtype=index_f)
         self.vf_indices = np.empty(3 * mesh.n_faces, dtype=index_f)
-        _kernels().dual_tables(
-            mesh.faces,
-            mesh.face_faces,
-            face_order,
-            self.corners,
-            self.neighbours,
-            vertex_order,
-            self.vf_indptr,
-            self.vf_indices,
+        from core._kernel_support import side_by_side  # (imports numba: numba engines only)
+
+        kernels = _kernels()
+        faces, face_faces, rank = mesh.faces, mesh.face_faces, _inverse(face_order)
+        m, half = mesh.n_faces, mesh.n_faces // 2
+        side_by_side(  # the two halves of the face rows at once, then the vertex rows
+            lambda: kernels.dual_face_rows(
+                faces, face_faces, face_order, rank, 0, half, self.corners, self.neighbours
+            ),
+            lambda: kernels.dual_face_rows(
+                faces, face_faces, face_order, rank, half, m, self.corners, self.neighbours
+            ),
         )
+        kernels.dual_vertex_rows(self.corners, vertex_order, self.vf_indptr, self.vf_indices)
         self.weights = None
         if not self.uniform:
             face_rank = _inverse(face_order)

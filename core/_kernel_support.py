@@ -17,6 +17,9 @@ from core.jit import import_numba
 _nb = import_numba()
 
 jit = _nb.njit(cache=True, boundscheck=False, nogil=True)
+prange = _nb.prange
+parallel_jit = _nb.njit(cache=True, boundscheck=False, nogil=True, parallel=True)
+"""For a kernel whose ``prange`` loops run over a few disjoint chunks (one per core)."""
 
 
 def read_only(value):

@@ -19,9 +19,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from core._kernel_support import counting_sort, read_only, side_by_side, sort3
+from core._kernel_support import counting_sort, prange, read_only, side_by_side, sort3
 from core._kernel_support import jit as _jit
 from core._kernel_support import kernel as _kernel
+from core._kernel_support import parallel_jit as _parallel_jit
 
 
 @_jit
@@ -37,32 +38,19 @@ def _true_indices(mask, count):  # pragma: no cover - compiled
 
 
 @_jit
-def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
-    """Group the ``3 m`` half-edges into undirected edges (lexicographic), with twins.
-
-    Returns ``edges (nE, 2)``, ``edge_of (3m,)``, ``edge_counts (nE,)``, ``twin (3m,)``,
-    ``misoriented (k,)`` (edges with two half-edges pointing the same way),
-    ``sorted_half_edges (3m,)`` (half-edges ordered by edge, then by index) and
-    ``edge_starts (nE + 1,)``: the fields of :class:`core.topology.HalfEdges`.
-    """
-    m = faces.shape[0]
-    n_half = 3 * m
-    # count the half-edges of every low vertex (no per-half-edge low/high arrays: they
-    # are recomputed from the faces, read in order, instead of stored and re-read)
-    start = np.zeros(n_vertices + 1, dtype=np.int64)
-    for f in range(m):
+def _count_low(faces, first, stop, count):  # pragma: no cover - compiled
+    """``count[v + 1]`` += the half-edges of faces ``first .. stop − 1`` whose low vertex
+    is ``v`` (recomputed from the faces, read in order, instead of stored)."""
+    for f in range(first, stop):
         for c in range(3):
-            start[min(faces[f, c], faces[f, (c + 1) % 3]) + 1] += 1
-    for v in range(n_vertices):
-        start[v + 1] += start[v]
-    fill = start[:-1].copy()
-    # each bucket slot: the half-edge, its high vertex (int32: half the bytes of the
-    # pass's largest scratch array; callers pass fewer than 2**31 vertices) and whether
-    # it runs upward
-    bucket = np.empty(n_half, dtype=np.int64)
-    bucket_high = np.empty(n_half, dtype=np.int32)
-    upward = np.empty(n_half, dtype=np.bool_)  # runs from its low vertex to its high one
-    for f in range(m):
+            count[min(faces[f, c], faces[f, (c + 1) % 3]) + 1] += 1
+
+
+@_jit
+def _scatter_half_edges(faces, first, stop, fill, bucket, bucket_high, upward):  # pragma: no cover
+    """Put the half-edges of faces ``first .. stop − 1`` in their low vertex's bucket from
+    slot ``fill[low]`` on: the half-edge, its high vertex and whether it runs upward."""
+    for f in range(first, stop):
         for c in range(3):
             a = faces[f, c]
             b = faces[f, (c + 1) % 3]
@@ -72,10 +60,14 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
             bucket_high[slot] = max(a, b)
             upward[slot] = a < b
             fill[lo] = slot + 1
-    # within a bucket (one low vertex), a stable insertion sort by the high vertex, then
-    # the number of distinct edges, so every edge array is allocated at its size
+
+
+@_jit
+def _sort_buckets(start, first, stop, bucket, bucket_high, upward):  # pragma: no cover
+    """Within the buckets of vertices ``first .. stop − 1``, a stable insertion sort by the
+    high vertex; returns the number of distinct edges there."""
     n_edges = 0
-    for v in range(n_vertices):
+    for v in range(first, stop):
         s = start[v]
         e = start[v + 1]
         for i in range(s + 1, e):
@@ -94,28 +86,41 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
         for i in range(s, e):
             if i == s or bucket_high[i] != bucket_high[i - 1]:
                 n_edges += 1
-    # one sweep over the sorted slots: every run of equal (low, high) is an edge; a run
-    # of two is a twin pair when its half-edges run in opposite directions
-    edge_of = np.empty(n_half, dtype=np.int64)
-    edge_starts = np.empty(n_edges + 1, dtype=np.int64)
-    edges = np.empty((n_edges, 2), dtype=np.int64)
-    edge_counts = np.empty(n_edges, dtype=np.int64)
-    twin = np.full(n_half, -1, dtype=np.int64)
-    is_misoriented = np.zeros(n_edges, dtype=np.bool_)
+    return n_edges
+
+
+@_jit
+def _sweep_edges(
+    start,
+    first,
+    stop,
+    e,
+    bucket,
+    bucket_high,
+    upward,
+    edge_of,
+    edge_starts,
+    edges,
+    counts,
+    twin,
+    misoriented,
+):  # pragma: no cover - compiled
+    """Number the edges of vertices ``first .. stop − 1`` from ``e`` on: every run of equal
+    (low, high) in the sorted buckets is an edge; a run of two is a twin pair when its
+    half-edges run in opposite directions, else misoriented. Returns how many were."""
     n_bad = 0
-    e = 0
-    for v in range(n_vertices):
+    for v in range(first, stop):
         i = start[v]
-        stop = start[v + 1]
-        while i < stop:
+        end = start[v + 1]
+        while i < end:
             high = bucket_high[i]
             j = i + 1
-            while j < stop and bucket_high[j] == high:
+            while j < end and bucket_high[j] == high:
                 j += 1
             edge_starts[e] = i
             edges[e, 0] = v
             edges[e, 1] = high
-            edge_counts[e] = j - i
+            counts[e] = j - i
             for k in range(i, j):
                 edge_of[bucket[k]] = e
             if j - i == 2:
@@ -123,12 +128,81 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
                     twin[bucket[i]] = bucket[i + 1]
                     twin[bucket[i + 1]] = bucket[i]
                 else:
-                    is_misoriented[e] = True
+                    misoriented[e] = True
                     n_bad += 1
             e += 1
             i = j
+    return n_bad
+
+
+@_parallel_jit
+def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
+    """Group the ``3 m`` half-edges into undirected edges (lexicographic), with twins.
+
+    Returns ``edges (nE, 2)``, ``edge_of (3m,)``, ``edge_counts (nE,)``, ``twin (3m,)``,
+    ``misoriented (k,)`` (edges with two half-edges pointing the same way),
+    ``sorted_half_edges (3m,)`` (half-edges ordered by edge, then by index) and
+    ``edge_starts (nE + 1,)``: the fields of :class:`core.topology.HalfEdges`.
+
+    A counting sort by low vertex, then an insertion sort by high vertex in each bucket.
+    Each step runs over two disjoint chunks at once (faces split in two, then vertices
+    split where half the half-edges are), and the chunks of the first face half fill the
+    front of every bucket, so the result is the serial one, whatever the thread count.
+    """
+    m = faces.shape[0]
+    n_half = 3 * m
+    faces_at = np.array([0, m // 2, m], dtype=np.int64)
+    count = np.zeros((2, n_vertices + 1), dtype=np.int64)
+    for t in prange(2):
+        _count_low(faces, faces_at[t], faces_at[t + 1], count[t])
+    start = np.zeros(n_vertices + 1, dtype=np.int64)
+    fill = np.empty((2, n_vertices), dtype=np.int64)
+    for v in range(n_vertices):
+        start[v + 1] = start[v] + count[0, v + 1] + count[1, v + 1]
+        fill[0, v] = start[v]
+        fill[1, v] = start[v] + count[0, v + 1]
+    # each slot: the half-edge, its high vertex (int32: half the bytes of the largest
+    # scratch array; callers pass fewer than 2**31 vertices) and whether it runs upward
+    bucket = np.empty(n_half, dtype=np.int64)
+    bucket_high = np.empty(n_half, dtype=np.int32)
+    upward = np.empty(n_half, dtype=np.bool_)
+    for t in prange(2):
+        _scatter_half_edges(
+            faces, faces_at[t], faces_at[t + 1], fill[t], bucket, bucket_high, upward
+        )
+    vertices_at = np.array([0, np.searchsorted(start, n_half // 2), n_vertices], dtype=np.int64)
+    edges_in = np.zeros(2, dtype=np.int64)
+    for t in prange(2):
+        edges_in[t] = _sort_buckets(
+            start, vertices_at[t], vertices_at[t + 1], bucket, bucket_high, upward
+        )
+    n_edges = edges_in[0] + edges_in[1]
+    first_edge = np.array([0, edges_in[0]], dtype=np.int64)
+    edge_of = np.empty(n_half, dtype=np.int64)
+    edge_starts = np.empty(n_edges + 1, dtype=np.int64)
+    edges = np.empty((n_edges, 2), dtype=np.int64)
+    edge_counts = np.empty(n_edges, dtype=np.int64)
+    twin = np.full(n_half, -1, dtype=np.int64)
+    is_misoriented = np.zeros(n_edges, dtype=np.bool_)
+    bad_in = np.zeros(2, dtype=np.int64)
+    for t in prange(2):
+        bad_in[t] = _sweep_edges(
+            start,
+            vertices_at[t],
+            vertices_at[t + 1],
+            first_edge[t],
+            bucket,
+            bucket_high,
+            upward,
+            edge_of,
+            edge_starts,
+            edges,
+            edge_counts,
+            twin,
+            is_misoriented,
+        )
     edge_starts[n_edges] = n_half
-    misoriented = _true_indices(is_misoriented, n_bad)
+    misoriented = _true_indices(is_misoriented, bad_in[0] + bad_in[1])
     return edges, edge_of, edge_counts, twin, misoriented, bucket, edge_starts
 
 
@@ -262,12 +336,11 @@ def topology_pass(faces, n_vertices):
     0.45 s at 1.5·10⁶ faces)."""
     faces = read_only(faces)
     n_vertices = int(n_vertices)
-    half, duplicates = side_by_side(
-        lambda: _half_edge_pass(faces, n_vertices), lambda: _duplicate_faces(faces, n_vertices)
-    )
+    half = _half_edge_pass(faces, n_vertices)  # (on two cores itself)
     twin = half[3]
-    fan, face_faces = side_by_side(
-        lambda: _fan_pass(faces, twin, n_vertices), lambda: _face_faces_and_components(twin)
+    fan, (duplicates, face_faces) = side_by_side(
+        lambda: _fan_pass(faces, twin, n_vertices),
+        lambda: (_duplicate_faces(faces, n_vertices), _face_faces_and_components(twin)),
     )
     return (*half, *fan, duplicates, *face_faces)
 

@@ -37,6 +37,9 @@ def mesh_kernels(n_faces: int | None = None) -> ModuleType | None:
     return _mesh_kernels
 
 
+_LAYER_SETTINGS = ("NUMBA_THREADING_LAYER", "NUMBA_THREADING_LAYER_PRIORITY")
+
+
 def import_numba() -> ModuleType:
     """``numba``, imported without letting it import ``scipy.linalg``.
 
@@ -49,6 +52,10 @@ def import_numba() -> ModuleType:
     """
     import numba
 
+    if not any(name in os.environ for name in _LAYER_SETTINGS):
+        # OpenMP first: it runs parallel loops launched from several threads at once (the
+        # GUI's jobs), and trying TBB first only warns here that its version is too old
+        numba.config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
     if "numba.np.arraymath" not in sys.modules and "scipy.linalg" not in sys.modules:
         sys.modules["scipy.linalg"] = None  # type: ignore[assignment]  # import -> ImportError
         try:

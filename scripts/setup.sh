@@ -30,12 +30,14 @@ if ! python_bin="$(find_python)"; then
     exit 1
 fi
 
-# --- 2. System libraries (VTK's EGL off-screen path, Qt's xcb plugin, Xvfb for tests) ---
+# --- 2. System libraries (VTK's EGL off-screen path, Qt's xcb plugin, Xvfb for tests,
+#        OpenMP for numba's parallel loops) ---
 system_packages=(
     libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 libglx-mesa0 libosmesa6 libfontconfig1
     libglib2.0-0 libdbus-1-3 libxkbcommon0 libxkbcommon-x11-0 libxcb-cursor0 libxcb-icccm4
     libxcb-keysyms1 libxcb-shape0 libxcb-image0 libxcb-render-util0 libxcb-xkb1
     libxcb-randr0 xvfb xauth
+    libgomp1
 )
 if command -v dpkg-query >/dev/null 2>&1; then
     missing=()

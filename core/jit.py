@@ -55,7 +55,7 @@ def import_numba() -> ModuleType:
     if not any(name in os.environ for name in _LAYER_SETTINGS):
         # OpenMP first: it runs parallel loops launched from several threads at once (the
         # GUI's jobs), and trying TBB first only warns here that its version is too old
-        numba.config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
+        numba.config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]  # type: ignore[attr-defined]
     if "numba.np.arraymath" not in sys.modules and "scipy.linalg" not in sys.modules:
         sys.modules["scipy.linalg"] = None  # type: ignore[assignment]  # import -> ImportError
         try:

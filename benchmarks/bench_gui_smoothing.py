@@ -181,6 +181,9 @@ def main(argv: list[str]) -> int:
             time.sleep(0.0005)
 
     settled = panel.settled
+    # a step ends when its views show its request (a job may then compute the next value
+    # ahead, which the next step waits for if it asks for that value before it is done)
+    shown = getattr(panel, "shows_request", settled)
 
     first = time.perf_counter()
     pump(settled, 120.0)
@@ -200,7 +203,7 @@ def main(argv: list[str]) -> int:
     def rendered(view_id: int) -> None:
         renders[view_id] = time.perf_counter()
         step = state.get("start")
-        if step is None or not settled() or not all(renders.get(v, 0) > step for v in compared):
+        if step is None or not shown() or not all(renders.get(v, 0) > step for v in compared):
             return
         views_ms.append(max(renders[v] for v in compared) - step)
         state["start"] = None
@@ -240,6 +243,30 @@ def main(argv: list[str]) -> int:
         state["start"] = time.perf_counter()
         state["control"].slider.setValue(value)  # valueChanged fires inside setValue
 
+    def quiet() -> None:
+        """Wait for every job of the tab, also the gap chart's (its timer fires after a
+        drag): nothing may compute while the floor is measured."""
+        end = time.perf_counter() + 300
+        while time.perf_counter() < end:
+            window.runner.wait(120000)
+            pump(lambda: True)
+            if not panel._gap_timer.isActive() and not window._running:
+                time.sleep(0.05)
+                pump(lambda: True)
+                if not panel._gap_timer.isActive() and not window._running:
+                    return
+            time.sleep(0.05)
+
+    compared_views = [panel.dual_view, panel.primal_view]
+    smoothing_floor: list[float] = []
+
+    def floor_block() -> None:
+        quiet()
+        panel.k.slider.setSliderDown(True)  # the floor with the drag's multisampling (off)
+        smoothing_floor.extend(render_floor(compared_views, "points", FLOOR_REPEATS // 2))
+        panel.k.slider.setSliderDown(False)
+        quiet()
+
     def drag(control, values) -> tuple[list[float], list[float]]:
         views_ms.clear()
         all_ms.clear()
@@ -255,18 +282,37 @@ def main(argv: list[str]) -> int:
         control.slider.setSliderDown(False)
         if len(views_ms) != len(values):
             raise TimeoutError(f"only {len(views_ms)} of {len(values)} steps finished")
-        window.runner.wait(120000)
-        pump(lambda: True)
+        floor_block()  # interleaved: the machine's load changes between drags
         return list(views_ms), list(all_ms)
 
-    lam0 = panel.lam.slider.value()
-    lam_values = [lam0 - 10 * (i + 1) for i in range(args.steps)]  # 0.599, 0.598, …
-    k_values = [panel.k.slider.value() + i + 1 for i in range(args.steps)]  # 11, 12, …
-    results = {"λ slider": drag(panel.lam, lam_values), "k slider": drag(panel.k, k_values)}
-    compared_views = [panel.dual_view, panel.primal_view]
-    panel.k.slider.setSliderDown(True)  # the floor with the drag's multisampling (off)
-    smoothing_floor = render_floor(compared_views, "points")
-    panel.k.slider.setSliderDown(False)
+    def walk(start: int, steps: list[int]) -> list[int]:
+        values, position = [], start
+        for step in steps:
+            position += step
+            values.append(position)
+        return values
+
+    # steady steps (what a steady drag or the arrow keys give; the tab computes that next
+    # value ahead) and irregular ones (1, 2, 3 slider units in turn: every guess is wrong;
+    # the kept outcomes are dropped first, so none of them is shown from there either)
+    lam0, k0 = panel.lam.slider.value(), panel.k.slider.value()
+    cycle = ([1, 2, 3] * args.steps)[: args.steps]
+    drags = {
+        "λ slider": (panel.lam, lam0, [-10] * args.steps, k0),  # 0.599, 0.598, …
+        "λ irregular": (panel.lam, lam0, [10 * c for c in cycle], k0),  # 0.601, 0.603, …
+        "k slider": (panel.k, k0, [1] * args.steps, k0),  # 11, 12, …
+        "k irregular": (panel.k, k0, [c for c in cycle[: args.steps // 2]], k0),
+    }
+    floor_block()
+    results = {}
+    for name, (control, start, steps, k_start) in drags.items():
+        panel.set_parameters(lam0 / panel.lam.scale, panel.mu.value(), k_start)
+        control.slider.setValue(start)
+        pump(settled, 120.0)
+        if "irregular" in name:
+            panel.session._outcomes.clear()
+        quiet()
+        results[name] = drag(control, walk(start, steps))
     print()
     ratios = {}
     floor_ms = float(np.median(smoothing_floor)) * 1000
@@ -274,8 +320,8 @@ def main(argv: list[str]) -> int:
         f"Smoothing floor (bare VTK, {len(compared_views)} views) {_percentiles(smoothing_floor)}"
     )
     for name, (views_ms, charts_ms) in results.items():
-        print(f"{name:9s} views  {_percentiles(views_ms)}")
-        print(f"{'':9s} all    {_percentiles(charts_ms)}")
+        print(f"{name:11s} views  {_percentiles(views_ms)}")
+        print(f"{'':11s} all    {_percentiles(charts_ms)}")
         ratios[f"Smoothing {name}"] = float(np.percentile(views_ms, 95)) * 1000 / floor_ms
 
     # ---------------------------------------------------------------- Reconstruction

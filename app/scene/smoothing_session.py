@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import threading
 import time
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -31,6 +32,10 @@ from core.smoothing import PAPER_LAMBDA, PAPER_MU, SmoothingRun
 
 CHUNK = 16
 """Iterations between two progress reports (a superseded job stops there)."""
+KEPT_RUNS = 2
+"""Pairs of :class:`SmoothingRun` kept (the shown λ, μ and the one computed ahead)."""
+KEPT_OUTCOME_BYTES = 64 * 2**20
+"""Computed outcomes are kept up to this many bytes (at least the two newest)."""
 
 
 def one_numba_thread() -> None:
@@ -99,10 +104,13 @@ class SmoothingOutcome:
 
 
 class SmoothingSession:
-    """The noisy input and the two :class:`SmoothingRun` of the current parameters.
+    """The noisy input, the :class:`SmoothingRun` pairs of the newest parameters and the
+    outcomes computed so far.
 
-    Used only inside task-runner jobs, one at a time (``lock``): the runs keep their
-    checkpointed iterates between jobs, so a k move advances from the nearest one.
+    Used inside task-runner jobs, one at a time (``lock``): the runs keep their
+    checkpointed iterates between jobs, so a k move advances from the nearest one; the
+    outcomes are kept (up to :data:`KEPT_OUTCOME_BYTES`), so a request computed before,
+    e.g. ahead of a slider, is shown without a job (:meth:`cached`).
     """
 
     def __init__(self, clean: TriMesh) -> None:
@@ -111,8 +119,8 @@ class SmoothingSession:
         self._noise_key: tuple | None = None
         self._noisy: TriMesh = clean
         self._noisy_errors: ErrorArrays | None = None
-        self._run_key: tuple | None = None
-        self._runs: tuple[SmoothingRun, SmoothingRun] | None = None
+        self._runs: OrderedDict[tuple, tuple[SmoothingRun, SmoothingRun]] = OrderedDict()
+        self._outcomes: OrderedDict[SmoothingRequest, SmoothingOutcome] = OrderedDict()
         self._reference: ErrorReference | None = None
 
     @property
@@ -133,18 +141,50 @@ class SmoothingSession:
         return self._noisy, self._noisy_errors
 
     def runs(self, request: SmoothingRequest, noisy: TriMesh) -> tuple[SmoothingRun, SmoothingRun]:
-        if request.run_key != self._run_key or self._runs is None:
+        """The two checkpointed runs of ``request``'s noise, method, weights, λ and μ (the
+        newest :data:`KEPT_RUNS` pairs are kept, so a value computed ahead does not throw
+        away the iterates of the shown one)."""
+        key = request.run_key
+        runs = self._runs.get(key)
+        if runs is None:
             options = {"weights": request.weights, "fix_boundary": request.fix_boundary}
             dual = SmoothingRun(noisy, "dual", request.lam, request.dual_mu, **options)
             primal = SmoothingRun(noisy, request.method, request.lam, request.primal_mu, **options)
-            self._runs, self._run_key = (dual, primal), request.run_key
-        return self._runs
+            runs = self._runs[key] = (dual, primal)
+        self._runs.move_to_end(key)
+        while len(self._runs) > KEPT_RUNS:
+            self._runs.popitem(last=False)
+        return runs
+
+    def cached(self, request: SmoothingRequest) -> SmoothingOutcome | None:
+        """The outcome of ``request`` if a job computed it already, else None.
+
+        For the GUI thread: it never waits for the lock (a job may hold it for a while);
+        one ``get`` of the ordered dict is atomic, and jobs change it only under ``lock``."""
+        return self._outcomes.get(request)
+
+    def _keep(self, outcome: SmoothingOutcome) -> None:
+        self._outcomes[outcome.request] = outcome
+        self._outcomes.move_to_end(outcome.request)
+        size = outcome.dual_points.nbytes + outcome.primal_points.nbytes
+        for errors in (outcome.dual_errors, outcome.primal_errors):
+            size += errors.d_v.nbytes + errors.d_n.nbytes
+        kept = max(2, KEPT_OUTCOME_BYTES // max(size, 1))
+        while len(self._outcomes) > kept:
+            self._outcomes.popitem(last=False)
 
     def compute(self, request: SmoothingRequest, progress) -> SmoothingOutcome:
+        """The outcome of ``request`` (from the cache when computed before)."""
         one_numba_thread()
         with self.lock:
             start = time.perf_counter()
             progress(0.0)  # a superseded job stops here, before any work
+            outcome = self._outcomes.get(request)
+            if outcome is not None:
+                self._outcomes.move_to_end(request)
+                for errors in (outcome.dual_errors, outcome.primal_errors):
+                    errors.upper(request.colour, request.percentile)
+                return outcome
             noisy, noisy_errors = self.noisy(request)
             runs = self.runs(request, noisy)
             k = int(request.k)
@@ -160,9 +200,11 @@ class SmoothingSession:
             primal_errors = fast_error_arrays(primal_points, reference)
             for errors in (dual_errors, primal_errors):  # the colour range, off the GUI thread
                 errors.upper(request.colour, request.percentile)
-            return SmoothingOutcome(request, self.clean, noisy, noisy_errors, dual_points,
-                                    primal_points, dual_errors, primal_errors,
-                                    time.perf_counter() - start)  # fmt: skip
+            outcome = SmoothingOutcome(request, self.clean, noisy, noisy_errors, dual_points,
+                                       primal_points, dual_errors, primal_errors,
+                                       time.perf_counter() - start)  # fmt: skip
+            self._keep(outcome)
+            return outcome
 
 
 # --------------------------------------------------------------------------- texts

@@ -57,6 +57,17 @@ class ValueControl(QWidget):
     def value(self) -> float:
         return float(self.spin.value())
 
+    def value_at(self, position: int) -> float | None:
+        """The value the control would hold with its slider at ``position`` (None outside
+        the slider's range), without moving it: the spin box's rounding to its decimals."""
+        if not self.slider.minimum() <= position <= self.slider.maximum():
+            return None
+        if self.scale <= 1:
+            return float(position)
+        decimals = self.spin.decimals() if isinstance(self.spin, QDoubleSpinBox) else 0
+        value = min(max(position / self.scale, self.spin.minimum()), self.spin.maximum())
+        return float(f"{value:.{decimals}f}")
+
     def set_value(self, value: float, emit: bool = True) -> None:
         for widget in (self.slider, self.spin):
             widget.blockSignals(True)

@@ -22,10 +22,15 @@ objects (checkpointed iterates), so moving k costs |Δk| iterations, never k; a 
 waits for the one in flight (the newest value wins, intermediate values are skipped) unless
 that one runs longer than ``SUPERSEDE_MS``, when it is cancelled. Results are written into
 the shown datasets in place and each changed view renders once; anti-aliasing is off while
-a slider is held.
+a slider is held. While a view renders, a second job computes the value the slider moves to
+next if it keeps its last step (the same λ, μ or k step again, "computed ahead"); the
+session keeps computed outcomes, so that step, or a step back to a value shown before, is
+shown at once without a job.
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 from PySide6.QtCore import QTimer
@@ -33,6 +38,7 @@ from PySide6.QtWidgets import QSizePolicy
 
 from app.gui.panels.base import Panel
 from app.gui.panels.base import guarded as _guarded
+from app.gui.panels.controls import ValueControl
 from app.gui.panels.smoothing_layout import K_MAX, SmoothingControls
 from app.gui.views import MeshView
 from app.scene import smoothing as scene
@@ -52,6 +58,10 @@ from core.mesh import TriMesh
 from core.smoothing import PAPER_ITERATIONS, PAPER_LAMBDA, PAPER_MU, TAUBIN_LAMBDA, TAUBIN_MU
 
 TASK_KEY = "smoothing"
+AHEAD_KEY = "smoothing ahead"
+"""The job computing the slider's predicted next value while the views render."""
+AHEAD_FIELDS = {"lam": "lam", "mu": "mu", "k": "k"}
+"""Controls whose steady steps are computed ahead, by the request field they set."""
 GAP_KEY = "smoothing gap"
 SPARSITY_KEY = "smoothing sparsity"
 SUPERSEDE_MS = 250
@@ -95,6 +105,14 @@ class SmoothingPanel(SmoothingControls, Panel):
         self._changed_views: list[MeshView] = []
         self._rules_key: tuple | None = None
         self._transfer_key: tuple | None = None
+        self._positions: dict[str, int] = {}
+        """Slider position of each control of :data:`AHEAD_FIELDS` at the last change."""
+        self._step: tuple[str, int] | None = None
+        """(field, slider steps) of the last change when one control of them moved alone."""
+        self._ahead: SmoothingRequest | None = None
+        """The request the ahead job computes (None: no such job)."""
+        self._adopted = False
+        """Whether ``_inflight`` is the ahead job's request (the controls reached it)."""
 
         self.input_view = self.add_view("Noisy input")
         self.dual_view = self.add_view(DUAL_TITLES["taubin"])
@@ -116,6 +134,7 @@ class SmoothingPanel(SmoothingControls, Panel):
         self._gap_timer.timeout.connect(self._run_gap)
         self._update_rules()
         self._update_transfer()
+        self._note_step()  # the sliders' first positions
 
     def _connect(self) -> None:
         for control in (self.sigma, self.lam, self.mu, self.k):
@@ -136,7 +155,13 @@ class SmoothingPanel(SmoothingControls, Panel):
 
     # ------------------------------------------------------------------ parameters
     def settled(self) -> bool:
-        """Whether the views show the controls' current request, with no job left to run."""
+        """Whether the views show the controls' current request, with no job left to run
+        (not even the one computing the slider's next value ahead)."""
+        return self.shows_request() and not self.runner.busy(AHEAD_KEY)
+
+    def shows_request(self) -> bool:
+        """Whether the views show the controls' current request and nothing runs for it
+        (a job may compute the slider's next value ahead)."""
         outcome = self.outcome
         return (
             self._inflight is None
@@ -191,11 +216,26 @@ class SmoothingPanel(SmoothingControls, Panel):
 
     @_guarded
     def _parameters_changed(self, *_args) -> None:
+        self._note_step()
         self.update_views()  # first: the job computes while the texts and chart update
         self.mu.setEnabled(self.method.currentData() != "laplacian")
         self._update_rules()
         if self._inflight is None:  # no job (hidden tab, no mesh): draw the chart now
             self._update_transfer()
+
+    def _controls(self) -> dict[str, ValueControl]:
+        return {"lam": self.lam, "mu": self.mu, "k": self.k}
+
+    def _note_step(self) -> None:
+        """Remember which of λ, μ, k moved alone, and by how many slider steps."""
+        positions = {name: c.slider.value() for name, c in self._controls().items()}
+        moved = [
+            (name, positions[name] - self._positions[name])
+            for name in positions
+            if name in self._positions and positions[name] != self._positions[name]
+        ]
+        self._step = moved[0] if len(moved) == 1 else None
+        self._positions = positions
 
     def _drag_started(self) -> None:
         self._dragging += 1
@@ -227,9 +267,10 @@ class SmoothingPanel(SmoothingControls, Panel):
 
     def _reset(self, rebuild: bool) -> None:
         mesh = self.document.mesh
-        for key in (TASK_KEY, GAP_KEY):
+        for key in (TASK_KEY, GAP_KEY, AHEAD_KEY):
             self.runner.cancel(key)
-        self._inflight = self._pending = None
+        self._inflight = self._pending = self._ahead = None
+        self._adopted, self._step = False, None
         self.outcome, self.gap, self._gap_key, self._shown_noisy = None, None, None, None
         self.session = SmoothingSession(mesh) if mesh is not None else None
         if rebuild:
@@ -310,13 +351,30 @@ class SmoothingPanel(SmoothingControls, Panel):
             return
         self._views_stale = False
         request = self.request()
-        if self._inflight is not None and self.runner.busy(TASK_KEY):
+        if self._inflight is not None and self._busy():
             self._pending = request
+            return
+        outcome = self.session.cached(request)
+        if outcome is not None:  # computed ahead, or shown before: no job
+            self._inflight = self._pending = None
+            self._show_now(outcome)
             return
         self._submit(request)
 
+    def _busy(self) -> bool:
+        """Whether the job of ``_inflight`` is still running."""
+        return self.runner.busy(TASK_KEY) or (self._adopted and self.runner.busy(AHEAD_KEY))
+
     def _submit(self, request: SmoothingRequest) -> None:
+        """Run ``request``, or wait for the ahead job if that computes it already."""
         session = self.session
+        if request == self._ahead and self.runner.busy(AHEAD_KEY):
+            self._inflight, self._pending, self._adopted = request, None, True
+            return
+        if self._ahead is not None:  # a wrong guess: it must not hold the session's lock
+            self.runner.cancel(AHEAD_KEY)
+            self._ahead = None
+        self._adopted = False
         self._inflight, self._pending = request, None
         self.runner.submit(
             TASK_KEY,
@@ -333,30 +391,82 @@ class SmoothingPanel(SmoothingControls, Panel):
 
     def _job_finished(self, key: str, _seconds: float) -> None:
         """A cancel from the status bar drops our job: forget it and run what waits."""
-        if key == TASK_KEY and not self.runner.busy(TASK_KEY):
+        if key in (TASK_KEY, AHEAD_KEY) and not self.runner.busy(key):
             QTimer.singleShot(0, self._after_finish)
 
     def _after_finish(self) -> None:
-        if self._inflight is not None and not self.runner.busy(TASK_KEY):
-            self._inflight = None
+        if not self.runner.busy(AHEAD_KEY):
+            self._ahead = None
+        if self._inflight is not None and not self._busy():
+            self._inflight, self._adopted = None, False
             if self._pending is not None:
                 self._submit(self._pending)
 
+    # ------------------------------------------------------------------ ahead
+    def _compute_ahead(self) -> None:
+        """Compute the request one more slider step of the same size would make, while the
+        views render (it releases the GIL; the job runs on the other core)."""
+        step, outcome, session = self._step, self.outcome, self.session
+        if step is None or outcome is None or session is None:
+            return
+        name, delta = step
+        control = self._controls()[name]
+        value = control.value_at(control.slider.value() + delta)
+        if value is None:
+            return
+        field = AHEAD_FIELDS[name]
+        request = dataclasses.replace(
+            outcome.request, **{field: int(value) if field == "k" else value}
+        )
+        if request == self._ahead or session.cached(request) is not None:
+            return
+        self._ahead = request
+        self.runner.submit(
+            AHEAD_KEY,
+            lambda progress: session.compute(request, progress),
+            self._ahead_done,
+            self._ahead_error,
+        )
+
+    @_guarded
+    def _ahead_done(self, outcome: SmoothingOutcome) -> None:
+        self._ahead = None
+        if self._adopted and outcome.request == self._inflight:
+            self._on_done(outcome)
+
+    def _ahead_error(self, exc: Exception) -> None:
+        self._ahead = None
+        if self._adopted:
+            self._on_error(exc)
+
     @_guarded
     def _on_done(self, outcome: SmoothingOutcome) -> None:
-        self._inflight = None
+        self._inflight, self._adopted = None, False
         pending, self._pending = self._pending, None
         current = self.session is not None and outcome.clean is self.session.clean
+        if current and pending is not None and pending != outcome.request:
+            newer = self.session.cached(pending)
+            if newer is not None:  # the controls moved on to a value computed already
+                outcome, pending = newer, None
         if current:
             self.show_outcome(outcome, render=False)
         if pending is not None and pending != outcome.request:
             self._submit(pending)  # computes while the views below render
+        elif current:
+            self._compute_ahead()
         if current:
             self._render(self._changed_views)
             self._after_render()
 
+    def _show_now(self, outcome: SmoothingOutcome) -> None:
+        """Show an outcome computed before (no job), then compute the next one ahead."""
+        self.show_outcome(outcome, render=False)
+        self._compute_ahead()
+        self._render(self._changed_views)
+        self._after_render()
+
     def _on_error(self, exc: Exception) -> None:
-        self._inflight = None
+        self._inflight, self._adopted = None, False
         message = str(exc) or type(exc).__name__
         if not isinstance(exc, MeshError):
             message = f"{type(exc).__name__}: {message}"

@@ -247,15 +247,16 @@ def main(argv: list[str]) -> int:
         """Wait for every job of the tab, also the gap chart's (its timer fires after a
         drag): nothing may compute while the floor is measured."""
         end = time.perf_counter() + 300
-        while time.perf_counter() < end:
-            window.runner.wait(120000)
-            pump(lambda: True)
-            if not panel._gap_timer.isActive() and not window._running:
-                time.sleep(0.05)
-                pump(lambda: True)
-                if not panel._gap_timer.isActive() and not window._running:
-                    return
-            time.sleep(0.05)
+        calm = 0
+        while calm < 20:  # 0.1 s with no timer armed and no job running
+            if time.perf_counter() > end:
+                raise TimeoutError("the tab's jobs did not finish in time")
+            app.processEvents()
+            time.sleep(0.005)
+            calm = calm + 1 if idle() else 0
+
+    def idle() -> bool:
+        return not panel._gap_timer.isActive() and window.runner.pool.activeThreadCount() == 0
 
     compared_views = [panel.dual_view, panel.primal_view]
     smoothing_floor: list[float] = []
@@ -309,7 +310,7 @@ def main(argv: list[str]) -> int:
         panel.set_parameters(lam0 / panel.lam.scale, panel.mu.value(), k_start)
         control.slider.setValue(start)
         pump(settled, 120.0)
-        if "irregular" in name:
+        if "irregular" in name and hasattr(panel.session, "_outcomes"):
             panel.session._outcomes.clear()
         quiet()
         results[name] = drag(control, walk(start, steps))

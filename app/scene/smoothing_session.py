@@ -193,10 +193,13 @@ class SmoothingSession:
                 for target in range(base + CHUNK, k, CHUNK):
                     run.state(target)
                     progress((i + target / max(k, 1)) / 2.5)
-            dual_points, primal_points = (run.points(k) for run in runs)
+            dual_points = runs[0].points(k)
+            progress(0.8)  # a cancelled job stops after each kernel
+            primal_points = runs[1].points(k)
             progress(0.85)
             reference = self.reference
             dual_errors = fast_error_arrays(dual_points, reference)
+            progress(0.9)
             primal_errors = fast_error_arrays(primal_points, reference)
             for errors in (dual_errors, primal_errors):  # the colour range, off the GUI thread
                 errors.upper(request.colour, request.percentile)

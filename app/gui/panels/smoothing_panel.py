@@ -22,8 +22,8 @@ objects (checkpointed iterates), so moving k costs |Δk| iterations, never k; a 
 waits for the one in flight (the newest value wins, intermediate values are skipped) unless
 that one runs longer than ``SUPERSEDE_MS``, when it is cancelled. Results are written into
 the shown datasets in place and each changed view renders once; anti-aliasing is off while
-a slider is held. While a view renders, a second job computes the value the slider moves to
-next if it keeps its last step (the same λ, μ or k step again, "computed ahead"); the
+a slider is held. Once the views are drawn, a second job computes the value the slider moves
+to next if it keeps its last step (the same λ, μ or k step again, "computed ahead"); the
 session keeps computed outcomes, so that step, or a step back to a value shown before, is
 shown at once without a job.
 """
@@ -404,8 +404,10 @@ class SmoothingPanel(SmoothingControls, Panel):
 
     # ------------------------------------------------------------------ ahead
     def _compute_ahead(self) -> None:
-        """Compute the request one more slider step of the same size would make, while the
-        views render (it releases the GIL; the job runs on the other core)."""
+        """Compute the request one more slider step of the same size would make, once the
+        views are drawn (software OpenGL renders on every core: a job beside a render
+        slows the render by as much as it computes). A wrong guess is cancelled at the
+        job's next progress report, which comes after each kernel."""
         step, outcome, session = self._step, self.outcome, self.session
         if step is None or outcome is None or session is None:
             return
@@ -452,18 +454,18 @@ class SmoothingPanel(SmoothingControls, Panel):
             self.show_outcome(outcome, render=False)
         if pending is not None and pending != outcome.request:
             self._submit(pending)  # computes while the views below render
-        elif current:
-            self._compute_ahead()
         if current:
             self._render(self._changed_views)
             self._after_render()
+            if self._inflight is None:
+                self._compute_ahead()
 
     def _show_now(self, outcome: SmoothingOutcome) -> None:
         """Show an outcome computed before (no job), then compute the next one ahead."""
         self.show_outcome(outcome, render=False)
-        self._compute_ahead()
         self._render(self._changed_views)
         self._after_render()
+        self._compute_ahead()
 
     def _on_error(self, exc: Exception) -> None:
         self._inflight, self._adopted = None, False

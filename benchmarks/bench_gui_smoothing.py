@@ -9,7 +9,10 @@ Opens the real MainWindow at 1600×900 (software OpenGL under Xvfb), loads
 temporary .npz and opened like a user would), selects the Smoothing tab with the paper's
 parameters and normal noise σ = 0.3, waits for the first result, then drags the λ slider
 and the k slider 50 steps each (``setSliderDown(True)`` then ``setValue``: what a mouse
-drag does; anti-aliasing is off while a slider is held). For every step it times, with
+drag does; anti-aliasing is off while a slider is held): once in steady steps (λ −0.001,
+k +1, as a steady drag or the arrow keys give: the tab computes that next value ahead) and
+once in irregular ones (1, 2, 3 slider units in turn, so every guess is wrong, with the
+kept outcomes dropped first). For every step it times, with
 ``time.perf_counter``, from the ``valueChanged`` (the ``setValue`` call) to
 
 * **views**: the end of the last ``Render()`` of the views that show the result (dual and
@@ -34,7 +37,9 @@ repeats marks what a step changes as modified (points and point arrays for Smoot
 arrays for Reconstruction: VTK uploads them again) and renders. The floor of a step is the
 sum over its views (they render one after the other); the verdict is the slider's p95 of
 views as a multiple of the floor's median (target ≤ 1.3×), not an absolute budget, which
-does not travel between machines.
+does not travel between machines. The floor is measured in blocks of 10 before the first
+drag and after each one, once every job of the tab (also the gap chart's, whose timer fires
+after a drag) has finished, and the median over all blocks is used.
 """
 
 from __future__ import annotations

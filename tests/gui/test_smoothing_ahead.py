@@ -63,14 +63,18 @@ def test_a_steady_k_step_is_computed_ahead_and_shown_without_a_job(window, panel
 
     panel.k.slider.setSliderDown(True)
     panel.k.slider.setValue(11)
-    qtbot.waitUntil(panel.settled, timeout=30000)  # the ahead job for k = 12 is done too
-    ahead = panel.session.cached(dataclasses.replace(panel.request(), k=12))
-    assert ahead is not None and ahead.request.k == 12
-    panel.k.slider.setValue(12)
-    # shown inside setValue: no job was started for it, and the views already hold k = 12
+    qtbot.waitUntil(panel.settled, timeout=30000)
+    # one step is no pattern yet: nothing is computed ahead
+    assert panel.session.cached(dataclasses.replace(panel.request(), k=12)) is None
+    panel.k.slider.setValue(12)  # the same step again
+    qtbot.waitUntil(panel.settled, timeout=30000)  # the ahead job for k = 13 is done too
+    ahead = panel.session.cached(dataclasses.replace(panel.request(), k=13))
+    assert ahead is not None and ahead.request.k == 13
+    panel.k.slider.setValue(13)
+    # shown inside setValue: no job was started for it, and the views already hold k = 13
     assert not window.runner.busy(TASK_KEY)
-    assert panel.outcome.request.k == 12
-    _assert_views(window, panel, 0.6, -0.564, 12)
+    assert panel.outcome.request.k == 13
+    _assert_views(window, panel, 0.6, -0.564, 13)
     qtbot.waitUntil(panel.settled, timeout=30000)
     panel.k.slider.setSliderDown(False)
 
@@ -81,17 +85,21 @@ def test_a_steady_lambda_step_is_computed_ahead(window, panel, qtbot):
     panel.lam.slider.setSliderDown(True)
     panel.lam.slider.setValue(5990)
     qtbot.waitUntil(panel.settled, timeout=30000)
-    panel.lam.slider.setValue(5980)  # the same step again: λ = 0.598 was computed ahead
+    panel.lam.slider.setValue(5980)  # the same step again: λ = 0.597 is computed ahead
+    qtbot.waitUntil(panel.settled, timeout=30000)
+    panel.lam.slider.setValue(5970)
     assert not window.runner.busy(TASK_KEY)
-    assert panel.outcome.request.lam == 0.598
-    _assert_views(window, panel, 0.598, -0.564, 10)
+    assert panel.outcome.request.lam == 0.597
+    _assert_views(window, panel, 0.597, -0.564, 10)
     qtbot.waitUntil(panel.settled, timeout=30000)
     panel.lam.slider.setSliderDown(False)
 
 
 def test_a_wrong_guess_and_a_step_back_show_the_right_points(window, panel, qtbot):
     panel.k.slider.setValue(11)
-    qtbot.waitUntil(panel.settled, timeout=30000)  # 12 computed ahead
+    qtbot.waitUntil(panel.settled, timeout=30000)
+    panel.k.slider.setValue(12)
+    qtbot.waitUntil(panel.settled, timeout=30000)  # 13 computed ahead
     panel.k.slider.setValue(30)  # not the guess
     qtbot.waitUntil(panel.settled, timeout=30000)
     _assert_views(window, panel, 0.6, -0.564, 30)

@@ -109,6 +109,10 @@ class SmoothingPanel(SmoothingControls, Panel):
         """Slider position of each control of :data:`AHEAD_FIELDS` at the last change."""
         self._step: tuple[str, int] | None = None
         """(field, slider steps) of the last change when one control of them moved alone."""
+        self._steady: tuple[str, int] | None = None
+        """:attr:`_step` when the change before it was the same step (a steady drag or key
+        repeat: the next value is worth computing ahead; a guess after an irregular step
+        is mostly wrong, and its job only takes the cores from the render)."""
         self._ahead: SmoothingRequest | None = None
         """The request the ahead job computes (None: no such job)."""
         self._adopted = False
@@ -234,7 +238,9 @@ class SmoothingPanel(SmoothingControls, Panel):
             for name in positions
             if name in self._positions and positions[name] != self._positions[name]
         ]
-        self._step = moved[0] if len(moved) == 1 else None
+        step = moved[0] if len(moved) == 1 else None
+        self._steady = step if step is not None and step == self._step else None
+        self._step = step
         self._positions = positions
 
     def _drag_started(self) -> None:
@@ -270,7 +276,7 @@ class SmoothingPanel(SmoothingControls, Panel):
         for key in (TASK_KEY, GAP_KEY, AHEAD_KEY):
             self.runner.cancel(key)
         self._inflight = self._pending = self._ahead = None
-        self._adopted, self._step = False, None
+        self._adopted, self._step, self._steady = False, None, None
         self.outcome, self.gap, self._gap_key, self._shown_noisy = None, None, None, None
         self.session = SmoothingSession(mesh) if mesh is not None else None
         if rebuild:
@@ -404,11 +410,12 @@ class SmoothingPanel(SmoothingControls, Panel):
 
     # ------------------------------------------------------------------ ahead
     def _compute_ahead(self) -> None:
-        """Compute the request one more slider step of the same size would make, once the
+        """After two equal steps of one control, compute the request one more such step
+        would make, once the
         views are drawn (software OpenGL renders on every core: a job beside a render
         slows the render by as much as it computes). A wrong guess is cancelled at the
         job's next progress report, which comes after each kernel."""
-        step, outcome, session = self._step, self.outcome, self.session
+        step, outcome, session = self._steady, self.outcome, self.session
         if step is None or outcome is None or session is None:
             return
         name, delta = step

@@ -53,15 +53,8 @@ sys.path.insert(0, str(ROOT))
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
+import bench_gui_screen as polled  # noqa: E402
 from _common import cpu_name  # noqa: E402
-from bench_gui_screen import (  # noqa: E402
-    Xvfb,
-    dual_drawn,
-    interleaved,
-    meshlab,
-    meshlab_mesh_drawn,
-    report,
-)
 from bench_gui_smoothing import _percentiles, _under_xvfb  # noqa: E402
 
 MOVES = 30
@@ -86,22 +79,22 @@ def big_mesh(path: Path | None) -> Path:
 def screen(path: Path, runs: int, timeline: bool) -> None:
     """Process start to the big mesh drawn, mesh-duality against MeshLab."""
     programs = {"mesh-duality": [*FRESH_SETTINGS, sys.executable, "-c", ENTRY_POINT, str(path)]}
-    lab = meshlab()
+    lab = polled.meshlab()
     if lab is None:
         print("meshlab not installed (apt-get install meshlab): MeshLab comparison skipped")
     else:
         programs["MeshLab"] = [lab, str(path)]
     print(f"screen: CPU {cpu_name()}; {path.name}; {runs} runs each, interleaved")
-    with Xvfb() as display:
-        results = interleaved(
+    with polled.Xvfb() as display:
+        results = polled.interleaved(
             programs,
             display,
             runs,
-            ready={"mesh-duality": dual_drawn, "MeshLab": meshlab_mesh_drawn},
+            ready={"mesh-duality": polled.dual_drawn, "MeshLab": polled.meshlab_mesh_drawn},
             env={"PYTHONPATH": str(ROOT)},
             timeout=180.0,
         )
-    drawn = report(results, timeline)
+    drawn = polled.report(results, timeline)
     if drawn.get("MeshLab") and drawn.get("mesh-duality"):
         print(f"drawn: mesh-duality / MeshLab = {drawn['mesh-duality'] / drawn['MeshLab']:.2f}×")
 

@@ -90,24 +90,15 @@ def _sort_buckets(start, first, stop, bucket, bucket_high, upward):  # pragma: n
 
 
 @_jit
-def _sweep_edges(
-    start,
-    first,
-    stop,
-    e,
-    bucket,
-    bucket_high,
-    upward,
-    edge_of,
-    edge_starts,
-    edges,
-    counts,
-    twin,
-    misoriented,
-):  # pragma: no cover - compiled
+def _sweep_edges(start, first, stop, e, slots, out):  # pragma: no cover - compiled
     """Number the edges of vertices ``first .. stop − 1`` from ``e`` on: every run of equal
     (low, high) in the sorted buckets is an edge; a run of two is a twin pair when its
-    half-edges run in opposite directions, else misoriented. Returns how many were."""
+    half-edges run in opposite directions, else misoriented. Returns how many were.
+
+    ``slots``: the sorted buckets (half-edge, high vertex, upward); ``out``: the arrays
+    written (edge_of, edge_starts, edges, counts, twin, misoriented)."""
+    bucket, bucket_high, upward = slots
+    edge_of, edge_starts, edges, counts, twin, misoriented = out
     n_bad = 0
     for v in range(first, stop):
         i = start[v]
@@ -185,21 +176,11 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
     twin = np.full(n_half, -1, dtype=np.int64)
     is_misoriented = np.zeros(n_edges, dtype=np.bool_)
     bad_in = np.zeros(2, dtype=np.int64)
+    slots = (bucket, bucket_high, upward)
+    out = (edge_of, edge_starts, edges, edge_counts, twin, is_misoriented)
     for t in prange(2):
         bad_in[t] = _sweep_edges(
-            start,
-            vertices_at[t],
-            vertices_at[t + 1],
-            first_edge[t],
-            bucket,
-            bucket_high,
-            upward,
-            edge_of,
-            edge_starts,
-            edges,
-            edge_counts,
-            twin,
-            is_misoriented,
+            start, vertices_at[t], vertices_at[t + 1], first_edge[t], slots, out
         )
     edge_starts[n_edges] = n_half
     misoriented = _true_indices(is_misoriented, bad_in[0] + bad_in[1])

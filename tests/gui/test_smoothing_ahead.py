@@ -58,41 +58,39 @@ def test_value_at_is_the_value_the_slider_gives(panel):
         assert control.value_at(control.slider.minimum() - 1) is None
 
 
-def test_a_steady_k_step_is_computed_ahead_and_shown_without_a_job(window, panel, qtbot):
+@pytest.mark.parametrize(
+    ("name", "positions", "field", "expected"),
+    [
+        # k: 10 -> 11 -> 12 (the same step twice), so k = 13 is computed ahead
+        ("k", (11, 12, 13), "k", {"lam": 0.6, "k": 13}),
+        # λ: 0.6 -> 0.599 -> 0.598, so λ = 0.597 is computed ahead
+        ("lam", (5990, 5980, 5970), "lam", {"lam": 0.597, "k": 10}),
+    ],
+)
+def test_a_steady_step_is_computed_ahead_and_shown_without_a_job(
+    window, panel, qtbot, name, positions, field, expected
+):
     from app.gui.panels.smoothing_panel import TASK_KEY
 
-    panel.k.slider.setSliderDown(True)
-    panel.k.slider.setValue(11)
+    control = getattr(panel, name)
+    slider = control.slider
+    first, second, third = positions
+    slider.setSliderDown(True)
+    slider.setValue(first)
     qtbot.waitUntil(panel.settled, timeout=30000)
-    # one step is no pattern yet: nothing is computed ahead
-    assert panel.session.cached(dataclasses.replace(panel.request(), k=12)) is None
-    panel.k.slider.setValue(12)  # the same step again
-    qtbot.waitUntil(panel.settled, timeout=30000)  # the ahead job for k = 13 is done too
-    ahead = panel.session.cached(dataclasses.replace(panel.request(), k=13))
-    assert ahead is not None and ahead.request.k == 13
-    panel.k.slider.setValue(13)
-    # shown inside setValue: no job was started for it, and the views already hold k = 13
+    next_one = dataclasses.replace(panel.request(), **{field: control.value_at(second)})
+    assert panel.session.cached(next_one) is None  # one step is no pattern: nothing ahead
+    guess = dataclasses.replace(panel.request(), **{field: expected[field]})
+    slider.setValue(second)  # the same step again
+    qtbot.waitUntil(panel.settled, timeout=30000)  # the ahead job is done too
+    assert panel.session.cached(guess) is not None
+    slider.setValue(third)
+    # shown inside setValue: no job was started for it, and the views already hold it
     assert not window.runner.busy(TASK_KEY)
-    assert panel.outcome.request.k == 13
-    _assert_views(window, panel, 0.6, -0.564, 13)
+    assert getattr(panel.outcome.request, field) == expected[field]
+    _assert_views(window, panel, expected["lam"], -0.564, expected["k"])
     qtbot.waitUntil(panel.settled, timeout=30000)
-    panel.k.slider.setSliderDown(False)
-
-
-def test_a_steady_lambda_step_is_computed_ahead(window, panel, qtbot):
-    from app.gui.panels.smoothing_panel import TASK_KEY
-
-    panel.lam.slider.setSliderDown(True)
-    panel.lam.slider.setValue(5990)
-    qtbot.waitUntil(panel.settled, timeout=30000)
-    panel.lam.slider.setValue(5980)  # the same step again: λ = 0.597 is computed ahead
-    qtbot.waitUntil(panel.settled, timeout=30000)
-    panel.lam.slider.setValue(5970)
-    assert not window.runner.busy(TASK_KEY)
-    assert panel.outcome.request.lam == 0.597
-    _assert_views(window, panel, 0.597, -0.564, 10)
-    qtbot.waitUntil(panel.settled, timeout=30000)
-    panel.lam.slider.setSliderDown(False)
+    slider.setSliderDown(False)
 
 
 def test_a_wrong_guess_and_a_step_back_show_the_right_points(window, panel, qtbot):

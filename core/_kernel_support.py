@@ -5,10 +5,6 @@ arguments are passed as read-only C-contiguous views, but for the outputs it fil
 from __future__ import annotations
 
 import functools
-import os
-from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
-from typing import Any
 
 import numpy as np
 
@@ -47,29 +43,6 @@ def kernel(function=None, *, writes: int = 0):
         return compiled(*inputs, *args[split:])
 
     return call
-
-
-def _two_cores() -> bool:
-    try:
-        return len(os.sched_getaffinity(0)) > 1
-    except AttributeError:  # pragma: no cover - not on Linux
-        return (os.cpu_count() or 1) > 1
-
-
-TWO_CORES = _two_cores()
-"""Whether this process may run on two cores or more (then :func:`side_by_side` runs its
-two calls at once)."""
-
-
-def side_by_side(first: Callable[[], Any], second: Callable[[], Any]) -> tuple[Any, Any]:
-    """``(first(), second())``, the two run at once on two threads when two cores are
-    there. Meant for kernel calls: they release the GIL (``nogil``), so they overlap."""
-    if not TWO_CORES:
-        return first(), second()
-    with ThreadPoolExecutor(max_workers=1) as pool:
-        other = pool.submit(second)
-        mine = first()
-        return mine, other.result()
 
 
 @jit

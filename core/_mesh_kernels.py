@@ -19,10 +19,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from core._kernel_support import counting_sort, prange, read_only, side_by_side, sort3
+from core._kernel_support import counting_sort, prange, read_only, sort3
 from core._kernel_support import jit as _jit
 from core._kernel_support import kernel as _kernel
 from core._kernel_support import parallel_jit as _parallel_jit
+from core.concurrency import side_by_side
 
 
 @_jit

@@ -27,6 +27,7 @@ import numpy as np
 
 from core import _fast_smoothing as _fast
 from core import operators
+from core.concurrency import side_by_side
 from core.mesh import TriMesh
 from core.operators import Weights
 
@@ -308,8 +309,6 @@ class _DualNumba(_FusedPasses):
         vertex_order = np.empty(mesh.n_vertices, dtype=np.int64)
         self.vf_indptr = np.empty(mesh.n_vertices + 1, dtype=index_f)
         self.vf_indices = np.empty(3 * mesh.n_faces, dtype=index_f)
-        from core._kernel_support import side_by_side  # (imports numba: numba engines only)
-
         kernels = _kernels()
         faces, face_faces, rank = mesh.faces, mesh.face_faces, _inverse(face_order)
         m, half = mesh.n_faces, mesh.n_faces // 2

@@ -10,7 +10,9 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from typing import Any
+from collections.abc import Callable
+from concurrent.futures import Future
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -18,10 +20,13 @@ from app.commands import options
 from app.commands.output import emit_json, warn
 from app.loading import ensure_vtk_formats, load_mesh
 from core import metrics, numeric, operators, perturbation, smoothing
+from core.concurrency import side_by_side
 from core.errors import ParameterError
 from core.io import check_write_format, write_mesh
 from core.mesh import MAX_COORDINATE, all_representable
 from core.transfer import DIVERGENCE_RATIO, parameter_claims, transfer_function
+
+T = TypeVar("T")
 
 NAME = "smooth"
 HELP = "smooth a mesh: Laplacian (eq. 7), Taubin λ|μ or dual Laplacian (eq. 8)"
@@ -126,14 +131,19 @@ def run(args: argparse.Namespace) -> int:
     clean = load_mesh(args.mesh)
     for message in notes:
         note(message)
-    for problem in clean.warnings():
-        warn(problem.message)
     source = clean
     if args.noise is not None:
         kind, sigma = args.noise
         source = perturbation.perturb(clean, kind, sigma, args.seed)
 
-    seconds_prepare = smoothing.prepare(source, args.method, args.weights)
+    # the warnings' scans (zero-area faces, components) beside the operators' build: both
+    # are compiled passes that release the GIL; the warnings are printed first either way
+    problems, prepared = side_by_side(
+        clean.warnings, lambda: _outcome(smoothing.prepare, source, args.method, args.weights)
+    )
+    for problem in problems:
+        warn(problem.message)
+    seconds_prepare = prepared.result()
     result = smoothing.smooth(
         source, args.method, lam, mu, k, weights=args.weights, fix_boundary=args.fix_boundary
     )
@@ -144,15 +154,24 @@ def run(args: argparse.Namespace) -> int:
             f"±{MAX_COORDINATE:.0e}); {transfer_gain_text(lam, mu, k)}; nothing written"
         )
     smoothed = source.with_points(result.points)
-    write_mesh(args.output, smoothed)
-    growth = metrics.bounding_box_diagonal_ratio(smoothed, source)
+
+    def reports() -> tuple[np.ndarray, float | None, float | None]:
+        return (
+            metrics.vertex_errors(smoothed.points, source.points),
+            metrics.volume_ratio(smoothed, source),
+            metrics.bounding_box_diagonal_ratio(smoothed, source),
+        )
+
+    # the file is written while the reports are computed (writing releases the GIL)
+    _, (displacement, volume_ratio, growth) = side_by_side(
+        lambda: write_mesh(args.output, smoothed), reports
+    )
     if growth is not None and growth > DIVERGENCE_RATIO:
         warn(
             f"the iteration diverged: the bounding-box diagonal grew {growth:.3g}× "
             f"(more than {DIVERGENCE_RATIO:g}×); {transfer_gain_text(lam, mu, k)}"
         )
 
-    displacement = metrics.vertex_errors(smoothed.points, source.points)
     facts: dict[str, Any] = {
         "method": args.method,
         "lam": lam,
@@ -163,8 +182,8 @@ def run(args: argparse.Namespace) -> int:
         "backend": result.backend,
         "seconds_operators": seconds_operators,
         "seconds_smoothing": result.seconds_smoothing,
-        "volume_ratio": metrics.volume_ratio(smoothed, source),
-        "bbox_diagonal_ratio": metrics.bounding_box_diagonal_ratio(smoothed, source),
+        "volume_ratio": volume_ratio,
+        "bbox_diagonal_ratio": growth,
         "rms_displacement": numeric.rms(displacement),
         "output": str(args.output),
     }
@@ -188,6 +207,17 @@ def run(args: argparse.Namespace) -> int:
         return 0
     _print_text(facts)
     return 0
+
+
+def _outcome(function: Callable[..., T], *args: Any) -> Future[T]:
+    """``function(*args)`` as a finished future: its result, or the error it raised, to be
+    raised where :meth:`Future.result` is called."""
+    done: Future[T] = Future()
+    try:
+        done.set_result(function(*args))
+    except Exception as exc:  # re-raised by .result()
+        done.set_exception(exc)
+    return done
 
 
 def transfer_gain_text(lam: float, mu: float | None, k: int) -> str:

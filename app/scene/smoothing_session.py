@@ -45,11 +45,11 @@ def one_numba_thread() -> None:
     whenever the GUI thread or the software rasteriser holds it; one thread per job keeps
     an iteration at its single-core cost (~0.5 ms per 10⁵ faces) while the views render.
     """
-    try:
-        import numba
-    except ImportError:  # pragma: no cover - the core then uses its numpy path
+    from core import jit
+
+    if not jit.AVAILABLE:  # pragma: no cover - the core then uses its numpy path
         return
-    numba.set_num_threads(1)
+    jit.import_numba().set_num_threads(1)  # (numba as the core imports it)
 
 
 @dataclass(frozen=True)

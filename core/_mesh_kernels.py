@@ -7,12 +7,13 @@ are interchangeable (a test compares them on every mesh of the corpus). Indices 
 0-based; half-edge ``h = 3 f + c`` runs from ``faces[f, c]`` to ``faces[f, (c + 1) % 3]``
 and is also the corner of face ``f`` at ``faces[f, c]`` (:mod:`core.topology`).
 
-The kernels are serial (``parallel=False``): they are memory-bound, and a serial kernel
-loads from numba's disk cache several times faster than a parallel one, which matters for
-a command that runs once. Every array argument is passed as a read-only C-contiguous view
-(:mod:`core._kernel_support`), so each kernel has exactly one compiled signature, the one
-:func:`warm_up` puts in the disk cache at set-up. The smoothing engines' table kernels are
-in :mod:`core._engine_kernels`.
+The kernels are serial but for the half-edge pass, whose steps run over two disjoint
+chunks with ``prange`` (the largest pass: 0.25 -> 0.16 s at 1.5·10⁶ faces on two cores);
+:func:`topology_pass` runs the fan pass beside the duplicate scan, FF and the components
+(:func:`core.concurrency.side_by_side`). Every array argument is passed as a read-only
+C-contiguous view (:mod:`core._kernel_support`), so each kernel has exactly one compiled
+signature, the one :func:`warm_up` puts in the disk cache at set-up. The smoothing
+engines' table kernels are in :mod:`core._engine_kernels`.
 """
 
 from __future__ import annotations

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from core import perturbation, transfer
+from core.concurrency import side_by_side
 from core.mesh import TriMesh
 from core.metrics import (
     ErrorArrays,
@@ -188,19 +189,28 @@ class SmoothingSession:
             noisy, noisy_errors = self.noisy(request)
             runs = self.runs(request, noisy)
             k = int(request.k)
-            for i, run in enumerate(runs):
+            reference = self.reference
+
+            def finish(run: SmoothingRun, report) -> tuple[np.ndarray, ErrorArrays]:
                 base = max(c for c in run.checkpoint_iterations if c <= k)
                 for target in range(base + CHUNK, k, CHUNK):
                     run.state(target)
-                    progress((i + target / max(k, 1)) / 2.5)
-            dual_points = runs[0].points(k)
-            progress(0.8)  # a cancelled job stops after each kernel
-            primal_points = runs[1].points(k)
-            progress(0.85)
-            reference = self.reference
-            dual_errors = fast_error_arrays(dual_points, reference)
+                    report(0.8 * target / max(k, 1))
+                points = run.points(k)
+                report(0.85)  # a cancelled job stops after each kernel
+                return points, fast_error_arrays(points, reference)
+
+            def primal() -> tuple[np.ndarray, ErrorArrays]:
+                one_numba_thread()  # (numba's setting is per thread)
+                return finish(runs[1], lambda _: None)
+
+            # the dual and the primal run on two threads (their kernels release the GIL):
+            # the views wait for this job, so it may take both cores; only this thread
+            # reports progress, and a cancel raised there stops after both have finished
+            (dual_points, dual_errors), (primal_points, primal_errors) = side_by_side(
+                lambda: finish(runs[0], progress), primal
+            )
             progress(0.9)
-            primal_errors = fast_error_arrays(primal_points, reference)
             for errors in (dual_errors, primal_errors):  # the colour range, off the GUI thread
                 errors.upper(request.colour, request.percentile)
             outcome = SmoothingOutcome(request, self.clean, noisy, noisy_errors, dual_points,

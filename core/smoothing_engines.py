@@ -323,8 +323,7 @@ class _DualNumba(_FusedPasses):
         kernels.dual_vertex_rows(self.corners, vertex_order, self.vf_indptr, self.vf_indices)
         self.weights = None
         if not self.uniform:
-            face_rank = _inverse(face_order)
-            ff = _rows_in_order(operators.average_ff(mesh, weights), face_order, face_rank)
+            ff = _rows_in_order(operators.average_ff(mesh, weights), face_order, rank)
             neighbours, self.weights = _kernels().padded3(*ff)
             self.neighbours = neighbours.astype(index_f)
         referenced = np.diff(self.vf_indptr) > 0

@@ -44,11 +44,13 @@ def import_numba() -> ModuleType:
     """``numba``, imported without letting it import ``scipy.linalg``.
 
     When numba's compiler first initialises (a kernel compiled or loaded from the cache),
-    ``numba.np.arraymath`` imports ``scipy.linalg.cython_blas`` only to learn whether
-    ``np.dot`` can call BLAS inside kernels: 0.25 s of a process's start, for nothing, as
-    no kernel of the core uses BLAS. So the module is imported here with ``scipy.linalg``
-    hidden (numba then records "no BLAS" for ``np.dot`` in kernels), and put back at
-    once; a ``scipy.linalg`` that is already imported is left as it is.
+    ``numba.np.arraymath`` calls ``numba.np.linalg.ensure_blas``, which imports
+    ``scipy.linalg.cython_blas`` only to learn whether ``np.dot`` may call BLAS inside
+    kernels: 0.25 s of a process's start, for nothing, as no kernel of the core uses
+    BLAS. So that module is imported here with the probe answering "no BLAS" (numba's
+    other uses of ``ensure_blas`` keep the real one, and nothing else is hidden: a
+    ``scipy.linalg`` import on another thread meanwhile works as usual). Also, numba's
+    OpenMP threading layer is tried first.
     """
     import numba
 
@@ -57,9 +59,16 @@ def import_numba() -> ModuleType:
         # GUI's jobs), and trying TBB first only warns here that its version is too old
         numba.config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]  # type: ignore[attr-defined]
     if "numba.np.arraymath" not in sys.modules and "scipy.linalg" not in sys.modules:
-        sys.modules["scipy.linalg"] = None  # type: ignore[assignment]  # import -> ImportError
+        import numba.np.linalg as numba_linalg
+
+        probe = numba_linalg.ensure_blas
+        numba_linalg.ensure_blas = _no_blas
         try:
-            import numba.np.arraymath
+            import numba.np.arraymath  # (reads the probe once, at import)
         finally:
-            del sys.modules["scipy.linalg"]
+            numba_linalg.ensure_blas = probe
     return numba
+
+
+def _no_blas() -> None:
+    raise ImportError("numba's BLAS probe is skipped (no kernel of the core uses BLAS)")

@@ -107,3 +107,26 @@ def test_a_whole_reconstruction_is_the_same_with_and_without_kernels(monkeypatch
         results.append(reconstruct(dual_mesh(mesh), "stable"))
     np.testing.assert_array_equal(results[0].points, results[1].points)
     np.testing.assert_array_equal(results[0].faces, results[1].faces)
+
+
+@pytest.mark.slow
+def test_loading_kernels_does_not_import_scipy_linalg_and_leaves_numba_whole():
+    """numba's BLAS probe would import scipy.linalg (0.25 s) on its first kernel; the core
+    skips that probe alone: BLAS stays usable from numba and scipy.linalg imports later."""
+    import subprocess
+
+    code = (
+        "import sys, numpy as np\n"
+        "from core import _mesh_kernels as mk\n"
+        "mk.topology_pass(np.array([[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]]), 4)\n"
+        "assert 'scipy.linalg' not in sys.modules, 'scipy.linalg imported'\n"
+        "import numba.np.linalg\n"
+        "numba.np.linalg.ensure_blas()  # the real probe, put back: imports scipy.linalg\n"
+        "assert 'scipy.linalg' in sys.modules\n"
+        "print('ok')\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "ok"

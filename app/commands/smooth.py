@@ -10,9 +10,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Callable
-from concurrent.futures import Future
-from typing import Any, TypeVar
+from typing import Any
 
 import numpy as np
 
@@ -25,8 +23,6 @@ from core.errors import ParameterError
 from core.io import check_write_format, write_mesh
 from core.mesh import MAX_COORDINATE, all_representable
 from core.transfer import DIVERGENCE_RATIO, parameter_claims, transfer_function
-
-T = TypeVar("T")
 
 NAME = "smooth"
 HELP = "smooth a mesh: Laplacian (eq. 7), Taubin λ|μ or dual Laplacian (eq. 8)"
@@ -137,13 +133,12 @@ def run(args: argparse.Namespace) -> int:
         source = perturbation.perturb(clean, kind, sigma, args.seed)
 
     # the warnings' scans (zero-area faces, components) beside the operators' build: both
-    # are compiled passes that release the GIL; the warnings are printed first either way
-    problems, prepared = side_by_side(
-        clean.warnings, lambda: _outcome(smoothing.prepare, source, args.method, args.weights)
+    # are compiled passes that release the GIL (method and weights are checked already)
+    problems, seconds_prepare = side_by_side(
+        clean.warnings, lambda: smoothing.prepare(source, args.method, args.weights)
     )
     for problem in problems:
         warn(problem.message)
-    seconds_prepare = prepared.result()
     result = smoothing.smooth(
         source, args.method, lam, mu, k, weights=args.weights, fix_boundary=args.fix_boundary
     )
@@ -207,17 +202,6 @@ def run(args: argparse.Namespace) -> int:
         return 0
     _print_text(facts)
     return 0
-
-
-def _outcome(function: Callable[..., T], *args: Any) -> Future[T]:
-    """``function(*args)`` as a finished future: its result, or the error it raised, to be
-    raised where :meth:`Future.result` is called."""
-    done: Future[T] = Future()
-    try:
-        done.set_result(function(*args))
-    except Exception as exc:  # re-raised by .result()
-        done.set_exception(exc)
-    return done
 
 
 def transfer_gain_text(lam: float, mu: float | None, k: int) -> str:

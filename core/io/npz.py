@@ -97,7 +97,7 @@ def read_npz(path: Path) -> Loaded:
             k[len("point_data.") :]: archive[k] for k in keys if k.startswith("point_data.")
         }
         face_data = {k[len("face_data.") :]: archive[k] for k in keys if k.startswith("face_data.")}
-    poly = PolygonMesh(points, offsets, indices, lines)
+    poly = PolygonMesh.adopt(points, offsets, indices, lines)
     for what, data, n in (
         ("point_data", point_data, poly.n_points),
         ("face_data", face_data, poly.n_faces),

@@ -54,7 +54,7 @@ def read_obj(path: Path) -> Loaded:
 
     offsets, indices = csr(face_sizes, face_indices)
     lines = CSR(*csr(line_sizes, line_indices))
-    return Loaded(PolygonMesh(points, offsets, indices, lines), {}, {})
+    return Loaded(PolygonMesh.adopt(points, offsets, indices, lines), {}, {})
 
 
 def obj_coordinates(path: Path, parsed: np.ndarray) -> np.ndarray:

@@ -97,10 +97,10 @@ def read_off(path: Path) -> Loaded:
         )
     points, point_data = _vertices(body[:n_vertices], keyword, texture, colour, normal)
     if not n_faces:
-        empty = PolygonMesh(points, np.zeros(1, np.int64), np.zeros(0, np.int64))
+        empty = PolygonMesh.adopt(points, np.zeros(1, np.int64), np.zeros(0, np.int64))
         return Loaded(empty, point_data, {})
     offsets, indices, face_data = _faces(body[n_vertices:])
-    return Loaded(PolygonMesh(points, offsets, indices), point_data, face_data)
+    return Loaded(PolygonMesh.adopt(points, offsets, indices), point_data, face_data)
 
 
 def _vertices(

@@ -66,7 +66,7 @@ def read_stl(path: Path) -> Loaded:
     else:
         points, tri = _read_ascii(path)
     m = tri.shape[0]
-    return Loaded(PolygonMesh(points, np.arange(0, 3 * m + 1, 3), tri.ravel()), {}, {})
+    return Loaded(PolygonMesh.adopt(points, np.arange(0, 3 * m + 1, 3), tri.ravel()), {}, {})
 
 
 def _read_ascii(path: Path) -> tuple[np.ndarray, np.ndarray]:

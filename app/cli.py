@@ -16,6 +16,7 @@ import difflib
 import os
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
 from app import __version__
 from app.commands import NAMES, load, load_all
@@ -25,6 +26,8 @@ EXIT_OK = 0
 EXIT_INTERNAL = 1
 EXIT_USAGE = 2
 EXIT_REFUSED = 3
+USUAL_EXIT_COMMANDS = frozenset({"gui"})
+"""Commands that end through the interpreter's usual teardown (see :func:`console_main`)."""
 
 
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
@@ -43,18 +46,27 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    args_list = list(sys.argv[1:] if argv is None else argv)
-    commands = list(NAMES)
-    # `mesh-duality MESH` opens MESH in the GUI: route a bare path to the gui command.
-    if args_list and not args_list[0].startswith("-") and args_list[0] not in commands:
-        if not os.path.exists(args_list[0]):
-            print(f"error: {not_a_command(args_list[0], commands)}", file=sys.stderr)
-            return EXIT_USAGE
-        args_list = ["gui", *args_list]
+def routed(argv: Sequence[str]) -> list[str] | None:
+    """``argv`` with its command made explicit: none, or a bare mesh path, opens the GUI
+    (``mesh-duality MESH`` = ``mesh-duality gui MESH``); None for a first argument that is
+    neither a command nor an existing file."""
+    args_list = list(argv)
     if not args_list:
-        args_list = ["gui"]
-    parser = build_parser(args_list[0] if args_list[0] in commands else None)
+        return ["gui"]
+    if not args_list[0].startswith("-") and args_list[0] not in NAMES:
+        if not os.path.exists(args_list[0]):
+            return None
+        return ["gui", *args_list]
+    return args_list
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    given = list(sys.argv[1:] if argv is None else argv)
+    args_list = routed(given)
+    if args_list is None:
+        print(f"error: {not_a_command(given[0], list(NAMES))}", file=sys.stderr)
+        return EXIT_USAGE
+    parser = build_parser(args_list[0] if args_list[0] in NAMES else None)
     args = parser.parse_args(args_list)
     try:
         return int(args.run(args) or EXIT_OK)
@@ -82,6 +94,31 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERNAL
 
 
+def console_main() -> NoReturn:
+    """The ``mesh-duality`` console script: :func:`main`, then the process ends at once.
+
+    A command has written its files (atomically, closed) and its output when :func:`main`
+    returns; the interpreter's teardown would then free every module and array one by one
+    (0.1–0.17 s after a 10⁶-face job, more than some whole commands take), which the
+    system does anyway when the process ends. So the output streams are flushed and the
+    process exits with :func:`os._exit`. The GUI, whose Qt objects save their settings
+    as they are destroyed, exits the usual way.
+    """
+    args_list = routed(sys.argv[1:])
+    code = main()
+    if args_list is None or args_list[0] in USUAL_EXIT_COMMANDS:
+        sys.exit(code)
+    try:
+        sys.stdout.flush()
+    except BrokenPipeError:  # e.g. `mesh-duality info --json m.ply | head`
+        code = code or EXIT_INTERNAL
+    try:
+        sys.stderr.flush()
+    except OSError:
+        pass
+    os._exit(code)
+
+
 def one_line(text: str) -> str:
     return " ".join(text.split())
 
@@ -105,4 +142,4 @@ def not_a_command(word: str, commands: Sequence[str]) -> str:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    console_main()

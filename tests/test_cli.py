@@ -273,3 +273,44 @@ def test_noise_on_two_components_says_it_measures_only_the_seeds(tmp_path, capsy
     assert "measured only on the 1 the method reaches (the seed's component)" in (
         capsys.readouterr().out
     )
+
+
+class _Exited(Exception):
+    def __init__(self, code: int) -> None:
+        self.code = code
+
+
+@pytest.mark.parametrize(
+    ("argv", "quick"),
+    [(["info", "assets/cow.off"], True), (["gui"], False), ([], False), (["nope"], False)],
+)
+def test_console_script_ends_commands_at_once_but_not_the_gui(monkeypatch, argv, quick):
+    """The console script's ``os._exit`` after a command (no interpreter teardown), the
+    usual ``sys.exit`` for the GUI (bare, or a bare path) and for a routing error."""
+    import app.cli as cli
+
+    monkeypatch.setattr(cli, "main", lambda: 7)
+    monkeypatch.setattr(cli.sys, "argv", ["mesh-duality", *argv])
+
+    def quick_exit(code: int) -> None:
+        raise _Exited(code)
+
+    monkeypatch.setattr(cli.os, "_exit", quick_exit)
+    with pytest.raises(_Exited if quick else SystemExit) as caught:
+        cli.console_main()
+    assert caught.value.code == 7
+
+
+def test_console_script_flushes_its_output_before_ending(tmp_path):
+    """The output of a command that ends at once is all there (stdout is a pipe, so it is
+    block-buffered: nothing would arrive without the flush), and so is the written file."""
+    out = tmp_path / "smoothed.ply"
+    result = run_cli("smooth", "assets/cow.off", "-o", str(out), "--json")
+    assert result.returncode == 0, result.stderr
+    facts = json.loads(result.stdout)
+    assert facts["output"] == str(out)
+    smoothed = read_mesh(out)
+    assert smoothed.n_faces == read_mesh("assets/cow.off").n_faces == 5804
+    refused = run_cli("info", str(tmp_path / "missing.ply"))
+    assert refused.returncode == 3
+    assert refused.stderr.count("\n") == 1 and refused.stderr.startswith("error:")

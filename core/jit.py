@@ -67,7 +67,38 @@ def import_numba() -> ModuleType:
             import numba.np.arraymath  # (reads the probe once, at import)
         finally:
             numba_linalg.ensure_blas = probe
+    _load_cached_kernels_without_refresh()
     return numba
+
+
+def _load_cached_kernels_without_refresh() -> None:
+    """Let numba load a cached kernel without first refreshing its compiler's registries.
+
+    Before each load from the disk cache numba calls ``target_context.refresh()``, which
+    imports and installs every typing and lowering registry (numba.cpython.*, numba.np.*,
+    typed containers, jitclass…): 0.07–0.09 s of the first load, for machine code that is
+    already compiled. A load needs only the runtime (NRT) that the code links to, so that
+    is all it initialises now; a cache miss still compiles through numba's own path, which
+    refreshes everything first. Left as numba has it when its cache class is not the one
+    this was written against (numba 0.60–0.6x).
+    """
+    from numba.core import caching
+    from numba.core.runtime import rtsys
+
+    cache = caching.Cache
+    if getattr(cache, "_loads_without_refresh", False) or not all(
+        hasattr(cache, name)
+        for name in ("load_overload", "_load_overload", "_guard_against_spurious_io_errors")
+    ):
+        return
+
+    def load_overload(self: caching.Cache, sig: object, target_context: object) -> object:
+        rtsys.initialize(target_context)
+        with self._guard_against_spurious_io_errors():
+            return self._load_overload(sig, target_context)
+
+    cache.load_overload = load_overload  # type: ignore[method-assign]
+    cache._loads_without_refresh = True  # type: ignore[attr-defined]
 
 
 def _no_blas() -> None:

@@ -4,6 +4,7 @@ tables, the signed volume and the face cross products."""
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -130,3 +131,49 @@ def test_loading_kernels_does_not_import_scipy_linalg_and_leaves_numba_whole():
     )
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "ok"
+
+
+@pytest.mark.slow
+def test_a_cached_parallel_kernel_loads_without_the_registries_and_a_miss_still_compiles(
+    tmp_path,
+):
+    """The first process compiles a new cached kernel (a miss: numba's own path), the
+    second loads it from the disk cache without importing numba's lowering registries;
+    both compute the independent sum of squares."""
+    import subprocess
+
+    (tmp_path / "squares.py").write_text(
+        "import numba\n"
+        "@numba.njit(parallel=True, cache=True)\n"
+        "def squares(x):\n"
+        "    total = 0.0\n"
+        "    for i in numba.prange(x.shape[0]):\n"
+        "        total += x[i] * x[i]\n"
+        "    return total\n"
+    )
+    code = (
+        "import sys, numpy as np\n"
+        "from core.jit import import_numba\n"
+        "import_numba()\n"
+        "import squares\n"
+        "value = squares.squares(np.arange(1000.0))\n"
+        "hits = sum(squares.squares.stats.cache_hits.values())\n"
+        "print(value, hits, 'numba.typed.typeddict' in sys.modules)\n"
+    )
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    env["PYTHONPATH"] = os.pathsep.join((str(ROOT), str(tmp_path)))
+    runs = []
+    for _ in range(2):
+        done = subprocess.run(
+            [sys.executable, "-c", code],
+            cwd=ROOT,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert done.returncode == 0, done.stderr
+        runs.append(done.stdout.split())
+    expected = str(float(sum(i * i for i in range(1000))))
+    assert runs[0] == [expected, "0", "True"]  # compiled: numba refreshed everything
+    assert runs[1] == [expected, "1", "False"]  # loaded: no registry imported

@@ -102,6 +102,45 @@ def dual_face_rows(
         neighbours[i, 2] = rank[z] if z < big else -1
 
 
+@_kernel(writes=4)
+def bfs_dual_face_rows(faces, face_faces, order, rank, corners, neighbours):  # pragma: no cover
+    """:func:`bfs_order` of the padded FF table and :func:`dual_face_rows` of all faces in
+    that order, in one pass: a face's row is written as it leaves the queue, when every
+    neighbour of it has been given its rank (the ones seen before, and the ones it puts in
+    the queue). Fills ``order``, its inverse ``rank`` and the two tables."""
+    m = faces.shape[0]
+    for f in range(m):
+        rank[f] = -1
+    head = 0
+    tail = 0
+    for root in range(m):
+        if rank[root] >= 0:
+            continue
+        rank[root] = tail
+        order[tail] = root
+        tail += 1
+        while head < tail:
+            f = order[head]
+            x = face_faces[f, 0]
+            y = face_faces[f, 1]
+            z = face_faces[f, 2]
+            for g in (x, y, z):
+                if g >= 0 and rank[g] < 0:
+                    rank[g] = tail
+                    order[tail] = g
+                    tail += 1
+            a, b, c = sort3(faces[f, 0], faces[f, 1], faces[f, 2])
+            corners[head, 0] = a
+            corners[head, 1] = b
+            corners[head, 2] = c
+            big = m  # padding sorts last
+            x, y, z = sort3(big if x < 0 else x, big if y < 0 else y, big if z < 0 else z)
+            neighbours[head, 0] = rank[x] if x < big else -1
+            neighbours[head, 1] = rank[y] if y < big else -1
+            neighbours[head, 2] = rank[z] if z < big else -1
+            head += 1
+
+
 @_kernel(writes=3)
 def dual_vertex_rows(corners, vertex_order, vf_indptr, vf_faces):  # pragma: no cover
     """From the face table ``corners`` (:func:`dual_face_rows`): the vertex order (by the
@@ -152,4 +191,5 @@ def warm_up() -> None:
     face_order = bfs_order(np.arange(0, 13, 3, dtype=np.int64), ff.ravel())
     vertex_order = np.empty(4, dtype=np.int64)
     dual_face_rows(faces, ff, face_order, face_order, 0, 4, corners, neighbours)
+    bfs_dual_face_rows(faces, ff, np.empty(4, np.int64), np.empty(4, np.int64), corners, neighbours)
     dual_vertex_rows(corners, vertex_order, vf_indptr, vf_faces)

@@ -76,8 +76,13 @@ def _cache_owner(mesh: TriMesh, weights: str) -> object:
     return mesh.topology if weights == "uniform" else mesh
 
 
+def _store(owner: object) -> dict:
+    """What the engines keep on ``owner`` (a mesh's topology) between builds."""
+    return owner.__dict__.setdefault("_smoothing_cache", {})
+
+
 def _cached(owner: object, key: tuple, build: Callable[[], T]) -> T:
-    store = owner.__dict__.setdefault("_smoothing_cache", {})
+    store = _store(owner)
     if key not in store:
         store[key] = build()
     return store[key]
@@ -214,14 +219,8 @@ def _vertex_order(mesh: TriMesh) -> np.ndarray:
     return _cached(mesh.topology, ("vertex_order",), build)
 
 
-def _face_order(mesh: TriMesh) -> np.ndarray:
-    """Faces in breadth-first order of FF (its table read as stored: no CSR)."""
-
-    def build() -> np.ndarray:
-        table = np.ascontiguousarray(mesh.face_faces)
-        return _locality_order(np.arange(0, table.size + 1, 3, dtype=np.int64), table.ravel())
-
-    return _cached(mesh.topology, ("face_order",), build)
+_FACE_ORDER = ("face_order",)
+"""Key of the faces' breadth-first order of FF (:func:`_engine_kernels.bfs_dual_face_rows`)."""
 
 
 def _rows_in_order(
@@ -299,7 +298,6 @@ class _DualNumba(_FusedPasses):
     is_dual = True
 
     def __init__(self, mesh: TriMesh, weights: Weights) -> None:
-        face_order = _face_order(mesh)
         index_f = _index_dtype(3 * mesh.n_faces + 1)
         self.uniform = weights == "uniform"
         # the rows of N_FV, N_FF and N_VF permuted, straight from the relations (no sparse
@@ -309,17 +307,8 @@ class _DualNumba(_FusedPasses):
         vertex_order = np.empty(mesh.n_vertices, dtype=np.int64)
         self.vf_indptr = np.empty(mesh.n_vertices + 1, dtype=index_f)
         self.vf_indices = np.empty(3 * mesh.n_faces, dtype=index_f)
+        face_order, rank = self._face_rows(mesh)
         kernels = _kernels()
-        faces, face_faces, rank = mesh.faces, mesh.face_faces, _inverse(face_order)
-        m, half = mesh.n_faces, mesh.n_faces // 2
-        side_by_side(  # the two halves of the face rows at once, then the vertex rows
-            lambda: kernels.dual_face_rows(
-                faces, face_faces, face_order, rank, 0, half, self.corners, self.neighbours
-            ),
-            lambda: kernels.dual_face_rows(
-                faces, face_faces, face_order, rank, half, m, self.corners, self.neighbours
-            ),
-        )
         kernels.dual_vertex_rows(self.corners, vertex_order, self.vf_indptr, self.vf_indices)
         self.weights = None
         if not self.uniform:
@@ -334,6 +323,33 @@ class _DualNumba(_FusedPasses):
         self.workspace = _Workspace(mesh.n_faces)
         step = "step_pad3_uniform" if self.uniform else "step_pad3_weighted"
         _fast.warm_up(("face_means", step, "vertex_means"))
+
+    def _face_rows(self, mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
+        """Fill the face tables (``corners``, ``neighbours``) in the faces' BFS order;
+        returns that order and its inverse. The first engine of a mesh finds the order
+        and writes the rows in the same pass; later ones reuse the order, in two halves
+        at once."""
+        kernels = _kernels()
+        faces, face_faces, m = mesh.faces, mesh.face_faces, mesh.n_faces
+        store = _store(mesh.topology)
+        if _FACE_ORDER not in store:
+            order, rank = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
+            kernels.bfs_dual_face_rows(
+                faces, face_faces, order, rank, self.corners, self.neighbours
+            )
+            store[_FACE_ORDER] = order
+            return order, rank
+        order = store[_FACE_ORDER]
+        rank, half = _inverse(order), m // 2
+        side_by_side(
+            lambda: kernels.dual_face_rows(
+                faces, face_faces, order, rank, 0, half, self.corners, self.neighbours
+            ),
+            lambda: kernels.dual_face_rows(
+                faces, face_faces, order, rank, half, m, self.corners, self.neighbours
+            ),
+        )
+        return order, rank
 
     def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         state = np.empty((self.corners.shape[0], 3)) if out is None else out

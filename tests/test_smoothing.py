@@ -516,3 +516,49 @@ def test_invalid_noise_is_refused(sigma):
 def test_unknown_noise_kind_is_refused():
     with pytest.raises(ParameterError, match="noise kind"):
         perturbation.perturb(tetrahedron(), "uniform", 0.1)  # type: ignore[arg-type]
+
+
+@pytest.mark.skipif(not fast.AVAILABLE, reason="numba is not installed")
+def test_dual_engine_face_tables_are_a_bfs_of_ff_by_a_python_reference():
+    """The dual engine's face tables, built with the BFS (first engine of a mesh) and from
+    the kept order (a second engine), against a plain-Python BFS and the rows of N_FV and
+    N_FF written out here: a grid (boundary) beside a sphere, faces shuffled."""
+    from collections import deque
+
+    from core.smoothing_engines import _DualNumba
+
+    grid, sphere = generators.grid(7, 5), generators.icosphere(2)
+    faces = np.vstack([grid.faces, sphere.faces + grid.n_vertices])
+    faces = faces[np.random.default_rng(3).permutation(len(faces))]
+    mesh = TriMesh(np.vstack([grid.points, sphere.points]), faces)
+    # FF by hand: faces sharing an edge (each edge here is in at most two faces)
+    by_edge: dict[tuple[int, int], list[int]] = {}
+    for f, (a, b, c) in enumerate(faces.tolist()):
+        for u, v in ((a, b), (b, c), (c, a)):
+            by_edge.setdefault((min(u, v), max(u, v)), []).append(f)
+    across = [[-1] * 3 for _ in faces]
+    for f, (a, b, c) in enumerate(faces.tolist()):
+        for k, (u, v) in enumerate(((a, b), (b, c), (c, a))):
+            others = [g for g in by_edge[(min(u, v), max(u, v))] if g != f]
+            across[f][k] = others[0] if others else -1
+    order, seen = [], [False] * len(faces)
+    for root in range(len(faces)):
+        if seen[root]:
+            continue
+        seen[root], queue = True, deque([root])
+        while queue:
+            f = queue.popleft()
+            order.append(f)
+            for g in across[f]:
+                if g >= 0 and not seen[g]:
+                    seen[g] = True
+                    queue.append(g)
+    rank = np.empty(len(order), dtype=np.int64)
+    rank[order] = np.arange(len(order))
+    corners = np.sort(faces[order], axis=1)
+    neighbours = [sorted(g for g in across[f] if g >= 0) for f in order]
+    neighbours = [[int(rank[g]) for g in row] + [-1] * (3 - len(row)) for row in neighbours]
+    for _ in range(2):  # the first engine finds the order, the second reuses it
+        engine = _DualNumba(mesh, "uniform")
+        np.testing.assert_array_equal(engine.corners, corners)
+        np.testing.assert_array_equal(engine.neighbours, neighbours)

@@ -15,6 +15,7 @@ from PySide6.QtWidgets import (
 )
 
 from app import __version__
+from app.gui import deferred_imports
 from app.gui.docks import InfoDock, LogDock
 from app.gui.document import Document
 from app.gui.file_actions import FileActions
@@ -152,6 +153,7 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
             return None
         import importlib
 
+        deferred_imports.finish()  # (at once if the background thread has done it)
         panel_class = getattr(importlib.import_module(page.module), page.name)
         panel = panel_class(self.document, self.runner, self.cameras)
         panel.allow_narrow_controls()
@@ -177,21 +179,22 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
 
     def build_pending_later(self) -> None:
         """Build the pending panels one per event-loop turn, their modules imported in a
-        thread first, so the window stays responsive meanwhile."""
+        thread first, so the window stays responsive meanwhile; that thread first imports
+        what the start-up deferred (:mod:`app.gui.deferred_imports`)."""
         import threading
 
         modules = [page.module for page in self.pending_panels()]
-        if not modules:
-            return
         self._imported = []
-        self._import_timer = QTimer(self)
-        self._import_timer.setInterval(50)
-        self._import_timer.timeout.connect(self._build_imported)
-        self._import_timer.start()
+        if modules:
+            self._import_timer = QTimer(self)
+            self._import_timer.setInterval(50)
+            self._import_timer.timeout.connect(self._build_imported)
+            self._import_timer.start()
 
         def work() -> None:
             import importlib
 
+            deferred_imports.finish()  # what the start-up left out of the first picture
             for module in modules:
                 importlib.import_module(module)
                 self._imported.append(module)

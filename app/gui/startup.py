@@ -176,7 +176,10 @@ class Startup:
         reader = threading.Thread(target=prepare, name="startup-read", daemon=True)
         reader.start()
         try:
-            import app.gui.main_window  # noqa: F401  (VTK, PyVista, the first tab: slow)
+            from app.gui.deferred_imports import first_picture_imports
+
+            with first_picture_imports():  # without what the first picture does not need
+                import app.gui.main_window  # noqa: F401  (VTK, PyVista, the first tab: slow)
         except BaseException as exc:
             self._messenger.failed.emit(exc)
             return

@@ -1,18 +1,20 @@
-"""Imports the start-up does not wait for: ``matplotlib.pyplot`` and ``mypy``.
+"""Imports the start-up does not wait for: matplotlib's pyplot and Agg canvas, and mypy.
 
-PyVista imports ``matplotlib.pyplot`` (0.2 s) at import time but reads it only when a
-chart is made or a theme asks for matplotlib's colour cycler, and its typing helpers
-import ``mypy.nodes`` (0.1 s) whenever mypy is installed, only to define a mypy plugin
-that mypy itself loads in its own process. Neither is needed for the window's first
-picture, and both come in the start-up's import thread, in front of it (the imports
-hold the GIL: they cannot overlap).
+PyVista imports ``matplotlib.pyplot`` (0.2 s) and ``matplotlib.backends.backend_agg``
+(0.15 s, matplotlib's whole drawing stack) at import time but uses them only when a chart
+is made or a theme asks for matplotlib's colour cycler, and its typing helpers import
+``mypy.nodes`` (0.1 s) whenever mypy is installed, only to define a plugin that mypy loads
+in its own process. The window's first picture needs none of them, and in the start-up's
+import thread they come in front of it (imports hold the GIL: they cannot overlap).
 
-Within :func:`first_picture_imports`, ``import matplotlib.pyplot`` binds a stand-in
-module that imports the real one the first time any of its attributes is read, and mypy
-counts as absent (``importlib.util.find_spec("mypy")`` is ``None``). After the first
-picture :func:`finish` imports the real ``matplotlib.pyplot`` and puts it wherever the
-stand-in was bound, so from then on every module holds the real one, as after a plain
-import. The app never imports mypy; a process that does later gets the real one.
+Within :func:`first_picture_imports` an import of one of :data:`DEFERRED` binds a
+stand-in: a module that imports the real one the first time an attribute is read from
+it, whose names in :data:`DEFERRED` are callables that import it when called; and mypy
+counts as absent (``importlib.util.find_spec("mypy")`` is ``None``). When the block ends
+the stand-ins leave ``sys.modules``, so any later import is a plain one; only the
+modules imported in the block (PyVista's) still hold them. After the first picture
+:func:`finish` imports the real modules and binds them wherever a stand-in was bound, so
+every module then holds what a plain import would have given it.
 """
 
 from __future__ import annotations
@@ -25,23 +27,48 @@ import types
 from collections.abc import Iterator
 from contextlib import contextmanager
 
-DEFERRED = "matplotlib.pyplot"
+DEFERRED: dict[str, tuple[str, ...]] = {
+    "matplotlib.pyplot": (),
+    "matplotlib.backends.backend_agg": ("FigureCanvasAgg",),
+}
+"""Deferred modules, with the names imported from them by ``from … import`` at PyVista's
+import time (only ever called later: ``FigureCanvasAgg(figure)`` in a chart)."""
 HIDDEN = "mypy"
 
-_lock = threading.RLock()
+_lock = threading.Lock()
+_stand_ins: list[DeferredModule] = []
+"""Stand-ins still bound somewhere: :func:`finish` replaces them."""
+_holders: list[str] = []
+"""The modules imported within the block: the only ones that can hold a stand-in."""
 
 
 class DeferredModule(types.ModuleType):
-    """Stands in ``sys.modules`` for a module not imported yet; the first attribute read
-    imports the real module (:func:`finish`) and answers from it."""
+    """Stands for a module not imported yet; the first attribute read imports the real
+    module and answers from it."""
 
     def __getattr__(self, name: str):  # only for attributes the stand-in lacks
-        if name == "__path__":  # asked of packages only; a plain module has none
+        if name.startswith("__") and name.endswith("__") and name != "__all__":
+            # probes such as ``__path__`` (packages only) or ``__wrapped__`` (PySide's
+            # import hook reads every imported module's source): these modules have none
             raise AttributeError(name)
-        return getattr(finish(), name)
+        return getattr(_real(self), name)
 
 
-def _stand_in(name: str) -> DeferredModule:
+class DeferredName:
+    """Stands for ``module.name`` (a class, say) imported from a deferred module; calling
+    it imports the module and calls the real one."""
+
+    def __init__(self, module: DeferredModule, name: str) -> None:
+        self.module, self.name = module, name
+
+    def __call__(self, *args, **kwargs):
+        return getattr(_real(self.module), self.name)(*args, **kwargs)
+
+    def __repr__(self) -> str:
+        return f"<deferred {self.module.__name__}.{self.name}>"
+
+
+def _stand_in(name: str, names: tuple[str, ...]) -> DeferredModule:
     spec = importlib.util.find_spec(name)  # finds the file; runs nothing
     if spec is None:
         raise ModuleNotFoundError(f"no module named {name!r}", name=name)
@@ -50,22 +77,47 @@ def _stand_in(name: str) -> DeferredModule:
     module.__loader__ = spec.loader
     module.__file__ = spec.origin  # read by module scanners (PySide's signature loader)
     module.__package__ = spec.parent
+    for attribute in names:
+        setattr(module, attribute, DeferredName(module, attribute))
     return module
+
+
+def _unbind(stand_in: DeferredModule) -> None:
+    """Take ``stand_in`` out of ``sys.modules`` and off its package, if it is there."""
+    name = stand_in.__name__
+    if sys.modules.get(name) is stand_in:
+        del sys.modules[name]
+    parent_name, _, child = name.rpartition(".")
+    parent = sys.modules.get(parent_name)
+    if parent is not None and parent.__dict__.get(child) is stand_in:
+        delattr(parent, child)
+
+
+def _real(stand_in: DeferredModule) -> types.ModuleType:
+    """The real module ``stand_in`` stands for (imported now if it is not yet)."""
+    _unbind(stand_in)  # used within the block: a plain import from now on
+    return importlib.import_module(stand_in.__name__)
 
 
 @contextmanager
 def first_picture_imports() -> Iterator[None]:
     """Import what the first picture needs (VTK, PyVista, the first tab) within this
-    block: ``matplotlib.pyplot`` is deferred and mypy hidden meanwhile (see the module's
-    docstring). A module already imported is left as it is."""
+    block: the modules of :data:`DEFERRED` are stand-ins and mypy is hidden meanwhile (see
+    the module's docstring). A module already imported is left as it is."""
     hide = HIDDEN not in sys.modules
+    before = set(sys.modules)
+    installed = []
+    for name, names in DEFERRED.items():
+        if name in sys.modules:
+            continue
+        parent_name, _, child = name.rpartition(".")
+        parent = importlib.import_module(parent_name)  # PyVista imports it anyway
+        stand_in = _stand_in(name, names)
+        sys.modules[name] = stand_in
+        setattr(parent, child, stand_in)  # what ``import package.module`` binds
+        installed.append(stand_in)
     with _lock:
-        if DEFERRED not in sys.modules:
-            parent_name, _, child = DEFERRED.rpartition(".")
-            parent = importlib.import_module(parent_name)  # PyVista needs it anyway
-            stand_in = _stand_in(DEFERRED)
-            sys.modules[DEFERRED] = stand_in
-            setattr(parent, child, stand_in)  # what ``import matplotlib.pyplot`` binds
+        _stand_ins.extend(installed)
     if hide:
         sys.modules[HIDDEN] = None  # type: ignore[assignment]  # find_spec then says absent
     try:
@@ -73,39 +125,41 @@ def first_picture_imports() -> Iterator[None]:
     finally:
         if hide and HIDDEN in sys.modules and sys.modules[HIDDEN] is None:
             del sys.modules[HIDDEN]
+        for stand_in in installed:
+            _unbind(stand_in)
+        with _lock:
+            _holders.extend(name for name in list(sys.modules) if name not in before)
 
 
 def pending() -> bool:
-    """Whether the real ``matplotlib.pyplot`` is still to be imported."""
-    return isinstance(sys.modules.get(DEFERRED), DeferredModule)
+    """Whether some module still holds a stand-in (:func:`finish` not called yet)."""
+    return bool(_stand_ins)
 
 
-def finish() -> types.ModuleType:
-    """Import the real ``matplotlib.pyplot`` if a stand-in holds its place, and bind it
-    wherever the stand-in was bound; return it. Safe from any thread, and again."""
+def finish() -> None:
+    """Import the real modules behind the stand-ins and bind them (and their names)
+    wherever a stand-in was bound. Safe from any thread, and again."""
     with _lock:
-        module = sys.modules.get(DEFERRED)
-        if not isinstance(module, DeferredModule):
-            return importlib.import_module(DEFERRED)
-        stand_in = module
-        del sys.modules[DEFERRED]
-        parent_name, _, child = DEFERRED.rpartition(".")
-        parent = sys.modules[parent_name]
-        if getattr(parent, child, None) is stand_in:
-            delattr(parent, child)
-        try:
-            real = importlib.import_module(DEFERRED)
-        except BaseException:
-            sys.modules[DEFERRED] = stand_in
-            setattr(parent, child, stand_in)
-            raise
-        # every module that bound the stand-in (pyvista's colours and charts) holds the
-        # real module from now on, as if it had imported it itself
-        for holder in list(sys.modules.values()):
-            if not isinstance(holder, types.ModuleType) or holder is stand_in:
-                continue
-            namespace = holder.__dict__
-            for key, value in list(namespace.items()):
-                if value is stand_in:
-                    namespace[key] = real
-        return real
+        stand_ins, holders = list(_stand_ins), list(_holders)
+    if not stand_ins:
+        return
+    replacements: dict[int, object] = {}
+    for stand_in in stand_ins:
+        real = _real(stand_in)
+        replacements[id(stand_in)] = real
+        for name in DEFERRED.get(stand_in.__name__, ()):
+            replacements[id(stand_in.__dict__[name])] = getattr(real, name)
+    for name in holders:
+        holder = sys.modules.get(name)
+        if type(holder) is not types.ModuleType:  # (exact: never a lazy module's load)
+            continue
+        namespace = holder.__dict__
+        for key, value in list(namespace.items()):
+            if type(value) in (DeferredModule, DeferredName) and id(value) in replacements:
+                namespace[key] = replacements[id(value)]
+    with _lock:
+        for stand_in in stand_ins:
+            if stand_in in _stand_ins:
+                _stand_ins.remove(stand_in)
+        if not _stand_ins:
+            _holders.clear()

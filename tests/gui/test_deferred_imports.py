@@ -1,4 +1,4 @@
-"""The start-up's import of PyVista without matplotlib.pyplot and mypy, and their return."""
+"""The start-up's import of PyVista without matplotlib's pyplot and Agg canvas and mypy."""
 
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ def _fresh(code: str) -> str:
     return result.stdout.strip()
 
 
-def test_pyvista_imports_without_pyplot_or_mypy_and_finish_binds_the_real_pyplot():
+def test_pyvista_imports_without_pyplot_agg_or_mypy_and_finish_binds_the_real_ones():
     out = _fresh(
         """
         import importlib.util, sys
@@ -29,49 +29,74 @@ def test_pyvista_imports_without_pyplot_or_mypy_and_finish_binds_the_real_pyplot
         with deferred_imports.first_picture_imports():
             import pyvista.plotting.charts as charts
             import pyvista.plotting.colors as colors
-        assert type(sys.modules["matplotlib.pyplot"]).__name__ == "DeferredModule"
-        assert deferred_imports.pending() and "mypy.nodes" not in sys.modules
-        assert "mypy" not in sys.modules  # absent again, not hidden any more
+        assert type(colors.plt).__name__ == "DeferredModule" and deferred_imports.pending()
+        gone = ("matplotlib.pyplot", "matplotlib.backend_bases", "mypy.nodes", "mypy")
+        assert [name for name in gone if name in sys.modules] == []  # mypy not hidden now
         assert (importlib.util.find_spec("mypy") is not None) == mypy_installed
-        real = deferred_imports.finish()
+        deferred_imports.finish()
         import matplotlib, matplotlib.pyplot
-        assert type(real).__name__ == "module" and real.__name__ == "matplotlib.pyplot"
-        assert real is sys.modules["matplotlib.pyplot"] is matplotlib.pyplot
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        real = sys.modules["matplotlib.pyplot"]
+        assert type(real).__name__ == "module" and real is matplotlib.pyplot
         assert colors.plt is real and charts.plt is real  # rebound where it was bound
-        assert not deferred_imports.pending() and deferred_imports.finish() is real
+        assert charts.FigureCanvasAgg is FigureCanvasAgg
+        assert not deferred_imports.pending()
+        deferred_imports.finish()  # again: nothing to do
         print(colors.get_matplotlib_theme_cycler() == real.rcParams["axes.prop_cycle"])
         """
     )
     assert out == "True"
 
 
-def test_the_stand_in_imports_pyplot_when_it_is_used_before_finish():
+def test_a_later_import_is_a_plain_one_even_before_finish():
     out = _fresh(
         """
         import sys
         from app.gui import deferred_imports
         with deferred_imports.first_picture_imports():
-            import pyvista.plotting.colors as colors
-        stand_in = colors.plt
-        cycler = colors.get_matplotlib_theme_cycler()  # reads plt.rcParams
-        real = sys.modules["matplotlib.pyplot"]
-        assert not deferred_imports.pending() and colors.plt is real
-        assert stand_in.rcParams is real.rcParams  # a copy kept elsewhere still answers
-        print(cycler == real.rcParams["axes.prop_cycle"], len(list(cycler)))
+            import pyvista.plotting.charts as charts
+        # a Qt canvas subclasses the Agg canvas: it must get the real class
+        from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        assert issubclass(FigureCanvasQTAgg, FigureCanvasAgg)
+        assert type(FigureCanvasAgg).__name__ == "type"
+        assert type(charts.FigureCanvasAgg).__name__ == "DeferredName"
+        deferred_imports.finish()
+        print(charts.FigureCanvasAgg is FigureCanvasAgg)
         """
     )
-    assert out == "True 10"  # matplotlib's default cycle: ten tableau colours
+    assert out == "True"
+
+
+def test_the_stand_ins_import_the_real_module_when_used_before_finish():
+    out = _fresh(
+        """
+        import sys
+        from app.gui import deferred_imports
+        with deferred_imports.first_picture_imports():
+            import pyvista.plotting.charts as charts
+            import pyvista.plotting.colors as colors
+        cycler = colors.get_matplotlib_theme_cycler()  # reads plt.rcParams
+        assert cycler == sys.modules["matplotlib.pyplot"].rcParams["axes.prop_cycle"]
+        from matplotlib.figure import Figure
+        canvas = charts.FigureCanvasAgg(Figure(figsize=(2, 1), dpi=50))  # a chart's canvas
+        canvas.draw()
+        print(len(list(cycler)), type(canvas).__name__, canvas.get_width_height())
+        """
+    )
+    assert out == "10 FigureCanvasAgg (100, 50)"  # matplotlib's ten tableau colours
 
 
 def test_modules_already_imported_are_left_as_they_are():
     out = _fresh(
         """
-        import sys
         import matplotlib.pyplot as plt
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
         from app.gui import deferred_imports
         with deferred_imports.first_picture_imports():
-            import pyvista.plotting.colors as colors
-        print(colors.plt is plt, deferred_imports.pending())
+            import pyvista.plotting.charts as charts
+        print(charts.plt is plt, charts.FigureCanvasAgg is FigureCanvasAgg,
+              deferred_imports.pending())
         """
     )
-    assert out == "True False"
+    assert out == "True True False"

@@ -20,6 +20,7 @@ def run_application(mesh_path: str | None = None) -> int:
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setApplicationName("mesh-duality")
     app.setOrganizationName("mesh-duality")
-    startup = Startup(Path(mesh_path) if mesh_path else None)
+    # no garbage collection until the first picture (see Startup's pause_gc)
+    startup = Startup(Path(mesh_path) if mesh_path else None, pause_gc=True)
     startup.start()  # a window at once; the views and the mesh follow
     return app.exec()

@@ -16,6 +16,7 @@ PyVista or the panels at module level.
 
 from __future__ import annotations
 
+import gc
 import threading
 import time
 from collections.abc import Callable
@@ -127,15 +128,27 @@ class Startup:
     """Show :class:`StartupWindow`, prepare everything in a thread, then hand over.
 
     ``on_ready(window)`` is called with the shown :class:`MainWindow` (for tests and the
-    benchmark)."""
+    benchmark).
+
+    ``pause_gc``: no automatic garbage collection until the first picture is drawn (or the
+    start-up failed). The imports of VTK, PyVista and matplotlib make about a million
+    objects, and Python's collector walks them all in each full collection: about 390
+    collections, three of them full, took 0.15 s of the 1.6 s to the first picture, under
+    the GIL that both start-up threads need. Cycles made meanwhile are collected
+    afterwards, as usual. The application's entry point passes ``True``; a start-up
+    within a process that manages its own collector (a test run) leaves it alone."""
 
     def __init__(
         self,
         mesh_path: str | Path | None,
         settings: QSettings | None = None,
         on_ready: Callable[[object], None] | None = None,
+        pause_gc: bool = False,
     ) -> None:
         self.started = time.perf_counter()
+        self._gc_paused = pause_gc and gc.isenabled()
+        if self._gc_paused:
+            gc.disable()
         self.settings = settings or QSettings("mesh-duality", "mesh-duality")
         self.mesh_path = Path(mesh_path) if mesh_path else None
         self.on_ready = on_ready
@@ -191,11 +204,25 @@ class Startup:
             return
         self._messenger.done.emit((*result, dual))
 
+    def _resume_gc(self) -> None:
+        if self._gc_paused:
+            self._gc_paused = False
+            gc.enable()
+
     def _crashed(self, exc: BaseException) -> None:
+        self._resume_gc()
         raise exc
 
     def _hand_over(self, result: tuple[Path, object, Future]) -> None:
         """GUI thread: the real window at the shell's place, then the mesh drawn in it."""
+        try:
+            self._show_window(result)
+        except BaseException:
+            self._resume_gc()  # a bug: never left without a collector
+            raise
+
+    def _show_window(self, result: tuple[Path, object, Future]) -> None:
+        """The body of :meth:`_hand_over`."""
         from app.gui.main_window import MainWindow
 
         path, prepared, dual = result
@@ -223,6 +250,7 @@ class Startup:
         QTimer.singleShot(0, self._close_shell)
 
     def _close_shell(self) -> None:
+        self._resume_gc()  # the first picture is on screen
         self.shell.close()
         self.shell.deleteLater()
         self.window.build_pending_later()

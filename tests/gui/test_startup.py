@@ -21,12 +21,12 @@ PANELS = (
 """The window's panels in tab order."""
 
 
-def _start(qtbot, tmp_path, mesh_path):
+def _start(qtbot, tmp_path, mesh_path, **options):
     from app.gui.startup import Startup
 
     settings = QSettings(str(tmp_path / "settings.ini"), QSettings.Format.IniFormat)
     ready = []
-    startup = Startup(mesh_path, settings, on_ready=ready.append)
+    startup = Startup(mesh_path, settings, on_ready=ready.append, **options)
     startup.start()
     shell = startup.shell
     return startup, shell, ready
@@ -65,6 +65,59 @@ def test_a_bad_file_at_startup_gives_the_dialog_and_the_default_mesh(qtbot, tmp_
     finally:
         window.confirm_discard = lambda: True
         window.close()
+
+
+@pytest.fixture
+def collector_on():
+    """The garbage collector on before the test and again after it, whatever it did."""
+    import gc
+
+    was = gc.isenabled()
+    gc.enable()
+    yield gc
+    if not was:
+        gc.disable()
+    else:
+        gc.enable()
+
+
+@pytest.mark.parametrize("bad_file", [False, True])
+def test_pause_gc_stops_the_collector_until_the_first_picture(
+    qtbot, tmp_path, collector_on, bad_file
+):
+    gc = collector_on
+    path = None
+    if bad_file:  # the dialog, then the default mesh: the collector comes back too
+        path = tmp_path / "bad.off"
+        path.write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")
+    _startup, _shell, ready = _start(qtbot, tmp_path, path, pause_gc=True)
+    assert not gc.isenabled()
+    qtbot.waitUntil(lambda: bool(ready), timeout=120000)
+    window = ready[0]
+    try:
+        assert gc.isenabled() and window.document.mesh.n_faces == 5804
+    finally:
+        window.confirm_discard = lambda: True
+        window.close()
+
+
+def test_a_startup_leaves_the_collector_alone_by_default_or_when_it_is_off(
+    qtbot, tmp_path, collector_on
+):
+    gc = collector_on
+    _startup, _shell, ready = _start(qtbot, tmp_path, None)
+    assert gc.isenabled()  # not asked to pause it
+    qtbot.waitUntil(lambda: bool(ready), timeout=120000)
+    ready[0].confirm_discard = lambda: True
+    ready[0].close()
+    gc.disable()  # a process that turned it off itself: it stays off
+    _startup, _shell, ready = _start(qtbot, tmp_path, None, pause_gc=True)
+    qtbot.waitUntil(lambda: bool(ready), timeout=120000)
+    try:
+        assert not gc.isenabled()
+    finally:
+        ready[0].confirm_discard = lambda: True
+        ready[0].close()
 
 
 def test_the_startup_module_needs_only_qt():

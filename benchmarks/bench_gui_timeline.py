@@ -10,7 +10,8 @@ observers, an import-time hook): the seconds from the process's start (``/proc``
 * the start-up window's first paint, the mesh read (relations) and its dual built in the
   reader thread;
 * the import of the 3D stack (``app.gui.main_window``: VTK, PyVista, the first tab) in the
-  import thread, its start and end;
+  import thread, its start and end (matplotlib's base, which the start-up imports first
+  since it defers matplotlib's pyplot and Agg canvas, comes before that start);
 * the hand-over, the real window built, each view's first render (start and end), the
   window shown, and the start-up window closed (the first picture is on screen by then:
   the screen harness sees it within one 0.1 s grab).

@@ -201,3 +201,53 @@ def test_a_session_of_a_deferred_window_holds_every_tab_and_claims_find_pending_
     state = win.session_state()
     assert set(state["panels"]) == set(PANELS)
     assert win.pending_panels() == []
+
+
+@pytest.mark.slow
+def test_the_first_picture_waits_for_neither_pyplot_agg_mypy_nor_the_collector(tmp_path):
+    """A fresh process (modules are imported once per process) starts as the app does."""
+    import subprocess
+    import textwrap
+
+    code = textwrap.dedent(
+        f"""
+        import gc, sys
+        from PySide6.QtCore import QSettings, QTimer
+        from PySide6.QtWidgets import QApplication
+        from app.gui import deferred_imports
+        from app.gui.startup import Startup
+
+        app = QApplication(sys.argv[:1])
+        seen = {{}}
+        names = ("matplotlib.pyplot", "matplotlib.backend_bases", "mypy.nodes")
+        hand_over = Startup._hand_over
+
+        def watched(self, result):
+            seen["loaded"] = [name for name in names if name in sys.modules]
+            seen["collector"] = gc.isenabled()
+            hand_over(self, result)
+
+        Startup._hand_over = watched
+        settings = QSettings({str(tmp_path / "s.ini")!r}, QSettings.Format.IniFormat)
+
+        def ready(window):
+            def check():
+                if deferred_imports.pending():
+                    return QTimer.singleShot(50, check)
+                import pyvista.plotting.charts as charts
+                from matplotlib.backends.backend_agg import FigureCanvasAgg
+                print(seen["loaded"], seen["collector"], gc.isenabled(),
+                      charts.FigureCanvasAgg is FigureCanvasAgg,
+                      window.document.mesh.n_faces)
+                window.close()
+                app.quit()
+            check()
+
+        startup = Startup(None, settings, on_ready=ready, pause_gc=True)
+        startup.start()
+        app.exec()
+        """
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines()[-1] == "[] False True True 5804"

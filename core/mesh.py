@@ -25,7 +25,7 @@ from core.errors import (
 )
 from core.frozen import frozen_cached_property as cached_property  # caches are read-only
 from core.jit import mesh_kernels
-from core.numeric import power_of_two_scale
+from core.numeric import column_bounds, power_of_two_scale
 from core.topology import CSR, Topology
 
 ZERO_AREA_RELATIVE = 1e-14
@@ -371,7 +371,7 @@ class TriMesh:
         ref = self._points if referenced.all() else self._points[referenced]
         if ref.shape[0] == 0:
             return np.zeros(3), np.zeros(3)
-        return ref.min(axis=0), ref.max(axis=0)
+        return column_bounds(ref)
 
     @cached_property
     def coordinate_scale(self) -> float:

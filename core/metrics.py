@@ -30,7 +30,7 @@ from core.coerce import MeshLike, as_mesh
 from core.errors import ShapeError
 from core.jit import mesh_kernels
 from core.mesh import ZERO_AREA_RELATIVE, TriMesh
-from core.numeric import rms, row_norms
+from core.numeric import column_bounds, rms, row_norms
 
 
 def vertex_errors(points: np.ndarray, reference: np.ndarray) -> np.ndarray:
@@ -376,9 +376,10 @@ def _fast_error_arrays_numpy(points: np.ndarray, reference: ErrorReference) -> E
     cross = _cross(q1 - q0, q2 - q0)
     length = _row_norms(cross)
     used = q if reference.all_referenced else q[reference.referenced]
-    scaled_diagonal = (
-        float(np.linalg.norm(used.max(axis=0) - used.min(axis=0))) if used.size else 0.0
-    )
+    scaled_diagonal = 0.0
+    if used.size:
+        lo, hi = column_bounds(used)
+        scaled_diagonal = float(np.linalg.norm(hi - lo))
     diagonal = scaled_diagonal * s
     area_scale = max(scaled_diagonal, np.finfo(float).tiny) ** 2
     has_normal = 0.5 * length > ZERO_AREA_RELATIVE * area_scale

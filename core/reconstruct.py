@@ -548,4 +548,5 @@ def _face_residuals(topology: Topology, b: np.ndarray, points: np.ndarray) -> np
 def _diagonal(points: np.ndarray) -> float:
     if points.shape[0] == 0:
         return 0.0
-    return numeric.norm(points.max(axis=0) - points.min(axis=0))
+    lo, hi = numeric.column_bounds(points)
+    return numeric.norm(hi - lo)

@@ -147,7 +147,8 @@ def bounding_box_diagonal(points: np.ndarray) -> float:
     points = np.asarray(points, dtype=np.float64)
     if points.shape[0] == 0:
         return 0.0
-    return numeric.norm(points.max(axis=0) - points.min(axis=0))
+    lo, hi = numeric.column_bounds(points)
+    return numeric.norm(hi - lo)
 
 
 def relative_to_diagonal(value: float, diagonal: float) -> float:

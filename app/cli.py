@@ -20,6 +20,7 @@ from typing import NoReturn
 
 from app import __version__
 from app.commands import NAMES, load, load_all
+from core import jit
 from core.errors import MeshError
 
 EXIT_OK = 0
@@ -105,6 +106,8 @@ def console_main() -> NoReturn:
     as they are destroyed, exits the usual way.
     """
     args_list = routed(sys.argv[1:])
+    if args_list is not None and args_list[0] not in USUAL_EXIT_COMMANDS:
+        jit.FREEZE_AFTER_IMPORT = True  # a short process (see the flag)
     code = main()
     if args_list is None or args_list[0] in USUAL_EXIT_COMMANDS:
         sys.exit(code)

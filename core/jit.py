@@ -10,6 +10,7 @@ computes the same arrays (the tests compare both).
 
 from __future__ import annotations
 
+import gc
 import importlib.util
 import os
 import sys
@@ -40,7 +41,29 @@ def mesh_kernels(n_faces: int | None = None) -> ModuleType | None:
 _LAYER_SETTINGS = ("NUMBA_THREADING_LAYER", "NUMBA_THREADING_LAYER_PRIORITY")
 
 
+FREEZE_AFTER_IMPORT = False
+"""Whether the ~10⁵ objects numba's import makes are moved out of the garbage collector's
+reach once it is imported (:func:`gc.freeze`), so that no later collection walks them
+again (~0.03 s of a 10⁶-face command). The command line sets it (a short process); the
+GUI leaves it off, as freezing would keep whatever cyclic garbage exists then alive."""
+
+
 def import_numba() -> ModuleType:
+    """``numba``, imported as :func:`_import_numba` says, with the garbage collector paused
+    meanwhile (and the new objects frozen after it when :data:`FREEZE_AFTER_IMPORT`)."""
+    pause = "numba" not in sys.modules and gc.isenabled()
+    if pause:
+        gc.disable()
+    try:
+        return _import_numba()
+    finally:
+        if pause:
+            if FREEZE_AFTER_IMPORT:
+                gc.freeze()
+            gc.enable()
+
+
+def _import_numba() -> ModuleType:
     """``numba``, imported without letting it import ``scipy.linalg``.
 
     When numba's compiler first initialises (a kernel compiled or loaded from the cache),

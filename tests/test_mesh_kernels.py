@@ -177,3 +177,25 @@ def test_a_cached_parallel_kernel_loads_without_the_registries_and_a_miss_still_
     expected = str(float(sum(i * i for i in range(1000))))
     assert runs[0] == [expected, "0", "True"]  # compiled: numba refreshed everything
     assert runs[1] == [expected, "1", "False"]  # loaded: no registry imported
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("freeze", [False, True])
+def test_numba_is_imported_with_the_collector_paused_and_frozen_only_when_asked(freeze):
+    """The collector is back on after numba's import either way; numba's objects are out
+    of its reach (frozen) only when the command line asked for it."""
+    import subprocess
+
+    code = (
+        "import gc, sys\n"
+        "import core.jit as jit\n"
+        f"jit.FREEZE_AFTER_IMPORT = {freeze}\n"
+        "before = gc.get_freeze_count()\n"
+        "jit.import_numba()\n"
+        "print(gc.isenabled(), before, gc.get_freeze_count() > 10_000, 'numba' in sys.modules)\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["True", "0", str(freeze), "True"]

@@ -156,7 +156,9 @@ sys.exit(run_application(sys.argv[1]))
 ``PYTHONPATH``; the wrapped names exist in every version since the start-up window)."""
 
 
-def time_once(checkout: Path, display: str, timeout: float) -> dict[str, float]:
+def time_once(
+    checkout: Path, display: str, timeout: float, mesh: Path | None = None
+) -> dict[str, float]:
     out = Path(tempfile.mkstemp(suffix=".json")[1])
     env = dict(
         os.environ,
@@ -167,7 +169,7 @@ def time_once(checkout: Path, display: str, timeout: float) -> dict[str, float]:
     )
     env.pop("WAYLAND_DISPLAY", None)
     subprocess.run(
-        [sys.executable, "-c", CHILD, str(checkout / "assets" / "cow.off")],
+        [sys.executable, "-c", CHILD, str(mesh or checkout / "assets" / "cow.off")],
         cwd=checkout,  # `-c` puts the working folder first on sys.path
         env=env,
         timeout=timeout,
@@ -184,16 +186,18 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--compare", type=Path, default=None, help="another checkout to time")
     parser.add_argument("--timeout", type=float, default=90.0)
+    parser.add_argument("--mesh", type=Path, default=None, help="a file instead of the cow")
     args = parser.parse_args(argv)
     checkouts = {"this": ROOT}
     if args.compare is not None:
         checkouts = {"other": args.compare.resolve(), **checkouts}
-    print(f"CPU: {cpu_name()}; cow.off; {args.runs} runs each, interleaved")
+    shown = args.mesh.name if args.mesh else "cow.off"
+    print(f"CPU: {cpu_name()}; {shown}; {args.runs} runs each, interleaved")
     results: dict[str, list[dict[str, float]]] = {name: [] for name in checkouts}
     with Xvfb() as display:
         for _ in range(args.runs):
             for name, checkout in checkouts.items():
-                results[name].append(time_once(checkout, display, args.timeout))
+                results[name].append(time_once(checkout, display, args.timeout, args.mesh))
     for name, runs in results.items():
         print(f"{name} ({checkouts[name]}): seconds from the process's start")
         milestones = sorted({k for run in runs for k in run}, key=lambda k: _median(runs, k))

@@ -26,7 +26,7 @@ from core.coerce import MeshLike, as_mesh
 from core.errors import CoordinateTooLargeError, MeshError, ShapeError, describe_indices
 from core.frozen import frozen_cached_property as cached_property  # caches are read-only
 from core.jit import mesh_kernels
-from core.mesh import MAX_COORDINATE, TOO_LARGE
+from core.mesh import MAX_COORDINATE, TOO_LARGE, all_representable
 from core.numeric import unique
 from core.table1 import class_counts, valence_class
 
@@ -69,11 +69,12 @@ class DualMesh:
             self.face_indices.min() < 0 or self.face_indices.max() >= b.shape[0]
         ):
             raise MeshError("a dual face refers to a dual vertex that does not exist")
-        if not np.all(np.isfinite(b)):
-            bad = np.flatnonzero(~np.all(np.isfinite(b), axis=1))
-            raise MeshError(f"{bad.size} dual vertices have NaN or inf (first: {bad[0]})")
-        huge = np.flatnonzero(np.any(np.abs(b) > MAX_COORDINATE, axis=1))
-        if huge.size:  # a dual read from a file: the same bound as a mesh's points
+        if not all_representable(b):  # (two reductions; the masks only to name the rows)
+            if not np.all(np.isfinite(b)):
+                bad = np.flatnonzero(~np.all(np.isfinite(b), axis=1))
+                raise MeshError(f"{bad.size} dual vertices have NaN or inf (first: {bad[0]})")
+            huge = np.flatnonzero(np.any(np.abs(b) > MAX_COORDINATE, axis=1))
+            # a dual read from a file: the same bound as a mesh's points
             raise CoordinateTooLargeError(describe_indices("dual vertices", huge, TOO_LARGE))
         for name in ("barycenters", "face_offsets", "face_indices", "face_closed"):
             getattr(self, name).flags.writeable = False

@@ -31,6 +31,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import breadth_first_order, connected_components
 
+from core.mesh import corner_sums
 from core.topology import Topology
 
 
@@ -247,7 +248,7 @@ def _fix_offsets(
 ) -> None:
     """Add to each O-component the offset that satisfies the face equations on average."""
     faces = topology.faces
-    residual = 3.0 * b - points[faces].sum(axis=1)  # (nF, 3): what the offsets must supply
+    residual = 3.0 * b - corner_sums(points, faces)  # (nF, 3): what the offsets must supply
     labels = topology.face_components
     n_c = topology.n_components
     mean_residual = (

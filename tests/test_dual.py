@@ -96,3 +96,27 @@ def test_boundary_vertices_have_open_chains():
         chain = d.dual_face(i)
         ends = {int(chain[0]), int(chain[-1])}
         assert all((mesh.face_faces[f] < 0).any() for f in ends)
+
+
+@pytest.mark.parametrize(
+    ("value", "error", "words"),
+    [
+        (np.nan, "MeshError", "2 dual vertices have NaN or inf (first: 3)"),
+        (np.inf, "MeshError", "2 dual vertices have NaN or inf (first: 3)"),
+        (1e200, "CoordinateTooLargeError", "dual vertices"),
+    ],
+)
+def test_a_dual_with_nan_inf_or_huge_vertices_is_refused_naming_them(value, error, words):
+    """Dual vertices (from a file, say) bad in two rows: refused with the rows named."""
+    from core import errors
+    from core.dual import DualMesh
+
+    d = dual_mesh(g.icosphere(1))
+    bad = d.barycenters.copy()
+    bad[[3, 7], 1] = value
+    fans = (d.face_offsets, d.face_indices, d.face_closed, d.dual_face_vertex)
+    with pytest.raises(getattr(errors, error)) as caught:
+        DualMesh(bad, *fans, d.n_primal_vertices)
+    assert words in str(caught.value)
+    if error == "CoordinateTooLargeError":
+        assert "3" in str(caught.value) and "7" in str(caught.value)

@@ -110,6 +110,12 @@ startup.StartupWindow.paintEvent = _shell_paint
 _hand_over = startup.Startup._hand_over
 
 
+def render_ended(title):
+    mark(f"{title} render end")
+    if title == "dual" and "dual built" in TIMES:  # the first render with the dual in it
+        mark("dual render end, dual built")
+
+
 def hand_over(self, result):
     mark("hand-over")
     from app.gui import main_window, views
@@ -123,7 +129,7 @@ def hand_over(self, result):
         title = self.title.text().split(" ")[0].lower()  # "primal", "dual"
         window = self._plotter.render_window
         window.AddObserver("StartEvent", lambda *_: mark(f"{title} render start"))
-        window.AddObserver("EndEvent", lambda *_: mark(f"{title} render end"))
+        window.AddObserver("EndEvent", lambda *_: render_ended(title))
 
     views.MeshView._create = _create
     _hand_over(self, result)
@@ -140,6 +146,9 @@ def close_shell(self):
     from PySide6.QtWidgets import QApplication
 
     def done():
+        if "dual render end, dual built" not in TIMES and time.perf_counter() - _T0 < 60:
+            QTimer.singleShot(100, done)  # a big mesh: until its dual is drawn
+            return
         with open(os.environ["TIMELINE_OUT"], "w") as f:
             json.dump(TIMES, f)
         QApplication.instance().quit()

@@ -47,6 +47,23 @@ STAGES = ("loading the 3D engine (VTK, PyVista)", "reading {name}", "showing {na
 """The progress line's steps; the bar moves one step per stage."""
 
 
+LARGE_FILE_BYTES = 4 << 20
+"""From this size on a file holds more than ~10⁵ faces (binary PLY: ~25 bytes a face), so
+its validation takes the compiled kernels (:data:`core.jit.MIN_FACES`)."""
+PANELS_POLL_MS = 50
+"""How often the start-up looks whether the first tab is complete (its dual drawn)."""
+KERNELS_WAIT = 1.0
+"""The longest the 3D stack's import waits for numba's (seconds)."""
+
+
+def _needs_kernels(path: Path | None) -> bool:
+    """Whether reading ``path`` will import numba for its kernels (a large file)."""
+    try:
+        return path is not None and path.stat().st_size >= LARGE_FILE_BYTES
+    except OSError:
+        return False
+
+
 class _Messenger(QObject):
     """Carries the worker thread's news to the GUI thread (queued signals)."""
 
@@ -177,13 +194,22 @@ class Startup:
         reader goes on with the dual after handing the mesh over."""
         prepared: list = []
         mesh_ready = threading.Event()
+        kernels_ready = threading.Event()
         dual: Future = Future()
 
         def prepare() -> None:
             try:
+                if _needs_kernels(self.mesh_path):
+                    # numba's import holds the GIL (0.2 s) as the 3D stack's does: first
+                    # alone, then the compiled passes run beside the 3D stack's import
+                    from core.jit import mesh_kernels
+
+                    mesh_kernels()
+                kernels_ready.set()
                 prepared.append(_prepare(self.mesh_path))
             except BaseException as exc:  # reported in the GUI thread, never lost
                 prepared.append(exc)
+            kernels_ready.set()
             mesh_ready.set()
             result = prepared[0]
             if isinstance(result, tuple) and not isinstance(result[1], Exception):
@@ -191,6 +217,7 @@ class Startup:
 
         reader = threading.Thread(target=prepare, name="startup-read", daemon=True)
         reader.start()
+        kernels_ready.wait(KERNELS_WAIT)
         try:
             from app.gui.deferred_imports import first_picture_imports
 
@@ -256,6 +283,17 @@ class Startup:
         self._resume_gc()  # the first picture is on screen
         self.shell.close()
         self.shell.deleteLater()
-        self.window.build_pending_later()
+        self._build_panels_once_drawn()
         if self.on_ready is not None:
             self.on_ready(self.window)
+
+    def _build_panels_once_drawn(self) -> None:
+        """The other tabs (their imports in a thread, then one panel per event-loop turn)
+        once the first tab is complete: a large mesh's dual view follows its primal, and
+        building the panels meanwhile would take the cores and the GIL from it."""
+        from app.gui.panels.mesh_panel import MeshPanel
+
+        if self.window.panel(MeshPanel).dual_pending():
+            QTimer.singleShot(PANELS_POLL_MS, self._build_panels_once_drawn)
+            return
+        self.window.build_pending_later()

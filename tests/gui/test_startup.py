@@ -251,3 +251,62 @@ def test_the_first_picture_waits_for_neither_pyplot_agg_mypy_nor_the_collector(t
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().splitlines()[-1] == "[] False True True 5804"
+
+
+def test_a_large_meshs_other_tabs_are_built_only_once_its_dual_is_drawn(
+    qtbot, tmp_path, monkeypatch
+):
+    """A large mesh's dual view follows its primal; the other panels (their imports and
+    builds) wait for it, then are all built."""
+    from app.gui.main_window import MainWindow
+    from app.gui.panels.mesh_panel import MeshPanel
+
+    monkeypatch.setattr(MeshPanel, "large", lambda self: True)  # the cow counts as large
+    calls = []
+    build = MainWindow.build_pending_later
+
+    def recording(self):
+        calls.append(self.panel(MeshPanel).dual_pending())
+        build(self)
+
+    monkeypatch.setattr(MainWindow, "build_pending_later", recording)
+    _startup, _shell, ready = _start(qtbot, tmp_path, None)
+    qtbot.waitUntil(lambda: bool(ready), timeout=120000)
+    window = ready[0]
+    try:
+        qtbot.waitUntil(lambda: not window.pending_panels(), timeout=120000)
+        assert calls == [False]  # once, with the dual already in its view
+        assert "dual faces" in window.panel(MeshPanel).dual_view.actors
+        assert [type(p).__name__ for p in window.panels] == list(PANELS)
+    finally:
+        window.confirm_discard = lambda: True
+        window.close()
+
+
+def test_for_a_large_file_numba_is_imported_before_the_3d_stack(qtbot, tmp_path, monkeypatch):
+    """numba's import and the 3D stack's both hold the GIL: for a file large enough for
+    the compiled kernels the reader imports numba first, then the 3D stack's import
+    starts; a small file does not make the 3D stack wait."""
+    import app.gui.deferred_imports as deferred
+    import app.gui.startup as startup
+    import core.jit
+
+    events = []
+    kernels, block = core.jit.mesh_kernels, deferred.first_picture_imports
+    monkeypatch.setattr(core.jit, "mesh_kernels", lambda *a: events.append("numba") or kernels())
+    monkeypatch.setattr(
+        deferred, "first_picture_imports", lambda: events.append("3D stack") or block()
+    )
+    for size, expected in ((10**12, ["3D stack"]), (0, ["numba", "3D stack"])):
+        monkeypatch.setattr(startup, "LARGE_FILE_BYTES", size)
+        events.clear()
+        cow = startup.Path(__file__).resolve().parents[2] / "assets" / "cow.off"
+        _startup, _shell, ready = _start(qtbot, tmp_path, cow)
+        qtbot.waitUntil(lambda ready=ready: bool(ready), timeout=120000)
+        try:
+            assert events[:2] == expected
+            assert startup._needs_kernels(cow) == (size == 0)
+        finally:
+            ready[0].confirm_discard = lambda: True
+            ready[0].close()
+    assert not startup._needs_kernels(tmp_path / "missing.ply")

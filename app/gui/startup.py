@@ -52,6 +52,8 @@ LARGE_FILE_BYTES = 4 << 20
 its validation takes the compiled kernels (:data:`core.jit.MIN_FACES`)."""
 PANELS_POLL_MS = 50
 """How often the start-up looks whether the first tab is complete (its dual drawn)."""
+PANELS_WAIT = 30.0
+"""The longest the other tabs wait for the first tab's dual (seconds)."""
 KERNELS_WAIT = 1.0
 """The longest the 3D stack's import waits for numba's (seconds)."""
 
@@ -199,17 +201,18 @@ class Startup:
 
         def prepare() -> None:
             try:
-                if _needs_kernels(self.mesh_path):
-                    # numba's import holds the GIL (0.2 s) as the 3D stack's does: first
-                    # alone, then the compiled passes run beside the 3D stack's import
-                    from core.jit import mesh_kernels
+                try:
+                    if _needs_kernels(self.mesh_path):
+                        # numba's import holds the GIL (0.2 s) as the 3D stack's does:
+                        # first alone, then the compiled passes beside the 3D stack's
+                        from core.jit import mesh_kernels
 
-                    mesh_kernels()
-                kernels_ready.set()
+                        mesh_kernels()
+                finally:
+                    kernels_ready.set()
                 prepared.append(_prepare(self.mesh_path))
             except BaseException as exc:  # reported in the GUI thread, never lost
                 prepared.append(exc)
-            kernels_ready.set()
             mesh_ready.set()
             result = prepared[0]
             if isinstance(result, tuple) and not isinstance(result[1], Exception):
@@ -283,17 +286,18 @@ class Startup:
         self._resume_gc()  # the first picture is on screen
         self.shell.close()
         self.shell.deleteLater()
-        self._build_panels_once_drawn()
+        self._build_panels_once_drawn(time.perf_counter() + PANELS_WAIT)
         if self.on_ready is not None:
             self.on_ready(self.window)
 
-    def _build_panels_once_drawn(self) -> None:
+    def _build_panels_once_drawn(self, deadline: float) -> None:
         """The other tabs (their imports in a thread, then one panel per event-loop turn)
         once the first tab is complete: a large mesh's dual view follows its primal, and
-        building the panels meanwhile would take the cores and the GIL from it."""
+        building the panels meanwhile would take the cores and the GIL from it. Built at
+        ``deadline`` (a ``perf_counter`` time) in any case, should the dual never come."""
         from app.gui.panels.mesh_panel import MeshPanel
 
-        if self.window.panel(MeshPanel).dual_pending():
-            QTimer.singleShot(PANELS_POLL_MS, self._build_panels_once_drawn)
+        if self.window.panel(MeshPanel).dual_pending() and time.perf_counter() < deadline:
+            QTimer.singleShot(PANELS_POLL_MS, lambda: self._build_panels_once_drawn(deadline))
             return
         self.window.build_pending_later()

@@ -310,3 +310,23 @@ def test_for_a_large_file_numba_is_imported_before_the_3d_stack(qtbot, tmp_path,
             ready[0].confirm_discard = lambda: True
             ready[0].close()
     assert not startup._needs_kernels(tmp_path / "missing.ply")
+
+
+def test_the_other_tabs_are_built_even_if_the_dual_never_comes(qtbot, tmp_path, monkeypatch):
+    """A dual that failed never reaches its view: the other panels wait for it only up to
+    the start-up's bound, then are built."""
+    import app.gui.startup as startup
+    from app.gui.panels.mesh_panel import MeshPanel
+
+    monkeypatch.setattr(MeshPanel, "dual_pending", lambda self: True)
+    monkeypatch.setattr(startup, "PANELS_WAIT", 0.3)
+    _startup, _shell, ready = _start(qtbot, tmp_path, None)
+    qtbot.waitUntil(lambda: bool(ready), timeout=120000)
+    window = ready[0]
+    try:
+        assert window.pending_panels()  # still waiting at first
+        qtbot.waitUntil(lambda: not window.pending_panels(), timeout=120000)
+        assert [type(p).__name__ for p in window.panels] == list(PANELS)
+    finally:
+        window.confirm_discard = lambda: True
+        window.close()

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from core._kernel_support import inline as _inline
 from core._kernel_support import kernel as _kernel
 from core._kernel_support import sort3
 
@@ -76,6 +77,24 @@ def padded3(indptr, indices, data):  # pragma: no cover - compiled
     return columns, weights
 
 
+@_inline
+def _face_row(faces, face_faces, f, i, rank, corners, neighbours):  # pragma: no cover
+    """Row ``i`` of the face tables, for face ``f``: its three vertices ascending, and its
+    FF neighbours ascending by original index, as their ranks (−1 padded, last)."""
+    a, b, c = sort3(faces[f, 0], faces[f, 1], faces[f, 2])
+    corners[i, 0] = a
+    corners[i, 1] = b
+    corners[i, 2] = c
+    big = faces.shape[0]  # padding sorts last
+    x = face_faces[f, 0]
+    y = face_faces[f, 1]
+    z = face_faces[f, 2]
+    x, y, z = sort3(big if x < 0 else x, big if y < 0 else y, big if z < 0 else z)
+    neighbours[i, 0] = rank[x] if x < big else -1
+    neighbours[i, 1] = rank[y] if y < big else -1
+    neighbours[i, 2] = rank[z] if z < big else -1
+
+
 @_kernel(writes=2)
 def dual_face_rows(
     faces, face_faces, face_order, rank, start, stop, corners, neighbours
@@ -85,21 +104,8 @@ def dual_face_rows(
     dtype): N_FV's three vertices of each face (ascending) and N_FF's neighbours by rank
     (ascending by original index, −1 padded): the rows of :mod:`core.operators`'s sparse
     operators, permuted. Disjoint row ranges can be filled at once."""
-    m = faces.shape[0]
     for i in range(start, stop):
-        f = face_order[i]
-        a, b, c = sort3(faces[f, 0], faces[f, 1], faces[f, 2])
-        corners[i, 0] = a
-        corners[i, 1] = b
-        corners[i, 2] = c
-        x = face_faces[f, 0]
-        y = face_faces[f, 1]
-        z = face_faces[f, 2]
-        big = m  # padding sorts last
-        x, y, z = sort3(big if x < 0 else x, big if y < 0 else y, big if z < 0 else z)
-        neighbours[i, 0] = rank[x] if x < big else -1
-        neighbours[i, 1] = rank[y] if y < big else -1
-        neighbours[i, 2] = rank[z] if z < big else -1
+        _face_row(faces, face_faces, face_order[i], i, rank, corners, neighbours)
 
 
 @_kernel(writes=4)
@@ -121,23 +127,13 @@ def bfs_dual_face_rows(faces, face_faces, order, rank, corners, neighbours):  # 
         tail += 1
         while head < tail:
             f = order[head]
-            x = face_faces[f, 0]
-            y = face_faces[f, 1]
-            z = face_faces[f, 2]
-            for g in (x, y, z):
+            for k in range(3):
+                g = face_faces[f, k]
                 if g >= 0 and rank[g] < 0:
                     rank[g] = tail
                     order[tail] = g
                     tail += 1
-            a, b, c = sort3(faces[f, 0], faces[f, 1], faces[f, 2])
-            corners[head, 0] = a
-            corners[head, 1] = b
-            corners[head, 2] = c
-            big = m  # padding sorts last
-            x, y, z = sort3(big if x < 0 else x, big if y < 0 else y, big if z < 0 else z)
-            neighbours[head, 0] = rank[x] if x < big else -1
-            neighbours[head, 1] = rank[y] if y < big else -1
-            neighbours[head, 2] = rank[z] if z < big else -1
+            _face_row(faces, face_faces, f, head, rank, corners, neighbours)
             head += 1
 
 

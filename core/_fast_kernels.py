@@ -9,14 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from core._kernel_support import inline as _inline
 from core.jit import import_numba
 
 _nb = import_numba()
 
 _jit = _nb.njit(parallel=True, cache=True, boundscheck=False, nogil=True)
-
-
-_inline = _nb.njit(cache=True, boundscheck=False, nogil=True, inline="always")
 
 
 @_inline

@@ -1,6 +1,7 @@
 """How the numba kernels of :mod:`core._mesh_kernels` and :mod:`core._engine_kernels`
 are compiled and called: cached on disk, serial, each with exactly one signature (its array
-arguments are passed as read-only C-contiguous views, but for the outputs it fills in)."""
+arguments are passed as read-only C-contiguous views, but for the outputs it fills in);
+and :data:`inline`, the decorator of small helpers, which :mod:`core._fast_kernels` uses too."""
 
 from __future__ import annotations
 
@@ -16,6 +17,8 @@ jit = _nb.njit(cache=True, boundscheck=False, nogil=True)
 prange = _nb.prange
 parallel_jit = _nb.njit(cache=True, boundscheck=False, nogil=True, parallel=True)
 """For a kernel whose ``prange`` loops run over a few disjoint chunks (one per core)."""
+inline = _nb.njit(cache=True, boundscheck=False, nogil=True, inline="always")
+"""For a small helper of the kernels, inlined into each (numba IR level) where called."""
 
 
 def read_only(value):

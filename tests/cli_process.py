@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+import textwrap
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -32,3 +33,18 @@ def run_cli(
         cwd=cwd,
         timeout=180,
     )
+
+
+def python_output(code: str, env: dict[str, str] | None = None, timeout: float = 300) -> str:
+    """The output of ``python -c CODE`` (dedented) in a fresh process started from this
+    checkout (modules imported once per process), which must succeed."""
+    result = subprocess.run(
+        [sys.executable, "-c", textwrap.dedent(code)],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=ROOT,
+        timeout=timeout,
+    )
+    assert result.returncode == 0, result.stderr
+    return result.stdout.strip()

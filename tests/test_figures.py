@@ -16,8 +16,6 @@ import io
 import json
 import os
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -36,6 +34,7 @@ from core.claims import CLAIM_IDS
 from core.io import read_polygons, write_mesh
 from core.noise_propagation import PAPER_EPSILON, noise_propagation
 from core.reconstruct import odd_odd_edges
+from tests.cli_process import run_cli
 from tests.meshes import bipyramid
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -380,28 +379,9 @@ def test_runs_without_a_display(tmp_path):
     """pytest-xvfb sets DISPLAY for the session: the subprocess gets none."""
     path = tmp_path / "mesh.npz"
     write_mesh(path, small_mesh())
-    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    env["PYTHONPATH"] = str(ROOT)
     out = tmp_path / "out"
-    result = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "app.cli",
-            "figures",
-            str(path),
-            "--only",
-            "fig2,table1",
-            "--out",
-            str(out),
-            "--size",
-            "160x120",
-        ],
-        capture_output=True,
-        text=True,
-        env=env,
-        cwd=ROOT,
-        timeout=120,
+    result = run_cli(  # (in a fresh process, without DISPLAY or WAYLAND_DISPLAY)
+        "figures", str(path), "--only", "fig2,table1", "--out", str(out), "--size", "160x120"
     )
     assert result.returncode == 0, result.stderr
     manifest = json.loads((out / "manifest.json").read_text())

@@ -19,6 +19,7 @@ from core.generators import grid, icosphere, jitter, random_edge_flips, uv_torus
 from core.io import read_mesh
 from core.jit import mesh_kernels
 from core.reconstruct import dual_topology, rotated_alternating_sum
+from tests.cli_process import python_output
 
 KERNELS = mesh_kernels()
 pytestmark = pytest.mark.skipif(KERNELS is None, reason="numba not installed or switched off")
@@ -114,8 +115,6 @@ def test_a_whole_reconstruction_is_the_same_with_and_without_kernels(monkeypatch
 def test_loading_kernels_does_not_import_scipy_linalg_and_leaves_numba_whole():
     """numba's BLAS probe would import scipy.linalg (0.25 s) on its first kernel; the core
     skips that probe alone: BLAS stays usable from numba and scipy.linalg imports later."""
-    import subprocess
-
     code = (
         "import sys, numpy as np\n"
         "from core import _mesh_kernels as mk\n"
@@ -126,11 +125,7 @@ def test_loading_kernels_does_not_import_scipy_linalg_and_leaves_numba_whole():
         "assert 'scipy.linalg' in sys.modules\n"
         "print('ok')\n"
     )
-    done = subprocess.run(
-        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120
-    )
-    assert done.returncode == 0, done.stderr
-    assert done.stdout.strip() == "ok"
+    assert python_output(code) == "ok"
 
 
 @pytest.mark.slow
@@ -140,8 +135,6 @@ def test_a_cached_parallel_kernel_loads_without_the_registries_and_a_miss_still_
     """The first process compiles a new cached kernel (a miss: numba's own path), the
     second loads it from the disk cache without importing numba's lowering registries;
     both compute the independent sum of squares."""
-    import subprocess
-
     (tmp_path / "squares.py").write_text(
         "import numba\n"
         "@numba.njit(parallel=True, cache=True)\n"
@@ -162,18 +155,7 @@ def test_a_cached_parallel_kernel_loads_without_the_registries_and_a_miss_still_
     )
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
     env["PYTHONPATH"] = os.pathsep.join((str(ROOT), str(tmp_path)))
-    runs = []
-    for _ in range(2):
-        done = subprocess.run(
-            [sys.executable, "-c", code],
-            cwd=ROOT,
-            env=env,
-            capture_output=True,
-            text=True,
-            timeout=300,
-        )
-        assert done.returncode == 0, done.stderr
-        runs.append(done.stdout.split())
+    runs = [python_output(code, env).split() for _ in range(2)]
     expected = str(float(sum(i * i for i in range(1000))))
     assert runs[0] == [expected, "0", "True"]  # compiled: numba refreshed everything
     assert runs[1] == [expected, "1", "False"]  # loaded: no registry imported
@@ -184,8 +166,6 @@ def test_a_cached_parallel_kernel_loads_without_the_registries_and_a_miss_still_
 def test_numba_is_imported_with_the_collector_paused_and_frozen_only_when_asked(freeze):
     """The collector is back on after numba's import either way; numba's objects are out
     of its reach (frozen) only when the command line asked for it."""
-    import subprocess
-
     code = (
         "import gc, sys\n"
         "import core.jit as jit\n"
@@ -194,8 +174,4 @@ def test_numba_is_imported_with_the_collector_paused_and_frozen_only_when_asked(
         "jit.import_numba()\n"
         "print(gc.isenabled(), before, gc.get_freeze_count() > 10_000, 'numba' in sys.modules)\n"
     )
-    done = subprocess.run(
-        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120
-    )
-    assert done.returncode == 0, done.stderr
-    assert done.stdout.split() == ["True", "0", str(freeze), "True"]
+    assert python_output(code).split() == ["True", "0", str(freeze), "True"]

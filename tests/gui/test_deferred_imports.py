@@ -2,26 +2,15 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-import textwrap
-
 import pytest
+
+from tests.cli_process import python_output
 
 pytestmark = pytest.mark.slow
 
 
-def _fresh(code: str) -> str:
-    """Run ``code`` in a fresh interpreter (modules imported once per process)."""
-    result = subprocess.run(
-        [sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True
-    )
-    assert result.returncode == 0, result.stderr
-    return result.stdout.strip()
-
-
 def test_pyvista_imports_without_pyplot_agg_or_mypy_and_finish_binds_the_real_ones():
-    out = _fresh(
+    out = python_output(
         """
         import importlib.util, sys
         from app.gui import deferred_imports
@@ -49,7 +38,7 @@ def test_pyvista_imports_without_pyplot_agg_or_mypy_and_finish_binds_the_real_on
 
 
 def test_a_later_import_is_a_plain_one_even_before_finish():
-    out = _fresh(
+    out = python_output(
         """
         import sys
         from app.gui import deferred_imports
@@ -69,7 +58,7 @@ def test_a_later_import_is_a_plain_one_even_before_finish():
 
 
 def test_the_stand_ins_import_the_real_module_when_used_before_finish():
-    out = _fresh(
+    out = python_output(
         """
         import sys
         from app.gui import deferred_imports
@@ -88,7 +77,7 @@ def test_the_stand_ins_import_the_real_module_when_used_before_finish():
 
 
 def test_modules_already_imported_are_left_as_they_are():
-    out = _fresh(
+    out = python_output(
         """
         import matplotlib.pyplot as plt
         from matplotlib.backends.backend_agg import FigureCanvasAgg

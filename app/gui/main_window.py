@@ -10,7 +10,6 @@ from PySide6.QtWidgets import (
     QLabel,
     QMainWindow,
     QMessageBox,
-    QTabWidget,
     QToolBar,
 )
 
@@ -21,10 +20,12 @@ from app.gui.document import Document
 from app.gui.file_actions import FileActions
 from app.gui.job_status import JobStatus
 from app.gui.menus import MenusAndToolbar
+from app.gui.page_tabs import PageTabs
 from app.gui.panels.base import Panel
 from app.gui.panels.mesh_panel import MeshPanel
 from app.gui.sessions import Sessions
 from app.gui.startup import TAB_TITLES
+from app.gui.update_hold import WindowRepaintHold
 from app.gui.views import CameraLink
 from app.gui.worker import TaskRunner
 
@@ -76,13 +77,15 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
         self.settings = settings or QSettings("mesh-duality", "mesh-duality")
         self.document = Document()
         self.runner = TaskRunner(self)
+        self.repaint_hold = WindowRepaintHold(self)
+        """Holds the window's repaints while a slider step computes and renders."""
         self.cameras = CameraLink()
         self.cameras.lod.enabled = self.settings.value("view/fast_interaction", True, bool)
         self.last_error: str | None = None
         self.loading: Path | None = None
         """The file being opened in the background, if any."""
         self.error_dialog: QMessageBox | None = None
-        self.tabs = QTabWidget()
+        self.tabs = PageTabs()
         self.setCentralWidget(self.tabs)
         self.panels: list[Panel] = []
         if defer_panels:

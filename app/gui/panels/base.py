@@ -89,6 +89,18 @@ class Panel(QWidget):
         self.cameras.add(view)
         return view
 
+    def hold_repaints(self) -> None:
+        """Hold the window's repaints until :meth:`release_repaints`: a step that computes
+        and then renders its views repaints the window once (:mod:`app.gui.update_hold`)."""
+        hold = getattr(self.window(), "repaint_hold", None)
+        if hold is not None:
+            hold.hold()
+
+    def release_repaints(self) -> None:
+        hold = getattr(self.window(), "repaint_hold", None)
+        if hold is not None:
+            hold.release()
+
     def on_mesh_changed(self) -> None:
         """A new mesh: rebuild what this panel shows."""
 

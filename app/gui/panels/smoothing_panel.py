@@ -382,6 +382,7 @@ class SmoothingPanel(SmoothingControls, Panel):
             self._ahead = None
         self._adopted = False
         self._inflight, self._pending = request, None
+        self.hold_repaints()  # the handle, texts and views appear together (update_hold)
         self.runner.submit(
             TASK_KEY,
             lambda progress: session.compute(request, progress),
@@ -407,6 +408,8 @@ class SmoothingPanel(SmoothingControls, Panel):
             self._inflight, self._adopted = None, False
             if self._pending is not None:
                 self._submit(self._pending)
+            else:
+                self.release_repaints()  # (cancelled from the status bar)
 
     # ------------------------------------------------------------------ ahead
     def _compute_ahead(self) -> None:
@@ -464,8 +467,9 @@ class SmoothingPanel(SmoothingControls, Panel):
         if current:
             self._render(self._changed_views)
             self._after_render()
-            if self._inflight is None:
-                self._compute_ahead()
+        self.release_repaints()  # one repaint: the step's controls, charts and views
+        if current and self._inflight is None:
+            self._compute_ahead()
 
     def _show_now(self, outcome: SmoothingOutcome) -> None:
         """Show an outcome computed before (no job), then compute the next one ahead."""
@@ -476,6 +480,7 @@ class SmoothingPanel(SmoothingControls, Panel):
 
     def _on_error(self, exc: Exception) -> None:
         self._inflight, self._adopted = None, False
+        self.release_repaints()
         message = str(exc) or type(exc).__name__
         if not isinstance(exc, MeshError):
             message = f"{type(exc).__name__}: {message}"

@@ -1,0 +1,108 @@
+"""A slider step repaints the window once, after its views have rendered (update_hold)."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+from PySide6.QtCore import QEvent, QObject
+
+pytestmark = pytest.mark.gui
+
+
+class _PaintLog(QObject):
+    """The times of the paint events ``widget`` receives."""
+
+    def __init__(self, widget) -> None:
+        super().__init__(widget)
+        self.times: list[float] = []
+        widget.installEventFilter(self)
+
+    def eventFilter(self, watched, event) -> bool:
+        if event.type() == QEvent.Type.Paint:
+            self.times.append(time.perf_counter())
+        return False
+
+
+@pytest.fixture
+def top(qtbot):
+    from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
+
+    widget = QWidget()
+    widget.label = QLabel("before", widget)
+    QVBoxLayout(widget).addWidget(widget.label)
+    qtbot.addWidget(widget)
+    widget.show()
+    qtbot.waitExposed(widget)
+    qtbot.wait(50)
+    return widget
+
+
+def test_held_repaints_wait_for_the_release_and_then_come_once(top, qtbot):
+    from app.gui.update_hold import WindowRepaintHold
+
+    hold = WindowRepaintHold(top, max_hold_ms=60_000)
+    paints = _PaintLog(top.label)
+    hold.hold()
+    top.label.setText("during")
+    qtbot.wait(150)
+    assert paints.times == []
+    assert hold.held_requests >= 1
+    hold.release()
+    qtbot.waitUntil(lambda: len(paints.times) == 1, timeout=2000)
+    top.label.setText("after")  # released: repaints come as usual again
+    qtbot.waitUntil(lambda: len(paints.times) == 2, timeout=2000)
+    assert not hold.holding
+
+
+def test_a_hold_ends_by_itself_after_its_longest_time(top, qtbot):
+    from app.gui.update_hold import WindowRepaintHold
+
+    hold = WindowRepaintHold(top, max_hold_ms=200)
+    paints = _PaintLog(top.label)
+    start = time.perf_counter()
+    hold.hold()
+    top.label.setText("during")
+    qtbot.wait(50)
+    assert paints.times == []
+    qtbot.waitUntil(lambda: len(paints.times) == 1, timeout=3000)
+    assert paints.times[0] - start >= 0.9 * 0.2  # (a coarse timer may fire 5 % early)
+    assert not hold.holding
+
+
+def test_a_release_without_a_held_request_repaints_nothing(top, qtbot):
+    from app.gui.update_hold import WindowRepaintHold
+
+    hold = WindowRepaintHold(top, max_hold_ms=60_000)
+    paints = _PaintLog(top.label)
+    hold.hold()
+    hold.release()
+    qtbot.wait(150)
+    assert paints.times == [] and hold.held_requests == 0
+
+
+def test_a_smoothing_step_repaints_its_slider_once_after_both_views_rendered(window, qtbot):
+    from app.gui.panels.smoothing_panel import SmoothingPanel
+
+    panel = window.panel(SmoothingPanel)
+    window.tabs.setCurrentWidget(panel)
+    qtbot.waitUntil(panel.settled, timeout=30000)
+    window.runner.wait(30000)
+    qtbot.wait(300)  # the gap chart's timer and its job
+    window.runner.wait(30000)
+    renders: dict[int, float] = {}
+    for key, view in enumerate((panel.dual_view, panel.primal_view)):
+        view.plotter.render_window.AddObserver(
+            "EndEvent", lambda *_a, k=key: renders.__setitem__(k, time.perf_counter())
+        )
+    paints = _PaintLog(panel.lam.slider)
+    held_before = window.repaint_hold.held_requests
+    panel.session._outcomes.clear()  # a value never computed: the step runs a job
+    panel.lam.slider.setValue(panel.lam.slider.value() + 30)
+    qtbot.waitUntil(lambda: panel.shows_request() and len(renders) == 2, timeout=30000)
+    qtbot.waitUntil(lambda: len(paints.times) >= 1, timeout=3000)
+    qtbot.wait(100)
+    assert len(paints.times) == 1
+    assert paints.times[0] > max(renders.values())
+    assert window.repaint_hold.held_requests > held_before
+    assert not window.repaint_hold.holding

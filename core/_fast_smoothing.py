@@ -27,6 +27,7 @@ KERNELS = (
     "step_pad3_uniform",
     "step_pad3_weighted",
     "step_csr",
+    "step_csr_uniform",
     "face_means",
     "vertex_means",
     "gather_rows",

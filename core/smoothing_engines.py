@@ -264,12 +264,14 @@ class _PrimalNumba(_FusedPasses):
         index = _index_dtype(max(indices.shape[0], mesh.n_vertices) + 1)
         self.indptr = indptr.astype(index)
         self.indices = indices.astype(index)
-        self.data = np.ascontiguousarray(data, dtype=np.float64)
+        # uniform weights (1/row length) are recomputed in the pass instead of loaded
+        self.data = None if weights == "uniform" else np.ascontiguousarray(data, dtype=np.float64)
         self.order = order.astype(index)
         self.rank = rank
         self.boundary = self.rank[mesh.boundary_vertices]
         self.workspace = _Workspace(mesh.n_vertices)
-        _fast.warm_up(("step_csr", "gather_rows", "scatter_rows"))
+        step = "step_csr" if self.data is not None else "step_csr_uniform"
+        _fast.warm_up((step, "gather_rows", "scatter_rows"))
 
     def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         state = np.empty((self.order.shape[0], 3)) if out is None else out
@@ -277,7 +279,10 @@ class _PrimalNumba(_FusedPasses):
         return state
 
     def step(self, src: np.ndarray, dst: np.ndarray, c: float) -> None:
-        _fast.step_csr(self.indptr, self.indices, self.data, src, dst, c)
+        if self.data is None:
+            _fast.step_csr_uniform(self.indptr, self.indices, src, dst, c)
+        else:
+            _fast.step_csr(self.indptr, self.indices, self.data, src, dst, c)
 
     def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
         result = np.empty_like(state)

@@ -14,7 +14,8 @@ def test_warm_up_compiles_the_smoothing_and_error_kernels():
 
     steps = warm_up()
     assert set(steps) == {"matplotlib font cache", "numba kernels"}
-    for kernel in (fast.step_pad3_uniform, fast.step_pad3_weighted, fast.step_csr):
+    steps_kernels = (fast.step_pad3_uniform, fast.step_pad3_weighted)
+    for kernel in (*steps_kernels, fast.step_csr, fast.step_csr_uniform):
         assert kernel.signatures, kernel  # compiled for at least one signature
     kernels = metrics._numba_kernels()
     assert kernels and all(k.signatures for k in kernels)

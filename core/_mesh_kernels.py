@@ -271,48 +271,54 @@ def _duplicate_faces(faces, n_vertices):  # pragma: no cover - compiled
 
 @_jit
 def _face_components(face_faces):  # pragma: no cover - compiled
-    """Edge-connected components of faces, numbered by their smallest face (as scipy does)."""
+    """Edge-connected components of faces, numbered by their smallest face (as scipy does),
+    and the faces in breadth-first order: each component from its smallest face, a face's
+    neighbours in FF's column order (the order the dual smoothing engine keeps its rows
+    in, :func:`core._engine_kernels.bfs_order`, which it takes from here)."""
     m = face_faces.shape[0]
     labels = np.full(m, -1, dtype=np.int64)
-    stack = np.empty(m, dtype=np.int64)
+    order = np.empty(m, dtype=np.int64)
+    head = 0
+    tail = 0
     n = 0
     for root in range(m):
         if labels[root] >= 0:
             continue
         labels[root] = n
-        top = 0
-        stack[0] = root
-        top = 1
-        while top > 0:
-            top -= 1
-            f = stack[top]
+        order[tail] = root
+        tail += 1
+        while head < tail:
+            f = order[head]
+            head += 1
             for c in range(3):
                 g = face_faces[f, c]
                 if g >= 0 and labels[g] < 0:
                     labels[g] = n
-                    stack[top] = g
-                    top += 1
+                    order[tail] = g
+                    tail += 1
         n += 1
-    return labels
+    return labels, order
 
 
 @_jit
 def _face_faces_and_components(twin):  # pragma: no cover - compiled
-    """FF from the twins (the face across each half-edge, −1 where it has none) and the
-    edge-connected components of faces through them."""
+    """FF from the twins (the face across each half-edge, −1 where it has none), the
+    edge-connected components of faces through them and the faces' breadth-first order."""
     m = twin.shape[0] // 3
     face_faces = np.empty((m, 3), dtype=np.int64)
     for h in range(3 * m):
         t = twin[h]
         face_faces[h // 3, h % 3] = t // 3 if t >= 0 else -1
-    return face_faces, _face_components(face_faces)
+    labels, order = _face_components(face_faces)
+    return face_faces, labels, order
 
 
 def topology_pass(faces, n_vertices):
     """Everything :class:`core.topology.Topology` derives from the faces alone: the
     half-edge fields, the corners in fan order (as their faces and their corner 0..2 in
-    each face), fans and valence per vertex, the duplicate faces, FF and the face
-    components (through consistently oriented interior edges).
+    each face), fans and valence per vertex, the duplicate faces, FF, the face
+    components (through consistently oriented interior edges) and the faces'
+    breadth-first order through FF.
 
     Four compiled passes, two at a time where two cores are there: the duplicate scan
     beside the half-edge pass, then FF with the components beside the fan pass (0.60 ->

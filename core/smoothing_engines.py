@@ -331,12 +331,15 @@ class _DualNumba(_FusedPasses):
 
     def _face_rows(self, mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
         """Fill the face tables (``corners``, ``neighbours``) in the faces' BFS order;
-        returns that order and its inverse. The first engine of a mesh finds the order
-        and writes the rows in the same pass; later ones reuse the order, in two halves
-        at once."""
+        returns that order and its inverse. The order comes with the relations when the
+        compiled topology pass made them (:attr:`Topology.face_bfs_order`, the same
+        traversal), and the rows are then written in two halves at once; else the first
+        engine of a mesh finds the order and writes the rows in one pass."""
         kernels = _kernels()
         faces, face_faces, m = mesh.faces, mesh.face_faces, mesh.n_faces
         store = _store(mesh.topology)
+        if _FACE_ORDER not in store and mesh.topology.face_bfs_order is not None:
+            store[_FACE_ORDER] = mesh.topology.face_bfs_order  # (the same traversal)
         if _FACE_ORDER not in store:
             order, rank = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
             kernels.bfs_dual_face_rows(

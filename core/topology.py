@@ -130,6 +130,7 @@ _PASS_FIELDS = (
     "duplicates",
     "face_faces",
     "face_components",
+    "face_bfs_order",
 )
 """Names of the arrays :func:`core._mesh_kernels.topology_pass` returns, in order."""
 
@@ -330,6 +331,14 @@ class Topology:
         labels = components_numpy(self.face_faces)
         labels.flags.writeable = False
         return labels
+
+    @property
+    def face_bfs_order(self) -> np.ndarray | None:
+        """(nF,) the faces in breadth-first order through FF (each component from its
+        smallest face, a face's neighbours in FF's column order), when the compiled pass
+        computed the relations (it comes with the components there); None otherwise."""
+        one = self._one_pass
+        return None if one is None else one["face_bfs_order"]
 
     @cached_property
     def n_components(self) -> int:

@@ -562,3 +562,44 @@ def test_dual_engine_face_tables_are_a_bfs_of_ff_by_a_python_reference():
         engine = _DualNumba(mesh, "uniform")
         np.testing.assert_array_equal(engine.corners, corners)
         np.testing.assert_array_equal(engine.neighbours, neighbours)
+
+
+@pytest.mark.skipif(not fast.AVAILABLE, reason="numba is not installed")
+def test_at_scale_the_dual_engine_takes_its_bfs_order_from_the_topology_pass():
+    """From 10⁵ faces the compiled topology pass gives the faces' BFS order with the
+    components: the order of a plain-Python BFS of FF, and the engine's tables built from
+    it are the ones the engine's own BFS pass writes (grid with a boundary, faces shuffled)."""
+    from collections import deque
+
+    from core import _engine_kernels, jit
+    from core.smoothing_engines import _DualNumba
+    from core.topology import components_numpy
+
+    grid = generators.grid(230, 230)
+    faces = grid.faces[np.random.default_rng(5).permutation(grid.n_faces)]
+    mesh = TriMesh(grid.points, faces)
+    assert mesh.n_faces >= jit.MIN_FACES  # (the compiled pass's size)
+    ff = mesh.face_faces.tolist()
+    order, seen = [], [False] * mesh.n_faces
+    for root in range(mesh.n_faces):
+        if seen[root]:
+            continue
+        seen[root], queue = True, deque([root])
+        while queue:
+            f = queue.popleft()
+            order.append(f)
+            for g in ff[f]:
+                if g >= 0 and not seen[g]:
+                    seen[g] = True
+                    queue.append(g)
+    np.testing.assert_array_equal(mesh.topology.face_bfs_order, order)
+    np.testing.assert_array_equal(mesh.topology.face_components, components_numpy(mesh.face_faces))
+    engine = _DualNumba(mesh, "uniform")
+    corners = np.empty_like(engine.corners)
+    neighbours = np.empty_like(engine.neighbours)
+    own_order, rank = np.empty(mesh.n_faces, np.int64), np.empty(mesh.n_faces, np.int64)
+    _engine_kernels.bfs_dual_face_rows(mesh.faces, mesh.face_faces, own_order, rank, corners,
+                                       neighbours)  # fmt: skip
+    np.testing.assert_array_equal(own_order, order)
+    np.testing.assert_array_equal(engine.corners, corners)
+    np.testing.assert_array_equal(engine.neighbours, neighbours)

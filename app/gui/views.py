@@ -15,9 +15,12 @@ from collections.abc import Callable
 import numpy as np
 import pyvista as pv
 from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
-from pyvistaqt import QtInteractor
 
+from app.gui import qt_names
 from app.gui.interaction import InteractionLOD
+
+qt_names.install()  # before pyvistaqt imports its Qt classes through qtpy (0.15 s less)
+from pyvistaqt import QtInteractor  # noqa: E402
 
 VIEW_PRESETS = {
     "+X": ((1, 0, 0), (0, 0, 1)),

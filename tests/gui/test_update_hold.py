@@ -106,3 +106,24 @@ def test_a_smoothing_step_repaints_its_slider_once_after_both_views_rendered(win
     assert paints.times[0] > max(renders.values())
     assert window.repaint_hold.held_requests > held_before
     assert not window.repaint_hold.holding
+
+
+def test_a_noise_experiment_holds_the_repaints_until_its_view_is_drawn(window, qtbot, wait_jobs):
+    from app.gui.panels.noise_panel import NoisePanel
+
+    panel = window.panel(NoisePanel)
+    window.tabs.setCurrentWidget(panel)
+    qtbot.waitUntil(lambda: panel.result is not None, timeout=30000)
+    wait_jobs(window)
+    renders: list[float] = []
+    panel.view.plotter.render_window.AddObserver(
+        "EndEvent", lambda *_a: renders.append(time.perf_counter())
+    )
+    paints = _PaintLog(panel.epsilon)
+    before, held_before = panel.result, window.repaint_hold.held_requests
+    panel.epsilon.setValue(panel.epsilon.value() * 2)  # a new experiment: a job
+    qtbot.waitUntil(lambda: panel.result is not before and bool(renders), timeout=30000)
+    qtbot.waitUntil(lambda: len(paints.times) >= 1, timeout=3000)
+    assert paints.times[0] > renders[-1]  # the new value appears with the new view
+    assert window.repaint_hold.held_requests > held_before
+    assert not window.repaint_hold.holding

@@ -379,9 +379,16 @@ class NoisePanel(Panel):
             return mesh, result, ratio, (mesh, method, result, same, alpha)
 
         self.readout.setText(self.readout.text() or "running…")
+        self.hold_repaints()  # the controls, texts and view appear together (update_hold)
         self.runner.submit("noise", job, self._on_done, self._on_error)
 
     def _on_done(self, value) -> None:
+        try:
+            self._show_done(value)
+        finally:
+            self.release_repaints()
+
+    def _show_done(self, value) -> None:
         mesh, result, ratio, compare_request = value
         if mesh is not self.document.mesh:
             return  # a result for a mesh that has since been replaced
@@ -406,6 +413,7 @@ class NoisePanel(Panel):
         self.comparer.ask(compare_request)
 
     def _on_error(self, exc: Exception) -> None:
+        self.release_repaints()  # (before a dialog opens)
         self.result, self.linearity = None, None
         self.comparer.clear()
         self.chart_message = "No experiment: see the message above the views"

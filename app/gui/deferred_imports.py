@@ -1,11 +1,13 @@
-"""Imports the start-up does not wait for: matplotlib's pyplot and Agg canvas, and mypy.
+"""Imports the start-up does not wait for: matplotlib's pyplot and Agg canvas, pooch and mypy.
 
 PyVista imports ``matplotlib.pyplot`` (0.2 s) and ``matplotlib.backends.backend_agg``
 (0.15 s, matplotlib's whole drawing stack) at import time but uses them only when a chart
-is made or a theme asks for matplotlib's colour cycler, and its typing helpers import
-``mypy.nodes`` (0.1 s) whenever mypy is installed, only to define a plugin that mypy loads
-in its own process. The window's first picture needs none of them, and in the start-up's
-import thread they come in front of it (imports hold the GIL: they cannot overlap).
+is made or a theme asks for matplotlib's colour cycler; it imports ``pooch`` (~0.02 s,
+with ssl, ftplib and platformdirs) only to download a file given by URL; and its typing
+helpers import ``mypy.nodes`` (0.1 s) whenever mypy is installed, only to define a plugin
+that mypy loads in its own process. The window's first picture needs none of them, and in
+the start-up's import thread they come in front of it (imports hold the GIL: they cannot
+overlap).
 
 Within :func:`first_picture_imports` an import of one of :data:`DEFERRED` binds a
 stand-in: a module that imports the real one the first time an attribute is read from
@@ -30,6 +32,7 @@ from contextlib import contextmanager
 DEFERRED: dict[str, tuple[str, ...]] = {
     "matplotlib.pyplot": (),
     "matplotlib.backends.backend_agg": ("FigureCanvasAgg",),
+    "pooch": (),
 }
 """Deferred modules, with the names imported from them by ``from … import`` at PyVista's
 import time (only ever called later: ``FigureCanvasAgg(figure)`` in a chart)."""
@@ -88,7 +91,7 @@ def _unbind(stand_in: DeferredModule) -> None:
     if sys.modules.get(name) is stand_in:
         del sys.modules[name]
     parent_name, _, child = name.rpartition(".")
-    parent = sys.modules.get(parent_name)
+    parent = sys.modules.get(parent_name) if parent_name else None
     if parent is not None and parent.__dict__.get(child) is stand_in:
         delattr(parent, child)
 
@@ -111,10 +114,15 @@ def first_picture_imports() -> Iterator[None]:
         if name in sys.modules:
             continue
         parent_name, _, child = name.rpartition(".")
-        parent = importlib.import_module(parent_name)  # PyVista imports it anyway
-        stand_in = _stand_in(name, names)
+        # (a package's parent: PyVista imports it anyway)
+        parent = importlib.import_module(parent_name) if parent_name else None
+        try:
+            stand_in = _stand_in(name, names)
+        except ModuleNotFoundError:  # not installed: PyVista then imports without it too
+            continue
         sys.modules[name] = stand_in
-        setattr(parent, child, stand_in)  # what ``import package.module`` binds
+        if parent is not None:
+            setattr(parent, child, stand_in)  # what ``import package.module`` binds
         installed.append(stand_in)
     with _lock:
         _stand_ins.extend(installed)

@@ -80,12 +80,31 @@ def test_modules_already_imported_are_left_as_they_are():
     out = python_output(
         """
         import matplotlib.pyplot as plt
+        import pooch
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from app.gui import deferred_imports
         with deferred_imports.first_picture_imports():
             import pyvista.plotting.charts as charts
+            import pyvista.core.utilities.reader_registry as registry
         print(charts.plt is plt, charts.FigureCanvasAgg is FigureCanvasAgg,
-              deferred_imports.pending())
+              registry.pooch is pooch, deferred_imports.pending())
         """
     )
-    assert out == "True True False"
+    assert out == "True True True False"
+
+
+def test_pooch_is_a_stand_in_until_a_file_is_fetched_by_url():
+    out = python_output(
+        """
+        import sys
+        from app.gui import deferred_imports
+        with deferred_imports.first_picture_imports():
+            import pyvista.core.utilities.reader_registry as registry
+        assert type(registry.pooch).__name__ == "DeferredModule"
+        assert [n for n in ("pooch", "pooch.core", "ftplib") if n in sys.modules] == []
+        deferred_imports.finish()
+        import pooch
+        print(registry.pooch is pooch, callable(pooch.retrieve))
+        """
+    )
+    assert out == "True True"

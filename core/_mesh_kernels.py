@@ -273,8 +273,9 @@ def _duplicate_faces(faces, n_vertices):  # pragma: no cover - compiled
 def _face_components(face_faces):  # pragma: no cover - compiled
     """Edge-connected components of faces, numbered by their smallest face (as scipy does),
     and the faces in breadth-first order: each component from its smallest face, a face's
-    neighbours in FF's column order (the order the dual smoothing engine keeps its rows
-    in, :func:`core._engine_kernels.bfs_order`, which it takes from here)."""
+    neighbours in FF's column order. That is the traversal of the dual smoothing engine's
+    own BFS (:func:`core._engine_kernels.bfs_dual_face_rows`), so the engine keeps its rows
+    in this order (:attr:`core.topology.Topology.face_bfs_order`)."""
     m = face_faces.shape[0]
     labels = np.full(m, -1, dtype=np.int64)
     order = np.empty(m, dtype=np.int64)

@@ -66,3 +66,55 @@ def test_a_mesh_ten_times_larger_than_the_input_has_diverged():
     grown = sphere.with_points(sphere.points * 11.0)
     assert diverged(metrics.compare(grown, sphere))
     assert not diverged(metrics.compare(sphere.with_points(sphere.points * 9.0), sphere))
+
+
+def _lambda_moves(session, request, lams):
+    """Compute ``request`` at each λ in turn, waiting for the bases a move starts."""
+    import dataclasses
+
+    outcomes = []
+    for lam in lams:
+        outcomes.append(session.compute(dataclasses.replace(request, lam=lam), lambda f: None))
+        session.join_bases(30)
+    return outcomes
+
+
+def test_lambda_moves_come_from_the_chebyshev_bases_with_the_iterated_points():
+    from core import perturbation, smoothing
+
+    mesh = generators.grid(12, 9)  # a boundary
+    for method, weights in (("taubin", "uniform"), ("laplacian", "inverse-distance")):
+        session = SmoothingSession(mesh)
+        request = _request(sigma=0.3, k=7, method=method, weights=weights)
+        outcomes = _lambda_moves(session, request, (0.6307, 0.55, 0.5, 0.45))
+        assert session.basis_outcomes == 2  # the first two by iterating, then the bases
+        noisy = perturbation.perturb(mesh, "normal", 0.3, 0)
+        for outcome in outcomes:
+            r = outcome.request
+            dual = smoothing.smooth(noisy, "dual", r.lam, r.dual_mu, r.k, weights=weights)
+            primal = smoothing.smooth(noisy, method, r.lam, r.primal_mu, r.k, weights=weights)
+            np.testing.assert_allclose(outcome.dual_points, dual.points, atol=1e-12)
+            np.testing.assert_allclose(outcome.primal_points, primal.points, atol=1e-12)
+            smoothed = mesh.with_points(outcome.primal_points)
+            errors = metrics.error_arrays(smoothed, mesh)  # against the clean mesh
+            np.testing.assert_allclose(outcome.primal_errors.d_v, errors.d_v, atol=1e-12)
+
+
+def test_no_bases_with_a_fixed_boundary_a_k_move_or_over_the_budget(monkeypatch):
+    import dataclasses
+
+    from app.scene import smoothing_session
+
+    mesh = generators.grid(12, 9)
+    session = SmoothingSession(mesh)
+    _lambda_moves(session, _request(sigma=0.3, k=5, fix_boundary=True), (0.6, 0.5, 0.4))
+    assert session.basis_outcomes == 0 and session._building is None
+    session = SmoothingSession(mesh)
+    request = _request(sigma=0.3, k=5)
+    for k in (6, 7, 8):  # k moves: iterated from the checkpoints
+        session.compute(dataclasses.replace(request, k=k), lambda f: None)
+    assert session.basis_outcomes == 0 and session._building is None
+    monkeypatch.setattr(smoothing_session, "BASIS_BYTES", 1000)
+    session = SmoothingSession(mesh)
+    _lambda_moves(session, request, (0.6, 0.5, 0.4))
+    assert session.basis_outcomes == 0 and session._building is None

@@ -21,6 +21,7 @@ import numpy as np
 
 from core import perturbation, transfer
 from core.concurrency import side_by_side
+from core.filter_basis import FilterBasis, filter_polynomial_degree
 from core.mesh import TriMesh
 from core.metrics import (
     ErrorArrays,
@@ -37,6 +38,10 @@ KEPT_RUNS = 2
 """Pairs of :class:`SmoothingRun` kept (the shown λ, μ and the one computed ahead)."""
 KEPT_OUTCOME_BYTES = 64 * 2**20
 """Computed outcomes are kept up to this many bytes (at least the two newest)."""
+BASIS_BYTES = 192 * 2**20
+"""The Chebyshev bases of a λ or μ move (:class:`core.filter_basis.FilterBasis`, dual and
+primal) are kept when together they hold at most this many bytes (a 10⁵-face mesh at
+k = 10: 75 MiB); beyond it every λ, μ is computed by iterating."""
 
 
 def one_numba_thread() -> None:
@@ -123,6 +128,11 @@ class SmoothingSession:
         self._runs: OrderedDict[tuple, tuple[SmoothingRun, SmoothingRun]] = OrderedDict()
         self._outcomes: OrderedDict[SmoothingRequest, SmoothingOutcome] = OrderedDict()
         self._reference: ErrorReference | None = None
+        self._last: SmoothingRequest | None = None
+        self._bases: tuple[tuple, FilterBasis, FilterBasis] | None = None
+        self._building: threading.Thread | None = None
+        self.basis_outcomes = 0
+        """Outcomes computed from the Chebyshev bases (for tests and benchmarks)."""
 
     @property
     def reference(self) -> ErrorReference:
@@ -157,6 +167,57 @@ class SmoothingSession:
             self._runs.popitem(last=False)
         return runs
 
+    @staticmethod
+    def _basis_key(request: SmoothingRequest) -> tuple | None:
+        """What the bases of ``request`` depend on (not λ, μ), or None when it has none:
+        Taubin's or eq. (7)'s boundary reset is no polynomial of L (core.filter_basis)."""
+        if request.fix_boundary:
+            return None
+        dual = filter_polynomial_degree("dual", request.dual_mu, request.k)
+        primal = filter_polynomial_degree(request.method, request.primal_mu, request.k)
+        return (*request.noise_key, request.method, request.weights, dual, primal)
+
+    def bases(
+        self, request: SmoothingRequest, noisy: TriMesh
+    ) -> tuple[FilterBasis, FilterBasis] | None:
+        """The dual and primal Chebyshev bases of ``request``'s noise, method, weights and
+        k, if made already, else None. A request that moves λ or μ of the last one and
+        nothing else starts making them on a thread of their own (about one run's work,
+        and fresh memory: they do not hold up this job), for the moves that follow: from
+        the bases a λ or μ costs a few scaled sums instead of 2k sparse passes."""
+        key = self._basis_key(request)
+        bases = self._bases
+        if key is None:
+            return None
+        if bases is not None and bases[0] == key:
+            return bases[1], bases[2]
+        last = self._last
+        moved = last is not None and (last.lam, last.mu) != (request.lam, request.mu)
+        if not moved or self._basis_key(last) != key:  # type: ignore[arg-type]
+            return None
+        states = (key[-2] + 1) * noisy.n_faces + (key[-1] + 1) * noisy.n_vertices
+        if states * 3 * 8 <= BASIS_BYTES and (
+            self._building is None or not self._building.is_alive()
+        ):
+            self._building = threading.Thread(
+                target=self._make_bases, args=(key, noisy, request.weights), daemon=True,
+                name="smoothing bases",
+            )  # fmt: skip
+            self._building.start()
+        return None
+
+    def _make_bases(self, key: tuple, noisy: TriMesh, weights: str) -> None:
+        one_numba_thread()
+        self._bases = None  # (the old ones go first)
+        dual = FilterBasis(noisy, True, key[-2], weights)  # type: ignore[arg-type]
+        primal = FilterBasis(noisy, False, key[-1], weights)  # type: ignore[arg-type]
+        self._bases = (key, dual, primal)  # (one assignment: jobs see both or neither)
+
+    def join_bases(self, timeout: float | None = None) -> None:
+        """Wait for bases being made (tests and benchmarks)."""
+        if self._building is not None:
+            self._building.join(timeout)
+
     def cached(self, request: SmoothingRequest) -> SmoothingOutcome | None:
         """The outcome of ``request`` if a job computed it already, else None.
 
@@ -187,9 +248,10 @@ class SmoothingSession:
                     errors.upper(request.colour, request.percentile)
                 return outcome
             noisy, noisy_errors = self.noisy(request)
-            runs = self.runs(request, noisy)
             k = int(request.k)
             reference = self.reference
+            bases = self.bases(request, noisy)
+            self._last = request
 
             def finish(run: SmoothingRun, report) -> tuple[np.ndarray, ErrorArrays]:
                 base = max(c for c in run.checkpoint_iterations if c <= k)
@@ -200,15 +262,28 @@ class SmoothingSession:
                 report(0.85)  # a cancelled job stops after each kernel
                 return points, fast_error_arrays(points, reference)
 
+            def from_basis(basis: FilterBasis, method: str, mu: float | None):
+                points = basis.points(method, request.lam, mu, k, request.fix_boundary)
+                return points, fast_error_arrays(points, reference)
+
+            if bases is not None:  # a λ or μ move: a few scaled sums each
+                self.basis_outcomes += 1
+                dual_job = lambda: from_basis(bases[0], "dual", request.dual_mu)  # noqa: E731
+                primal_job = lambda: from_basis(bases[1], request.method, request.primal_mu)  # noqa: E731
+            else:
+                runs = self.runs(request, noisy)
+                dual_job = lambda: finish(runs[0], progress)  # noqa: E731
+                primal_job = lambda: finish(runs[1], lambda _: None)  # noqa: E731
+
             def primal() -> tuple[np.ndarray, ErrorArrays]:
                 one_numba_thread()  # (numba's setting is per thread)
-                return finish(runs[1], lambda _: None)
+                return primal_job()
 
-            # the dual and the primal run on two threads (their kernels release the GIL):
-            # the views wait for this job, so it may take both cores; only this thread
-            # reports progress, and a cancel raised there stops after both have finished
+            # the dual and the primal on two threads (their kernels release the GIL): the
+            # views wait for this job, so it may take both cores; only this thread reports
+            # progress, and a cancel raised there stops after both have finished
             (dual_points, dual_errors), (primal_points, primal_errors) = side_by_side(
-                lambda: finish(runs[0], progress), primal
+                dual_job, primal
             )
             progress(0.9)
             for errors in (dual_errors, primal_errors):  # the colour range, off the GUI thread

@@ -1,0 +1,111 @@
+"""Sec. 5's smoothers for many λ, μ at one k from one Chebyshev basis: :class:`FilterBasis`.
+
+k iterations of Taubin's filter (or eq. 7, or the dual eq. 8) apply the polynomial
+``f(t) = (1 − λt)^k (1 − μt)^k`` (``(1 − λt)^k`` for μ = 0 or ``laplacian``) of the
+Laplacian to the initial state X (P, or B = N_FV P for the dual): ``f(L) X``. With
+``N = D⁻¹W`` row-stochastic and ``W`` symmetric (uniform and inverse-distance weights
+alike) ``L = I − N`` is similar to a symmetric matrix with its spectrum in [0, 2], so the
+Chebyshev vectors ``V_j = T_j(L − I) X`` of the three-term recurrence
+``V_{j+1} = 2 (L − I) V_j − V_{j−1}`` stay as large as X. Then
+
+    f(L) X = Σ_j a_j V_j,   a_j the Chebyshev coefficients of f(x + 1) on [−1, 1],
+
+exactly (interpolating a degree-n polynomial at n + 1 Chebyshev points reproduces it), so
+after n = 2k passes for the basis a new λ or μ costs n + 1 scaled sums instead of 2k
+sparse passes, and gives the iteration's numbers to round-off (~1e-15 relative for the
+paper's λ, μ; the tests compare the two to 1e-12). ``fix_boundary`` resets rows after every
+iteration of the primal smoothers, which is not a polynomial in L: it has no basis (the
+dual puts the boundary back once, after N_VF, so it has). Rows are 0-based.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.polynomial import chebyshev
+
+from core import smoothing_engines as engines
+from core.errors import ParameterError
+from core.mesh import TriMesh
+from core.operators import Weights
+from core.smoothing import check_parameters, prepare, resolve_backend
+
+
+def filter_polynomial_degree(method: str, mu: float | None, k: int) -> int:
+    """The degree of k iterations' filter polynomial in L: 2k, or k with one pass each
+    (``laplacian``, or μ = 0)."""
+    return k if method == "laplacian" or not mu else 2 * k
+
+
+def chebyshev_coefficients(lam: float, mu: float | None, k: int, degree: int) -> np.ndarray:
+    """``a_0 … a_degree``: ``f(t) = (1 − λt)^k (1 − μt)^k = Σ_j a_j T_j(t − 1)`` on [0, 2]."""
+    mu_f = 0.0 if mu is None else float(mu)
+
+    def f(x: np.ndarray) -> np.ndarray:
+        t = x + 1.0
+        return (1.0 - lam * t) ** k * (1.0 - mu_f * t) ** k
+
+    if degree == 0:
+        return np.array([float(f(np.zeros(1))[0])])
+    return chebyshev.chebinterpolate(f, degree)
+
+
+class FilterBasis:
+    """``V_0 … V_n`` (``V_j = T_j(L − I) X``) of one mesh, method domain and weights, and
+    the smoothed points for any λ, μ whose filter has degree ``n`` (:meth:`points`).
+
+    ``dual``: the basis of L′ on B = N_FV P (eq. 8), else of L on P. Holds (n + 1) states
+    (nF × 3 or nV × 3 floats): :attr:`nbytes`.
+    """
+
+    def __init__(
+        self,
+        mesh: TriMesh,
+        dual: bool,
+        degree: int,
+        weights: Weights = "uniform",
+        backend: str = "auto",
+    ) -> None:
+        if int(degree) != degree or degree < 0:
+            raise ParameterError(f"degree must be an integer >= 0, got {degree!r}")
+        self.mesh, self.dual, self.degree, self.weights = mesh, bool(dual), int(degree), weights
+        backend = resolve_backend(backend)  # type: ignore[arg-type]
+        prepare(mesh, "dual" if dual else "taubin", weights, backend)  # type: ignore[arg-type]
+        self._engine = engines.engine(mesh, self.dual, weights, backend)
+        first = self._engine.initial(mesh.points)
+        basis = np.empty((self.degree + 1, *first.shape))
+        basis[0] = first
+        buffer = np.empty_like(first)
+        for j in range(self.degree):
+            # (L − I) V = −N V, and one pass with c = 1 gives V − L V = N V (into buffer,
+            # or a new array; the spare the engine hands back is V itself: not reused)
+            passed, _ = self._engine.advance(basis[j], buffer, 1.0)
+            if j == 0:
+                np.negative(passed, out=basis[1])
+            else:
+                np.multiply(passed, -2.0, out=basis[j + 1])
+                basis[j + 1] -= basis[j - 1]
+        self._basis = basis
+
+    @property
+    def nbytes(self) -> int:
+        return int(self._basis.nbytes)
+
+    def points(
+        self, method: str, lam: float, mu: float | None, k: int, fix_boundary: bool = False
+    ) -> np.ndarray:
+        """``P^(k)`` (nV, 3) of ``method`` (``dual`` for a dual basis, ``taubin`` or
+        ``laplacian`` for a primal one) with λ, μ: what :func:`core.smoothing.smooth` gives,
+        to round-off, when the filter's degree is this basis's. ``fix_boundary`` only for
+        the dual (its boundary is put back once, after N_VF); the primal one resets the
+        boundary after every iteration, which no basis of L gives."""
+        check_parameters(method, lam, mu, k)  # type: ignore[arg-type]
+        if (method == "dual") != self.dual:
+            raise ParameterError(f"a {'dual' if self.dual else 'primal'} basis cannot {method}")
+        if fix_boundary and not self.dual:
+            raise ParameterError("a primal basis cannot fix the boundary (see FilterBasis)")
+        degree = filter_polynomial_degree(method, mu, k)
+        if degree != self.degree:
+            raise ParameterError(f"the basis has degree {self.degree}, the filter {degree}")
+        a = chebyshev_coefficients(float(lam), mu, int(k), degree)
+        state = np.tensordot(a, self._basis, axes=1)
+        return self._engine.output(state, self.mesh.points, fix_boundary)

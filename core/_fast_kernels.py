@@ -146,6 +146,20 @@ def vertex_means(indptr, indices, src, rows, dst):  # pragma: no cover - compile
             dst[r, 2] = s2 * inv
 
 
+@_jit
+def combine_states(coefficients, basis, out):  # pragma: no cover - compiled
+    """``out = Σ_j coefficients[j] · basis[j]`` over (n, 3) states: a Chebyshev sum of
+    :class:`core.filter_basis.FilterBasis` (no BLAS: its threads would spin beside the
+    views' software rendering)."""
+    m = coefficients.shape[0]
+    for i in _nb.prange(out.shape[0]):
+        for c in range(3):
+            s = 0.0
+            for j in range(m):
+                s += coefficients[j] * basis[j, i, c]
+            out[i, c] = s
+
+
 @_inline
 def _copy_row(src, i, dst, j):  # pragma: no cover - compiled
     """``dst[j] = src[i]`` for one (3,) row."""
@@ -190,6 +204,7 @@ def warm_up(names: tuple[str, ...] | None = None) -> None:
         "face_means": lambda: face_means(corners, read_only, dst),
         "gather_rows": lambda: gather_rows(read_only, indices, dst),
         "scatter_rows": lambda: scatter_rows(src, indices, dst),
+        "combine_states": lambda: combine_states(np.ones(2), np.zeros((2, 2, 3)), dst),
         "vertex_means": lambda: vertex_means(indptr, indices, src, indices, dst),
     }
     for name in calls if names is None else names:

@@ -32,6 +32,7 @@ KERNELS = (
     "vertex_means",
     "gather_rows",
     "scatter_rows",
+    "combine_states",
     "warm_up",
 )
 """Names served from :mod:`core._fast_kernels`, which is imported on the first access."""

@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.polynomial import chebyshev
 
+from core import _fast_smoothing as _fast
 from core import smoothing_engines as engines
 from core.errors import ParameterError
 from core.mesh import TriMesh
@@ -69,6 +70,7 @@ class FilterBasis:
             raise ParameterError(f"degree must be an integer >= 0, got {degree!r}")
         self.mesh, self.dual, self.degree, self.weights = mesh, bool(dual), int(degree), weights
         backend = resolve_backend(backend)  # type: ignore[arg-type]
+        self._backend = backend
         prepare(mesh, "dual" if dual else "taubin", weights, backend)  # type: ignore[arg-type]
         self._engine = engines.engine(mesh, self.dual, weights, backend)
         first = self._engine.initial(mesh.points)
@@ -107,5 +109,15 @@ class FilterBasis:
         if degree != self.degree:
             raise ParameterError(f"the basis has degree {self.degree}, the filter {degree}")
         a = chebyshev_coefficients(float(lam), mu, int(k), degree)
-        state = np.tensordot(a, self._basis, axes=1)
-        return self._engine.output(state, self.mesh.points, fix_boundary)
+        return self._engine.output(self._combine(a), self.mesh.points, fix_boundary)
+
+    def _combine(self, a: np.ndarray) -> np.ndarray:
+        """``Σ_j a_j V_j`` without BLAS (whose threads spin beside the views' rendering)."""
+        if self._backend == "numba":
+            state = np.empty(self._basis.shape[1:])
+            _fast.combine_states(np.ascontiguousarray(a, dtype=np.float64), self._basis, state)
+            return state
+        state = a[0] * self._basis[0]
+        for j in range(1, a.shape[0]):
+            state += a[j] * self._basis[j]
+        return state

@@ -223,8 +223,8 @@ class SmoothingPanel(SmoothingControls, Panel):
         self._note_step()
         self.update_views()  # first: the job computes while the texts and chart update
         self.mu.setEnabled(self.method.currentData() != "laplacian")
-        self._update_rules()
-        if self._inflight is None:  # no job (hidden tab, no mesh): draw the chart now
+        if self._inflight is None:  # no job (hidden tab, no mesh): the texts and chart now
+            self._update_rules()
             self._update_transfer()
 
     def _controls(self) -> dict[str, ValueControl]:
@@ -485,6 +485,7 @@ class SmoothingPanel(SmoothingControls, Panel):
         if not isinstance(exc, MeshError):
             message = f"{type(exc).__name__}: {message}"
         self._report(message, getattr(exc, "__traceback_text__", ""))
+        self._update_rules()
         self._update_transfer()
         if self._pending is not None:
             self._submit(self._pending)
@@ -526,10 +527,12 @@ class SmoothingPanel(SmoothingControls, Panel):
             self._after_render()
 
     def _after_render(self) -> None:
-        """What can wait until the views show the result: the gap chart's k marker."""
+        """What can wait until the views show the result: the rules' text (its layout
+        request would run beside the job), the charts and the gap chart's k marker."""
         outcome = self.outcome
         if outcome is None:
             return
+        self._update_rules()
         self._update_transfer()  # after the renders: one window flush for both charts
         scene.set_gap_marker(self.gap_canvas.figure, outcome.request.k)
         self.gap_canvas.update_animated()

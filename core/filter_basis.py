@@ -56,6 +56,17 @@ class FilterBasis:
 
     ``dual``: the basis of L′ on B = N_FV P (eq. 8), else of L on P. Holds (n + 1) states
     (nF × 3 or nV × 3 floats): :attr:`nbytes`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from core import generators, smoothing
+    >>> sphere = generators.icosphere(2)
+    >>> basis = FilterBasis(sphere, dual=True, degree=20, backend="numpy")
+    >>> points = basis.points("dual", 0.6307, -0.6732, 10)
+    >>> iterated = smoothing.smooth(sphere, "dual", 0.6307, -0.6732, 10, backend="numpy")
+    >>> bool(np.allclose(points, iterated.points, rtol=0, atol=1e-12))
+    True
     """
 
     def __init__(
@@ -69,7 +80,7 @@ class FilterBasis:
         if int(degree) != degree or degree < 0:
             raise ParameterError(f"degree must be an integer >= 0, got {degree!r}")
         self.mesh, self.dual, self.degree, self.weights = mesh, bool(dual), int(degree), weights
-        backend = resolve_backend(backend)  # type: ignore[arg-type]
+        backend = resolve_backend(backend)
         self._backend = backend
         prepare(mesh, "dual" if dual else "taubin", weights, backend)  # type: ignore[arg-type]
         self._engine = engines.engine(mesh, self.dual, weights, backend)
@@ -100,7 +111,7 @@ class FilterBasis:
         to round-off, when the filter's degree is this basis's. ``fix_boundary`` only for
         the dual (its boundary is put back once, after N_VF); the primal one resets the
         boundary after every iteration, which no basis of L gives."""
-        check_parameters(method, lam, mu, k)  # type: ignore[arg-type]
+        check_parameters(method, lam, mu, k)
         if (method == "dual") != self.dual:
             raise ParameterError(f"a {'dual' if self.dual else 'primal'} basis cannot {method}")
         if fix_boundary and not self.dual:

@@ -518,12 +518,31 @@ def test_unknown_noise_kind_is_refused():
         perturbation.perturb(tetrahedron(), "uniform", 0.1)  # type: ignore[arg-type]
 
 
+def _python_bfs(neighbours: list[list[int]]) -> list[int]:
+    """Breadth-first order of a graph given as neighbour rows (−1: none): each component
+    from its smallest node, a node's neighbours in row order (plain Python)."""
+    from collections import deque
+
+    order, seen = [], [False] * len(neighbours)
+    for root in range(len(neighbours)):
+        if seen[root]:
+            continue
+        seen[root], queue = True, deque([root])
+        while queue:
+            f = queue.popleft()
+            order.append(f)
+            for g in neighbours[f]:
+                if g >= 0 and not seen[g]:
+                    seen[g] = True
+                    queue.append(g)
+    return order
+
+
 @pytest.mark.skipif(not fast.AVAILABLE, reason="numba is not installed")
 def test_dual_engine_face_tables_are_a_bfs_of_ff_by_a_python_reference():
     """The dual engine's face tables, built with the BFS (first engine of a mesh) and from
     the kept order (a second engine), against a plain-Python BFS and the rows of N_FV and
     N_FF written out here: a grid (boundary) beside a sphere, faces shuffled."""
-    from collections import deque
 
     from core.smoothing_engines import _DualNumba
 
@@ -541,18 +560,7 @@ def test_dual_engine_face_tables_are_a_bfs_of_ff_by_a_python_reference():
         for k, (u, v) in enumerate(((a, b), (b, c), (c, a))):
             others = [g for g in by_edge[(min(u, v), max(u, v))] if g != f]
             across[f][k] = others[0] if others else -1
-    order, seen = [], [False] * len(faces)
-    for root in range(len(faces)):
-        if seen[root]:
-            continue
-        seen[root], queue = True, deque([root])
-        while queue:
-            f = queue.popleft()
-            order.append(f)
-            for g in across[f]:
-                if g >= 0 and not seen[g]:
-                    seen[g] = True
-                    queue.append(g)
+    order = _python_bfs(across)
     rank = np.empty(len(order), dtype=np.int64)
     rank[order] = np.arange(len(order))
     corners = np.sort(faces[order], axis=1)
@@ -569,7 +577,6 @@ def test_at_scale_the_dual_engine_takes_its_bfs_order_from_the_topology_pass():
     """From 10⁵ faces the compiled topology pass gives the faces' BFS order with the
     components: the order of a plain-Python BFS of FF, and the engine's tables built from
     it are the ones the engine's own BFS pass writes (grid with a boundary, faces shuffled)."""
-    from collections import deque
 
     from core import _engine_kernels, jit
     from core.smoothing_engines import _DualNumba
@@ -579,19 +586,7 @@ def test_at_scale_the_dual_engine_takes_its_bfs_order_from_the_topology_pass():
     faces = grid.faces[np.random.default_rng(5).permutation(grid.n_faces)]
     mesh = TriMesh(grid.points, faces)
     assert mesh.n_faces >= jit.MIN_FACES  # (the compiled pass's size)
-    ff = mesh.face_faces.tolist()
-    order, seen = [], [False] * mesh.n_faces
-    for root in range(mesh.n_faces):
-        if seen[root]:
-            continue
-        seen[root], queue = True, deque([root])
-        while queue:
-            f = queue.popleft()
-            order.append(f)
-            for g in ff[f]:
-                if g >= 0 and not seen[g]:
-                    seen[g] = True
-                    queue.append(g)
+    order = _python_bfs(mesh.face_faces.tolist())
     np.testing.assert_array_equal(mesh.topology.face_bfs_order, order)
     np.testing.assert_array_equal(mesh.topology.face_components, components_numpy(mesh.face_faces))
     engine = _DualNumba(mesh, "uniform")

@@ -253,37 +253,33 @@ class SmoothingSession:
             bases = self.bases(request, noisy)
             self._last = request
 
-            def finish(run: SmoothingRun, report) -> tuple[np.ndarray, ErrorArrays]:
-                base = max(c for c in run.checkpoint_iterations if c <= k)
-                for target in range(base + CHUNK, k, CHUNK):
-                    run.state(target)
-                    report(0.8 * target / max(k, 1))
-                points = run.points(k)
-                report(0.85)  # a cancelled job stops after each kernel
-                return points, fast_error_arrays(points, reference)
-
-            def from_basis(basis: FilterBasis, method: str, mu: float | None):
-                points = basis.points(method, request.lam, mu, k, request.fix_boundary)
-                return points, fast_error_arrays(points, reference)
-
-            if bases is not None:  # a λ or μ move: a few scaled sums each
+            runs = None if bases is not None else self.runs(request, noisy)
+            if bases is not None:
                 self.basis_outcomes += 1
-                dual_job = lambda: from_basis(bases[0], "dual", request.dual_mu)  # noqa: E731
-                primal_job = lambda: from_basis(bases[1], request.method, request.primal_mu)  # noqa: E731
-            else:
-                runs = self.runs(request, noisy)
-                dual_job = lambda: finish(runs[0], progress)  # noqa: E731
-                primal_job = lambda: finish(runs[1], lambda _: None)  # noqa: E731
 
-            def primal() -> tuple[np.ndarray, ErrorArrays]:
+            def smoothed(dual: bool, report) -> tuple[np.ndarray, ErrorArrays]:
+                """The points of the dual (eq. 8) or primal smoother, and their errors."""
                 one_numba_thread()  # (numba's setting is per thread)
-                return primal_job()
+                if bases is not None:  # a λ or μ move: a few scaled sums
+                    method, mu = ("dual", request.dual_mu) if dual else (
+                        request.method, request.primal_mu)  # fmt: skip
+                    basis = bases[0] if dual else bases[1]
+                    points = basis.points(method, request.lam, mu, k, request.fix_boundary)
+                else:
+                    run = runs[0] if dual else runs[1]  # type: ignore[index]
+                    base = max(c for c in run.checkpoint_iterations if c <= k)
+                    for target in range(base + CHUNK, k, CHUNK):
+                        run.state(target)
+                        report(0.8 * target / max(k, 1))
+                    points = run.points(k)
+                    report(0.85)  # a cancelled job stops after each kernel
+                return points, fast_error_arrays(points, reference)
 
             # the dual and the primal on two threads (their kernels release the GIL): the
             # views wait for this job, so it may take both cores; only this thread reports
             # progress, and a cancel raised there stops after both have finished
             (dual_points, dual_errors), (primal_points, primal_errors) = side_by_side(
-                dual_job, primal
+                lambda: smoothed(True, progress), lambda: smoothed(False, lambda _: None)
             )
             progress(0.9)
             for errors in (dual_errors, primal_errors):  # the colour range, off the GUI thread

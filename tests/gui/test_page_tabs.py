@@ -3,21 +3,10 @@
 from __future__ import annotations
 
 import pytest
-from PySide6.QtCore import QEvent, QObject
+
+from tests.gui.paint_log import PaintLog
 
 pytestmark = pytest.mark.gui
-
-
-class _Paints(QObject):
-    def __init__(self, widget) -> None:
-        super().__init__(widget)
-        self.count = 0
-        widget.installEventFilter(self)
-
-    def eventFilter(self, watched, event) -> bool:
-        if event.type() == QEvent.Type.Paint:
-            self.count += 1
-        return False
 
 
 def _tabs(qtbot, cls):
@@ -58,7 +47,7 @@ def test_a_label_change_repaints_the_label_not_its_neighbours(qtbot, kind):
 
     tabs = _tabs(qtbot, getattr(page_tabs, kind, None) or getattr(QtWidgets, kind))
     page = tabs.page
-    label_paints, button_paints = _Paints(page.label), _Paints(page.button)
+    label_paints, button_paints = PaintLog(page.label), PaintLog(page.button)
     page.label.setText("shirt")  # (the same size: nothing moves)
     qtbot.waitUntil(lambda: label_paints.count >= 1, timeout=2000)
     qtbot.wait(100)

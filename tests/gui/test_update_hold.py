@@ -5,23 +5,10 @@ from __future__ import annotations
 import time
 
 import pytest
-from PySide6.QtCore import QEvent, QObject
+
+from tests.gui.paint_log import PaintLog
 
 pytestmark = pytest.mark.gui
-
-
-class _PaintLog(QObject):
-    """The times of the paint events ``widget`` receives."""
-
-    def __init__(self, widget) -> None:
-        super().__init__(widget)
-        self.times: list[float] = []
-        widget.installEventFilter(self)
-
-    def eventFilter(self, watched, event) -> bool:
-        if event.type() == QEvent.Type.Paint:
-            self.times.append(time.perf_counter())
-        return False
 
 
 @pytest.fixture
@@ -42,7 +29,7 @@ def test_held_repaints_wait_for_the_release_and_then_come_once(top, qtbot):
     from app.gui.update_hold import WindowRepaintHold
 
     hold = WindowRepaintHold(top, max_hold_ms=60_000)
-    paints = _PaintLog(top.label)
+    paints = PaintLog(top.label)
     hold.hold()
     top.label.setText("during")
     qtbot.wait(150)
@@ -59,7 +46,7 @@ def test_a_hold_ends_by_itself_after_its_longest_time(top, qtbot):
     from app.gui.update_hold import WindowRepaintHold
 
     hold = WindowRepaintHold(top, max_hold_ms=200)
-    paints = _PaintLog(top.label)
+    paints = PaintLog(top.label)
     start = time.perf_counter()
     hold.hold()
     top.label.setText("during")
@@ -74,7 +61,7 @@ def test_a_release_without_a_held_request_repaints_nothing(top, qtbot):
     from app.gui.update_hold import WindowRepaintHold
 
     hold = WindowRepaintHold(top, max_hold_ms=60_000)
-    paints = _PaintLog(top.label)
+    paints = PaintLog(top.label)
     hold.hold()
     hold.release()
     qtbot.wait(150)
@@ -95,7 +82,7 @@ def test_a_smoothing_step_repaints_its_slider_once_after_both_views_rendered(win
         view.plotter.render_window.AddObserver(
             "EndEvent", lambda *_a, k=key: renders.__setitem__(k, time.perf_counter())
         )
-    paints = _PaintLog(panel.lam.slider)
+    paints = PaintLog(panel.lam.slider)
     held_before = window.repaint_hold.held_requests
     panel.session._outcomes.clear()  # a value never computed: the step runs a job
     panel.lam.slider.setValue(panel.lam.slider.value() + 30)
@@ -119,7 +106,7 @@ def test_a_noise_experiment_holds_the_repaints_until_its_view_is_drawn(window, q
     panel.view.plotter.render_window.AddObserver(
         "EndEvent", lambda *_a: renders.append(time.perf_counter())
     )
-    paints = _PaintLog(panel.epsilon)
+    paints = PaintLog(panel.epsilon)
     before, held_before = panel.result, window.repaint_hold.held_requests
     panel.epsilon.setValue(panel.epsilon.value() * 2)  # a new experiment: a job
     qtbot.waitUntil(lambda: panel.result is not before and bool(renders), timeout=30000)

@@ -60,6 +60,8 @@ def prepare_primal(path: str | Path, progress: Callable[[float], None] = lambda 
     mesh = load_mesh(path)
     progress(0.6)
     _ = (mesh.n_boundary_loops, mesh.genus, mesh.vertex_valence)  # relations (status bar)
+    if mesh.is_closed:
+        _ = mesh.component_volumes  # which faces the views may cull (app.gui.back_faces)
     progress(0.8)
     return mesh
 

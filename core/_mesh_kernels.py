@@ -398,6 +398,37 @@ def signed_volume6(points, faces, scale):  # pragma: no cover - compiled
 
 
 @_kernel
+def component_volumes6(points, faces, scale, labels, n_labels):  # pragma: no cover - compiled
+    """``Σ p_a · (p_b × p_c)`` on ``P / scale`` over the faces of each label (six times
+    each component's signed volume), with Neumaier's compensation per label."""
+    inv = 1.0 / scale
+    total = np.zeros(n_labels)
+    compensation = np.zeros(n_labels)
+    for f in range(faces.shape[0]):
+        a = faces[f, 0]
+        b = faces[f, 1]
+        c = faces[f, 2]
+        ax = points[a, 0] * inv
+        ay = points[a, 1] * inv
+        az = points[a, 2] * inv
+        bx = points[b, 0] * inv
+        by = points[b, 1] * inv
+        bz = points[b, 2] * inv
+        cx = points[c, 0] * inv
+        cy = points[c, 1] * inv
+        cz = points[c, 2] * inv
+        term = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx)
+        k = labels[f]
+        t = total[k] + term
+        if abs(total[k]) >= abs(term):
+            compensation[k] += (total[k] - t) + term
+        else:
+            compensation[k] += (term - t) + total[k]
+        total[k] = t
+    return total + compensation
+
+
+@_kernel
 def faces_from_fans(offsets, indices, closed, labels, n_faces):  # pragma: no cover - compiled
     """F from G (:attr:`core.dual.DualMesh.primal_faces`): the three dual faces holding dual
     vertex ``f`` are those of the three vertices of face ``f``; around vertex ``v`` the

@@ -467,6 +467,33 @@ class TriMesh:
         return normals
 
     @cached_property
+    def component_volumes(self) -> np.ndarray:
+        """(``n_components``,) signed volume enclosed by each face component, by the
+        divergence theorem: ``Σ_f p_a · (p_b × p_c) / 6`` over its faces.
+
+        Meaningful for closed components (positive when their normals point outwards);
+        the values sum to :func:`core.metrics.signed_volume`. Computed on ``P / s``
+        (``s`` = :attr:`coordinate_scale`) and multiplied by ``s³``.
+        """
+        s = self.coordinate_scale
+        labels, n = self.face_components, self.n_components
+        kernels = mesh_kernels(self.n_faces)
+        if kernels is not None:
+            volumes = kernels.component_volumes6(self._points, self._faces, s, labels, n)
+        else:
+            p = self._points[self._faces]
+            if s != 1.0:
+                p /= s
+            terms = np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2]))
+            volumes = np.bincount(labels, weights=terms, minlength=n)
+        volumes /= 6.0
+        if s != 1.0:
+            with np.errstate(over="ignore", under="ignore"):
+                volumes *= s * s * s
+        volumes.flags.writeable = False
+        return volumes
+
+    @cached_property
     def bounding_box_diagonal(self) -> float:
         """Length of the diagonal of the axis-aligned box of the vertices in a face."""
         lo, hi = self._bounding_box

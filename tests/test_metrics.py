@@ -139,3 +139,38 @@ def test_fast_error_arrays_agree_with_the_trimesh_route(backend):
     assert fast.comparison.mean_normal_angle_deg == pytest.approx(
         expected.mean_normal_angle_deg, rel=1e-12
     )
+
+
+def _union(*meshes: TriMesh) -> TriMesh:
+    """The meshes as the components of one mesh, in order."""
+    points, faces, offset = [], [], 0
+    for mesh in meshes:
+        points.append(mesh.points)
+        faces.append(mesh.faces + offset)
+        offset += mesh.n_vertices
+    return TriMesh(np.vstack(points), np.vstack(faces))
+
+
+def test_component_volumes_of_a_cube_and_an_inverted_tetrahedron():
+    tet = TriMesh(
+        [[3, 0, 0], [4, 0, 0], [3, 1, 0], [3, 0, 1]], [[0, 1, 2], [0, 3, 1], [1, 3, 2], [0, 2, 3]]
+    )  # the tetrahedron of the test above, moved and turned inside out: -1/6
+    pair = _union(unit_cube(), tet)
+    assert pair.n_components == 2
+    assert pair.component_volumes == pytest.approx([1.0, -1 / 6])
+    assert pair.component_volumes.sum() == pytest.approx(signed_volume(pair))
+
+
+def test_component_volumes_compiled_and_numpy_agree_on_a_large_mesh(monkeypatch):
+    from core import jit
+
+    big, small = generators.icosphere(6), generators.icosphere(2, radius=0.5)  # 81,920 + 320
+    shifted = small.with_points(small.points + 3.0)
+    mesh = _union(generators.subdivide(big), shifted)  # 327,680 faces: the compiled pass
+    assert jit.mesh_kernels(mesh.n_faces) is not None or not jit.AVAILABLE
+    compiled = mesh.component_volumes
+    monkeypatch.setattr(jit, "AVAILABLE", False)
+    plain = _union(generators.subdivide(big), shifted).component_volumes
+    assert compiled == pytest.approx(plain, rel=1e-10)
+    assert 0.99 * 4 / 3 * np.pi < compiled[0] < 4 / 3 * np.pi  # inscribed in the unit sphere
+    assert 0.95 * np.pi / 6 < compiled[1] < np.pi / 6  # radius 0.5

@@ -81,6 +81,7 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
         """Holds the window's repaints while a slider step computes and renders."""
         self.cameras = CameraLink()
         self.cameras.lod.enabled = self.settings.value("view/fast_interaction", True, bool)
+        self.cameras.culling.enabled = self.settings.value("view/cull_hidden_faces", True, bool)
         self.last_error: str | None = None
         self.loading: Path | None = None
         """The file being opened in the background, if any."""
@@ -271,6 +272,11 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
         self.cameras.lod.restore()
         self.cameras.lod.enabled = checked
         self.settings.setValue("view/fast_interaction", checked)
+
+    def toggle_culling(self, checked: bool) -> None:
+        self.cameras.culling.set_enabled(checked)
+        self.settings.setValue("view/cull_hidden_faces", checked)
+        self.cameras.render_all()
 
     def toggle_link(self, checked: bool) -> None:
         self.cameras.set_enabled(checked)

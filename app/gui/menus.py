@@ -81,6 +81,16 @@ class MenusAndToolbar:
             f"While the camera moves, surfaces above {self.cameras.lod.face_threshold:,} faces "
             "are drawn decimated, without edges and overlays"
         )
+        self.culling_action = self._action(
+            view_menu, "&Cull hidden faces on large closed meshes", self.toggle_culling
+        )
+        self.culling_action.setCheckable(True)
+        self.culling_action.setChecked(self.cameras.culling.enabled)
+        self.culling_action.setStatusTip(
+            f"Surfaces above {self.cameras.lod.face_threshold:,} faces that enclose a volume "
+            "skip the faces turned away while the camera is outside them (the same picture, "
+            "about half the render time)"
+        )
         self.presentation_action = self._action(
             view_menu, "Presentation &mode", self.presentation.toggle, "F11"
         )

@@ -17,6 +17,7 @@ import pyvista as pv
 from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
 
 from app.gui import qt_names
+from app.gui.back_faces import FaceCulling
 from app.gui.interaction import InteractionLOD
 
 qt_names.install()  # before pyvistaqt imports its Qt classes through qtpy (0.15 s less)
@@ -260,10 +261,12 @@ def _same_cells(a: pv.DataSet, b: pv.DataSet) -> bool:
 
 class CameraLink:
     """Share one vtkCamera between views; moving any of them re-renders the others, and
-    large meshes are drawn coarsely while the camera moves (:class:`InteractionLOD`)."""
+    large meshes are drawn coarsely while the camera moves (:class:`InteractionLOD`) and
+    without the faces they hide (:class:`FaceCulling`)."""
 
     def __init__(self) -> None:
         self.lod = InteractionLOD()
+        self.culling = FaceCulling()
         self.views: list[MeshView] = []
         self.enabled = True
         self.parallel_projection = False

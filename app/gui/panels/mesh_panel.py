@@ -6,6 +6,7 @@ import numpy as np
 from PySide6.QtCore import QTimer
 from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QVBoxLayout
 
+from app.gui.back_faces import HiddenSide, hidden_side
 from app.gui.panels.base import Panel, ResultMesh
 from app.scene.dual import dual_edges_polydata, dual_polydata
 from app.scene.palette import OUTLINE_ON_DARK, PALETTES, legend_html
@@ -74,6 +75,10 @@ class MeshPanel(Panel):
         mesh = self.document.mesh
         return mesh is not None and mesh.n_faces > self.cameras.lod.face_threshold
 
+    def _hidden_side(self) -> HiddenSide | None:
+        """The faces the views cull (:mod:`app.gui.back_faces`): large closed meshes only."""
+        return hidden_side(self.document.mesh) if self.large() else None
+
     def on_mesh_changed(self, rebuild: bool = True) -> None:
         # the dual is read only once the primal is on screen: on a large mesh at start-up
         # it may still be being built in a thread
@@ -91,7 +96,7 @@ class MeshPanel(Panel):
                 box.blockSignals(True)
                 box.setChecked(False)
                 box.blockSignals(False)
-        self.primal.show(
+        surface = self.primal.show(
             "surface",
             primal_polydata(mesh),
             color="lightgray",
@@ -99,6 +104,7 @@ class MeshPanel(Panel):
             edge_color="#555555",
             smooth_shading=False,
         )
+        self.cameras.culling.set(self.primal.plotter.renderer, surface, self._hidden_side())
         self._show_overlays()
         if rebuild and self.large():
             # the primal on screen first (a render of seconds in software OpenGL), the
@@ -131,7 +137,7 @@ class MeshPanel(Panel):
         dual = self.document.dual
         self.legend.setText(legend_html(dual.class_counts, self.current_palette))
         poly = dual_polydata(dual, self.current_palette)
-        self.dual_view.show(
+        faces = self.dual_view.show(
             "dual faces",
             poly,
             scalars="rgb",
@@ -143,6 +149,8 @@ class MeshPanel(Panel):
             render_points_as_spheres=True,
             render_lines_as_tubes=False,
         )
+        # the dual's polygons turn as the primal's faces (a closed mesh has a closed dual)
+        self.cameras.culling.set(self.dual_view.plotter.renderer, faces, self._hidden_side())
         if self.show_dual_edges.isChecked():
             self.dual_view.show(
                 "dual edges", dual_edges_polydata(dual), color="#444444", line_width=1

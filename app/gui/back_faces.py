@@ -13,9 +13,10 @@ one of its dual (742,914 polygons, 2.97·10⁶ triangles) 0.57 s instead of 0.97
 A point outside the actor's bounding box is outside the surface, so culling is on only
 while the camera is outside that box; inside it (zoomed into the mesh) every face is drawn,
 as without culling. An inward-oriented solid (all volumes negative) culls its front faces
-instead. A self-intersecting surface can break the argument above, which is why
-:class:`FaceCulling` is a View menu toggle (on by default) and only meshes above the
-level-of-detail threshold use it.
+instead. The decimated proxy drawn while the camera moves (:mod:`app.gui.interaction`)
+need not be closed and is never culled. A self-intersecting surface can break the
+argument above, which is why :class:`FaceCulling` is a View menu toggle (on by default)
+and only meshes above the level-of-detail threshold use it.
 """
 
 from __future__ import annotations
@@ -58,15 +59,17 @@ class FaceCulling:
     def __init__(self) -> None:
         self.enabled = True
         self._actors: dict[int, tuple[object, object, HiddenSide]] = {}
+        self._datasets: dict[int, object] = {}  # each actor's dataset when registered
         self._observed: set[int] = set()
 
     def set(self, renderer, actor, side: HiddenSide | None) -> None:
         """Cull ``side`` of ``actor`` (shown by ``renderer``) from now on; ``None`` never."""
         if side is None:
-            self._actors.pop(id(actor), None)
+            self.forget(actor)
             _apply(actor, None)
             return
         self._actors[id(actor)] = (renderer, actor, side)
+        self._datasets[id(actor)] = actor.GetMapper().GetInput()
         if id(renderer) not in self._observed:
             self._observed.add(id(renderer))
             renderer.AddObserver("StartEvent", self._before_render)
@@ -75,6 +78,7 @@ class FaceCulling:
     def forget(self, actor) -> None:
         """Stop handling ``actor`` (removed from its view)."""
         self._actors.pop(id(actor), None)
+        self._datasets.pop(id(actor), None)
 
     def set_enabled(self, enabled: bool) -> None:
         self.enabled = enabled
@@ -91,17 +95,21 @@ class FaceCulling:
         return None
 
     def _before_render(self, renderer, _event) -> None:
-        for key, (owner, actor, side) in list(self._actors.items()):
+        for owner, actor, side in list(self._actors.values()):
             if owner is not renderer:
                 continue
             if renderer.HasViewProp(actor):
                 self._update(renderer, actor, side)
             else:  # removed from its view since
-                del self._actors[key]
+                self.forget(actor)
 
     def _update(self, renderer, actor, side: HiddenSide) -> None:
-        outside = self.enabled and _outside(renderer.GetActiveCamera().GetPosition(), actor)
-        _apply(actor, side if outside else None)
+        cull = (
+            self.enabled
+            and actor.GetMapper().GetInput() is self._datasets.get(id(actor))
+            and _outside(renderer.GetActiveCamera().GetPosition(), actor)
+        )  # not the proxy drawn while the camera moves: it need not be closed
+        _apply(actor, side if cull else None)
 
 
 def _outside(position, actor) -> bool:

@@ -46,7 +46,7 @@ def large_cow(window, qtbot):
     """The cow counted as large (its 5,804 faces above the threshold), primal and dual drawn."""
     from app.gui.panels.mesh_panel import MeshPanel
 
-    window.cameras.lod.face_threshold = 1_000
+    window.cameras.lod.face_threshold, window.cameras.lod.proxy_faces = 1_000, 800
     panel = window.panel(MeshPanel)
     assert window.open_default()
     qtbot.waitUntil(lambda: not panel.dual_pending(), timeout=5000)
@@ -105,3 +105,20 @@ def test_small_or_open_meshes_are_never_culled(window, qtbot):
     qtbot.waitUntil(lambda: not panel.dual_pending(), timeout=5000)
     _image(panel.primal)
     assert _culled(panel.primal, "surface") is None
+
+
+def test_the_proxy_drawn_while_the_camera_moves_is_not_culled(window, large_cow, qtbot):
+    from tests.gui.test_interaction_lod import _drag, _release
+
+    lod, view = window.cameras.lod, large_cow.primal
+    _drag(view)
+    assert (
+        lod.active
+        and view.actors["surface"].GetMapper().GetInput() is not (view.datasets["surface"])
+    )
+    _image(view)
+    assert _culled(view, "surface") is None  # a vertex-clustered proxy need not be closed
+    _release(view)
+    qtbot.waitUntil(lambda: not lod.active, timeout=3000)
+    _image(view)
+    assert _culled(view, "surface") == "back"

@@ -13,9 +13,12 @@ Chebyshev vectors ``V_j = T_j(L − I) X`` of the three-term recurrence
 exactly (interpolating a degree-n polynomial at n + 1 Chebyshev points reproduces it), so
 after n = 2k passes for the basis a new λ or μ costs n + 1 scaled sums instead of 2k
 sparse passes, and gives the iteration's numbers to round-off (~1e-15 relative for the
-paper's λ, μ; the tests compare the two to 1e-12). ``fix_boundary`` resets rows after every
-iteration of the primal smoothers, which is not a polynomial in L: it has no basis (the
-dual puts the boundary back once, after N_VF, so it has). Rows are 0-based.
+paper's λ, μ; the tests compare the two to 1e-12). The basis is kept as the points of its
+vectors, ``W_j = N_VF V_j`` for the dual (eq. 8's last product is linear, so
+``N_VF f(L′) B = Σ_j a_j W_j``): half the rows of the faces' states, and no N_VF pass per
+λ. ``fix_boundary`` resets rows after every iteration of the primal smoothers, which is
+not a polynomial in L: it has no basis (the dual puts the boundary back once, after N_VF,
+so it has). Rows are 0-based.
 """
 
 from __future__ import annotations
@@ -54,8 +57,8 @@ class FilterBasis:
     """``V_0 … V_n`` (``V_j = T_j(L − I) X``) of one mesh, method domain and weights, and
     the smoothed points for any λ, μ whose filter has degree ``n`` (:meth:`points`).
 
-    ``dual``: the basis of L′ on B = N_FV P (eq. 8), else of L on P. Holds (n + 1) states
-    (nF × 3 or nV × 3 floats): :attr:`nbytes`.
+    ``dual``: the basis of L′ on B = N_FV P (eq. 8), else of L on P. Holds the points of
+    its n + 1 vectors ((n + 1) × nV × 3 floats): :attr:`nbytes`.
 
     Examples
     --------
@@ -84,19 +87,25 @@ class FilterBasis:
         self._backend = backend
         prepare(mesh, "dual" if dual else "taubin", weights, backend)  # type: ignore[arg-type]
         self._engine = engines.engine(mesh, self.dual, weights, backend)
-        first = self._engine.initial(mesh.points)
-        basis = np.empty((self.degree + 1, *first.shape))
-        basis[0] = first
-        buffer = np.empty_like(first)
+        engine = self._engine
+        zeros = np.zeros_like(mesh.points, dtype=np.float64)  # the kept rows' input: 0
+        basis = np.empty((self.degree + 1, mesh.n_vertices, 3))
+        before, current = None, engine.initial(mesh.points)
+        spare = np.empty_like(current)
+        basis[0] = engine.output(current, zeros, False)
         for j in range(self.degree):
-            # (L − I) V = −N V, and one pass with c = 1 gives V − L V = N V (into buffer,
-            # or a new array; the spare the engine hands back is V itself: not reused)
-            passed, _ = self._engine.advance(basis[j], buffer, 1.0)
-            if j == 0:
-                np.negative(passed, out=basis[1])
+            # (L − I) V = −N V, and one pass with c = 1 gives V − L V = N V (into the
+            # spare, or a new array): V_1 = −N V_0, V_{j+1} = −2 N V_j − V_{j−1}
+            passed, _ = engine.advance(current, spare, 1.0)
+            if before is None:
+                np.negative(passed, out=passed)
+                spare = np.empty_like(current)
             else:
-                np.multiply(passed, -2.0, out=basis[j + 1])
-                basis[j + 1] -= basis[j - 1]
+                passed *= -2.0
+                passed -= before
+                spare = before  # V_{j−1} is not needed again
+            basis[j + 1] = engine.output(passed, zeros, False)
+            before, current = current, passed
         self._basis = basis
 
     @property
@@ -120,10 +129,13 @@ class FilterBasis:
         if degree != self.degree:
             raise ParameterError(f"the basis has degree {self.degree}, the filter {degree}")
         a = chebyshev_coefficients(float(lam), mu, int(k), degree)
-        return self._engine.output(self._combine(a), self.mesh.points, fix_boundary)
+        points = self._combine(a)
+        kept = self._engine.kept_rows(fix_boundary)
+        points[kept] = self.mesh.points[kept]
+        return points
 
     def _combine(self, a: np.ndarray) -> np.ndarray:
-        """``Σ_j a_j V_j`` without BLAS (whose threads spin beside the views' rendering)."""
+        """``Σ_j a_j W_j`` without BLAS (whose threads spin beside the views' rendering)."""
         if self._backend == "numba":
             state = np.empty(self._basis.shape[1:])
             _fast.combine_states(np.ascontiguousarray(a, dtype=np.float64), self._basis, state)

@@ -126,6 +126,12 @@ class Engine:
         """The (nV, 3) points of a state, in the input's vertex order."""
         raise NotImplementedError
 
+    def kept_rows(self, fix_boundary: bool) -> np.ndarray:
+        """The vertices whose :meth:`output` rows are the input points, not the state's
+        (the dual's unreferenced vertices, and its boundary when fixed); elsewhere
+        :meth:`output` is linear in the state."""
+        return np.zeros(0, dtype=np.int64)
+
     def iterate(
         self,
         state: np.ndarray,
@@ -193,6 +199,9 @@ class _DualScipy(_SparseProducts):
         if fix_boundary:
             result[self.boundary] = points[self.boundary]
         return result
+
+    def kept_rows(self, fix_boundary: bool) -> np.ndarray:
+        return _kept_rows(self.unreferenced, self.boundary, fix_boundary)
 
 
 def _kernels() -> ModuleType:
@@ -377,6 +386,15 @@ class _DualNumba(_FusedPasses):
         if fix_boundary:
             result[self.boundary] = points[self.boundary]
         return result
+
+    def kept_rows(self, fix_boundary: bool) -> np.ndarray:
+        return _kept_rows(self.unreferenced, self.boundary, fix_boundary)
+
+
+def _kept_rows(unreferenced: np.ndarray, boundary: np.ndarray, fix_boundary: bool) -> np.ndarray:
+    """The dual's output rows that are input points (:meth:`Engine.kept_rows`)."""
+    rows = np.concatenate([unreferenced, boundary]) if fix_boundary else unreferenced
+    return np.asarray(rows, dtype=np.int64)
 
 
 _ENGINES = {

@@ -69,6 +69,16 @@ def test_the_dual_basis_puts_the_boundary_back_as_eq_8_does():
     np.testing.assert_array_equal(got[boundary], mesh.points[boundary])
 
 
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_the_dual_basis_holds_points_and_keeps_the_vertex_in_no_face(backend):
+    mesh = _mesh()
+    assert mesh.n_faces > mesh.n_vertices
+    basis = FilterBasis(mesh, True, 20, backend=backend)
+    assert basis.nbytes == 21 * mesh.n_vertices * 3 * 8  # N_VF V_j: vertex rows, not face rows
+    got = basis.points("dual", 0.6, -0.564, 10)
+    assert np.array_equal(got[-1], mesh.points[-1])  # eq. (8) leaves it where it is
+
+
 def test_what_a_basis_cannot_give_is_refused():
     mesh = _mesh()
     primal = FilterBasis(mesh, False, 20)

@@ -41,7 +41,7 @@ KEPT_OUTCOME_BYTES = 64 * 2**20
 BASIS_BYTES = 192 * 2**20
 """The Chebyshev bases of a λ or μ move (:class:`core.filter_basis.FilterBasis`, dual and
 primal) are kept when together they hold at most this many bytes (a 10⁵-face mesh at
-k = 10: 75 MiB); beyond it every λ, μ is computed by iterating."""
+k = 10: 50 MiB); beyond it every λ, μ is computed by iterating."""
 
 
 def one_numba_thread() -> None:
@@ -195,7 +195,7 @@ class SmoothingSession:
         moved = last is not None and (last.lam, last.mu) != (request.lam, request.mu)
         if not moved or self._basis_key(last) != key:  # type: ignore[arg-type]
             return None
-        states = (key[-2] + 1) * noisy.n_faces + (key[-1] + 1) * noisy.n_vertices
+        states = (key[-2] + key[-1] + 2) * noisy.n_vertices  # (FilterBasis.nbytes)
         if states * 3 * 8 <= BASIS_BYTES and (
             self._building is None or not self._building.is_alive()
         ):

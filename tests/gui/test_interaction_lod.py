@@ -141,14 +141,17 @@ def test_proxies_are_built_in_the_background_before_the_first_drag(
 
     lod = window.cameras.lod
     lod.face_threshold, lod.proxy_faces = 1_000, 800
-    assert window.open_default()  # a new mesh: the panel asks the pool for its proxies
+    assert window.open_default()  # a new mesh: the panel asks the pool for its proxies,
+    # once the first picture is complete (the dual follows the primal)
+    assert mesh_panel.dual_pending() and not lod._pending
     window.runner.wait(30000)
     qtbot.waitUntil(lambda: not mesh_panel.dual_pending(), timeout=5000)  # dual after primal
     primal = mesh_panel.primal
     surface = _mapped(primal, "surface")
     dual_faces = _mapped(mesh_panel.dual_view, "dual faces")
-    qtbot.waitUntil(lambda: not lod._pending, timeout=5000)
-    assert id(surface) in lod._cache and id(dual_faces) in lod._cache
+    qtbot.waitUntil(
+        lambda: id(surface) in lod._cache and id(dual_faces) in lod._cache, timeout=5000
+    )
 
     def no_build(*_args, **_kwargs):
         raise AssertionError("the drag built a proxy on the GUI thread")

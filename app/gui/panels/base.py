@@ -71,9 +71,14 @@ class Panel(QWidget):
             for view in self.views:
                 view.when_created(lambda view=view: view.set_multisampling(not large))
             self.on_mesh_changed()
-            self.cameras.lod.prepare(self.views)  # proxies of a large mesh, in the pool
+            self.prepare_proxies()
         else:
             self.on_geometry_changed()
+
+    def prepare_proxies(self) -> None:
+        """Build the proxies of a large mesh's surfaces in the pool, for the first drag
+        (:class:`app.gui.interaction.InteractionLOD`)."""
+        self.cameras.lod.prepare(self.views)
 
     def showEvent(self, event) -> None:
         super().showEvent(event)

@@ -13,6 +13,9 @@ from app.scene.palette import OUTLINE_ON_DARK, PALETTES, legend_html
 from app.scene.primal import boundary_polydata, normals_polydata, primal_polydata, vertices_polydata
 from core.table1 import valence_class
 
+PROXIES_DELAY_MS = 100
+"""How long after a large mesh's dual is drawn its views' proxies start being built."""
+
 
 class MeshPanel(Panel):
     """Primal view (edges, vertices, normals, boundary) and dual view (Table 1 colours)."""
@@ -125,13 +128,21 @@ class MeshPanel(Panel):
         """Whether the dual view still waits for the dual of the mesh shown (large meshes)."""
         return self.document.mesh is not None and "dual faces" not in self.dual_view.actors
 
+    def prepare_proxies(self) -> None:
+        """Not while a large mesh's first picture is still being drawn: the proxies'
+        pool thread would take a core from the software renderer (its two threads) and
+        from the thread building the dual. They follow the dual's picture."""
+        if not self.dual_pending():
+            super().prepare_proxies()
+
     def _show_dual_later(self, generation: int) -> None:
         if generation != self._dual_generation or self.document.mesh is None:
             return
         self._show_dual()
         self.refresh_visibility(render=False)
         self.dual_view.render()
-        self.cameras.lod.prepare([self.dual_view])
+        # after the window has shown the frame (its repaint is a posted event)
+        QTimer.singleShot(PROXIES_DELAY_MS, self.prepare_proxies)
 
     def _show_dual(self) -> None:
         dual = self.document.dual

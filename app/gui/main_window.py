@@ -185,6 +185,7 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
         """Build the pending panels one per event-loop turn, their modules imported in a
         thread first, so the window stays responsive meanwhile; that thread first imports
         what the start-up deferred (:mod:`app.gui.deferred_imports`)."""
+        import concurrent.futures.thread  # noqa: F401  (registers its exit handler here)
         import threading
 
         modules = [page.module for page in self.pending_panels()]
@@ -197,11 +198,20 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
 
         def work() -> None:
             import importlib
+            import sys
 
-            deferred_imports.finish()  # what the start-up left out of the first picture
-            for module in modules:
-                importlib.import_module(module)
-                self._imported.append(module)
+            try:
+                deferred_imports.finish()  # what the start-up left out of the first picture
+                for module in modules:
+                    importlib.import_module(module)
+                    self._imported.append(module)
+            except RuntimeError:
+                # the window was closed within a second of the start: the interpreter is
+                # shutting down under this daemon thread, and an import that registers an
+                # exit handler refuses ("can't register atexit after shutdown"); nothing
+                # is lost
+                if not (sys.is_finalizing() or getattr(threading, "_SHUTTING_DOWN", False)):
+                    raise
 
         threading.Thread(target=work, name="panel-imports", daemon=True).start()
 

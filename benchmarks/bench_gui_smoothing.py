@@ -22,7 +22,9 @@ kept outcomes dropped first). For every step it times, with
 
 Each step waits for the previous one to finish, so a step is the full pipeline: the job in
 the task runner (SmoothingRun from its checkpoints, errors against the clean mesh),
-in-place array updates, one render per view. Prints p50 / p95 / max of each.
+in-place array updates, one render per view. Prints p50 / p95 / max of each. Before
+the drags the objects made so far are frozen out of the garbage collector's reach, as the
+application's entry point does once every tab is built (``Startup(freeze_gc=True)``).
 
 Then the Reconstruction tab (least squares, the default) on the same mesh: its BFS step
 slider dragged 50 steps, each timed from ``setValue`` to the end of the step view's render
@@ -196,6 +198,9 @@ def main(argv: list[str]) -> int:
           f"{time.perf_counter() - first:.2f} s (operators, JIT load)")  # fmt: skip
     window.runner.wait(120000)
     pump(lambda: True)
+    import gc
+
+    gc.freeze()  # as the application does once every tab is built (Startup's freeze_gc)
 
     from PySide6.QtCore import QEventLoop, QTimer
 

@@ -20,7 +20,9 @@ def run_application(mesh_path: str | None = None) -> int:
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setApplicationName("mesh-duality")
     app.setOrganizationName("mesh-duality")
-    # no garbage collection until the first picture (see Startup's pause_gc)
-    startup = Startup(Path(mesh_path) if mesh_path else None, pause_gc=True)
+    # no garbage collection until the first picture, and none of what the start-up made
+    # once every tab is built (see Startup's pause_gc and freeze_gc)
+    path = Path(mesh_path) if mesh_path else None
+    startup = Startup(path, pause_gc=True, freeze_gc=True)
     startup.start()  # a window at once; the views and the mesh follow
     return app.exec()

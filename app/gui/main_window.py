@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from PySide6.QtCore import QSettings, Qt, QTimer
+from PySide6.QtCore import QSettings, Qt, QTimer, Signal
 from PySide6.QtGui import QIcon
 from PySide6.QtWidgets import (
     QLabel,
@@ -64,6 +64,9 @@ class PendingPanel(QLabel):
 
 class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow):
     """Shows the document in tabs; a file that fails to load leaves the current mesh."""
+
+    panels_built = Signal()
+    """Every deferred panel is built (:meth:`build_pending_later`)."""
 
     def __init__(self, settings: QSettings | None = None, defer_panels: bool = False) -> None:
         """``defer_panels``: build only the first tab now and the others once the window has
@@ -195,6 +198,8 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
             self._import_timer.setInterval(50)
             self._import_timer.timeout.connect(self._build_imported)
             self._import_timer.start()
+        else:
+            self.panels_built.emit()
 
         def work() -> None:
             import importlib
@@ -219,6 +224,7 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
         pending = self.pending_panels()
         if not pending:
             self._import_timer.stop()
+            self.panels_built.emit()
             return
         for page in pending:
             if page.module in self._imported:

@@ -157,8 +157,13 @@ class Startup:
     objects, and Python's collector walks them all in each full collection: about 390
     collections, three of them full, took 0.15 s of the 1.6 s to the first picture, under
     the GIL that both start-up threads need. Cycles made meanwhile are collected
-    afterwards, as usual. The application's entry point passes ``True``; a start-up
-    within a process that manages its own collector (a test run) leaves it alone."""
+    afterwards, as usual. ``freeze_gc``: once every tab is built, what the start-up made
+    is moved out of the collector's reach (:func:`gc.freeze`). A full collection of those
+    ~2·10⁵ objects took 86 ms of the GUI thread whenever one fell due (in a slider step,
+    for instance); it now walks only what was made since. The price: cyclic garbage the
+    start-up left stays. The application's entry point passes ``True`` for both; a
+    start-up within a process that manages its own collector (a test run) leaves it
+    alone."""
 
     def __init__(
         self,
@@ -166,8 +171,10 @@ class Startup:
         settings: QSettings | None = None,
         on_ready: Callable[[object], None] | None = None,
         pause_gc: bool = False,
+        freeze_gc: bool = False,
     ) -> None:
         self.started = time.perf_counter()
+        self._freeze_gc = freeze_gc
         self._gc_paused = pause_gc and gc.isenabled()
         if self._gc_paused:
             gc.disable()
@@ -300,4 +307,6 @@ class Startup:
         if self.window.panel(MeshPanel).dual_pending() and time.perf_counter() < deadline:
             QTimer.singleShot(PANELS_POLL_MS, lambda: self._build_panels_once_drawn(deadline))
             return
+        if self._freeze_gc:
+            self.window.panels_built.connect(gc.freeze)
         self.window.build_pending_later()

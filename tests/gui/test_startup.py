@@ -330,3 +330,39 @@ def test_the_other_tabs_are_built_even_if_the_dual_never_comes(qtbot, tmp_path, 
     finally:
         window.confirm_discard = lambda: True
         window.close()
+
+
+def test_freeze_gc_freezes_the_collector_once_every_tab_is_built(qtbot, tmp_path, monkeypatch):
+    import gc
+
+    from app.gui.main_window import PendingPanel
+
+    frozen = []
+
+    def freeze():
+        window = ready[0]
+        pending = [i for i in range(window.tabs.count())
+                   if isinstance(window.tabs.widget(i), PendingPanel)]  # fmt: skip
+        frozen.append(pending)
+
+    monkeypatch.setattr(gc, "freeze", freeze)  # the test process keeps its collector
+    _startup, _shell, ready = _start(qtbot, tmp_path, None, freeze_gc=True)
+    qtbot.waitUntil(lambda: bool(ready), timeout=120000)
+    try:
+        assert frozen == []  # not at the first picture: the other tabs are still coming
+        qtbot.waitUntil(lambda: bool(frozen), timeout=60000)
+        assert frozen == [[]]  # once, with no tab left to build
+    finally:
+        ready[0].confirm_discard = lambda: True
+        ready[0].close()
+    unfrozen = []
+    monkeypatch.setattr(gc, "freeze", lambda: unfrozen.append(True))
+    _startup, _shell, ready = _start(qtbot, tmp_path, None)
+    qtbot.waitUntil(lambda: bool(ready), timeout=120000)
+    try:
+        qtbot.waitUntil(lambda: not ready[0].pending_panels(), timeout=60000)
+        qtbot.wait(100)
+        assert unfrozen == []  # by default the collector is left alone
+    finally:
+        ready[0].confirm_discard = lambda: True
+        ready[0].close()

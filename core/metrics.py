@@ -212,16 +212,48 @@ class ErrorArrays:
         """
         key = (mode, percentile)
         if key not in self._uppers:
-            values = self.values(mode)
-            finite = values if mode == "vertex" else values[np.isfinite(values)]
-            if finite.size == 0:
-                self._uppers[key] = 0.0
-            elif percentile is None:
-                self._uppers[key] = float(finite.max())
-            else:
-                rank = min(finite.size - 1, int(np.ceil(percentile / 100.0 * finite.size)) - 1)
-                self._uppers[key] = float(np.partition(finite, max(rank, 0))[max(rank, 0)])
+            self._uppers[key] = upper_value(self.values(mode), mode == "vertex", percentile)
         return self._uppers[key]
+
+
+def upper_value(values: np.ndarray, all_finite: bool, percentile: float | None) -> float:
+    """The ``percentile``-th percentile of the finite ``values`` (None: their maximum; 0
+    for none), the inverted-CDF way (a value of the array). ``all_finite``: skip the
+    finiteness filter (d_v has no NaN; d_n has one per face without a normal)."""
+    finite = values if all_finite else values[np.isfinite(values)]
+    if finite.size == 0:
+        return 0.0
+    if percentile is None:
+        return float(finite.max())
+    rank = max(min(finite.size - 1, int(np.ceil(percentile / 100.0 * finite.size)) - 1), 0)
+    return float(np.partition(finite, rank)[rank])
+
+
+@dataclass(frozen=True)
+class VertexErrors:
+    """The first pass of :func:`fast_error_arrays`: ``d_v`` of every vertex, and what the
+    pass over the faces (:func:`finish_error_arrays`) needs from it. A view coloured by
+    d_v can be drawn from this while the faces' pass runs (normal errors, volume)."""
+
+    points: np.ndarray
+    reference: ErrorReference
+    d_v: np.ndarray
+    sum_of_squares: float
+    """``Σ (d_v / s)²`` (``s`` the reference's scale; NaN from the numpy pass, whose pass
+    over the faces takes the RMS and maximum from ``d_v``)."""
+    largest: float
+    """``max d_v / s`` (NaN from the numpy pass)."""
+    scaled_diagonal: float
+    """The bounding-box diagonal of the referenced vertices of ``points / s``."""
+    _uppers: dict = field(default_factory=dict, compare=False, repr=False)
+
+    def upper(self, mode: str, percentile: float | None = CLIP_PERCENTILE) -> float:
+        """:meth:`ErrorArrays.upper` of ``d_v`` (``mode`` must be ``"vertex"``)."""
+        if mode != "vertex":
+            raise ValueError("the vertex errors have no normal errors yet")
+        if percentile not in self._uppers:
+            self._uppers[percentile] = upper_value(self.d_v, True, percentile)
+        return self._uppers[percentile]
 
 
 def error_arrays(mesh: TriMesh, reference: TriMesh) -> ErrorArrays:
@@ -310,27 +342,28 @@ def _numba_kernels():
 _KERNELS: tuple | None = None
 
 
-def _fast_error_arrays_numba(points: np.ndarray, reference: ErrorReference, kernels):
-    vertex_pass, face_pass = kernels
-    s = reference.scale
-    inv = 1.0 / s
-    p = np.ascontiguousarray(points, dtype=np.float64)
-    d_v = np.empty(p.shape[0])
-    bounds = np.empty((2, 3))
-    bounds[0], bounds[1] = np.inf, -np.inf
-    total, top = vertex_pass(p, reference.reference_points, reference.referenced, inv, d_v, bounds)
-    used = bool(np.all(np.isfinite(bounds)))
-    scaled_diagonal = float(np.linalg.norm(bounds[1] - bounds[0])) if used else 0.0
+def _face_errors_numba(first: VertexErrors, face_pass) -> ErrorArrays:
+    reference, p, s = first.reference, first.points, first.reference.scale
+    scaled_diagonal = first.scaled_diagonal
     threshold = ZERO_AREA_RELATIVE * max(scaled_diagonal, np.finfo(float).tiny) ** 2
     d_n = np.empty(reference.faces.shape[0])
     closed = bool(reference.closed and reference.scaled_volume)
     angle_sum, angle_max, count, volume = face_pass(
-        p, reference.faces, reference.normals, reference.has_normal, threshold, closed, inv, d_n
+        p,
+        reference.faces,
+        reference.normals,
+        reference.has_normal,
+        threshold,
+        closed,
+        1.0 / s,
+        d_n,
     )
     diagonal = scaled_diagonal * s
     comparison = MeshComparison(
-        rms_vertex_error=float(np.sqrt(total / p.shape[0])) * s if p.shape[0] else 0.0,
-        max_vertex_error=float(top) * s,
+        rms_vertex_error=float(np.sqrt(first.sum_of_squares / p.shape[0])) * s
+        if p.shape[0]
+        else 0.0,
+        max_vertex_error=float(first.largest) * s,
         mean_normal_angle_deg=angle_sum / count if count else float("nan"),
         max_normal_angle_deg=float(angle_max) if count else float("nan"),
         n_faces_compared=int(count),
@@ -338,7 +371,7 @@ def _fast_error_arrays_numba(points: np.ndarray, reference: ErrorReference, kern
         volume_ratio=volume / reference.scaled_volume if closed else None,
         bounding_box_diagonal_ratio=diagonal / reference.diagonal if reference.diagonal else None,
     )
-    return ErrorArrays(d_v, d_n, comparison)
+    return ErrorArrays(first.d_v, d_n, comparison)
 
 
 def fast_error_arrays(
@@ -355,31 +388,57 @@ def fast_error_arrays(
     the geometry is computed on ``points / reference.scale`` (see :class:`ErrorReference`),
     so the volume ratio of a mesh at 1e149 is finite and its faces at 1e-300 have normals.
     """
+    return finish_error_arrays(vertex_error_pass(points, reference, backend), backend)
+
+
+def vertex_error_pass(
+    points: np.ndarray, reference: ErrorReference, backend: str = "auto"
+) -> VertexErrors:
+    """The first half of :func:`fast_error_arrays`: one pass over the vertices (d_v, its
+    RMS and maximum, the bounding box)."""
+    p = np.ascontiguousarray(points, dtype=np.float64)
+    s = reference.scale
     kernels = _numba_kernels() if backend in ("auto", "numba") else None
     if kernels is not None:
-        return _fast_error_arrays_numba(points, reference, kernels)
-    return _fast_error_arrays_numpy(points, reference)
-
-
-def _fast_error_arrays_numpy(points: np.ndarray, reference: ErrorReference) -> ErrorArrays:
-    """:func:`error_arrays` of ``points`` (the reference's faces) in one pass over the faces.
-
-    The same definitions as :func:`compare` and ``TriMesh`` (unit normals of the faces
-    whose area exceeds ``ZERO_AREA_RELATIVE`` × bbox diagonal², divergence-theorem volume),
-    computed without building a TriMesh and reusing the reference's normals and volume:
-    ~5× faster at 10⁵ faces, which keeps a slider move within its frame budget.
-    """
-    p = np.asarray(points, dtype=np.float64)
-    s = reference.scale
-    q = _scaled(p, s)  # geometry on P / s: no underflow at 1e-300, no inf volume at 1e149
-    q0, q1, q2 = (q[c] for c in reference.corners)
-    cross = _cross(q1 - q0, q2 - q0)
-    length = _row_norms(cross)
+        d_v = np.empty(p.shape[0])
+        bounds = np.empty((2, 3))
+        bounds[0], bounds[1] = np.inf, -np.inf
+        total, top = kernels[0](p, reference.reference_points, reference.referenced, 1.0 / s,
+                                d_v, bounds)  # fmt: skip
+        any_used = bool(np.all(np.isfinite(bounds)))
+        scaled_diagonal = float(np.linalg.norm(bounds[1] - bounds[0])) if any_used else 0.0
+        return VertexErrors(p, reference, d_v, float(total), float(top), scaled_diagonal)
+    q = _scaled(p, s)
     used = q if reference.all_referenced else q[reference.referenced]
     scaled_diagonal = 0.0
     if used.size:
         lo, hi = column_bounds(used)
         scaled_diagonal = float(np.linalg.norm(hi - lo))
+    d_v = vertex_errors(p, reference.mesh.points)
+    return VertexErrors(p, reference, d_v, float("nan"), float("nan"), scaled_diagonal)
+
+
+def finish_error_arrays(first: VertexErrors, backend: str = "auto") -> ErrorArrays:
+    """The second half of :func:`fast_error_arrays`: one pass over the faces (d_n, the
+    normal angles, the volume) and the comparison."""
+    kernels = _numba_kernels() if backend in ("auto", "numba") else None
+    if kernels is not None and not np.isnan(first.sum_of_squares):
+        return _face_errors_numba(first, kernels[1])
+    return _face_errors_numpy(first)
+
+
+def _face_errors_numpy(first: VertexErrors) -> ErrorArrays:
+    """The pass over the faces, vectorised: the same definitions as :func:`compare` and
+    ``TriMesh`` (unit normals of the faces whose area exceeds ``ZERO_AREA_RELATIVE`` ×
+    bbox diagonal², divergence-theorem volume), computed without building a TriMesh and
+    reusing the reference's normals and volume (~5× faster at 10⁵ faces)."""
+    reference, p = first.reference, first.points
+    s = reference.scale
+    q = _scaled(p, s)  # geometry on P / s: no underflow at 1e-300, no inf volume at 1e149
+    q0, q1, q2 = (q[c] for c in reference.corners)
+    cross = _cross(q1 - q0, q2 - q0)
+    length = _row_norms(cross)
+    scaled_diagonal = first.scaled_diagonal
     diagonal = scaled_diagonal * s
     area_scale = max(scaled_diagonal, np.finfo(float).tiny) ** 2
     has_normal = 0.5 * length > ZERO_AREA_RELATIVE * area_scale
@@ -394,7 +453,7 @@ def _fast_error_arrays_numpy(points: np.ndarray, reference: ErrorReference) -> E
         normals = cross[compared] / length[compared, None]
         compared_d_n = _row_norms(normals - reference.normals[compared])
         d_n[compared] = compared_d_n
-    d_v = vertex_errors(p, reference.mesh.points)
+    d_v = first.d_v
     angles = np.degrees(2.0 * np.arcsin(np.clip(compared_d_n / 2.0, 0.0, 1.0)))
     volume_ratio = None
     if reference.closed and reference.scaled_volume:

@@ -174,3 +174,21 @@ def test_component_volumes_compiled_and_numpy_agree_on_a_large_mesh(monkeypatch)
     assert compiled == pytest.approx(plain, rel=1e-10)
     assert 0.99 * 4 / 3 * np.pi < compiled[0] < 4 / 3 * np.pi  # inscribed in the unit sphere
     assert 0.95 * np.pi / 6 < compiled[1] < np.pi / 6  # radius 0.5
+
+
+@pytest.mark.parametrize("backend", ["auto", "numpy"])
+def test_the_vertex_pass_alone_gives_d_v_and_its_colour_range(backend):
+    from core.metrics import finish_error_arrays, vertex_error_pass
+
+    closed = generators.icosphere(3)
+    noisy = perturbation.normal_noise(closed, 0.4, 1)
+    first = vertex_error_pass(noisy.points, ErrorReference(closed), backend)
+    d_v = metrics.vertex_errors(noisy.points, closed.points)
+    np.testing.assert_allclose(first.d_v, d_v, rtol=0, atol=1e-15)
+    assert first.upper("vertex") == np.percentile(d_v, 99, method="inverted_cdf")
+    assert first.upper("vertex", None) == d_v.max()
+    with pytest.raises(ValueError, match="normal errors"):
+        first.upper("normal")
+    done = finish_error_arrays(first, backend)
+    assert done.d_v is first.d_v  # the pass over the faces adds d_n and the comparison
+    assert done.upper("vertex") == first.upper("vertex")

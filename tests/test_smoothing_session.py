@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from app.scene.smoothing_session import (
     SmoothingRequest,
@@ -118,3 +119,48 @@ def test_no_bases_with_a_fixed_boundary_a_k_move_or_over_the_budget(monkeypatch)
     session = SmoothingSession(mesh)
     _lambda_moves(session, request, (0.6, 0.5, 0.4))
     assert session.basis_outcomes == 0 and session._building is None
+
+
+def _comparisons_equal(a: metrics.MeshComparison, b: metrics.MeshComparison) -> None:
+    names = ("rms_vertex_error", "max_vertex_error", "mean_normal_angle_deg",
+             "max_normal_angle_deg", "volume_ratio", "bounding_box_diagonal_ratio")  # fmt: skip
+    for name in names:
+        assert getattr(a, name) == pytest.approx(getattr(b, name), rel=1e-9, abs=1e-12), name
+    assert a.n_faces_compared == b.n_faces_compared
+
+
+def test_a_d_v_outcome_comes_before_the_faces_pass_and_its_errors_after(monkeypatch):
+    import threading
+
+    from app.scene import smoothing_session
+
+    clean = generators.icosphere(3)
+    session = SmoothingSession(clean)
+    release = threading.Event()
+    finish = smoothing_session.finish_error_arrays
+
+    def held(first):
+        release.wait(10)
+        return finish(first)
+
+    monkeypatch.setattr(smoothing_session, "finish_error_arrays", held)
+    outcome = session.compute(_request(sigma=0.3, k=6), lambda f: None)
+    assert not outcome.errors.done()  # the job is over; the faces' pass is not
+    noisy = outcome.noisy
+    for first, points in ((outcome.dual_vertex, outcome.dual_points),
+                          (outcome.primal_vertex, outcome.primal_points)):  # fmt: skip
+        np.testing.assert_allclose(first.d_v, metrics.vertex_errors(points, clean.points),
+                                   rtol=0, atol=1e-15)  # fmt: skip
+        # the colour range from d_v alone: its 99th percentile, one of its values
+        assert first.upper("vertex") == np.percentile(first.d_v, 99, method="inverted_cdf")
+    release.set()
+    for errors, points in ((outcome.dual_errors, outcome.dual_points),
+                           (outcome.primal_errors, outcome.primal_points)):  # fmt: skip
+        expected = metrics.error_arrays(noisy.with_points(points), clean)  # the TriMesh route
+        _comparisons_equal(errors.comparison, expected.comparison)
+        np.testing.assert_allclose(errors.d_n, expected.d_n, rtol=0, atol=1e-12)
+    # coloured by d_n, a job gives its outcome once the faces' pass is done
+    release.clear()
+    threading.Timer(0.2, release.set).start()
+    normal = session.compute(_request(sigma=0.3, k=7, colour="normal"), lambda f: None)
+    assert normal.errors.done()

@@ -23,7 +23,7 @@ save the same objects.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,13 +79,18 @@ def smoothing_polydata(mesh: TriMesh) -> pv.PolyData:
 
 
 def update_smoothing_polydata(
-    poly: pv.PolyData, points: np.ndarray, errors: metrics.ErrorArrays | None = None
+    poly: pv.PolyData,
+    points: np.ndarray,
+    d_v: np.ndarray | None = None,
+    d_n: np.ndarray | None = None,
 ) -> None:
-    """Write ``points`` (and the errors) into ``poly`` in place: no new cells, no new actor."""
+    """Write ``points`` (and the errors given) into ``poly`` in place: no new cells, no new
+    actor. A view coloured by d_v may leave d_n out (it is written when shown)."""
     poly.points[:] = points
-    if errors is not None:
-        poly.point_data["d_v"][:] = errors.d_v
-        poly.cell_data["d_n"][:] = errors.d_n
+    if d_v is not None:
+        poly.point_data["d_v"][:] = d_v
+    if d_n is not None:
+        poly.cell_data["d_n"][:] = d_n
     poly.Modified()
 
 
@@ -115,7 +120,9 @@ def nice_ceiling(value: float) -> float:
 
 
 def shared_range(
-    errors: list[metrics.ErrorArrays], mode: str, percentile: float | None = CLIP_PERCENTILE
+    errors: Sequence[metrics.ErrorArrays | metrics.VertexErrors],
+    mode: str,
+    percentile: float | None = CLIP_PERCENTILE,
 ) -> tuple[float, float]:
     """``(0, nice_ceiling(top))``, top = the largest ``percentile``-th percentile (None: the
     largest maximum) over every compared mesh: one range for all views."""

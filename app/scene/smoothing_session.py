@@ -12,9 +12,11 @@ of Sec. 5 (k_PB = 1/λ + 1/μ, g(λ, μ)) as rich text for the tab's labels.
 
 from __future__ import annotations
 
+import dataclasses
 import threading
 import time
 from collections import OrderedDict
+from concurrent.futures import Future
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -27,8 +29,10 @@ from core.metrics import (
     ErrorArrays,
     ErrorReference,
     MeshComparison,
+    VertexErrors,
     error_arrays,
-    fast_error_arrays,
+    finish_error_arrays,
+    vertex_error_pass,
 )
 from core.smoothing import PAPER_LAMBDA, PAPER_MU, SmoothingRun
 
@@ -96,17 +100,62 @@ class SmoothingRequest:
 
 @dataclass(frozen=True)
 class SmoothingOutcome:
-    """One computed state of the tab (made in a pool thread, shown on the GUI thread)."""
+    """One computed state of the tab (made in a pool thread, shown on the GUI thread).
+
+    The smoothed points come with their d_v (``dual_vertex``, ``primal_vertex``); the
+    pass over the faces (d_n, normal angles, volume: :attr:`dual_errors`,
+    :attr:`primal_errors`) may still be running on a thread of its own (``errors``), so a
+    view coloured by d_v is drawn meanwhile: a render keeps one core of the two busy
+    (software OpenGL's rasteriser scarcely uses the second), and that pass takes the
+    other. Reading the errors waits for it."""
 
     request: SmoothingRequest
     clean: TriMesh
     noisy: TriMesh
     noisy_errors: ErrorArrays
-    dual_points: np.ndarray
-    primal_points: np.ndarray
-    dual_errors: ErrorArrays
-    primal_errors: ErrorArrays
+    dual_vertex: VertexErrors
+    primal_vertex: VertexErrors
+    errors: Future
+    """Of ``(dual_errors, primal_errors)``."""
     seconds: float
+
+    @property
+    def dual_points(self) -> np.ndarray:
+        return self.dual_vertex.points
+
+    @property
+    def primal_points(self) -> np.ndarray:
+        return self.primal_vertex.points
+
+    @property
+    def dual_errors(self) -> ErrorArrays:
+        return self.errors.result()[0]
+
+    @property
+    def primal_errors(self) -> ErrorArrays:
+        return self.errors.result()[1]
+
+    def colour_errors(self, mode: str) -> list[VertexErrors] | list[ErrorArrays]:
+        """The dual's and the primal's errors a colouring by ``mode`` reads (d_v needs
+        only the vertices' pass)."""
+        if mode == "vertex":
+            return [self.dual_vertex, self.primal_vertex]
+        return [self.dual_errors, self.primal_errors]
+
+
+def _face_passes(first: tuple[VertexErrors, VertexErrors]) -> Future:
+    """The passes over the faces of both results, on a thread of their own."""
+    done: Future = Future()
+
+    def run() -> None:
+        one_numba_thread()
+        try:
+            done.set_result(tuple(finish_error_arrays(errors) for errors in first))
+        except BaseException as exc:  # raised again where the errors are read
+            done.set_exception(exc)
+
+    threading.Thread(target=run, name="smoothing errors", daemon=True).start()
+    return done
 
 
 class SmoothingSession:
@@ -228,9 +277,9 @@ class SmoothingSession:
     def _keep(self, outcome: SmoothingOutcome) -> None:
         self._outcomes[outcome.request] = outcome
         self._outcomes.move_to_end(outcome.request)
-        size = outcome.dual_points.nbytes + outcome.primal_points.nbytes
-        for errors in (outcome.dual_errors, outcome.primal_errors):
-            size += errors.d_v.nbytes + errors.d_n.nbytes
+        size = 0
+        for first in (outcome.dual_vertex, outcome.primal_vertex):  # points, d_v and d_n
+            size += first.points.nbytes + first.d_v.nbytes + 8 * outcome.clean.n_faces
         kept = max(2, KEPT_OUTCOME_BYTES // max(size, 1))
         while len(self._outcomes) > kept:
             self._outcomes.popitem(last=False)
@@ -244,7 +293,7 @@ class SmoothingSession:
             outcome = self._outcomes.get(request)
             if outcome is not None:
                 self._outcomes.move_to_end(request)
-                for errors in (outcome.dual_errors, outcome.primal_errors):
+                for errors in outcome.colour_errors(request.colour):
                     errors.upper(request.colour, request.percentile)
                 return outcome
             noisy, noisy_errors = self.noisy(request)
@@ -257,8 +306,8 @@ class SmoothingSession:
             if bases is not None:
                 self.basis_outcomes += 1
 
-            def smoothed(dual: bool, report) -> tuple[np.ndarray, ErrorArrays]:
-                """The points of the dual (eq. 8) or primal smoother, and their errors."""
+            def smoothed(dual: bool, report) -> VertexErrors:
+                """The points of the dual (eq. 8) or primal smoother, and their d_v."""
                 one_numba_thread()  # (numba's setting is per thread)
                 if bases is not None:  # a λ or μ move: a few scaled sums
                     method, mu = ("dual", request.dual_mu) if dual else (
@@ -273,20 +322,20 @@ class SmoothingSession:
                         report(0.8 * target / max(k, 1))
                     points = run.points(k)
                     report(0.85)  # a cancelled job stops after each kernel
-                return points, fast_error_arrays(points, reference)
+                return vertex_error_pass(points, reference)
 
             # the dual and the primal on two threads (their kernels release the GIL): the
             # views wait for this job, so it may take both cores; only this thread reports
             # progress, and a cancel raised there stops after both have finished
-            (dual_points, dual_errors), (primal_points, primal_errors) = side_by_side(
+            first = side_by_side(
                 lambda: smoothed(True, progress), lambda: smoothed(False, lambda _: None)
             )
             progress(0.9)
-            for errors in (dual_errors, primal_errors):  # the colour range, off the GUI thread
-                errors.upper(request.colour, request.percentile)
-            outcome = SmoothingOutcome(request, self.clean, noisy, noisy_errors, dual_points,
-                                       primal_points, dual_errors, primal_errors,
-                                       time.perf_counter() - start)  # fmt: skip
+            outcome = SmoothingOutcome(request, self.clean, noisy, noisy_errors, *first,
+                                       _face_passes(first), 0.0)  # fmt: skip
+            for errors in outcome.colour_errors(request.colour):  # the colour range, here
+                errors.upper(request.colour, request.percentile)  # (not on the GUI thread)
+            outcome = dataclasses.replace(outcome, seconds=time.perf_counter() - start)
             self._keep(outcome)
             return outcome
 

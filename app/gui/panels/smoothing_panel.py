@@ -503,8 +503,9 @@ class SmoothingPanel(SmoothingControls, Panel):
         self.outcome = outcome
         changed = [self.dual_view, self.primal_view]
         if outcome.noisy is not self._shown_noisy:
+            noisy = outcome.noisy_errors
             scene.update_smoothing_polydata(
-                self.input_view.datasets["surface"], outcome.noisy.points, outcome.noisy_errors
+                self.input_view.datasets["surface"], outcome.noisy.points, noisy.d_v, noisy.d_n
             )
             self._shown_noisy = outcome.noisy
             self.input_view.title.setText(self._input_title(outcome.request))
@@ -513,14 +514,17 @@ class SmoothingPanel(SmoothingControls, Panel):
         for view, titles in ((self.dual_view, DUAL_TITLES), (self.primal_view, PRIMAL_TITLES)):
             if view.title.text() != titles[method]:  # a label repaint flushes the window
                 view.title.setText(titles[method])
-        scene.update_smoothing_polydata(
-            self.dual_view.datasets["surface"], outcome.dual_points, outcome.dual_errors
-        )
-        scene.update_smoothing_polydata(
-            self.primal_view.datasets["surface"], outcome.primal_points, outcome.primal_errors
-        )
+        # coloured by d_v, the views are drawn while the faces' pass (d_n, the readout's
+        # angles and volumes) runs on the other core; d_n is written when it is shown
+        d_n = self.error_mode == "normal"
+        for view, first, errors in (
+            (self.dual_view, outcome.dual_vertex, 0), (self.primal_view, outcome.primal_vertex, 1)
+        ):  # fmt: skip
+            scene.update_smoothing_polydata(
+                view.datasets["surface"], first.points, first.d_v,
+                outcome.errors.result()[errors].d_n if d_n else None,
+            )  # fmt: skip
         self._apply_colours()
-        self._update_readout()
         self._changed_views = changed
         if render:
             self._render(changed)
@@ -532,6 +536,7 @@ class SmoothingPanel(SmoothingControls, Panel):
         outcome = self.outcome
         if outcome is None:
             return
+        self._update_readout()  # (waits for the faces' pass, done during the renders)
         self._update_rules()
         self._update_transfer()  # after the renders: one window flush for both charts
         scene.set_gap_marker(self.gap_canvas.figure, outcome.request.k)
@@ -547,13 +552,18 @@ class SmoothingPanel(SmoothingControls, Panel):
         outcome = self.outcome
         if outcome is not None and not self.hold_range.isChecked():
             self.clim = scene.shared_range(
-                [outcome.dual_errors, outcome.primal_errors], self.error_mode, self.percentile
+                outcome.colour_errors(self.error_mode), self.error_mode, self.percentile
             )
         scene.colour_by_error(self._mappers(), self.lut, self.error_mode, self.clim)
         self._update_scalar_bar()
 
     @_guarded
     def _colour_changed(self, *_args) -> None:
+        outcome = self.outcome
+        if outcome is not None and self.error_mode == "normal":  # d_n was left out
+            for view, errors in ((self.dual_view, outcome.dual_errors),
+                                 (self.primal_view, outcome.primal_errors)):  # fmt: skip
+                view.datasets["surface"].cell_data["d_n"][:] = errors.d_n
         self._apply_colours()
         self._render([self.dual_view, self.primal_view])
 

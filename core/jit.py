@@ -63,6 +63,18 @@ def import_numba() -> ModuleType:
             gc.enable()
 
 
+def one_thread_here(load: bool = True) -> None:
+    """Run the numba loops the calling thread starts on that thread only (numba's setting
+    is per thread; nothing happens without numba). ``load``: import numba if it is not
+    imported yet (else leave it out, as nothing then needs the setting).
+
+    A parallel loop that also needs a second core stalls, its OpenMP threads spinning,
+    whenever the GUI thread or the software rasteriser holds that core: on two cores one
+    thread per job keeps a pass at its single-core cost while the views render."""
+    if AVAILABLE and (load or "numba" in sys.modules):
+        import_numba().set_num_threads(1)
+
+
 def _import_numba() -> ModuleType:
     """``numba``, imported without letting it import ``scipy.linalg``.
 

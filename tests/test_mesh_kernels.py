@@ -175,3 +175,27 @@ def test_numba_is_imported_with_the_collector_paused_and_frozen_only_when_asked(
         "print(gc.isenabled(), before, gc.get_freeze_count() > 10_000, 'numba' in sys.modules)\n"
     )
     assert python_output(code).split() == ["True", "0", str(freeze), "True"]
+
+
+def test_one_thread_here_is_per_thread_and_imports_numba_only_when_asked():
+    import threading
+
+    from core import jit
+
+    numba = jit.import_numba()
+    seen = []
+
+    def job():
+        jit.one_thread_here()
+        seen.append(numba.get_num_threads())
+
+    before = numba.get_num_threads()
+    worker = threading.Thread(target=job)
+    worker.start()
+    worker.join()
+    assert seen == [1] and numba.get_num_threads() == before  # this thread keeps its own
+    code = (
+        "import sys; from core import jit; jit.one_thread_here(load=False); "
+        "print('numba' in sys.modules)"
+    )
+    assert python_output(code).strip() == "False"  # a small mesh's start-up: no numba import

@@ -137,9 +137,13 @@ def _prepare(path: Path | None) -> tuple[Path, object]:
 
 
 def _prepare_dual(mesh, dual: Future) -> None:
-    """Worker thread: the dual of ``mesh`` into ``dual`` (an error goes there too)."""
+    """Worker thread: the dual of ``mesh`` into ``dual`` (an error goes there too), on one
+    core: the GUI thread draws the primal on the other meanwhile, and a parallel pass that
+    waited for it took 0.69 s instead of 0.49 s at 1.5·10⁶ faces."""
     from app.loading import prepare_dual
+    from core import jit
 
+    jit.one_thread_here(load=False)  # (a small mesh's start-up never imports numba)
     try:
         dual.set_result(prepare_dual(mesh))
     except BaseException as exc:  # raised again where the GUI reads the dual

@@ -49,17 +49,12 @@ k = 10: 50 MiB); beyond it every λ, μ is computed by iterating."""
 
 
 def one_numba_thread() -> None:
-    """Run the core's numba loops on the calling (pool) thread only.
-
-    Numba's setting is per thread. A parallel loop that also needs a second core stalls
-    whenever the GUI thread or the software rasteriser holds it; one thread per job keeps
-    an iteration at its single-core cost (~0.5 ms per 10⁵ faces) while the views render.
-    """
+    """Run the core's numba loops on the calling (pool) thread only
+    (:func:`core.jit.one_thread_here`: an iteration keeps its single-core cost, ~0.5 ms per
+    10⁵ faces, while the views render)."""
     from core import jit
 
-    if not jit.AVAILABLE:  # pragma: no cover - the core then uses its numpy path
-        return
-    jit.import_numba().set_num_threads(1)  # (numba as the core imports it)
+    jit.one_thread_here()
 
 
 @dataclass(frozen=True)

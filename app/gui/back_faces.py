@@ -60,7 +60,7 @@ class FaceCulling:
         self.enabled = True
         self._actors: dict[int, tuple[object, object, HiddenSide]] = {}
         self._datasets: dict[int, object] = {}  # each actor's dataset when registered
-        self._observed: set[int] = set()
+        self._observed: dict[int, object] = {}  # (held: an id is not reused meanwhile)
 
     def set(self, renderer, actor, side: HiddenSide | None) -> None:
         """Cull ``side`` of ``actor`` (shown by ``renderer``) from now on; ``None`` never."""
@@ -71,7 +71,7 @@ class FaceCulling:
         self._actors[id(actor)] = (renderer, actor, side)
         self._datasets[id(actor)] = actor.GetMapper().GetInput()
         if id(renderer) not in self._observed:
-            self._observed.add(id(renderer))
+            self._observed[id(renderer)] = renderer
             renderer.AddObserver("StartEvent", self._before_render)
         self._update(renderer, actor, side)
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from core._kernel_support import counting_sort, prange, read_only, sort3
+from core._kernel_support import inline as _inline
 from core._kernel_support import jit as _jit
 from core._kernel_support import kernel as _kernel
 from core._kernel_support import parallel_jit as _parallel_jit
@@ -367,6 +368,35 @@ def face_cross(points, faces, scale, with_cross):  # pragma: no cover - compiled
     return cross, area
 
 
+@_inline
+def _triple_product(points, faces, f, inv):  # pragma: no cover - compiled
+    """``p_a · (p_b × p_c)`` of face ``f`` on ``P · inv``."""
+    a = faces[f, 0]
+    b = faces[f, 1]
+    c = faces[f, 2]
+    ax = points[a, 0] * inv
+    ay = points[a, 1] * inv
+    az = points[a, 2] * inv
+    bx = points[b, 0] * inv
+    by = points[b, 1] * inv
+    bz = points[b, 2] * inv
+    cx = points[c, 0] * inv
+    cy = points[c, 1] * inv
+    cz = points[c, 2] * inv
+    return ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx)
+
+
+@_inline
+def _neumaier_add(total, compensation, term):  # pragma: no cover - compiled
+    """``(total + term, compensation)`` of Neumaier's compensated sum."""
+    t = total + term
+    if abs(total) >= abs(term):
+        compensation += (total - t) + term
+    else:
+        compensation += (term - t) + total
+    return t, compensation
+
+
 @_kernel
 def signed_volume6(points, faces, scale):  # pragma: no cover - compiled
     """``Σ_f p_a · (p_b × p_c)`` on ``P / scale`` (six times the signed volume), summed
@@ -375,56 +405,22 @@ def signed_volume6(points, faces, scale):  # pragma: no cover - compiled
     total = 0.0
     compensation = 0.0
     for f in range(faces.shape[0]):
-        a = faces[f, 0]
-        b = faces[f, 1]
-        c = faces[f, 2]
-        ax = points[a, 0] * inv
-        ay = points[a, 1] * inv
-        az = points[a, 2] * inv
-        bx = points[b, 0] * inv
-        by = points[b, 1] * inv
-        bz = points[b, 2] * inv
-        cx = points[c, 0] * inv
-        cy = points[c, 1] * inv
-        cz = points[c, 2] * inv
-        term = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx)
-        t = total + term
-        if abs(total) >= abs(term):
-            compensation += (total - t) + term
-        else:
-            compensation += (term - t) + total
-        total = t
+        term = _triple_product(points, faces, f, inv)
+        total, compensation = _neumaier_add(total, compensation, term)
     return total + compensation
 
 
 @_kernel
 def component_volumes6(points, faces, scale, labels, n_labels):  # pragma: no cover - compiled
-    """``Σ p_a · (p_b × p_c)`` on ``P / scale`` over the faces of each label (six times
-    each component's signed volume), with Neumaier's compensation per label."""
+    """:func:`signed_volume6` over the faces of each label (six times each component's
+    signed volume), with Neumaier's compensation per label."""
     inv = 1.0 / scale
     total = np.zeros(n_labels)
     compensation = np.zeros(n_labels)
     for f in range(faces.shape[0]):
-        a = faces[f, 0]
-        b = faces[f, 1]
-        c = faces[f, 2]
-        ax = points[a, 0] * inv
-        ay = points[a, 1] * inv
-        az = points[a, 2] * inv
-        bx = points[b, 0] * inv
-        by = points[b, 1] * inv
-        bz = points[b, 2] * inv
-        cx = points[c, 0] * inv
-        cy = points[c, 1] * inv
-        cz = points[c, 2] * inv
-        term = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx)
         k = labels[f]
-        t = total[k] + term
-        if abs(total[k]) >= abs(term):
-            compensation[k] += (total[k] - t) + term
-        else:
-            compensation[k] += (term - t) + total[k]
-        total[k] = t
+        term = _triple_product(points, faces, f, inv)
+        total[k], compensation[k] = _neumaier_add(total[k], compensation[k], term)
     return total + compensation
 
 

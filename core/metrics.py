@@ -239,10 +239,9 @@ class VertexErrors:
     reference: ErrorReference
     d_v: np.ndarray
     sum_of_squares: float
-    """``Σ (d_v / s)²`` (``s`` the reference's scale; NaN from the numpy pass, whose pass
-    over the faces takes the RMS and maximum from ``d_v``)."""
+    """``Σ (d_v / s)²`` (``s`` the reference's scale)."""
     largest: float
-    """``max d_v / s`` (NaN from the numpy pass)."""
+    """``max d_v / s``."""
     scaled_diagonal: float
     """The bounding-box diagonal of the referenced vertices of ``points / s``."""
     _uppers: dict = field(default_factory=dict, compare=False, repr=False)
@@ -415,14 +414,16 @@ def vertex_error_pass(
         lo, hi = column_bounds(used)
         scaled_diagonal = float(np.linalg.norm(hi - lo))
     d_v = vertex_errors(p, reference.mesh.points)
-    return VertexErrors(p, reference, d_v, float("nan"), float("nan"), scaled_diagonal)
+    scaled = d_v / s
+    largest = float(scaled.max(initial=0.0))
+    return VertexErrors(p, reference, d_v, float(scaled @ scaled), largest, scaled_diagonal)
 
 
 def finish_error_arrays(first: VertexErrors, backend: str = "auto") -> ErrorArrays:
     """The second half of :func:`fast_error_arrays`: one pass over the faces (d_n, the
     normal angles, the volume) and the comparison."""
     kernels = _numba_kernels() if backend in ("auto", "numba") else None
-    if kernels is not None and not np.isnan(first.sum_of_squares):
+    if kernels is not None:
         return _face_errors_numba(first, kernels[1])
     return _face_errors_numpy(first)
 

@@ -58,8 +58,9 @@ class FaceCulling:
 
     def __init__(self) -> None:
         self.enabled = True
-        self._actors: dict[int, tuple[object, object, HiddenSide]] = {}
-        self._datasets: dict[int, object] = {}  # each actor's dataset when registered
+        self._actors: dict[int, tuple[object, object, HiddenSide, object]] = {}
+        """By ``id(actor)``: its renderer, the actor, the side culled and the dataset it
+        showed when registered (the proxy drawn while the camera moves is not it)."""
         self._observed: dict[int, object] = {}  # (held: an id is not reused meanwhile)
 
     def set(self, renderer, actor, side: HiddenSide | None) -> None:
@@ -68,47 +69,39 @@ class FaceCulling:
             self.forget(actor)
             _apply(actor, None)
             return
-        self._actors[id(actor)] = (renderer, actor, side)
-        self._datasets[id(actor)] = actor.GetMapper().GetInput()
+        entry = (renderer, actor, side, actor.GetMapper().GetInput())
+        self._actors[id(actor)] = entry
         if id(renderer) not in self._observed:
             self._observed[id(renderer)] = renderer
             renderer.AddObserver("StartEvent", self._before_render)
-        self._update(renderer, actor, side)
+        self._update(entry)
 
     def forget(self, actor) -> None:
         """Stop handling ``actor`` (removed from its view)."""
         self._actors.pop(id(actor), None)
-        self._datasets.pop(id(actor), None)
 
     def set_enabled(self, enabled: bool) -> None:
         self.enabled = enabled
-        for renderer, actor, side in self._actors.values():
-            self._update(renderer, actor, side)
-
-    def culled(self, actor) -> HiddenSide | None:
-        """The side ``actor`` has culled now, if any."""
-        prop = actor.GetProperty()
-        if prop.GetBackfaceCulling():
-            return "back"
-        if prop.GetFrontfaceCulling():
-            return "front"
-        return None
+        for entry in self._actors.values():
+            self._update(entry)
 
     def _before_render(self, renderer, _event) -> None:
-        for owner, actor, side in list(self._actors.values()):
+        for entry in list(self._actors.values()):
+            owner, actor = entry[0], entry[1]
             if owner is not renderer:
                 continue
             if renderer.HasViewProp(actor):
-                self._update(renderer, actor, side)
+                self._update(entry)
             else:  # removed from its view since
                 self.forget(actor)
 
-    def _update(self, renderer, actor, side: HiddenSide) -> None:
+    def _update(self, entry: tuple[object, object, HiddenSide, object]) -> None:
+        renderer, actor, side, dataset = entry
         cull = (
             self.enabled
-            and actor.GetMapper().GetInput() is self._datasets.get(id(actor))
+            and actor.GetMapper().GetInput() is dataset  # not the proxy: it need not be closed
             and _outside(renderer.GetActiveCamera().GetPosition(), actor)
-        )  # not the proxy drawn while the camera moves: it need not be closed
+        )
         _apply(actor, side if cull else None)
 
 

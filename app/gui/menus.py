@@ -30,6 +30,15 @@ class MenusAndToolbar:
         menu.addAction(action)
         return action
 
+    def _toggle_action(self, menu, text, slot, checked, shortcut=None, tip=None) -> QAction:
+        """A checkable :meth:`_action` (``slot`` gets the new state), ``checked`` at first."""
+        action = self._action(menu, text, slot, shortcut)
+        action.setCheckable(True)
+        action.setChecked(checked)
+        if tip is not None:
+            action.setStatusTip(tip)
+        return action
+
     def _build_menus(self) -> None:
         bar = self.menuBar()
         file_menu = bar.addMenu("&File")
@@ -65,32 +74,26 @@ class MenusAndToolbar:
             for i, name in enumerate(VIEW_PRESETS)
         }
         self.reset_action = self._action(view_menu, "&Reset camera", self.reset_camera, "R")
-        self.parallel_action = self._action(
-            view_menu, "&Parallel projection", self.toggle_parallel, "Ctrl+Shift+P"
+        self.parallel_action = self._toggle_action(
+            view_menu, "&Parallel projection", self.toggle_parallel, False, "Ctrl+Shift+P"
         )
-        self.parallel_action.setCheckable(True)
-        self.link_action = self._action(view_menu, "&Link cameras", self.toggle_link, "Ctrl+L")
-        self.link_action.setCheckable(True)
-        self.link_action.setChecked(True)
-        self.lod_action = self._action(
-            view_menu, "&Fast interaction on large meshes", self.toggle_lod
+        self.link_action = self._toggle_action(
+            view_menu, "&Link cameras", self.toggle_link, True, "Ctrl+L"
         )
-        self.lod_action.setCheckable(True)
-        self.lod_action.setChecked(self.cameras.lod.enabled)
-        self.lod_action.setStatusTip(
-            f"While the camera moves, surfaces above {self.cameras.lod.face_threshold:,} faces "
-            "are drawn decimated, without edges and overlays"
-        )
-        self.culling_action = self._action(
-            view_menu, "&Cull hidden faces on large closed meshes", self.toggle_culling
-        )
-        self.culling_action.setCheckable(True)
-        self.culling_action.setChecked(self.cameras.culling.enabled)
-        self.culling_action.setStatusTip(
-            f"Surfaces above {self.cameras.lod.face_threshold:,} faces that enclose a volume "
-            "skip the faces turned away while the camera is outside them (the same picture, "
-            "about half the render time)"
-        )
+        threshold = f"{self.cameras.lod.face_threshold:,}"
+        self.lod_action = self._toggle_action(
+            view_menu, "&Fast interaction on large meshes", self.toggle_lod,
+            self.cameras.lod.enabled,
+            tip=f"While the camera moves, surfaces above {threshold} faces are drawn "
+            "decimated, without edges and overlays",
+        )  # fmt: skip
+        self.culling_action = self._toggle_action(
+            view_menu, "&Cull hidden faces on large closed meshes", self.toggle_culling,
+            self.cameras.culling.enabled,
+            tip=f"Surfaces above {threshold} faces that enclose a volume skip the faces "
+            "turned away while the camera is outside them (the same picture, about half the "
+            "render time)",
+        )  # fmt: skip
         self.presentation_action = self._action(
             view_menu, "Presentation &mode", self.presentation.toggle, "F11"
         )

@@ -24,6 +24,7 @@ import numpy as np
 from core import perturbation, transfer
 from core.concurrency import side_by_side
 from core.filter_basis import FilterBasis, filter_polynomial_degree
+from core.jit import one_thread_here
 from core.mesh import TriMesh
 from core.metrics import (
     ErrorArrays,
@@ -46,15 +47,6 @@ BASIS_BYTES = 192 * 2**20
 """The Chebyshev bases of a λ or μ move (:class:`core.filter_basis.FilterBasis`, dual and
 primal) are kept when together they hold at most this many bytes (a 10⁵-face mesh at
 k = 10: 50 MiB); beyond it every λ, μ is computed by iterating."""
-
-
-def one_numba_thread() -> None:
-    """Run the core's numba loops on the calling (pool) thread only
-    (:func:`core.jit.one_thread_here`: an iteration keeps its single-core cost, ~0.5 ms per
-    10⁵ faces, while the views render)."""
-    from core import jit
-
-    jit.one_thread_here()
 
 
 @dataclass(frozen=True)
@@ -143,7 +135,7 @@ def _face_passes(first: tuple[VertexErrors, VertexErrors]) -> Future:
     done: Future = Future()
 
     def run() -> None:
-        one_numba_thread()
+        one_thread_here()
         try:
             done.set_result(tuple(finish_error_arrays(errors) for errors in first))
         except BaseException as exc:  # raised again where the errors are read
@@ -251,7 +243,7 @@ class SmoothingSession:
         return None
 
     def _make_bases(self, key: tuple, noisy: TriMesh, weights: str) -> None:
-        one_numba_thread()
+        one_thread_here()
         self._bases = None  # (the old ones go first)
         dual = FilterBasis(noisy, True, key[-2], weights)  # type: ignore[arg-type]
         primal = FilterBasis(noisy, False, key[-1], weights)  # type: ignore[arg-type]
@@ -281,7 +273,7 @@ class SmoothingSession:
 
     def compute(self, request: SmoothingRequest, progress) -> SmoothingOutcome:
         """The outcome of ``request`` (from the cache when computed before)."""
-        one_numba_thread()
+        one_thread_here()
         with self.lock:
             start = time.perf_counter()
             progress(0.0)  # a superseded job stops here, before any work
@@ -303,7 +295,7 @@ class SmoothingSession:
 
             def smoothed(dual: bool, report) -> VertexErrors:
                 """The points of the dual (eq. 8) or primal smoother, and their d_v."""
-                one_numba_thread()  # (numba's setting is per thread)
+                one_thread_here()  # (numba's setting is per thread)
                 if bases is not None:  # a λ or μ move: a few scaled sums
                     method, mu = ("dual", request.dual_mu) if dual else (
                         request.method, request.primal_mu)  # fmt: skip

@@ -48,12 +48,12 @@ from app.scene.smoothing_session import (
     SmoothingOutcome,
     SmoothingRequest,
     SmoothingSession,
-    one_numba_thread,
     readout_html,
     rules_html,
 )
 from core import operators, transfer
 from core.errors import MeshError
+from core.jit import one_thread_here
 from core.mesh import TriMesh
 from core.smoothing import PAPER_ITERATIONS, PAPER_LAMBDA, PAPER_MU, TAUBIN_LAMBDA, TAUBIN_MU
 
@@ -516,14 +516,10 @@ class SmoothingPanel(SmoothingControls, Panel):
                 view.title.setText(titles[method])
         # coloured by d_v, the views are drawn while the faces' pass (d_n, the readout's
         # angles and volumes) runs on the other core; d_n is written when it is shown
-        d_n = self.error_mode == "normal"
-        for view, first, errors in (
-            (self.dual_view, outcome.dual_vertex, 0), (self.primal_view, outcome.primal_vertex, 1)
-        ):  # fmt: skip
-            scene.update_smoothing_polydata(
-                view.datasets["surface"], first.points, first.d_v,
-                outcome.errors.result()[errors].d_n if d_n else None,
-            )  # fmt: skip
+        for view, first in ((self.dual_view, outcome.dual_vertex),
+                            (self.primal_view, outcome.primal_vertex)):  # fmt: skip
+            scene.update_smoothing_polydata(view.datasets["surface"], first.points, first.d_v)
+        self._show_face_errors()
         self._apply_colours()
         self._changed_views = changed
         if render:
@@ -548,6 +544,16 @@ class SmoothingPanel(SmoothingControls, Panel):
         for view in views:
             view.render()
 
+    def _show_face_errors(self) -> None:
+        """Write d_n into the compared views' datasets when they are coloured by it (it
+        waits for the faces' pass of the outcome shown)."""
+        outcome = self.outcome
+        if outcome is None or self.error_mode != "normal":
+            return
+        for view, errors in ((self.dual_view, outcome.dual_errors),
+                             (self.primal_view, outcome.primal_errors)):  # fmt: skip
+            view.datasets["surface"].cell_data["d_n"][:] = errors.d_n
+
     def _apply_colours(self) -> None:
         outcome = self.outcome
         if outcome is not None and not self.hold_range.isChecked():
@@ -559,11 +565,7 @@ class SmoothingPanel(SmoothingControls, Panel):
 
     @_guarded
     def _colour_changed(self, *_args) -> None:
-        outcome = self.outcome
-        if outcome is not None and self.error_mode == "normal":  # d_n was left out
-            for view, errors in ((self.dual_view, outcome.dual_errors),
-                                 (self.primal_view, outcome.primal_errors)):  # fmt: skip
-                view.datasets["surface"].cell_data["d_n"][:] = errors.d_n
+        self._show_face_errors()  # (left out while the views were coloured by d_v)
         self._apply_colours()
         self._render([self.dual_view, self.primal_view])
 
@@ -639,7 +641,7 @@ class SmoothingPanel(SmoothingControls, Panel):
         self.gap_canvas.draw_idle()
 
         def job(progress):
-            one_numba_thread()
+            one_thread_here()
             found = norms
             if found is None and request.method == "taubin":
                 found = (

@@ -238,6 +238,14 @@ def dual_drawn(image: np.ndarray, fraction: float = 0.005) -> bool:
     return float(saturated.mean()) > fraction
 
 
+def bare_mesh_drawn(image: np.ndarray, fraction: float = 0.01) -> bool:
+    """``bare_qt_vtk_viewer.py``'s screen-sized view shows its light-grey mesh in the middle of
+    the screen, on a dark blue background."""
+    region = _region(image, (0.3, 0.3, 0.7, 0.7)).astype(np.int16)
+    grey = (region.min(axis=-1) > 100) & (region.max(axis=-1) - region.min(axis=-1) < 25)
+    return float(grey.mean()) > fraction
+
+
 def meshlab_mesh_drawn(image: np.ndarray, fraction: float = 0.01) -> bool:
     """MeshLab's 3D area (left of its layer dialog, on a blue gradient) shows a light-grey
     mesh: pixels with r ≈ g ≈ b > 150 in the middle of the area."""

@@ -26,6 +26,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from _common import cpu_name  # noqa: E402
 from bench_gui_screen import (  # noqa: E402
     Xvfb,
+    bare_mesh_drawn,
     dual_drawn,
     interleaved,
     meshlab,
@@ -35,6 +36,8 @@ from bench_gui_screen import (  # noqa: E402
 
 ENTRY_POINT = "import sys; from app.cli import main; sys.exit(main())"
 """What the ``mesh-duality`` console script runs."""
+BARE_VIEWER = "bare_qt_vtk_viewer.py"
+"""The smallest Python + Qt + VTK program showing the mesh: what the stack alone costs."""
 FRESH_SETTINGS = ("env", f"XDG_CONFIG_HOME={tempfile.mkdtemp()}")
 """A first start: no window geometry or docks saved by an earlier session."""
 
@@ -60,6 +63,9 @@ def main(argv: list[str]) -> int:
     )
     args = parser.parse_args(argv)
     programs = {"mesh-duality": [*FRESH_SETTINGS, sys.executable, "-c", ENTRY_POINT, args.mesh]}
+    if args.mesh.endswith(".off"):  # the bare viewer reads OFF only
+        programs["bare Qt+VTK"] = [sys.executable, str(ROOT / "benchmarks" / BARE_VIEWER)]
+        programs["bare Qt+VTK"].append(args.mesh)
     lab = meshlab()
     if lab is None:
         print("meshlab not installed (apt-get install meshlab): MeshLab comparison skipped")
@@ -75,7 +81,11 @@ def main(argv: list[str]) -> int:
             env=env,
             timeout=args.timeout,
             keep=(0.5, 1.0, 2.0) if args.shots else (),
-            ready={"mesh-duality": dual_drawn, "MeshLab": meshlab_mesh_drawn},
+            ready={
+                "mesh-duality": dual_drawn,
+                "MeshLab": meshlab_mesh_drawn,
+                "bare Qt+VTK": bare_mesh_drawn,
+            },
         )
     drawn = report(results, args.timeline)
     if args.shots:
@@ -83,6 +93,12 @@ def main(argv: list[str]) -> int:
             save_shots(name.replace(" ", "_"), runs[0], args.shots)
     if drawn.get("MeshLab") and drawn.get("mesh-duality"):
         print(f"drawn: mesh-duality / MeshLab = {drawn['mesh-duality'] / drawn['MeshLab']:.2f}×")
+    if drawn.get("MeshLab") and drawn.get("bare Qt+VTK"):
+        bare = drawn["bare Qt+VTK"]
+        print(
+            f"drawn: bare Qt+VTK / MeshLab = {bare / drawn['MeshLab']:.2f}× "
+            f"(Python, Qt and VTK alone); mesh-duality / bare = {drawn['mesh-duality'] / bare:.2f}×"
+        )
     return 0
 
 

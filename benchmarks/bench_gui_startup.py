@@ -1,14 +1,17 @@
-"""From process start to the default cow on the screen, against MeshLab on the same file.
+"""From process start to the default cow on the screen, against MeshLab on the same file
+and against the smallest Python + Qt + VTK viewer.
 
     python benchmarks/bench_gui_startup.py [--runs 5] [--shots DIR]
 
 Starts a private Xvfb (1600×900×24, software OpenGL) and there, alternately (A B A B …),
-the ``mesh-duality`` command's entry point (: the GUI on ``assets/cow.off``) and
-``meshlab assets/cow.off`` when MeshLab is installed (skipped with a line otherwise). Both
-are timed by polling the screen the same way (``bench_gui_screen.py``): **first window**
-(the first pixels that differ from the empty screen) and **drawn** (the first grab
-equal to the settled picture, once the dual's colours, or MeshLab's grey mesh, are
-on screen). Prints the medians, their ratio and the CPU name. ``--shots DIR``
+the ``mesh-duality`` command's entry point (: the GUI on ``assets/cow.off``),
+``meshlab assets/cow.off`` when MeshLab is installed (skipped with a line otherwise), and
+``bare_qt_vtk_viewer.py`` on the file (one VTK view in a PySide6 window: what the stack
+alone costs; OFF files only). All are timed by polling the screen the same way
+(``bench_gui_screen.py``): **first window** (the first pixels that differ from the empty
+screen) and **drawn** (the first grab equal to the settled picture, once the dual's
+colours, or the grey mesh of MeshLab or the bare viewer, are on screen). Prints the
+medians, their ratios and the CPU name. ``--shots DIR``
 keeps grabs at 0.5, 1.0, 2.0 s and the final picture of the first run of each, to check
 that the early window is a real window with a progress line.
 """

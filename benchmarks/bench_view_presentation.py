@@ -24,8 +24,6 @@ Prints the median of each and the CPU name.
 from __future__ import annotations
 
 import argparse
-import os
-import shutil
 import sys
 import time
 from pathlib import Path
@@ -36,19 +34,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from _common import cpu_name  # noqa: E402
-
-SCREEN = "-screen 0 1600x900x24"
-
-
-def _under_xvfb(argv: list[str]) -> None:
-    if os.environ.get("DISPLAY") or os.environ.get("BENCH_GUI_NO_XVFB"):
-        return
-    xvfb = shutil.which("xvfb-run")
-    if xvfb is None:
-        sys.exit("no DISPLAY and no xvfb-run: run under a virtual X server")
-    env = dict(os.environ, BENCH_GUI_NO_XVFB="1")
-    script = str(Path(sys.argv[0]).resolve())
-    os.execvpe(xvfb, [xvfb, "-a", "-s", SCREEN, sys.executable, script, *argv], env)
+from bench_gui_smoothing import _under_xvfb  # noqa: E402
 
 
 def main(argv: list[str]) -> int:

@@ -278,7 +278,7 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
 
     def reset_camera(self) -> None:
         for view in self.current_views()[:1]:
-            view.plotter.reset_camera()
+            view.reset_camera()
         self.cameras.render_all()
 
     def toggle_parallel(self, checked: bool) -> None:

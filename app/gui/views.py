@@ -238,8 +238,14 @@ class MeshView(QWidget):
         d = np.asarray(direction, dtype=float)
         camera.position = tuple(focal + distance * d / np.linalg.norm(d))
         camera.up = up
-        self.plotter.reset_camera(render=False)
+        self.reset_camera()
         self.render()
+
+    def reset_camera(self, bounds: tuple[float, ...] | None = None) -> None:
+        """Fit the camera to the visible props (or ``bounds``) without rendering: PyVista's
+        ``Plotter.reset_camera`` renders whatever its ``render`` argument says, a second
+        full frame on every new mesh (0.17 s at 1.25·10⁶ faces in software OpenGL)."""
+        self.plotter.renderer.reset_camera(render=False, bounds=bounds)
 
     def close_view(self) -> None:
         self._closed = True

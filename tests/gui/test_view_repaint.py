@@ -58,3 +58,25 @@ def test_the_frame_shown_without_a_render_is_the_rendered_frame(window, qtbot):
     rendered = _image(view)
     assert renders[0] == 1
     assert np.array_equal(shown, rendered)
+
+
+@pytest.mark.parametrize("large", [False, True], ids=["small", "large"])
+def test_a_new_mesh_is_rendered_once_in_each_view_of_the_tab(window, qtbot, large):
+    """A frame of a 10⁶-face mesh takes a fraction of a second in software OpenGL: fitting
+    the camera to the new mesh must not draw one more (PyVista's ``reset_camera`` does)."""
+    from app.gui.panels.mesh_panel import MeshPanel
+    from core import generators
+
+    panel = window.panel(MeshPanel)
+    if large:  # the large-mesh path: the primal first, the dual a turn of the loop later
+        window.cameras.lod.face_threshold = 100
+    qtbot.wait(200)
+    renders = {view: _render_counter(view) for view in (panel.primal, panel.dual_view)}
+    window.document.set_mesh(generators.icosphere(2))  # 320 faces
+    qtbot.waitUntil(lambda: not panel.dual_pending(), timeout=5000)
+    qtbot.wait(300)  # the repaints that follow blit the frames
+    assert panel.primal.datasets["surface"].n_cells == 320
+    assert {view.title.text(): count[0] for view, count in renders.items()} == {
+        panel.primal.title.text(): 1,
+        panel.dual_view.title.text(): 1,
+    }

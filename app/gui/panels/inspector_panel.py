@@ -568,7 +568,7 @@ class InspectorPanel(Panel):
         self.cameras.render_all()
 
     def show_whole_mesh(self) -> None:
-        self.main.plotter.reset_camera(render=False)
+        self.main.reset_camera()
         self.cameras.render_all()
 
     # ------------------------------------------------------------------ picking

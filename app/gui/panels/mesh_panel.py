@@ -113,7 +113,7 @@ class MeshPanel(Panel):
             # the primal on screen first (a render of seconds in software OpenGL), the
             # dual in the next turn of the event loop, so the window answers in between
             self.refresh_visibility(render=False)
-            self.primal.plotter.reset_camera(render=False)
+            self.primal.reset_camera()
             self.primal.render()
             generation = self._dual_generation
             QTimer.singleShot(10, lambda: self._show_dual_later(generation))
@@ -121,7 +121,7 @@ class MeshPanel(Panel):
         self._show_dual()
         self.refresh_visibility(render=not rebuild)  # a drag re-renders only these two views
         if rebuild:
-            self.primal.plotter.reset_camera(render=False)
+            self.primal.reset_camera()
             self.cameras.render_all()  # once: every linked view has the new camera
 
     def dual_pending(self) -> bool:

@@ -323,7 +323,7 @@ class NoisePanel(Panel):
         for key in ("seed edge", "picked face", "picked b_j"):
             self.view.set_visible(key, False)
         self._colour_mesh(render=False)
-        self.view.plotter.reset_camera(render=False)
+        self.view.reset_camera()
         self._stale = True
         self._draw_charts()
         self._update_readout()

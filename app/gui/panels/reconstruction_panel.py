@@ -316,7 +316,7 @@ class ReconstructionPanel(Panel):
         self._update_verdict()
         if self._reset_camera:
             bounds = np.column_stack([self.reference.min(0), self.reference.max(0)]).ravel()
-            self.result_view.plotter.reset_camera(render=False, bounds=tuple(bounds))
+            self.result_view.reset_camera(bounds=tuple(bounds))
             self._reset_camera = False
         self.refresh_visibility(render=False)
         self.result_view.render()

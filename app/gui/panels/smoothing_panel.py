@@ -317,7 +317,7 @@ class SmoothingPanel(SmoothingControls, Panel):
             )  # fmt: skip
         scene.colour_by_error(self._mappers(), self.lut, self.error_mode, self.clim)
         self._update_scalar_bar()
-        self.input_view.plotter.reset_camera(render=False)
+        self.input_view.reset_camera()
 
     def _mappers(self) -> list:
         return [v.actors["surface"].mapper for v in (self.dual_view, self.primal_view)

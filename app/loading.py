@@ -75,6 +75,7 @@ def prepare_dual(mesh: TriMesh, progress: Callable[[float], None] = lambda _: No
     # the window opens with those off (0.8 s at 1.5·10⁶ faces), built when switched on
     if mesh.n_faces <= EAGER_OVERLAY_FACES:
         _ = (dual.dual_edges, mesh.face_normals, mesh.face_barycenters, mesh.mean_edge_length)
+    _ = dual.valence_classes  # the dual view's colours (and its faces' sizes, the legend)
     _ = (mesh.zero_area_faces, mesh.bounding_box_diagonal)  # the information panel
     progress(1.0)
     return dual

@@ -27,6 +27,11 @@ files over 4 MiB load in a worker thread). It prints
   GUI thread's share: the primal shown, the dual drawn in a later turn of the event
   loop, and every event-loop gap over 0.2 s from the start to the dual drawn (the
   renders: one VTK render of a 10⁶-face view takes longer than that in software GL);
+* **floor**: the first frame of each of those two views drawn by VTK alone (a new
+  off-screen render window of the view's size with the same PolyData, property, camera
+  and lights; upload and draw, waited for with ``WaitForCompletion``): when it is above
+  0.2 s, no program drawing the view in one render keeps the event loop under 0.2 s
+  (drawing a view in passes was tried: see the README);
 * **cancel**: the file opened again and cancelled after 0.5 s: time from Cancel to an
   idle window, and whether the mesh shown is still the one that was there;
 * **drag**: 30 mouse moves rotating the linked primal and dual views of the Mesh tab, each
@@ -55,7 +60,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import bench_gui_screen as polled  # noqa: E402
 from _common import cpu_name  # noqa: E402
-from bench_gui_smoothing import _percentiles, _under_xvfb  # noqa: E402
+from bench_gui_smoothing import _percentiles, _under_xvfb, bare_copies  # noqa: E402
 
 MOVES = 30
 ENTRY_POINT = "import sys; from app.cli import main; sys.exit(main())"
@@ -172,6 +177,7 @@ def main(argv: list[str]) -> int:
     arrived, built = delivered
     mesh_panel = window.panel(MeshPanel)
     pump(lambda: not mesh_panel.dual_pending())  # the dual follows the primal, rendered
+    views = (mesh_panel.primal, mesh_panel.dual_view)
     shown = time.perf_counter()
     pump(lambda: time.perf_counter() > shown + 0.1)
     timer.stop()
@@ -194,6 +200,19 @@ def main(argv: list[str]) -> int:
     if window.document.mesh.n_faces != n_faces:
         print("error: the large mesh did not open")
         return 1
+    firsts = []
+    for view in views:  # the same first frames drawn by VTK alone, waited for
+        (bare,), _ = bare_copies([view])
+        begin = time.perf_counter()
+        bare.Render()
+        bare.WaitForCompletion()
+        firsts.append(time.perf_counter() - begin)
+        bare.Finalize()
+    print(
+        f"floor: a bare VTK first frame of the same views (upload and draw, waited for, "
+        f"no Qt): primal {firsts[0]:.2f} s, dual {firsts[1]:.2f} s; one render per view "
+        f"cannot keep every event-loop gap under 0.2 s when these are above it"
+    )
 
     # ---------------------------------------------------------------- cancel
     big = window.document.mesh

@@ -80,9 +80,11 @@ def _under_xvfb(argv: list[str]) -> None:
     os.execvpe(xvfb, [xvfb, "-a", "-s", SCREEN, sys.executable, script, *argv], env)
 
 
-def render_floor(views, changed: str, repeats: int = FLOOR_REPEATS) -> list[float]:
-    """Seconds per repeat to render ``views`` with bare VTK (see the module docstring);
-    ``changed`` is ``"points"`` or ``"cells"``: what is marked modified before each render."""
+def bare_copies(views) -> tuple[list, list]:
+    """For each of ``views``, an off-screen ``vtkRenderWindow`` of its size and
+    multisampling drawing its visible actors' PolyData with new mappers and actors (the
+    view's property, lights, camera and background; no Qt, no PyVista), not rendered yet;
+    and the datasets drawn."""
     import vtk
 
     windows, datasets = [], []
@@ -118,8 +120,16 @@ def render_floor(views, changed: str, repeats: int = FLOOR_REPEATS) -> list[floa
             twin.SetProperty(actor.GetProperty())
             renderer.AddActor(twin)
         window.AddRenderer(renderer)
-        window.Render()  # first upload and shader compile: not part of a step
         windows.append(window)
+    return windows, datasets
+
+
+def render_floor(views, changed: str, repeats: int = FLOOR_REPEATS) -> list[float]:
+    """Seconds per repeat to render ``views`` with bare VTK (see the module docstring);
+    ``changed`` is ``"points"`` or ``"cells"``: what is marked modified before each render."""
+    windows, datasets = bare_copies(views)
+    for window in windows:
+        window.Render()  # first upload and shader compile: not part of a step
     times = []
     for _ in range(repeats):
         for data in datasets:
@@ -138,6 +148,12 @@ def render_floor(views, changed: str, repeats: int = FLOOR_REPEATS) -> list[floa
     for window in windows:
         window.Finalize()
     return times
+
+
+def _spread(samples) -> float:
+    """p95 / median of ``samples``: how much of a p95-against-median ratio the noise of
+    the machine alone gives (a bare VTK render is itself slower at its p95)."""
+    return float(np.percentile(samples, 95)) / float(np.median(samples))
 
 
 def _percentiles(values: list[float]) -> str:
@@ -326,14 +342,13 @@ def main(argv: list[str]) -> int:
         results[name] = drag(control, walk(start, steps))
     print()
     ratios = {}
-    floor_ms = float(np.median(smoothing_floor)) * 1000
     print(
         f"Smoothing floor (bare VTK, {len(compared_views)} views) {_percentiles(smoothing_floor)}"
     )
     for name, (views_ms, charts_ms) in results.items():
         print(f"{name:11s} views  {_percentiles(views_ms)}")
         print(f"{'':11s} all    {_percentiles(charts_ms)}")
-        ratios[f"Smoothing {name}"] = float(np.percentile(views_ms, 95)) * 1000 / floor_ms
+        ratios[f"Smoothing {name}"] = (np.percentile(views_ms, 95), smoothing_floor)
 
     # ---------------------------------------------------------------- Reconstruction
     from app.gui.panels.mesh_panel import MeshPanel
@@ -388,13 +403,16 @@ def main(argv: list[str]) -> int:
         slider.setSliderDown(False)
         print(f"Reconstruction floor (bare VTK, 1 view) {_percentiles(floor)}")
         print(f"step slider views  {_percentiles(step_ms)}")
-        ratios["Reconstruction step slider"] = float(np.percentile(step_ms, 95)) / float(
-            np.median(floor)
-        )
+        ratios["Reconstruction step slider"] = (np.percentile(step_ms, 95), floor)
     print()
-    for name, ratio in ratios.items():
+    for name, (p95, floor) in ratios.items():
+        ratio = float(p95) / float(np.median(floor))
         verdict = "within" if ratio <= TARGET_RATIO else "OVER"
-        print(f"{name}: p95 = {ratio:.2f}× the render floor (target ≤ {TARGET_RATIO}×): {verdict}")
+        print(
+            f"{name}: p95 = {ratio:.2f}× the render floor (target ≤ {TARGET_RATIO}×): {verdict}"
+            f" [the floor's own p95 = {_spread(floor):.2f}× its median;"
+            f" p95 / the floor's p95 = {float(p95) / float(np.percentile(floor, 95)):.2f}×]"
+        )
     window.document.modified = False
     if hasattr(window, "confirm_discard"):
         window.confirm_discard = lambda: True

@@ -95,7 +95,7 @@ class DualMesh:
         """n'_F of convention 6: closed dual faces (internal primal vertices)."""
         return int(self.face_closed.sum())
 
-    @property
+    @cached_property
     def dual_face_sizes(self) -> np.ndarray:
         """``k`` of each dual face: its number of vertices (Table 1)."""
         return np.diff(self.face_offsets)
@@ -128,7 +128,7 @@ class DualMesh:
         return self.n_dual_vertices - self.n_dual_edges + self.n_closed_dual_faces
 
     # ------------------------------------------------------------------ Table 1
-    @property
+    @cached_property
     def valence_classes(self) -> np.ndarray:
         """Table 1 class index (0 yellow … 4 black) of every dual face."""
         return valence_class(self.dual_face_sizes)

@@ -317,3 +317,23 @@ def test_console_script_flushes_its_output_before_ending(tmp_path):
     refused = run_cli("info", str(tmp_path / "missing.ply"))
     assert refused.returncode == 3
     assert refused.stderr.count("\n") == 1 and refused.stderr.startswith("error:")
+
+
+def test_reconstruct_refuses_to_report_success_when_the_file_asked_for_is_not_written(
+    tmp_path, capsys
+):
+    """Every vertex of the octahedron has valence 4: no edge joins two vertices of odd
+    valence, so the paper's method has no seed (eq. 4) and determines none of the 6."""
+    out = tmp_path / "octahedron.ply"
+    code = main(["reconstruct", "octahedron", "--method", "paper", "-o", str(out), "--json"])
+    captured = capsys.readouterr()
+    assert code == 3 and not out.exists()
+    assert json.loads(captured.out)["reconstructed"] is False  # the report still comes
+    lines = captured.err.strip().splitlines()
+    assert (
+        lines[-1]
+        == f"error: not writing {out}: the method left 6 vertices undetermined (see the report)"
+    )
+    written = tmp_path / "icosphere.ply"  # a mesh the dual determines: written, exit 0
+    assert main(["reconstruct", "icosphere:1", "-o", str(written)]) == 0
+    assert read_mesh(written).n_faces == 80

@@ -505,3 +505,31 @@ def test_lines_may_be_given_as_a_csr_or_an_offsets_indices_pair():
     for lines in (CSR(np.array([0, 2]), np.array([3, 4])), ([0, 2], [3, 4])):
         poly = PolygonMesh(PYRAMID, [0, 3], [0, 1, 2], lines)  # type: ignore[arg-type]
         assert poly.lines.row(0).tolist() == [3, 4] and poly.n_lines == 1
+
+
+@pytest.mark.parametrize(
+    ("largest", "listed"),
+    [(10, "sizes 4, 5, 6, 7, 8, 9, 10)"), (13, "sizes 4, 5, 6, 7, 8, 9, …, 13)")],
+)
+def test_the_refusal_of_polygons_names_every_size_or_says_it_leaves_some_out(largest, listed):
+    # one polygon of each size 4 … largest around a circle, plus one triangle
+    faces, points = [[0, 1, 2]], [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+    for k in range(4, largest + 1):
+        start = len(points)
+        angles = np.linspace(0.0, 2.0 * np.pi, k, endpoint=False)
+        points += [[np.cos(a), np.sin(a), float(k)] for a in angles]
+        faces.append(list(range(start, start + k)))
+    poly = PolygonMesh.from_faces(np.array(points), faces)
+    with pytest.raises(NonTriangleFaceError) as info:
+        poly.to_trimesh()
+    assert f"{largest - 3} faces of {largest - 2} are not triangles ({listed}" in str(info.value)
+
+
+@pytest.mark.parametrize("action", ["read", "write"])
+def test_an_unknown_suffix_lists_every_format_the_command_handles(tmp_path, action):
+    path = tmp_path / "mesh.xyz"
+    path.write_text("")
+    with pytest.raises(MeshFileError) as info:
+        read_mesh(path) if action == "read" else write_mesh(path, generators.octahedron())
+    listed = str(info.value).split(f"can {action} ")[1]
+    assert set(listed.split(", ")) == {".ply", ".obj", ".stl", ".off", ".npz", ".vtk", ".vtp"}

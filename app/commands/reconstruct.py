@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from app.commands import options
-from app.commands.output import emit_json, warn
+from app.commands.output import emit_json
 from app.loading import ensure_vtk_formats, load_mesh
 from core.corner_order import match_corner_order
 from core.dual import dual_mesh
@@ -85,17 +86,27 @@ def run(args: argparse.Namespace) -> int:
         report.update(corners)
     else:  # the dual alone: corners stay as G's fans give them
         report.update(dict.fromkeys(CORNER_KEYS), corner_order="dual")
+    refused = None
     if args.output:
         referenced = np.bincount(result.faces.ravel(), minlength=result.points.shape[0]) > 0
-        if not result.determined[referenced].all():
-            warn(f"not writing {args.output}: the method left vertices undetermined")
+        undetermined = int(np.count_nonzero(~result.determined[referenced]))
+        if undetermined:
+            refused = (
+                f"not writing {args.output}: the method left {undetermined} vertices "
+                "undetermined (see the report)"
+            )
         else:
             _write_result(args.output, result, faces, reference)
             report["output"] = args.output
     if args.json:
         emit_json(report)
-        return 0
-    _print(report)
+    else:
+        _print(report)
+    if refused is not None:  # the file asked for was not made: a script must not go on
+        from app.cli import EXIT_REFUSED
+
+        print(f"error: {refused}", file=sys.stderr)
+        return EXIT_REFUSED
     return 0
 
 

@@ -174,6 +174,7 @@ def _format_for(path: Path, action: str) -> _Format:
             "import app.meshio_vtk to register the VTK formats (core does not use VTK)"
         )
     supported = __getattr__("SUPPORTED_READ" if action == "read" else "SUPPORTED_WRITE")
+    supported += tuple(s for s in _APP_FORMATS if s not in supported)  # (with the app)
     what = f"format {suffix!r}" if suffix else "format (the file name has no suffix)"
     if fmt is not None:
         raise MeshFileError(f"{path.name}: cannot {action} {fmt.name} files")

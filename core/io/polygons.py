@@ -192,7 +192,10 @@ class PolygonMesh:
         sizes = self.face_sizes
         bad = np.flatnonzero(sizes != 3)
         if bad.size:
-            found = ", ".join(str(int(s)) for s in np.unique(sizes[bad])[:6])
+            distinct = [str(int(s)) for s in np.unique(sizes[bad])]
+            found = ", ".join(
+                distinct if len(distinct) <= 8 else [*distinct[:6], "…", distinct[-1]]
+            )
             raise NonTriangleFaceError(
                 describe_indices(
                     "faces", bad, f"of {self.n_faces} are not triangles (sizes {found})"

@@ -216,6 +216,27 @@ def test_figures_out_an_existing_file_is_refused_and_left_alone(capsys, tmp_path
     assert readme.read_text() == "# keep me\n" and sorted(tmp_path.iterdir()) == [readme]
 
 
+@pytest.mark.parametrize(
+    ("size", "scale", "pixels"),
+    [
+        ("8192x8192", "8", "65536x65536"),
+        ("2800x2800", "6.5", "18200x18200"),
+        ("4000x100", "2.5", "10000x250"),
+    ],
+)
+def test_figures_refuse_a_panel_larger_than_8192_pixels_after_scale(
+    capsys, tmp_path, size, scale, pixels
+):
+    out = tmp_path / "figs"
+    code, _, err = run(capsys, "figures", "--only", "fig2", "--out", str(out), "--size", size,
+                       "--scale", scale)  # fmt: skip
+    assert code == 3 and not out.exists()
+    assert one_error(err) == (
+        f"error: a {size} panel at scale {scale} is {pixels} pixels; at most 8192 on a side "
+        "(a smaller --size or --scale)"
+    )
+
+
 def test_figures_out_a_read_only_directory(capsys, read_only_dir):
     for out in (read_only_dir, read_only_dir / "figs"):
         code, _, err = run(capsys, "figures", "--only", "fig4", "--out", str(out))

@@ -30,6 +30,7 @@ from PIL import Image
 
 from app.csv_columns import write_columns_csv as write_csv
 from app.figures import compose
+from core.io import atomic_write
 from core.mesh import TriMesh
 
 SVG_SALT = "mesh-duality"
@@ -154,7 +155,7 @@ class FigureWriter:
         """
         img = compose.as_image(image)
         path = self.folder / f"{self.name}{letter}.png"
-        img.save(path, optimize=False, compress_level=6)
+        atomic_write(path, lambda tmp: img.save(tmp, optimize=False, compress_level=6))
         self._record(path, "panel", letter, description or title)
         self.panels.append((letter, title, compose_image if compose_image is not None else img))
         return path
@@ -169,14 +170,14 @@ class FigureWriter:
         fig.set_layout_engine("none")
         with matplotlib.rc_context({"svg.hashsalt": SVG_SALT}):
             svg = self.folder / f"{self.name}{letter}.svg"
-            fig.savefig(svg, format="svg", metadata={"Date": None})
+            atomic_write(svg, lambda tmp: fig.savefig(tmp, format="svg", metadata={"Date": None}))
         self._record(svg, "plot-svg", letter, description or title)
         return self.panel(letter, title, image, description)
 
     def extra_image(self, stem: str, image: Image.Image, description: str) -> Path:
         """An image that is part of the figure's files but not a panel of it."""
         path = self.folder / f"{stem}.png"
-        image.save(path, compress_level=6)
+        atomic_write(path, lambda tmp: image.save(tmp, compress_level=6))
         self._record(path, "image", "", description)
         return path
 
@@ -196,7 +197,7 @@ class FigureWriter:
 
     def markdown(self, stem: str, text: str, description: str, folder: bool = True) -> Path:
         path = (self.folder if folder else self.out) / f"{stem}.md"
-        path.write_text(text, encoding="utf-8")
+        atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
         self._record(path, "markdown", "", description)
         return path
 
@@ -207,7 +208,7 @@ class FigureWriter:
         figure_label = label if label is not None else f"Figure {self.name[3:]}."
         image = compose.compose(self.panels, caption, figure_label, columns, self.scale)
         path = self.out / f"{self.name}.png"
-        image.save(path, compress_level=6)
+        atomic_write(path, lambda tmp: image.save(tmp, compress_level=6))
         self._record(path, "figure", "", f"{figure_label} composed: panels and caption")
         self.done()
         return path

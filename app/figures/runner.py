@@ -30,6 +30,11 @@ MANIFEST_SCHEMA = 1
 DEFAULT_SIZE = (800, 600)
 
 
+MAX_PANEL_PIXELS = 8192
+"""Largest side of a rendered panel (after ``scale``): a larger one needs gigabytes and
+more than many OpenGL drivers' largest framebuffer."""
+
+
 @dataclass(frozen=True)
 class Settings:
     """Everything a run depends on (the manifest records all of it)."""
@@ -45,10 +50,19 @@ class Settings:
 
     def __post_init__(self) -> None:
         w, h = self.size
-        if w < 64 or h < 48 or w > 8192 or h > 8192:
-            raise ParameterError(f"panel size must be between 64x48 and 8192x8192, got {w}x{h}")
+        if w < 64 or h < 48 or w > MAX_PANEL_PIXELS or h > MAX_PANEL_PIXELS:
+            raise ParameterError(
+                f"panel size must be between 64x48 and {MAX_PANEL_PIXELS}x{MAX_PANEL_PIXELS}, "
+                f"got {w}x{h}"
+            )
         if not 0.25 <= self.scale <= 8:
             raise ParameterError(f"scale must be in [0.25, 8], got {self.scale}")
+        rendered = self.panel_size
+        if max(rendered) > MAX_PANEL_PIXELS:
+            raise ParameterError(
+                f"a {w}x{h} panel at scale {self.scale:g} is {rendered[0]}x{rendered[1]} "
+                f"pixels; at most {MAX_PANEL_PIXELS} on a side (a smaller --size or --scale)"
+            )
 
     @property
     def panel_size(self) -> tuple[int, int]:

@@ -30,7 +30,7 @@ from core.errors import (
     NonManifoldVertexError,
     NonTriangleFaceError,
 )
-from core.io import read_polygons
+from core.io import atomic_write, read_polygons
 
 REPAIRABLE = (
     DegenerateFaceError,
@@ -262,15 +262,23 @@ class FileActions:
 
         panel = self.tabs.currentWidget()
         images = [v.plotter.screenshot(None, return_img=True, scale=scale) for v in panel.views]
+        image_format = None if path.suffix else "PNG"  # else the suffix says (.jpg, .tif…)
         if not images:
-            self.grab().save(str(path))
+            pixmap = self.grab()
+
+            def save_pixmap(tmp: Path) -> None:
+                if not pixmap.save(str(tmp), image_format):
+                    raise OSError(f"cannot write an image to {path}")
+
+            atomic_write(path, save_pixmap)
             return
         height = max(i.shape[0] for i in images)
         padded = [
             np.pad(i, ((0, height - i.shape[0]), (0, 0), (0, 0)), constant_values=255)
             for i in images
         ]
-        Image.fromarray(np.concatenate(padded, axis=1)).save(str(path))
+        image = Image.fromarray(np.concatenate(padded, axis=1))
+        atomic_write(path, lambda tmp: image.save(tmp, format=image_format))
 
     def _remember(self, path: Path) -> None:
         recent = [str(path.resolve())]

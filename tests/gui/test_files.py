@@ -121,3 +121,29 @@ def test_saving_the_edited_mesh_itself_clears_the_unsaved_state(window, tmp_path
     assert window.save_result(path)
     np.testing.assert_array_equal(read_mesh(path).points[12], window.document.mesh.points[12])
     assert not window.document.modified
+
+
+def test_a_screenshot_is_the_tab_s_views_side_by_side_and_replaces_a_file_whole(window, tmp_path):
+    from PIL import Image
+
+    panel = _tab(window, "Mesh")
+    sizes = [tuple(view.plotter.window_size) for view in panel.views]
+    folder = tmp_path / "shots"
+    folder.mkdir()
+    path = folder / "views.png"
+    path.write_bytes(b"an older picture")
+    window.screenshot(path, scale=1)
+    with Image.open(path) as image:
+        assert image.format == "PNG"
+        assert image.size == (sum(w for w, _ in sizes), max(h for _, h in sizes))
+        pixels = np.asarray(image.convert("RGB"))
+    assert len(np.unique(pixels.reshape(-1, 3), axis=0)) > 50  # meshes drawn, not blank
+    assert sorted(p.name for p in folder.iterdir()) == ["views.png"]  # no temporary left
+    missing = folder / "no such folder" / "views.png"
+    try:
+        window.screenshot(missing, scale=1)
+    except OSError as exc:
+        assert exc.filename == str(missing)
+    else:
+        raise AssertionError("a screenshot into a missing folder was not refused")
+    assert sorted(p.name for p in folder.iterdir()) == ["views.png"]

@@ -6,7 +6,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from core.dual import DualMesh, dual_mesh
-from core.errors import NonTriangleFaceError
+from core.errors import MeshFileError, NonTriangleFaceError
 from core.io import read_mesh
 from core.mesh import TriMesh
 
@@ -32,6 +32,11 @@ def load_mesh(path: str | Path) -> TriMesh:
 
         if generators.is_spec(text):
             return generators.mesh_from_spec(text)
+        if not Path(text).suffix:  # "cube", "foo:3": neither a file nor a generator
+            raise MeshFileError(
+                f"{text}: no such file, and no generator of that name "
+                f"(generators: {generators.spec_forms()})"
+            )
     ensure_vtk_formats(path)
     try:
         return read_mesh(path)

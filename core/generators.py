@@ -377,6 +377,22 @@ SPECS: dict[str, Callable[..., TriMesh]] = {
 """Generators by spec name: ``NAME[:PARAM[:PARAM]]`` (``icosphere:3``, ``torus:24x12``,
 ``grid:10x10:alternating``), as ``mesh-duality generate`` and the lessons name them."""
 
+SPEC_FORMS: dict[str, str] = {
+    "icosahedron": "icosahedron",
+    "octahedron": "octahedron",
+    "icosphere": "icosphere[:LEVEL]",
+    "octasphere": "octasphere[:LEVEL]",
+    "torus": "torus[:NxM]",
+    "grid": "grid[:NxM[:regular|alternating|union-jack]]",
+}
+"""How each spec of :data:`SPECS` is written, for messages."""
+
+
+def spec_forms() -> str:
+    """The generators' forms as one line: ``icosahedron, …, torus[:NxM], …``."""
+    return ", ".join(SPEC_FORMS[name] for name in SPECS)
+
+
 SPEC_FACES: dict[str, Callable[..., int | tuple[int, int]]] = {
     "icosahedron": lambda: 20,
     "octahedron": lambda: 8,
@@ -424,5 +440,11 @@ def mesh_from_spec(spec: str) -> TriMesh:
     check_spec_size(spec)
     try:
         return SPECS[name](*params)
-    except (TypeError, ValueError) as exc:
-        raise ParameterError(f"cannot make {spec!r}: {exc}") from None
+    except TypeError:  # more parameters than the generator takes
+        raise ParameterError(f"cannot make {spec!r}: it is written {SPEC_FORMS[name]}") from None
+    except ValueError as exc:
+        text = str(exc)
+        if text.startswith(("invalid literal", "not enough values", "too many values")):
+            # int("a"), or "24" where "24x12" is due: the form, not Python's words
+            text = f"it is written {SPEC_FORMS[name]}, with whole numbers"
+        raise ParameterError(f"cannot make {spec!r}: {text}") from None

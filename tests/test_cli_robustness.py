@@ -517,3 +517,24 @@ def test_an_output_in_a_missing_folder_is_refused_before_any_note_or_work(capsys
     folder.mkdir()
     code, _, err = run(capsys, "smooth", str(COW), "-o", str(folder))
     assert code == 3 and one_error(err).endswith("cannot write: Is a directory")
+
+
+@pytest.mark.parametrize(
+    ("source", "expected"),
+    [
+        ("grid:axb", "cannot make 'grid:axb': it is written "
+                     "grid[:NxM[:regular|alternating|union-jack]], with whole numbers"),
+        ("torus:24", "cannot make 'torus:24': it is written torus[:NxM], with whole numbers"),
+        ("icosahedron:2", "cannot make 'icosahedron:2': it is written icosahedron"),
+        ("cube", "cube: no such file, and no generator of that name (generators: icosahedron, "
+                 "octahedron, icosphere[:LEVEL], octasphere[:LEVEL], torus[:NxM], "
+                 "grid[:NxM[:regular|alternating|union-jack]])"),
+    ],
+)  # fmt: skip
+def test_a_source_that_is_neither_a_file_nor_a_well_written_generator_says_how_to_write_one(
+    capsys, tmp_path, source, expected
+):
+    out = tmp_path / "x.ply"
+    code, _, err = run(capsys, "generate", source, "-o", str(out))
+    assert code == 3 and not out.exists()
+    assert one_error(err) == f"error: {expected}"

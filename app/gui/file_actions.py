@@ -54,6 +54,15 @@ def _file_size(path: Path) -> int:
         return 0  # missing: the synchronous path reports it
 
 
+def without_command_hints(message: str) -> str:
+    """``message`` without its clauses (``; …``) that point to the command line or the
+    library (```mesh-duality repair …```, ``core.io.read_polygons``): in the window a
+    Repair… button does what they say."""
+    clauses = message.split("; ")
+    kept = [c for c in clauses if "`mesh-duality " not in c and "core.io." not in c]
+    return "; ".join(kept) if kept else message
+
+
 class FileActions:
     """File part of :class:`~app.gui.main_window.MainWindow` (a mixin)."""
 
@@ -116,10 +125,11 @@ class FileActions:
     def _open_failed(self, path: Path, exc: Exception) -> None:
         self.loading = None
         self.statusBar().clearMessage()
-        if isinstance(exc, MeshError):
+        if isinstance(exc, REPAIRABLE):  # the dialog's Repair… button stands for the hints
+            self.show_error("Cannot open mesh", without_command_hints(str(exc)))
+            self._offer_repair(path)
+        elif isinstance(exc, MeshError):
             self.show_error("Cannot open mesh", str(exc))
-            if isinstance(exc, REPAIRABLE):
-                self._offer_repair(path)
         else:  # a bug, not a bad file: still a dialog, and the current mesh stays
             self.show_error("Cannot open mesh", f"{path.name}: {type(exc).__name__}: {exc}")
         if self.document.mesh is None and not is_default_mesh(path):

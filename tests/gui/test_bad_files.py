@@ -28,6 +28,9 @@ def test_repairable_files_offer_repair_and_it_opens(window, entry):
     assert not window.open_mesh(BAD / entry["file"])
     labels = [b.text() for b in window.error_dialog.buttons()]
     assert "Repair…" in labels
+    text = window.error_dialog.text()
+    assert entry["keyword"].lower() in text.lower(), (entry["file"], text)  # the problem
+    assert "mesh-duality repair" not in text and "core.io" not in text  # the button says it
     window.error_dialog.close()
     assert window.repair_and_open(BAD / entry["file"])
     assert window.document.mesh is not None and window.last_repair

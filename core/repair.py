@@ -5,8 +5,9 @@ arrays it refuses (points and faces of any size, e.g. from :func:`core.io.read_p
 and applies, in this order, each step counted in the :class:`RepairReport`:
 
 1. ``triangulated_polygons`` — faces of 4+ vertices ``(v_0 … v_{s-1})`` become the fan
-   ``(v_0, v_j, v_{j+1})``, j = 1 … s−2 (orientation kept; exact for convex planar polygons,
-   a fan of a non-convex one may overlap itself).
+   ``(v_0, v_j, v_{j+1})``, j = 1 … s−2 (orientation kept; exact for convex planar
+   polygons); a polygon whose fan would fold over itself (a fan triangle turned against
+   the polygon's Newell normal: a non-convex polygon) is ear-clipped instead, in its plane.
 2. ``merged_vertices`` — vertices with exactly equal coordinates (``tolerance = 0``; −0.0
    equals 0.0) or within ``tolerance`` (Euclidean, absolute units; clusters are the
    connected components of the "closer than tolerance" graph, so chains merge) become one
@@ -91,7 +92,7 @@ class RepairReport:
 
 
 ACTIONS: dict[str, str] = {
-    "triangulated_polygons": "polygons of 4+ vertices split into triangle fans",
+    "triangulated_polygons": "polygons of 4+ vertices split into triangles",
     "merged_vertices": "vertices merged into an equal (or close) earlier vertex",
     "dropped_degenerate_faces": "faces dropped for repeating a vertex",
     "dropped_duplicate_faces": "faces dropped for repeating an earlier face",
@@ -187,8 +188,12 @@ def _checked(points: object, faces: object) -> tuple[np.ndarray, np.ndarray, np.
 
 
 # ---------------------------------------------------------------------------- steps
-def _triangulate(offsets: np.ndarray, indices: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
-    """Fan triangles of every face and the face each came from."""
+def _triangulate(
+    points: np.ndarray, offsets: np.ndarray, indices: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """Triangles of every face and the face each came from: the fan from the face's first
+    vertex, or, where a fan triangle turns against the polygon's normal (a non-convex
+    polygon, whose fan would fold over itself), the polygon's ear clipping."""
     sizes = np.diff(offsets)
     n_tri = sizes - 2
     origin = np.repeat(np.arange(sizes.shape[0], dtype=np.int64), n_tri)
@@ -197,7 +202,89 @@ def _triangulate(offsets: np.ndarray, indices: np.ndarray) -> tuple[np.ndarray, 
     j = np.arange(origin.shape[0], dtype=np.int64) - tri_start[origin] + 1
     base = offsets[origin]
     faces = np.stack([indices[base], indices[base + j], indices[base + j + 1]], axis=1)
+    for polygon in _folded_fans(points, offsets, indices, faces, origin):
+        corners = indices[offsets[polygon] : offsets[polygon + 1]]
+        faces[tri_start[polygon] : tri_start[polygon + 1]] = corners[_ear_clipping(points[corners])]
     return faces, origin, int(np.count_nonzero(sizes > 3))
+
+
+def _folded_fans(
+    points: np.ndarray,
+    offsets: np.ndarray,
+    indices: np.ndarray,
+    fans: np.ndarray,
+    origin: np.ndarray,
+) -> np.ndarray:
+    """The polygons (4+ vertices) whose fan has a triangle turned against the polygon's
+    Newell normal (the sum of its edges' cross products, twice its vector area)."""
+    sizes = np.diff(offsets)
+    many = sizes[origin] > 3
+    if not many.any():
+        return np.zeros(0, dtype=np.int64)
+    corner_face = np.repeat(np.arange(sizes.shape[0]), sizes)
+    following = np.arange(indices.shape[0]) + 1
+    last = offsets[1:] - 1
+    following[last] = offsets[:-1]  # each polygon's last corner is followed by its first
+    edge_cross = np.cross(points[indices], points[indices[following]])
+    normal = np.stack(
+        [np.bincount(corner_face, edge_cross[:, a], minlength=sizes.shape[0]) for a in range(3)],
+        axis=1,
+    )
+    a, b, c = (points[fans[many, i]] for i in range(3))
+    turned = np.einsum("ij,ij->i", np.cross(b - a, c - a), normal[origin[many]]) < 0
+    return np.unique(origin[many][turned])
+
+
+def _ear_clipping(corners: np.ndarray) -> np.ndarray:
+    """``(k − 2, 3)`` local indices triangulating the polygon ``corners`` (k × 3), in its
+    orientation: it is projected onto the plane across its Newell normal and an ear (a
+    convex corner whose triangle holds no other corner) is cut off until three are left.
+    A polygon without an ear (self-intersecting, or flat) is finished as a fan."""
+    following = np.roll(corners, -1, axis=0)
+    normal = np.cross(corners, following).sum(axis=0)
+    length = np.linalg.norm(normal)
+    if not length > 0:  # no plane to work in: the fan
+        k = len(corners)
+        return np.stack([np.zeros(k - 2, np.int64), np.arange(1, k - 1), np.arange(2, k)], 1)
+    normal = normal / length
+    u = np.cross(normal, [1.0, 0.0, 0.0])
+    if np.linalg.norm(u) < 0.5:
+        u = np.cross(normal, [0.0, 1.0, 0.0])
+    u /= np.linalg.norm(u)
+    v = np.cross(normal, u)  # (u, v, normal) right-handed: the polygon turns counter-clockwise
+    xy = np.stack([corners @ u, corners @ v], axis=1)
+    left = list(range(len(corners)))
+    triangles = []
+    while len(left) > 3:
+        for m in range(len(left)):
+            i, j, k = left[m - 1], left[m], left[(m + 1) % len(left)]
+            if _cross2(xy[i], xy[j], xy[k]) <= 0:
+                continue  # a reflex (or straight) corner is no ear
+            others = [o for o in left if o not in (i, j, k)]
+            if not _inside(xy[others], xy[i], xy[j], xy[k]).any():
+                triangles.append((i, j, k))
+                left.pop(m)
+                break
+        else:  # no ear: not a simple polygon; what is left becomes a fan
+            triangles += [(left[0], left[n], left[n + 1]) for n in range(1, len(left) - 1)]
+            left = []
+    if left:
+        triangles.append(tuple(left))
+    return np.asarray(triangles, dtype=np.int64)
+
+
+def _cross2(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> float:
+    """z of (b − a) × (c − b): positive where a → b → c turns left."""
+    return float((b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]))
+
+
+def _inside(p: np.ndarray, a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """Which points ``p`` (m × 2) lie in the counter-clockwise triangle abc, edges included."""
+
+    def side(s, t):
+        return (t[0] - s[0]) * (p[:, 1] - s[1]) - (t[1] - s[1]) * (p[:, 0] - s[0])
+
+    return (side(a, b) >= 0) & (side(b, c) >= 0) & (side(c, a) >= 0)
 
 
 def _merge_vertices(points: np.ndarray, tolerance: float) -> np.ndarray:
@@ -445,7 +532,7 @@ def repair(
     n_in = pts.shape[0]
     counts: dict[str, int] = {}
 
-    tri, origin, counts["triangulated_polygons"] = _triangulate(offsets, indices)
+    tri, origin, counts["triangulated_polygons"] = _triangulate(pts, offsets, indices)
 
     label = _merge_vertices(pts, float(tolerance))
     counts["merged_vertices"] = int(n_in - unique(label).shape[0])

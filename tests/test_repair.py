@@ -209,6 +209,45 @@ def test_polygons_become_triangle_fans_with_their_orientation():
     assert result.face_origin.tolist() == [0, 0, 1]
 
 
+def _signed_areas(points: np.ndarray, faces: np.ndarray, normal) -> np.ndarray:
+    a, b, c = (points[faces[:, i]] for i in range(3))
+    return np.cross(b - a, c - a) @ np.asarray(normal, dtype=float) / 2
+
+
+def test_a_non_convex_quad_is_cut_along_the_diagonal_from_its_reflex_corner():
+    # a chevron (area 4, counter-clockwise seen from +z) listed from (4, 0): the fan from
+    # there would cover the notch and turn its second triangle over
+    chevron = np.array([[4.0, 0, 0], [2, 3, 0], [0, 0, 0], [2, 1, 0]])
+    result = repair(chevron, [[0, 1, 2, 3]])
+    assert result.report == RepairReport(triangulated_polygons=1)
+    assert {frozenset(f) for f in result.faces.tolist()} == {
+        frozenset({3, 0, 1}),  # the only diagonal inside: (2, 1)-(2, 3)
+        frozenset({3, 1, 2}),
+    }
+    areas = _signed_areas(result.points, result.faces, [0, 0, 1])
+    assert np.all(areas > 0) and np.isclose(areas.sum(), 4.0)  # the polygon's orientation
+
+
+def test_a_non_convex_polygon_in_a_tilted_plane_is_ear_clipped_into_its_own_area():
+    # an L of six corners (area 3), first corner at the far end of a leg, turned in 3D
+    ell = np.array([[2.0, 1, 0], [1, 1, 0], [1, 2, 0], [0, 2, 0], [0, 0, 0], [2, 0, 0]])
+    angle = 0.7
+    turn = np.array(
+        [[1, 0, 0], [0, np.cos(angle), -np.sin(angle)], [0, np.sin(angle), np.cos(angle)]]
+    )
+    points = ell @ turn.T + [5.0, -3.0, 2.0]
+    normal = turn @ [0.0, 0.0, 1.0]
+    fan = np.array([[0, j, j + 1] for j in range(1, 5)])
+    assert (_signed_areas(points, fan, normal) < 0).any()  # the fan would fold
+    result = repair(points, [list(range(6))])
+    assert result.faces.shape == (4, 3) and result.face_origin.tolist() == [0, 0, 0, 0]
+    areas = _signed_areas(result.points, result.faces, normal)
+    assert np.all(areas > 0) and np.isclose(areas.sum(), 3.0)
+    mesh = result.mesh()  # one disc: a valid mesh with one boundary loop of the 6 corners
+    assert mesh.n_faces == 4 and len(mesh.boundary_loops) == 1
+    assert len(mesh.boundary_loops[0]) == 6
+
+
 def test_degenerate_and_duplicate_faces_are_dropped_keeping_the_first():
     faces = np.vstack([ICO_F, [[5, 5, 9]], ICO_F[[10]], ICO_F[[4], ::-1]])
     result = repair(ICO_P, faces)

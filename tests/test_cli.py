@@ -337,3 +337,19 @@ def test_reconstruct_refuses_to_report_success_when_the_file_asked_for_is_not_wr
     written = tmp_path / "icosphere.ply"  # a mesh the dual determines: written, exit 0
     assert main(["reconstruct", "icosphere:1", "-o", str(written)]) == 0
     assert read_mesh(written).n_faces == 80
+
+
+def test_a_partial_reconstruction_says_its_error_covers_only_what_it_determined(tmp_path, capsys):
+    """A tetrahedron (every vertex of valence 3: a seed, all 4 vertices determined) beside a
+    lone triangle (no interior vertex: no seed, its 3 vertices are not)."""
+    points = np.vstack([np.eye(4, 3), [[5.0, 0, 0], [6, 0, 0], [5, 1, 0]]])
+    faces = [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3], [4, 5, 6]]
+    path = tmp_path / "two.off"
+    write_mesh(path, TriMesh(points, faces))
+    assert main(["reconstruct", str(path), "--method", "paper", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert not report["reconstructed"] and report["error_vertices"] == 4
+    assert main(["reconstruct", str(path), "--method", "paper"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    error_line = next(line for line in lines if line.startswith("error "))
+    assert error_line.endswith("of the diagonal; over the 4 vertices it determined)")

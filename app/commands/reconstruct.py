@@ -112,11 +112,12 @@ def run(args: argparse.Namespace) -> int:
 
 def reconstruction_report(result: Reconstruction, reference=None) -> dict[str, Any]:
     """The JSON of ``reconstruct``; errors against ``reference`` when there is one."""
-    max_error = relative_error = None
+    max_error = relative_error = error_vertices = None
     determined = result.determined.any()
     if reference is not None and determined:
         err = vertex_errors(result.points, reference.points)
         err = err[(reference.vertex_valence > 0) & result.determined]
+        error_vertices = int(err.shape[0])
         max_error = float(err.max(initial=0.0)) if np.isfinite(err).all() else float("inf")
         relative_error = max_error / max(reference.bounding_box_diagonal, np.finfo(float).tiny)
     seed = result.seed_edges[0].tolist() if result.seed_edges.shape[0] else None
@@ -133,6 +134,7 @@ def reconstruction_report(result: Reconstruction, reference=None) -> dict[str, A
         "relative_residual": result.relative_residual if determined else None,
         "max_error": max_error,
         "relative_error": relative_error,
+        "error_vertices": error_vertices,
         "seconds": result.seconds,
     }
 
@@ -220,9 +222,12 @@ def _print(report: dict[str, Any]) -> None:
             f"{report['relative_residual']:.2e} of the diagonal)"
         )
     if report["max_error"] is not None:
+        over = ""
+        if not report["reconstructed"]:  # the vertices it did not determine have no error
+            over = f"; over the {report['error_vertices']} vertices it determined"
         print(
             f"error           {report['max_error']:.3e} "
-            f"({report['relative_error']:.2e} of the diagonal)"
+            f"({report['relative_error']:.2e} of the diagonal{over})"
         )
     if report["corner_order"] == "dual":
         print("corners         as G's fans give them (a dual does not store first corners)")

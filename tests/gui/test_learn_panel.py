@@ -221,3 +221,16 @@ def test_the_built_in_lesson_is_read_only_when_first_needed(window):
     assert learn._lesson is None
     window.tabs.setCurrentWidget(learn)
     assert learn._lesson is not None and learn._lesson.path == builtin_lessons()[0]
+
+
+def test_a_step_names_the_controls_it_sets_as_the_window_labels_them(window, learn):
+    from app.gui.panels.mesh_panel import MeshPanel
+
+    learn.next_step()  # step 1 switches the dual graph and the dual edges on
+    mesh_panel = window.panel(MeshPanel)
+    step = learn.current_step
+    assert {"overlay", "show_dual_edges"} <= set(step.params)
+    text = learn.step_sets.text()
+    assert f"{mesh_panel.overlay.text()} = on" in text  # "Dual graph on primal (Fig. 1)"
+    assert f"{mesh_panel.show_dual_edges.text()} = on" in text
+    assert "overlay =" not in text and "show dual edges" not in text

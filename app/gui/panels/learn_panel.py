@@ -25,6 +25,7 @@ from pathlib import Path
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtGui import QColor, QFont
 from PySide6.QtWidgets import (
+    QAbstractButton,
     QFileDialog,
     QGraphicsDropShadowEffect,
     QHBoxLayout,
@@ -81,7 +82,18 @@ def _heading(object_name: str, scale: float, text: str = "") -> QLabel:
     return label
 
 
+def control_name(panel, key: str) -> str:
+    """What the window calls the control ``key`` of ``panel`` (a lesson names controls by
+    attribute): a check box's or button's own text, else the key in words."""
+    widget = getattr(panel, key, None) if panel is not None else None
+    if isinstance(widget, QAbstractButton) and widget.text():
+        return widget.text().replace("&&", "\0").replace("&", "").replace("\0", "&")
+    return key.replace("_", " ")
+
+
 # ---------------------------------------------------------------------- the panel
+
+
 class LearnPanel(Panel):
     """Plays a lesson: mesh, tab, parameters, camera and highlights of each step."""
 
@@ -522,8 +534,9 @@ class LearnPanel(Panel):
         if step.camera:
             meta += f" · view <b>{html.escape(step.camera)}</b>"
         self.step_meta.setText(meta)
-        sets = [f"{k.replace('_', ' ')} = {describe_value(v)}" for k, v in step.params.items()]
-        looks = [h.replace("_", " ") for h in step.highlight]
+        panel = self.target_panel(step)
+        sets = [f"{control_name(panel, k)} = {describe_value(v)}" for k, v in step.params.items()]
+        looks = [control_name(panel, h) for h in step.highlight]
         sets_text = ("Sets " + ", ".join(sets) + ". ") if sets else ""
         sets_text += ("Look at: " + ", ".join(looks) + ".") if looks else ""
         self.step_sets.setText(html.escape(sets_text))

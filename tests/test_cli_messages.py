@@ -58,3 +58,22 @@ def test_a_seed_edge_vertex_out_of_range_is_named(capsys):
     assert err.strip() == (
         "error: --seed-edge: vertex 99999 is out of range (the mesh has vertices 0..41)"
     )
+
+
+def test_every_option_of_every_command_says_what_it_does_in_plain_text():
+    import argparse
+
+    from app.cli import build_parser
+
+    parser = build_parser()
+    (commands,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    assert len(commands.choices) >= 10
+    for name, sub in commands.choices.items():
+        silent = [
+            a.option_strings[-1]
+            for a in sub._actions
+            if a.option_strings and a.help in (None, "") and a.help is not argparse.SUPPRESS
+        ]
+        assert not silent, (name, silent)
+        text = sub.format_help()
+        assert "``" not in text, name  # reStructuredText quotes of a docstring

@@ -43,7 +43,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         metavar="K",
         help=f"k = 1..K for the dual–Taubin gap (default: {GAP_ITERATIONS})",
     )
-    options.add_json_option(p, help=None)
+    options.add_json_option(p)
 
 
 def format_table(results: dict[str, ClaimResult], width: int | None = None) -> str:

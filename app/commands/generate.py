@@ -29,16 +29,18 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = options.command_parser(sub, NAME, run, HELP, __doc__, keep_line_breaks=True)
     options.add_mesh_argument(
         p,
-        f"a mesh file, or one of: {options.GENERATOR_SPECS}[:regular|alternating|union-jack]",
+        f"a mesh file, or one of: {options.GENERATOR_SPECS}",
         dest="source",
         metavar="SOURCE",
     )
     p.add_argument("--subdivide", type=int, default=0, metavar="N", help="midpoint levels (×4^N)")
     p.add_argument("--flip", type=float, default=0.0, metavar="F", help="fraction of edges flipped")
     p.add_argument("--jitter", type=float, default=0.0, metavar="S", help="noise × mean edge")
-    p.add_argument("--seed", type=int, default=0)
-    options.add_output_option(p, required=True)
-    options.add_json_option(p, help=None)
+    p.add_argument("--seed", type=int, default=0, help="seed of --flip and --jitter")
+    options.add_output_option(
+        p, "the mesh file to write (its suffix names the format)", required=True
+    )
+    options.add_json_option(p)
 
 
 def source_mesh(source: str) -> TriMesh:

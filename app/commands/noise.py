@@ -41,7 +41,13 @@ DESCRIPTION = (
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = options.command_parser(sub, NAME, run, HELP, DESCRIPTION)
     options.add_mesh_argument(p, help=None)
-    p.add_argument("--target", choices=TARGETS, default="seeds")
+    p.add_argument(
+        "--target",
+        choices=TARGETS,
+        default="seeds",
+        help="what the noise moves: the seeds v, w, one dual vertex, or every dual vertex "
+        "(default: seeds)",
+    )
     p.add_argument(
         "--method",
         choices=NOISE_METHODS,
@@ -55,7 +61,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="α >= 0 of --method regularized (default: chosen by the L-curve)",
     )
     p.add_argument("--dual-vertex", type=int, metavar="I", help="the dual vertex b_I to move")
-    p.add_argument("--seed-edge", nargs=2, type=int, metavar=("V", "W"))
+    p.add_argument(
+        "--seed-edge",
+        nargs=2,
+        type=int,
+        metavar=("V", "W"),
+        help="the seed edge of eqs. (3)-(4): two primal vertices (default: the method's own)",
+    )
     p.add_argument(
         "--epsilon",
         type=float,
@@ -71,7 +83,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--seed", type=int, default=0, help="random seed for --target all")
     p.add_argument("--csv", metavar="FILE", help="write sorted d_v, d_n and per-depth errors")
-    options.add_json_option(p, help=None)
+    options.add_json_option(p)
 
 
 def noise_report(result: NoiseResult, operator_bound: float | None = None) -> dict:

@@ -10,10 +10,12 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable
 
+from core import generators
+
 MESH_HELP = "a triangle mesh (PLY, OBJ, STL, OFF, VTK, VTP, NPZ)"
 """The MESH argument of the commands that read a triangle mesh file."""
 
-GENERATOR_SPECS = "icosahedron, octahedron, icosphere:LEVEL, octasphere:LEVEL, torus:NxM, grid:NxM"
+GENERATOR_SPECS = generators.spec_forms()
 """The generator specs (:data:`core.generators.SPECS`) a MESH may name instead of a file."""
 
 JSON_HELP = "print JSON for scripts"
@@ -35,7 +37,11 @@ def command_parser(
     docstring with example command lines), not re-wrapped."""
     formatter = argparse.RawDescriptionHelpFormatter if keep_line_breaks else argparse.HelpFormatter
     p = sub.add_parser(
-        name, help=help, description=description, epilog=epilog, formatter_class=formatter
+        name,
+        help=help,
+        description=_plain(description),
+        epilog=None if epilog is None else _plain(epilog),
+        formatter_class=formatter,
     )
     p.set_defaults(run=run)
     return p
@@ -75,6 +81,12 @@ def add_filter_options(
     filters (eqs. 7-8, Taubin's λ|μ); ``None`` by default, for a command with presets."""
     p.add_argument("--lam", type=float, default=lam, metavar="L", help=lam_help)
     p.add_argument("--mu", type=float, default=mu, metavar="M", help=mu_help)
+
+
+def _plain(text: str) -> str:
+    """``text`` (often a module docstring) without reStructuredText's literal quotes:
+    ````--flip```` reads ``--flip`` in a terminal."""
+    return text.replace("``", "")
 
 
 def add_json_option(p: argparse.ArgumentParser, help: str | None = JSON_HELP) -> None:

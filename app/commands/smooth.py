@@ -56,7 +56,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = options.command_parser(sub, NAME, run, HELP, DESCRIPTION)
     options.add_mesh_argument(p)
     options.add_output_option(p, "output mesh file", required=True)
-    p.add_argument("--method", choices=smoothing.METHODS, default="dual")
+    p.add_argument(
+        "--method",
+        choices=smoothing.METHODS,
+        default="dual",
+        help="Laplacian (eq. 7) or Taubin on the mesh, or dual Laplacian (eq. 8: smoothed on "
+        "the dual, mapped back by N_VF) (default: dual)",
+    )
     p.add_argument(
         "--preset",
         choices=tuple(PRESETS),
@@ -67,7 +73,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         p, "λ > 0", "μ <= 0 (0 with --method dual: the plain dual Laplacian)"
     )
     p.add_argument("--iterations", "-k", type=int, default=None, metavar="K", help="k >= 0")
-    p.add_argument("--weights", choices=operators.WEIGHTS, default="uniform")
+    p.add_argument(
+        "--weights",
+        choices=operators.WEIGHTS,
+        default="uniform",
+        help="the Laplacian's weights: uniform (the paper's) or inverse edge length "
+        "(default: uniform)",
+    )
     p.add_argument(
         "--fix-boundary",
         action="store_true",

@@ -178,3 +178,14 @@ def test_writing_stl_without_coincident_vertices_does_not_warn(tmp_path):
         warnings.simplefilter("error")
         write_mesh(tmp_path / "i.stl", generators.icosphere(1))
     assert read_mesh(tmp_path / "i.stl").n_vertices == 42
+
+
+def test_an_off_file_saved_with_a_byte_order_mark_reads_as_without_it(tmp_path):
+    text = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"
+    plain, marked = tmp_path / "plain.off", tmp_path / "marked.off"
+    plain.write_text(text, encoding="utf-8")
+    marked.write_text(text, encoding="utf-8-sig")  # what some Windows editors save
+    assert marked.read_bytes()[:3] == b"\xef\xbb\xbf"
+    a, b = read_mesh(plain), read_mesh(marked)
+    assert b.n_faces == 4 and np.array_equal(a.points, b.points)
+    assert np.array_equal(a.faces, b.faces)

@@ -40,7 +40,7 @@ def read_off(path: Path) -> Loaded:
     refused. Faces are counted from 0 in every message.
     """
     try:
-        text = path.read_bytes().decode("utf-8")
+        text = path.read_bytes().decode("utf-8-sig")  # (a leading byte-order mark is dropped)
     except UnicodeDecodeError:
         raise MeshFileError("not an OFF file (not text)") from None
     lines = []

@@ -269,7 +269,7 @@ def _ear_clipping(corners: np.ndarray) -> np.ndarray:
             triangles += [(left[0], left[n], left[n + 1]) for n in range(1, len(left) - 1)]
             left = []
     if left:
-        triangles.append(tuple(left))
+        triangles.append((left[0], left[1], left[2]))
     return np.asarray(triangles, dtype=np.int64)
 
 

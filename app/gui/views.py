@@ -34,6 +34,10 @@ VIEW_PRESETS = {
 }
 """Camera direction (from the focal point towards the eye) and view-up of each preset."""
 
+HOME_VIEW = "+Z"
+"""The direction a view first looks from: down −Z with +Y up, as MeshLab and ParaView
+open a mesh (files are mostly modelled Y-up), not PyVista's isometric default."""
+
 
 def scene_stamp(render_window) -> tuple:
     """What a frame of ``render_window`` depends on, as VTK modification times: its size,
@@ -163,6 +167,11 @@ class MeshView(QWidget):
             self._creating = False
         self._plotter = plotter
         plotter.set_background("white")
+        direction, up = VIEW_PRESETS[HOME_VIEW]
+        camera = plotter.camera  # (a linked view takes the shared camera after this)
+        camera.focal_point = (0.0, 0.0, 0.0)
+        camera.position = direction
+        camera.up = up
         self._layout.replaceWidget(self._placeholder, self._plotter.interactor)
         self._placeholder.deleteLater()
         callbacks, self._on_created = self._on_created, []

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from app.scene.palette import COLORBLIND_PALETTE, PAPER_PALETTE, hex_to_rgb
 from core.table1 import CLASS_NAMES, valence_class
@@ -95,3 +96,25 @@ def test_in_place_view_updates_never_write_into_the_mesh(window):
     window.document.move_points(before + 1.0)  # views update their datasets in place
     np.testing.assert_array_equal(mesh.points, before)  # the old mesh is untouched
     np.testing.assert_allclose(panel.primal.datasets["surface"].points, before + 1.0)
+
+
+def test_the_views_first_look_down_minus_z_with_y_up_as_meshlab_and_paraview_do(window):
+    """The cow of the paper stands upright, seen from its side (Figs. 4, 7), not from
+    PyVista's isometric corner."""
+    from app.gui.panels.mesh_panel import MeshPanel
+
+    panel = window.panel(MeshPanel)
+    for view in (panel.primal, panel.dual_view):
+        camera = view.plotter.camera
+        assert camera.GetDirectionOfProjection() == pytest.approx((0.0, 0.0, -1.0))
+        assert camera.GetViewUp() == pytest.approx((0.0, 1.0, 0.0))
+    # the whole cow in view: its extreme points project inside the picture
+    points = np.asarray(window.document.mesh.points)
+    renderer = panel.primal.plotter.renderer
+    for corner in points[[points[:, 0].argmin(), points[:, 0].argmax(), points[:, 1].argmin(),
+                          points[:, 1].argmax()]]:  # fmt: skip
+        renderer.SetWorldPoint(*corner, 1.0)
+        renderer.WorldToDisplay()
+        x, y, _ = renderer.GetDisplayPoint()
+        width, height = panel.primal.plotter.window_size
+        assert 0 <= x <= width and 0 <= y <= height

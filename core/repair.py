@@ -202,9 +202,11 @@ def _triangulate(
     j = np.arange(origin.shape[0], dtype=np.int64) - tri_start[origin] + 1
     base = offsets[origin]
     faces = np.stack([indices[base], indices[base + j], indices[base + j + 1]], axis=1)
-    for polygon in _folded_fans(points, offsets, indices, faces, origin):
+    folded, normals = _folded_fans(points, offsets, indices, faces, origin)
+    for polygon, normal in zip(folded, normals, strict=True):
         corners = indices[offsets[polygon] : offsets[polygon + 1]]
-        faces[tri_start[polygon] : tri_start[polygon + 1]] = corners[_ear_clipping(points[corners])]
+        clipped = _ear_clipping(points[corners], normal)
+        faces[tri_start[polygon] : tri_start[polygon + 1]] = corners[clipped]
     return faces, origin, int(np.count_nonzero(sizes > 3))
 
 
@@ -214,34 +216,35 @@ def _folded_fans(
     indices: np.ndarray,
     fans: np.ndarray,
     origin: np.ndarray,
-) -> np.ndarray:
+) -> tuple[np.ndarray, np.ndarray]:
     """The polygons (4+ vertices) whose fan has a triangle turned against the polygon's
-    Newell normal (the sum of its edges' cross products, twice its vector area)."""
+    Newell normal, and those normals: Σ (p_i − p_0) × (p_{i+1} − p_0) over its corners,
+    twice its vector area (taken from its first corner, so far-off coordinates do not
+    cancel)."""
     sizes = np.diff(offsets)
     many = sizes[origin] > 3
     if not many.any():
-        return np.zeros(0, dtype=np.int64)
+        return np.zeros(0, dtype=np.int64), np.zeros((0, 3))
     corner_face = np.repeat(np.arange(sizes.shape[0]), sizes)
     following = np.arange(indices.shape[0]) + 1
-    last = offsets[1:] - 1
-    following[last] = offsets[:-1]  # each polygon's last corner is followed by its first
-    edge_cross = np.cross(points[indices], points[indices[following]])
+    following[offsets[1:] - 1] = offsets[:-1]  # a polygon's last corner is followed by its first
+    first = points[indices[offsets[:-1]]][corner_face]
+    edge_cross = np.cross(points[indices] - first, points[indices[following]] - first)
     normal = np.stack(
         [np.bincount(corner_face, edge_cross[:, a], minlength=sizes.shape[0]) for a in range(3)],
         axis=1,
     )
     a, b, c = (points[fans[many, i]] for i in range(3))
     turned = np.einsum("ij,ij->i", np.cross(b - a, c - a), normal[origin[many]]) < 0
-    return np.unique(origin[many][turned])
+    folded = np.unique(origin[many][turned])
+    return folded, normal[folded]
 
 
-def _ear_clipping(corners: np.ndarray) -> np.ndarray:
+def _ear_clipping(corners: np.ndarray, normal: np.ndarray) -> np.ndarray:
     """``(k − 2, 3)`` local indices triangulating the polygon ``corners`` (k × 3), in its
-    orientation: it is projected onto the plane across its Newell normal and an ear (a
+    orientation: it is projected onto the plane across its Newell ``normal`` and an ear (a
     convex corner whose triangle holds no other corner) is cut off until three are left.
     A polygon without an ear (self-intersecting, or flat) is finished as a fan."""
-    following = np.roll(corners, -1, axis=0)
-    normal = np.cross(corners, following).sum(axis=0)
     length = np.linalg.norm(normal)
     if not length > 0:  # no plane to work in: the fan
         k = len(corners)
@@ -252,7 +255,8 @@ def _ear_clipping(corners: np.ndarray) -> np.ndarray:
         u = np.cross(normal, [0.0, 1.0, 0.0])
     u /= np.linalg.norm(u)
     v = np.cross(normal, u)  # (u, v, normal) right-handed: the polygon turns counter-clockwise
-    xy = np.stack([corners @ u, corners @ v], axis=1)
+    relative = corners - corners[0]
+    xy = np.stack([relative @ u, relative @ v], axis=1)
     left = list(range(len(corners)))
     triangles = []
     while len(left) > 3:

@@ -214,10 +214,11 @@ def _signed_areas(points: np.ndarray, faces: np.ndarray, normal) -> np.ndarray:
     return np.cross(b - a, c - a) @ np.asarray(normal, dtype=float) / 2
 
 
-def test_a_non_convex_quad_is_cut_along_the_diagonal_from_its_reflex_corner():
+@pytest.mark.parametrize("offset", [0.0, 1e9])  # far from the origin: no cancellation
+def test_a_non_convex_quad_is_cut_along_the_diagonal_from_its_reflex_corner(offset):
     # a chevron (area 4, counter-clockwise seen from +z) listed from (4, 0): the fan from
     # there would cover the notch and turn its second triangle over
-    chevron = np.array([[4.0, 0, 0], [2, 3, 0], [0, 0, 0], [2, 1, 0]])
+    chevron = np.array([[4.0, 0, 0], [2, 3, 0], [0, 0, 0], [2, 1, 0]]) + offset
     result = repair(chevron, [[0, 1, 2, 3]])
     assert result.report == RepairReport(triangulated_polygons=1)
     assert {frozenset(f) for f in result.faces.tolist()} == {

@@ -15,6 +15,9 @@ def run_application(mesh_path: str | None = None) -> int:
         os.environ.setdefault("QT_QPA_PLATFORM", "xcb")  # VTK renders through GLX/X11
     from PySide6.QtWidgets import QApplication
 
+    from app.gui import pyside_import_hook
+
+    pyside_import_hook.lighten()  # before the modules that follow Qt (0.15–0.2 s)
     from app.gui.startup import Startup
 
     app = QApplication.instance() or QApplication(sys.argv[:1])

@@ -19,11 +19,15 @@ Step = Callable[[], object]
 
 def open_window(open_default: bool = True):
     """``(app, window)``: a shown MainWindow, on the default mesh unless ``open_default`` is
-    False; exits with status 1 if the default mesh does not open."""
+    False; exits with status 1 if the default mesh does not open. View → Anti-aliasing is
+    on, as a graphics card has it by default (software OpenGL, where these shots are made,
+    has it off by default: :mod:`app.gui.anti_aliasing`)."""
     from app.gui.main_window import MainWindow
 
     app = QApplication.instance() or QApplication(sys.argv[:1])
-    window = MainWindow(QSettings(str(scratch_dir() / "settings.ini"), QSettings.Format.IniFormat))
+    settings = QSettings(str(scratch_dir() / "settings.ini"), QSettings.Format.IniFormat)
+    settings.setValue("view/anti_aliasing", True)
+    window = MainWindow(settings)
     window.resize(1600, 900)
     window.show()
     if open_default and not window.open_default():

@@ -85,6 +85,10 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
         self.cameras = CameraLink()
         self.cameras.lod.enabled = self.settings.value("view/fast_interaction", True, bool)
         self.cameras.culling.enabled = self.settings.value("view/cull_hidden_faces", True, bool)
+        if self.settings.contains("view/anti_aliasing"):  # else the renderer decides
+            self.cameras.anti_aliasing.choice = self.settings.value(
+                "view/anti_aliasing", True, bool
+            )
         self.last_error: str | None = None
         self.loading: Path | None = None
         """The file being opened in the background, if any."""
@@ -293,6 +297,16 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
         self.cameras.culling.set_enabled(checked)
         self.settings.setValue("view/cull_hidden_faces", checked)
         self.cameras.render_all()
+
+    def toggle_anti_aliasing(self, checked: bool) -> None:
+        """View → Anti-aliasing: every view multisamples (or not) from its next frame; the
+        choice is kept for the next start."""
+        self.cameras.anti_aliasing.set_choice(checked)
+        self.settings.setValue("view/anti_aliasing", checked)
+        for panel in self.panels:
+            for view in panel.views:
+                if view.is_created and view.isVisible():
+                    view.render()
 
     def toggle_link(self, checked: bool) -> None:
         self.cameras.set_enabled(checked)

@@ -21,6 +21,11 @@ class MenusAndToolbar:
         self.undo_action.setEnabled(self.history.can_undo())
         self.redo_action.setEnabled(self.history.can_redo())
 
+    def _anti_aliasing_changed(self) -> None:
+        """The check mark follows the policy (the renderer, known once a view has its
+        OpenGL context, decides when the user has not)."""
+        self.anti_aliasing_action.setChecked(self.cameras.anti_aliasing.enabled)
+
     # ------------------------------------------------------------------ menus
     def _action(self, menu, text, slot, shortcut=None) -> QAction:
         action = QAction(text, self)
@@ -94,6 +99,13 @@ class MenusAndToolbar:
             "turned away while the camera is outside them (the same picture, about half the "
             "render time)",
         )  # fmt: skip
+        anti_aliasing = self.cameras.anti_aliasing
+        self.anti_aliasing_action = self._toggle_action(
+            view_menu, "&Anti-aliasing", self.toggle_anti_aliasing, anti_aliasing.enabled,
+            tip="Smooth edges by multisampling (4 samples). Off by default with software "
+            "OpenGL (llvmpipe), where it makes each frame about 4× slower",
+        )  # fmt: skip
+        anti_aliasing.on_change.append(self._anti_aliasing_changed)
         self.presentation_action = self._action(
             view_menu, "Presentation &mode", self.presentation.toggle, "F11"
         )

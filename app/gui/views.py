@@ -17,11 +17,15 @@ import pyvista as pv
 from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
 
 from app.gui import qt_names
+from app.gui.anti_aliasing import GL_RENDERER, AntiAliasing
 from app.gui.back_faces import FaceCulling
 from app.gui.interaction import InteractionLOD
 
 qt_names.install()  # before pyvistaqt imports its Qt classes through qtpy (0.15 s less)
 from pyvistaqt import QtInteractor  # noqa: E402
+from pyvistaqt import rwi as _rwi  # noqa: E402
+
+GL_NEAREST = 0x2600
 
 VIEW_PRESETS = {
     "+X": ((1, 0, 0), (0, 0, 1)),
@@ -78,6 +82,8 @@ class _Interactor(QtInteractor):
 
     def __init__(self, *args, **kwargs) -> None:
         self._shown_stamp: tuple | None = None
+        self.context_made: Callable[[str | None], None] | None = None
+        """Called with ``GL_RENDERER`` whenever Qt makes the widget's OpenGL context."""
         super().__init__(*args, **kwargs)
         # a weak reference: VTK holds its observers strongly and would pin the widget
         self.render_window.AddObserver(
@@ -87,10 +93,35 @@ class _Interactor(QtInteractor):
     def initializeGL(self) -> None:
         self._shown_stamp = None  # a new context: VTK's framebuffer is gone
         super().initializeGL()
+        if self.context_made is not None:  # (the context is current here)
+            context = self.context()
+            renderer = context.functions().glGetString(GL_RENDERER) if context else None
+            self.context_made(renderer)
 
     def resizeGL(self, w: int, h: int) -> None:
         self._shown_stamp = None
         super().resizeGL(w, h)
+
+    def _blit(self, target_id, rect) -> None:
+        """pyvistaqt's copy of VTK's frame into the widget's framebuffer, filtered
+        ``GL_NEAREST`` when the two are the same size (always but at a fractional device
+        pixel ratio), which copies the same pixels as its ``GL_LINEAR``: Mesa then copies
+        the memory, where a linear blit makes llvmpipe compile a shader in each view's new
+        OpenGL context, 33–38 ms of the view's first frame (0.5 ms nearest)."""
+        render_window = self._RenderWindow
+        same_size = render_window is not None and tuple(render_window.GetSize()) == (
+            rect.width(),
+            rect.height(),
+        )
+        linear = getattr(_rwi, "GL_LINEAR", None)
+        if not same_size or linear is None:
+            super()._blit(target_id, rect)
+            return
+        _rwi.GL_LINEAR = GL_NEAREST  # the filter pyvistaqt's blit reads (a module name)
+        try:
+            super()._blit(target_id, rect)
+        finally:
+            _rwi.GL_LINEAR = linear
 
     def paintGL(self) -> None:
         render_window = self._RenderWindow
@@ -114,9 +145,17 @@ def _frame_shown(widget_ref, render_window, _event) -> None:
 
 
 class MeshView(QWidget):
-    """A titled 3D view. Datasets are added once per key and then updated in place."""
+    """A titled 3D view. Datasets are added once per key and then updated in place.
 
-    def __init__(self, title: str, parent: QWidget | None = None) -> None:
+    ``anti_aliasing``: the multisampling policy the view follows (the window's, shared by
+    its views; a policy of its own when not given)."""
+
+    def __init__(
+        self,
+        title: str,
+        parent: QWidget | None = None,
+        anti_aliasing: AntiAliasing | None = None,
+    ) -> None:
         super().__init__(parent)
         self.title = QLabel(title)
         self.title.setObjectName("viewTitle")
@@ -134,7 +173,10 @@ class MeshView(QWidget):
         self._creating = False
         self.datasets: dict[str, pv.DataSet] = {}
         self.actors: dict[str, object] = {}
-        self._default_samples: int | None = None
+        self.anti_aliasing = anti_aliasing or AntiAliasing()
+        self.anti_aliasing.attach(self)
+        self._multisampling = True
+        """The panel's wish (off for large meshes, while a slider is held)."""
 
     # ------------------------------------------------------------------ lazy interactor
     @property
@@ -162,10 +204,11 @@ class MeshView(QWidget):
             raise RuntimeError(f"view {self.title.text()!r} used while its interactor is made")
         self._creating = True
         try:
-            plotter = _Interactor(self, auto_update=False)
+            plotter = _Interactor(self, auto_update=False, multi_samples=self._samples())
         finally:
             self._creating = False
         self._plotter = plotter
+        plotter.context_made = self._context_made
         plotter.set_background("white")
         direction, up = VIEW_PRESETS[HOME_VIEW]
         camera = plotter.camera  # (a linked view takes the shared camera after this)
@@ -225,13 +268,24 @@ class MeshView(QWidget):
             self.plotter.remove_scalar_bar(title, render=False)
 
     def set_multisampling(self, on: bool) -> None:
-        """Multisample anti-aliasing on (the interactor's default) or off. Off for meshes
-        above the level-of-detail threshold: their triangles are smaller than a pixel, so
-        MSAA changes almost nothing but costs ~2× per frame in software OpenGL."""
-        window = self.plotter.render_window
-        if self._default_samples is None:
-            self._default_samples = window.GetMultiSamples()
-        window.SetMultiSamples(self._default_samples if on else 0)
+        """Multisample anti-aliasing as the window's policy says (``on``) or off. Off for
+        meshes above the level-of-detail threshold: their triangles are smaller than a
+        pixel, so MSAA changes almost nothing but costs ~2× per frame in software OpenGL."""
+        self._multisampling = on
+        self.apply_samples()
+
+    def apply_samples(self) -> None:
+        """Give the render window the multisamples the policy and the panel ask for (VTK
+        makes its framebuffers again at the next render when they change)."""
+        if self._plotter is not None:
+            self._plotter.render_window.SetMultiSamples(self._samples())
+
+    def _samples(self) -> int:
+        return self.anti_aliasing.samples if self._multisampling else 0
+
+    def _context_made(self, renderer: str | None) -> None:
+        self.anti_aliasing.note_renderer(renderer)
+        self.apply_samples()  # before the context's first frame
 
     def render(self) -> None:
         """Render, if the interactor exists (a view never shown has nothing to draw)."""
@@ -277,11 +331,14 @@ def _same_cells(a: pv.DataSet, b: pv.DataSet) -> bool:
 class CameraLink:
     """Share one vtkCamera between views; moving any of them re-renders the others, and
     large meshes are drawn coarsely while the camera moves (:class:`InteractionLOD`) and
-    without the faces they hide (:class:`FaceCulling`)."""
+    without the faces they hide (:class:`FaceCulling`); the views anti-alias as
+    :class:`AntiAliasing` says."""
 
     def __init__(self) -> None:
         self.lod = InteractionLOD()
         self.culling = FaceCulling()
+        self.anti_aliasing = AntiAliasing()
+        """The multisampling of every view of the window (:mod:`app.gui.anti_aliasing`)."""
         self.views: list[MeshView] = []
         self.enabled = True
         self.parallel_projection = False

@@ -80,3 +80,35 @@ def test_a_new_mesh_is_rendered_once_in_each_view_of_the_tab(window, qtbot, larg
         panel.primal.title.text(): 1,
         panel.dual_view.title.text(): 1,
     }
+
+
+def test_the_frame_is_copied_to_the_widget_unfiltered_and_unchanged(window, qtbot):
+    """The widget's copy of VTK's frame is a nearest blit when both have one size (Mesa
+    copies memory; a linear one compiles a shader per view): the pixels of pyvistaqt's
+    linear blit, and pyvistaqt's filter is left as it was."""
+    from pyvistaqt import QtInteractor, rwi
+
+    view = window.cameras.views[0]
+    view.plotter.camera.Azimuth(30)  # not a face-on view: edges at every slope
+    view.render()
+    qtbot.wait(200)
+    renders = _render_counter(view)
+    filters = []
+    base_blit = QtInteractor._blit
+
+    def spy(self, target, rect):
+        filters.append(rwi.GL_LINEAR)
+        base_blit(self, target, rect)
+
+    QtInteractor._blit = spy
+    try:
+        nearest = _image(view)  # the override, then pyvistaqt's blit (spied)
+        view.plotter._blit = lambda target, rect: base_blit(view.plotter, target, rect)
+        linear = _image(view)
+    finally:
+        QtInteractor._blit = base_blit
+        del view.plotter._blit
+    assert renders[0] == 0  # both grabs copied the same frame, neither rendered
+    assert filters == [0x2600]  # GL_NEAREST, through the override only
+    assert rwi.GL_LINEAR == 0x2601
+    assert np.array_equal(nearest, linear)

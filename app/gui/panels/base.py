@@ -89,7 +89,7 @@ class Panel(QWidget):
             self._refresh(what)
 
     def add_view(self, title: str) -> MeshView:
-        view = MeshView(title, self)
+        view = MeshView(title, self, self.cameras.anti_aliasing)
         self.views.append(view)
         self.cameras.add(view)
         return view

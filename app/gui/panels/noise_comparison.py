@@ -38,7 +38,9 @@ class MethodComparison:
         self.sweep: dict[str, np.ndarray] = {}
         self.request: tuple | None = None
         """(mesh, method, main result, its parameters, α) still to compare, if any."""
-        self.view = MeshView("Every method on the same noise; error against σ", panel)
+        self.view = MeshView(
+            "Every method on the same noise; error against σ", panel, panel.cameras.anti_aliasing
+        )
         panel.views.append(self.view)  # closed with the panel; no camera to link
         self.figure = comparison_figure()
         self.chart: pv.ChartMPL | None = None

@@ -100,7 +100,9 @@ class NoisePanel(Panel):
         self.view = self.add_view(
             "Mesh coloured by the vertex error d_v — click a face to pick b_j"
         )
-        self.chart_view = MeshView("Fig. 6: sorted errors and error against BFS depth", self)
+        self.chart_view = MeshView(
+            "Fig. 6: sorted errors and error against BFS depth", self, self.cameras.anti_aliasing
+        )
         self.views.append(self.chart_view)  # closed with the panel; no camera to link
         self.figure = noise_figure()
         self.chart: pv.ChartMPL | None = None  # drawn once the tab is first shown (0.5 s)

@@ -20,6 +20,7 @@ numpy, VTK, PyVista or the panels at module level.
 from __future__ import annotations
 
 import gc
+import importlib
 import threading
 import time
 from collections.abc import Callable
@@ -56,6 +57,16 @@ PANELS_WAIT = 30.0
 """The longest the other tabs wait for the first tab's dual (seconds)."""
 KERNELS_WAIT = 1.0
 """The longest the 3D stack's import waits for numba's (seconds)."""
+FIRST_PICTURE_MODULES = (
+    "app.gui.main_window",  # VTK, PyVista, the first tab: slow
+    "app.gui.editing",  # the window's teaching mode (vertex dragging, undo, presentation)
+    "app.gui.history",
+    "app.gui.presentation",
+    "vtkmodules.vtkInteractionWidgets",  # what PyVista imports as a view's interactor is made
+    "vtkmodules.vtkViewsContext2D",
+)
+"""What the window imports before its first picture, imported in the start-up's thread: on
+the GUI thread, after the hand-over, these last five took 45 ms."""
 
 
 def _needs_kernels(path: Path | None) -> bool:
@@ -236,7 +247,8 @@ class Startup:
             from app.gui.deferred_imports import first_picture_imports
 
             with first_picture_imports():  # without what the first picture does not need
-                import app.gui.main_window  # noqa: F401  (VTK, PyVista, the first tab: slow)
+                for name in FIRST_PICTURE_MODULES:
+                    importlib.import_module(name)
         except BaseException as exc:
             self._messenger.failed.emit(exc)
             return

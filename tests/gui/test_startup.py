@@ -204,7 +204,9 @@ def test_a_session_of_a_deferred_window_holds_every_tab_and_claims_find_pending_
 
 
 @pytest.mark.slow
-def test_the_first_picture_waits_for_neither_pyplot_agg_mypy_nor_the_collector(tmp_path):
+def test_the_first_picture_waits_for_neither_pyplot_agg_mypy_imports_nor_the_collector(
+    tmp_path,
+):
     """A fresh process (modules are imported once per process) starts as the app does."""
     import subprocess
     import textwrap
@@ -225,7 +227,9 @@ def test_the_first_picture_waits_for_neither_pyplot_agg_mypy_nor_the_collector(t
         def watched(self, result):
             seen["loaded"] = [name for name in names if name in sys.modules]
             seen["collector"] = gc.isenabled()
+            before = set(sys.modules)
             hand_over(self, result)
+            seen["imported"] = sorted(set(sys.modules) - before)
 
         Startup._hand_over = watched
         settings = QSettings({str(tmp_path / "s.ini")!r}, QSettings.Format.IniFormat)
@@ -236,7 +240,7 @@ def test_the_first_picture_waits_for_neither_pyplot_agg_mypy_nor_the_collector(t
                     return QTimer.singleShot(50, check)
                 import pyvista.plotting.charts as charts
                 from matplotlib.backends.backend_agg import FigureCanvasAgg
-                print(seen["loaded"], seen["collector"], gc.isenabled(),
+                print(seen["loaded"], seen["imported"], seen["collector"], gc.isenabled(),
                       charts.FigureCanvasAgg is FigureCanvasAgg,
                       window.document.mesh.n_faces)
                 window.close()
@@ -250,7 +254,8 @@ def test_the_first_picture_waits_for_neither_pyplot_agg_mypy_nor_the_collector(t
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
-    assert out.stdout.strip().splitlines()[-1] == "[] False True True 5804"
+    # no import on the GUI thread from the hand-over to the first picture either
+    assert out.stdout.strip().splitlines()[-1] == "[] [] False True True 5804"
 
 
 def test_a_large_meshs_other_tabs_are_built_only_once_its_dual_is_drawn(

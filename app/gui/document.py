@@ -34,6 +34,8 @@ class Document(QObject):
         self.path: Path | None = None
         self.results: dict[str, Any] = {}
         self._dual: DualMesh | Future | None = None
+        self._surface: tuple[TriMesh, Any] | None = None
+        """The mesh's surface dataset built off the GUI thread, until a view takes it."""
         self.modified = False
 
     @property
@@ -51,16 +53,31 @@ class Document(QObject):
         return self._dual
 
     def set_mesh(
-        self, mesh: TriMesh, path: Path | None = None, dual: DualMesh | Future | None = None
+        self,
+        mesh: TriMesh,
+        path: Path | None = None,
+        dual: DualMesh | Future | None = None,
+        surface: Any = None,
     ) -> None:
         """Replace the mesh. ``dual``: its dual, when already built off the GUI thread, or
-        a future of it still being built there (the primal can be drawn meanwhile)."""
+        a future of it still being built there (the primal can be drawn meanwhile).
+        ``surface``: its primal surface dataset (:func:`app.scene.primal.primal_polydata`)
+        built off the GUI thread too, for the view that shows it (:meth:`take_surface`)."""
         self._mesh = mesh
         self._dual = dual
+        self._surface = (mesh, surface) if surface is not None else None
         self.path = path
         self.results.clear()
         self.modified = False
         self.mesh_changed.emit()
+
+    def take_surface(self) -> Any:
+        """The current mesh's prebuilt surface dataset, once (a view then owns it and may
+        change it in place); ``None`` when there is none."""
+        surface, self._surface = self._surface, None
+        if surface is None or surface[0] is not self._mesh:
+            return None
+        return surface[1]
 
     def move_points(self, points) -> None:
         """Replace the positions, keeping faces and cached relations (``with_points``)."""

@@ -47,6 +47,16 @@ BACKGROUND_BYTES = 4 * 2**20
 """Files larger than this open in a worker thread (about 2·10⁵ faces in binary PLY)."""
 
 
+def _prepare_with_surface(path: Path, progress) -> tuple:
+    """Worker thread: :func:`app.loading.prepare_mesh`, then the primal surface's dataset,
+    so the GUI thread only shows it (0.1 s at 1.25·10⁶ faces, up to 0.7 s when its
+    arrays are the process's first touch of that memory)."""
+    from app.scene.primal import primal_polydata
+
+    mesh, dual = prepare_mesh(path, progress)
+    return mesh, dual, primal_polydata(mesh)
+
+
 def _file_size(path: Path) -> int:
     try:
         return path.stat().st_size
@@ -88,8 +98,8 @@ class FileActions:
             start = time.perf_counter()
             self.runner.submit(
                 "open",
-                lambda progress: prepare_mesh(path, progress),
-                on_done=lambda result: self._opened(path, *result, start),
+                lambda progress: _prepare_with_surface(path, progress),
+                on_done=lambda result: self._opened(path, *result[:2], start, result[2]),
                 on_error=lambda exc: self._open_failed(path, exc),
             )
             return True
@@ -102,10 +112,10 @@ class FileActions:
         self._opened(path, mesh, None, start)
         return True
 
-    def _opened(self, path: Path, mesh, dual, start: float) -> None:
+    def _opened(self, path: Path, mesh, dual, start: float, surface=None) -> None:
         self.loading = None
         self.statusBar().clearMessage()
-        self.document.set_mesh(mesh, path, dual)
+        self.document.set_mesh(mesh, path, dual, surface)
         self.setWindowTitle(f"mesh-duality — {path.name}")
         elapsed = (time.perf_counter() - start) * 1000
         self.time_label.setText(f"open: {elapsed:.0f} ms")

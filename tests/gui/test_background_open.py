@@ -40,6 +40,49 @@ def test_background_open_keeps_the_old_mesh_until_the_new_one_is_ready(
     assert primal.datasets["surface"].n_cells == 5120
 
 
+def test_the_surface_shown_after_a_background_open_was_built_in_the_worker(
+    window, wait_jobs, sphere_file, monkeypatch
+):
+    """The primal surface's dataset is built in the worker and handed over with the mesh:
+    the GUI thread only shows it."""
+    import threading
+
+    import app.gui.panels.mesh_panel as mesh_panel
+    import app.scene.primal as primal_module
+    from app.gui.panels.mesh_panel import MeshPanel
+
+    built = []  # (thread, dataset)
+    real = primal_module.primal_polydata
+
+    def recorded(mesh):
+        dataset = real(mesh)
+        built.append((threading.current_thread(), dataset))
+        return dataset
+
+    monkeypatch.setattr(primal_module, "primal_polydata", recorded)
+    monkeypatch.setattr(mesh_panel, "primal_polydata", recorded)
+    assert window.open_mesh(sphere_file, background=True)
+    wait_jobs(window)
+    assert window.document.mesh.n_faces == 5120
+    assert [thread is threading.main_thread() for thread, _ in built] == [False]
+    shown = window.panel(MeshPanel).primal.datasets["surface"]
+    assert shown is built[0][1] and shown.n_cells == 5120
+    assert window.document.take_surface() is None  # handed over once
+
+
+def test_a_prebuilt_surface_is_taken_once_and_only_for_its_own_mesh():
+    from app.gui.document import Document
+    from core.generators import octahedron
+
+    document, mesh, other = Document(), icosphere(1), octahedron()
+    document.set_mesh(mesh, surface="surface of the icosphere")
+    assert document.take_surface() == "surface of the icosphere"
+    assert document.take_surface() is None
+    document.set_mesh(mesh, surface="surface of the icosphere")
+    document.set_mesh(other)  # a newer mesh: the older one's surface is not its own
+    assert document.take_surface() is None
+
+
 def test_a_bad_file_opened_in_the_background_shows_the_dialog_and_keeps_the_mesh(window, wait_jobs):
     bad = BAD / "bowtie.off"  # two tetrahedra sharing one vertex (tests/data/bad)
     cow = window.document.mesh

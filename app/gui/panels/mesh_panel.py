@@ -99,9 +99,10 @@ class MeshPanel(Panel):
                 box.blockSignals(True)
                 box.setChecked(False)
                 box.blockSignals(False)
+        prebuilt = self.document.take_surface() if rebuild else None
         surface = self.primal.show(
             "surface",
-            primal_polydata(mesh),
+            prebuilt if prebuilt is not None else primal_polydata(mesh),
             color="lightgray",
             show_edges=True,
             edge_color="#555555",

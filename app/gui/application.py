@@ -17,7 +17,7 @@ def run_application(mesh_path: str | None = None) -> int:
 
     from app.gui import pyside_import_hook
 
-    pyside_import_hook.lighten()  # before the modules that follow Qt (0.15–0.2 s)
+    pyside_import_hook.lighten()  # before the modules that follow Qt are imported
     from app.gui.startup import Startup
 
     app = QApplication.instance() or QApplication(sys.argv[:1])

@@ -108,3 +108,22 @@ def test_a_large_mesh_is_not_multisampled_even_with_anti_aliasing_on(window, qtb
     window.document.set_mesh(generators.icosphere(2))  # 320 faces: "large" here
     qtbot.waitUntil(lambda: not panel.dual_pending(), timeout=5000)
     assert _samples(window) == [0, 0]
+
+
+def test_a_held_smoothing_slider_draws_without_multisampling_and_release_restores_it(window, qtbot):
+    from app.gui.panels.smoothing_panel import SmoothingPanel
+
+    window.anti_aliasing_action.trigger()  # on: what a graphics card has by default
+    panel = window.panel(SmoothingPanel)
+    window.tabs.setCurrentWidget(panel)
+    qtbot.waitUntil(panel.settled, timeout=30000)
+    samples = lambda: [v.plotter.render_window.GetMultiSamples() for v in panel.views]  # noqa: E731
+    assert samples() == [SAMPLES] * 3
+    panel.k.slider.setSliderDown(True)
+    assert samples() == [0] * 3
+    panel.k.slider.setValue(panel.k.slider.value() + 1)
+    qtbot.waitUntil(panel.settled, timeout=30000)
+    panel.k.slider.setSliderDown(False)
+    assert samples() == [SAMPLES] * 3
+    window.anti_aliasing_action.trigger()  # off again: the release left the views to it
+    assert samples() == [0] * 3

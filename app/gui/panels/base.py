@@ -64,10 +64,15 @@ class Panel(QWidget):
         elif self._stale != "mesh":
             self._stale = what
 
+    def large(self) -> bool:
+        """Whether the mesh is above the level-of-detail threshold: edges would hide it, and
+        its views do not multisample (its triangles are smaller than a pixel)."""
+        mesh = self.document.mesh
+        return mesh is not None and mesh.n_faces > self.cameras.lod.face_threshold
+
     def _refresh(self, what: str) -> None:
         if what == "mesh":
-            mesh = self.document.mesh
-            large = mesh is not None and mesh.n_faces > self.cameras.lod.face_threshold
+            large = self.large()
             for view in self.views:
                 view.when_created(lambda view=view: view.set_multisampling(not large))
             self.on_mesh_changed()

@@ -73,11 +73,6 @@ class MeshPanel(Panel):
         """Moved points (vertex editing): update the datasets in place, keep the camera."""
         self.on_mesh_changed(rebuild=False)
 
-    def large(self) -> bool:
-        """Whether the mesh is above the level-of-detail threshold (edges would hide it)."""
-        mesh = self.document.mesh
-        return mesh is not None and mesh.n_faces > self.cameras.lod.face_threshold
-
     def _hidden_side(self) -> HiddenSide | None:
         """The faces the views cull (:mod:`app.gui.back_faces`): large closed meshes only."""
         return hidden_side(self.document.mesh) if self.large() else None

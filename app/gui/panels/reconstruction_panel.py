@@ -512,10 +512,8 @@ class ReconstructionPanel(Panel):
     def _step_drag(self, dragging: bool) -> None:
         """No multisampling in the step view while its slider is held (each step is then
         one plain render, ~2× cheaper in software OpenGL); back on release."""
-        mesh = self.document.mesh
-        large = mesh is not None and mesh.n_faces > self.cameras.lod.face_threshold
         if self.step_view.is_created:
-            self.step_view.set_multisampling(not dragging and not large)
+            self.step_view.set_multisampling(not dragging and not self.large())
             if not dragging:
                 self.step_view.render()
 

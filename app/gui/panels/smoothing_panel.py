@@ -100,7 +100,6 @@ class SmoothingPanel(SmoothingControls, Panel):
         self._gap_key: tuple | None = None
         self._shown_noisy: TriMesh | None = None
         self._dragging = 0
-        self._multi_samples: dict[int, int] = {}
         self._bar_title: str | None = None
         self._changed_views: list[MeshView] = []
         self._rules_key: tuple | None = None
@@ -247,9 +246,7 @@ class SmoothingPanel(SmoothingControls, Panel):
         self._dragging += 1
         if self._dragging == 1:
             for view in self.views:
-                window = view.plotter.render_window
-                self._multi_samples[id(view)] = window.GetMultiSamples()
-                window.SetMultiSamples(0)
+                view.set_multisampling(False)
 
     @_guarded
     def _drag_finished(self) -> None:
@@ -257,7 +254,7 @@ class SmoothingPanel(SmoothingControls, Panel):
         if self._dragging:
             return
         for view in self.views:
-            view.plotter.render_window.SetMultiSamples(self._multi_samples.get(id(view), 0))
+            view.set_multisampling(not self.large())
         if self._inflight is None and self._pending is None:
             self._render(self.views)
         self._schedule_gap()

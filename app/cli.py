@@ -18,7 +18,7 @@ import sys
 from collections.abc import Sequence
 from typing import NoReturn
 
-from app import __version__
+from app import __version__, huge_pages
 from app.commands import NAMES, load, load_all
 from core import jit
 from core.errors import MeshError
@@ -62,6 +62,7 @@ def routed(argv: Sequence[str]) -> list[str] | None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    huge_pages.avoid_compaction_stalls()  # before the first large array (app.huge_pages)
     given = list(sys.argv[1:] if argv is None else argv)
     args_list = routed(given)
     if args_list is None:

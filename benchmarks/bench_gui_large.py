@@ -126,10 +126,12 @@ def main(argv: list[str]) -> int:
     from app.assets import asset_path
     from app.gui.main_window import MainWindow
     from app.gui.panels.mesh_panel import MeshPanel
+    from app.huge_pages import avoid_compaction_stalls
     from app.loading import load_mesh
     from core.generators import subdivide
     from core.io import write_mesh
 
+    avoid_compaction_stalls()  # as the application's entry points do
     app = QApplication.instance() or QApplication(sys.argv[:1])
     tmp = Path(tempfile.mkdtemp())
     mesh = load_mesh(asset_path("camel.off"))

@@ -56,3 +56,33 @@ def test_the_dual_dataset_never_writes_into_the_dual():
     poly = dual_polydata(dual)
     poly.points[:] += 1.0  # what an in-place view update does
     assert np.array_equal(dual.barycenters, before)
+
+
+@pytest.mark.parametrize("make", [octahedron, lambda: grid(3, 3)], ids=["closed", "open"])
+def test_corners_give_every_cell_copies_of_its_barycenters_and_its_colour(make):
+    mesh = make()
+    dual = dual_mesh(mesh)
+    shared, own = dual_polydata(dual), dual_polydata(dual, corners=True)
+    faces = np.asarray(mesh.faces)
+    barycenters = np.asarray(mesh.points)[faces].mean(axis=1)  # by hand
+    assert own.n_cells == shared.n_cells == mesh.n_vertices
+    assert (own.n_verts, own.n_lines, own.n_faces) == (
+        shared.n_verts,
+        shared.n_lines,
+        shared.n_faces,
+    )
+    # a triangle's barycenter is a corner of the dual faces of its 3 vertices: 3F corners
+    assert own.n_points == 3 * mesh.n_faces
+    ids = _cells(own)
+    assert sorted(i for cell in ids for i in cell) == list(range(own.n_points))  # no sharing
+    points = np.asarray(own.points)
+    for cell, twin, v in zip(ids, _cells(shared), own.cell_data["primal_vertex"], strict=True):
+        around = sorted(_faces_around(faces, v))
+        assert len(cell) == len(around)
+        np.testing.assert_allclose(points[cell], np.asarray(shared.points)[twin], rtol=0, atol=0)
+        found = {int(np.argmin(np.linalg.norm(barycenters - p, axis=1))) for p in points[cell]}
+        assert found == set(around)
+    for name in ("primal_vertex", "k", "table1_class", "closed", "rgb"):
+        np.testing.assert_array_equal(own.cell_data[name], shared.cell_data[name])
+    sizes = [len(cell) for cell in ids]
+    np.testing.assert_array_equal(own.point_data["rgb"], np.repeat(own.cell_data["rgb"], sizes, 0))

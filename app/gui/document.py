@@ -34,8 +34,8 @@ class Document(QObject):
         self.path: Path | None = None
         self.results: dict[str, Any] = {}
         self._dual: DualMesh | Future | None = None
-        self._surface: tuple[TriMesh, Any] | None = None
-        """The mesh's surface dataset built off the GUI thread, until a view takes it."""
+        self._datasets: tuple[TriMesh, dict[str, Any]] | None = None
+        """The mesh's view datasets built off the GUI thread, until a view takes them."""
         self.modified = False
 
     @property
@@ -52,32 +52,53 @@ class Document(QObject):
             self._dual = dual_mesh(self._mesh)
         return self._dual
 
+    def dual_ready(self) -> bool:
+        """Whether :attr:`dual` answers without waiting for a thread."""
+        return not isinstance(self._dual, Future) or self._dual.done()
+
     def set_mesh(
         self,
         mesh: TriMesh,
         path: Path | None = None,
         dual: DualMesh | Future | None = None,
-        surface: Any = None,
+        datasets: dict[str, Any] | None = None,
     ) -> None:
         """Replace the mesh. ``dual``: its dual, when already built off the GUI thread, or
         a future of it still being built there (the primal can be drawn meanwhile).
-        ``surface``: its primal surface dataset (:func:`app.scene.primal.primal_polydata`)
-        built off the GUI thread too, for the view that shows it (:meth:`take_surface`)."""
+        ``datasets``: view datasets of this mesh built off the GUI thread too, by name
+        (``"surface"``: :func:`app.scene.primal.primal_polydata`; ``"dual faces"``:
+        :func:`app.scene.dual.dual_polydata` in the paper's palette, with corners), each
+        a dataset or a future of one, for the view that shows it (:meth:`take_dataset`)."""
         self._mesh = mesh
         self._dual = dual
-        self._surface = (mesh, surface) if surface is not None else None
+        self._datasets = (mesh, dict(datasets)) if datasets else None
         self.path = path
         self.results.clear()
         self.modified = False
         self.mesh_changed.emit()
 
-    def take_surface(self) -> Any:
-        """The current mesh's prebuilt surface dataset, once (a view then owns it and may
-        change it in place); ``None`` when there is none."""
-        surface, self._surface = self._surface, None
-        if surface is None or surface[0] is not self._mesh:
+    def dataset_pending(self, name: str) -> bool:
+        """Whether the dataset ``name`` of the current mesh is still being built."""
+        held = self._datasets
+        if held is None or held[0] is not self._mesh:
+            return False
+        value = held[1].get(name)
+        return isinstance(value, Future) and not value.done()
+
+    def take_dataset(self, name: str) -> Any:
+        """The current mesh's prebuilt dataset ``name``, once (a view then owns it and may
+        change it in place); ``None`` when there is none, it is still being built (see
+        :meth:`dataset_pending`) or building it failed (the view then builds its own)."""
+        held = self._datasets
+        if held is None or held[0] is not self._mesh:
             return None
-        return surface[1]
+        value = held[1].get(name)
+        if isinstance(value, Future):
+            if not value.done() or value.exception() is not None:
+                return None
+            value = value.result()
+        held[1].pop(name, None)
+        return value
 
     def move_points(self, points) -> None:
         """Replace the positions, keeping faces and cached relations (``with_points``)."""

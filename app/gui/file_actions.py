@@ -47,14 +47,16 @@ BACKGROUND_BYTES = 4 * 2**20
 """Files larger than this open in a worker thread (about 2·10⁵ faces in binary PLY)."""
 
 
-def _prepare_with_surface(path: Path, progress) -> tuple:
-    """Worker thread: :func:`app.loading.prepare_mesh`, then the primal surface's dataset,
-    so the GUI thread only shows it (0.1 s at 1.25·10⁶ faces, up to 0.7 s when its
-    arrays are the process's first touch of that memory)."""
+def _prepare_with_datasets(path: Path, progress) -> tuple:
+    """Worker thread: :func:`app.loading.prepare_mesh`, then the views' datasets of the
+    primal surface and of the dual's faces (:meth:`Document.take_dataset`), so the GUI
+    thread only shows them (at 1,485,824 faces: 0.1 s and 0.2 s)."""
+    from app.scene.dual import dual_polydata
     from app.scene.primal import primal_polydata
 
     mesh, dual = prepare_mesh(path, progress)
-    return mesh, dual, primal_polydata(mesh)
+    datasets = {"surface": primal_polydata(mesh), "dual faces": dual_polydata(dual, corners=True)}
+    return mesh, dual, datasets
 
 
 def _file_size(path: Path) -> int:
@@ -98,7 +100,7 @@ class FileActions:
             start = time.perf_counter()
             self.runner.submit(
                 "open",
-                lambda progress: _prepare_with_surface(path, progress),
+                lambda progress: _prepare_with_datasets(path, progress),
                 on_done=lambda result: self._opened(path, *result[:2], start, result[2]),
                 on_error=lambda exc: self._open_failed(path, exc),
             )
@@ -112,10 +114,10 @@ class FileActions:
         self._opened(path, mesh, None, start)
         return True
 
-    def _opened(self, path: Path, mesh, dual, start: float, surface=None) -> None:
+    def _opened(self, path: Path, mesh, dual, start: float, datasets=None) -> None:
         self.loading = None
         self.statusBar().clearMessage()
-        self.document.set_mesh(mesh, path, dual, surface)
+        self.document.set_mesh(mesh, path, dual, datasets)
         self.setWindowTitle(f"mesh-duality — {path.name}")
         elapsed = (time.perf_counter() - start) * 1000
         self.time_label.setText(f"open: {elapsed:.0f} ms")

@@ -161,6 +161,24 @@ def _prepare_dual(mesh, dual: Future) -> None:
         dual.set_exception(exc)
 
 
+def _prepare_dual_faces(mesh, dual: Future, faces: Future, stack_ready: threading.Event) -> None:
+    """Worker thread: the dual view's dataset (:func:`app.scene.dual.dual_polydata`, with
+    corners) of a large mesh into ``faces``, once the 3D stack is imported, so the GUI
+    thread only shows it (0.2 s at 1,485,824 faces); ``None`` for a smaller mesh (its
+    view builds it in a few milliseconds) or when the dual failed."""
+    try:
+        stack_ready.wait()  # (one thread imports PyVista at a time)
+        from app.gui.interaction import FACE_THRESHOLD
+        from app.scene.dual import dual_polydata
+
+        if mesh.n_faces <= FACE_THRESHOLD or dual.exception() is not None:
+            faces.set_result(None)
+            return
+        faces.set_result(dual_polydata(dual.result(), corners=True))
+    except BaseException as exc:  # the view then builds its own (Document.take_dataset)
+        faces.set_exception(exc)
+
+
 class Startup:
     """Show :class:`StartupWindow`, prepare everything in a thread, then hand over.
 
@@ -219,7 +237,9 @@ class Startup:
         prepared: list = []
         mesh_ready = threading.Event()
         kernels_ready = threading.Event()
+        stack_ready = threading.Event()
         dual: Future = Future()
+        dual_faces: Future = Future()
 
         def prepare() -> None:
             try:
@@ -239,6 +259,7 @@ class Startup:
             result = prepared[0]
             if isinstance(result, tuple) and not isinstance(result[1], Exception):
                 _prepare_dual(result[1], dual)
+                _prepare_dual_faces(result[1], dual, dual_faces, stack_ready)
 
         reader = threading.Thread(target=prepare, name="startup-read", daemon=True)
         reader.start()
@@ -252,13 +273,15 @@ class Startup:
         except BaseException as exc:
             self._messenger.failed.emit(exc)
             return
+        finally:
+            stack_ready.set()
         self._messenger.stage.emit(1)
         mesh_ready.wait()
         result = prepared[0]
         if isinstance(result, BaseException):
             self._messenger.failed.emit(result)
             return
-        self._messenger.done.emit((*result, dual))
+        self._messenger.done.emit((*result, dual, dual_faces))
 
     def _resume_gc(self) -> None:
         if self._gc_paused:
@@ -269,7 +292,7 @@ class Startup:
         self._resume_gc()
         raise exc
 
-    def _hand_over(self, result: tuple[Path, object, Future]) -> None:
+    def _hand_over(self, result: tuple[Path, object, Future, Future]) -> None:
         """GUI thread: the real window at the shell's place, then the mesh drawn in it."""
         try:
             self._show_window(result)
@@ -277,11 +300,11 @@ class Startup:
             self._resume_gc()  # a bug: never left without a collector
             raise
 
-    def _show_window(self, result: tuple[Path, object, Future]) -> None:
+    def _show_window(self, result: tuple[Path, object, Future, Future]) -> None:
         """The body of :meth:`_hand_over`."""
         from app.gui.main_window import MainWindow
 
-        path, prepared, dual = result
+        path, prepared, dual, dual_faces = result
         self.shell.set_stage(2)
         self.shell.repaint()
         window = MainWindow(self.settings, defer_panels=True)  # the other tabs follow
@@ -295,7 +318,7 @@ class Startup:
             mesh = prepared
             # the mesh first: the first paint of the views draws it (one render each,
             # not an empty one first)
-            window._opened(path, mesh, dual, self.started)
+            window._opened(path, mesh, dual, self.started, {"dual faces": dual_faces})
             window.show()
             status = window.statusBar()
             message = status.currentMessage()

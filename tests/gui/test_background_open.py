@@ -40,47 +40,71 @@ def test_background_open_keeps_the_old_mesh_until_the_new_one_is_ready(
     assert primal.datasets["surface"].n_cells == 5120
 
 
-def test_the_surface_shown_after_a_background_open_was_built_in_the_worker(
+def test_the_datasets_shown_after_a_background_open_were_built_in_the_worker(
     window, wait_jobs, sphere_file, monkeypatch
 ):
-    """The primal surface's dataset is built in the worker and handed over with the mesh:
-    the GUI thread only shows it."""
+    """The primal surface's and the dual faces' datasets are built in the worker and
+    handed over with the mesh: the GUI thread only shows them."""
     import threading
 
     import app.gui.panels.mesh_panel as mesh_panel
+    import app.scene.dual as dual_module
     import app.scene.primal as primal_module
     from app.gui.panels.mesh_panel import MeshPanel
 
-    built = []  # (thread, dataset)
-    real = primal_module.primal_polydata
+    built = {"surface": [], "dual faces": []}  # (on the GUI thread?, dataset)
 
-    def recorded(mesh):
-        dataset = real(mesh)
-        built.append((threading.current_thread(), dataset))
-        return dataset
+    def recording(name, real):
+        def recorded(*args, **kwargs):
+            dataset = real(*args, **kwargs)
+            built[name].append((threading.current_thread() is threading.main_thread(), dataset))
+            return dataset
 
-    monkeypatch.setattr(primal_module, "primal_polydata", recorded)
-    monkeypatch.setattr(mesh_panel, "primal_polydata", recorded)
+        return recorded
+
+    surface = recording("surface", primal_module.primal_polydata)
+    faces = recording("dual faces", dual_module.dual_polydata)
+    for module in (primal_module, mesh_panel):
+        monkeypatch.setattr(module, "primal_polydata", surface)
+    for module in (dual_module, mesh_panel):
+        monkeypatch.setattr(module, "dual_polydata", faces)
     assert window.open_mesh(sphere_file, background=True)
     wait_jobs(window)
     assert window.document.mesh.n_faces == 5120
-    assert [thread is threading.main_thread() for thread, _ in built] == [False]
-    shown = window.panel(MeshPanel).primal.datasets["surface"]
-    assert shown is built[0][1] and shown.n_cells == 5120
-    assert window.document.take_surface() is None  # handed over once
+    panel = window.panel(MeshPanel)
+    for name, view, cells in (
+        ("surface", panel.primal, 5120),
+        ("dual faces", panel.dual_view, 2562),
+    ):
+        assert [on_gui for on_gui, _ in built[name]] == [False], name
+        shown = view.datasets[name]
+        assert shown is built[name][0][1] and shown.n_cells == cells
+        assert window.document.take_dataset(name) is None  # handed over once
 
 
-def test_a_prebuilt_surface_is_taken_once_and_only_for_its_own_mesh():
+def test_a_prebuilt_dataset_is_taken_once_only_for_its_own_mesh_and_when_built():
+    from concurrent.futures import Future
+
     from app.gui.document import Document
     from core.generators import octahedron
 
     document, mesh, other = Document(), icosphere(1), octahedron()
-    document.set_mesh(mesh, surface="surface of the icosphere")
-    assert document.take_surface() == "surface of the icosphere"
-    assert document.take_surface() is None
-    document.set_mesh(mesh, surface="surface of the icosphere")
+    document.set_mesh(mesh, datasets={"surface": "surface of the icosphere"})
+    assert document.take_dataset("surface") == "surface of the icosphere"
+    assert document.take_dataset("surface") is None
+    assert document.take_dataset("dual faces") is None  # never given
+    document.set_mesh(mesh, datasets={"surface": "surface of the icosphere"})
     document.set_mesh(other)  # a newer mesh: the older one's surface is not its own
-    assert document.take_surface() is None
+    assert document.take_dataset("surface") is None
+    # a dataset still being built in a thread: pending, not taken until it is there
+    building, failing = Future(), Future()
+    document.set_mesh(other, datasets={"dual faces": building, "surface": failing})
+    assert document.dataset_pending("dual faces") and document.take_dataset("dual faces") is None
+    building.set_result("faces of the octahedron's dual")
+    assert not document.dataset_pending("dual faces")
+    assert document.take_dataset("dual faces") == "faces of the octahedron's dual"
+    failing.set_exception(MemoryError())  # the view then builds its own
+    assert not document.dataset_pending("surface") and document.take_dataset("surface") is None
 
 
 def test_a_bad_file_opened_in_the_background_shows_the_dialog_and_keeps_the_mesh(window, wait_jobs):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, Qt
+from scipy.spatial import cKDTree
 
 from app.gui.panels.mesh_panel import MeshPanel
 from core.theorem import theorem1_residuals
@@ -26,8 +27,12 @@ def _check_follows(window, v: int) -> None:
     panel = window.panel(MeshPanel)
     mesh = window.document.mesh
     points, faces = np.asarray(mesh.points), np.asarray(mesh.faces)
-    dual_points = np.asarray(panel.dual_view.datasets["dual faces"].points)
-    np.testing.assert_allclose(dual_points, _barycenters(points, faces), rtol=0, atol=1e-12)
+    # the view gives every dual face corners of its own: each corner is a barycenter, and
+    # each barycenter is a corner of the three dual faces of its triangle's vertices
+    corners = np.asarray(panel.dual_view.datasets["dual faces"].points)
+    distance, nearest = cKDTree(_barycenters(points, faces)).query(corners)
+    assert distance.max() < 1e-12
+    assert np.array_equal(np.bincount(nearest, minlength=faces.shape[0]), np.full(len(faces), 3))
     res = theorem1_residuals(mesh)
     ring = _neighbours(faces, v)
     checked = np.isin(res.vertices, ring)

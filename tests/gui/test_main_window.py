@@ -16,12 +16,20 @@ def test_default_mesh_fills_primal_and_dual_views(window):
     surface = panel.primal.datasets["surface"]
     assert (surface.n_points, surface.n_cells) == (2904, 5804)
     dual = panel.dual_view.datasets["dual faces"]
-    assert dual.n_points == 5804 and dual.n_cells == 2904  # one dual face per vertex
+    assert dual.n_cells == 2904  # one dual face per vertex
+    # each with corners of its own: a triangle's barycenter is a corner of 3 dual faces
+    assert dual.n_points == 3 * 5804
+    assert np.unique(np.asarray(dual.points), axis=0).shape[0] == 5804
     k = np.asarray(dual.cell_data["k"])
     valence = window.document.mesh.vertex_valence[np.asarray(dual.cell_data["primal_vertex"])]
     np.testing.assert_array_equal(k, valence)
     expected = np.array([hex_to_rgb(PAPER_PALETTE[CLASS_NAMES[c]]) for c in valence_class(k)])
     np.testing.assert_array_equal(np.asarray(dual.cell_data["rgb"]), expected)
+    # the colour the view draws: the face's, on each of its k corners
+    np.testing.assert_array_equal(np.asarray(dual.point_data["rgb"]), np.repeat(expected, k, 0))
+    mapper = panel.dual_view.actors["dual faces"].GetMapper()
+    assert mapper.GetScalarModeAsString() in ("UsePointData", "UsePointFieldData")
+    assert mapper.GetArrayName() == "rgb" and mapper.GetScalarVisibility()
     assert "χ = 2" in window.counts_label.text() and "genus 0" in window.counts_label.text()
     assert "1359" in panel.legend.text()  # blue (k = 6) count of the cow
 

@@ -371,3 +371,54 @@ def test_freeze_gc_freezes_the_collector_once_every_tab_is_built(qtbot, tmp_path
     finally:
         ready[0].confirm_discard = lambda: True
         ready[0].close()
+
+
+def test_a_large_meshs_dual_at_startup_never_holds_the_event_loop(qtbot, tmp_path, monkeypatch):
+    """The dual of a large mesh is still being built when its primal is drawn: the window
+    answers meanwhile (it looks again later instead of waiting for the thread), and the
+    dual view shows the dataset the thread built after the dual, not one of its own."""
+    import itertools
+    import threading
+    import time
+
+    import app.gui.interaction as interaction
+    import app.gui.panels.mesh_panel as mesh_panel
+    import app.loading as loading
+    import app.scene.dual as scene_dual
+    from app.gui.panels.mesh_panel import MeshPanel
+
+    monkeypatch.setattr(MeshPanel, "large", lambda self: True)  # the cow counts as large
+    monkeypatch.setattr(interaction, "FACE_THRESHOLD", 0)  # for the start-up's thread too
+    slow = 1.5  # seconds more the dual's thread takes: what a 10⁶-face dual costs
+    build_dual, build_faces = loading.prepare_dual, scene_dual.dual_polydata
+    monkeypatch.setattr(
+        loading, "prepare_dual", lambda mesh: (time.sleep(slow), build_dual(mesh))[1]
+    )
+    built = []  # (on the GUI thread?, dataset)
+
+    def recorded(*args, **kwargs):
+        dataset = build_faces(*args, **kwargs)
+        built.append((threading.current_thread() is threading.main_thread(), dataset))
+        return dataset
+
+    monkeypatch.setattr(scene_dual, "dual_polydata", recorded)
+    monkeypatch.setattr(mesh_panel, "dual_polydata", recorded)
+    _startup, _shell, ready = _start(qtbot, tmp_path, None)
+    qtbot.waitUntil(lambda: bool(ready), timeout=120000)
+    window = ready[0]
+    try:
+        panel = window.panel(MeshPanel)
+        assert panel.dual_pending()  # the primal is on screen, the dual still to come
+        ticks = [time.perf_counter()]
+        while panel.dual_pending() and ticks[-1] - ticks[0] < 60:
+            qtbot.wait(10)
+            ticks.append(time.perf_counter())
+        assert not panel.dual_pending() and ticks[-1] - ticks[0] > 0.5  # it came later
+        # the longest the event loop went without a turn (a blocking wait: ≥ 1 s)
+        assert max(b - a for a, b in itertools.pairwise(ticks)) < 0.5
+        assert [on_gui for on_gui, _ in built] == [False]
+        shown = panel.dual_view.datasets["dual faces"]
+        assert shown is built[0][1] and shown.n_cells == 2904
+    finally:
+        window.confirm_discard = lambda: True
+        window.close()

@@ -9,12 +9,14 @@ from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QVBoxLa
 from app.gui.back_faces import HiddenSide, hidden_side
 from app.gui.panels.base import Panel, ResultMesh
 from app.scene.dual import dual_edges_polydata, dual_polydata
-from app.scene.palette import OUTLINE_ON_DARK, PALETTES, legend_html
+from app.scene.palette import OUTLINE_ON_DARK, PALETTES, PAPER_PALETTE, legend_html
 from app.scene.primal import boundary_polydata, normals_polydata, primal_polydata, vertices_polydata
 from core.table1 import valence_class
 
 PROXIES_DELAY_MS = 100
 """How long after a large mesh's dual is drawn its views' proxies start being built."""
+DUAL_POLL_MS = 20
+"""How often a large mesh's first picture looks whether its dual is built."""
 
 
 class MeshPanel(Panel):
@@ -94,7 +96,7 @@ class MeshPanel(Panel):
                 box.blockSignals(True)
                 box.setChecked(False)
                 box.blockSignals(False)
-        prebuilt = self.document.take_surface() if rebuild else None
+        prebuilt = self.document.take_dataset("surface") if rebuild else None
         surface = self.primal.show(
             "surface",
             prebuilt if prebuilt is not None else primal_polydata(mesh),
@@ -132,7 +134,13 @@ class MeshPanel(Panel):
             super().prepare_proxies()
 
     def _show_dual_later(self, generation: int) -> None:
-        if generation != self._dual_generation or self.document.mesh is None:
+        """The dual of a large mesh once its thread has built it (and its dataset): the
+        event loop runs meanwhile, and is never held waiting for the thread."""
+        document = self.document
+        if generation != self._dual_generation or document.mesh is None:
+            return
+        if not document.dual_ready() or document.dataset_pending("dual faces"):
+            QTimer.singleShot(DUAL_POLL_MS, lambda: self._show_dual_later(generation))
             return
         self._show_dual()
         self.refresh_visibility(render=False)
@@ -143,7 +151,11 @@ class MeshPanel(Panel):
     def _show_dual(self) -> None:
         dual = self.document.dual
         self.legend.setText(legend_html(dual.class_counts, self.current_palette))
-        poly = dual_polydata(dual, self.current_palette)
+        poly = None
+        if self.current_palette == PAPER_PALETTE:  # (the palette a worker builds it in)
+            poly = self.document.take_dataset("dual faces")
+        if poly is None:
+            poly = dual_polydata(dual, self.current_palette, corners=True)  # (drawn faster)
         faces = self.dual_view.show(
             "dual faces",
             poly,

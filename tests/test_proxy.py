@@ -89,3 +89,25 @@ def test_proxy_of_a_mesh_at_extreme_scales_matches_the_unit_one(sphere, scale):
     scaled = interaction_proxy(primal_polydata(sphere.with_points(sphere.points * scale)), 10_000)
     assert scaled.n_cells == unit.n_cells
     np.testing.assert_allclose(scaled.points / scale, unit.points, rtol=1e-12, atol=1e-12)
+
+
+def test_a_cell_colour_on_corners_stays_each_proxy_triangles_own():
+    """The dual view draws each face's colour on corners of its own: the proxy's triangles
+    get corners of their own too, each in its own cell's colour, and the proxy's share of
+    each colour follows the original's (a cluster's first corner would spread a rare
+    colour over every triangle meeting there)."""
+    mesh = icosphere(5)
+    poly = dual_polydata(dual_mesh(mesh), corners=True)
+    poly.point_data.active_scalars_name = "rgb"
+    proxy = interaction_proxy(poly, target_faces=4_000)
+    assert proxy.point_data.active_scalars_name == "rgb"
+    faces = proxy.regular_faces
+    assert np.array_equal(faces.ravel(), np.arange(proxy.n_points))
+    corners = np.asarray(proxy.point_data["rgb"]).reshape(-1, 3, 3)
+    assert np.all(corners == corners[:, :1])
+    np.testing.assert_array_equal(corners[:, 0], proxy.cell_data["rgb"])
+    # 12 pentagons (cyan) among 10,242 dual faces: at most a few of the ~3,000 triangles
+    cyan = np.all(
+        corners[:, 0] == np.asarray(poly.cell_data["rgb"])[poly.cell_data["k"] == 5][0], 1
+    )
+    assert cyan.sum() < 0.02 * proxy.n_cells

@@ -24,6 +24,10 @@ def interaction_proxy(dataset: pv.PolyData, target_faces: int = PROXY_FACES) -> 
     """A vertex-clustered copy of the surface ``dataset`` with about ``target_faces``
     triangles and the same point and cell arrays (same active scalars).
 
+    When the active point scalars are also a cell array (a cell's colour copied onto
+    corners of its own, :func:`app.scene.dual.dual_polydata` with ``corners``), each proxy
+    triangle gets corners of its own with its cell's value, as the original is drawn.
+
     Polygons are triangulated first (cell arrays repeat on each triangle); lines and
     vertex cells (the dual's boundary chains) are left out. A dataset at or below
     ``target_faces`` triangles, or with non-finite points, is returned as is.
@@ -55,17 +59,33 @@ def interaction_proxy(dataset: pv.PolyData, target_faces: int = PROXY_FACES) -> 
         & (corners[:, 1] != corners[:, 2])
         & (corners[:, 0] != corners[:, 2])
     )
-    proxy = pv.PolyData.from_regular_faces(
-        _cluster_mean(points, cluster, counts), corners[keep].astype(np.int64)
-    )
+    means = _cluster_mean(points, cluster, counts)
+    triangles = corners[keep].astype(np.int64)
+    coloured = surface.point_data.active_scalars_name
+    if coloured is not None and coloured in surface.cell_data:
+        # the points carry a copy of a cell array (each cell on corners of its own, as
+        # the dual's faces are drawn): the proxy's triangles get corners of their own too,
+        # coloured by their own cell, not by whichever point came first in a cluster
+        corner_of = triangles.ravel()
+        proxy = pv.PolyData.from_regular_faces(
+            means[corner_of], np.arange(corner_of.shape[0]).reshape(-1, 3)
+        )
+    else:
+        corner_of = None
+        proxy = pv.PolyData.from_regular_faces(means, triangles)
     for name in surface.point_data.keys():
         values = np.asarray(surface.point_data[name])
         if values.shape[0] != surface.n_points:
             continue
+        if name == coloured and corner_of is not None:
+            values = np.asarray(surface.cell_data[name])[keep]
+            proxy.point_data[name] = np.repeat(values, 3, axis=0)
+            continue
         if np.issubdtype(values.dtype, np.floating):
-            proxy.point_data[name] = _cluster_mean(values, cluster, counts).astype(values.dtype)
+            reduced = _cluster_mean(values, cluster, counts).astype(values.dtype)
         else:
-            proxy.point_data[name] = values[first]
+            reduced = values[first]
+        proxy.point_data[name] = reduced if corner_of is None else reduced[corner_of]
     for name in surface.cell_data.keys():
         values = np.asarray(surface.cell_data[name])
         if values.shape[0] == surface.n_cells:

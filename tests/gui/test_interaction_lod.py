@@ -3,7 +3,9 @@ decimated proxy with edges and overlays off; full detail returns once the mouse 
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
+import pyvista as pv
 
 
 def _drag(view, steps: int = 3) -> None:
@@ -54,6 +56,16 @@ def test_dragging_a_large_mesh_draws_proxies_without_edges_and_overlays(window, 
     dual_proxy = _mapped(dual, "dual faces")
     assert dual_proxy.GetNumberOfCells() < dual_faces.GetNumberOfCells()
     assert not dual.actors["dual edges"].GetVisibility()
+    # the view draws the dual's Table 1 colours from its corners: the proxy's triangles
+    # are each one colour, their dual face's (not a cluster's first corner's)
+    wrapped = pv.wrap(dual_proxy)
+    corners = np.asarray(wrapped.point_data["rgb"]).reshape(-1, 3, 3)
+    faces = wrapped.regular_faces
+    assert np.array_equal(faces.ravel(), np.arange(faces.size))  # corners of their own
+    assert np.all(corners == corners[:, :1])
+    np.testing.assert_array_equal(corners[:, 0], wrapped.cell_data["rgb"])
+    kept = set(map(tuple, np.asarray(dual.datasets["dual faces"].cell_data["rgb"])))
+    assert set(map(tuple, corners[:, 0])) <= kept
 
     _release(primal)
     assert lod.active  # full detail waits until the mouse has rested

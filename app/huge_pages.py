@@ -63,7 +63,9 @@ def advice_stalls(enabled: str | None, defrag: str | None) -> bool:
     return selected(defrag) in STALLING_DEFRAG
 
 
-def _read(name: str) -> str | None:
+def kernel_setting(name: str) -> str | None:
+    """The text of the transparent-huge-page setting ``name`` (``enabled``, ``defrag``);
+    None when the system has none (not Linux, or no transparent huge pages)."""
     try:
         return (THP / name).read_text()
     except OSError:  # not Linux, or no transparent huge pages
@@ -73,7 +75,8 @@ def _read(name: str) -> str | None:
 def avoid_compaction_stalls() -> bool:
     """Turn numpy's huge-page advice off for this process when the kernel would stall on
     it and the user did not choose (``NUMPY_MADVISE_HUGEPAGE``). Returns whether it did."""
-    if ENVIRONMENT in os.environ or not advice_stalls(_read("enabled"), _read("defrag")):
+    enabled, defrag = kernel_setting("enabled"), kernel_setting("defrag")
+    if ENVIRONMENT in os.environ or not advice_stalls(enabled, defrag):
         return False
     try:
         from numpy._core.multiarray import _set_madvise_hugepage  # numpy ≥ 2

@@ -71,7 +71,7 @@ def main(argv: list[str]) -> int:
     args = parser.parse_args(argv)
     from app import huge_pages
 
-    enabled, defrag = huge_pages._read("enabled"), huge_pages._read("defrag")
+    enabled, defrag = huge_pages.kernel_setting("enabled"), huge_pages.kernel_setting("defrag")
     print(f"CPU: {cpu_name()}")
     print(f"transparent huge pages: enabled {enabled and enabled.strip()!r}, "
           f"defrag {defrag and defrag.strip()!r}; the advice stalls here: "

@@ -53,7 +53,7 @@ CHILD = """
     import json, numpy as np
     from numpy._core.multiarray import _get_madvise_hugepage
     from app import huge_pages
-    huge_pages._read = lambda name: {{"enabled": {enabled!r}, "defrag": {defrag!r}}}[name]
+    huge_pages.kernel_setting = lambda name: {{"enabled": {enabled!r}, "defrag": {defrag!r}}}[name]
     before = _get_madvise_hugepage()
     turned_off = huge_pages.avoid_compaction_stalls()
     print(json.dumps([before, turned_off, _get_madvise_hugepage()]))
@@ -93,7 +93,7 @@ def test_the_command_line_applies_the_policy():
         import json
         from numpy._core.multiarray import _get_madvise_hugepage
         from app import cli, huge_pages
-        huge_pages._read = {settings!r}.get
+        huge_pages.kernel_setting = {settings!r}.get
         try:
             cli.main(["--version"])
         except SystemExit:

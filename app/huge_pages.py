@@ -7,12 +7,12 @@ such a region that finds no free 2 MiB page waits for a synchronous reclaim and 
 of memory instead of taking a small page (numpy/numpy#31590). On a machine whose memory is
 fragmented, e.g. by a full page cache, every first touch of a large array pays for it.
 
-Measured on a 2-core Xeon (``defrag`` = ``madvise``, 18 GB free, 5 GB of page cache):
-copying a 36 MB array into fresh memory took 260–390 ms with the advice and 20 ms
-without; the dual of a 1,485,824-face mesh 0.93 s against 0.24 s, its view's dataset 0.30 s
-against 0.03 s; ``mesh-duality smooth`` on it 2.27 s against 1.37 s and ``reconstruct``
-5.46 s against 3.83 s, whole processes (``info``: 0.90 s against 0.89 s). No job was slower
-without the advice.
+Measured on a 2-core Xeon (``defrag`` = ``madvise``, 18 GB free, 5 GB of page cache;
+``benchmarks/bench_huge_pages.py``): copying a 36 MB array into fresh memory took 350–440 ms
+with the advice and 18–24 ms without; ``mesh-duality smooth`` on a 1,485,824-face mesh
+1.98 s against 1.30 s and ``reconstruct`` 6.47 s against 3.73 s, whole processes (``info``
+0.86 s against 0.87 s); in the GUI its dual was built in 0.93 s against 0.24 s. No job was
+slower without the advice.
 
 So the entry points (:func:`app.cli.main`, the GUI's :func:`~app.gui.application.run_application`)
 turn it off for the process when the kernel's mode would stall. A ``NUMPY_MADVISE_HUGEPAGE``

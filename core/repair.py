@@ -203,10 +203,26 @@ def _triangulate(
     base = offsets[origin]
     faces = np.stack([indices[base], indices[base + j], indices[base + j + 1]], axis=1)
     folded, normals = _folded_fans(points, offsets, indices, faces, origin)
-    for polygon, normal in zip(folded, normals, strict=True):
-        corners = indices[offsets[polygon] : offsets[polygon + 1]]
-        clipped = _ear_clipping(points[corners], normal)
-        faces[tri_start[polygon] : tri_start[polygon + 1]] = corners[clipped]
+    folded_sizes = sizes[folded]
+    for k in np.unique(folded_sizes):
+        of_size = folded_sizes == k
+        polygons, normal = folded[of_size], normals[of_size]
+        corners = indices[offsets[polygons][:, None] + np.arange(k)]  # (m, k)
+        if k <= BATCH_SIZE_MAX:  # many small polygons at once
+            slots = tri_start[polygons][:, None] + np.arange(k - 2)
+            step = max(1, BATCH_ENTRIES // (k * k))
+            for s in range(0, len(polygons), step):
+                part = slice(s, s + step)
+                xy = _in_plane(points[corners[part]], normal[part])
+                clipped = _ear_clipping_many(xy)  # (m, k − 2, 3)
+                local = clipped.reshape(len(xy), -1)
+                faces[slots[part]] = np.take_along_axis(corners[part], local, 1).reshape(
+                    clipped.shape
+                )
+            continue
+        for polygon, row, n in zip(polygons, corners, normal, strict=True):  # few, large
+            xy = _in_plane(points[row][None], n[None])[0]
+            faces[tri_start[polygon] : tri_start[polygon + 1]] = row[_ear_clipping(xy)]
     return faces, origin, int(np.count_nonzero(sizes > 3))
 
 
@@ -240,32 +256,103 @@ def _folded_fans(
     return folded, normal[folded]
 
 
-def _ear_clipping(corners: np.ndarray, normal: np.ndarray) -> np.ndarray:
-    """``(k − 2, 3)`` local indices triangulating the polygon ``corners`` (k × 3), in its
-    orientation: it is projected onto the plane across its Newell ``normal`` and an ear (a
-    convex corner whose triangle holds no other corner) is cut off until three are left.
-    A polygon without an ear (self-intersecting, or flat) is finished as a fan."""
-    length = np.linalg.norm(normal)
-    if not length > 0:  # no plane to work in: the fan
-        k = len(corners)
-        return np.stack([np.zeros(k - 2, np.int64), np.arange(1, k - 1), np.arange(2, k)], 1)
-    normal = normal / length
-    u = np.cross(normal, [1.0, 0.0, 0.0])
-    if np.linalg.norm(u) < 0.5:
-        u = np.cross(normal, [0.0, 1.0, 0.0])
-    u /= np.linalg.norm(u)
-    v = np.cross(normal, u)  # (u, v, normal) right-handed: the polygon turns counter-clockwise
-    relative = corners - corners[0]
-    xy = np.stack([relative @ u, relative @ v], axis=1)
-    left = list(range(len(corners)))
+BATCH_SIZE_MAX = 32
+"""Non-convex polygons of up to this many corners are ear-clipped together, all those of
+one size at once (:func:`_ear_clipping_many`); a larger one alone (:func:`_ear_clipping`),
+whose cost grows with its own size rather than with the number of polygons."""
+BATCH_ENTRIES = 1 << 21
+"""Polygons × corners² held at once by :func:`_ear_clipping_many` (its arrays' size)."""
+
+
+def _in_plane(corners: np.ndarray, normal: np.ndarray) -> np.ndarray:
+    """``(m, k, 2)`` coordinates of polygons ``corners`` (m × k × 3) in the planes across
+    their Newell ``normal`` (m × 3), from each polygon's first corner, with axes (u, v)
+    such that (u, v, normal) is right-handed: a polygon turning counter-clockwise about its
+    normal turns counter-clockwise in (u, v). A polygon without a normal (length 0) gets
+    all-zero coordinates: it has no ear, and is finished as a fan."""
+    length = np.linalg.norm(normal, axis=1, keepdims=True)
+    unit = np.divide(normal, length, out=np.zeros_like(normal), where=length > 0)
+    u = np.cross(unit, [1.0, 0.0, 0.0])
+    near_x = np.linalg.norm(u, axis=1) < 0.5
+    u[near_x] = np.cross(unit[near_x], [0.0, 1.0, 0.0])
+    u_length = np.linalg.norm(u, axis=1, keepdims=True)
+    u = np.divide(u, u_length, out=np.zeros_like(u), where=u_length > 0)
+    v = np.cross(unit, u)
+    relative = corners - corners[:, :1]
+    return np.stack([np.einsum("mkd,md->mk", relative, u), np.einsum("mkd,md->mk", relative, v)], 2)
+
+
+def _ear_clipping_many(xy: np.ndarray) -> np.ndarray:
+    """``(m, k − 2, 3)`` local indices triangulating ``m`` polygons of ``k`` corners each,
+    given in their planes (``xy``: m × k × 2, counter-clockwise), all clipped in step: each
+    round cuts off every polygon's first ear (in corner order: a convex corner whose
+    triangle holds no other corner left) until three corners are left. A polygon without
+    an ear (self-intersecting, or flat) is finished as a fan from its first corner left.
+    The same triangles as :func:`_ear_clipping` gives each polygon alone."""
+    m, k, _ = xy.shape
+    rows = np.arange(m)
+    order = np.arange(k)
+    before = np.tile((order - 1) % k, (m, 1))  # the cyclic neighbours among corners left
+    after = np.tile((order + 1) % k, (m, 1))
+    left = np.ones((m, k), dtype=bool)
+    clipping = np.ones(m, dtype=bool)  # not finished as a fan
+    triangles = np.empty((m, k - 2, 3), dtype=np.int64)
+    for n in range(k - 3):
+        a = np.take_along_axis(xy, before[:, :, None], 1)  # each corner's triangle (a, b, c)
+        b, c = xy, np.take_along_axis(xy, after[:, :, None], 1)
+        convex = _turn(a, b, c) > 0
+        p = xy[:, None, :, :]  # every corner against every corner's triangle
+        inside = (
+            (_side(a[:, :, None], b[:, :, None], p) >= 0)
+            & (_side(b[:, :, None], c[:, :, None], p) >= 0)
+            & (_side(c[:, :, None], a[:, :, None], p) >= 0)
+        )
+        other = (
+            left[:, None, :]
+            & (order[None, None, :] != order[None, :, None])
+            & (order[None, None, :] != before[:, :, None])
+            & (order[None, None, :] != after[:, :, None])
+        )
+        ear = left & convex & ~(inside & other).any(axis=2)
+        found = clipping & ear.any(axis=1)
+        r, j = rows[found], ear[found].argmax(axis=1)
+        i, following = before[r, j], after[r, j]
+        triangles[r, n] = np.stack([i, j, following], axis=1)
+        after[r, i], before[r, following], left[r, j] = following, i, False
+        stuck = clipping & ~found  # k − n corners left: a fan of them fills the rest
+        if stuck.any():
+            triangles[stuck, n:] = _fan(order[None, :].repeat(stuck.sum(), 0)[left[stuck]], k - n)
+            clipping &= ~stuck
+    last = rows[clipping]
+    triangles[last, k - 3] = order[None, :].repeat(len(last), 0)[left[last]].reshape(-1, 3)
+    return triangles
+
+
+def _fan(corners: np.ndarray, count: int) -> np.ndarray:
+    """The fans ``(c0, c_j, c_j+1)`` of polygons whose ``count`` corners left are
+    ``corners`` (flat, polygon after polygon, in order): ``(p, count − 2, 3)``."""
+    ring = corners.reshape(-1, count)
+    j = np.arange(1, count - 1)
+    return np.stack([np.repeat(ring[:, :1], count - 2, 1), ring[:, j], ring[:, j + 1]], 2)
+
+
+def _ear_clipping(xy: np.ndarray) -> np.ndarray:
+    """``(k − 2, 3)`` local indices triangulating one polygon given in its plane (``xy``:
+    k × 2, counter-clockwise, from :func:`_in_plane`): an ear (a convex corner whose
+    triangle holds no other corner) is cut off until three are left, the first ear in
+    corner order each time. A polygon without an ear (self-intersecting, or flat) is
+    finished as a fan. For a large polygon: each round tests corners in order until an
+    ear is found, so its cost follows the polygon's size, not the number of polygons."""
+    left = list(range(len(xy)))
     triangles = []
     while len(left) > 3:
         for m in range(len(left)):
             i, j, k = left[m - 1], left[m], left[(m + 1) % len(left)]
-            if _cross2(xy[i], xy[j], xy[k]) <= 0:
+            if _turn(xy[i], xy[j], xy[k]) <= 0:
                 continue  # a reflex (or straight) corner is no ear
-            others = [o for o in left if o not in (i, j, k)]
-            if not _inside(xy[others], xy[i], xy[j], xy[k]).any():
+            p = xy[[o for o in left if o not in (i, j, k)]]
+            a, b, c = xy[i], xy[j], xy[k]
+            if not ((_side(a, b, p) >= 0) & (_side(b, c, p) >= 0) & (_side(c, a, p) >= 0)).any():
                 triangles.append((i, j, k))
                 left.pop(m)
                 break
@@ -277,18 +364,18 @@ def _ear_clipping(corners: np.ndarray, normal: np.ndarray) -> np.ndarray:
     return np.asarray(triangles, dtype=np.int64)
 
 
-def _cross2(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> float:
-    """z of (b − a) × (c − b): positive where a → b → c turns left."""
-    return float((b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]))
+def _turn(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """z of (b − a) × (c − b) over the last axis: positive where a → b → c turns left."""
+    return (b[..., 0] - a[..., 0]) * (c[..., 1] - b[..., 1]) - (b[..., 1] - a[..., 1]) * (
+        c[..., 0] - b[..., 0]
+    )
 
 
-def _inside(p: np.ndarray, a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """Which points ``p`` (m × 2) lie in the counter-clockwise triangle abc, edges included."""
-
-    def side(s, t):
-        return (t[0] - s[0]) * (p[:, 1] - s[1]) - (t[1] - s[1]) * (p[:, 0] - s[0])
-
-    return (side(a, b) >= 0) & (side(b, c) >= 0) & (side(c, a) >= 0)
+def _side(s: np.ndarray, t: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """Positive where ``p`` lies left of the line s → t (z of (t − s) × (p − s))."""
+    return (t[..., 0] - s[..., 0]) * (p[..., 1] - s[..., 1]) - (t[..., 1] - s[..., 1]) * (
+        p[..., 0] - s[..., 0]
+    )
 
 
 def _merge_vertices(points: np.ndarray, tolerance: float) -> np.ndarray:

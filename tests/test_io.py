@@ -113,6 +113,82 @@ def test_packed_ply_is_byte_identical_to_plyfiles_own_writer(tmp_path, meshes):
     assert ours.read_bytes() == theirs.read_bytes()
 
 
+def _plyfile_polygons(path: Path, poly: PolygonMesh, face_data: dict, len_type: str) -> None:
+    """``poly`` written by plyfile's own writer (one row at a time), as core.io's header."""
+    import plyfile
+
+    vertex = np.empty(poly.n_points, [("x", "<f8"), ("y", "<f8"), ("z", "<f8")])
+    vertex["x"], vertex["y"], vertex["z"] = poly.points.T
+    face = np.empty(poly.n_faces, [("vertex_indices", object), *[(n, "<f8") for n in face_data]])
+    for f in range(poly.n_faces):
+        face[f]["vertex_indices"] = poly.face(f).astype("<i4")
+    for name, values in face_data.items():
+        face[name] = values
+    plyfile.PlyData(
+        [
+            plyfile.PlyElement.describe(vertex, "vertex"),
+            plyfile.PlyElement.describe(face, "face", len_types={"vertex_indices": len_type}),
+        ],
+        byte_order="<",
+        comments=["written by mesh-duality (core.io)"],
+    ).write(str(path))
+
+
+def test_polygons_of_mixed_sizes_are_packed_as_plyfile_writes_them(tmp_path):
+    pytest.importorskip("plyfile")
+    with_lines = prism()
+    poly = PolygonMesh.from_faces(with_lines.points, [with_lines.face(f) for f in range(9)])
+    sizes = poly.face_sizes
+    assert len(set(sizes.tolist())) == 3  # hexagons, quads, triangles, interleaved
+    ours, theirs = tmp_path / "ours.ply", tmp_path / "theirs.ply"
+    data = {"w": np.arange(poly.n_faces) * 0.5}
+    write_polygons(ours, poly, face_data=data)
+    _plyfile_polygons(theirs, poly, data, "u1")
+    assert ours.read_bytes() == theirs.read_bytes()
+
+
+def test_a_polygon_of_more_than_255_corners_is_written_with_int_counts(tmp_path):
+    pytest.importorskip("plyfile")
+    k = 300  # a uchar count cannot hold it
+    angle = np.linspace(0, 2 * np.pi, k, endpoint=False)
+    points = np.vstack([np.column_stack([np.cos(angle), np.sin(angle), np.zeros(k)]), [0, 0, 1]])
+    poly = PolygonMesh.from_faces(points, [list(range(k)), [0, 1, k], [1, 2, k]])
+    ours, theirs = tmp_path / "ours.ply", tmp_path / "theirs.ply"
+    write_polygons(ours, poly)
+    assert "property list int int vertex_indices" in ours.read_bytes()[:400].decode(
+        "ascii", "replace"
+    )
+    _plyfile_polygons(theirs, poly, {}, "i4")
+    assert ours.read_bytes() == theirs.read_bytes()
+    back = read_polygons(ours)
+    assert back.face_sizes.tolist() == [k, 3, 3]
+    assert np.array_equal(back.face_indices, poly.face_indices)
+
+
+@pytest.mark.parametrize("rows_per_write", [2, 3, 1 << 16])
+def test_text_rows_of_mixed_sizes_and_tags_keep_their_order(monkeypatch, rows_per_write):
+    import io as text_io
+
+    from core.io import files
+
+    monkeypatch.setattr(files, "TEXT_ROWS_PER_WRITE", rows_per_write)  # chunk edges too
+    rows = [[1, 2, 3], [4, 5], [6], [7, 8, 9, 10], [11, 12], [13, 14, 15]]
+    tags = np.array([0, 1, 2, 0, 1, 0])
+    offsets = np.cumsum([0] + [len(r) for r in rows])
+    indices = np.concatenate(rows)
+    out = text_io.StringIO()
+    files.write_index_rows(out, ("f", "l", "p"), offsets, indices, tags)
+    expected = "f 1 2 3\nl 4 5\np 6\nf 7 8 9 10\nl 11 12\nf 13 14 15\n"
+    assert out.getvalue() == expected
+    out = text_io.StringIO()
+    points = np.array([[0.1, -2.0, 1e-300], [np.pi, 0.0, -0.0], [1 / 3, 2e300, 5e-324]])
+    files.write_point_rows(out, "v", points)
+    lines = [line.split() for line in out.getvalue().splitlines()]
+    assert [line[0] for line in lines] == ["v"] * 3
+    back = np.array([[float(word) for word in line[1:]] for line in lines])
+    assert np.array_equal(back, points) and np.array_equal(np.signbit(back), np.signbit(points))
+
+
 def test_stl_merges_the_triangle_soup_back_to_the_closed_mesh(tmp_path, meshes):
     mesh = meshes["icosphere"]
     path = tmp_path / "sphere.stl"

@@ -163,6 +163,21 @@ def test_coincident_vertices_are_found_in_pairs():
     assert coincident_vertices(icosa.points, icosa.faces).shape == (0, 2)
 
 
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_coincident_vertices_pair_each_later_vertex_with_the_first_at_its_place(dtype):
+    # 0, 3 and 5 share a place; 1 and 6 differ only in the sign of a zero (the same place);
+    # 4 shares 2's place but is in no face; 7 is 2 in float64 only (1e-12 apart)
+    points = np.array(
+        [[1, 2, 3], [0, 1, 0], [5, 5, 5], [1, 2, 3], [5, 5, 5], [1, 2, 3], [-0.0, 1, 0],
+         [5, 5, 5 + 1e-12]],
+        dtype=dtype,
+    )  # fmt: skip
+    faces = np.array([[0, 1, 2], [3, 5, 6], [7, 6, 5]])
+    pairs = coincident_vertices(points, faces).tolist()
+    expected = [[0, 3], [0, 5], [1, 6]] + ([[2, 7]] if dtype == np.float32 else [])
+    assert pairs == expected
+
+
 def test_writing_stl_with_coincident_vertices_warns_and_reading_it_back_says_why(tmp_path):
     points, faces = two_tetrahedra_sharing_a_position()
     read_mesh_ok = write_mesh(tmp_path / "ok.ply", points, faces)  # valid: two components

@@ -249,6 +249,58 @@ def test_a_non_convex_polygon_in_a_tilted_plane_is_ear_clipped_into_its_own_area
     assert len(mesh.boundary_loops[0]) == 6
 
 
+def _star_polygons(sizes: list[int], seed: int = 7):
+    """Simple non-convex polygons, each in a plane of its own far from the others: corners
+    at increasing angles around a centre, less than pi apart, with random radii (the
+    centre sees the whole boundary: star-shaped, so simple), then turned and moved. Their
+    points, faces, normals and areas (the shoelace formula in the polygon's plane)."""
+    rng = np.random.default_rng(seed)
+    points, faces, normals, areas = [], [], [], []
+    start = 0
+    for k in sizes:
+        angle = 2 * np.pi * (np.arange(k) + rng.uniform(0, 0.8, k)) / k  # gaps < pi
+        radius = rng.uniform(0.05, 1.0, k)
+        x, y = radius * np.cos(angle), radius * np.sin(angle)
+        areas.append(0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+        turn, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+        turn *= np.sign(np.linalg.det(turn))  # a rotation: counter-clockwise about turn·z
+        points.append(np.stack([x, y, np.zeros(k)], axis=1) @ turn.T + rng.uniform(-500, 500, 3))
+        normals.append(turn[:, 2])
+        faces.append(list(range(start, start + k)))
+        start += k
+    return np.vstack(points), faces, np.array(normals), np.array(areas)
+
+
+@pytest.mark.parametrize("sizes", [[4] * 300 + [5, 6, 7, 8] * 50, [9, 40, 41, 120]])
+def test_non_convex_polygons_of_every_size_are_cut_into_their_own_area(sizes):
+    # many small polygons are clipped together, large ones one at a time; in every case:
+    # k - 2 triangles of the polygon's own corners, each turned as the polygon, whose
+    # areas sum to the polygon's (so none lies outside it or over another)
+    points, faces, normals, areas = _star_polygons(sizes)
+    folds = [
+        (
+            _signed_areas(
+                points, np.array([[f[0], f[j], f[j + 1]] for j in range(1, len(f) - 1)]), n
+            )
+            < 0
+        ).any()
+        for f, n in zip(faces, normals, strict=True)
+    ]
+    folded_sizes = {k for k, fold in zip(sizes, folds, strict=True) if fold}
+    assert sum(folds) >= len(sizes) / 6  # these are ear-clipped: fans would fold
+    assert folded_sizes >= set(sizes) - {9}
+    result = repair(points, faces)
+    assert result.report.triangulated_polygons == len(sizes)
+    origin = result.face_origin
+    assert np.bincount(origin, minlength=len(sizes)).tolist() == [k - 2 for k in sizes]
+    for polygon, corners in enumerate(faces):
+        triangles = result.faces[origin == polygon]
+        assert set(triangles.ravel()) <= set(corners)
+        triangle_areas = _signed_areas(result.points, triangles, normals[polygon])
+        assert np.all(triangle_areas > 0), polygon
+        assert np.isclose(triangle_areas.sum(), areas[polygon], rtol=1e-9), polygon
+
+
 def test_degenerate_and_duplicate_faces_are_dropped_keeping_the_first():
     faces = np.vstack([ICO_F, [[5, 5, 9]], ICO_F[[10]], ICO_F[[4], ::-1]])
     result = repair(ICO_P, faces)

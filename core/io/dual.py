@@ -48,9 +48,9 @@ import numpy as np
 
 from core.dual import DualMesh
 from core.errors import MeshError, MeshFileError
-from core.io.files import atomic_write
+from core.io.files import atomic_write, write_index_rows, write_point_rows
 from core.io.obj import obj_coordinates
-from core.io.ply import read_ply_header
+from core.io.ply import pack_list_rows, read_ply_header, write_binary_ply
 
 DUAL_KIND = "mesh-duality dual"
 DUAL_SUFFIXES = (".npz", ".ply", ".obj", ".vtp")
@@ -198,39 +198,30 @@ def _write_ply(tmp: Path, dual: DualMesh) -> None:
     vertex count, and any unreferenced primal vertices) are ``comment`` lines, which
     every PLY reader skips. Faces are written in the order of their primal vertex.
     """
-    from plyfile import PlyData, PlyElement
-
     b = dual.barycenters
     vertex = np.empty(b.shape[0], dtype=[("x", "<f8"), ("y", "<f8"), ("z", "<f8")])
     vertex["x"], vertex["y"], vertex["z"] = b[:, 0], b[:, 1], b[:, 2]
     order = np.argsort(dual.dual_face_vertex, kind="stable")
-    rows = np.split(dual.face_indices.astype("<i4"), dual.face_offsets[1:-1])
-    closed = [i for i in order if dual.face_closed[i]]
-    face = np.empty(len(closed), dtype=[("vertex_indices", object)])
-    for slot, i in enumerate(closed):
-        face[slot]["vertex_indices"] = rows[i]
+    closed, chains = order[dual.face_closed[order]], order[~dual.face_closed[order]]
     sizes = np.diff(dual.face_offsets)
+    kept = sizes[closed]
+    offsets = np.zeros(kept.shape[0] + 1, dtype=np.int64)
+    np.cumsum(kept, out=offsets[1:])
+    corner = np.arange(offsets[-1]) - np.repeat(offsets[:-1], kept)
+    indices = dual.face_indices[np.repeat(dual.face_offsets[closed], kept) + corner]
     # meshio reads a uchar count as a signed byte: a larger count is an int
-    count = "u1" if sizes.size == 0 or sizes.max() <= 127 else "i4"
+    count = "u1" if sizes.size == 0 or sizes.max() <= 127 else "<i4"
     labels = dual.dual_face_vertex
     comments = [DUAL_KIND, f"{_PLY_PRIMAL} {dual.n_primal_vertices}"]
     unreferenced = np.setdiff1d(np.arange(dual.n_primal_vertices), labels)
     if unreferenced.size:
         comments.append(f"{_PLY_UNREFERENCED} " + " ".join(map(str, unreferenced.tolist())))
     comments += [
-        f"{_PLY_CHAIN} {labels[i]} : " + " ".join(map(str, rows[i].tolist()))
-        for i in order
-        if not dual.face_closed[i]
+        f"{_PLY_CHAIN} {labels[i]} : " + " ".join(map(str, dual.dual_face(i).tolist()))
+        for i in chains.tolist()
     ]
-    PlyData(
-        [
-            PlyElement.describe(vertex, "vertex"),
-            PlyElement.describe(face, "face", len_types={"vertex_indices": count}),
-        ],
-        text=False,
-        byte_order="<",
-        comments=comments,
-    ).write(str(tmp))
+    rows = pack_list_rows(offsets, indices, count)
+    write_binary_ply(tmp, vertex, rows, closed.shape[0], count, [], comments)
 
 
 def _read_ply(path: Path) -> DualMesh:
@@ -280,13 +271,12 @@ def _read_ply(path: Path) -> DualMesh:
 
 # ------------------------------------------------------------------------------ obj
 def _write_obj(tmp: Path, dual: DualMesh) -> None:
+    sizes = np.diff(dual.face_offsets)
+    tag = np.where(dual.face_closed, 0, np.where(sizes >= 2, 1, 2))  # f, l, p
     with open(tmp, "w", encoding="ascii") as fh:
         fh.write(f"# {DUAL_KIND}: v = barycenters B, f = closed dual faces, l/p = open chains\n")
-        np.savetxt(fh, dual.barycenters, fmt="v %.17g %.17g %.17g")
-        for i, closed in enumerate(dual.face_closed):
-            f = dual.dual_face(i) + 1
-            tag = "f" if closed else ("l" if f.size >= 2 else "p")
-            fh.write(tag + " " + " ".join(map(str, f.tolist())) + "\n")
+        write_point_rows(fh, "v", dual.barycenters)
+        write_index_rows(fh, ("f", "l", "p"), dual.face_offsets, dual.face_indices + 1, tag)
 
 
 def _read_obj(path: Path) -> DualMesh:

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import contextlib
 import errno
-import itertools
 import os
 import stat
 import tempfile
@@ -23,7 +22,14 @@ import numpy as np
 
 from core.errors import MeshFileError
 
-__all__ = ["atomic_write", "check_claims", "require", "write_error", "write_index_rows"]
+__all__ = [
+    "atomic_write",
+    "check_claims",
+    "require",
+    "write_error",
+    "write_index_rows",
+    "write_point_rows",
+]
 
 PathLike = str | os.PathLike[str]
 
@@ -130,6 +136,16 @@ def _naming(exc: OSError, path: PathLike) -> OSError:
         return exc
 
 
+TEXT_ROWS_PER_WRITE = 1 << 16
+"""Lines formatted and written at a time by the ASCII writers (bounds their strings)."""
+
+
+def _formatted(line: str, rows: np.ndarray) -> str:
+    """``line`` (a printf format ending in a newline) applied to each row of ``rows``: one
+    string formatting of all of them (in C), not one call per line (numpy's ``savetxt``)."""
+    return (line * rows.shape[0]) % tuple(rows.ravel().tolist())
+
+
 def write_text_mesh(
     path: Path,
     header: str,
@@ -140,27 +156,59 @@ def write_text_mesh(
     """An ASCII mesh file (OBJ, OFF): ``header``, one line per point (``point_tag``, then
     its three coordinates to 17 digits, which read back bit for bit), then each
     ``(tag, offsets, indices)`` of ``index_rows`` as :func:`write_index_rows` writes it."""
-    lead = point_tag + " " if point_tag else ""
     with open(path, "w", encoding="ascii", newline="\n") as fh:
         fh.write(header)
-        if points.shape[0]:
-            np.savetxt(fh, points, fmt=lead + "%.17g %.17g %.17g")
+        write_point_rows(fh, point_tag, points)
         for tag, offsets, indices in index_rows:
             write_index_rows(fh, tag, offsets, indices)
 
 
-def write_index_rows(fh: Any, prefix: str, offsets: np.ndarray, indices: np.ndarray) -> None:
+def write_point_rows(fh: Any, tag: str, points: np.ndarray) -> None:
+    """One line per point: ``tag`` (if any), then its coordinates to 17 significant digits
+    (``%.17g``: read back bit for bit)."""
+    line = (tag + " " if tag else "") + "%.17g %.17g %.17g\n"
+    for start in range(0, points.shape[0], TEXT_ROWS_PER_WRITE):
+        fh.write(_formatted(line, points[start : start + TEXT_ROWS_PER_WRITE]))
+
+
+def write_index_rows(
+    fh: Any,
+    prefix: str | tuple[str, ...],
+    offsets: np.ndarray,
+    indices: np.ndarray,
+    prefix_of_row: np.ndarray | None = None,
+) -> None:
+    """One line per row ``indices[offsets[r]:offsets[r + 1]]``: its prefix, then its
+    indices, separated by spaces, in row order. ``prefix`` is every row's, or, with
+    ``prefix_of_row`` (an index into the tuple ``prefix`` per row), each row's own (OBJ's
+    ``f``, ``l`` and ``p`` rows mixed). Rows of one size and prefix are formatted together:
+    no Python call per row."""
     m = offsets.shape[0] - 1
-    if m == 0:
-        return
+    prefixes = (prefix,) if isinstance(prefix, str) else prefix
+    for start in range(0, m, TEXT_ROWS_PER_WRITE):
+        stop = min(m, start + TEXT_ROWS_PER_WRITE)
+        chosen = None if prefix_of_row is None else prefix_of_row[start:stop]
+        fh.write(_index_text(prefixes, chosen, offsets[start : stop + 1], indices))
+
+
+def _index_text(
+    prefixes: tuple[str, ...],
+    prefix_of_row: np.ndarray | None,
+    offsets: np.ndarray,
+    indices: np.ndarray,
+) -> str:
+    """The lines of :func:`write_index_rows` for the rows between ``offsets``."""
     sizes = np.diff(offsets)
-    lead = prefix + " " if prefix else ""
-    if np.all(sizes == sizes[0]):
-        k = int(sizes[0])
-        np.savetxt(fh, indices.reshape(m, k), fmt=lead + " ".join(["%d"] * k))
-        return
-    flat = indices.tolist()
-    bounds = offsets.tolist()
-    fh.writelines(
-        lead + " ".join(map(str, flat[a:b])) + "\n" for a, b in itertools.pairwise(bounds)
-    )
+    base = int(sizes.max()) + 1
+    key = sizes if prefix_of_row is None else prefix_of_row * base + sizes
+    kinds = np.unique(key)
+    lines = np.empty(sizes.shape[0], dtype=object)
+    for kind in kinds.tolist():
+        lead, k = prefixes[kind // base], kind % base
+        line = " ".join(([lead] if lead else []) + ["%d"] * k) + "\n"
+        rows = np.flatnonzero(key == kind) if kinds.size > 1 else np.arange(sizes.shape[0])
+        text = _formatted(line, indices[offsets[rows][:, None] + np.arange(k)])
+        if kinds.size == 1:
+            return text
+        lines[rows] = text.split("\n")[:-1]
+    return "\n".join(lines.tolist()) + "\n"

@@ -12,6 +12,7 @@ the header; uniform faces are packed with numpy since plyfile loops over list ro
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -172,7 +173,6 @@ def _ply_field_dtype(name: str, array: np.ndarray) -> np.dtype:
 def write_ply(
     path: Path, poly: PolygonMesh, point_data: dict, face_data: dict, triangles: bool
 ) -> None:
-    plyfile = require("plyfile", "PLY")
     if poly.n_points > np.iinfo(np.int32).max:
         raise MeshFileError("PLY indices are 32-bit; too many vertices")
     vdtype: list[tuple[str, str | np.dtype]] = [("x", "<f8"), ("y", "<f8"), ("z", "<f8")]
@@ -187,42 +187,76 @@ def write_ply(
         vertex = np.ascontiguousarray(poly.points, dtype="<f8").view(vdtype).ravel()
     fields = [(n, _ply_field_dtype(n, a)) for n, a in face_data.items()]
     sizes = poly.face_sizes
-    m = poly.n_faces
-    len_type = "u1" if m == 0 or sizes.max() <= 255 else "<i4"
-    uniform = m > 0 and bool(np.all(sizes == sizes[0]))
-    if uniform:
-        k = int(sizes[0])
-        face = np.empty(0, dtype=[("vertex_indices", "<i4", (k,)), *fields])  # header only
-    else:
-        face = np.empty(m, dtype=[("vertex_indices", object), *fields])
-        rows = np.split(poly.face_indices.astype("<i4"), poly.face_offsets[1:-1]) if m else []
-        for f, row in enumerate(rows):
-            face[f]["vertex_indices"] = row
-    if not uniform:
-        for name, values in face_data.items():
-            face[name] = values
+    len_type = "u1" if poly.n_faces == 0 or sizes.max() <= 255 else "<i4"
+    rows = pack_list_rows(poly.face_offsets, poly.face_indices, len_type, fields, face_data)
     comments = ["written by mesh-duality (core.io)"]
+    write_binary_ply(path, vertex, rows, poly.n_faces, len_type, fields, comments)
+
+
+def pack_list_rows(
+    offsets: np.ndarray,
+    indices: np.ndarray,
+    len_type: str,
+    fields: Sequence[tuple[str, Any]] | None = None,
+    values: dict | None = None,
+) -> np.ndarray:
+    """The bytes of binary little-endian PLY ``face`` rows: each row's count
+    (``len_type``), its ``indices[offsets[r]:offsets[r + 1]]`` as ``<i4``, then its
+    ``fields`` (name, dtype) taken from ``values``. Rows of one size are packed together
+    by numpy (plyfile writes list rows one at a time in Python); rows of several sizes are
+    then placed at their byte offsets, in row order."""
+    fields = fields or []
+    values = values or {}
+    sizes = np.diff(offsets)
+    kinds = np.unique(sizes)
+
+    def packed(rows: np.ndarray, k: int) -> np.ndarray:
+        row = np.empty(rows.shape[0], dtype=[("count", len_type), ("i", "<i4", (k,)), *fields])
+        row["count"] = k
+        row["i"] = indices[offsets[rows][:, None] + np.arange(k)]
+        for name, _ in fields:
+            row[name] = np.asarray(values[name])[rows]
+        return row
+
+    if kinds.size <= 1:
+        every = np.arange(sizes.shape[0])
+        return packed(every, int(kinds[0]) if kinds.size else 0)
+    extra = np.dtype([("count", len_type), *fields]).itemsize
+    starts = np.zeros(sizes.shape[0] + 1, dtype=np.int64)
+    np.cumsum(extra + 4 * sizes, out=starts[1:])
+    data = np.empty(int(starts[-1]), dtype=np.uint8)
+    for k in kinds.tolist():
+        rows = np.flatnonzero(sizes == k)
+        row_bytes = packed(rows, k).view(np.uint8).reshape(rows.shape[0], -1)
+        data[starts[rows][:, None] + np.arange(row_bytes.shape[1])] = row_bytes
+    return data
+
+
+def write_binary_ply(
+    path: Path,
+    vertex: np.ndarray,
+    face_rows: np.ndarray,
+    n_faces: int,
+    len_type: str,
+    fields: Sequence[tuple[str, Any]],
+    comments: list[str],
+) -> None:
+    """A binary little-endian PLY file of ``vertex`` (a structured array) and ``n_faces``
+    rows packed by :func:`pack_list_rows`, under plyfile's header for them."""
+    plyfile = require("plyfile", "PLY")
+    face = np.empty(0, dtype=[("vertex_indices", object), *fields])  # the header's types
     elements = [
         plyfile.PlyElement.describe(vertex, "vertex"),
-        plyfile.PlyElement.describe(face, "face", len_types={"vertex_indices": len_type}),
+        # (plyfile names types without a byte order: the file's is given below)
+        plyfile.PlyElement.describe(face, "face", len_types={"vertex_indices": len_type[-2:]}),
     ]
     ply = plyfile.PlyData(elements, text=False, byte_order="<", comments=comments)
-    if not uniform:
-        ply.write(str(path))
-        return
-    # plyfile writes list rows one by one in Python; pack the fixed-size rows with numpy
-    # instead (same bytes: count, then k indices, then the scalar properties).
-    packed = np.empty(m, dtype=[("count", len_type), ("vertex_indices", "<i4", (k,)), *fields])
-    packed["count"] = k
-    packed["vertex_indices"] = poly.face_indices.reshape(m, k)
-    for name, values in face_data.items():
-        packed[name] = values
-    # the face element was described with no rows (the rows are packed above, not
-    # copied into plyfile's array too): its count line is set to the real count
-    header = ply.header.replace("\nelement face 0\n", f"\nelement face {m}\n", 1)
-    if f"\nelement face {m}\n" not in header:  # pragma: no cover - plyfile's format changed
+    # the face element was described with no rows (they are packed already): its count
+    # line is set to the real count
+    header = ply.header.replace("\nelement face 0\n", f"\nelement face {n_faces}\n", 1)
+    if f"\nelement face {n_faces}\n" not in header:  # pragma: no cover - plyfile changed
         raise MeshFileError("cannot write the PLY header (unexpected plyfile header)")
     with open(path, "wb") as fh:
         fh.write(header.encode("ascii") + b"\n")
         np.ascontiguousarray(vertex).tofile(fh)  # (the array's bytes, no copy)
-        packed.tofile(fh)
+        face_rows.tofile(fh)

@@ -101,13 +101,33 @@ def coincident_vertices(points: np.ndarray, faces: np.ndarray) -> np.ndarray:
     STL stores only the corners of each triangle, so a reader joins corners at equal
     positions: each pair here would come back as one vertex.
     """
-    used = np.unique(faces)
+    used = np.zeros(points.shape[0], dtype=bool)
+    used[np.asarray(faces).ravel()] = True
+    used = np.flatnonzero(used)
     if used.size < 2:
         return np.zeros((0, 2), dtype=np.int64)
-    _, first, inverse = np.unique(points[used], axis=0, return_index=True, return_inverse=True)
-    inverse = inverse.ravel()
-    repeated = np.flatnonzero(first[inverse] != np.arange(used.size))
-    return np.column_stack([used[first[inverse[repeated]]], used[repeated]]).astype(np.int64)
+    # equal positions are equal bit patterns once -0 is +0 (a mesh has no NaN): sort the
+    # (x, y) bits packed into one integer, then z; a stable sort keeps each group's first
+    # vertex (the smallest index) first
+    same = np.ascontiguousarray(points[used] + points.dtype.type(0))
+    keys: list[np.ndarray]
+    if same.dtype.itemsize == 4:
+        bits = same.view(np.uint32).astype(np.uint64)
+        keys = [np.bitwise_or(np.left_shift(bits[:, 0], np.uint64(32)), bits[:, 1]), bits[:, 2]]
+    else:
+        bits = same.view(np.uint64)
+        keys = [bits[:, 0], bits[:, 1], bits[:, 2]]
+    order = np.lexsort(keys[::-1])
+    equal = np.ones(order.size - 1, dtype=bool)
+    for key in keys:
+        ranked = key[order]
+        equal &= ranked[1:] == ranked[:-1]
+    repeated = np.flatnonzero(equal) + 1  # positions in ``order`` of a group's later vertex
+    if repeated.size == 0:
+        return np.zeros((0, 2), dtype=np.int64)
+    first = np.maximum.accumulate(np.where(np.append(True, ~equal), np.arange(order.size), 0))
+    pairs = np.column_stack([used[order[first[repeated]]], used[order[repeated]]])
+    return pairs[np.argsort(pairs[:, 1], kind="stable")].astype(np.int64)
 
 
 class CoincidentVerticesWarning(UserWarning):

@@ -178,6 +178,43 @@ def test_coincident_vertices_pair_each_later_vertex_with_the_first_at_its_place(
     assert pairs == expected
 
 
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("one_hash", [False, True])
+def test_equal_rows_groups_equal_positions_in_order_of_first_appearance(
+    monkeypatch, dtype, one_hash
+):
+    from core.io import stl
+
+    if one_hash:  # every row the same hash: the exact fallback must give the same groups
+        monkeypatch.setattr(stl, "HASH_FACTORS", (np.uint64(0),) * 3)
+    rng = np.random.default_rng(3)
+    rows = rng.integers(-2, 3, (400, 3)).astype(dtype)
+    rows[rng.random(rows.shape) < 0.3] *= -1  # zeros of both signs among them
+    rows[rows == 0] = np.where(rng.random(int((rows == 0).sum())) < 0.5, -0.0, 0.0)
+    first, inverse = stl.equal_rows(rows)
+    seen: dict[tuple, int] = {}  # position -> its group, numbered as first met
+    for row in rows.tolist():
+        seen.setdefault(tuple(v + 0.0 for v in row), len(seen))
+    expected = [seen[tuple(v + 0.0 for v in row)] for row in rows.tolist()]
+    assert inverse.tolist() == expected
+    assert first.tolist() == [expected.index(g) for g in range(len(seen))]
+
+
+def test_binary_stl_numbers_vertices_in_order_of_first_appearance(tmp_path):
+    import struct
+
+    a, b, c, d = (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (1.0, 1.0, 0.0), (0.0, 1.0, -0.0)
+    triangles = [(c, a, b), (c, d, a)]  # d's -0 is the same place as +0
+    body = b"".join(
+        struct.pack("<3f", 0, 0, 1) + struct.pack("<9f", *sum(t, ())) + b"\0\0" for t in triangles
+    )
+    path = tmp_path / "two.stl"
+    path.write_bytes(b"binary".ljust(80, b" ") + struct.pack("<I", 2) + body)
+    mesh = read_mesh(path)
+    assert mesh.points.tolist() == [list(c), list(a), list(b), [0.0, 1.0, 0.0]]
+    assert mesh.faces.tolist() == [[0, 1, 2], [0, 3, 1]]
+
+
 def test_writing_stl_with_coincident_vertices_warns_and_reading_it_back_says_why(tmp_path):
     points, faces = two_tetrahedra_sharing_a_position()
     read_mesh_ok = write_mesh(tmp_path / "ok.ply", points, faces)  # valid: two components

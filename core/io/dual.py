@@ -213,7 +213,9 @@ def _write_ply(tmp: Path, dual: DualMesh) -> None:
     count = "u1" if sizes.size == 0 or sizes.max() <= 127 else "<i4"
     labels = dual.dual_face_vertex
     comments = [DUAL_KIND, f"{_PLY_PRIMAL} {dual.n_primal_vertices}"]
-    unreferenced = np.setdiff1d(np.arange(dual.n_primal_vertices), labels)
+    unreferenced = np.ones(dual.n_primal_vertices, dtype=bool)
+    unreferenced[labels] = False
+    unreferenced = np.flatnonzero(unreferenced)
     if unreferenced.size:
         comments.append(f"{_PLY_UNREFERENCED} " + " ".join(map(str, unreferenced.tolist())))
     comments += [

@@ -201,7 +201,7 @@ def _index_text(
     sizes = np.diff(offsets)
     base = int(sizes.max()) + 1
     key = sizes if prefix_of_row is None else prefix_of_row * base + sizes
-    kinds = np.unique(key)
+    kinds = np.flatnonzero(np.bincount(key))  # (np.unique: a hash of every row)
     lines = np.empty(sizes.shape[0], dtype=object)
     for kind in kinds.tolist():
         lead, k = prefixes[kind // base], kind % base

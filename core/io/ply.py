@@ -208,7 +208,7 @@ def pack_list_rows(
     fields = fields or []
     values = values or {}
     sizes = np.diff(offsets)
-    kinds = np.unique(sizes)
+    kinds = np.flatnonzero(np.bincount(sizes))
 
     def packed(rows: np.ndarray, k: int) -> np.ndarray:
         row = np.empty(rows.shape[0], dtype=[("count", len_type), ("i", "<i4", (k,)), *fields])

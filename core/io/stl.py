@@ -1,8 +1,10 @@
-"""STL through meshio (ASCII and binary), with the checks meshio does not make.
+"""STL (ASCII and binary) read by numpy, written by meshio, with the checks meshio does not make.
 
-meshio merges exactly equal vertices with ``np.unique``. Its binary/ASCII guess falls back to
-ASCII on a size mismatch and then returned an empty mesh for a truncated binary file, so the
-size (84 + 50 n bytes) or the ``solid`` keyword is checked here first.
+Reading joins triangle corners at equal positions into vertices, numbered in order of first
+appearance (:func:`equal_rows`). meshio's reader joined them with ``np.unique`` on the
+corner rows, 5.8 s of its 7 s for 1.5·10⁶ triangles; its binary/ASCII guess fell back to
+ASCII on a size mismatch and then returned an empty mesh for a truncated binary file, so
+the size (84 + 50 n bytes) or the ``solid`` keyword is checked here first.
 
 Writing: binary, float32 (by meshio); coordinates float32 cannot hold, beyond ±3.4e38 or
 below 1.2e-38, are refused rather than written as inf or 0.
@@ -25,13 +27,17 @@ __all__ = [
     "MERGE_NOTE",
     "CoincidentVerticesWarning",
     "coincident_vertices",
+    "equal_rows",
     "read_stl",
     "write_stl",
 ]
 
 
+FACET = np.dtype([("normal", "<f4", (3,)), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
+"""A binary STL facet record (50 bytes)."""
+
+
 def read_stl(path: Path) -> Loaded:
-    meshio = require("meshio", "STL")
     size = os.stat(path).st_size
     with open(path, "rb") as fh:
         head = fh.read(84)
@@ -57,12 +63,12 @@ def read_stl(path: Path) -> Loaded:
             )
         if b"endsolid" not in tail.lower():
             raise MeshFileError("ASCII STL without 'endsolid': the file is truncated")
-    if binary:
-        with np.errstate(over="ignore"):  # meshio's size test multiplies a uint32
-            mesh = meshio.stl.read(str(path))
-        points = np.asarray(mesh.points, dtype=np.float64).reshape(-1, 3)
-        blocks = [np.asarray(c.data) for c in mesh.cells if c.type == "triangle"]
-        tri = np.concatenate(blocks) if blocks else np.zeros((0, 3), dtype=np.int64)
+    if binary:  # 50-byte records after the 84-byte header: float32 corners at 12..48
+        facets = np.fromfile(path, dtype=FACET, count=claimed, offset=84)
+        corners = facets["corners"].reshape(-1, 3)
+        first, inverse = equal_rows(corners)
+        points = corners[first].astype(np.float64)
+        tri = inverse.reshape(-1, 3)
     else:
         points, tri = _read_ascii(path)
     m = tri.shape[0]
@@ -91,8 +97,8 @@ def _read_ascii(path: Path) -> tuple[np.ndarray, np.ndarray]:
         corners = words[where[:, None] + np.arange(1, 4)].astype(np.float64)
     except ValueError as exc:
         raise MeshFileError(f"malformed ASCII STL vertex line: {exc}") from None
-    points, inverse = np.unique(corners, axis=0, return_inverse=True)
-    return points, inverse.reshape(-1, 3).astype(np.int64)
+    first, inverse = equal_rows(corners)
+    return corners[first], inverse.reshape(-1, 3)
 
 
 def coincident_vertices(points: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -104,30 +110,51 @@ def coincident_vertices(points: np.ndarray, faces: np.ndarray) -> np.ndarray:
     used = np.zeros(points.shape[0], dtype=bool)
     used[np.asarray(faces).ravel()] = True
     used = np.flatnonzero(used)
-    if used.size < 2:
-        return np.zeros((0, 2), dtype=np.int64)
-    # equal positions are equal bit patterns once -0 is +0 (a mesh has no NaN): sort the
-    # (x, y) bits packed into one integer, then z; a stable sort keeps each group's first
-    # vertex (the smallest index) first
-    same = np.ascontiguousarray(points[used] + points.dtype.type(0))
-    keys: list[np.ndarray]
-    if same.dtype.itemsize == 4:
-        bits = same.view(np.uint32).astype(np.uint64)
-        keys = [np.bitwise_or(np.left_shift(bits[:, 0], np.uint64(32)), bits[:, 1]), bits[:, 2]]
+    first, inverse = equal_rows(points[used])
+    repeated = np.flatnonzero(first[inverse] != np.arange(used.size))
+    return np.column_stack([used[first[inverse[repeated]]], used[repeated]]).astype(np.int64)
+
+
+HASH_FACTORS = tuple(
+    np.uint64(factor) for factor in (0x9E3779B97F4A7C15, 0xC2B2AE3D27D4EB4F, 0x165667B19E3779F9)
+)
+"""Odd 64-bit multipliers mixing a row's three coordinate bit patterns into one hash."""
+
+
+def equal_rows(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The groups of equal rows of a float (n, 3) array (−0 equals +0; no NaN expected):
+    ``first``, the index of each group's first row, ascending, and ``inverse``, the group
+    of each row, so that ``rows[first][inverse]`` equals ``rows``: what an STL reader
+    joins, numbered in order of first appearance.
+
+    One stable sort of a 64-bit hash of each row's bit patterns (np.unique on the rows
+    sorted them as records: 5.8 s for 4.5·10⁶ corners, this 0.5 s); should two different
+    rows share a hash, np.unique's exact sort instead."""
+    n = rows.shape[0]
+    if n == 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    same = np.ascontiguousarray(rows + rows.dtype.type(0))  # -0 -> +0
+    words = same.view(np.uint32 if same.dtype.itemsize == 4 else np.uint64).astype(np.uint64)
+    mixed = words[:, 0] * HASH_FACTORS[0]
+    mixed ^= words[:, 1] * HASH_FACTORS[1]
+    mixed ^= words[:, 2] * HASH_FACTORS[2]
+    mixed ^= mixed >> np.uint64(29)
+    order = np.argsort(mixed, kind="stable")
+    ranked = words[order]
+    starts = np.ones(n, dtype=bool)
+    starts[1:] = np.any(ranked[1:] != ranked[:-1], axis=1)
+    hashed = mixed[order]
+    if np.any(starts[1:] & (hashed[1:] == hashed[:-1])):  # two rows, one hash: exact sort
+        _, group_first, group = np.unique(same, axis=0, return_index=True, return_inverse=True)
+        group = group.ravel()
     else:
-        bits = same.view(np.uint64)
-        keys = [bits[:, 0], bits[:, 1], bits[:, 2]]
-    order = np.lexsort(keys[::-1])
-    equal = np.ones(order.size - 1, dtype=bool)
-    for key in keys:
-        ranked = key[order]
-        equal &= ranked[1:] == ranked[:-1]
-    repeated = np.flatnonzero(equal) + 1  # positions in ``order`` of a group's later vertex
-    if repeated.size == 0:
-        return np.zeros((0, 2), dtype=np.int64)
-    first = np.maximum.accumulate(np.where(np.append(True, ~equal), np.arange(order.size), 0))
-    pairs = np.column_stack([used[order[first[repeated]]], used[order[repeated]]])
-    return pairs[np.argsort(pairs[:, 1], kind="stable")].astype(np.int64)
+        group_first = order[starts]  # (stable: each group's smallest index comes first)
+        group = np.empty(n, dtype=np.int64)
+        group[order] = np.cumsum(starts) - 1
+    by_appearance = np.argsort(group_first)
+    renumbered = np.empty_like(by_appearance)
+    renumbered[by_appearance] = np.arange(by_appearance.size)
+    return group_first[by_appearance].astype(np.int64), renumbered[group].astype(np.int64)
 
 
 class CoincidentVerticesWarning(UserWarning):

@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import difflib
 import os
+import signal
 import sys
 from collections.abc import Sequence
 from typing import NoReturn
@@ -109,6 +110,7 @@ def console_main() -> NoReturn:
     args_list = routed(sys.argv[1:])
     if args_list is not None and args_list[0] not in USUAL_EXIT_COMMANDS:
         jit.FREEZE_AFTER_IMPORT = True  # a short process (see the flag)
+        signal.signal(signal.SIGINT, _end_interrupted)
     code = main()
     if args_list is None or args_list[0] in USUAL_EXIT_COMMANDS:
         sys.exit(code)
@@ -121,6 +123,22 @@ def console_main() -> NoReturn:
     except OSError:
         pass
     os._exit(code)
+
+
+def _end_interrupted(signum: int, frame: object) -> NoReturn:
+    """Ctrl-C in a command: the temporary files of its writes in progress removed (their
+    targets untouched), ``error: interrupted``, exit status 130, at once.
+
+    Raised as KeyboardInterrupt instead, the interrupt could land inside an import, a
+    compiled kernel's dispatch or a worker pool and end in a SystemError blamed on the
+    input file, a crash, or a hang; nothing a command does needs undoing but its temporary
+    files. (The handler runs between two Python steps of the main thread: a compiled pass
+    in progress, under a second at 10⁶ faces, finishes first.)"""
+    files = sys.modules.get("core.io.files")  # (not imported: no file being written)
+    if files is not None:
+        files.remove_pending_writes()
+    os.write(2, b"error: interrupted\n")
+    os._exit(130)
 
 
 def one_line(text: str) -> str:

@@ -25,6 +25,7 @@ from core.errors import MeshFileError
 __all__ = [
     "atomic_write",
     "check_claims",
+    "remove_pending_writes",
     "require",
     "write_error",
     "write_index_rows",
@@ -80,6 +81,19 @@ def _new_file_mode(path: Path) -> int:
     return 0o666 & ~_UMASK[0]
 
 
+_PENDING: set[str] = set()
+"""Temporary files of the atomic writes in progress (in any thread)."""
+
+
+def remove_pending_writes() -> None:
+    """Remove the temporary files of the atomic writes in progress, leaving their targets
+    as they were: for a process about to end at once (an interrupted command), which
+    would otherwise leave ``.NAME.*.tmp`` files beside them."""
+    for name in list(_PENDING):
+        with contextlib.suppress(OSError):
+            os.unlink(name)
+
+
 def atomic_write(path: PathLike, write: Callable[[Path], None]) -> None:
     """Call ``write(tmp)`` on a temporary file next to ``path``, fsync it, rename it over.
 
@@ -101,6 +115,7 @@ def atomic_write(path: PathLike, write: Callable[[Path], None]) -> None:
         fd, tmp_name = tempfile.mkstemp(
             prefix=f".{path.name}.", suffix=f".tmp{path.suffix}", dir=directory
         )
+        _PENDING.add(tmp_name)
         os.close(fd)
     except OSError as exc:
         raise _naming(exc, given) from exc
@@ -117,6 +132,8 @@ def atomic_write(path: PathLike, write: Callable[[Path], None]) -> None:
         if isinstance(exc, OSError):
             raise _naming(exc, given) from exc
         raise
+    finally:
+        _PENDING.discard(tmp_name)
     if hasattr(os, "O_DIRECTORY"):
         with contextlib.suppress(OSError):
             dir_fd = os.open(directory, os.O_RDONLY | os.O_DIRECTORY)

@@ -115,7 +115,9 @@ class Reconstruction:
     residual : float
         max_f ‖N_FV P − B‖ over determined faces.
     relative_residual : float
-        ``residual`` over the bounding-box diagonal of the result.
+        ``residual`` over the bounding-box diagonal of the barycenters B: a scale the dual
+        gives (the result's own diagonal would make a diverging result look close: a
+        residual of 1e88 was 0.2 of it).
     kernel : KernelInfo
     steps : int or None
         Faces propagated (n_F for a complete BFS); None for least squares.
@@ -459,7 +461,7 @@ def reconstruct(
     if face_residual is None:
         face_residual = _face_residuals(topology, b, points)
     residual = float(face_residual[residual_faces].max(initial=0.0))
-    diag = _diagonal(points[determined])
+    diag = _diagonal(b)  # (the result's own diagonal grows with a diverging result)
     relative = residual / max(diag, np.finfo(float).tiny)
     unused = np.where(~used & (face_depth >= 0), face_residual, np.nan)
     if reason is None and not np.isfinite(relative):

@@ -339,6 +339,27 @@ def test_reconstruct_refuses_to_report_success_when_the_file_asked_for_is_not_wr
     assert read_mesh(written).n_faces == 80
 
 
+@pytest.mark.parametrize("method", ["least-squares", "auto"])
+def test_reconstruct_does_not_write_a_least_squares_answer_that_is_not_the_mesh(
+    tmp_path, capsys, method
+):
+    """A lone triangle: one face equation (its barycenter) for three vertices, so N_FV's
+    kernel has dimension 2 per coordinate; least squares (auto's choice: there is no seed)
+    returns the smallest solution, the three points at the barycenter, which is not the
+    triangle. It was written, with exit status 0."""
+    triangle = tmp_path / "triangle.off"
+    triangle.write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+    out = tmp_path / "back.ply"
+    code = main(["reconstruct", str(triangle), "--method", method, "-o", str(out), "--json"])
+    captured = capsys.readouterr()
+    assert code == 3 and not out.exists()
+    report = json.loads(captured.out)
+    assert report["reconstructed"] is False and report["kernel_dim"] == 2
+    assert report["max_error"] > 0.3  # the answer is not the triangle
+    line = captured.err.strip().splitlines()[-1]
+    assert line.startswith(f"error: not writing {out}: not reconstructed (") and "kernel" in line
+
+
 def test_a_partial_reconstruction_says_its_error_covers_only_what_it_determined(tmp_path, capsys):
     """A tetrahedron (every vertex of valence 3: a seed, all 4 vertices determined) beside a
     lone triangle (no interior vertex: no seed, its 3 vertices are not)."""

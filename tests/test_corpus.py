@@ -268,7 +268,12 @@ def test_every_command_handles_valid_unusual_files_without_nan(
         assert code in (0, 3), (command, options, err)
         if code == 3:
             assert len([line for line in lines if line.startswith("error: ")]) == 1
-            assert out == ""
+            if command == "reconstruct" and out:  # the report of a refused -o (README)
+                refused = json.loads(out)
+                assert refused["reconstructed"] is False and "output" not in refused
+                assert "not writing" in err and not list(tmp_path.iterdir())
+            else:
+                assert out == ""
             continue
         assert payloads, (command, out)
         report = json.loads(out)

@@ -145,6 +145,12 @@ def test_paper_method_is_unstable_on_a_long_mesh_and_says_so():
     assert paper.face_depth.max() > 300
     assert not paper.reconstructed and paper.reason.startswith("unstable")
     assert _error(paper, mesh) > 1e-3
+    # the residual is measured against the dual's own size (B's bounding-box diagonal),
+    # not the diverged result's: a residual far beyond the mesh's size reads as such
+    b_diagonal = np.linalg.norm(np.ptp(d.barycenters, axis=0))
+    assert paper.relative_residual == pytest.approx(paper.residual / b_diagonal, rel=1e-12)
+    assert paper.residual > 1e6 * mesh.bounding_box_diagonal
+    assert paper.relative_residual > 1e6 and f"{paper.relative_residual:.3g}" in paper.reason
     assert stable.reconstructed and _error(stable, mesh) < 1e-12
     assert stable.face_depth.max() < paper.face_depth.max() / 5
 

@@ -95,6 +95,10 @@ def run(args: argparse.Namespace) -> int:
                 f"not writing {args.output}: the method left {undetermined} vertices "
                 "undetermined (see the report)"
             )
+        elif not result.reconstructed:  # e.g. least squares' answer in a kernel of N_FV
+            refused = (
+                f"not writing {args.output}: not reconstructed ({result.reason}; see the report)"
+            )
         else:
             _write_result(args.output, result, faces, reference)
             report["output"] = args.output

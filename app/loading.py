@@ -8,6 +8,7 @@ from pathlib import Path
 from core.dual import DualMesh, dual_mesh
 from core.errors import MeshFileError, NonTriangleFaceError
 from core.io import read_mesh
+from core.io.dual import is_dual_file
 from core.mesh import TriMesh
 
 VTK_SUFFIXES = (".vtk", ".vtp")
@@ -25,7 +26,8 @@ def ensure_vtk_formats(path: str | Path) -> None:
 def load_mesh(path: str | Path) -> TriMesh:
     """Read and validate a triangle mesh from any supported file, or make one from a
     generator spec such as ``icosphere:2`` when no such file exists (core errors propagate;
-    a polygon mesh is refused with a pointer to ``mesh-duality repair``)."""
+    a polygon mesh is refused with a pointer to ``mesh-duality repair``, a dual file written
+    by this program with one to ``reconstruct --from-dual``)."""
     text = str(path)
     if not Path(text).exists():
         from core import generators
@@ -38,6 +40,11 @@ def load_mesh(path: str | Path) -> TriMesh:
                 f"(generators: {generators.spec_forms()})"
             )
     ensure_vtk_formats(path)
+    if is_dual_file(path):  # (its faces are polygons, or triangles where valences are 3)
+        raise MeshFileError(
+            f"{text}: a dual mesh (as `mesh-duality dual -o` writes it), not a triangle mesh; "
+            f"`mesh-duality reconstruct --from-dual {text}` rebuilds the mesh from it"
+        )
     try:
         return read_mesh(path)
     except NonTriangleFaceError as exc:

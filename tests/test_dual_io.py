@@ -137,3 +137,33 @@ def test_a_dual_with_an_unreferenced_primal_vertex_round_trips_through_ply(tmp_p
     back = load_dual(tmp_path / "d.ply")
     assert back.n_primal_vertices == 10
     np.testing.assert_array_equal(back.dual_face_vertex, np.arange(9))
+
+
+@pytest.mark.parametrize("suffix", [".npz", ".ply", ".obj"])
+def test_a_dual_file_given_as_a_mesh_is_named_a_dual_with_the_command_that_reads_it(
+    tmp_path, capsys, suffix
+):
+    from app.cli import main
+    from core import TriMesh
+    from core.io import write_mesh
+    from core.io.dual import is_dual_file
+
+    # the tetrahedron's dual is four triangles: it would read as a triangle mesh unnoticed
+    points = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]])
+    mesh = TriMesh(points, [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+    dual_path = tmp_path / f"dual{suffix}"
+    save_dual(dual_path, dual_mesh(mesh))
+    primal_path = tmp_path / f"primal{suffix}"
+    write_mesh(primal_path, mesh)
+    assert is_dual_file(dual_path) and not is_dual_file(primal_path)
+    for command in ("info", "reconstruct"):
+        code = main([command, str(dual_path)])
+        err = capsys.readouterr().err.strip().splitlines()
+        assert code == 3 and len(err) == 1
+        assert err[0] == (
+            f"error: {dual_path}: a dual mesh (as `mesh-duality dual -o` writes it), not a "
+            f"triangle mesh; `mesh-duality reconstruct --from-dual {dual_path}` rebuilds the "
+            "mesh from it"
+        )
+    assert main(["reconstruct", "--from-dual", str(dual_path), "--json"]) == 0
+    assert main(["info", str(primal_path)]) == 0

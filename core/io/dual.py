@@ -113,6 +113,28 @@ def load_dual(path: str | os.PathLike[str]) -> DualMesh:
         raise MeshFileError(f"{path}: not a readable dual file ({exc})") from None
 
 
+def is_dual_file(path: str | os.PathLike[str]) -> bool:
+    """Whether ``path`` is a dual written by :func:`save_dual` (``.ply``: its ``comment``
+    line, ``.obj``: its first line, ``.npz``: its ``kind`` entry), read from the file's
+    start only. Any other file, or one that cannot be read, is not."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    try:
+        if suffix == ".npz":
+            with np.load(path, allow_pickle=False) as data:
+                return "kind" in data.files and str(data["kind"]) == DUAL_KIND
+        with open(path, "rb") as fh:
+            head = fh.read(4096)
+    except (OSError, ValueError, EOFError):
+        return False
+    if suffix == ".ply":
+        header = head.split(b"end_header", 1)[0]
+        return f"comment {DUAL_KIND}".encode() in header.splitlines()
+    if suffix == ".obj":
+        return head.startswith(f"# {DUAL_KIND}:".encode())
+    return False
+
+
 def dual_from_lists(
     points: np.ndarray,
     faces: list[np.ndarray],

@@ -120,12 +120,12 @@ def is_dual_file(path: str | os.PathLike[str]) -> bool:
     path = Path(path)
     suffix = path.suffix.lower()
     try:
-        if suffix == ".npz":
-            with np.load(path, allow_pickle=False) as data:
-                return "kind" in data.files and str(data["kind"]) == DUAL_KIND
         with open(path, "rb") as fh:
+            if suffix == ".npz":
+                with np.load(fh, allow_pickle=False) as data:
+                    return "kind" in data.files and str(data["kind"]) == DUAL_KIND
             head = fh.read(4096)
-    except (OSError, ValueError, EOFError):
+    except Exception:  # (not a zip, say): the reader of the format names what is wrong
         return False
     if suffix == ".ply":
         header = head.split(b"end_header", 1)[0]

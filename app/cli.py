@@ -16,6 +16,7 @@ import difflib
 import os
 import signal
 import sys
+import warnings
 from collections.abc import Sequence
 from typing import NoReturn
 
@@ -72,7 +73,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser(args_list[0] if args_list[0] in NAMES else None)
     args = parser.parse_args(args_list)
     try:
-        return int(args.run(args) or EXIT_OK)
+        with warnings.catch_warnings():
+            warnings.showwarning = _warning_line
+            return int(args.run(args) or EXIT_OK)
     except MeshError as exc:
         print(f"error: {one_line(str(exc))}", file=sys.stderr)
         return EXIT_REFUSED
@@ -123,6 +126,12 @@ def console_main() -> NoReturn:
     except OSError:
         pass
     os._exit(code)
+
+
+def _warning_line(message, category, filename, lineno, file=None, line=None) -> None:
+    """A warning as the commands print theirs: ``warning: <message>``, one line (Python's
+    own format names the source line that warned, for a developer)."""
+    print(f"warning: {one_line(str(message))}", file=sys.stderr)
 
 
 def _end_interrupted(signum: int, frame: object) -> NoReturn:

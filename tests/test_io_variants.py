@@ -12,6 +12,7 @@ import pytest
 from core import generators
 from core.errors import MeshFileError, NonManifoldVertexError
 from core.io import read_fields, read_mesh, read_polygons, write_mesh
+from core.io.off import FaceCountWarning
 from core.io.stl import CoincidentVerticesWarning, coincident_vertices
 
 TETRA = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]])
@@ -61,6 +62,30 @@ def test_off_variants_of_other_dimensions_are_refused_by_name(tmp_path, keyword)
     path = write(tmp_path, "t.off", f"{keyword}\n4 4 6\n{vertex_lines([''] * 4)}{FACE_LINES}")
     with pytest.raises(MeshFileError, match=f"the OFF variant '{keyword}'"):
         read_mesh(path)
+
+
+def test_off_face_lines_beyond_the_declared_count_are_read_with_a_warning(tmp_path):
+    # CGAL's prim.off: the header declares one face fewer than the file has; the face
+    # left out would leave its vertices unused
+    head = f"OFF\n4 3 6\n{vertex_lines([''] * 4)}"
+    path = write(tmp_path, "t.off", head + FACE_LINES)
+    with pytest.warns(FaceCountWarning, match="^t.off: the header declares 3 faces but 4"):
+        mesh = read_mesh(path)
+    assert mesh.faces.tolist() == TETRA_FACES.tolist() and mesh.is_closed
+    junk = write(tmp_path, "j.off", head + FACE_LINES[: -len("3 1 2 3\n")] + "end of file\n")
+    with pytest.raises(MeshFileError, match="1 unexpected lines after the 3 declared faces"):
+        read_mesh(junk)
+
+
+def test_a_command_prints_a_warning_as_one_line(tmp_path):
+    from tests.cli_process import run_cli  # (a fresh process: no pytest warning filters)
+
+    path = write(tmp_path, "t.off", f"OFF\n4 3 6\n{vertex_lines([''] * 4)}{FACE_LINES}")
+    done = run_cli("info", str(path))
+    assert done.returncode == 0 and "faces           4" in done.stdout
+    assert done.stderr.splitlines() == [
+        "warning: t.off: the header declares 3 faces but 4 face lines follow: all 4 are read"
+    ]
 
 
 def test_off_faces_with_colours_read_and_keep_the_colours(tmp_path):

@@ -6,6 +6,8 @@ once and checked line by line with array operations (count, indices, colour). me
 reader rejects quads; trimesh triangulates them and accepted a file with fewer faces than
 declared. Per-vertex normals, colours and texture coordinates and per-face colours are
 returned as fields (``nx ny nz``, ``red green blue [alpha]``, ``s t``), as PLY names them.
+More face lines than the header declares (CGAL's ``prim.off`` declares 7 of its 8) are all
+read, with a :class:`FaceCountWarning`, when each is a face line; fewer are refused.
 
 Writing: ``%.17g`` text.
 """
@@ -14,6 +16,7 @@ from __future__ import annotations
 
 import itertools
 import re
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +25,7 @@ from core.errors import MeshFileError, describe_indices, describe_rows
 from core.io.files import check_claims, write_text_mesh
 from core.io.polygons import Loaded, PolygonMesh
 
-__all__ = ["read_off", "write_off"]
+__all__ = ["FaceCountWarning", "read_off", "write_off"]
 
 
 _VARIANT = re.compile(r"(ST)?(C)?(N)?(4)?(n)?OFF")
@@ -91,16 +94,34 @@ def read_off(path: Path) -> Loaded:
             f"the header declares {n_vertices} vertices and {n_faces} faces "
             f"({expected} lines) but there are only {len(body)} data lines (truncated)"
         )
-    if len(body) > expected:
-        raise MeshFileError(
-            f"{len(body) - expected} unexpected lines after the {n_faces} declared faces"
-        )
     points, point_data = _vertices(body[:n_vertices], keyword, texture, colour, normal)
+    if len(body) > expected:  # more face lines than declared: read them if they are faces
+        extra = len(body) - expected
+        try:
+            offsets, indices, face_data = _faces(body[n_vertices:])
+        except MeshFileError:
+            raise MeshFileError(
+                f"{extra} unexpected lines after the {n_faces} declared faces"
+            ) from None
+        read = n_faces + extra
+        warnings.warn(
+            FaceCountWarning(
+                f"{path.name}: the header declares {n_faces} faces but {read} face lines "
+                f"follow: all {read} are read"
+            ),
+            stacklevel=2,
+        )
+        return Loaded(PolygonMesh.adopt(points, offsets, indices), point_data, face_data)
     if not n_faces:
         empty = PolygonMesh.adopt(points, np.zeros(1, np.int64), np.zeros(0, np.int64))
         return Loaded(empty, point_data, {})
     offsets, indices, face_data = _faces(body[n_vertices:])
     return Loaded(PolygonMesh.adopt(points, offsets, indices), point_data, face_data)
+
+
+class FaceCountWarning(UserWarning):
+    """An OFF file has more face lines than its header declares (all of them are read, as
+    faces, when every one of them is a face line; otherwise the file is refused)."""
 
 
 def _vertices(

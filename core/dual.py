@@ -72,7 +72,7 @@ class DualMesh:
         if not all_representable(b):  # (two reductions; the masks only to name the rows)
             if not np.all(np.isfinite(b)):
                 bad = np.flatnonzero(~np.all(np.isfinite(b), axis=1))
-                raise MeshError(f"{bad.size} dual vertices have NaN or inf (first: {bad[0]})")
+                raise MeshError(describe_indices("dual vertices", bad, "have NaN or inf"))
             huge = np.flatnonzero(np.any(np.abs(b) > MAX_COORDINATE, axis=1))
             # a dual read from a file: the same bound as a mesh's points
             raise CoordinateTooLargeError(describe_indices("dual vertices", huge, TOO_LARGE))

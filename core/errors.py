@@ -104,19 +104,64 @@ def first_indices(indices: np.ndarray, limit: int = 5) -> tuple[int, ...]:
     return tuple(int(i) for i in np.asarray(indices).ravel()[:limit])
 
 
-def describe(noun: str, count: int, first: tuple[object, ...], what: str) -> str:
-    """Uniform wording: ``"3 faces repeat a vertex index (first: 4, 9, 12)"``.
+SINGULAR_VERBS = {
+    "are": "is",
+    "were": "was",
+    "have": "has",
+    "use": "uses",
+    "repeat": "repeats",
+    "belong": "belongs",
+    "start": "starts",
+    "declare": "declares",
+}
+"""The plural verbs the messages use, and their singular: ``1 face repeats a vertex index``."""
+SINGULAR_NOUNS = {"vertices": "vertex", "indices": "index"}
 
-    ``first`` holds the first offenders as shown: indices, or labels such as ``"4-9"``.
+
+def singular(noun: str) -> str:
+    """``noun`` (plural, its last word the noun) for one: "dual vertices" → "dual vertex"."""
+    head, _, last = noun.rpartition(" ")
+    one = SINGULAR_NOUNS.get(last, last[:-1] if last.endswith("s") else last)
+    return f"{head} {one}" if head else one
+
+
+def counted(count: int, noun: str) -> str:
+    """``count`` and ``noun`` (plural): "2 boundary loops", "1 boundary loop"."""
+    return f"{count} {singular(noun) if count == 1 else noun}"
+
+
+def _singular_phrase(what: str) -> str:
+    """``what`` with its first plural verb made singular (``"of 8 are not triangles"`` →
+    ``"of 8 is not triangles"``: give ``what_one`` where more than the verb changes)."""
+    words = what.split(" ")
+    for i, word in enumerate(words):
+        if word in SINGULAR_VERBS:
+            words[i] = SINGULAR_VERBS[word]
+            break
+    return " ".join(words)
+
+
+def describe(
+    noun: str, count: int, first: tuple[object, ...], what: str, what_one: str | None = None
+) -> str:
+    """Uniform wording: ``"3 faces repeat a vertex index (faces 4, 9, 12)"``, and for one
+    ``"1 face repeats a vertex index (face 4)"``.
+
+    ``noun`` is plural; ``what`` follows it, with its verb in the plural (made singular
+    for one, or given as ``what_one``). ``first`` holds the first offenders as shown:
+    indices, or labels such as ``"4-9"``, named by the noun's last word.
     """
     shown = ", ".join(str(i) for i in first)
+    if count == 1:
+        phrase = what_one if what_one is not None else _singular_phrase(what)
+        return f"1 {singular(noun)} {phrase} ({singular(noun.rpartition(' ')[2])} {shown})"
     more = ", …" if count > len(first) else ""
-    return f"{count} {noun} {what} (first: {shown}{more})"
+    return f"{count} {noun} {what} ({noun.rpartition(' ')[2]} {shown}{more})"
 
 
-def describe_indices(noun: str, indices: np.ndarray, what: str) -> str:
+def describe_indices(noun: str, indices: np.ndarray, what: str, what_one: str | None = None) -> str:
     """:func:`describe` for an array of offending indices: how many, and the first few."""
-    return describe(noun, int(np.asarray(indices).size), first_indices(indices), what)
+    return describe(noun, int(np.asarray(indices).size), first_indices(indices), what, what_one)
 
 
 def describe_rows(noun: str, offsets: np.ndarray, positions: np.ndarray, what: str) -> str:

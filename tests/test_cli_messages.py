@@ -49,7 +49,7 @@ def test_a_polygon_mesh_is_refused_with_a_pointer_to_repair(capsys, tmp_path):
     code, _, err = run(capsys, "info", str(path))
     assert code == 3
     (line,) = err.splitlines()
-    assert "not triangles" in line and f"mesh-duality repair {path}" in line
+    assert "is not a triangle (size 4)" in line and f"mesh-duality repair {path}" in line
 
 
 def test_a_seed_edge_vertex_out_of_range_is_named(capsys):

@@ -101,8 +101,8 @@ def test_boundary_vertices_have_open_chains():
 @pytest.mark.parametrize(
     ("value", "error", "words"),
     [
-        (np.nan, "MeshError", "2 dual vertices have NaN or inf (first: 3)"),
-        (np.inf, "MeshError", "2 dual vertices have NaN or inf (first: 3)"),
+        (np.nan, "MeshError", "2 dual vertices have NaN or inf (vertices 3, 7)"),
+        (np.inf, "MeshError", "2 dual vertices have NaN or inf (vertices 3, 7)"),
         (1e200, "CoordinateTooLargeError", "dual vertices"),
     ],
 )

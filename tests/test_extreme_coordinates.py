@@ -54,17 +54,17 @@ def test_the_1e200_file_is_refused_naming_the_problem_count_and_first_vertex():
         read_mesh(BAD / "huge_coordinates.off")
     message = str(info.value)
     assert message.startswith("huge_coordinates.off: 12 vertices have a coordinate too large")
-    assert "1e+150" in message and "(first: 0, 1, 2, 3, 4, …)" in message
+    assert "1e+150" in message and "(vertices 0, 1, 2, 3, 4, …)" in message
 
 
 def test_one_far_vertex_is_named():
     points = ICO_P.copy()
     points[7, 2] = 2e150
-    with pytest.raises(CoordinateTooLargeError, match=r"^1 vertices .*\(first: 7\)$"):
+    with pytest.raises(CoordinateTooLargeError, match=r"^1 vertex has .*\(vertex 7\)$"):
         TriMesh(points, ICO_F)
-    with pytest.raises(CoordinateTooLargeError, match=r"\(first: 7\)"):
+    with pytest.raises(CoordinateTooLargeError, match=r"\(vertex 7\)"):
         ico(1.0).with_points(points)
-    with pytest.raises(CoordinateTooLargeError, match=r"\(first: 7\)"):
+    with pytest.raises(CoordinateTooLargeError, match=r"\(vertex 7\)"):
         read_mesh(BAD / "huge_coordinate_vertex.ply")
 
 
@@ -72,7 +72,7 @@ def test_the_bound_itself_is_allowed_and_the_next_float_is_not():
     points = ICO_P / PHI  # largest |coordinate| is 1
     TriMesh(points * MAX_COORDINATE, ICO_F)  # exactly on the bound
     points[3, 1] = -np.nextafter(MAX_COORDINATE, np.inf)
-    with pytest.raises(CoordinateTooLargeError, match=r"\(first: 3\)"):
+    with pytest.raises(CoordinateTooLargeError, match=r"\(vertex 3\)"):
         TriMesh(points, ICO_F)
 
 
@@ -80,7 +80,7 @@ def test_inf_stays_a_non_finite_error_and_validate_lists_both_problems():
     points = ICO_P.copy()
     points[2, 0] = np.inf
     points[9, 1] = 1e200
-    with pytest.raises(NonFiniteError, match="also: 1 vertices have a coordinate too large"):
+    with pytest.raises(NonFiniteError, match="also: 1 vertex has a coordinate too large"):
         TriMesh(points, ICO_F)
     kinds = {p.kind: p.first for p in validate(points, ICO_F)}
     assert kinds["non_finite"] == (2,) and kinds["coordinate_too_large"] == (9,)

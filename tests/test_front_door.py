@@ -158,7 +158,7 @@ def test_write_mesh_takes_a_pair(tmp_path, suffix, pair):
 
 def test_write_mesh_validates_a_pair_and_writes_nothing_for_a_bad_one(tmp_path):
     path = tmp_path / "out.ply"
-    with pytest.raises(DuplicateFaceError, match="1 faces repeat an earlier face"):
+    with pytest.raises(DuplicateFaceError, match="1 face repeats an earlier face"):
         core.write_mesh(path, (TETRA_POINTS, [*TETRA_FACES, TETRA_FACES[0]]))
     assert not path.exists()
 

@@ -19,7 +19,7 @@ import numpy as np
 from app.commands import options
 from app.commands.output import emit_json, warn_problems
 from app.loading import ensure_vtk_formats
-from core.errors import MeshError
+from core.errors import MeshError, counted
 from core.io import check_write_format, read_polygons, write_mesh
 from core.repair import ACTIONS, repair_polygons
 
@@ -100,10 +100,10 @@ def run(args: argparse.Namespace) -> int:
         print(f"{report['changes'][name]:>14}  {name}: {phrase}")
     if not result.report.changed:
         print("nothing to repair: the mesh was already valid (written unchanged)")
-    closed = "closed" if out["is_closed"] else f"{out['boundary_loops']} boundary loops"
+    closed = "closed" if out["is_closed"] else counted(out["boundary_loops"], "boundary loops")
     print(
         f"output          {out['n_vertices']} vertices, {out['n_faces']} faces, "
-        f"chi = {out['euler_characteristic']}, {out['components']} components, {closed}"
+        f"chi = {out['euler_characteristic']}, {counted(out['components'], 'components')}, {closed}"
     )
     print(f"wrote           {Path(args.output)}")
     return 0

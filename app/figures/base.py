@@ -30,6 +30,7 @@ from PIL import Image
 
 from app.csv_columns import write_columns_csv as write_csv
 from app.figures import compose
+from core.errors import counted
 from core.io import atomic_write
 from core.mesh import TriMesh
 
@@ -87,7 +88,9 @@ class MeshInfo:
             parts.append(f"genus {self.genus}")
         if self.boundary_loops is not None:
             parts.append(
-                "closed" if self.boundary_loops == 0 else f"{self.boundary_loops} boundary loops"
+                "closed"
+                if self.boundary_loops == 0
+                else counted(self.boundary_loops, "boundary loops")
             )
         return ", ".join(parts)
 

@@ -10,6 +10,8 @@ from PySide6.QtWidgets import (
     QPushButton,
 )
 
+from core.errors import counted
+
 LOGGED_JOB_SECONDS = 0.3
 QUIET_SECONDS = 2.0
 """A job logged less than QUIET_SECONDS ago under the same key is logged again only when
@@ -48,7 +50,7 @@ class JobStatus:
         self.counts_label.setText(
             f"{name}: {mesh.n_vertices} vertices, {mesh.n_edges} edges, {mesh.n_faces} faces"
             f" | χ = {mesh.euler_characteristic}, genus {mesh.genus}, "
-            f"{mesh.n_boundary_loops} boundary loops"
+            f"{counted(mesh.n_boundary_loops, 'boundary loops')}"
         )
 
     def _job_started(self, key: str) -> None:

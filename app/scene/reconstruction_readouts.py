@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from app.scene.reconstruction import DISPLAY_CAP, ERROR_FLOOR, ErrorDisplay
+from core.errors import counted
 from core.reconstruct import Reconstruction
 
 
@@ -101,9 +102,10 @@ def stats_text(
     parts.append(f"time: {result.seconds * 1000:.1f} ms")
     notes = []
     if display.n_undetermined:
-        notes.append(f"{display.n_undetermined} vertices undetermined (grey, at input position)")
+        undetermined = counted(display.n_undetermined, "vertices")
+        notes.append(f"{undetermined} undetermined (grey, at input position)")
     if display.n_nonfinite:
-        notes.append(f"{display.n_nonfinite} vertices non-finite (magenta)")
+        notes.append(f"{counted(display.n_nonfinite, 'vertices')} non-finite (magenta)")
     if n_pulled_in:
         notes.append(
             f"{n_pulled_in} vertices off by more than {DISPLAY_CAP:g} × the bbox "

@@ -194,6 +194,7 @@ def _faces(rows: list[str]) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarra
                 "OFF face lines",
                 short,
                 "declare a vertex count different from the indices they list (more)",
+                "declares a vertex count different from the indices it lists (more)",
             )
         )
     odd = np.flatnonzero(~np.isin(extra, (0, 3, 4)))
@@ -203,6 +204,8 @@ def _faces(rows: list[str]) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarra
                 "OFF face lines",
                 odd,
                 "declare a vertex count different from the indices they list "
+                "(the numbers after the indices are no colour of 3 or 4 values)",
+                "declares a vertex count different from the indices it lists "
                 "(the numbers after the indices are no colour of 3 or 4 values)",
             )
         )

@@ -198,7 +198,10 @@ class PolygonMesh:
             )
             raise NonTriangleFaceError(
                 describe_indices(
-                    "faces", bad, f"of {self.n_faces} are not triangles (sizes {found})"
+                    "faces",
+                    bad,
+                    f"of {self.n_faces} are not triangles (sizes {found})",
+                    f"of {self.n_faces} is not a triangle (size {found})",
                 )
                 + "; a triangle mesh is required (read polygon meshes with core.io.read_polygons)"
             )

@@ -257,7 +257,9 @@ def test_quads_are_read_as_polygons_and_refused_as_a_triangle_mesh(name):
         read_mesh(DATA / name)
     message = str(info.value)
     assert message.startswith(name)
-    assert "1 face of 5 is not a triangle (size 4) (face 0)" in message and "read_polygons" in message
+    assert (
+        "1 face of 5 is not a triangle (size 4) (face 0)" in message and "read_polygons" in message
+    )
     with pytest.raises(NonTriangleFaceError):
         poly.to_trimesh()
 
@@ -330,7 +332,9 @@ def test_polygon_mesh_checks_its_arrays():
     assert not poly.points.flags.writeable and not poly.face_indices.flags.writeable
     tri = PolygonMesh.from_trimesh(generators.icosahedron())
     assert tri.is_triangle_mesh and tri.to_trimesh().n_faces == 20
-    with pytest.raises(IndexOutOfRangeError, match=r"1 face uses a vertex index outside 0\.\.4 .* \(face 0\)"):
+    with pytest.raises(
+        IndexOutOfRangeError, match=r"1 face uses a vertex index outside 0\.\.4 .* \(face 0\)"
+    ):
         PolygonMesh.from_faces(PYRAMID, [[0, 1, 5]])
     with pytest.raises(MeshError, match="fewer than 3 vertices"):
         PolygonMesh.from_faces(PYRAMID, [[0, 1, 2], [0, 1]])

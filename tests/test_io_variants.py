@@ -114,7 +114,10 @@ def test_off_mixed_sizes_with_integer_colours_read(tmp_path):
         ("3 0 2 1\n3 0 1 3\n3 0 3 2 7\n3 1 2 3\n", r"1 OFF face line .* it lists .* \(line 2\)"),
         ("3 0 2 1\n3 0 1 3\n3 0 3 2\n4 1 2 3\n", r"1 OFF face line declares .* \(line 3\)"),
         ("3 0 2 1\n3 0 1 3\n3 0 3 x 1\n3 1 2 3\n", r"face 2\): 'x' is not a number"),
-        ("3 0 2 1\n3 0 1.5 3\n3 0 3 2\n3 1 2 3\n", r"1 OFF face line has a vertex index that is not an integer \(line 1\)"),
+        (
+            "3 0 2 1\n3 0 1.5 3\n3 0 3 2\n3 1 2 3\n",
+            r"1 OFF face line has a vertex index that is not an integer \(line 1\)",
+        ),
     ],
 )
 def test_off_face_errors_count_faces_from_zero(tmp_path, faces, message):

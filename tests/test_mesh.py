@@ -79,14 +79,20 @@ def test_bad_input_raises_its_own_error(points, faces, error, keyword):
 def test_three_faces_on_one_edge_is_non_manifold_edge():
     pts = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1]], dtype=float)
     faces = [[0, 1, 2], [1, 0, 3], [0, 1, 4]]
-    with pytest.raises(core.NonManifoldEdgeError, match=r"1 non-manifold edge is shared by 3 or more faces \(vertex pairs\) \(edge 0-1\)") as info:
+    with pytest.raises(
+        core.NonManifoldEdgeError,
+        match=r"1 non-manifold edge is shared by 3 or more faces \(vertex pairs\) \(edge 0-1\)",
+    ) as info:
         TriMesh(pts, faces)
     assert "0-1" in str(info.value)
 
 
 def test_bow_tie_is_non_manifold_vertex():
     pts = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [-1, 0, 0], [-1, -1, 0]], dtype=float)
-    with pytest.raises(core.NonManifoldVertexError, match=r"1 non-manifold vertex has faces forming more than one fan \(bow-tie\) \(vertex 0\)"):
+    with pytest.raises(
+        core.NonManifoldVertexError,
+        match=r"1 non-manifold vertex has faces forming more than one fan \(bow-tie\) \(vertex 0\)",
+    ):
         TriMesh(pts, [[0, 1, 2], [0, 3, 4]])
 
 

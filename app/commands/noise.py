@@ -235,7 +235,8 @@ def _print_text(result: NoiseResult, report: dict) -> None:
         )
     print(f"max d_v           {result.c_v:.3e}  ({result.c_v / size:.3g} {unit})")
     amplification = (
-        f"amplification     {result.amplification:.4g}  (max d_v / largest input coordinate)"
+        f"amplification     {result.amplification:.4g}  "
+        "(max d_v / largest entry of the perturbation)"
     )
     if report.get("operator_bound") is not None:
         amplification += f"; operator bound 1/σ_min(N_FV) = {report['operator_bound']:.4g}"

@@ -201,10 +201,10 @@ def corner_report(faces: np.ndarray, reference: np.ndarray) -> tuple[np.ndarray,
 
 
 def _write_result(path: str, result: Reconstruction, faces: np.ndarray, reference) -> None:
-    point_data = {"bfs_depth": result.vertex_depth}
+    point_data = {"vertex_bfs_depth": result.vertex_depth}
     if reference is not None:
         point_data["error"] = vertex_errors(result.points, reference.points)
-    face_data = {"bfs_depth": result.face_depth}
+    face_data = {"face_bfs_depth": result.face_depth}
     if Path(path).suffix.lower() in (".obj", ".off", ".stl"):
         write_mesh(path, result.points, faces)
     else:

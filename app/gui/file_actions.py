@@ -19,6 +19,7 @@ from PySide6.QtWidgets import (
 from app.assets import default_mesh_path, is_default_mesh
 from app.csv_columns import write_columns_csv
 from app.gui.document import Document
+from app.gui.panels.mesh_panel import MeshPanel
 from app.loading import ensure_vtk_formats, load_mesh, prepare_mesh
 from core.dual_io import save_dual
 from core.errors import (
@@ -125,11 +126,13 @@ class FileActions:
             f"opened {path} ({mesh.n_vertices:,} vertices, {mesh.n_faces:,} faces) "
             f"in {elapsed:.0f} ms"
         )
-        if mesh.n_faces > self.cameras.lod.face_threshold:
+        if mesh.n_faces > self.panel(MeshPanel).edges_off_faces:
             note = (
                 f"{mesh.n_faces:,} faces: edges and dual outlines are off (Mesh & dual → "
-                "Edges, Dual edges), and a coarse proxy is drawn while the camera moves"
+                "Edges, Dual edges)"
             )
+            if mesh.n_faces > self.cameras.lod.face_threshold:
+                note += ", and a coarse proxy is drawn while the camera moves"
             self.log_dock.log(note)
             self.statusBar().showMessage(note, 15000)
         self._remember(path)

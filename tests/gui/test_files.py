@@ -39,7 +39,8 @@ def test_save_reconstruction_with_error_and_depth(window, tmp_path, qtbot, wait_
     err = np.linalg.norm(rebuilt.points - window.document.mesh.points, axis=1)
     np.testing.assert_allclose(point_data["error"], err, atol=1e-15)
     assert err.max() < 1e-9 * window.document.mesh.bounding_box_diagonal
-    assert face_data["bfs_depth"].min() == 0
+    assert face_data["face_bfs_depth"].min() == 0  # (names apart from the point array's)
+    assert point_data["vertex_bfs_depth"].min() == 0 and set(point_data).isdisjoint(face_data)
 
 
 def test_export_csv_pads_columns(window, tmp_path, qtbot):

@@ -131,9 +131,35 @@ def test_views_with_labels_keep_them_and_simplify_the_rest(window, qtbot, recwar
     assert callback_errors == []
 
 
+def test_a_dense_mesh_opens_with_edges_and_outlines_off_and_no_proxy_note(
+    window, mesh_panel, qtbot
+):
+    mesh_panel.edges_off_faces = 1_000  # the cow counts as dense, not as large
+    assert mesh_panel.show_edges.isChecked()
+    assert window.open_default()
+    assert not mesh_panel.show_edges.isChecked() and not mesh_panel.show_dual_edges.isChecked()
+    qtbot.waitUntil(lambda: not mesh_panel.dual_pending(), timeout=5000)
+    assert not mesh_panel.primal.actors["surface"].GetProperty().GetEdgeVisibility()
+    assert not mesh_panel.dual_view.actors["dual faces"].GetProperty().GetEdgeVisibility()
+    assert window.log_dock.lines()[-1].endswith(
+        "edges and dual outlines are off (Mesh & dual → Edges, Dual edges)"
+    )
+    mesh_panel.edges_off_faces = 10**9  # a sparse mesh next: the edges as they were
+    assert window.open_default()
+    assert mesh_panel.show_edges.isChecked() and mesh_panel.show_dual_edges.isChecked()
+    assert mesh_panel.primal.actors["surface"].GetProperty().GetEdgeVisibility()
+    mesh_panel.edges_off_faces = 1_000
+    assert window.open_default()
+    mesh_panel.show_edges.click()  # the user wants edges on this dense mesh
+    mesh_panel.edges_off_faces = 10**9
+    assert window.open_default()  # the user's choice stays: edges on, dual outlines off
+    assert mesh_panel.show_edges.isChecked() and not mesh_panel.show_dual_edges.isChecked()
+
+
 def test_a_large_mesh_opens_with_edges_and_outlines_off(window, mesh_panel, qtbot):
     lod = window.cameras.lod
     lod.face_threshold = 1_000  # the cow counts as large
+    mesh_panel.edges_off_faces = 1_000  # (and dense)
     assert mesh_panel.show_edges.isChecked()
     assert window.open_default()
     assert not mesh_panel.show_edges.isChecked() and not mesh_panel.show_dual_edges.isChecked()
@@ -142,6 +168,7 @@ def test_a_large_mesh_opens_with_edges_and_outlines_off(window, mesh_panel, qtbo
     assert not surface.GetEdgeVisibility()
     assert not mesh_panel.dual_view.actors["dual faces"].GetProperty().GetEdgeVisibility()
     assert "edges and dual outlines are off" in window.log_dock.lines()[-1]
+    assert "coarse proxy" in window.log_dock.lines()[-1]
     mesh_panel.show_edges.setChecked(True)  # the user can still have them
     assert surface.GetEdgeVisibility()
 

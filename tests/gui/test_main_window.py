@@ -82,7 +82,7 @@ def test_opening_another_mesh_updates_every_view(window):
     panel = window.panel(MeshPanel)
     assert panel.primal.datasets["surface"].n_cells == 25888
     assert panel.primal.datasets["boundary"].n_lines == 64
-    assert "1 boundary loops" in window.counts_label.text()
+    assert window.counts_label.text().endswith(", 1 boundary loop")
     dual = panel.dual_view.datasets["dual faces"]
     assert dual.n_lines + dual.n_verts == 64  # open chains of the 64 boundary vertices
 

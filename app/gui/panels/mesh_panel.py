@@ -16,6 +16,11 @@ from core.table1 import valence_class
 PROXIES_DELAY_MS = 100
 """How long after a large mesh's dual is drawn its views' proxies start being built."""
 DUAL_POLL_MS = 20
+EDGES_OFF_FACES = 30_000
+"""Above this many faces the edges and dual outlines start off (the toggles bring them
+back): in a view of ~800 × 650 pixels a triangle of a larger mesh covers a few pixels, and
+its edges paint the surface grey (a 75k-face bunny was all wire). MeshLab and Polyscope
+draw no wireframe by default; the paper's meshes (the cow: 5,804 faces) keep theirs."""
 """How often a large mesh's first picture looks whether its dual is built."""
 
 
@@ -23,6 +28,7 @@ class MeshPanel(Panel):
     """Primal view (edges, vertices, normals, boundary) and dual view (Table 1 colours)."""
 
     title = "Mesh && dual"
+    edges_off_faces = EDGES_OFF_FACES
 
     def __init__(self, *args) -> None:
         super().__init__(*args)
@@ -66,6 +72,11 @@ class MeshPanel(Panel):
         layout.addLayout(views, 1)
         layout.addWidget(self.legend)
         self._dual_generation = 0
+        self._edges_before_dense: tuple[bool, bool] | None = None
+        """The edge toggles as they were before a dense mesh turned them off (given back
+        for the next sparse mesh), or None when the toggles are the user's own."""
+        for box in (self.show_edges, self.show_dual_edges):
+            box.clicked.connect(self._edges_chosen)  # (clicked: the user, not setChecked)
 
     @property
     def current_palette(self) -> dict[str, str]:
@@ -74,6 +85,33 @@ class MeshPanel(Panel):
     def on_geometry_changed(self) -> None:
         """Moved points (vertex editing): update the datasets in place, keep the camera."""
         self.on_mesh_changed(rebuild=False)
+
+    def _edges_for_density(self) -> None:
+        """Edges and dual outlines off for a dense mesh (they would paint its surface grey,
+        as MeshLab and ParaView know: the toggles turn them back on), and back as they were
+        for the next sparse one, unless the user has chosen them since."""
+        boxes = (self.show_edges, self.show_dual_edges)
+        if self.dense():
+            if self._edges_before_dense is None:
+                self._edges_before_dense = (boxes[0].isChecked(), boxes[1].isChecked())
+            states: tuple[bool, bool] = (False, False)
+        elif self._edges_before_dense is not None:
+            states, self._edges_before_dense = self._edges_before_dense, None
+        else:
+            return
+        for box, state in zip(boxes, states, strict=True):
+            box.blockSignals(True)
+            box.setChecked(state)
+            box.blockSignals(False)
+
+    def _edges_chosen(self) -> None:
+        self._edges_before_dense = None  # the user's choice from now on
+
+    def dense(self) -> bool:
+        """Whether the mesh has more faces than :attr:`edges_off_faces`: its edges would
+        hide its surface."""
+        mesh = self.document.mesh
+        return mesh is not None and mesh.n_faces > self.edges_off_faces
 
     def _hidden_side(self) -> HiddenSide | None:
         """The faces the views cull (:mod:`app.gui.back_faces`): large closed meshes only."""
@@ -89,13 +127,8 @@ class MeshPanel(Panel):
                 view.clear()
         if mesh is None:
             return
-        if rebuild and self.large():
-            # at 10⁵+ faces on screen, edges and dual outlines paint the surface grey: off
-            # by default (the toggles turn them back on), as MeshLab and ParaView do
-            for box in (self.show_edges, self.show_dual_edges):
-                box.blockSignals(True)
-                box.setChecked(False)
-                box.blockSignals(False)
+        if rebuild:
+            self._edges_for_density()
         prebuilt = self.document.take_dataset("surface") if rebuild else None
         surface = self.primal.show(
             "surface",
@@ -161,7 +194,7 @@ class MeshPanel(Panel):
             poly,
             scalars="rgb",
             rgb=True,
-            show_edges=not self.large(),
+            show_edges=not self.dense(),
             edge_color=OUTLINE_ON_DARK,
             line_width=3,
             point_size=9,

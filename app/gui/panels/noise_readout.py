@@ -69,7 +69,10 @@ def readout_html(mesh: TriMesh, result: NoiseResult, linearity: float | None) ->
     rows += [
         ("Method", method),
         ("max d<sub>v</sub> (C<sub>V</sub>)", f"{result.c_v:.4e}{amplification}"),
-        ("Amplification", f"{result.amplification:.4g} (max d_v / largest input coordinate)"),
+        (
+            "Amplification",
+            f"{result.amplification:.4g} (max d_v / largest entry of the perturbation)",
+        ),
         ("max d<sub>n</sub> (C<sub>N</sub>)", d_n),
         ("BFS depth", f"{result.max_bfs_depth} rings" if result.has_depth else "— (no BFS)"),
         (

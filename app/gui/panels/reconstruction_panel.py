@@ -664,8 +664,9 @@ class ReconstructionPanel(Panel):
             f"reconstruction-{result.method}",
             np.asarray(self.current_points()),
             np.asarray(result.faces),
-            point_data={"error": self.errors, "bfs_depth": result.vertex_depth},
-            face_data={"bfs_depth": result.face_depth},
+            # (named apart: a VTK file holds point and cell arrays in one list by name)
+            point_data={"error": self.errors, "vertex_bfs_depth": result.vertex_depth},
+            face_data={"face_bfs_depth": result.face_depth},
         )
 
     def get_state(self) -> dict:

@@ -117,9 +117,11 @@ def make(run) -> None:
         )
 
     run.status("rendering the dual")
+    n_chains = dual.n_dual_faces - dual.n_closed_dual_faces  # (convention 6: not faces)
     fig.panel(
         "a",
-        f"dual mesh M′: {dual.n_dual_vertices:,} vertices, {dual.n_dual_faces:,} faces",
+        f"dual mesh M′: {dual.n_dual_vertices:,} vertices, {dual.n_closed_dual_faces:,} faces"
+        + (f" + {n_chains:,} open chains" if n_chains else ""),
         r.render(dual_scene(False), camera),
         "the dual mesh M' as polygons",
     )
@@ -145,7 +147,13 @@ def make(run) -> None:
         ticks=np.arange(np.ceil(lo), np.floor(hi) + 1, max(1, np.ceil((hi - lo) / 6))),
         tick_format="{:.0f}",
     )
-    with_bar = compose.beside(compose.as_image(r.render(rec_scene, camera)), bar, run.scale)
+    # a failed reconstruction lies partly off the input: its view takes in both
+    rec_camera = (
+        camera
+        if rec.reconstructed
+        else fl.principal_view(np.vstack([mesh.points, rec_poly.points]), aspect=run.aspect)
+    )
+    with_bar = compose.beside(compose.as_image(r.render(rec_scene, rec_camera)), bar, run.scale)
     fig.panel(
         "c",
         f"reconstruction ({rec.method}), coloured by log10 error",
@@ -203,9 +211,14 @@ def make(run) -> None:
         )
     present = ", ".join(f"{n} {counts[n]:,}" for n in CLASS_NAMES if counts[n])
     caption = (
-        f"(a) The dual mesh M′ with {dual.n_dual_vertices:,} vertices (one per face of M) and "
-        f"{dual.n_dual_faces:,} faces (one per vertex of M; {dual.n_closed_dual_faces:,} "
-        f"closed), {dual.n_dual_edges:,} edges; χ(M′) = {dual.euler_characteristic} = χ(M). "
+        f"(a) The dual mesh M′ with {dual.n_dual_vertices:,} vertices (one per face of M), "
+        f"{dual.n_closed_dual_faces:,} faces (one per internal vertex of M)"
+        + (
+            f" and {n_chains:,} open chains (one per boundary vertex, not counted as faces)"
+            if n_chains
+            else ""
+        )
+        + f", {dual.n_dual_edges:,} edges; χ(M′) = {dual.euler_characteristic} = χ(M). "
         f"(b) Dual faces coloured by their number of vertices k (Table 1, paper palette, unlit): "
         f"{present}. (c) The mesh reconstructed from (B, G) alone by core.reconstruct, method "
         f"auto → {rec.method} ({rec.seed_edges.shape[0]:,} seed edges), coloured by log10 of "

@@ -108,10 +108,10 @@ class MeshPanel(Panel):
         self._edges_before_dense = None  # the user's choice from now on
 
     def dense(self) -> bool:
-        """Whether the mesh has more faces than :attr:`edges_off_faces`: its edges would
-        hide its surface."""
+        """Whether the mesh has more faces than :attr:`edges_off_faces` (or is large: above
+        the level-of-detail threshold): its edges would hide its surface."""
         mesh = self.document.mesh
-        return mesh is not None and mesh.n_faces > self.edges_off_faces
+        return mesh is not None and (mesh.n_faces > self.edges_off_faces or self.large())
 
     def _hidden_side(self) -> HiddenSide | None:
         """The faces the views cull (:mod:`app.gui.back_faces`): large closed meshes only."""

@@ -176,6 +176,22 @@ def test_fig4b_shows_exactly_the_table1_colours_the_mesh_has(tmp_path, mesh_fact
             assert count == 0, f"{name} appears in fig4b but the mesh has no such vertex"
 
 
+def test_fig4_counts_an_open_dual_as_convention_6_does(tmp_path):
+    # a 5 × 4 grid of split squares: 6 · 5 = 30 vertices, 18 of them on the boundary, 40
+    # faces, 25 + 24 + 20 = 69 edges, 18 of them on the boundary (χ = 1); its dual: 40
+    # vertices, 51 edges, 12 closed faces and 18 open chains (40 − 51 + 12 = 1)
+    mesh = g.grid(5, 4)
+    assert (mesh.n_vertices, mesh.n_faces, mesh.n_edges) == (30, 40, 69)
+    path = tmp_path / "grid.npz"
+    write_mesh(path, mesh)
+    out = tmp_path / "out"
+    assert main(["figures", str(path), "--only", "fig4", "--out", str(out), "--size", SIZE]) == 0
+    manifest = json.loads((out / "manifest.json").read_text())
+    caption = manifest["figures"]["fig4"]["caption"]
+    assert "40 vertices (one per face of M), 12 faces (one per internal vertex of M)" in caption
+    assert "and 18 open chains" in caption and "51 edges; χ(M′) = 1 = χ(M)" in caption
+
+
 def _compare(actual: Path, name: str) -> None:
     ref = REFS / name
     if UPDATE_REFS or not ref.exists():

@@ -202,6 +202,23 @@ def test_stl_merges_the_triangle_soup_back_to_the_closed_mesh(tmp_path, meshes):
     assert np.array_equal(back.points[back.faces], expected)
 
 
+def test_written_stl_reads_in_meshio_as_the_triangles_with_unit_normals(tmp_path, meshes):
+    meshio = pytest.importorskip("meshio")
+    mesh = meshes["torus"]
+    path = tmp_path / "torus.stl"
+    write_mesh(path, mesh)
+    assert not path.read_bytes()[:80].lstrip().lower().startswith(b"solid")  # binary
+    theirs = meshio.read(path)
+    corners = mesh.points[mesh.faces].astype(np.float32)
+    assert np.array_equal(theirs.points[theirs.cells_dict["triangle"]], corners)
+    import struct
+
+    records = list(struct.iter_unpack("<12fH", path.read_bytes()[84:]))  # 50 bytes each
+    assert len(records) == mesh.n_faces and {r[12] for r in records} == {0}
+    normals = np.array([r[:3] for r in records])
+    np.testing.assert_allclose(normals, mesh.face_normals, atol=1e-6)
+
+
 def test_fields_round_trip_through_ply_and_npz(tmp_path, meshes):
     mesh = meshes["torus"]
     point_data = {

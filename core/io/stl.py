@@ -1,4 +1,4 @@
-"""STL (ASCII and binary) read by numpy, written by meshio, with the checks meshio does not make.
+"""STL (ASCII and binary) read and written (binary) by numpy.
 
 Reading joins triangle corners at equal positions into vertices, numbered in order of first
 appearance (:func:`equal_rows`). meshio's reader joined them with ``np.unique`` on the
@@ -6,8 +6,9 @@ corner rows, 5.8 s of its 7 s for 1.5·10⁶ triangles; its binary/ASCII guess f
 ASCII on a size mismatch and then returned an empty mesh for a truncated binary file, so
 the size (84 + 50 n bytes) or the ``solid`` keyword is checked here first.
 
-Writing: binary, float32 (by meshio); coordinates float32 cannot hold, beyond ±3.4e38 or
-below 1.2e-38, are refused rather than written as inf or 0.
+Writing: binary, float32 (the facet records of :data:`FACET` in one array; meshio's writer
+took 0.76 s of 1.2 s at 1.5·10⁶ triangles); coordinates float32 cannot hold, beyond ±3.4e38
+or below 1.2e-38, are refused rather than written as inf or 0.
 """
 
 from __future__ import annotations
@@ -19,7 +20,6 @@ from pathlib import Path
 import numpy as np
 
 from core.errors import MeshFileError, describe_indices
-from core.io.files import require
 from core.io.polygons import Loaded, PolygonMesh
 from core.numeric import power_of_two_scale
 
@@ -35,6 +35,9 @@ __all__ = [
 
 FACET = np.dtype([("normal", "<f4", (3,)), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
 """A binary STL facet record (50 bytes)."""
+HEADER = b"binary STL written by mesh-duality (core.io)".ljust(80, b" ")
+"""The 80 header bytes of a written file (never starting with ``solid``, which readers
+take for ASCII STL)."""
 
 
 def read_stl(path: Path) -> Loaded:
@@ -194,7 +197,6 @@ def _check_float32_range(points: np.ndarray, fmt: str) -> None:
 def write_stl(
     path: Path, poly: PolygonMesh, point_data: dict, face_data: dict, triangles: bool
 ) -> None:
-    meshio = require("meshio", "STL")
     _check_float32_range(poly.points, "STL")
     tri = poly.face_indices.reshape(-1, 3)
     pairs = coincident_vertices(poly.points.astype(np.float32), tri)
@@ -214,5 +216,10 @@ def write_stl(
     cross = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
     length = np.linalg.norm(cross, axis=1, keepdims=True)
     normals = np.divide(cross, length, out=np.zeros_like(cross), where=length > 0)
-    mesh = meshio.Mesh(poly.points, [("triangle", tri)], cell_data={"facet_normals": [normals]})
-    meshio.stl.write(str(path), mesh, binary=True)
+    facets = np.zeros(tri.shape[0], dtype=FACET)  # (attribute bytes 0)
+    facets["normal"] = normals
+    facets["corners"] = poly.points[tri]
+    with open(path, "wb") as fh:
+        fh.write(HEADER)
+        fh.write(np.array(tri.shape[0], dtype="<u4").tobytes())
+        facets.tofile(fh)

@@ -212,13 +212,12 @@ def write_stl(
             stacklevel=2,
         )
     p = poly.points[tri]
+    facets = np.zeros(tri.shape[0], dtype=FACET)  # (attribute bytes 0)
+    facets["corners"] = p
     p /= power_of_two_scale(p)  # unit normals only: no overflow at 1e150, no underflow at 1e-300
     cross = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
     length = np.linalg.norm(cross, axis=1, keepdims=True)
-    normals = np.divide(cross, length, out=np.zeros_like(cross), where=length > 0)
-    facets = np.zeros(tri.shape[0], dtype=FACET)  # (attribute bytes 0)
-    facets["normal"] = normals
-    facets["corners"] = poly.points[tri]
+    facets["normal"] = np.divide(cross, length, out=np.zeros_like(cross), where=length > 0)
     with open(path, "wb") as fh:
         fh.write(HEADER)
         fh.write(np.array(tri.shape[0], dtype="<u4").tobytes())

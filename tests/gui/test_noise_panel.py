@@ -197,6 +197,19 @@ def test_mesh_without_odd_odd_seed_edge_shows_a_message(window, panel, wait_jobs
     assert window.error_dialog is None  # a message in the panel, not an error dialog
     assert _plotted(panel, "d_v").shape == (0,)
     assert panel.plot_data() == {}
+    # the charts' messages: the reason once, in panel (c), each inside its axes
+    figure = panel.figure
+    figure.canvas.draw()
+    renderer = figure.canvas.get_renderer()
+    shown = {}
+    for ax in figure.axes:
+        for text in ax.texts:
+            if text.get_gid() == "message" and text.get_visible():
+                box, frame = text.get_window_extent(renderer), ax.get_window_extent(renderer)
+                assert frame.x0 <= box.x0 and box.x1 <= frame.x1, text.get_text()
+                shown[ax.get_title()] = text.get_text()
+    assert [t for t in shown.values() if "seed edge" in t] != []
+    assert sum("seed edge" in t for t in shown.values()) == 1
     scalars = np.asarray(panel.view.datasets["surface"].point_data["d_v"])
     assert scalars.shape == (162,) and np.all(scalars == 0.0)
     # back to a reconstructible mesh: the message goes and the experiment runs again

@@ -6,12 +6,40 @@ from collections.abc import Callable
 from pathlib import Path
 
 from core.dual import DualMesh, dual_mesh
-from core.errors import MeshFileError, NonTriangleFaceError
+from core.errors import (
+    DegenerateFaceError,
+    DuplicateFaceError,
+    InconsistentOrientationError,
+    MeshError,
+    MeshFileError,
+    NonManifoldEdgeError,
+    NonManifoldVertexError,
+    NonTriangleFaceError,
+)
 from core.io import read_mesh
 from core.io.dual import is_dual_file
 from core.mesh import TriMesh
 
 VTK_SUFFIXES = (".vtk", ".vtp")
+REPAIRABLE = (
+    DegenerateFaceError,
+    DuplicateFaceError,
+    InconsistentOrientationError,
+    NonManifoldEdgeError,
+    NonManifoldVertexError,
+    NonTriangleFaceError,
+)
+"""Load failures that ``mesh-duality repair`` fixes: the command line points to it, the
+GUI offers it (a Repair… button)."""
+REPAIR_DOES = {
+    NonTriangleFaceError: "splits the polygons into triangles",
+    InconsistentOrientationError: "orients the faces (a non-orientable surface is cut open)",
+    NonManifoldVertexError: "splits the non-manifold vertices",
+    NonManifoldEdgeError: "drops the faces beyond two on an edge",
+    DuplicateFaceError: "drops the repeated faces",
+    DegenerateFaceError: "drops the faces that repeat a vertex",
+}
+"""What ``repair`` does about each refusal, for the pointer to it."""
 EAGER_OVERLAY_FACES = 250_000
 """Up to this many faces the overlays' arrays are made with the mesh (the window's
 level-of-detail threshold, above which it opens with edges and dual edges off)."""
@@ -26,8 +54,9 @@ def ensure_vtk_formats(path: str | Path) -> None:
 def load_mesh(path: str | Path) -> TriMesh:
     """Read and validate a triangle mesh from any supported file, or make one from a
     generator spec such as ``icosphere:2`` when no such file exists (core errors propagate;
-    a polygon mesh is refused with a pointer to ``mesh-duality repair``, a dual file written
-    by this program with one to ``reconstruct --from-dual``)."""
+    a mesh that ``mesh-duality repair`` fixes, such as a polygon mesh, is refused with a
+    pointer to it, a dual file written by this program with one to ``reconstruct
+    --from-dual``)."""
     text = str(path)
     if not Path(text).exists():
         from core import generators
@@ -47,11 +76,14 @@ def load_mesh(path: str | Path) -> TriMesh:
         )
     try:
         return read_mesh(path)
-    except NonTriangleFaceError as exc:
-        raise NonTriangleFaceError(
-            f"{exc}; `mesh-duality repair {text} -o OUT.ply` splits the polygons into triangles",
-            exc.problems,
-        ) from None
+    except REPAIRABLE as exc:
+        does = next(v for k, v in REPAIR_DOES.items() if isinstance(exc, k))
+        raise _same_error(exc, f"{exc}; `mesh-duality repair {text} -o OUT.ply` {does}") from None
+
+
+def _same_error(exc: MeshError, message: str) -> MeshError:
+    """``exc``'s class with ``message`` and the same problems."""
+    return type(exc)(message, exc.problems)
 
 
 def prepare_mesh(

@@ -57,6 +57,10 @@ def _param(entry):
 
 @pytest.mark.parametrize("entry", [_param(e) for e in REPAIRABLE])
 def test_repair_command_fixes_each_repairable_file_and_reports_the_counts(entry, tmp_path, capsys):
+    refused = main(["info", str(BAD / entry["file"])])
+    line = capsys.readouterr().err.strip()
+    if refused == 3:  # a file `info` refuses points to the command that fixes it
+        assert f"; `mesh-duality repair {BAD / entry['file']} -o OUT.ply` " in line, line
     out = tmp_path / "repaired.ply"
     code = main(["repair", str(BAD / entry["file"]), "-o", str(out), "--json"])
     captured = capsys.readouterr()

@@ -20,28 +20,13 @@ from app.assets import default_mesh_path, is_default_mesh
 from app.csv_columns import write_columns_csv
 from app.gui.document import Document
 from app.gui.panels.mesh_panel import MeshPanel
-from app.loading import ensure_vtk_formats, load_mesh, prepare_mesh
+from app.loading import REPAIRABLE, ensure_vtk_formats, load_mesh, prepare_mesh
 from core.dual_io import save_dual
 from core.errors import (
-    DegenerateFaceError,
-    DuplicateFaceError,
-    InconsistentOrientationError,
     MeshError,
-    NonManifoldEdgeError,
-    NonManifoldVertexError,
-    NonTriangleFaceError,
 )
 from core.io import atomic_write, read_polygons
 
-REPAIRABLE = (
-    DegenerateFaceError,
-    DuplicateFaceError,
-    InconsistentOrientationError,
-    NonManifoldEdgeError,
-    NonManifoldVertexError,
-    NonTriangleFaceError,
-)
-"""Load failures that ``mesh-duality repair`` can fix; the GUI offers it for these."""
 MESH_FILTER = "Meshes (*.ply *.obj *.stl *.off *.vtk *.vtp *.npz);;All files (*)"
 MAX_RECENT = 8
 BACKGROUND_BYTES = 4 * 2**20

@@ -11,19 +11,43 @@ error.
 
 from __future__ import annotations
 
-import argparse
-import difflib
 import os
 import signal
 import sys
-import warnings
-from collections.abc import Sequence
 from typing import NoReturn
 
-from app import __version__, huge_pages
-from app.commands import NAMES, load, load_all
-from core import jit
-from core.errors import MeshError
+
+def _end_interrupted(signum: int, frame: object) -> NoReturn:
+    """Ctrl-C in a command: the temporary files of its writes in progress removed (their
+    targets untouched), ``error: interrupted``, exit status 130, at once.
+
+    Raised as KeyboardInterrupt instead, the interrupt could land inside an import, a
+    compiled kernel's dispatch or a worker pool and end in a SystemError blamed on the
+    input file, a crash, or a hang; nothing a command does needs undoing but its temporary
+    files. (The handler runs between two Python steps of the main thread: a compiled pass
+    in progress, under a second at 10⁶ faces, finishes first.)"""
+    files = sys.modules.get("core.io.files")  # (not imported: no file being written)
+    if files is not None:
+        files.remove_pending_writes()
+    os.write(2, b"error: interrupted\n")
+    os._exit(130)
+
+
+if __name__ == "__main__" or os.path.basename(sys.argv[0]) == "mesh-duality":
+    # the command itself (not an import of this module): before the imports below, which
+    # take a good part of a second without compiled bytecode (console_main gives the GUI
+    # Python's own handler back)
+    signal.signal(signal.SIGINT, _end_interrupted)
+
+import argparse  # noqa: E402
+import difflib  # noqa: E402
+import warnings  # noqa: E402
+from collections.abc import Sequence  # noqa: E402
+
+from app import __version__, huge_pages  # noqa: E402
+from app.commands import NAMES, load, load_all  # noqa: E402
+from core import jit  # noqa: E402
+from core.errors import MeshError  # noqa: E402
 
 EXIT_OK = 0
 EXIT_INTERNAL = 1
@@ -114,6 +138,8 @@ def console_main() -> NoReturn:
     if args_list is not None and args_list[0] not in USUAL_EXIT_COMMANDS:
         jit.FREEZE_AFTER_IMPORT = True  # a short process (see the flag)
         signal.signal(signal.SIGINT, _end_interrupted)
+    else:  # the GUI: Python's own Ctrl-C (its event loop and Qt objects end as usual)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
     code = main()
     if args_list is None or args_list[0] in USUAL_EXIT_COMMANDS:
         sys.exit(code)
@@ -132,22 +158,6 @@ def _warning_line(message, category, filename, lineno, file=None, line=None) -> 
     """A warning as the commands print theirs: ``warning: <message>``, one line (Python's
     own format names the source line that warned, for a developer)."""
     print(f"warning: {one_line(str(message))}", file=sys.stderr)
-
-
-def _end_interrupted(signum: int, frame: object) -> NoReturn:
-    """Ctrl-C in a command: the temporary files of its writes in progress removed (their
-    targets untouched), ``error: interrupted``, exit status 130, at once.
-
-    Raised as KeyboardInterrupt instead, the interrupt could land inside an import, a
-    compiled kernel's dispatch or a worker pool and end in a SystemError blamed on the
-    input file, a crash, or a hang; nothing a command does needs undoing but its temporary
-    files. (The handler runs between two Python steps of the main thread: a compiled pass
-    in progress, under a second at 10⁶ faces, finishes first.)"""
-    files = sys.modules.get("core.io.files")  # (not imported: no file being written)
-    if files is not None:
-        files.remove_pending_writes()
-    os.write(2, b"error: interrupted\n")
-    os._exit(130)
 
 
 def one_line(text: str) -> str:

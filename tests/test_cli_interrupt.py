@@ -40,7 +40,9 @@ def interrupted(argv: list[str], after: float, cwd) -> subprocess.CompletedProce
     return result
 
 
-@pytest.mark.parametrize("after", [0.15, 0.5, 1.2])  # importing, loading, smoothing
+# importing (app.cli installs its handler before its imports: only Python's own start-up
+# and the ``app`` package's import, ~0.1 s, come before it), loading, smoothing
+@pytest.mark.parametrize("after", [0.3, 0.5, 1.2])
 def test_ctrl_c_ends_a_command_with_one_line_and_status_130(tmp_path, after):
     # 10^5 Taubin steps on an icosphere: far longer than the test waits
     argv = ["smooth", "icosphere:5", "--method", "taubin", "--iterations", "100000"]

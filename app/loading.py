@@ -10,7 +10,6 @@ from core.errors import (
     DegenerateFaceError,
     DuplicateFaceError,
     InconsistentOrientationError,
-    MeshError,
     MeshFileError,
     NonManifoldEdgeError,
     NonManifoldVertexError,
@@ -21,16 +20,6 @@ from core.io.dual import is_dual_file
 from core.mesh import TriMesh
 
 VTK_SUFFIXES = (".vtk", ".vtp")
-REPAIRABLE = (
-    DegenerateFaceError,
-    DuplicateFaceError,
-    InconsistentOrientationError,
-    NonManifoldEdgeError,
-    NonManifoldVertexError,
-    NonTriangleFaceError,
-)
-"""Load failures that ``mesh-duality repair`` fixes: the command line points to it, the
-GUI offers it (a Repair… button)."""
 REPAIR_DOES = {
     NonTriangleFaceError: "splits the polygons into triangles",
     InconsistentOrientationError: "orients the faces (a non-orientable surface is cut open)",
@@ -39,10 +28,13 @@ REPAIR_DOES = {
     DuplicateFaceError: "drops the repeated faces",
     DegenerateFaceError: "drops the faces that repeat a vertex",
 }
-"""What ``repair`` does about each refusal, for the pointer to it."""
+"""The load failures ``mesh-duality repair`` fixes, and what it does about each (for the
+command line's pointer to it)."""
+REPAIRABLE = tuple(REPAIR_DOES)
+"""Those failures: the command line points to ``repair``, the GUI offers it (Repair…)."""
 EAGER_OVERLAY_FACES = 250_000
 """Up to this many faces the overlays' arrays are made with the mesh (the window's
-level-of-detail threshold, above which it opens with edges and dual edges off)."""
+level-of-detail threshold)."""
 
 
 def ensure_vtk_formats(path: str | Path) -> None:
@@ -78,12 +70,8 @@ def load_mesh(path: str | Path) -> TriMesh:
         return read_mesh(path)
     except REPAIRABLE as exc:
         does = next(v for k, v in REPAIR_DOES.items() if isinstance(exc, k))
-        raise _same_error(exc, f"{exc}; `mesh-duality repair {text} -o OUT.ply` {does}") from None
-
-
-def _same_error(exc: MeshError, message: str) -> MeshError:
-    """``exc``'s class with ``message`` and the same problems."""
-    return type(exc)(message, exc.problems)
+        message = f"{exc}; `mesh-duality repair {text} -o OUT.ply` {does}"
+        raise type(exc)(message, exc.problems) from None
 
 
 def prepare_mesh(

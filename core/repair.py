@@ -300,7 +300,7 @@ def _ear_clipping_many(xy: np.ndarray) -> np.ndarray:
     for n in range(k - 3):
         a = np.take_along_axis(xy, before[:, :, None], 1)  # each corner's triangle (a, b, c)
         b, c = xy, np.take_along_axis(xy, after[:, :, None], 1)
-        convex = _turn(a, b, c) > 0
+        convex = _side(a, b, c) > 0  # (a → b → c turns left)
         p = xy[:, None, :, :]  # every corner against every corner's triangle
         inside = (
             (_side(a[:, :, None], b[:, :, None], p) >= 0)
@@ -348,7 +348,7 @@ def _ear_clipping(xy: np.ndarray) -> np.ndarray:
     while len(left) > 3:
         for m in range(len(left)):
             i, j, k = left[m - 1], left[m], left[(m + 1) % len(left)]
-            if _turn(xy[i], xy[j], xy[k]) <= 0:
+            if _side(xy[i], xy[j], xy[k]) <= 0:
                 continue  # a reflex (or straight) corner is no ear
             p = xy[[o for o in left if o not in (i, j, k)]]
             a, b, c = xy[i], xy[j], xy[k]
@@ -362,13 +362,6 @@ def _ear_clipping(xy: np.ndarray) -> np.ndarray:
     if left:
         triangles.append((left[0], left[1], left[2]))
     return np.asarray(triangles, dtype=np.int64)
-
-
-def _turn(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """z of (b − a) × (c − b) over the last axis: positive where a → b → c turns left."""
-    return (b[..., 0] - a[..., 0]) * (c[..., 1] - b[..., 1]) - (b[..., 1] - a[..., 1]) * (
-        c[..., 0] - b[..., 0]
-    )
 
 
 def _side(s: np.ndarray, t: np.ndarray, p: np.ndarray) -> np.ndarray:

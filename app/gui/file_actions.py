@@ -22,9 +22,7 @@ from app.gui.document import Document
 from app.gui.panels.mesh_panel import MeshPanel
 from app.loading import REPAIRABLE, ensure_vtk_formats, load_mesh, prepare_mesh
 from core.dual_io import save_dual
-from core.errors import (
-    MeshError,
-)
+from core.errors import MeshError
 from core.io import atomic_write, read_polygons
 
 MESH_FILTER = "Meshes (*.ply *.obj *.stl *.off *.vtk *.vtp *.npz);;All files (*)"

@@ -149,11 +149,10 @@ def update_noise_figure(
     for ax, key, values in ((ax_v, "d_v", d_v_sorted), (ax_n, "d_n", d_n_sorted)):
         y = np.zeros(0) if empty or values is None else np.asarray(values, dtype=float)
         _set_sorted(ax, lines[key], y, log_sorted)
-        # (the message itself once, in the wide panel (c): it does not fit these two)
-        note = ("no result" if message else "") if empty else ""
-        if not empty and y.size and not np.any(y > 0):
-            note = "all zero"
-        _set_message(ax, note)
+        if empty:  # (the message itself once, in the wide panel (c): it does not fit here)
+            _set_message(ax, "no result" if message else "")
+        else:
+            _set_message(ax, "all zero" if y.size and not np.any(y > 0) else "")
     if empty or depth_max is None or depth_mean is None:
         for key in ("depth_max", "depth_mean", "fit"):
             lines[key].set_data([], [])

@@ -16,12 +16,12 @@ from core.table1 import valence_class
 PROXIES_DELAY_MS = 100
 """How long after a large mesh's dual is drawn its views' proxies start being built."""
 DUAL_POLL_MS = 20
+"""How often a large mesh's first picture looks whether its dual is built."""
 EDGES_OFF_FACES = 30_000
 """Above this many faces the edges and dual outlines start off (the toggles bring them
 back): in a view of ~800 × 650 pixels a triangle of a larger mesh covers a few pixels, and
 its edges paint the surface grey (a 75k-face bunny was all wire). MeshLab and Polyscope
 draw no wireframe by default; the paper's meshes (the cow: 5,804 faces) keep theirs."""
-"""How often a large mesh's first picture looks whether its dual is built."""
 
 
 class MeshPanel(Panel):

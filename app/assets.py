@@ -15,7 +15,7 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
-from core.errors import MeshFileError
+from ..core.errors import MeshFileError
 
 DEFAULT_MESH = "cow.off"
 """The built-in default: a real closed genus-0 mesh like the paper's Fig. 4/7 mesh."""
@@ -29,7 +29,7 @@ class AssetMissingError(MeshFileError):
 
 
 def _candidates() -> list[Path]:
-    packaged = Path(str(resources.files("app").joinpath(PACKAGED)))
+    packaged = Path(str(resources.files(__package__).joinpath(PACKAGED)))
     checkout = Path(__file__).resolve().parent.parent / "assets"
     return [packaged, checkout]
 

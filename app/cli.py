@@ -26,7 +26,7 @@ def _end_interrupted(signum: int, frame: object) -> NoReturn:
     input file, a crash, or a hang; nothing a command does needs undoing but its temporary
     files. (The handler runs between two Python steps of the main thread: a compiled pass
     in progress, under a second at 10⁶ faces, finishes first.)"""
-    files = sys.modules.get("core.io.files")  # (not imported: no file being written)
+    files = sys.modules.get("mesh_duality.core.io.files")  # (not imported: no file being written)
     if files is not None:
         files.remove_pending_writes()
     os.write(2, b"error: interrupted\n")
@@ -44,10 +44,10 @@ import difflib  # noqa: E402
 import warnings  # noqa: E402
 from collections.abc import Sequence  # noqa: E402
 
-from app import __version__, huge_pages  # noqa: E402
-from app.commands import NAMES, load, load_all  # noqa: E402
-from core import jit  # noqa: E402
-from core.errors import MeshError  # noqa: E402
+from ..core.errors import MeshError  # noqa: E402
+from . import __version__, huge_pages  # noqa: E402
+from ._compat import numba_startup  # noqa: E402
+from .commands import NAMES, load, load_all  # noqa: E402
 
 EXIT_OK = 0
 EXIT_INTERNAL = 1
@@ -89,6 +89,7 @@ def routed(argv: Sequence[str]) -> list[str] | None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     huge_pages.avoid_compaction_stalls()  # before the first large array (app.huge_pages)
+    numba_startup.install()  # when numba is first imported (app._compat.numba_startup)
     given = list(sys.argv[1:] if argv is None else argv)
     args_list = routed(given)
     if args_list is None:
@@ -136,7 +137,6 @@ def console_main() -> NoReturn:
     """
     args_list = routed(sys.argv[1:])
     if args_list is not None and args_list[0] not in USUAL_EXIT_COMMANDS:
-        jit.FREEZE_AFTER_IMPORT = True  # a short process (see the flag)
         signal.signal(signal.SIGINT, _end_interrupted)
     else:  # the GUI: Python's own Ctrl-C (its event loop and Qt objects end as usual)
         signal.signal(signal.SIGINT, signal.default_int_handler)

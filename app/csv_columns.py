@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from core.io import atomic_write
+from ..core.io import atomic_write
 
 Columns = Mapping[str, Sequence[Any] | np.ndarray]
 """Column name → values (a list, a tuple or a 1-D array; lengths may differ)."""

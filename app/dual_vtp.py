@@ -12,10 +12,10 @@ from pathlib import Path
 import numpy as np
 import pyvista as pv
 
-from app.scene.dual import dual_polydata
-from core.dual import DualMesh
-from core.errors import MeshFileError
-from core.io.dual import dual_from_lists, register_dual_format
+from ..core.dual import DualMesh
+from ..core.errors import MeshFileError
+from ..core.io.dual import dual_from_lists, register_dual_format
+from .scene.dual import dual_polydata
 
 
 def _write(tmp: Path, dual: DualMesh) -> None:

@@ -21,9 +21,9 @@ from collections.abc import Mapping
 import numpy as np
 import pyvista as pv
 
-from core.coerce import MeshLike, as_mesh
-from core.errors import NonTriangleFaceError
-from core.mesh import TriMesh
+from ..core.coerce import MeshLike, as_mesh
+from ..core.errors import NonTriangleFaceError
+from ..core.mesh import TriMesh
 
 
 def from_pyvista(poly: pv.PolyData) -> TriMesh:

@@ -5,8 +5,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from core.dual import DualMesh, dual_mesh
-from core.errors import (
+from ..core.dual import DualMesh, dual_mesh
+from ..core.errors import (
     DegenerateFaceError,
     DuplicateFaceError,
     InconsistentOrientationError,
@@ -15,9 +15,9 @@ from core.errors import (
     NonManifoldVertexError,
     NonTriangleFaceError,
 )
-from core.io import read_mesh
-from core.io.dual import is_dual_file
-from core.mesh import TriMesh
+from ..core.io import read_mesh
+from ..core.io.dual import is_dual_file
+from ..core.mesh import TriMesh
 
 VTK_SUFFIXES = (".vtk", ".vtp")
 REPAIR_DOES = {
@@ -40,7 +40,7 @@ level-of-detail threshold)."""
 def ensure_vtk_formats(path: str | Path) -> None:
     """Register the VTK readers with core.io when ``path`` needs them (imports VTK lazily)."""
     if Path(path).suffix.lower() in VTK_SUFFIXES:
-        import app.meshio_vtk  # noqa: F401  (registers .vtk and .vtp with core.io)
+        from . import meshio_vtk  # noqa: F401  (registers .vtk and .vtp with core.io)
 
 
 def load_mesh(path: str | Path) -> TriMesh:
@@ -51,7 +51,7 @@ def load_mesh(path: str | Path) -> TriMesh:
     --from-dual``)."""
     text = str(path)
     if not Path(text).exists():
-        from core import generators
+        from ..core import generators
 
         if generators.is_spec(text):
             return generators.mesh_from_spec(text)

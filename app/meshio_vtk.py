@@ -26,9 +26,9 @@ from typing import Any
 import numpy as np
 import pyvista as pv
 
-from core.errors import MeshFileError
-from core.io import PolygonMesh, register_format
-from core.topology import CSR
+from ..core.errors import MeshFileError
+from ..core.io import PolygonMesh, register_format
+from ..core.topology import CSR
 
 SUFFIXES = (".vtk", ".vtp")
 

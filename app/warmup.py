@@ -28,21 +28,21 @@ def warm_up() -> dict[str, float]:
     seconds["matplotlib font cache"] = time.perf_counter() - start
 
     start = time.perf_counter()
-    from core.generators import icosphere
-    from core.metrics import ErrorReference, fast_error_arrays
-    from core.operators import WEIGHTS
-    from core.smoothing import SmoothingRun
+    from ..core.generators import icosphere
+    from ..core.metrics import ErrorReference, fast_error_arrays
+    from ..core.operators import WEIGHTS
+    from ..core.smoothing.methods import SmoothingRun
 
     clean = icosphere(2)
     for method in ("dual", "taubin"):
         for weights in WEIGHTS:
             run = SmoothingRun(clean, method, 0.6307, -0.6732, weights=weights)
             fast_error_arrays(run.points(3), ErrorReference(clean))
-    from core.jit import mesh_kernels
+    from ..core import kernels
 
-    kernels = mesh_kernels()
-    if kernels is not None:
-        kernels.warm_up()  # relations, validation and geometry passes
+    compiled = kernels.load("mesh")
+    if compiled is not None:
+        compiled.warm_up()  # relations, validation and geometry passes
     seconds["numba kernels"] = time.perf_counter() - start
     return seconds
 

@@ -18,16 +18,16 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from core.claims.measurements import (
+from mesh_duality.core.claims.measurements import (
     Measurements,
     log_slope,
     propagation_arguments,
     scaling_meshes,
 )
-from core.io import read_mesh
-from core.reconstruct import least_squares_points, propagate
-from core.smoothing import PAPER_LAMBDA, PAPER_MU
-from core.topology import Topology
+from mesh_duality.core.io import read_mesh
+from mesh_duality.core.reconstruction.methods import least_squares_points, propagate
+from mesh_duality.core.smoothing.methods import PAPER_LAMBDA, PAPER_MU
+from mesh_duality.core.topology import Topology
 
 ASSETS = Path(__file__).resolve().parent.parent / "assets"
 

@@ -31,7 +31,7 @@ def one_run(out: Path) -> tuple[float, dict]:
     env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
     start = time.perf_counter()
     result = subprocess.run(
-        [sys.executable, "-m", "app.cli", "figures", "--out", str(out)],
+        [sys.executable, "-m", "mesh_duality.app.cli", "figures", "--out", str(out)],
         cwd=ROOT,
         env=env,
         capture_output=True,

@@ -39,8 +39,9 @@ FORMATS = ("off", "obj", "ply", "stl")
 SAVE = {
     "mesh-duality": (
         "import warnings; warnings.simplefilter('ignore')\n"
-        "from app.huge_pages import avoid_compaction_stalls; avoid_compaction_stalls()\n"
-        "from core.io import read_polygons, write_polygons\n"
+        "from mesh_duality.app.huge_pages import avoid_compaction_stalls\n"
+        "avoid_compaction_stalls()\n"
+        "from mesh_duality.core.io import read_polygons, write_polygons\n"
         "mesh = read_polygons(SOURCE)\n"
         "start = time.perf_counter(); write_polygons(TARGET, mesh)\n"
     ),
@@ -59,8 +60,9 @@ SAVE = {
 }
 OPEN = {
     "mesh-duality": (
-        "from app.huge_pages import avoid_compaction_stalls; avoid_compaction_stalls()\n"
-        "from core.io import read_polygons\n"
+        "from mesh_duality.app.huge_pages import avoid_compaction_stalls\n"
+        "avoid_compaction_stalls()\n"
+        "from mesh_duality.core.io import read_polygons\n"
         "start = time.perf_counter(); read_polygons(TARGET)\n"
     ),
     "trimesh": (

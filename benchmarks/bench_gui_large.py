@@ -63,7 +63,7 @@ from _common import cpu_name  # noqa: E402
 from bench_gui_smoothing import _percentiles, _under_xvfb, bare_copies  # noqa: E402
 
 MOVES = 30
-ENTRY_POINT = "import sys; from app.cli import main; sys.exit(main())"
+ENTRY_POINT = "import sys; from mesh_duality.app.cli import main; sys.exit(main())"
 """What the ``mesh-duality`` console script runs."""
 FRESH_SETTINGS = ("env", f"XDG_CONFIG_HOME={tempfile.mkdtemp()}")
 """A first start: no window geometry or docks saved by an earlier session."""
@@ -123,13 +123,13 @@ def main(argv: list[str]) -> int:
     from PySide6.QtCore import QSettings, QTimer
     from PySide6.QtWidgets import QApplication
 
-    from app.assets import asset_path
-    from app.gui.main_window import MainWindow
-    from app.gui.panels.mesh_panel import MeshPanel
-    from app.huge_pages import avoid_compaction_stalls
-    from app.loading import load_mesh
-    from core.generators import subdivide
-    from core.io import write_mesh
+    from mesh_duality.app.assets import asset_path
+    from mesh_duality.app.gui.main_window import MainWindow
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.huge_pages import avoid_compaction_stalls
+    from mesh_duality.app.loading import load_mesh
+    from mesh_duality.core.generators import subdivide
+    from mesh_duality.core.io import write_mesh
 
     avoid_compaction_stalls()  # as the application's entry points do
     app = QApplication.instance() or QApplication(sys.argv[:1])

@@ -174,13 +174,13 @@ def main(argv: list[str]) -> int:
     from PySide6.QtCore import QSettings
     from PySide6.QtWidgets import QApplication
 
-    from app.assets import asset_path
-    from app.gui.main_window import MainWindow
-    from app.gui.panels.smoothing_panel import SmoothingPanel
-    from app.huge_pages import avoid_compaction_stalls
-    from app.loading import load_mesh
-    from core.generators import subdivide
-    from core.io import write_mesh
+    from mesh_duality.app.assets import asset_path
+    from mesh_duality.app.gui.main_window import MainWindow
+    from mesh_duality.app.gui.panels.smoothing_panel import SmoothingPanel
+    from mesh_duality.app.huge_pages import avoid_compaction_stalls
+    from mesh_duality.app.loading import load_mesh
+    from mesh_duality.core.generators import subdivide
+    from mesh_duality.core.io import write_mesh
 
     avoid_compaction_stalls()  # as the application's entry points do
     app = QApplication.instance() or QApplication(sys.argv[:1])
@@ -353,12 +353,12 @@ def main(argv: list[str]) -> int:
         ratios[f"Smoothing {name}"] = (np.percentile(views_ms, 95), smoothing_floor)
 
     # ---------------------------------------------------------------- Reconstruction
-    from app.gui.panels.mesh_panel import MeshPanel
-    from app.gui.panels.reconstruction_panel import ReconstructionPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.reconstruction_panel import ReconstructionPanel
 
     # eq. (3) starts from an edge between two odd-valence vertices, and midpoint
     # subdivision leaves none: the same mesh with 1 % of its edges flipped
-    from core.generators import random_edge_flips
+    from mesh_duality.core.generators import random_edge_flips
 
     flipped = tmp / f"{Path(args.mesh).stem}-x4-flipped.npz"
     write_mesh(flipped, random_edge_flips(mesh, 0.01, seed=0))

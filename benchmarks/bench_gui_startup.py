@@ -37,7 +37,7 @@ from bench_gui_screen import (  # noqa: E402
     report,
 )
 
-ENTRY_POINT = "import sys; from app.cli import main; sys.exit(main())"
+ENTRY_POINT = "import sys; from mesh_duality.app.cli import main; sys.exit(main())"
 """What the ``mesh-duality`` console script runs."""
 BARE_VIEWER = "bare_qt_vtk_viewer.py"
 """The smallest Python + Qt + VTK program showing the mesh: what the stack alone costs."""

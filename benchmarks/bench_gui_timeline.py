@@ -63,7 +63,7 @@ class _Watch(importlib.abc.MetaPathFinder):
     """Marks the start and end of the 3D stack's import (app.gui.main_window)."""
 
     def find_spec(self, name, path, target=None):
-        if name != "app.gui.main_window":
+        if name != "mesh_duality.app.gui.main_window":
             return None
         spec = importlib.machinery.PathFinder.find_spec(name, path)
         run = spec.loader.exec_module
@@ -79,7 +79,7 @@ class _Watch(importlib.abc.MetaPathFinder):
 
 sys.meta_path.insert(0, _Watch())
 
-import app.gui.startup as startup
+import mesh_duality.app.gui.startup as startup
 
 
 def wrap(owner, name, before=None, after=None):
@@ -118,7 +118,7 @@ def render_ended(title):
 
 def hand_over(self, result):
     mark("hand-over")
-    from app.gui import main_window, views
+    from mesh_duality.app.gui import main_window, views
 
     wrap(main_window.MainWindow, "__init__", after="window built")
     wrap(main_window.MainWindow, "show", after="window shown")
@@ -157,7 +157,7 @@ def close_shell(self):
 
 
 startup.Startup._close_shell = close_shell
-from app.gui.application import run_application
+from mesh_duality.app.gui.application import run_application
 
 sys.exit(run_application(sys.argv[1]))
 '''

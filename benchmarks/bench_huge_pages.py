@@ -29,15 +29,15 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from _common import cpu_name  # noqa: E402
 from bench_wholejob import run_process  # noqa: E402
 
-ENTRY = "import sys; from app.cli import console_main; console_main()"
+ENTRY = "import sys; from mesh_duality.app.cli import console_main; console_main()"
 
 
 def big_mesh(folder: Path) -> Path:
     """The whole-job benchmark's mesh (made once per temporary folder)."""
     path = folder / "mesh-duality-bench-cow-x256.ply"
     if not path.exists():
-        from core import generators
-        from core.io import read_mesh, write_mesh
+        from mesh_duality.core import generators
+        from mesh_duality.core.io import read_mesh, write_mesh
 
         cow = read_mesh(ROOT / "assets" / "cow.off")
         mesh = generators.random_edge_flips(generators.subdivide(cow, 4), 0.01, seed=0)
@@ -69,7 +69,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--mesh", type=Path, default=None)
     args = parser.parse_args(argv)
-    from app import huge_pages
+    from mesh_duality.app import huge_pages
 
     enabled, defrag = huge_pages.kernel_setting("enabled"), huge_pages.kernel_setting("defrag")
     print(f"CPU: {cpu_name()}")

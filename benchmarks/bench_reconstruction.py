@@ -16,11 +16,11 @@ from pathlib import Path
 
 import numpy as np
 
-from core import TriMesh, generators
-from core.dual import dual_mesh
-from core.io import read_mesh
-from core.operators import average_ff, average_fv, average_vf, average_vv
-from core.reconstruct import reconstruct
+from mesh_duality.core import TriMesh, generators
+from mesh_duality.core.dual import dual_mesh
+from mesh_duality.core.io import read_mesh
+from mesh_duality.core.operators import average_ff, average_fv, average_vf, average_vv
+from mesh_duality.core.reconstruction.methods import reconstruct
 
 ASSETS = Path(__file__).resolve().parent.parent / "assets"
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import time
 
-from core import TriMesh, generators
+from mesh_duality.core import TriMesh, generators
 
 
 def build_all(mesh: TriMesh) -> dict[str, float]:

@@ -37,7 +37,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from _common import cpu_name  # noqa: E402
 from bench_wholejob import run_process  # noqa: E402
 
-ENTRY = "import sys; from app.cli import console_main; console_main()"
+ENTRY = "import sys; from mesh_duality.app.cli import console_main; console_main()"
 PEERS = {
     "trimesh": "import trimesh; print(len(trimesh.load({path!r}).faces), 'triangles')",
     "open3d": (
@@ -77,8 +77,8 @@ def polygon_file(folder: Path, count: int, seed: int = 0) -> Path:
 
 def triangulation_seconds(path: Path, batch_size_max: int) -> float:
     """Seconds of ``core.repair._triangulate`` on the file's polygons."""
-    from core import repair
-    from core.io import read_polygons
+    from mesh_duality.core import repair
+    from mesh_duality.core.io import read_polygons
 
     polygons = read_polygons(path)
     offsets, indices = repair._as_csr(polygons.faces)
@@ -119,7 +119,7 @@ def main(argv: list[str]) -> int:
     print(
         f"mesh-duality repair (whole process): median {statistics.median(times):.2f} s [{listed}]"
     )
-    from core.io import read_mesh
+    from mesh_duality.core.io import read_mesh
 
     expected = read_mesh(out).n_faces
     print(f"  wrote {expected:,} triangles (each polygon of k corners: k - 2)")

@@ -15,7 +15,7 @@ child's peak (``ru_maxrss``) is checked against the 8 GB budget.
 Stages: ``read`` (core.io.read_polygons: the NPZ), ``validate`` (TriMesh: every check of
 core.errors, which builds the half-edges and fans), ``relations`` (edges, FF, VF and VV in
 fan order, boundary loops, components), ``dual`` (core.dual.dual_mesh), ``smooth operators``
-and ``smooth k=10`` (core.smoothing.smooth, dual method, the paper's λ, μ), ``repair``
+and ``smooth k=10`` (core.smoothing.methods.smooth, dual method, the paper's λ, μ), ``repair``
 (core.repair.repair on the raw arrays: it finds nothing to change, but runs every step).
 """
 
@@ -63,8 +63,8 @@ def _reset_peak() -> bool:
 
 
 def make_mesh(levels: int, path: Path) -> dict:
-    from core.generators import subdivide
-    from core.io import read_mesh, write_mesh
+    from mesh_duality.core.generators import subdivide
+    from mesh_duality.core.io import read_mesh, write_mesh
 
     start = time.perf_counter()
     mesh = subdivide(read_mesh(ROOT / "assets" / "camel.off"), levels)
@@ -81,11 +81,11 @@ def child(path: str) -> None:
     """Run every stage on ``path`` and print one JSON line of timings and peaks."""
     import numpy as np
 
-    from core import TriMesh
-    from core.dual import dual_mesh
-    from core.io import read_polygons
-    from core.repair import repair
-    from core.smoothing import PAPER_LAMBDA, PAPER_MU, prepare, smooth
+    from mesh_duality.core import TriMesh
+    from mesh_duality.core.dual import dual_mesh
+    from mesh_duality.core.io import read_polygons
+    from mesh_duality.core.repair import repair
+    from mesh_duality.core.smoothing.methods import PAPER_LAMBDA, PAPER_MU, prepare, smooth
 
     stages: list[dict] = []
     state: dict = {}

@@ -37,10 +37,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from core import TriMesh, generators
-from core import _fast_smoothing as fast
-from core.smoothing import BACKEND, prepare, smooth
-from core.smoothing_engines import engine as _engine
+from mesh_duality.core import TriMesh, generators, kernels
+from mesh_duality.core.smoothing.engines import engine as _engine
+from mesh_duality.core.smoothing.methods import BACKEND, prepare, smooth
 
 LAM, MU, K = 0.6, -0.5640, 10
 WEIGHTS = ("uniform", "inverse-distance")
@@ -69,7 +68,7 @@ def bandwidth(n_bytes: int = 512 * 2**20, repeat: int = 5) -> dict[str, float]:
     dst = np.empty_like(src)
     np.copyto(dst, src)
     result = {"numpy copy": 2 * src.nbytes / best(lambda: np.copyto(dst, src), repeat)}
-    if fast.AVAILABLE:
+    if kernels.AVAILABLE:
         import numba
 
         @numba.njit(parallel=True)
@@ -391,7 +390,7 @@ def main() -> None:
         return
     repeat = 2 if args.quick else 5
     threads = ""
-    if fast.AVAILABLE:
+    if kernels.AVAILABLE:
         import numba
 
         threads = f", {numba.get_num_threads()} threads, numba {numba.__version__}"

@@ -102,9 +102,9 @@ def interleaved(ours: list[str], peer: list[str], repeat: int) -> dict[str, list
 
 
 def make_meshes(folder: Path, quick: bool) -> dict[str, Path]:
-    from core import generators
-    from core.io import read_mesh, write_mesh
-    from core.mesh import TriMesh
+    from mesh_duality.core import generators
+    from mesh_duality.core.io import read_mesh, write_mesh
+    from mesh_duality.core.mesh import TriMesh
 
     cow = read_mesh(ROOT / "assets" / "cow.off")
     levels = 2 if quick else 4
@@ -142,12 +142,13 @@ def stages(kind: str, path: Path, out: Path) -> dict[str, float]:
         import json, time, sys
         t = {{}}
         s = time.perf_counter()
-        from app.loading import load_mesh
-        from core import dual, smoothing, io, metrics
-        from core.reconstruct import dual_topology, reconstruct
+        from mesh_duality.app.loading import load_mesh
+        from mesh_duality.core import dual, io, metrics
+        from mesh_duality.core.smoothing import methods as smoothing
+        from mesh_duality.core.reconstruction.methods import dual_topology, reconstruct
         t["import"] = time.perf_counter() - s
         s = time.perf_counter()
-        import core.io as cio
+        import mesh_duality.core.io as cio
         poly = cio.read_polygons({str(path)!r})
         t["read"] = time.perf_counter() - s
         s = time.perf_counter()
@@ -198,8 +199,8 @@ def kernel_ratio(path: Path, repeat: int) -> tuple[float, float] | None:
         import open3d as o3d
     except ImportError:
         return None
-    from core.io import read_mesh
-    from core.smoothing import prepare, smooth
+    from mesh_duality.core.io import read_mesh
+    from mesh_duality.core.smoothing.methods import prepare, smooth
 
     mesh = read_mesh(path)
     prepare(mesh, "dual")
@@ -229,7 +230,7 @@ def main() -> int:
         return 0
     jobs = set(args.only.split(",")) if args.only else {"info", "smooth", "reconstruct"}
     python = sys.executable
-    command = [python, "-m", "app.cli"]
+    command = [python, "-m", "mesh_duality.app.cli"]
     print(f"CPU: {cpu_name()} ({os.cpu_count()} logical cores); {args.repeat} runs per program")
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)

@@ -15,12 +15,12 @@ from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
 
-from core.mesh import TriMesh
+from .mesh import TriMesh
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
-    from core.dual import DualMesh
+    from .dual import DualMesh
 
 MeshLike: TypeAlias = "TriMesh | tuple[ArrayLike, ArrayLike] | list[ArrayLike]"
 """A :class:`TriMesh` or a ``(points, faces)`` pair."""
@@ -87,7 +87,7 @@ def as_mesh(mesh: object, function: str, argument: str = "mesh") -> TriMesh:
 
     Examples
     --------
-    >>> from core.coerce import as_mesh
+    >>> from mesh_duality.core.coerce import as_mesh
     >>> as_mesh(([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]]), "example").n_faces
     1
     >>> as_mesh([[0.0, 0.0, 0.0]], "example")
@@ -115,7 +115,7 @@ def as_dual(dual: object, function: str, argument: str = "dual") -> DualMesh:
     A :class:`TriMesh` or ``(points, faces)`` pair stands for its barycentric dual (Sec. 3),
     so that ``reconstruct((points, faces))`` rebuilds the mesh from its dual alone.
     """
-    from core.dual import DualMesh, dual_mesh
+    from .dual import DualMesh, dual_mesh
 
     if isinstance(dual, DualMesh):
         return dual

@@ -22,13 +22,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from core.coerce import MeshLike, as_mesh
-from core.errors import CoordinateTooLargeError, MeshError, ShapeError, describe_indices
-from core.frozen import frozen_cached_property as cached_property  # caches are read-only
-from core.jit import mesh_kernels
-from core.mesh import MAX_COORDINATE, TOO_LARGE, all_representable
-from core.numeric import unique
-from core.table1 import class_counts, valence_class
+from . import kernels
+from .coerce import MeshLike, as_mesh
+from .errors import CoordinateTooLargeError, MeshError, ShapeError, describe_indices
+from .frozen import frozen_cached_property as cached_property  # caches are read-only
+from .mesh import MAX_COORDINATE, TOO_LARGE, all_representable
+from .numeric import unique
+from .table1 import class_counts, valence_class
 
 
 @dataclass(frozen=True, eq=False)
@@ -166,7 +166,7 @@ def dual_mesh(mesh: MeshLike) -> DualMesh:
 
     Examples
     --------
-    >>> from core import dual_mesh, icosahedron
+    >>> from mesh_duality.core import dual_mesh, icosahedron
     >>> dual = dual_mesh(icosahedron())
     >>> dual.n_dual_vertices, dual.n_dual_faces, dual.class_counts["cyan"]  # 12 pentagons
     (20, 12, 12)
@@ -219,10 +219,10 @@ def _faces_from_fans(dual: DualMesh) -> np.ndarray:
     """F from G in one linear pass (numba) where available, else vectorized numpy; both
     return the same faces and raise the same errors."""
     n_faces = dual.n_dual_vertices
-    kernels = mesh_kernels(n_faces)
-    if kernels is None:
+    compiled = kernels.load("mesh", n_faces)
+    if compiled is None:
         return _faces_from_fans_numpy(dual)
-    faces, error, where = kernels.faces_from_fans(
+    faces, error, where = compiled.faces_from_fans(
         np.asarray(dual.face_offsets, dtype=np.int64),
         np.asarray(dual.face_indices, dtype=np.int64),
         np.asarray(dual.face_closed, dtype=np.bool_),

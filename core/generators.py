@@ -28,9 +28,9 @@ from collections.abc import Callable
 
 import numpy as np
 
-from core.coerce import MeshLike, as_mesh
-from core.errors import ParameterError
-from core.mesh import TriMesh
+from .coerce import MeshLike, as_mesh
+from .errors import ParameterError
+from .mesh import TriMesh
 
 MAX_FACES = 50_000_000
 """The most faces a generator makes (5·10^7: about 1.2 GB of int64 faces alone, several
@@ -192,7 +192,7 @@ def icosphere(level: int = 2, radius: float = 1.0) -> TriMesh:
 
     Examples
     --------
-    >>> from core import icosphere
+    >>> from mesh_duality.core import icosphere
     >>> sphere = icosphere(2)
     >>> sphere.n_vertices, sphere.n_faces, sphere.euler_characteristic
     (162, 320, 2)

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from core.errors import (
+from . import kernels
+from .errors import (
     CoordinateTooLargeError,
     DegenerateFaceError,
     EmptyMeshError,
@@ -23,10 +24,9 @@ from core.errors import (
     first_indices,
     raise_first,
 )
-from core.frozen import frozen_cached_property as cached_property  # caches are read-only
-from core.jit import mesh_kernels
-from core.numeric import column_bounds, power_of_two_scale
-from core.topology import CSR, Topology
+from .frozen import frozen_cached_property as cached_property  # caches are read-only
+from .numeric import column_bounds, power_of_two_scale
+from .topology import CSR, Topology
 
 ZERO_AREA_RELATIVE = 1e-14
 """A face is reported as zero-area when its area is below this times the squared bbox diagonal."""
@@ -211,7 +211,7 @@ class TriMesh:
 
     Examples
     --------
-    >>> from core import TriMesh
+    >>> from mesh_duality.core import TriMesh
     >>> m = TriMesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
     >>> m.euler_characteristic, m.n_boundary_loops
     (1, 1)
@@ -409,9 +409,9 @@ class TriMesh:
         needs lengths only, and the (nF, 3) array costs 36 MB at 1.5·10⁶ faces) and half
         their lengths, in one pass (numba, for 10⁵+ faces) or with numpy."""
         s = self.coordinate_scale
-        kernels = mesh_kernels(self.n_faces)
-        if kernels is not None:
-            cross, area = kernels.face_cross(self._points, self._faces, s, with_cross)
+        compiled = kernels.load("mesh", self.n_faces)
+        if compiled is not None:
+            cross, area = compiled.face_cross(self._points, self._faces, s, with_cross)
         else:
             p = self._points[self._faces]
             if s != 1.0:
@@ -477,9 +477,9 @@ class TriMesh:
         """
         s = self.coordinate_scale
         labels, n = self.face_components, self.n_components
-        kernels = mesh_kernels(self.n_faces)
-        if kernels is not None:
-            volumes = kernels.component_volumes6(self._points, self._faces, s, labels, n)
+        compiled = kernels.load("mesh", self.n_faces)
+        if compiled is not None:
+            volumes = compiled.component_volumes6(self._points, self._faces, s, labels, n)
         else:
             p = self._points[self._faces]
             if s != 1.0:

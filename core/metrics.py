@@ -16,7 +16,7 @@ Per element, for every slider move of the Smoothing tab: :class:`ErrorArrays` ho
 :class:`MeshComparison`; :func:`error_arrays` computes them through ``TriMesh``, and
 :func:`fast_error_arrays` from a precomputed :class:`ErrorReference` without building a
 mesh — numpy, or one numba pass over the vertices and one over the faces
-(:mod:`core._fast_metrics`, imported on first use).
+(:mod:`core.kernels.metrics`, imported on first use).
 """
 
 from __future__ import annotations
@@ -25,12 +25,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from core import _fast_smoothing
-from core.coerce import MeshLike, as_mesh
-from core.errors import ShapeError
-from core.jit import mesh_kernels
-from core.mesh import ZERO_AREA_RELATIVE, TriMesh
-from core.numeric import column_bounds, rms, row_norms
+from . import kernels
+from .coerce import MeshLike, as_mesh
+from .errors import ShapeError
+from .mesh import ZERO_AREA_RELATIVE, TriMesh
+from .numeric import column_bounds, rms, row_norms
 
 
 def vertex_errors(points: np.ndarray, reference: np.ndarray) -> np.ndarray:
@@ -89,9 +88,9 @@ def normal_angles_deg(mesh_a: MeshLike, mesh_b: MeshLike) -> np.ndarray:
 
 def _scaled_volume(mesh: TriMesh, s: float) -> float:
     """The signed volume of ``P / s`` (``s`` a power of two, so the division is exact)."""
-    kernels = mesh_kernels(mesh.n_faces)
-    if kernels is not None:
-        return float(kernels.signed_volume6(mesh.points, mesh.faces, s) / 6.0)
+    compiled = kernels.load("mesh", mesh.n_faces)
+    if compiled is not None:
+        return float(compiled.signed_volume6(mesh.points, mesh.faces, s) / 6.0)
     p = mesh.points[mesh.faces]
     if s != 1.0:
         p /= s
@@ -326,15 +325,14 @@ def _row_norms(rows: np.ndarray) -> np.ndarray:
 
 
 def _numba_kernels():
-    """``(vertex_pass, face_pass)`` of :mod:`core._fast_metrics`, imported on first use, or
+    """``(vertex_pass, face_pass)`` of :mod:`core.kernels.metrics`, imported on first use, or
     None without numba (or with ``MESH_DUALITY_NO_JIT=1``): importing numba costs ~0.3 s."""
     global _KERNELS
     if _KERNELS is None:
         _KERNELS = ()
-        if _fast_smoothing.AVAILABLE:
-            from core import _fast_metrics
-
-            _KERNELS = (_fast_metrics.vertex_pass, _fast_metrics.face_pass)
+        compiled = kernels.load("metrics")
+        if compiled is not None:
+            _KERNELS = (compiled.vertex_pass, compiled.face_pass)
     return _KERNELS or None
 
 

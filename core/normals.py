@@ -4,14 +4,15 @@
 weights :attr:`TriMesh.scaled_face_areas` (proportional to the areas, which underflow to 0
 on a mesh at 1e-300): the same normals at every scale. Zero-area faces have a zero
 ``face_normals`` row and add nothing. Used by the noise along the normals of Figs. 9(b)
-and 10(b) (:mod:`core.perturbation`) and by the GUI's vertex neighbourhoods (Figs. 2, 3, 8).
+and 10(b) (:mod:`core.smoothing.perturbation`) and by the GUI's vertex neighbourhoods (Figs. 2, 3,
+8).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from core.mesh import TriMesh
+from .mesh import TriMesh
 
 
 def vertex_normals(

@@ -36,11 +36,11 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from core.coerce import MeshLike, as_mesh
-from core.errors import ParameterError
-from core.frozen import freeze
-from core.mesh import TriMesh
-from core.numeric import power_of_two_scale, row_norms
+from .coerce import MeshLike, as_mesh
+from .errors import ParameterError
+from .frozen import freeze
+from .mesh import TriMesh
+from .numeric import power_of_two_scale, row_norms
 
 if TYPE_CHECKING:  # scipy.sparse is imported by the builders (~0.3 s a job may not need)
     import scipy.sparse as sp

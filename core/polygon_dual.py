@@ -17,8 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from core.errors import ParameterError
-from core.numeric import unique
+from .errors import ParameterError
+from .numeric import unique
 
 
 def polygon_barycenters(

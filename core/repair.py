@@ -54,7 +54,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import breadth_first_order, connected_components, minimum_spanning_tree
 
-from core.errors import (
+from .errors import (
     EmptyMeshError,
     IndexOutOfRangeError,
     NonFiniteError,
@@ -63,8 +63,8 @@ from core.errors import (
     describe_indices,
     describe_rows,
 )
-from core.mesh import TriMesh, coordinate_problems, points_array
-from core.numeric import power_of_two_scale, unique
+from .mesh import TriMesh, coordinate_problems, points_array
+from .numeric import power_of_two_scale, unique
 
 __all__ = ["RepairReport", "RepairResult", "repair", "repair_polygons"]
 
@@ -600,7 +600,7 @@ def repair(
 
     Examples
     --------
-    >>> from core.repair import repair
+    >>> from mesh_duality.core.repair import repair
     >>> square = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]
     >>> result = repair(square, [[0, 1, 2, 3], [0, 1, 2, 3]])  # the same quad twice
     >>> result.faces.tolist()  # quads are split into triangles (fans) first

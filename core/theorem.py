@@ -17,8 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from core.coerce import MeshLike, as_mesh
-from core.numeric import row_norms
+from .coerce import MeshLike, as_mesh
+from .numeric import row_norms
 
 
 @dataclass(frozen=True)

@@ -23,8 +23,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from core.chains import order_chains
-from core.errors import (
+from . import kernels
+from .chains import order_chains
+from .errors import (
     DuplicateFaceError,
     InconsistentOrientationError,
     NonManifoldEdgeError,
@@ -33,8 +34,7 @@ from core.errors import (
     describe,
     first_indices,
 )
-from core.frozen import frozen_cached_property as cached_property  # caches are read-only
-from core.jit import mesh_kernels
+from .frozen import frozen_cached_property as cached_property  # caches are read-only
 
 
 @dataclass(frozen=True)
@@ -132,7 +132,7 @@ _PASS_FIELDS = (
     "face_components",
     "face_bfs_order",
 )
-"""Names of the arrays :func:`core._mesh_kernels.topology_pass` returns, in order."""
+"""Names of the arrays :func:`core.kernels.mesh.topology_pass` returns, in order."""
 
 
 class Topology:
@@ -149,12 +149,12 @@ class Topology:
     # ------------------------------------------------------------------ edges
     @cached_property
     def _one_pass(self) -> dict[str, np.ndarray] | None:
-        """The numba topology pass (:func:`core._mesh_kernels.topology_pass`): half-edges,
+        """The numba topology pass (:func:`core.kernels.mesh.topology_pass`): half-edges,
         fans, duplicates, FF and components at once, read-only; None without numba."""
-        kernels = mesh_kernels(self.n_faces)
-        if kernels is None or self.n_vertices >= 2**31:  # (the pass keeps int32 vertices)
+        compiled = kernels.load("mesh", self.n_faces)
+        if compiled is None or self.n_vertices >= 2**31:  # (the pass keeps int32 vertices)
             return None
-        arrays = kernels.topology_pass(self.faces, self.n_vertices)
+        arrays = compiled.topology_pass(self.faces, self.n_vertices)
         for array in arrays:
             array.flags.writeable = False
         return dict(zip(_PASS_FIELDS, arrays, strict=True))
@@ -276,9 +276,9 @@ class Topology:
         fan_faces, fan_corners, _ = self._fans
         is_bnd = self.is_boundary_vertex & self.is_referenced
         vf_offsets = self.vertex_faces.offsets
-        kernels = mesh_kernels(self.n_faces)
-        if kernels is not None:
-            offsets, indices = kernels.vertex_ring(
+        compiled = kernels.load("mesh", self.n_faces)
+        if compiled is not None:
+            offsets, indices = compiled.vertex_ring(
                 self.faces, fan_faces, fan_corners, vf_offsets, is_bnd
             )
             return CSR(offsets=offsets, indices=indices)

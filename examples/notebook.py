@@ -17,12 +17,13 @@ from pathlib import Path
 
 import numpy as np
 
-import core
-from app.assets import default_mesh_path  # the shipped cow, installed or in a checkout
-from core import perturbation, table1, transfer
+from mesh_duality import core
+from mesh_duality.app.assets import default_mesh_path  # the shipped cow, installed or in a checkout
+from mesh_duality.core import table1
 
 # the paper's parameters: the noise e (Sec. 4.3), lambda, mu and the iterations (Sec. 5)
-from core.noise_propagation import PAPER_EPSILON
+from mesh_duality.core.reconstruction.noise import PAPER_EPSILON
+from mesh_duality.core.smoothing import perturbation, transfer
 
 PAPER_LAMBDA, PAPER_MU = core.smoothing.PAPER_LAMBDA, core.smoothing.PAPER_MU
 PAPER_ITERATIONS = core.smoothing.PAPER_ITERATIONS

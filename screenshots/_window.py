@@ -22,7 +22,7 @@ def open_window(open_default: bool = True):
     False; exits with status 1 if the default mesh does not open. View → Anti-aliasing is
     on, as a graphics card has it by default (software OpenGL, where these shots are made,
     has it off by default: :mod:`app.gui.anti_aliasing`)."""
-    from app.gui.main_window import MainWindow
+    from mesh_duality.app.gui.main_window import MainWindow
 
     app = QApplication.instance() or QApplication(sys.argv[:1])
     settings = QSettings(str(scratch_dir() / "settings.ini"), QSettings.Format.IniFormat)

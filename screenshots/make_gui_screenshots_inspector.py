@@ -25,8 +25,8 @@ os.environ.setdefault("QT_API", "pyside6")
 from _window import open_window, show_panel
 from PySide6.QtCore import QTimer
 
-from app.gui.panels.inspector_panel import InspectorPanel
-from core.mesh import TriMesh
+from mesh_duality.app.gui.panels.inspector_panel import InspectorPanel
+from mesh_duality.core.mesh import TriMesh
 
 OUT = Path(__file__).resolve().parent
 SETTLE_MS = 2500

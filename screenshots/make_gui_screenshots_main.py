@@ -26,11 +26,11 @@ HERE = Path(__file__).resolve().parent
 def main(argv: list[str]) -> int:
     import time
 
-    from app.assets import asset_path
-    from app.gui.panels.mesh_panel import MeshPanel
-    from app.loading import load_mesh
-    from core.generators import subdivide
-    from core.io import write_mesh
+    from mesh_duality.app.assets import asset_path
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.loading import load_mesh
+    from mesh_duality.core.generators import subdivide
+    from mesh_duality.core.io import write_mesh
 
     app, window = open_window()
     tmp = scratch_dir()

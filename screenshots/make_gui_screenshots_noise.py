@@ -27,7 +27,7 @@ SETTLE_MS = 1500
 def _faces(window, panel):
     """Two front-facing faces of the clean paper reconstruction: a used one visited early
     by the BFS (its error reaches much of the mesh) and an unused one (no error at all)."""
-    from core.reconstruct import reconstruct
+    from mesh_duality.core.reconstruction.methods import reconstruct
 
     mesh = window.document.mesh
     rec = reconstruct(window.document.dual, "paper")
@@ -47,9 +47,9 @@ def _faces(window, panel):
 
 
 def main(argv: list[str]) -> int:
-    from app.gui.panels.noise_panel import NoisePanel
-    from core.generators import icosphere
-    from core.io import write_mesh
+    from mesh_duality.app.gui.panels.noise_panel import NoisePanel
+    from mesh_duality.core.generators import icosphere
+    from mesh_duality.core.io import write_mesh
 
     extra = extra_dir(argv)
     app, window = open_window()

@@ -23,7 +23,7 @@ OUT = Path(__file__).resolve().parent
 
 def main() -> None:
     app, window = open_window()
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     panel = window.panel(MeshPanel)
     panel.show_vertices.setChecked(True)

@@ -22,10 +22,10 @@ os.environ.setdefault("QT_API", "pyside6")
 from _window import open_window, scratch_dir, show_panel
 from PySide6.QtCore import QTimer
 
-from app.gui.panels.reconstruction_panel import ReconstructionPanel
-from core import generators
-from core.io import write_mesh
-from core.reconstruct import METHODS
+from mesh_duality.app.gui.panels.reconstruction_panel import ReconstructionPanel
+from mesh_duality.core import generators
+from mesh_duality.core.io import write_mesh
+from mesh_duality.core.reconstruction.methods import METHODS
 
 OUT = Path(__file__).resolve().parent
 SETTLE_MS = 2500

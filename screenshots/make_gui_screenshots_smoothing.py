@@ -24,8 +24,8 @@ SETTLE_MS = 2500
 
 
 def main(argv: list[str]) -> int:
-    from app.assets import asset_path
-    from app.gui.panels.smoothing_panel import SmoothingPanel
+    from mesh_duality.app.assets import asset_path
+    from mesh_duality.app.gui.panels.smoothing_panel import SmoothingPanel
 
     extra = extra_dir(argv)
     app, window = open_window()

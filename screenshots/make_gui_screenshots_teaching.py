@@ -24,8 +24,8 @@ SETTLE_MS = 1500
 
 
 def main(argv: list[str]) -> int:
-    from app.gui.panels.claims_panel import ClaimsPanel
-    from app.gui.panels.learn_panel import LearnPanel
+    from mesh_duality.app.gui.panels.claims_panel import ClaimsPanel
+    from mesh_duality.app.gui.panels.learn_panel import LearnPanel
 
     extra = extra_dir(argv)
     app, window = open_window()

@@ -84,7 +84,7 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$wanted" ]; then
     # (setuptools warns about editable installs in a multi-line box: not the user's business)
     PYTHONWARNINGS="ignore::UserWarning" "$venv/bin/python" -m pip install -q -e ".[test]" 2>&1 | quiet
     say "compiling the smoothing kernels and building the font cache (once)"
-    "$venv/bin/python" -m app.warmup
+    "$venv/bin/python" -m mesh_duality.app.warmup
     echo "$wanted" >"$stamp"
 fi
 

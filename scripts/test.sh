@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Set up (if needed) and run the whole test suite: ruff lint, ruff format check, mypy on core,
-# the import contracts (lint-imports), the docstring examples of core (doctests), pytest on
+# the import contracts (lint-imports), pytest (the docstring examples of core included) on
 # parallel workers (pytest-xdist, one per CPU; set PYTEST_WORKERS=0 to run serially). GUI
 # tests run in a virtual X server started by pytest-xvfb, one per worker; no display needed.
 set -euo pipefail
@@ -14,8 +14,6 @@ echo "== ruff format --check"
 "$venv/ruff" format --check .
 echo "== mypy core"
 "$venv/python" -m mypy
-echo "== doctests of core"
-"$venv/python" -m pytest -q -p no:cacheprovider --doctest-modules core
 echo "== lint-imports"
 "$venv/lint-imports"
 echo "== pytest"

@@ -12,21 +12,18 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def headless_env(*also: str) -> dict[str, str]:
-    """This process's environment without a display (nor the variables ``also``), with
-    this checkout first on ``PYTHONPATH``."""
+    """This process's environment without a display (nor the variables ``also``)."""
     dropped = {"DISPLAY", "WAYLAND_DISPLAY", *also}
-    env = {k: v for k, v in os.environ.items() if k not in dropped}
-    env["PYTHONPATH"] = str(ROOT)
-    return env
+    return {k: v for k, v in os.environ.items() if k not in dropped}
 
 
 def run_cli(
     *argv: str, cwd: Path = ROOT, env: dict[str, str] | None = None
 ) -> subprocess.CompletedProcess:
-    """``python -m app.cli ARGV`` in a fresh process: nothing registered by other tests
+    """``python -m mesh_duality.app.cli ARGV`` in a fresh process: nothing registered by other tests
     (e.g. the VTK formats), no display unless ``env`` gives one."""
     return subprocess.run(
-        [sys.executable, "-m", "app.cli", *argv],
+        [sys.executable, "-m", "mesh_duality.app.cli", *argv],
         capture_output=True,
         text=True,
         env=headless_env() if env is None else env,

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from core import generators
+from mesh_duality.core import generators
 
 GUI_TESTS = Path(__file__).resolve().parent / "gui"
 
@@ -40,3 +40,15 @@ def flipped_torus():
 @pytest.fixture(scope="session")
 def grid_disc():
     return generators.grid(8, 6, pattern="alternating")
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _one_copy_of_the_project():
+    """The project is imported by its installed names only: a module loaded as top-level
+    ``core`` or ``app`` (the checkout's folders, on ``sys.path`` under pytest) would be a
+    second copy whose classes are not the installed ones."""
+    yield
+    import sys
+
+    strays = sorted(m for m in sys.modules if m.split(".")[0] in ("core", "app"))
+    assert not strays, f"imported outside mesh_duality: {strays[:5]}"

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from core import TriMesh
+from mesh_duality.core import TriMesh
 
 
 def bipyramid(n: int) -> TriMesh:

@@ -6,9 +6,9 @@ from pathlib import Path
 
 import pytest
 
-import app.assets as assets
-from app.cli import main
-from core.errors import MeshFileError
+import mesh_duality.app.assets as assets
+from mesh_duality.app.cli import main
+from mesh_duality.core.errors import MeshFileError
 
 ROOT = Path(__file__).resolve().parent.parent
 

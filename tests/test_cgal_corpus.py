@@ -14,7 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from app.cli import main
+from mesh_duality.app.cli import main
+from mesh_duality.core import errors
 
 ROOT = Path(__file__).resolve().parents[1] / ".cache" / "cgal-data"
 FILES = sorted(ROOT.rglob("*.off")) if ROOT.is_dir() else []
@@ -49,7 +50,6 @@ def expected(path: Path) -> str | None:
 
 @pytest.mark.skipif(not FILES, reason=f"no CGAL meshes in {ROOT} (run scripts/setup.sh as root)")
 def test_every_cgal_mesh_is_read_or_refused_with_its_expected_error(capsys):
-    import core.errors
 
     assert len(FILES) >= 130
     wrong = []
@@ -61,14 +61,14 @@ def test_every_cgal_mesh_is_read_or_refused_with_its_expected_error(capsys):
             if code != 0:
                 wrong.append(f"{path.name}: expected to read, got {err.strip()}")
             continue
-        cls = getattr(core.errors, want)
+        cls = getattr(errors, want)
         # the one stderr line names the problem; the class is checked through read_mesh
         try:
-            from core.io import read_mesh
+            from mesh_duality.core.io import read_mesh
 
             read_mesh(path)
             wrong.append(f"{path.name}: expected {want}, read")
-        except core.errors.MeshError as exc:
+        except errors.MeshError as exc:
             if type(exc) is not cls:
                 wrong.append(f"{path.name}: expected {want}, got {type(exc).__name__}")
         if code != 3 or not err.startswith("error: "):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core.chains import order_chains
+from mesh_duality.core.chains import order_chains
 
 
 def _walk(successor: np.ndarray) -> dict[int, tuple[int, bool]]:

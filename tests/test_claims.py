@@ -7,10 +7,10 @@ import json
 import numpy as np
 import pytest
 
-from app.claim_views import CLAIM_VIEWS, VIEWS, claim_view
-from app.cli import main
-from core import generators as g
-from core.claims import (
+from mesh_duality.app.claim_views import CLAIM_VIEWS, VIEWS, claim_view
+from mesh_duality.app.cli import main
+from mesh_duality.core import generators as g
+from mesh_duality.core.claims import (
     CLAIM_IDS,
     PARAMETER_CLAIM_IDS,
     VERDICTS,
@@ -18,8 +18,8 @@ from core.claims import (
     claim,
     verdict_counts,
 )
-from core.errors import MeshError, ParameterError
-from core.operators import average_fv
+from mesh_duality.core.errors import MeshError, ParameterError
+from mesh_duality.core.operators import average_fv
 from tests.meshes import bipyramid
 
 REQUIRED_IDS = {
@@ -223,8 +223,8 @@ def test_every_verdict_and_number_is_the_same_on_a_second_run():
 
 
 def test_judges_read_no_clock():
-    import core.claims.judges as judges_module
-    import core.claims.measurements as measurements_module
+    import mesh_duality.core.claims.judges as judges_module
+    import mesh_duality.core.claims.measurements as measurements_module
 
     for module in (judges_module, measurements_module):
         names = set(vars(module))
@@ -319,7 +319,7 @@ def test_claims_command_takes_lambda_and_mu(capsys):
 
 
 def test_claims_command_prints_a_table(capsys, tmp_path):
-    from core.io import write_mesh
+    from mesh_duality.core.io import write_mesh
 
     path = tmp_path / "octa.ply"
     write_mesh(path, g.octahedron())
@@ -352,13 +352,13 @@ def _all_finite(value) -> bool:
 
 
 def _with_unreferenced_vertex(mesh):
-    from core import TriMesh
+    from mesh_duality.core import TriMesh
 
     return TriMesh(np.vstack([mesh.points, [[7.0, 7.0, 7.0]]]), mesh.faces)
 
 
 def _two_components(a, b):
-    from core import TriMesh
+    from mesh_duality.core import TriMesh
 
     return TriMesh(
         np.vstack([a.points, b.points + 5.0]), np.vstack([a.faces, b.faces + a.n_vertices])
@@ -391,8 +391,8 @@ def test_several_components_give_finite_evidence_under_every_verdict():
 
 
 def test_claims_json_holds_no_nan_infinity_or_null_evidence(tmp_path, capsys):
-    from app.cli import main
-    from core.io import write_mesh
+    from mesh_duality.app.cli import main
+    from mesh_duality.core.io import write_mesh
 
     mesh = g.jitter(g.random_edge_flips(g.icosphere(2), 0.1, seed=6), 0.1, seed=6)
     path = tmp_path / "extra.npz"

@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.cli import main
-from core import TriMesh
-from core import generators as g
-from core.io import read_mesh, write_mesh
-from core.reconstruct import odd_odd_edges
+from mesh_duality.app.cli import main
+from mesh_duality.core import TriMesh
+from mesh_duality.core import generators as g
+from mesh_duality.core.io import read_mesh, write_mesh
+from mesh_duality.core.reconstruction.methods import odd_odd_edges
 from tests.cli_process import headless_env, run_cli
 
 ASSETS = Path(__file__).resolve().parent.parent / "assets"
@@ -285,10 +285,9 @@ class _Exited(Exception):
     [(["info", "assets/cow.off"], True), (["gui"], False), ([], False), (["nope"], False)],
 )
 def test_console_script_ends_commands_at_once_but_not_the_gui(monkeypatch, argv, quick):
-    """The console script's ``os._exit`` after a command (no interpreter teardown, numba's
-    objects frozen once imported), the usual ``sys.exit`` for the GUI (bare, or a bare
-    path) and for a routing error."""
-    import app.cli as cli
+    """The console script's ``os._exit`` after a command (no interpreter teardown), the
+    usual ``sys.exit`` for the GUI (bare, or a bare path) and for a routing error."""
+    import mesh_duality.app.cli as cli
 
     monkeypatch.setattr(cli, "main", lambda: 7)
     monkeypatch.setattr(cli.sys, "argv", ["mesh-duality", *argv])
@@ -297,11 +296,9 @@ def test_console_script_ends_commands_at_once_but_not_the_gui(monkeypatch, argv,
         raise _Exited(code)
 
     monkeypatch.setattr(cli.os, "_exit", quick_exit)
-    monkeypatch.setattr(cli.jit, "FREEZE_AFTER_IMPORT", False)  # (restored after the test)
     with pytest.raises(_Exited if quick else SystemExit) as caught:
         cli.console_main()
     assert caught.value.code == 7
-    assert cli.jit.FREEZE_AFTER_IMPORT == quick  # a short process freezes numba's objects
 
 
 def test_console_script_flushes_its_output_before_ending(tmp_path):

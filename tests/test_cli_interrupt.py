@@ -19,7 +19,7 @@ def interrupted(argv: list[str], after: float, cwd) -> subprocess.CompletedProce
     """``python -m app.cli ARGV`` sent SIGINT ``after`` seconds (as a terminal's Ctrl-C
     is: to its process group)."""
     child = subprocess.Popen(
-        [sys.executable, "-m", "app.cli", *argv],
+        [sys.executable, "-m", "mesh_duality.app.cli", *argv],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -74,8 +74,8 @@ def test_ctrl_c_during_a_write_leaves_the_old_file_and_no_temporary(tmp_path):
         f"""
         import os, signal, sys, time
         from pathlib import Path
-        from app import cli
-        from core.io import atomic_write
+        from mesh_duality.app import cli
+        from mesh_duality.core.io import atomic_write
 
         signal.signal(signal.SIGINT, cli._end_interrupted)  # as console_main installs it
 

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from app.cli import main
+from mesh_duality.app.cli import main
 
 READABLE = [".ply", ".obj", ".stl", ".off", ".npz", ".vtk", ".vtp"]
 
@@ -63,7 +63,7 @@ def test_a_seed_edge_vertex_out_of_range_is_named(capsys):
 def test_every_option_of_every_command_says_what_it_does_in_plain_text():
     import argparse
 
-    from app.cli import build_parser
+    from mesh_duality.app.cli import build_parser
 
     parser = build_parser()
     (commands,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]

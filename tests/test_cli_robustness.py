@@ -19,13 +19,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.cli import main
-from core import generators as g
-from core import io as core_io
-from core.dual import dual_mesh
-from core.errors import ParameterError
-from core.io import atomic_write, read_mesh, write_mesh
-from core.reconstruct import odd_odd_edges, reconstruct
+from mesh_duality.app.cli import main
+from mesh_duality.core import generators as g
+from mesh_duality.core import io as core_io
+from mesh_duality.core.dual import dual_mesh
+from mesh_duality.core.errors import ParameterError
+from mesh_duality.core.io import atomic_write, read_mesh, write_mesh
+from mesh_duality.core.reconstruction.methods import odd_odd_edges, reconstruct
 from tests.cli_process import run_cli
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -246,7 +246,7 @@ def test_figures_out_a_read_only_directory(capsys, read_only_dir):
 
 def test_any_os_error_is_one_line_naming_the_file_with_exit_3(capsys, monkeypatch):
     """The generic guard of app/cli.py: an OSError a command did not expect."""
-    from app.commands import info
+    from mesh_duality.app.commands import info
 
     def refused(_args):
         raise PermissionError(errno.EPERM, "Operation not permitted", "/some/where/fig4")
@@ -355,7 +355,7 @@ def test_every_mesh_writer_writes_vtk_formats_in_a_fresh_process(
     monkeypatch.chdir(ROOT)
     assert main([*argv, "-o", str(tmp_path / "x.npz")]) == 0
     capsys.readouterr()
-    import app.meshio_vtk  # noqa: F401  (to read it back here)
+    import mesh_duality.app.meshio_vtk  # noqa: F401  (to read it back here)
 
     written, expected = read_mesh(out), read_mesh(tmp_path / "x.npz")
     np.testing.assert_array_equal(written.faces, expected.faces)

@@ -10,10 +10,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.cli import main
-from core import generators, perturbation
-from core.io import read_mesh, write_mesh
-from core.smoothing import PAPER_LAMBDA, PAPER_MU, TAUBIN_LAMBDA, TAUBIN_MU, smooth
+from mesh_duality.app.cli import main
+from mesh_duality.core import generators
+from mesh_duality.core.io import read_mesh, write_mesh
+from mesh_duality.core.smoothing import perturbation
+from mesh_duality.core.smoothing.methods import (
+    PAPER_LAMBDA,
+    PAPER_MU,
+    TAUBIN_LAMBDA,
+    TAUBIN_MU,
+    smooth,
+)
 
 ROOT = Path(__file__).resolve().parent.parent
 JSON_KEYS = {
@@ -216,7 +223,7 @@ def test_subprocess_refusal_prints_one_line_and_exits_3(tmp_path, sphere_file):
         [
             sys.executable,
             "-m",
-            "app.cli",
+            "mesh_duality.app.cli",
             "smooth",
             str(sphere_file),
             "--lam",

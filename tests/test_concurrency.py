@@ -7,7 +7,7 @@ import threading
 
 import pytest
 
-from core import concurrency
+from mesh_duality.core import concurrency
 
 
 @pytest.fixture(params=[True, False], ids=["two cores", "one core"])

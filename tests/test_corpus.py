@@ -21,11 +21,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import app.commands.output as output
-import core.errors
-from app.cli import main
-from core.errors import MeshError
-from core.io import read_mesh
+import mesh_duality.app.commands.output as output
+from mesh_duality.app.cli import main
+from mesh_duality.core import errors
+from mesh_duality.core.errors import MeshError
+from mesh_duality.core.io import read_mesh
 
 ROOT = Path(__file__).resolve().parent.parent
 BAD = ROOT / "tests" / "data" / "bad"
@@ -37,9 +37,9 @@ MESH_COMMANDS = ("info", "dual", "reconstruct", "noise", "smooth")
 
 DOCUMENTED_NAN = {
     "growth_per_ring": (
-        "core.noise_propagation.NoiseResult: NaN when fewer than 3 BFS depths have d_v > 0"
+        "core.reconstruction.noise.NoiseResult: NaN when fewer than 3 BFS depths have d_v > 0"
     ),
-    "max_d_n": "core.noise_propagation.NoiseResult.c_n: NaN when every face has zero area",
+    "max_d_n": "core.reconstruction.noise.NoiseResult.c_n: NaN when every face has zero area",
     "mean_normal_angle_deg": "core.metrics.MeshComparison: NaN when no face can be compared",
     "noisy_mean_normal_angle_deg": "core.metrics.MeshComparison: NaN when no face is compared",
 }
@@ -85,8 +85,10 @@ def test_corpus_covers_every_case_the_issue_lists():
     error_names = {e["error"] for e in INVALID}
     documented = {
         n
-        for n, c in vars(core.errors).items()
-        if isinstance(c, type) and issubclass(c, MeshError) and c.__module__ == "core.errors"
+        for n, c in vars(errors).items()
+        if isinstance(c, type)
+        and issubclass(c, MeshError)
+        and c.__module__ == "mesh_duality.core.errors"
     }
     assert error_names <= documented
     # every validation error TriMesh can raise for a file is exercised
@@ -102,7 +104,7 @@ def test_corpus_covers_every_case_the_issue_lists():
 @pytest.mark.parametrize("entry", INVALID, ids=_ids(INVALID))
 def test_core_raises_the_documented_error_naming_the_problem(entry):
     path = BAD / entry["file"]
-    expected = getattr(core.errors, entry["error"])
+    expected = getattr(errors, entry["error"])
     with pytest.raises(MeshError) as info:
         read_mesh(path)
     assert type(info.value) is expected, f"{type(info.value).__name__}: {info.value}"
@@ -119,7 +121,7 @@ def test_billion_face_headers_are_refused_without_allocating():
     tracemalloc.start()
     try:
         for entry in huge:
-            with pytest.raises(core.errors.MeshFileError, match="claim"):
+            with pytest.raises(errors.MeshFileError, match="claim"):
                 read_mesh(BAD / entry["file"])
         _, peak = tracemalloc.get_traced_memory()
     finally:
@@ -166,7 +168,7 @@ def test_the_installed_command_exits_3_without_traceback():
     files = ["billion_faces.ply", "bowtie.off", "nan_coordinates.obj", "quads.ply"]
     code = (
         "import sys\n"
-        "from app.cli import main\n"
+        "from mesh_duality.app.cli import main\n"
         "codes = [main(['info', f]) for f in sys.argv[1:]]\n"
         "sys.exit(0 if codes == [3] * len(codes) else 1)\n"
     )
@@ -184,7 +186,13 @@ def test_the_installed_command_exits_3_without_traceback():
     assert all(line.startswith("error: ") for line in lines)
     assert "Traceback" not in done.stderr
     single = subprocess.run(
-        [sys.executable, "-m", "app.cli", "info", str(BAD / "three_faces_on_edge.off")],
+        [
+            sys.executable,
+            "-m",
+            "mesh_duality.app.cli",
+            "info",
+            str(BAD / "three_faces_on_edge.off"),
+        ],
         capture_output=True,
         text=True,
         cwd=ROOT,
@@ -303,9 +311,10 @@ def test_tiny_coordinates_are_not_all_reported_as_zero_area():
 
 
 def test_single_triangle_reconstructs_to_a_verdict_not_an_index_error():
-    """Least squares on a mesh without interior edges (core.kernel.solve_from_dual)."""
-    from core.dual import dual_mesh
-    from core.reconstruct import reconstruct
+    """Least squares on a mesh without interior edges
+    (core.reconstruction.null_space.solve_from_dual)."""
+    from mesh_duality.core.dual import dual_mesh
+    from mesh_duality.core.reconstruction.methods import reconstruct
 
     mesh = read_mesh(BAD / "single_triangle.obj")
     result = reconstruct(dual_mesh(mesh), "least-squares")
@@ -317,7 +326,7 @@ def test_single_triangle_reconstructs_to_a_verdict_not_an_index_error():
 
 def test_inverse_distance_weights_of_coincident_points_are_finite_and_uniform():
     """All points equal: every distance is 0 and the weights must stay finite (no overflow)."""
-    from core import operators
+    from mesh_duality.core import operators
 
     mesh = read_mesh(BAD / "all_coincident.off")
     for average in (operators.average_ff, operators.average_vv):

@@ -7,7 +7,7 @@ import csv
 import numpy as np
 import pytest
 
-from app.csv_columns import read_columns_csv, write_columns_csv
+from mesh_duality.app.csv_columns import read_columns_csv, write_columns_csv
 
 
 def test_cells_are_exact_floats_ints_and_flags_and_short_columns_are_padded(tmp_path):

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core import generators as g
-from core.dual import dual_mesh
-from core.table1 import CLASS_NAMES, CLASS_RANGES, valence_class
+from mesh_duality.core import generators as g
+from mesh_duality.core.dual import dual_mesh
+from mesh_duality.core.table1 import CLASS_NAMES, CLASS_RANGES, valence_class
 from tests.meshes import bipyramid, canonical_faces
 
 
@@ -108,8 +108,8 @@ def test_boundary_vertices_have_open_chains():
 )
 def test_a_dual_with_nan_inf_or_huge_vertices_is_refused_naming_them(value, error, words):
     """Dual vertices (from a file, say) bad in two rows: refused with the rows named."""
-    from core import errors
-    from core.dual import DualMesh
+    from mesh_duality.core import errors
+    from mesh_duality.core.dual import DualMesh
 
     d = dual_mesh(g.icosphere(1))
     bad = d.barycenters.copy()

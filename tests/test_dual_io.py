@@ -13,10 +13,10 @@ import re
 import numpy as np
 import pytest
 
-from core import generators
-from core.dual import dual_mesh
-from core.errors import MeshFileError
-from core.io.dual import DUAL_SUFFIXES, dual_from_lists, load_dual, save_dual
+from mesh_duality.core import generators
+from mesh_duality.core.dual import dual_mesh
+from mesh_duality.core.errors import MeshFileError
+from mesh_duality.core.io.dual import DUAL_SUFFIXES, dual_from_lists, load_dual, save_dual
 
 
 def grid_dual():
@@ -80,12 +80,6 @@ def test_a_missing_or_empty_dual_file_is_named(tmp_path):
         load_dual(tmp_path / "e.ply")
 
 
-def test_the_old_module_name_still_imports():
-    import core.dual_io
-
-    assert core.dual_io.save_dual is save_dual and core.dual_io.load_dual is load_dual
-
-
 def test_obj_reads_barycenters_back_bit_exactly(tmp_path):
     rng = np.random.default_rng(7)
     grid = generators.grid(6, 5)
@@ -129,7 +123,7 @@ def test_the_dual_ply_is_read_by_meshio_and_vtk_as_b_and_the_closed_faces(tmp_pa
 
 def test_a_dual_with_an_unreferenced_primal_vertex_round_trips_through_ply(tmp_path):
     grid = generators.grid(2, 2)
-    from core.mesh import TriMesh
+    from mesh_duality.core.mesh import TriMesh
 
     mesh = TriMesh(np.vstack([grid.points, [[5.0, 5.0, 5.0]]]), grid.faces)
     dual = dual_mesh(mesh)
@@ -143,10 +137,10 @@ def test_a_dual_with_an_unreferenced_primal_vertex_round_trips_through_ply(tmp_p
 def test_a_dual_file_given_as_a_mesh_is_named_a_dual_with_the_command_that_reads_it(
     tmp_path, capsys, suffix
 ):
-    from app.cli import main
-    from core import TriMesh
-    from core.io import write_mesh
-    from core.io.dual import is_dual_file
+    from mesh_duality.app.cli import main
+    from mesh_duality.core import TriMesh
+    from mesh_duality.core.io import write_mesh
+    from mesh_duality.core.io.dual import is_dual_file
 
     # the tetrahedron's dual is four triangles: it would read as a triangle mesh unnoticed
     points = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]])

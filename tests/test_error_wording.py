@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core.errors import counted, describe, describe_indices, singular
+from mesh_duality.core.errors import counted, describe, describe_indices, singular
 
 
 @pytest.mark.parametrize(

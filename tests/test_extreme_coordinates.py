@@ -15,15 +15,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import core
-from core import TriMesh, metrics, numeric, operators, perturbation
-from core.dual import dual_mesh
-from core.errors import CoordinateTooLargeError, NonFiniteError
-from core.io import read_mesh, write_mesh
-from core.mesh import MAX_COORDINATE, validate
-from core.reconstruct import reconstruct
-from core.repair import repair
-from core.theorem import theorem1_residuals
+from mesh_duality import core
+from mesh_duality.core import TriMesh, metrics, numeric, operators
+from mesh_duality.core.dual import dual_mesh
+from mesh_duality.core.errors import CoordinateTooLargeError, NonFiniteError
+from mesh_duality.core.io import read_mesh, write_mesh
+from mesh_duality.core.mesh import MAX_COORDINATE, validate
+from mesh_duality.core.reconstruction.methods import reconstruct
+from mesh_duality.core.repair import repair
+from mesh_duality.core.smoothing import perturbation
+from mesh_duality.core.theorem import theorem1_residuals
 
 BAD = Path(__file__).resolve().parent / "data" / "bad"
 _spec = importlib.util.spec_from_file_location("make_corpus", BAD / "make_corpus.py")
@@ -227,8 +228,8 @@ def test_row_norms_neither_underflow_nor_overflow():
 
 
 def test_a_dual_file_beyond_the_bound_is_refused_too(tmp_path, capsys):
-    from app.cli import main
-    from core.io.dual import load_dual, save_dual
+    from mesh_duality.app.cli import main
+    from mesh_duality.core.io.dual import load_dual, save_dual
 
     path = tmp_path / "dual.npz"
     save_dual(path, dual_mesh(ico(1e100)))

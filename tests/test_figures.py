@@ -23,17 +23,17 @@ import pytest
 import scipy.sparse as sp
 from PIL import Image
 
-from app.cli import main
-from app.commands.figures import ProgressBar
-from app.commands.gui import HEADLESS_HINT
-from app.csv_columns import read_columns_csv as read_csv
-from app.figures import FIGURE_NAMES
-from app.scene.palette import PAPER_PALETTE, hex_to_rgb
-from core import generators as g
-from core.claims import CLAIM_IDS
-from core.io import read_polygons, write_mesh
-from core.noise_propagation import PAPER_EPSILON, noise_propagation
-from core.reconstruct import odd_odd_edges
+from mesh_duality.app.cli import main
+from mesh_duality.app.commands.figures import ProgressBar
+from mesh_duality.app.commands.gui import HEADLESS_HINT
+from mesh_duality.app.csv_columns import read_columns_csv as read_csv
+from mesh_duality.app.figures import FIGURE_NAMES
+from mesh_duality.app.scene.palette import PAPER_PALETTE, hex_to_rgb
+from mesh_duality.core import generators as g
+from mesh_duality.core.claims import CLAIM_IDS
+from mesh_duality.core.io import read_polygons, write_mesh
+from mesh_duality.core.reconstruction.methods import odd_odd_edges
+from mesh_duality.core.reconstruction.noise import PAPER_EPSILON, noise_propagation
 from tests.cli_process import run_cli
 from tests.meshes import bipyramid
 

@@ -1,6 +1,6 @@
-"""core.filter_basis: Sec. 5's filters for any λ, μ at one k from one Chebyshev basis.
+"""core.smoothing.filter_basis: Sec. 5's filters for any λ, μ at one k from one Chebyshev basis.
 
-Every expectation is an independent run of core.smoothing (k iterations) on the same mesh,
+Every expectation is an independent run of core.smoothing.methods (k iterations) on the same mesh,
 or the filter polynomial evaluated directly.
 """
 
@@ -10,12 +10,17 @@ import numpy as np
 import pytest
 from numpy.polynomial import chebyshev
 
-from core import TriMesh, generators, perturbation, smoothing
-from core import _fast_smoothing as fast
-from core.errors import ParameterError
-from core.filter_basis import FilterBasis, chebyshev_coefficients, filter_polynomial_degree
+from mesh_duality.core import TriMesh, generators, kernels
+from mesh_duality.core.errors import ParameterError
+from mesh_duality.core.smoothing import methods as smoothing
+from mesh_duality.core.smoothing import perturbation
+from mesh_duality.core.smoothing.filter_basis import (
+    FilterBasis,
+    chebyshev_coefficients,
+    filter_polynomial_degree,
+)
 
-BACKENDS = ["numpy", *(["numba"] if fast.AVAILABLE else [])]
+BACKENDS = ["numpy", *(["numba"] if kernels.AVAILABLE else [])]
 PAIRS = [(0.6, -0.564), (0.6307, -0.6732), (0.33, -0.34), (1.3, -1.5)]  # the last diverges
 
 

@@ -1,4 +1,5 @@
-"""``import core`` is the library: flat names, (points, faces) pairs, clear TypeErrors."""
+"""``from mesh_duality import core`` is the library: flat names, (points, faces) pairs, clear
+TypeErrors."""
 
 from __future__ import annotations
 
@@ -9,9 +10,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import core
-from core import operators
-from core.errors import DuplicateFaceError, MeshError
+from mesh_duality import core
+from mesh_duality.core import operators
+from mesh_duality.core.errors import DuplicateFaceError, MeshError
 
 ROOT = Path(__file__).resolve().parent.parent
 FRONT_DOOR = (
@@ -31,18 +32,38 @@ OPERATORS = (
 def test_the_front_door_names_are_functions_of_their_modules():
     for name in FRONT_DOOR:
         assert callable(getattr(core, name)), name
-    __import__("core.reconstruct")  # binding the submodule must not hide the function
-    assert core.reconstruct is sys.modules["core.reconstruct"].reconstruct
+    # binding the subpackage must not hide the function
+    __import__("mesh_duality.core.reconstruction.methods")
+    assert core.reconstruct is sys.modules["mesh_duality.core.reconstruction.methods"].reconstruct
     assert core.generators.icosphere is core.icosphere
-    assert set(FRONT_DOOR) <= set(core.__all__) <= set(dir(core))
+    assert set(FRONT_DOOR) <= set(core.__all__) <= {*dir(core), "__version__"}
+
+
+def test_every_public_name_is_what_its_name_says():
+    """No public name of the front door is a module where a user expects a function
+    (``core.dual(mesh)`` was a module): every name loads, and only the four listed
+    submodules are modules."""
+    import types
+
+    modules = {n for n in core.__all__ if isinstance(getattr(core, n), types.ModuleType)}
+    assert modules == {"generators", "io", "metrics", "smoothing"}
+    assert "dual" not in core.__all__
 
 
 def test_import_core_loads_only_the_mesh_model():
-    code = "import core, sys; print(sorted(m for m in sys.modules if m.startswith('core')))"
+    code = (
+        "import sys; from mesh_duality import core; "
+        "print(sorted(m for m in sys.modules if m.startswith('mesh_duality')))"
+    )
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True
     ).stdout
-    for heavy in ("core.reconstruct", "core.smoothing", "core.io", "core.noise_propagation"):
+    for heavy in (
+        "mesh_duality.core.reconstruction.methods",
+        "mesh_duality.core.smoothing.methods",
+        "mesh_duality.core.io",
+        "mesh_duality.core.reconstruction.noise",
+    ):
         assert f"'{heavy}'" not in out
 
 
@@ -208,7 +229,7 @@ def test_every_operator_takes_a_pair(pair):
 
 def test_a_pyvista_mesh_is_refused_by_core_and_converted_by_app():
     pv = pytest.importorskip("pyvista")
-    from app.interop import from_pyvista, to_pyvista
+    from mesh_duality.app.interop import from_pyvista, to_pyvista
 
     sphere = pv.Icosphere(nsub=1)
     with pytest.raises(TypeError, match=r"got a pyvista\.\S*PolyData"):
@@ -225,7 +246,7 @@ def test_a_pyvista_mesh_is_refused_by_core_and_converted_by_app():
 
 
 def test_trimesh_and_open3d_style_objects_convert_both_ways():
-    from app.interop import from_arrays_of, to_arrays
+    from mesh_duality.app.interop import from_arrays_of, to_arrays
 
     class Open3DLike:  # Open3D names the faces .triangles
         vertices = TETRA_POINTS

@@ -32,11 +32,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from core import TriMesh, generators
-from core.dual import DualMesh, dual_mesh
-from core.errors import MeshError, MeshFileError
-from core.io import read_mesh, read_polygons, write_mesh
-from core.io.dual import load_dual, save_dual
+from mesh_duality.core import TriMesh, generators
+from mesh_duality.core.dual import DualMesh, dual_mesh
+from mesh_duality.core.errors import MeshError, MeshFileError
+from mesh_duality.core.io import read_mesh, read_polygons, write_mesh
+from mesh_duality.core.io.dual import load_dual, save_dual
 
 DATA = Path(__file__).resolve().parent / "data"
 MESH_SUFFIXES = (".ply", ".obj", ".stl", ".off", ".npz")

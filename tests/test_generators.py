@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core import generators as g
+from mesh_duality.core import generators as g
 
 
 @pytest.mark.parametrize(

@@ -7,7 +7,7 @@ import json
 
 import pytest
 
-from app import huge_pages
+from mesh_duality.app import huge_pages
 from tests.cli_process import headless_env, python_output
 
 # the settings' text as the kernel prints it (Documentation/admin-guide/mm/transhuge.rst)
@@ -52,7 +52,7 @@ def test_unreadable_settings_leave_numpy_alone():
 CHILD = """
     import json, numpy as np
     from numpy._core.multiarray import _get_madvise_hugepage
-    from app import huge_pages
+    from mesh_duality.app import huge_pages
     huge_pages.kernel_setting = lambda name: {{"enabled": {enabled!r}, "defrag": {defrag!r}}}[name]
     before = _get_madvise_hugepage()
     turned_off = huge_pages.avoid_compaction_stalls()
@@ -92,7 +92,7 @@ def test_the_command_line_applies_the_policy():
     code = f"""
         import json
         from numpy._core.multiarray import _get_madvise_hugepage
-        from app import cli, huge_pages
+        from mesh_duality.app import cli, huge_pages
         huge_pages.kernel_setting = {settings!r}.get
         try:
             cli.main(["--version"])

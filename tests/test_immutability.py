@@ -8,12 +8,17 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from core import generators, operators
-from core.dual import DualMesh, dual_mesh
-from core.mesh import TriMesh
-from core.reconstruct import reconstruct
-from core.smoothing import dual_smooth, laplacian_smooth, smooth, taubin_smooth
-from core.topology import Topology
+from mesh_duality.core import generators, operators
+from mesh_duality.core.dual import DualMesh, dual_mesh
+from mesh_duality.core.mesh import TriMesh
+from mesh_duality.core.reconstruction.methods import reconstruct
+from mesh_duality.core.smoothing.methods import (
+    dual_smooth,
+    laplacian_smooth,
+    smooth,
+    taubin_smooth,
+)
+from mesh_duality.core.topology import Topology
 
 OPERATORS = ("incidence_vf", "average_vf", "average_fv")
 WEIGHTED = ("average_vv", "average_ff", "laplacian", "dual_laplacian")
@@ -91,7 +96,7 @@ def test_operators_of_a_pair_are_read_only_and_leave_the_callers_arrays_alone(di
 
 
 def test_write_mesh_of_a_pair_leaves_the_callers_arrays_writable(disc, tmp_path):
-    from core.io import read_mesh, write_mesh
+    from mesh_duality.core.io import read_mesh, write_mesh
 
     points, faces = disc.points.copy(), disc.faces.copy()
     write_mesh(tmp_path / "disc.npz", (points, faces))

@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from core import generators, io
-from core.errors import (
+from mesh_duality.core import generators, io
+from mesh_duality.core.errors import (
     IndexOutOfRangeError,
     MeshError,
     MeshFileError,
@@ -26,9 +26,16 @@ from core.errors import (
     NonTriangleFaceError,
     ParameterError,
 )
-from core.io import PolygonMesh, read_fields, read_mesh, read_polygons, write_mesh, write_polygons
-from core.mesh import TriMesh
-from core.topology import CSR
+from mesh_duality.core.io import (
+    PolygonMesh,
+    read_fields,
+    read_mesh,
+    read_polygons,
+    write_mesh,
+    write_polygons,
+)
+from mesh_duality.core.mesh import TriMesh
+from mesh_duality.core.topology import CSR
 
 DATA = Path(__file__).resolve().parent / "data" / "io"
 PYRAMID = np.array(
@@ -169,7 +176,7 @@ def test_a_polygon_of_more_than_255_corners_is_written_with_int_counts(tmp_path)
 def test_text_rows_of_mixed_sizes_and_tags_keep_their_order(monkeypatch, rows_per_write):
     import io as text_io
 
-    from core.io import files
+    from mesh_duality.core.io import files
 
     monkeypatch.setattr(files, "TEXT_ROWS_PER_WRITE", rows_per_write)  # chunk edges too
     rows = [[1, 2, 3], [4, 5], [6], [7, 8, 9, 10], [11, 12], [13, 14, 15]]
@@ -543,7 +550,7 @@ needs_pyvista = pytest.mark.skipif(
 @needs_pyvista
 @pytest.mark.parametrize("suffix", [".vtp", ".vtk"])
 def test_vtk_formats_through_the_app(tmp_path, meshes, suffix):
-    import app.meshio_vtk  # noqa: F401  (registers .vtk and .vtp)
+    import mesh_duality.app.meshio_vtk  # noqa: F401  (registers .vtk and .vtp)
 
     assert suffix in io.SUPPORTED_READ and suffix in io.SUPPORTED_WRITE
     mesh = meshes["torus"]
@@ -575,7 +582,7 @@ def test_vtk_formats_through_the_app(tmp_path, meshes, suffix):
 def test_vtk_unstructured_grid_of_polygons(tmp_path):
     import meshio
 
-    import app.meshio_vtk  # noqa: F401
+    import mesh_duality.app.meshio_vtk  # noqa: F401
 
     path = tmp_path / "grid.vtk"
     meshio.write(

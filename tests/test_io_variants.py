@@ -9,11 +9,11 @@ import warnings
 import numpy as np
 import pytest
 
-from core import generators
-from core.errors import MeshFileError, NonManifoldVertexError
-from core.io import read_fields, read_mesh, read_polygons, write_mesh
-from core.io.off import FaceCountWarning
-from core.io.stl import CoincidentVerticesWarning, coincident_vertices
+from mesh_duality.core import generators
+from mesh_duality.core.errors import MeshFileError, NonManifoldVertexError
+from mesh_duality.core.io import read_fields, read_mesh, read_polygons, write_mesh
+from mesh_duality.core.io.off import FaceCountWarning
+from mesh_duality.core.io.stl import CoincidentVerticesWarning, coincident_vertices
 
 TETRA = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]])
 TETRA_FACES = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
@@ -211,7 +211,7 @@ def test_coincident_vertices_pair_each_later_vertex_with_the_first_at_its_place(
 def test_equal_rows_groups_equal_positions_in_order_of_first_appearance(
     monkeypatch, dtype, one_hash
 ):
-    from core.io import stl
+    from mesh_duality.core.io import stl
 
     if one_hash:  # every row the same hash: the exact fallback must give the same groups
         monkeypatch.setattr(stl, "HASH_FACTORS", (np.uint64(0),) * 3)

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core import generators as g
-from core.kernel import kernel_info, solve_from_dual
-from core.operators import average_fv
+from mesh_duality.core import generators as g
+from mesh_duality.core.operators import average_fv
+from mesh_duality.core.reconstruction.null_space import kernel_info, solve_from_dual
 
 
 def _dense_nullity(mesh) -> int:
@@ -45,7 +45,7 @@ def test_kernel_dimension_matches_dense_svd_on_jittered_geometry(name):
 def test_two_components_add_their_kernels():
     a = g.octahedron()
     b = g.icosahedron()
-    from core import TriMesh
+    from mesh_duality.core import TriMesh
 
     both = TriMesh(np.vstack([a.points, b.points + 3]), np.vstack([a.faces, b.faces + 6]))
     info = kernel_info(both.topology)

@@ -7,8 +7,8 @@ import textwrap
 
 import pytest
 
-from app.lessons import LESSONS_DIR, builtin_lessons
-from app.lessons.loader import (
+from mesh_duality.app.lessons import LESSONS_DIR, builtin_lessons
+from mesh_duality.app.lessons.loader import (
     CAMERA_PRESETS,
     TABS,
     LessonError,
@@ -17,10 +17,10 @@ from app.lessons.loader import (
     parse_lesson,
     resolve_mesh,
 )
-from app.loading import load_mesh
-from core.errors import MeshError
-from core.generators import mesh_from_spec, octahedron
-from core.io import write_mesh
+from mesh_duality.app.loading import load_mesh
+from mesh_duality.core.errors import MeshError
+from mesh_duality.core.generators import mesh_from_spec, octahedron
+from mesh_duality.core.io import write_mesh
 
 GOOD_STEP = """
 [[step]]

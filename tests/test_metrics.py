@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core import TriMesh, generators, metrics, perturbation
-from core.errors import ShapeError
-from core.metrics import (
+from mesh_duality.core import TriMesh, generators, metrics
+from mesh_duality.core.errors import ShapeError
+from mesh_duality.core.metrics import (
     ErrorReference,
     bounding_box_diagonal_ratio,
     compare,
@@ -19,6 +19,7 @@ from core.metrics import (
     vertex_errors,
     volume_ratio,
 )
+from mesh_duality.core.smoothing import perturbation
 
 
 def unit_cube() -> TriMesh:
@@ -162,12 +163,12 @@ def test_component_volumes_of_a_cube_and_an_inverted_tetrahedron():
 
 
 def test_component_volumes_compiled_and_numpy_agree_on_a_large_mesh(monkeypatch):
-    from core import jit
+    from mesh_duality.core import kernels as jit
 
     big, small = generators.icosphere(6), generators.icosphere(2, radius=0.5)  # 81,920 + 320
     shifted = small.with_points(small.points + 3.0)
     mesh = _union(generators.subdivide(big), shifted)  # 327,680 faces: the compiled pass
-    assert jit.mesh_kernels(mesh.n_faces) is not None or not jit.AVAILABLE
+    assert jit.load("mesh", mesh.n_faces) is not None or not jit.AVAILABLE
     compiled = mesh.component_volumes
     monkeypatch.setattr(jit, "AVAILABLE", False)
     plain = _union(generators.subdivide(big), shifted).component_volumes
@@ -178,7 +179,7 @@ def test_component_volumes_compiled_and_numpy_agree_on_a_large_mesh(monkeypatch)
 
 @pytest.mark.parametrize("backend", ["auto", "numpy"])
 def test_the_vertex_pass_alone_gives_d_v_and_its_colour_range(backend):
-    from core.metrics import finish_error_arrays, vertex_error_pass
+    from mesh_duality.core.metrics import finish_error_arrays, vertex_error_pass
 
     closed = generators.icosphere(3)
     noisy = perturbation.normal_noise(closed, 0.4, 1)

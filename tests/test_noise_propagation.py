@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core import NotReconstructibleError
-from core import generators as g
-from core.dual import dual_mesh
-from core.noise_propagation import noise_propagation
-from core.reconstruct import reconstruct
+from mesh_duality.core import NotReconstructibleError
+from mesh_duality.core import generators as g
+from mesh_duality.core.dual import dual_mesh
+from mesh_duality.core.reconstruction.methods import reconstruct
+from mesh_duality.core.reconstruction.noise import noise_propagation
 
 
 @pytest.fixture(scope="module")

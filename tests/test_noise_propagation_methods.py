@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from core import TriMesh
-from core import generators as g
-from core.io import read_mesh
-from core.noise_propagation import LINEAR_METHODS, NOISE_METHODS, noise_propagation
+from mesh_duality.core import TriMesh
+from mesh_duality.core import generators as g
+from mesh_duality.core.io import read_mesh
+from mesh_duality.core.reconstruction.noise import LINEAR_METHODS, NOISE_METHODS, noise_propagation
 from tests.test_regularized import dense_n_fv
 
 ASSETS = Path(__file__).resolve().parent.parent / "assets"

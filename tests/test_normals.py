@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from core import generators
-from core.mesh import TriMesh
-from core.normals import vertex_normals
+from mesh_duality.core import generators
+from mesh_duality.core.mesh import TriMesh
+from mesh_duality.core.normals import vertex_normals
 
 # Around vertex 0: a face in z = 0 (normal +z, area 2), one in x = 0 (normal +x, area 1)
 # and a zero-area face along the z axis that must not contribute; vertex 5 is in no face.

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core.numeric import column_bounds
+from mesh_duality.core.numeric import column_bounds
 
 
 @pytest.mark.parametrize("shape", [(1, 3), (7, 3), (1000, 3), (50, 2), (9, 5)])

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core.numeric import unique
+from mesh_duality.core.numeric import unique
 
 
 @pytest.mark.parametrize("dtype", [np.int32, np.int64, np.float64])
@@ -25,8 +25,8 @@ def test_unique_of_a_2d_array_is_of_its_flattened_values():
 
 def test_dual_edges_are_each_interior_edge_once():
     """The dual graph of a closed mesh has one arc per primal edge (convention 6)."""
-    from core.dual import dual_mesh
-    from core.generators import icosphere
+    from mesh_duality.core.dual import dual_mesh
+    from mesh_duality.core.generators import icosphere
 
     mesh = icosphere(3)
     edges = dual_mesh(mesh).dual_edges

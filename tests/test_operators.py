@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from core import operators as ops
-from core.generators import grid, icosphere, jitter, random_edge_flips, uv_torus
-from core.io import read_mesh
-from core.mesh import TriMesh
+from mesh_duality.core import operators as ops
+from mesh_duality.core.generators import grid, icosphere, jitter, random_edge_flips, uv_torus
+from mesh_duality.core.io import read_mesh
+from mesh_duality.core.mesh import TriMesh
 
 ROOT = Path(__file__).resolve().parent.parent
 TETRAHEDRON = TriMesh(

@@ -32,8 +32,8 @@ pytestmark = pytest.mark.slow
 GUI_CHECK = """
 import sys
 from PySide6.QtWidgets import QApplication
-from app.gui.main_window import MainWindow
-from app.lessons.loader import resolve_mesh
+from mesh_duality.app.gui.main_window import MainWindow
+from mesh_duality.app.lessons.loader import resolve_mesh
 app = QApplication(sys.argv[:1])
 window = MainWindow()
 window.show()
@@ -161,7 +161,8 @@ def test_installed_window_opens_on_its_default_mesh(installed):
 
 def test_installed_library_example_on_plain_arrays(installed):
     python, _bin, work, _wheel, _times = installed
-    where = run([str(python), "-c", "import core; print(core.__file__)"], work, clean_env())
+    code = "from mesh_duality import core; print(core.__file__)"
+    where = run([str(python), "-c", code], work, clean_env())
     assert "site-packages" in where.stdout  # the installed copy, not the checkout
     script = work / "example.py"
     script.write_text(library_example(), encoding="utf-8")

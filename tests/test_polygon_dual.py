@@ -6,9 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
-from core import generators as g
-from core.io import read_polygons
-from core.polygon_dual import polygon_barycenters, polygon_propagation
+from mesh_duality.core import generators as g
+from mesh_duality.core.io import read_polygons
+from mesh_duality.core.polygon_dual import polygon_barycenters, polygon_propagation
 
 ASSETS = Path(__file__).resolve().parent.parent / "assets"
 

@@ -16,13 +16,13 @@ from hypothesis import strategies as st
 from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
 
-from core import TriMesh, generators, validate
-from core.dual import dual_mesh
-from core.errors import NotReconstructibleError
-from core.noise_propagation import noise_propagation
-from core.reconstruct import reconstruct
-from core.smoothing import smooth
-from core.theorem import theorem1_residuals
+from mesh_duality.core import TriMesh, generators, validate
+from mesh_duality.core.dual import dual_mesh
+from mesh_duality.core.errors import NotReconstructibleError
+from mesh_duality.core.reconstruction.methods import reconstruct
+from mesh_duality.core.reconstruction.noise import noise_propagation
+from mesh_duality.core.smoothing.methods import smooth
+from mesh_duality.core.theorem import theorem1_residuals
 
 PROPERTY_SETTINGS = settings(
     max_examples=100,

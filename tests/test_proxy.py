@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.scene.dual import dual_polydata
-from app.scene.primal import primal_polydata
-from app.scene.proxy import interaction_proxy
-from core.dual import dual_mesh
-from core.generators import icosphere, uv_torus
+from mesh_duality.app.scene.dual import dual_polydata
+from mesh_duality.app.scene.primal import primal_polydata
+from mesh_duality.app.scene.proxy import interaction_proxy
+from mesh_duality.core.dual import dual_mesh
+from mesh_duality.core.generators import icosphere, uv_torus
 
 
 @pytest.fixture(scope="module")

@@ -7,10 +7,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from core import NotReconstructibleError
-from core import generators as g
-from core.dual import dual_mesh
-from core.reconstruct import (
+from mesh_duality.core import NotReconstructibleError
+from mesh_duality.core import generators as g
+from mesh_duality.core.dual import dual_mesh
+from mesh_duality.core.reconstruction.methods import (
     dual_topology,
     odd_odd_edges,
     reconstruct,

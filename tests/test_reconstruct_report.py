@@ -7,14 +7,14 @@ import json
 import numpy as np
 import pytest
 
-from app.cli import main
-from core import TriMesh
-from core import generators as g
-from core.corner_order import corner_shifts, match_corner_order
-from core.dual import dual_mesh
-from core.io import read_mesh, write_mesh
-from core.kernel import component_kernels
-from core.reconstruct import reconstruct
+from mesh_duality.app.cli import main
+from mesh_duality.core import TriMesh
+from mesh_duality.core import generators as g
+from mesh_duality.core.dual import dual_mesh
+from mesh_duality.core.io import read_mesh, write_mesh
+from mesh_duality.core.reconstruction.corner_order import corner_shifts, match_corner_order
+from mesh_duality.core.reconstruction.methods import reconstruct
+from mesh_duality.core.reconstruction.null_space import component_kernels
 from tests.meshes import canonical_faces
 
 

@@ -4,16 +4,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.scene.reconstruction import error_display, vertex_errors
-from app.scene.reconstruction_readouts import (
+from mesh_duality.app.scene.reconstruction import error_display, vertex_errors
+from mesh_duality.app.scene.reconstruction_readouts import (
     format_number,
     residual_text,
     stats_text,
     verdict_html,
 )
-from core import generators
-from core.dual import dual_mesh
-from core.reconstruct import reconstruct
+from mesh_duality.core import generators
+from mesh_duality.core.dual import dual_mesh
+from mesh_duality.core.reconstruction.methods import reconstruct
 
 
 def test_numbers_say_n_a_and_inf_instead_of_nan():

@@ -5,11 +5,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core import TriMesh
-from core import generators as g
-from core.dual import dual_mesh
-from core.reconstruct import dual_topology
-from core.regularized import _corner, l_curve, regularized_points, smallest_singular_value
+from mesh_duality.core import TriMesh
+from mesh_duality.core import generators as g
+from mesh_duality.core.dual import dual_mesh
+from mesh_duality.core.reconstruction.methods import dual_topology
+from mesh_duality.core.reconstruction.regularized import (
+    _corner,
+    l_curve,
+    regularized_points,
+    smallest_singular_value,
+)
 
 
 def dense_n_fv(faces: np.ndarray, n_vertices: int) -> np.ndarray:

@@ -15,10 +15,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import core.errors
-from app.cli import main
-from core import TriMesh
-from core.errors import (
+from mesh_duality.app.cli import main
+from mesh_duality.core import TriMesh, errors
+from mesh_duality.core.errors import (
     CoordinateTooLargeError,
     EmptyMeshError,
     IndexOutOfRangeError,
@@ -26,8 +25,8 @@ from core.errors import (
     NonFiniteError,
     ParameterError,
 )
-from core.io import read_mesh, read_polygons
-from core.repair import ACTIONS, RepairReport, repair, repair_polygons
+from mesh_duality.core.io import read_mesh, read_polygons
+from mesh_duality.core.repair import ACTIONS, RepairReport, repair, repair_polygons
 from tests.meshes import canonical_faces
 
 BAD = Path(__file__).resolve().parent / "data" / "bad"
@@ -124,7 +123,7 @@ UNREPAIRABLE = [e for e in CORPUS if not e["repairable"]]
 @pytest.mark.parametrize("entry", UNREPAIRABLE, ids=[e["file"] for e in UNREPAIRABLE])
 def test_every_unrepairable_file_raises_its_repair_error_in_one_line(entry, tmp_path, capsys):
     """CORPUS.json's ``repair_error``: what repair raises for a file it cannot fix."""
-    expected = getattr(core.errors, entry["repair_error"])
+    expected = getattr(errors, entry["repair_error"])
     with pytest.raises(MeshError) as info:
         repair_polygons(read_polygons(BAD / entry["file"]))
     assert type(info.value) is expected, f"{type(info.value).__name__}: {info.value}"
@@ -412,7 +411,7 @@ def test_tolerance_must_be_a_finite_non_negative_number(tolerance):
 
 def test_repair_is_vectorized_on_a_large_broken_mesh():
     """80k faces with 10 % flipped faces and every vertex stored twice: one pass, seconds."""
-    from core import generators
+    from mesh_duality.core import generators
 
     sphere = generators.icosphere(6)
     rng = np.random.default_rng(0)

@@ -8,9 +8,9 @@ import pytest
 
 pv = pytest.importorskip("pyvista")
 
-from app.scene.dual import dual_polydata  # noqa: E402
-from core.dual import dual_mesh  # noqa: E402
-from core.generators import grid, octahedron  # noqa: E402
+from mesh_duality.app.scene.dual import dual_polydata  # noqa: E402
+from mesh_duality.core.dual import dual_mesh  # noqa: E402
+from mesh_duality.core.generators import grid, octahedron  # noqa: E402
 
 
 def _cells(poly) -> list[list[int]]:

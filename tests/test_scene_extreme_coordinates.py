@@ -17,17 +17,18 @@ import math
 import numpy as np
 import pytest
 
-from app.figures.fig2 import measured_residual
-from app.scene import reconstruction as rec
-from app.scene import smoothing as scene
-from app.scene.neighbourhood import ring_radius, vertex_neighbourhood, vertex_normal
-from core import generators, metrics, perturbation
-from core.dual import dual_mesh
-from core.mesh import TriMesh
-from core.operators import average_fv, average_vf
-from core.reconstruct import reconstruct
-from core.smoothing import SmoothingRun
-from core.transfer import spectral_norm
+from mesh_duality.app.figures.fig2 import measured_residual
+from mesh_duality.app.scene import reconstruction as rec
+from mesh_duality.app.scene import smoothing as scene
+from mesh_duality.app.scene.neighbourhood import ring_radius, vertex_neighbourhood, vertex_normal
+from mesh_duality.core import generators, metrics
+from mesh_duality.core.dual import dual_mesh
+from mesh_duality.core.mesh import TriMesh
+from mesh_duality.core.operators import average_fv, average_vf
+from mesh_duality.core.reconstruction.methods import reconstruct
+from mesh_duality.core.smoothing import perturbation
+from mesh_duality.core.smoothing.methods import SmoothingRun
+from mesh_duality.core.smoothing.transfer import spectral_norm
 
 SCALES = [1e-300, 1.0, 1e100, 1e149]
 POWER_OF_TWO_SCALES = [2.0**-996, 2.0**332, 2.0**495]  # ≈ 1.5e-300, 8.7e99, 1.0e149

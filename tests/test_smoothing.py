@@ -15,10 +15,10 @@ import sys
 import numpy as np
 import pytest
 
-from core import TriMesh, generators, operators, perturbation
-from core import _fast_smoothing as fast
-from core.errors import ParameterError
-from core.smoothing import (
+from mesh_duality.core import TriMesh, generators, kernels, operators
+from mesh_duality.core.errors import ParameterError
+from mesh_duality.core.smoothing import perturbation
+from mesh_duality.core.smoothing.methods import (
     BACKEND,
     METHODS,
     SmoothingRun,
@@ -34,7 +34,7 @@ LAM, MU = 0.6, -0.5640
 BACKENDS = [
     "numpy",
     pytest.param(
-        "numba", marks=pytest.mark.skipif(not fast.AVAILABLE, reason="numba is not installed")
+        "numba", marks=pytest.mark.skipif(not kernels.AVAILABLE, reason="numba is not installed")
     ),
 ]
 WEIGHTS = ["uniform", "inverse-distance"]
@@ -218,7 +218,7 @@ def test_primal_smoothers_equal_dense_filters(noisy_sphere, weights, backend):
 
 
 # ------------------------------------------------------------------ the two backends
-@pytest.mark.skipif(not fast.AVAILABLE, reason="numba is not installed")
+@pytest.mark.skipif(not kernels.AVAILABLE, reason="numba is not installed")
 @pytest.mark.parametrize(
     ("method", "weights", "fix_boundary"), list(itertools.product(METHODS, WEIGHTS, [False, True]))
 )
@@ -237,13 +237,13 @@ def test_numba_and_numpy_backends_agree_to_1e12(
 
 
 def test_backend_flag_names_the_default_path():
-    assert BACKEND == ("numba" if fast.AVAILABLE else "numpy")
+    assert BACKEND == ("numba" if kernels.AVAILABLE else "numpy")
 
 
 def test_without_numba_the_numpy_path_is_used():
     env = {**os.environ, "MESH_DUALITY_NO_JIT": "1"}
     code = (
-        "import sys, core.smoothing as s, core.generators as g\n"
+        "import sys, core.smoothing.methods as s, core.generators as g\n"
         "r = s.smooth(g.icosphere(1), 'dual')\n"
         "print(s.BACKEND, r.backend, 'numba' in sys.modules)\n"
     )
@@ -538,13 +538,13 @@ def _python_bfs(neighbours: list[list[int]]) -> list[int]:
     return order
 
 
-@pytest.mark.skipif(not fast.AVAILABLE, reason="numba is not installed")
+@pytest.mark.skipif(not kernels.AVAILABLE, reason="numba is not installed")
 def test_dual_engine_face_tables_are_a_bfs_of_ff_by_a_python_reference():
     """The dual engine's face tables, built with the BFS (first engine of a mesh) and from
     the kept order (a second engine), against a plain-Python BFS and the rows of N_FV and
     N_FF written out here: a grid (boundary) beside a sphere, faces shuffled."""
 
-    from core.smoothing_engines import _DualNumba
+    from mesh_duality.core.smoothing.engines import _DualNumba
 
     grid, sphere = generators.grid(7, 5), generators.icosphere(2)
     faces = np.vstack([grid.faces, sphere.faces + grid.n_vertices])
@@ -572,15 +572,16 @@ def test_dual_engine_face_tables_are_a_bfs_of_ff_by_a_python_reference():
         np.testing.assert_array_equal(engine.neighbours, neighbours)
 
 
-@pytest.mark.skipif(not fast.AVAILABLE, reason="numba is not installed")
+@pytest.mark.skipif(not kernels.AVAILABLE, reason="numba is not installed")
 def test_at_scale_the_dual_engine_takes_its_bfs_order_from_the_topology_pass():
     """From 10⁵ faces the compiled topology pass gives the faces' BFS order with the
     components: the order of a plain-Python BFS of FF, and the engine's tables built from
     it are the ones the engine's own BFS pass writes (grid with a boundary, faces shuffled)."""
 
-    from core import _engine_kernels, jit
-    from core.smoothing_engines import _DualNumba
-    from core.topology import components_numpy
+    from mesh_duality.core import kernels as jit
+    from mesh_duality.core.kernels import engines as _engine_kernels
+    from mesh_duality.core.smoothing.engines import _DualNumba
+    from mesh_duality.core.topology import components_numpy
 
     grid = generators.grid(230, 230)
     faces = grid.faces[np.random.default_rng(5).permutation(grid.n_faces)]

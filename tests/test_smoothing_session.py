@@ -5,14 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.scene.smoothing_session import (
+from mesh_duality.app.scene.smoothing_session import (
     SmoothingRequest,
     SmoothingSession,
     diverged,
     readout_html,
     rules_html,
 )
-from core import generators, metrics
+from mesh_duality.core import generators, metrics
 
 
 def _request(**changes) -> SmoothingRequest:
@@ -81,7 +81,8 @@ def _lambda_moves(session, request, lams):
 
 
 def test_lambda_moves_come_from_the_chebyshev_bases_with_the_iterated_points():
-    from core import perturbation, smoothing
+    from mesh_duality.core.smoothing import methods as smoothing
+    from mesh_duality.core.smoothing import perturbation
 
     mesh = generators.grid(12, 9)  # a boundary
     for method, weights in (("taubin", "uniform"), ("laplacian", "inverse-distance")):
@@ -104,7 +105,7 @@ def test_lambda_moves_come_from_the_chebyshev_bases_with_the_iterated_points():
 def test_no_bases_with_a_fixed_boundary_a_k_move_or_over_the_budget(monkeypatch):
     import dataclasses
 
-    from app.scene import smoothing_session
+    from mesh_duality.app.scene import smoothing_session
 
     mesh = generators.grid(12, 9)
     session = SmoothingSession(mesh)
@@ -132,7 +133,7 @@ def _comparisons_equal(a: metrics.MeshComparison, b: metrics.MeshComparison) -> 
 def test_a_d_v_outcome_comes_before_the_faces_pass_and_its_errors_after(monkeypatch):
     import threading
 
-    from app.scene import smoothing_session
+    from mesh_duality.app.scene import smoothing_session
 
     clean = generators.icosphere(3)
     session = SmoothingSession(clean)

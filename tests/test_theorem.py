@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from core import generators as g
-from core.theorem import theorem1_residuals
+from mesh_duality.core import generators as g
+from mesh_duality.core.theorem import theorem1_residuals
 from tests.meshes import bipyramid
 
 

@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from core import topology as T
-from core.generators import grid, icosphere, uv_torus
-from core.io import read_polygons
-from core.jit import mesh_kernels
+from mesh_duality.core import kernels
+from mesh_duality.core import topology as T
+from mesh_duality.core.generators import grid, icosphere, uv_torus
+from mesh_duality.core.io import read_polygons
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -19,13 +19,13 @@ ROOT = Path(__file__).resolve().parent.parent
 @pytest.fixture(autouse=True)
 def _kernels_at_every_size(monkeypatch):
     """The kernels serve meshes of 10^5+ faces; here they run on small ones too."""
-    monkeypatch.setattr("core.jit.MIN_FACES", 0)
+    monkeypatch.setattr("mesh_duality.core.kernels.MIN_FACES", 0)
 
 
 ASSETS = sorted((ROOT / "assets").glob("*.off"))
 BAD = sorted((ROOT / "tests" / "data" / "bad").glob("*.off"))
 
-KERNELS = mesh_kernels()
+KERNELS = kernels.load("mesh")
 needs_jit = pytest.mark.skipif(KERNELS is None, reason="numba not installed or switched off")
 
 TETRAHEDRON = np.array([[0, 2, 1], [0, 3, 2], [0, 1, 3], [1, 2, 3]])
@@ -141,7 +141,7 @@ def test_numba_backend_equals_numpy_backend(name, monkeypatch):
     )
     if np.all(fans_np <= 1):  # VV is defined for manifold vertices
         ring = topo.vertex_vertices
-        monkeypatch.setattr("core.jit.MIN_FACES", 10**12)  # the numpy path
+        monkeypatch.setattr("mesh_duality.core.kernels.MIN_FACES", 10**12)  # the numpy path
         slow_topo = T.Topology(faces, n)
         np.testing.assert_array_equal(ring.offsets, slow_topo.vertex_vertices.offsets)
         np.testing.assert_array_equal(ring.indices, slow_topo.vertex_vertices.indices)

@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from core import generators, operators
-from core.errors import ParameterError
-from core.transfer import (
+from mesh_duality.core import generators, operators
+from mesh_duality.core.errors import ParameterError
+from mesh_duality.core.smoothing.transfer import (
     dual_taubin_gap,
     g,
     g_minus_one,
@@ -146,7 +146,7 @@ def test_n_ff_has_as_many_nonzeros_as_n_vv_on_a_closed_mesh():
 
 
 def test_divergence_is_growth_beyond_the_one_threshold_or_a_non_finite_size():
-    from core.transfer import DIVERGENCE_RATIO, diverged
+    from mesh_duality.core.smoothing.transfer import DIVERGENCE_RATIO, diverged
 
     assert DIVERGENCE_RATIO == 10.0
     assert not diverged(None)  # no ratio (an empty mesh): nothing to report
@@ -155,8 +155,8 @@ def test_divergence_is_growth_beyond_the_one_threshold_or_a_non_finite_size():
 
 
 def test_relative_gap_reports_progress_up_to_one_and_stops_when_progress_raises():
-    from core.generators import icosphere
-    from core.transfer import relative_gap
+    from mesh_duality.core.generators import icosphere
+    from mesh_duality.core.smoothing.transfer import relative_gap
 
     class Stop(Exception):
         pass

@@ -4,18 +4,25 @@ from __future__ import annotations
 
 import pytest
 
-from app.warmup import warm_up
-from core import _fast_smoothing as fast
+from mesh_duality.app.warmup import warm_up
+from mesh_duality.core import kernels
 
 
-@pytest.mark.skipif(not fast.AVAILABLE, reason="numba is not installed or MESH_DUALITY_NO_JIT")
+@pytest.mark.skipif(not kernels.AVAILABLE, reason="numba is not installed or MESH_DUALITY_NO_JIT")
 def test_warm_up_compiles_the_smoothing_and_error_kernels():
-    from core import metrics
+    from mesh_duality.core import metrics
 
     steps = warm_up()
     assert set(steps) == {"matplotlib font cache", "numba kernels"}
-    steps_kernels = (fast.step_pad3_uniform, fast.step_pad3_weighted)
-    for kernel in (*steps_kernels, fast.step_csr, fast.step_csr_uniform):
+    steps_kernels = (
+        kernels.require("smoothing").step_pad3_uniform,
+        kernels.require("smoothing").step_pad3_weighted,
+    )
+    for kernel in (
+        *steps_kernels,
+        kernels.require("smoothing").step_csr,
+        kernels.require("smoothing").step_csr_uniform,
+    ):
         assert kernel.signatures, kernel  # compiled for at least one signature
-    kernels = metrics._numba_kernels()
-    assert kernels and all(k.signatures for k in kernels)
+    compiled = metrics._numba_kernels()
+    assert compiled and all(k.signatures for k in compiled)

@@ -27,7 +27,7 @@ NAMES = (
 
 def load(name: str) -> ModuleType:
     """The module of command ``name`` (one of :data:`NAMES`)."""
-    return importlib.import_module(f"app.commands.{name}")
+    return importlib.import_module(f"mesh_duality.app.commands.{name}")
 
 
 def load_all() -> tuple[ModuleType, ...]:

@@ -17,12 +17,12 @@ import argparse
 import shutil
 import textwrap
 
-from app.claim_views import claim_view
-from app.commands import options
-from app.commands.generate import source_mesh
-from app.commands.output import emit_json
-from core.claims import GAP_ITERATIONS, ClaimResult, check_claims, verdict_counts
-from core.smoothing import PAPER_LAMBDA, PAPER_MU
+from ...core.claims import GAP_ITERATIONS, ClaimResult, check_claims, verdict_counts
+from ...core.smoothing.methods import PAPER_LAMBDA, PAPER_MU
+from ..claim_views import claim_view
+from . import options
+from .generate import source_mesh
+from .output import emit_json
 
 NAME = "claims"
 HELP = "measure every claim of the paper on a mesh: holds, fails or not applicable"

@@ -6,13 +6,13 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from app.commands import options
-from app.commands.output import emit_json, print_table1, warn_problems
-from app.loading import load_mesh
-from core.dual import DualMesh, dual_mesh
-from core.io.dual import DUAL_SUFFIXES, save_dual
-from core.mesh import TriMesh
-from core.theorem import theorem1_residuals
+from ...core.dual import DualMesh, dual_mesh
+from ...core.io.dual import DUAL_SUFFIXES, save_dual
+from ...core.mesh import TriMesh
+from ...core.theorem import theorem1_residuals
+from ..loading import load_mesh
+from . import options
+from .output import emit_json, print_table1, warn_problems
 
 NAME = "dual"
 HELP = "build the barycentric dual, report its counts and Table 1 classes, save it"
@@ -58,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
     report = dual_report(mesh, dual)
     if args.output:
         if Path(args.output).suffix.lower() == ".vtp":
-            import app.dual_vtp  # noqa: F401  (registers .vtp duals)
+            from .. import dual_vtp  # noqa: F401  (registers .vtp duals)
         save_dual(args.output, dual)
         report["output"] = args.output
     if args.json:

@@ -15,10 +15,10 @@ import sys
 import time
 from pathlib import Path
 
-from app.commands import options
-from app.commands.output import emit_json
-from app.figures import FIGURE_NAMES, FIGURES
-from core.errors import MeshFileError
+from ...core.errors import MeshFileError
+from ..figures import FIGURE_NAMES, FIGURES
+from . import options
+from .output import emit_json
 
 NAME = "figures"
 HELP = "render every figure and table of the paper off-screen (no display needed)"
@@ -42,8 +42,8 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def _only(text: str) -> list[str]:
-    from app.figures.runner import parse_only
-    from core.errors import ParameterError
+    from ...core.errors import ParameterError
+    from ..figures.runner import parse_only
 
     try:
         return parse_only(text)
@@ -182,7 +182,7 @@ class ProgressBar:
 
 
 def run(args: argparse.Namespace) -> int:
-    from app.figures.runner import Settings, run_figures
+    from ..figures.runner import Settings, run_figures
 
     names = args.only if args.only is not None else list(FIGURE_NAMES)
     settings = Settings(

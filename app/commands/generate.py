@@ -13,13 +13,13 @@ from __future__ import annotations
 
 import argparse
 
-from app.commands import options
-from app.commands.info import mesh_info
-from app.commands.output import emit_json
-from app.loading import ensure_vtk_formats, load_mesh
-from core import generators
-from core.io import check_write_format, write_mesh
-from core.mesh import TriMesh
+from ...core import generators
+from ...core.io import check_write_format, write_mesh
+from ...core.mesh import TriMesh
+from ..loading import ensure_vtk_formats, load_mesh
+from . import options
+from .info import mesh_info
+from .output import emit_json
 
 NAME = "generate"
 HELP = "make a test mesh, or a big one from a real mesh (subdivide, flip, jitter)"

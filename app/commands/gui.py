@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from app.gui.display import display_problem
+from ..gui.display import display_problem
 
 NAME = "gui"
 
@@ -32,7 +32,7 @@ def run(args: argparse.Namespace) -> int:
     if problem is not None:
         print(f"mesh-duality: {problem}, so the GUI cannot open; {HEADLESS_HINT}")
         return 0
-    from app.gui.application import run_application
+    from ..gui.application import run_application
 
     return run_application(args.mesh)
 

@@ -5,11 +5,11 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from app.commands import options
-from app.commands.output import emit_json, print_table1, warn_problems
-from app.loading import load_mesh
-from core.mesh import TriMesh
-from core.table1 import class_counts
+from ...core.mesh import TriMesh
+from ...core.table1 import class_counts
+from ..loading import load_mesh
+from . import options
+from .output import emit_json, print_table1, warn_problems
 
 NAME = "info"
 HELP = "counts, Euler characteristic, genus, boundary and Table 1 classes of a mesh"

@@ -11,22 +11,22 @@ import argparse
 import math
 from pathlib import Path
 
-from app.commands import options
-from app.commands.output import emit_json, warn
-from app.csv_columns import write_columns_csv
-from app.loading import load_mesh
-from core.dual import dual_mesh
-from core.errors import MeshFileError, ParameterError
-from core.io import write_error
-from core.noise_propagation import (
+from ...core.dual import dual_mesh
+from ...core.errors import MeshFileError, ParameterError
+from ...core.io import write_error
+from ...core.reconstruction.methods import dual_topology
+from ...core.reconstruction.noise import (
     NOISE_METHODS,
     PAPER_EPSILON,
     TARGETS,
     NoiseResult,
     noise_propagation,
 )
-from core.reconstruct import dual_topology
-from core.regularized import DIRECT_MAX_VERTICES, smallest_singular_value
+from ...core.reconstruction.regularized import DIRECT_MAX_VERTICES, smallest_singular_value
+from ..csv_columns import write_columns_csv
+from ..loading import load_mesh
+from . import options
+from .output import emit_json, warn
 
 NAME = "noise"
 HELP = "perturb the reconstruction's input and measure how the error propagates"

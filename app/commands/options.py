@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable
 
-from core import generators
+from ...core import generators
 
 MESH_HELP = "a triangle mesh (PLY, OBJ, STL, OFF, VTK, VTP, NPZ)"
 """The MESH argument of the commands that read a triangle mesh file."""

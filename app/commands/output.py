@@ -6,9 +6,9 @@ import json
 import sys
 from typing import Any
 
-from app.json_values import plain
-from core.mesh import TriMesh
-from core.table1 import CLASS_NAMES, CLASS_RANGES
+from ...core.mesh import TriMesh
+from ...core.table1 import CLASS_NAMES, CLASS_RANGES
+from ..json_values import plain
 
 SCHEMA_VERSION = 1
 """Every ``--json`` output carries this; bump it when a key changes meaning."""

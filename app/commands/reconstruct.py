@@ -9,18 +9,18 @@ from typing import Any
 
 import numpy as np
 
-from app.commands import options
-from app.commands.output import emit_json
-from app.loading import ensure_vtk_formats, load_mesh
-from core.corner_order import match_corner_order
-from core.dual import dual_mesh
-from core.errors import ParameterError
-from core.io import check_write_format, write_mesh
-from core.io.dual import DUAL_SUFFIXES, load_dual
-from core.kernel import component_kernels
-from core.metrics import vertex_errors
-from core.reconstruct import METHODS, Reconstruction, dual_topology, reconstruct
-from core.topology import Topology
+from ...core.dual import dual_mesh
+from ...core.errors import ParameterError
+from ...core.io import check_write_format, write_mesh
+from ...core.io.dual import DUAL_SUFFIXES, load_dual
+from ...core.metrics import vertex_errors
+from ...core.reconstruction.corner_order import match_corner_order
+from ...core.reconstruction.methods import METHODS, Reconstruction, dual_topology, reconstruct
+from ...core.reconstruction.null_space import component_kernels
+from ...core.topology import Topology
+from ..loading import ensure_vtk_formats, load_mesh
+from . import options
+from .output import emit_json
 
 NAME = "reconstruct"
 HELP = "rebuild a mesh from its dual alone and say whether it worked"
@@ -71,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
     reference = None
     if args.from_dual:
         if Path(args.input).suffix.lower() == ".vtp":
-            import app.dual_vtp  # noqa: F401  (registers .vtp duals)
+            from .. import dual_vtp  # noqa: F401  (registers .vtp duals)
         dual = load_dual(args.input)
     else:
         reference = load_mesh(args.input)
@@ -107,7 +107,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         _print(report)
     if refused is not None:  # the file asked for was not made: a script must not go on
-        from app.cli import EXIT_REFUSED
+        from ..cli import EXIT_REFUSED
 
         print(f"error: {refused}", file=sys.stderr)
         return EXIT_REFUSED
@@ -185,7 +185,8 @@ CORNER_KEYS = ("faces_match_input", "faces_differing", "faces_rotated", "faces_r
 def corner_report(faces: np.ndarray, reference: np.ndarray) -> tuple[np.ndarray, dict[str, Any]]:
     """The recovered faces in the input's corner order, and how many had to be rotated.
 
-    The dual does not store which corner of a face came first (see :mod:`core.corner_order`),
+    The dual does not store which corner of a face came first (see
+    :mod:`core.reconstruction.corner_order`),
     so recovered faces may start at another corner than the input's; they are the same
     oriented triangles and are rotated back.
     """

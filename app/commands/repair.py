@@ -16,12 +16,12 @@ from typing import Any
 
 import numpy as np
 
-from app.commands import options
-from app.commands.output import emit_json, warn_problems
-from app.loading import ensure_vtk_formats
-from core.errors import MeshError, counted
-from core.io import check_write_format, read_polygons, write_mesh
-from core.repair import ACTIONS, repair_polygons
+from ...core.errors import MeshError, counted
+from ...core.io import check_write_format, read_polygons, write_mesh
+from ...core.repair import ACTIONS, repair_polygons
+from ..loading import ensure_vtk_formats
+from . import options
+from .output import emit_json, warn_problems
 
 NAME = "repair"
 HELP = "repair a mesh the other commands refuse and report every change"

@@ -14,15 +14,17 @@ from typing import Any
 
 import numpy as np
 
-from app.commands import options
-from app.commands.output import emit_json, warn
-from app.loading import ensure_vtk_formats, load_mesh
-from core import metrics, numeric, operators, perturbation, smoothing
-from core.concurrency import side_by_side
-from core.errors import ParameterError
-from core.io import check_write_format, write_mesh
-from core.mesh import MAX_COORDINATE, all_representable
-from core.transfer import DIVERGENCE_RATIO, parameter_claims, transfer_function
+from ...core import metrics, numeric, operators
+from ...core.concurrency import side_by_side
+from ...core.errors import ParameterError
+from ...core.io import check_write_format, write_mesh
+from ...core.mesh import MAX_COORDINATE, all_representable
+from ...core.smoothing import methods as smoothing
+from ...core.smoothing import perturbation
+from ...core.smoothing.transfer import DIVERGENCE_RATIO, parameter_claims, transfer_function
+from ..loading import ensure_vtk_formats, load_mesh
+from . import options
+from .output import emit_json, warn
 
 NAME = "smooth"
 HELP = "smooth a mesh: Laplacian (eq. 7), Taubin λ|μ or dual Laplacian (eq. 8)"

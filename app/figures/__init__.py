@@ -28,4 +28,4 @@ FIGURE_NAMES: tuple[str, ...] = tuple(FIGURES)
 
 def recipe_module(name: str) -> str:
     """The module implementing figure ``name`` (``app.figures.fig4`` …)."""
-    return f"app.figures.{name}"
+    return f"mesh_duality.app.figures.{name}"

@@ -28,11 +28,11 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from PIL import Image
 
-from app.csv_columns import write_columns_csv as write_csv
-from app.figures import compose
-from core.errors import counted
-from core.io import atomic_write
-from core.mesh import TriMesh
+from ...core.errors import counted
+from ...core.io import atomic_write
+from ...core.mesh import TriMesh
+from ..csv_columns import write_columns_csv as write_csv
+from . import compose
 
 SVG_SALT = "mesh-duality"
 """Fixed salt for matplotlib's SVG ids, so the same run writes the same SVG bytes."""

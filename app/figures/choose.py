@@ -12,10 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from core import numeric
-from core.mesh import TriMesh
-from core.normals import vertex_normals
-from core.reconstruct import odd_odd_edges
+from ...core import numeric
+from ...core.mesh import TriMesh
+from ...core.normals import vertex_normals
+from ...core.reconstruction.methods import odd_odd_edges
 
 
 @dataclass(frozen=True)

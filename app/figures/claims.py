@@ -12,12 +12,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.figures.text import sci
-from core import numeric
-from core.claims import CLAIMS, check_claims, verdict_counts
-from core.operators import average_fv, average_vf
-from core.smoothing import PAPER_LAMBDA, PAPER_MU
-from core.theorem import theorem1_residuals
+from ...core import numeric
+from ...core.claims import CLAIMS, check_claims, verdict_counts
+from ...core.operators import average_fv, average_vf
+from ...core.smoothing.methods import PAPER_LAMBDA, PAPER_MU
+from ...core.theorem import theorem1_residuals
+from .text import sci
 
 NAME = "claims"
 TITLE = "Claims measured"
@@ -79,7 +79,12 @@ def make(run) -> None:
     fig = run.writer(
         NAME,
         source.info,
-        {"lambda": PAPER_LAMBDA, "mu": PAPER_MU, "registry": "core.claims", "claims": len(CLAIMS)},
+        {
+            "lambda": PAPER_LAMBDA,
+            "mu": PAPER_MU,
+            "registry": "mesh_duality.core.claims",
+            "claims": len(CLAIMS),
+        },
     )
     run.status("measuring the claims")
     results = check_claims(mesh, PAPER_LAMBDA, PAPER_MU)

@@ -9,9 +9,9 @@ hide the arcs.
 
 from __future__ import annotations
 
-from app.scene import figure_layout as fl
-from app.scene.primal import primal_polydata
-from core.dual import dual_mesh
+from ...core.dual import dual_mesh
+from ..scene import figure_layout as fl
+from ..scene.primal import primal_polydata
 
 NAME = "fig1"
 TITLE = "Triangle mesh and dual graph"
@@ -27,7 +27,7 @@ def make(run) -> None:
     arcs = dual.dual_edges
     graph = fl.lines_polydata(nodes, arcs)
     fig = run.writer(NAME, source.info, {"node_lift_edge_lengths": 0.1})
-    from app.figures.choose import choose_vertex_pair
+    from .choose import choose_vertex_pair
 
     v = choose_vertex_pair(mesh).v
 

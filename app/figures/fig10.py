@@ -6,8 +6,8 @@ Default mesh: assets/elk.off subdivided twice (52,640 faces). See
 
 from __future__ import annotations
 
-from app.figures.noisy_smoothing import make_noisy
-from core.smoothing import PAPER_ITERATIONS
+from ...core.smoothing.methods import PAPER_ITERATIONS
+from .noisy_smoothing import make_noisy
 
 NAME = "fig10"
 TITLE = "Normal noise, dual smoothing, k = 10"

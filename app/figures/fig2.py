@@ -11,14 +11,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.figures.choose import choose_vertex_pair
-from app.figures.neighbourhood_scene import add_fan, add_surface
-from app.figures.text import sub
-from app.scene.figure_layout import close_up_view
-from app.scene.neighbourhood import VertexNeighbourhood, vertex_neighbourhood
-from core import numeric
-from core.mesh import TriMesh
-from core.theorem import theorem1_residuals
+from ...core import numeric
+from ...core.mesh import TriMesh
+from ...core.theorem import theorem1_residuals
+from ..scene.figure_layout import close_up_view
+from ..scene.neighbourhood import VertexNeighbourhood, vertex_neighbourhood
+from .choose import choose_vertex_pair
+from .neighbourhood_scene import add_fan, add_surface
+from .text import sub
 
 NAME = "fig2"
 TITLE = "1-neighbourhood of a vertex"

@@ -3,21 +3,21 @@
 (a) VF(v) with its barycenters numbered from w: α = Σ (−1)^(i+1) b_i, 3α = v + 2w;
 (b) VF(w) numbered from v: β = Σ (−1)^(i+1) b'_i, 3β = w + 2v (PAPER-NOTES convention 3).
 Eq. (4) gives w = 2α − β and v = 2β − α from barycenters alone; the caption compares them
-with the mesh's own v and w (:func:`core.reconstruct.seed_vertices`, the dual-only code).
+with the mesh's own v and w (:func:`core.reconstruction.methods.seed_vertices`, the dual-only code).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from app.figures.choose import choose_vertex_pair
-from app.figures.fig2 import _rotation_to
-from app.figures.neighbourhood_scene import add_fan, add_surface
-from app.figures.text import sub
-from app.scene.neighbourhood import CameraPose, camera_pose, vertex_neighbourhood
-from core import numeric
-from core.dual import dual_mesh
-from core.reconstruct import dual_topology, seed_vertices
+from ...core import numeric
+from ...core.dual import dual_mesh
+from ...core.reconstruction.methods import dual_topology, seed_vertices
+from ..scene.neighbourhood import CameraPose, camera_pose, vertex_neighbourhood
+from .choose import choose_vertex_pair
+from .fig2 import _rotation_to
+from .neighbourhood_scene import add_fan, add_surface
+from .text import sub
 
 NAME = "fig3"
 TITLE = "Neighbourhoods of v and w (eq. 4)"
@@ -36,7 +36,7 @@ def pair_camera(mesh, v: int, w: int, up) -> CameraPose:
 
 
 def make(run) -> None:
-    from app.scene.figure_layout import principal_view
+    from ..scene.figure_layout import principal_view
 
     source = run.meshes.triangle(NAME)
     mesh = source.mesh
@@ -90,7 +90,7 @@ def make(run) -> None:
         err_w = numeric.norm(sw[0] - p[w])
         result = (
             f"From the barycenters alone, eq. (4) gives w = 2α − β and v = 2β − α "
-            f"(core.reconstruct.seed_vertices): ‖v − v_mesh‖ = {err_v:.1e}, "
+            f"(core.reconstruction.methods.seed_vertices): ‖v − v_mesh‖ = {err_v:.1e}, "
             f"‖w − w_mesh‖ = {err_w:.1e} ({max(err_v, err_w) / diag:.1e} of the bounding-box "
             f"diagonal). Both valences are odd, as eq. (4) needs."
         )

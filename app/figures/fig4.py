@@ -3,7 +3,7 @@
 (a) M' = (B, G) drawn as polygons (:func:`app.scene.dual.dual_polydata`); (b) the same,
 each dual face in its Table 1 colour, unlit so the colours are exactly the palette's, with
 a legend beside it (black text on white, class, k range, count on this mesh); (c) the mesh
-rebuilt from the dual alone by :func:`core.reconstruct.reconstruct` (method ``auto``),
+rebuilt from the dual alone by :func:`core.reconstruction.methods.reconstruct` (method ``auto``),
 coloured by log10 of the distance of each vertex to the input
 (:mod:`app.scene.reconstruction`). The caption gives the error, and that of the paper's
 own method (one seed, eq. (3) along the BFS) for comparison.
@@ -14,15 +14,15 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from app.figures import compose
-from app.figures.text import sci
-from app.scene import figure_layout as fl
-from app.scene.dual import dual_polydata
-from app.scene.palette import ERROR_CMAP, PAPER_PALETTE, hex_to_rgb
-from app.scene.reconstruction import reconstruction_polydata, vertex_errors
-from core.dual import dual_mesh
-from core.reconstruct import reconstruct
-from core.table1 import CLASS_NAMES, CLASS_RANGES
+from ...core.dual import dual_mesh
+from ...core.reconstruction.methods import reconstruct
+from ...core.table1 import CLASS_NAMES, CLASS_RANGES
+from ..scene import figure_layout as fl
+from ..scene.dual import dual_polydata
+from ..scene.palette import ERROR_CMAP, PAPER_PALETTE, hex_to_rgb
+from ..scene.reconstruction import reconstruction_polydata, vertex_errors
+from . import compose
+from .text import sci
 
 NAME = "fig4"
 TITLE = "Dual mesh, Table 1, reconstruction"

@@ -13,11 +13,11 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from app.figures import compose
-from app.scene import figure_layout as fl
-from core import numeric
-from core.io import PolygonMesh
-from core.polygon_dual import PolygonPropagation, polygon_barycenters, polygon_propagation
+from ...core import numeric
+from ...core.io import PolygonMesh
+from ...core.polygon_dual import PolygonPropagation, polygon_barycenters, polygon_propagation
+from ..scene import figure_layout as fl
+from . import compose
 
 NAME = "fig5"
 TITLE = "Quadrilateral mesh"

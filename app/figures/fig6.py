@@ -4,7 +4,7 @@
 first face the BFS visits after the seed face, which the propagation always uses). Each
 panel is the Noise tab's chart (:func:`app.scene.charts.noise_figure`): sorted d_v and d_n
 unnormalised (C_V = C_N = 1) as the paper plots them, and d_v against BFS depth with the
-fitted growth per ring, computed by :func:`core.noise_propagation.noise_propagation`.
+fitted growth per ring, computed by :func:`core.reconstruction.noise.noise_propagation`.
 """
 
 from __future__ import annotations
@@ -13,23 +13,23 @@ import re
 
 import numpy as np
 
-from app.figures.base import PLOT_WIDTH_INCHES, plot_dpi
-from app.figures.text import sci, sub
-from app.scene.charts import (
-    comparison_figure,
-    noise_axes,
-    noise_figure,
-    update_comparison_figure,
-    update_noise_figure,
-)
-from core.errors import NotReconstructibleError
-from core.noise_propagation import (
+from ...core.errors import NotReconstructibleError
+from ...core.reconstruction.noise import (
     PAPER_EPSILON,
     NoiseResult,
     compare_methods,
     noise_propagation,
     sigma_sweep,
 )
+from ..scene.charts import (
+    comparison_figure,
+    noise_axes,
+    noise_figure,
+    update_comparison_figure,
+    update_noise_figure,
+)
+from .base import PLOT_WIDTH_INCHES, plot_dpi
+from .text import sci, sub
 
 SWEEP = tuple(float(x) for x in np.logspace(-9, -2, 8))
 """σ of panel (c), as fractions of the bounding-box diagonal."""

@@ -8,9 +8,9 @@ the paper the input is the cow itself, without added noise (Figs. 9–10 add noi
 
 from __future__ import annotations
 
-from app.figures import smoothing_figure as sf
-from app.scene import figure_layout as fl
-from core.smoothing import PAPER_ITERATIONS
+from ...core.smoothing.methods import PAPER_ITERATIONS
+from ..scene import figure_layout as fl
+from . import smoothing_figure as sf
 
 NAME = "fig7"
 TITLE = "Dual smoothing on the cow"

@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.figures.choose import choose_vertex_pair
-from app.figures.neighbourhood_scene import add_surface
-from app.figures.render import coincident_offset
-from app.scene import figure_layout as fl
-from app.scene import neighbourhood
-from core.operators import average_ff, average_vv
+from ...core.operators import average_ff, average_vv
+from ..scene import figure_layout as fl
+from ..scene import neighbourhood
+from .choose import choose_vertex_pair
+from .neighbourhood_scene import add_surface
+from .render import coincident_offset
 
 NAME = "fig8"
 TITLE = "Topological masks"

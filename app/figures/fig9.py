@@ -6,7 +6,7 @@ Default mesh: assets/knot1.off subdivided once (25,600 faces). See
 
 from __future__ import annotations
 
-from app.figures.noisy_smoothing import make_noisy
+from .noisy_smoothing import make_noisy
 
 NAME = "fig9"
 TITLE = "Normal noise, dual smoothing, k = 20"

@@ -26,14 +26,14 @@ from pathlib import Path
 
 import numpy as np
 
-from app.assets import asset_path
-from app.figures.base import MeshInfo, thousands
-from app.loading import ensure_vtk_formats, load_mesh
-from core import generators
-from core.errors import MeshError, NonTriangleFaceError
-from core.io import PolygonMesh, read_polygons
-from core.mesh import TriMesh
-from core.numeric import unique
+from ...core import generators
+from ...core.errors import MeshError, NonTriangleFaceError
+from ...core.io import PolygonMesh, read_polygons
+from ...core.mesh import TriMesh
+from ...core.numeric import unique
+from ..assets import asset_path
+from ..loading import ensure_vtk_formats, load_mesh
+from .base import MeshInfo, thousands
 
 DEFAULT_TRIANGLE = "cow.off"
 QUAD = "cross_quad.off"

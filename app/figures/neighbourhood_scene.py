@@ -9,9 +9,9 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from app.figures.render import OffscreenRenderer, coincident_offset
-from app.scene import figure_layout as fl
-from app.scene.neighbourhood import (
+from ...core.mesh import TriMesh
+from ..scene import figure_layout as fl
+from ..scene.neighbourhood import (
     VertexNeighbourhood,
     barycenters_polydata,
     markers_polydata,
@@ -20,8 +20,8 @@ from app.scene.neighbourhood import (
     ring_radius,
     segment_polydata,
 )
-from app.scene.primal import primal_polydata
-from core.mesh import TriMesh
+from ..scene.primal import primal_polydata
+from .render import OffscreenRenderer, coincident_offset
 
 
 def add_surface(pl: pv.Plotter, mesh: TriMesh, r: OffscreenRenderer, light: bool = True) -> None:

@@ -8,9 +8,9 @@ the paper has no (h), it is added here). See :mod:`app.figures.smoothing_figure`
 
 from __future__ import annotations
 
-from app.figures import smoothing_figure as sf
-from app.scene import figure_layout as fl
-from core import operators
+from ...core import operators
+from ..scene import figure_layout as fl
+from . import smoothing_figure as sf
 
 NOISE_SIGMA = 0.3
 """Standard deviation of the normal error, in mean edge lengths (the paper gives none)."""

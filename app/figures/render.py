@@ -20,7 +20,7 @@ from collections.abc import Callable, Iterator
 import numpy as np
 import pyvista as pv
 
-from app.scene.neighbourhood import CameraPose
+from ..scene.neighbourhood import CameraPose
 
 EGL_WINDOW = "vtkEGLRenderWindow"
 BACKGROUND = "white"

@@ -3,7 +3,7 @@
 :func:`run_figures` is the whole ``mesh-duality figures`` command without its argument
 parsing and progress bar, callable from Python::
 
-    from app.figures.runner import Settings, run_figures
+    from .runner import Settings, run_figures
     manifest = run_figures(["fig4", "table1"], Settings(out=Path("figures")))
 """
 
@@ -17,13 +17,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
-from app import __version__
-from app.figures import FIGURE_NAMES, FIGURES, recipe_module
-from app.figures.base import FigureWriter, MeshInfo
-from app.figures.meshes import MeshSource
-from app.json_values import plain
-from core.errors import ParameterError
-from core.io import atomic_write
+from ...core.errors import ParameterError
+from ...core.io import atomic_write
+from .. import __version__
+from ..json_values import plain
+from . import FIGURE_NAMES, FIGURES, recipe_module
+from .base import FigureWriter, MeshInfo
+from .meshes import MeshSource
 
 MANIFEST_SCHEMA = 1
 
@@ -104,7 +104,7 @@ class Run:
     @property
     def renderer(self):  # -> OffscreenRenderer (imported lazily: VTK)
         if self._renderer is None:
-            from app.figures.render import OffscreenRenderer
+            from .render import OffscreenRenderer
 
             self._renderer = OffscreenRenderer(self.settings.panel_size, self.settings.scale)
         return self._renderer

@@ -1,12 +1,12 @@
 """The smoothing pipeline of Figs. 7, 9 and 10 (Sec. 5, eq. 8), shared by their recipes.
 
 Input P (Fig. 7: the cow as it is; Figs. 9–10: with "normal error", a Gaussian offset along
-each vertex normal, :func:`core.perturbation.normal_noise`); the dual smoothed k times,
-B^(k) = f_{λ,μ}^k(L') N_FV P (:class:`core.smoothing.SmoothingRun`, numpy backend so the
+each vertex normal, :func:`core.smoothing.perturbation.normal_noise`); the dual smoothed k times,
+B^(k) = f_{λ,μ}^k(L') N_FV P (:class:`core.smoothing.methods.SmoothingRun`, numpy backend so the
 state is B in face order); the average reconstruction P^(k) = N_VF B^(k) (eq. 8); Taubin's
-λ|μ with the same λ, μ, k on the primal (:func:`core.smoothing.smooth`). Errors against
+λ|μ with the same λ, μ, k on the primal (:func:`core.smoothing.methods.smooth`). Errors against
 the clean mesh: d_v per vertex and d_n per face (:mod:`core.metrics`), plotted sorted like
-Fig. 6 (log scale; the CSVs hold every value). The claims of :mod:`core.transfer` about
+Fig. 6 (log scale; the CSVs hold every value). The claims of :mod:`core.smoothing.transfer` about
 (λ, μ) go in the caption.
 """
 
@@ -17,17 +17,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.figures.base import plot_figure
-from app.figures.text import sci
-from app.scene import figure_layout as fl
-from app.scene.dual import dual_polydata
-from app.scene.primal import primal_polydata
-from core import metrics, operators
-from core.dual import dual_mesh
-from core.mesh import TriMesh
-from core.perturbation import normal_noise
-from core.smoothing import PAPER_LAMBDA, PAPER_MU, SmoothingRun, smooth
-from core.transfer import parameter_claims
+from ...core import metrics, operators
+from ...core.dual import dual_mesh
+from ...core.mesh import TriMesh
+from ...core.smoothing.methods import PAPER_LAMBDA, PAPER_MU, SmoothingRun, smooth
+from ...core.smoothing.perturbation import normal_noise
+from ...core.smoothing.transfer import parameter_claims
+from ..scene import figure_layout as fl
+from ..scene.dual import dual_polydata
+from ..scene.primal import primal_polydata
+from .base import plot_figure
+from .text import sci
 
 CURVE_POINTS = 2500
 """Sorted curves are drawn through at most this many ranks (monotone: nothing is lost)."""

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.figures import compose
-from app.scene.palette import COLORBLIND_PALETTE, PAPER_PALETTE, hex_to_rgb
-from core.table1 import CLASS_NAMES, CLASS_RANGES, class_counts
+from ...core.table1 import CLASS_NAMES, CLASS_RANGES, class_counts
+from ..scene.palette import COLORBLIND_PALETTE, PAPER_PALETTE, hex_to_rgb
+from . import compose
 
 NAME = "table1"
 TITLE = "Table 1"

@@ -15,13 +15,15 @@ def run_application(mesh_path: str | None = None) -> int:
         os.environ.setdefault("QT_QPA_PLATFORM", "xcb")  # VTK renders through GLX/X11
     from PySide6.QtWidgets import QApplication
 
-    from app import huge_pages
-    from app.gui import pyside_import_hook
+    from .. import huge_pages
+    from .._compat import numba_startup
+    from . import pyside_import_hook
 
     huge_pages.avoid_compaction_stalls()  # (done already when started by app.cli.main)
+    numba_startup.install()  # (likewise)
 
     pyside_import_hook.lighten()  # before the modules that follow Qt are imported
-    from app.gui.startup import Startup
+    from .startup import Startup
 
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setApplicationName("mesh-duality")

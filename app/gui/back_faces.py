@@ -25,7 +25,7 @@ from typing import Literal
 
 import numpy as np
 
-from core.mesh import TriMesh
+from ...core.mesh import TriMesh
 
 HiddenSide = Literal["back", "front"]
 

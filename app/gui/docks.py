@@ -22,8 +22,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.gui.document import Document
-from core.table1 import CLASS_NAMES, CLASS_RANGES
+from ...core.table1 import CLASS_NAMES, CLASS_RANGES
+from .document import Document
 
 
 class InfoDock(QDockWidget):

@@ -14,8 +14,8 @@ from typing import Any
 
 from PySide6.QtCore import QObject, Signal
 
-from core.dual import DualMesh, dual_mesh
-from core.mesh import TriMesh
+from ...core.dual import DualMesh, dual_mesh
+from ...core.mesh import TriMesh
 
 
 class Document(QObject):

@@ -31,9 +31,9 @@ from PySide6.QtWidgets import (
 from vtkmodules.vtkRenderingCore import vtkCellPicker
 
 if TYPE_CHECKING:
-    from app.gui.document import Document
-    from app.gui.history import History
-    from app.gui.views import MeshView
+    from .document import Document
+    from .history import History
+    from .views import MeshView
 
 THROTTLE_MS = 30
 """At most one geometry update per this many milliseconds while dragging."""

@@ -16,14 +16,14 @@ from PySide6.QtWidgets import (
     QMessageBox,
 )
 
-from app.assets import default_mesh_path, is_default_mesh
-from app.csv_columns import write_columns_csv
-from app.gui.document import Document
-from app.gui.panels.mesh_panel import MeshPanel
-from app.loading import REPAIRABLE, ensure_vtk_formats, load_mesh, prepare_mesh
-from core.dual_io import save_dual
-from core.errors import MeshError
-from core.io import atomic_write, read_polygons
+from ...core.errors import MeshError
+from ...core.io import atomic_write, read_polygons
+from ...core.io.dual import save_dual
+from ..assets import default_mesh_path, is_default_mesh
+from ..csv_columns import write_columns_csv
+from ..loading import REPAIRABLE, ensure_vtk_formats, load_mesh, prepare_mesh
+from .document import Document
+from .panels.mesh_panel import MeshPanel
 
 MESH_FILTER = "Meshes (*.ply *.obj *.stl *.off *.vtk *.vtp *.npz);;All files (*)"
 MAX_RECENT = 8
@@ -35,8 +35,8 @@ def _prepare_with_datasets(path: Path, progress) -> tuple:
     """Worker thread: :func:`app.loading.prepare_mesh`, then the views' datasets of the
     primal surface and of the dual's faces (:meth:`Document.take_dataset`), so the GUI
     thread only shows them (at 1,485,824 faces: 0.1 s and 0.2 s)."""
-    from app.scene.dual import dual_polydata
-    from app.scene.primal import primal_polydata
+    from ..scene.dual import dual_polydata
+    from ..scene.primal import primal_polydata
 
     mesh, dual = prepare_mesh(path, progress)
     datasets = {"surface": primal_polydata(mesh), "dual faces": dual_polydata(dual, corners=True)}
@@ -146,7 +146,7 @@ class FileActions:
 
     def repair_and_open(self, path: Path) -> bool:
         """Repair ``path`` in memory (core.repair), say what changed, and open the result."""
-        from core.repair import repair_polygons
+        from ...core.repair import repair_polygons
 
         try:
             ensure_vtk_formats(path)
@@ -187,7 +187,7 @@ class FileActions:
     def save_dual(self, path: Path) -> bool:
         try:
             if path.suffix.lower() == ".vtp":
-                import app.dual_vtp  # noqa: F401
+                from .. import dual_vtp  # noqa: F401
             save_dual(path, self.document.dual)
         except MeshError as exc:
             self.show_error("Cannot save dual", str(exc))
@@ -225,7 +225,7 @@ class FileActions:
         if result is None:
             self.show_error("Nothing to save", "This tab has no computed mesh yet.")
             return False
-        from core.io import write_mesh
+        from ...core.io import write_mesh
 
         with_fields = path.suffix.lower() in (".ply", ".npz", ".vtp", ".vtk")
         try:

@@ -22,8 +22,8 @@ from PySide6.QtCore import QObject, QTimer, Signal
 from PySide6.QtWidgets import QAbstractButton, QAbstractSlider, QComboBox, QDoubleSpinBox, QSpinBox
 
 if TYPE_CHECKING:
-    from app.gui.document import Document
-    from app.gui.panels.base import Panel
+    from .document import Document
+    from .panels.base import Panel
 
 PAPER_DEFAULTS: dict[str, dict] = {
     "SmoothingPanel": {"lambda": 0.6, "mu": -0.5640, "k": 10},

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from PySide6.QtCore import QObject, QRunnable, QThreadPool, QTimer, Signal
 
-from app.scene.proxy import PROXY_FACES, interaction_proxy
+from ..scene.proxy import PROXY_FACES, interaction_proxy
 
 FACE_THRESHOLD = 250_000
 """Faces above which a surface is drawn as a proxy while the camera moves."""

@@ -10,7 +10,7 @@ from PySide6.QtWidgets import (
     QPushButton,
 )
 
-from core.errors import counted
+from ...core.errors import counted
 
 LOGGED_JOB_SECONDS = 0.3
 QUIET_SECONDS = 2.0

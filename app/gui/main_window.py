@@ -13,25 +13,25 @@ from PySide6.QtWidgets import (
     QToolBar,
 )
 
-from app import __version__
-from app.gui import deferred_imports
-from app.gui.docks import InfoDock, LogDock
-from app.gui.document import Document
-from app.gui.file_actions import FileActions
-from app.gui.job_status import JobStatus
-from app.gui.menus import MenusAndToolbar
-from app.gui.page_tabs import PageTabs
-from app.gui.panels.base import Panel
-from app.gui.panels.mesh_panel import MeshPanel
-from app.gui.sessions import Sessions
-from app.gui.startup import TAB_TITLES
-from app.gui.update_hold import WindowRepaintHold
-from app.gui.views import CameraLink
-from app.gui.worker import TaskRunner
+from .. import __version__
+from . import deferred_imports
+from .docks import InfoDock, LogDock
+from .document import Document
+from .file_actions import FileActions
+from .job_status import JobStatus
+from .menus import MenusAndToolbar
+from .page_tabs import PageTabs
+from .panels.base import Panel
+from .panels.mesh_panel import MeshPanel
+from .sessions import Sessions
+from .startup import TAB_TITLES
+from .update_hold import WindowRepaintHold
+from .views import CameraLink
+from .worker import TaskRunner
 
 ICON = Path(__file__).resolve().parent.parent / "resources" / "mesh-duality.svg"
 LATER_PANELS = tuple(
-    (f"app.gui.panels.{module}_panel", name, title)
+    (f"mesh_duality.app.gui.panels.{module}_panel", name, title)
     for (module, name), title in zip(
         (
             ("reconstruction", "ReconstructionPanel"),
@@ -255,9 +255,9 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
     # ------------------------------------------------------------------ teaching mode
     def _build_teaching(self) -> None:
         """Undo/redo history, vertex dragging on the primal view, presentation mode."""
-        from app.gui.editing import VertexEditor
-        from app.gui.history import History
-        from app.gui.presentation import PresentationMode
+        from .editing import VertexEditor
+        from .history import History
+        from .presentation import PresentationMode
 
         self.history = History(self.document, self.panels, self)
         mesh_panel = self.panel(MeshPanel)

@@ -9,8 +9,8 @@ from PySide6.QtWidgets import (
     QStyle,
 )
 
-from app.assets import ASSETS_DIR
-from app.gui.views import VIEW_PRESETS
+from ..assets import ASSETS_DIR
+from .views import VIEW_PRESETS
 
 
 class MenusAndToolbar:

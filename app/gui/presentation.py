@@ -14,7 +14,7 @@ from PySide6.QtCore import QEvent, QObject, Qt
 from PySide6.QtWidgets import QApplication, QToolBar, QWidget
 
 if TYPE_CHECKING:
-    from app.gui.main_window import MainWindow
+    from .main_window import MainWindow
 
 FONT_SCALE = 1.6
 SIZE_SCALE = 2.0

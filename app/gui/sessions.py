@@ -11,7 +11,7 @@ from PySide6.QtWidgets import (
     QFileDialog,
 )
 
-from core.io import atomic_write
+from ...core.io import atomic_write
 
 
 class Sessions:

@@ -50,7 +50,7 @@ STAGES = ("loading the 3D engine (VTK, PyVista)", "reading {name}", "showing {na
 
 LARGE_FILE_BYTES = 4 << 20
 """From this size on a file holds more than ~10⁵ faces (binary PLY: ~25 bytes a face), so
-its validation takes the compiled kernels (:data:`core.jit.MIN_FACES`)."""
+its validation takes the compiled kernels (:data:`core.kernels.MIN_FACES`)."""
 PANELS_POLL_MS = 50
 """How often the start-up looks whether the first tab is complete (its dual drawn)."""
 PANELS_WAIT = 30.0
@@ -58,10 +58,10 @@ PANELS_WAIT = 30.0
 KERNELS_WAIT = 1.0
 """The longest the 3D stack's import waits for numba's (seconds)."""
 FIRST_PICTURE_MODULES = (
-    "app.gui.main_window",  # VTK, PyVista, the first tab: slow
-    "app.gui.editing",  # the window's teaching mode (vertex dragging, undo, presentation)
-    "app.gui.history",
-    "app.gui.presentation",
+    "mesh_duality.app.gui.main_window",  # VTK, PyVista, the first tab: slow
+    "mesh_duality.app.gui.editing",  # teaching mode (vertex dragging, undo, presentation)
+    "mesh_duality.app.gui.history",
+    "mesh_duality.app.gui.presentation",
     "vtkmodules.vtkInteractionWidgets",  # what PyVista imports as a view's interactor is made
     "vtkmodules.vtkViewsContext2D",
 )
@@ -136,9 +136,9 @@ def _prepare(path: Path | None) -> tuple[Path, object]:
 
     Returns ``(path, mesh)``; a mesh error is returned as ``(path, exception)`` so the
     main window reports it the way File → Open does (``dual`` then stays unset)."""
-    from app.assets import default_mesh_path
-    from app.loading import prepare_primal
-    from core.errors import MeshError
+    from ...core.errors import MeshError
+    from ..assets import default_mesh_path
+    from ..loading import prepare_primal
 
     path = Path(path) if path is not None else default_mesh_path()
     try:
@@ -151,10 +151,10 @@ def _prepare_dual(mesh, dual: Future) -> None:
     """Worker thread: the dual of ``mesh`` into ``dual`` (an error goes there too), on one
     core: the GUI thread draws the primal on the other meanwhile, and a parallel pass that
     waited for it took 0.69 s instead of 0.49 s at 1.5·10⁶ faces."""
-    from app.loading import prepare_dual
-    from core import jit
+    from ...core import kernels
+    from ..loading import prepare_dual
 
-    jit.one_thread_here(load=False)  # (a small mesh's start-up never imports numba)
+    kernels.one_thread_here(load=False)  # (a small mesh's start-up never imports numba)
     try:
         dual.set_result(prepare_dual(mesh))
     except BaseException as exc:  # raised again where the GUI reads the dual
@@ -168,8 +168,8 @@ def _prepare_dual_faces(mesh, dual: Future, faces: Future, stack_ready: threadin
     view builds it in a few milliseconds) or when the dual failed."""
     try:
         stack_ready.wait()  # (one thread imports PyVista at a time)
-        from app.gui.interaction import FACE_THRESHOLD
-        from app.scene.dual import dual_polydata
+        from ..scene.dual import dual_polydata
+        from .interaction import FACE_THRESHOLD
 
         if mesh.n_faces <= FACE_THRESHOLD or dual.exception() is not None:
             faces.set_result(None)
@@ -247,9 +247,9 @@ class Startup:
                     if _needs_kernels(self.mesh_path):
                         # numba's import holds the GIL (0.2 s) as the 3D stack's does:
                         # first alone, then the compiled passes beside the 3D stack's
-                        from core.jit import mesh_kernels
+                        from ...core import kernels
 
-                        mesh_kernels()
+                        kernels.load("mesh")
                 finally:
                     kernels_ready.set()
                 prepared.append(_prepare(self.mesh_path))
@@ -265,7 +265,7 @@ class Startup:
         reader.start()
         kernels_ready.wait(KERNELS_WAIT)
         try:
-            from app.gui.deferred_imports import first_picture_imports
+            from .deferred_imports import first_picture_imports
 
             with first_picture_imports():  # without what the first picture does not need
                 for name in FIRST_PICTURE_MODULES:
@@ -302,7 +302,7 @@ class Startup:
 
     def _show_window(self, result: tuple[Path, object, Future, Future]) -> None:
         """The body of :meth:`_hand_over`."""
-        from app.gui.main_window import MainWindow
+        from .main_window import MainWindow
 
         path, prepared, dual, dual_faces = result
         self.shell.set_stage(2)
@@ -341,7 +341,7 @@ class Startup:
         once the first tab is complete: a large mesh's dual view follows its primal, and
         building the panels meanwhile would take the cores and the GIL from it. Built at
         ``deadline`` (a ``perf_counter`` time) in any case, should the dual never come."""
-        from app.gui.panels.mesh_panel import MeshPanel
+        from .panels.mesh_panel import MeshPanel
 
         if self.window.panel(MeshPanel).dual_pending() and time.perf_counter() < deadline:
             QTimer.singleShot(PANELS_POLL_MS, lambda: self._build_panels_once_drawn(deadline))

@@ -16,10 +16,10 @@ import numpy as np
 import pyvista as pv
 from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
 
-from app.gui import qt_names
-from app.gui.anti_aliasing import GL_RENDERER, AntiAliasing
-from app.gui.back_faces import FaceCulling
-from app.gui.interaction import InteractionLOD
+from . import qt_names
+from .anti_aliasing import GL_RENDERER, AntiAliasing
+from .back_faces import FaceCulling
+from .interaction import InteractionLOD
 
 qt_names.install()  # before pyvistaqt imports its Qt classes through qtpy (0.15 s less)
 from pyvistaqt import QtInteractor  # noqa: E402

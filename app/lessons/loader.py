@@ -37,9 +37,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from app.assets import ASSETS_DIR
-from core.errors import MeshError
-from core.generators import SPECS
+from ...core.errors import MeshError
+from ...core.generators import SPECS
+from ..assets import ASSETS_DIR
 
 TABS: tuple[str, ...] = (
     "mesh",

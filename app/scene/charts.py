@@ -292,7 +292,7 @@ def update_comparison_figure(
     sigmas: np.ndarray | None = None,
     sweep: dict[str, np.ndarray] | None = None,
 ) -> None:
-    """Redraw ``fig`` from ``results`` (method → core.noise_propagation.NoiseResult on one
+    """Redraw ``fig`` from ``results`` (method → core.reconstruction.noise.NoiseResult on one
     perturbation) and ``sweep`` (method → max d_v at each of ``sigmas``); the legend states
     each method's amplification (max d_v over the largest entry of the perturbation)."""
     ax_d, ax_e, ax_f = fig.axes[:3]

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from app.scene.palette import PAPER_PALETTE, class_rgb
-from core.dual import DualMesh
+from ...core.dual import DualMesh
+from .palette import PAPER_PALETTE, class_rgb
 
 
 def _group_connectivity(dual: DualMesh, rows: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:

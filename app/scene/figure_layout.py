@@ -18,10 +18,10 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from app.scene.neighbourhood import CameraPose, camera_pose
-from core import numeric
-from core.io import PolygonMesh
-from core.mesh import TriMesh
+from ...core import numeric
+from ...core.io import PolygonMesh
+from ...core.mesh import TriMesh
+from .neighbourhood import CameraPose, camera_pose
 
 PLUS_FACE, MINUS_FACE = "#f6c66b", "#8fc6ec"
 """Fan faces whose barycenter has sign + / − in the alternating sum (eqs. 1–2)."""

@@ -26,11 +26,11 @@ from dataclasses import dataclass
 import numpy as np
 import pyvista as pv
 
-from core import numeric
-from core.errors import IndexOutOfRangeError
-from core.mesh import TriMesh
-from core.normals import vertex_normals
-from core.operators import Weights, average_ff, average_vv
+from ...core import numeric
+from ...core.errors import IndexOutOfRangeError
+from ...core.mesh import TriMesh
+from ...core.normals import vertex_normals
+from ...core.operators import Weights, average_ff, average_vv
 
 UP = (0.0, 0.0, 1.0)
 """The normal given to a vertex without one (no face of non-zero area at it)."""

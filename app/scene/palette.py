@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from core.table1 import CLASS_NAMES, CLASS_RANGES
+from ...core.table1 import CLASS_NAMES, CLASS_RANGES
 
 PAPER_PALETTE: dict[str, str] = {
     "yellow": "#ffff00",

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from core.mesh import TriMesh
+from ...core.mesh import TriMesh
 
 
 def primal_polydata(mesh: TriMesh) -> pv.PolyData:

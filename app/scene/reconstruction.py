@@ -1,7 +1,7 @@
 """The reconstruction of Sec. 4.2 as pyvista objects (Fig. 4c): error, propagation, seeds.
 
 Shared by the GUI's Reconstruction tab and by off-screen figures. Every builder takes plain
-arrays (the result of :func:`core.reconstruct.reconstruct` and the input mesh) and never
+arrays (the result of :func:`core.reconstruction.methods.reconstruct` and the input mesh) and never
 mutates them. Errors span round-off (1e-16) to overflow (1e+100 and beyond, eq. (3) on a
 big mesh), so they are shown as log10 by default, undetermined vertices as NaN and
 non-finite ones above the colour range — none of them can break a view.
@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import pyvista as pv
 
-from core import numeric
+from ...core import numeric
 
 ERROR_FLOOR = 1e-17
 """Errors below this (exact zeros, seeds) are drawn as this value on the log10 scale."""

@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.scene.reconstruction import DISPLAY_CAP, ERROR_FLOOR, ErrorDisplay
-from core.errors import counted
-from core.reconstruct import Reconstruction
+from ...core.errors import counted
+from ...core.reconstruction.methods import Reconstruction
+from .reconstruction import DISPLAY_CAP, ERROR_FLOOR, ErrorDisplay
 
 
 def format_number(value: float | None) -> str:

@@ -15,7 +15,7 @@ save the same objects.
 - :func:`gap_series` / :func:`gap_figure` / :func:`update_gap`: the measured
   ``‖P_dual^(k) − P_Taubin^(k)‖_F / ‖P‖_F`` for k = 1..K beside Sec. 5's bound
   ``‖N_FV‖₂ ‖N_VF‖₂ g^k(λ, μ) + g^k(λ̄, μ̄)`` (the numbers of
-  :func:`core.transfer.dual_taubin_gap`, computed from cached norms and cancellable).
+  :func:`core.smoothing.transfer.dual_taubin_gap`, computed from cached norms and cancellable).
 - :func:`sparsity_image` / :func:`draw_sparsity`: Fig. 9(h), where ``L = I − N_VV`` and
   ``L′ = I − N_FF`` have non-zeros, binned to pixels.
 """
@@ -33,12 +33,12 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from app.scene.palette import ERROR_CMAP
-from core import metrics
-from core.mesh import TriMesh
-from core.operators import Weights
-from core.transfer import g as g_value
-from core.transfer import relative_gap, transfer_function
+from ...core import metrics
+from ...core.mesh import TriMesh
+from ...core.operators import Weights
+from ...core.smoothing.transfer import g as g_value
+from ...core.smoothing.transfer import relative_gap, transfer_function
+from .palette import ERROR_CMAP
 
 ERROR_MODES: tuple[str, ...] = ("vertex", "normal")
 ERROR_ARRAYS = {"vertex": "d_v", "normal": "d_n"}
@@ -272,9 +272,9 @@ def gap_series(
     fix_boundary: bool = False,
     progress: Callable[[float], None] | None = None,
 ) -> GapSeries:
-    """:func:`core.transfer.relative_gap` beside Sec. 5's bound from precomputed norms.
+    """:func:`core.smoothing.transfer.relative_gap` beside Sec. 5's bound from precomputed norms.
 
-    ``norms`` = (‖N_FV‖₂, ‖N_VF‖₂) (:func:`core.transfer.spectral_norm`; they depend on
+    ``norms`` = (‖N_FV‖₂, ‖N_VF‖₂) (:func:`core.smoothing.transfer.spectral_norm`; they depend on
     the connectivity only, so a caller caches them per mesh). ``primal_method`` is
     ``"taubin"`` (dual λ|μ against Taubin λ|μ) or ``"laplacian"`` (dual with μ = 0 against
     eq. (7)). ``progress(fraction)`` is called every few k (it may raise to cancel).

@@ -5,7 +5,7 @@ method, weights, λ, μ, k); a :class:`SmoothingSession` turns it into a
 :class:`SmoothingOutcome` inside task-runner jobs: the noisy input, the dual (eq. 8)
 ``P^(k) = N_VF f_{λ,μ}^k(L′) N_FV P`` and Taubin (or eq. 7) results and their errors
 against the clean mesh (:mod:`core.metrics`), from checkpointed
-:class:`core.smoothing.SmoothingRun` iterates, so a k move costs |Δk| iterations.
+:class:`core.smoothing.methods.SmoothingRun` iterates, so a k move costs |Δk| iterations.
 :func:`readout_html` and :func:`rules_html` give the readout table and the parameter rules
 of Sec. 5 (k_PB = 1/λ + 1/μ, g(λ, μ)) as rich text for the tab's labels.
 """
@@ -21,12 +21,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from core import perturbation, transfer
-from core.concurrency import side_by_side
-from core.filter_basis import FilterBasis, filter_polynomial_degree
-from core.jit import one_thread_here
-from core.mesh import TriMesh
-from core.metrics import (
+from ...core.concurrency import side_by_side
+from ...core.kernels import one_thread_here
+from ...core.mesh import TriMesh
+from ...core.metrics import (
     ErrorArrays,
     ErrorReference,
     MeshComparison,
@@ -35,7 +33,9 @@ from core.metrics import (
     finish_error_arrays,
     vertex_error_pass,
 )
-from core.smoothing import PAPER_LAMBDA, PAPER_MU, SmoothingRun
+from ...core.smoothing import perturbation, transfer
+from ...core.smoothing.filter_basis import FilterBasis, filter_polynomial_degree
+from ...core.smoothing.methods import PAPER_LAMBDA, PAPER_MU, SmoothingRun
 
 CHUNK = 16
 """Iterations between two progress reports (a superseded job stops there)."""
@@ -44,7 +44,7 @@ KEPT_RUNS = 2
 KEPT_OUTCOME_BYTES = 64 * 2**20
 """Computed outcomes are kept up to this many bytes (at least the two newest)."""
 BASIS_BYTES = 192 * 2**20
-"""The Chebyshev bases of a λ or μ move (:class:`core.filter_basis.FilterBasis`, dual and
+"""The Chebyshev bases of a λ or μ move (:class:`core.smoothing.filter_basis.FilterBasis`, dual and
 primal) are kept when together they hold at most this many bytes (a 10⁵-face mesh at
 k = 10: 50 MiB); beyond it every λ, μ is computed by iterating."""
 
@@ -206,7 +206,7 @@ class SmoothingSession:
     @staticmethod
     def _basis_key(request: SmoothingRequest) -> tuple | None:
         """What the bases of ``request`` depend on (not λ, μ), or None when it has none:
-        Taubin's or eq. (7)'s boundary reset is no polynomial of L (core.filter_basis)."""
+        Taubin's or eq. (7)'s boundary reset is no polynomial of L (core.smoothing.filter_basis)."""
         if request.fix_boundary:
             return None
         dual = filter_polynomial_degree("dual", request.dual_mu, request.k)
@@ -330,7 +330,7 @@ class SmoothingSession:
 # --------------------------------------------------------------------------- texts
 def diverged(comparison: MeshComparison) -> bool:
     """Whether a smoothed mesh blew up: its bbox diagonal ratio is not finite or exceeds
-    :data:`core.transfer.DIVERGENCE_RATIO` (the one threshold of the CLI and the GUI)."""
+    :data:`core.smoothing.transfer.DIVERGENCE_RATIO` (the one threshold of the CLI and the GUI)."""
     return transfer.diverged(comparison.bounding_box_diagonal_ratio)
 
 

@@ -23,15 +23,15 @@ wall-clock timings of the same runs are in ``benchmarks/bench_claims_scaling.py`
 
 Examples
 --------
->>> from core import generators
+>>> from mesh_duality.core import generators
 >>> results = check_claims(generators.icosphere(2), ids=("eq4_seed", "taubin_rule"))
 >>> {name: r.verdict for name, r in results.items()}
 {'eq4_seed': 'fails', 'taubin_rule': 'fails'}
 """
 
-from core.claims.judges import VERDICTS, Verdict, finite_evidence
-from core.claims.measurements import GAP_ITERATIONS, Measurements
-from core.claims.registry import (
+from .judges import VERDICTS, Verdict, finite_evidence
+from .measurements import GAP_ITERATIONS, Measurements
+from .registry import (
     CLAIM_IDS,
     CLAIMS,
     PARAMETER_CLAIM_IDS,

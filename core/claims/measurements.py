@@ -28,14 +28,12 @@ from typing import Any
 
 import numpy as np
 
-from core import generators, operators
-from core.dual import DualMesh, dual_mesh
-from core.errors import MeshError, NotReconstructibleError, ParameterError
-from core.kernel import KernelInfo, kernel_info
-from core.mesh import TriMesh
-from core.noise_propagation import PAPER_EPSILON, noise_propagation
-from core.numeric import row_norms, unique
-from core.reconstruct import (
+from .. import generators, operators
+from ..dual import DualMesh, dual_mesh
+from ..errors import MeshError, NotReconstructibleError, ParameterError
+from ..mesh import TriMesh
+from ..numeric import row_norms, unique
+from ..reconstruction.methods import (
     EXACT_TOLERANCE,
     Reconstruction,
     dual_topology,
@@ -44,10 +42,12 @@ from core.reconstruct import (
     propagate,
     reconstruct,
 )
-from core.regularized import smallest_singular_value
-from core.theorem import theorem1_residuals
-from core.topology import Topology
-from core.transfer import dual_taubin_gap, parameter_claims, storage_claim
+from ..reconstruction.noise import PAPER_EPSILON, noise_propagation
+from ..reconstruction.null_space import KernelInfo, kernel_info
+from ..reconstruction.regularized import smallest_singular_value
+from ..smoothing.transfer import dual_taubin_gap, parameter_claims, storage_claim
+from ..theorem import theorem1_residuals
+from ..topology import Topology
 
 ROUND_OFF = float(np.finfo(float).eps)
 SCALING_FACE_CAP = 16_000
@@ -124,7 +124,7 @@ def log_slope(count_small: float, count_big: float, n_small: int, n_big: int) ->
 
 
 def propagation_arguments(mesh: TriMesh) -> tuple:
-    """Arguments of :func:`core.reconstruct.propagate` for eq. (3) over every face of
+    """Arguments of :func:`core.reconstruction.methods.propagate` for eq. (3) over every face of
     ``mesh``, seeded at face 0 with its first two vertices given (so that a subdivided mesh
     without an odd–odd edge can be measured too: the visit is what costs, not eq. (4))."""
     topo = mesh.topology
@@ -443,7 +443,7 @@ def measure_lsq_cost(m: Measurements) -> dict[str, Any]:
     """The sparse work of core's least squares (6) on the scaling pair."""
     return {
         **{f"scaling_{k}": v for k, v in m.least_squares_counts.items()},
-        "solver": "core.reconstruct.least_squares_points: spanning-tree integration, "
+        "solver": "core.reconstruction.methods.least_squares_points: spanning-tree integration, "
         "CG on the normal equations when B is not exactly a dual",
     }
 

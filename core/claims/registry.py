@@ -7,13 +7,13 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from core.claims import judges
-from core.claims import measurements as measure
-from core.claims.judges import VERDICTS, Judgement, Verdict, finite_evidence
-from core.claims.measurements import GAP_ITERATIONS, Measurements, check_parameters
-from core.errors import ParameterError
-from core.mesh import TriMesh
-from core.smoothing import PAPER_LAMBDA, PAPER_MU
+from ..errors import ParameterError
+from ..mesh import TriMesh
+from ..smoothing.methods import PAPER_LAMBDA, PAPER_MU
+from . import judges
+from . import measurements as measure
+from .judges import VERDICTS, Judgement, Verdict, finite_evidence
+from .measurements import GAP_ITERATIONS, Measurements, check_parameters
 
 
 @dataclass(frozen=True)

@@ -33,8 +33,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from core.coerce import as_mesh
-from core.errors import (
+from ..coerce import as_mesh
+from ..errors import (
     DegenerateFaceError,
     DuplicateFaceError,
     MeshError,
@@ -44,19 +44,19 @@ from core.errors import (
     NonTriangleFaceError,
     ParameterError,
 )
-from core.io import npz as _npz
-from core.io import obj as _obj
-from core.io import off as _off
-from core.io import ply as _ply
-from core.io import stl as _stl
-from core.io.files import atomic_write, write_error
-from core.io.polygons import Loaded, PolygonMesh
-from core.mesh import TriMesh
+from ..mesh import TriMesh
+from . import npz as _npz
+from . import obj as _obj
+from . import off as _off
+from . import ply as _ply
+from . import stl as _stl
+from .files import atomic_write, write_error
+from .polygons import Loaded, PolygonMesh
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
-    from core.coerce import MeshLike
+    from ..coerce import MeshLike
 
     SUPPORTED_READ: tuple[str, ...]
     SUPPORTED_WRITE: tuple[str, ...]
@@ -338,7 +338,7 @@ def write_mesh(
     Examples
     --------
     >>> import os, tempfile
-    >>> from core.io import read_mesh, write_mesh
+    >>> from mesh_duality.core.io import read_mesh, write_mesh
     >>> with tempfile.TemporaryDirectory() as folder:
     ...     path = os.path.join(folder, "triangle.off")
     ...     write_mesh(path, ([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]]))

@@ -46,11 +46,11 @@ from pathlib import Path
 
 import numpy as np
 
-from core.dual import DualMesh
-from core.errors import MeshError, MeshFileError
-from core.io.files import atomic_write, write_index_rows, write_point_rows
-from core.io.obj import obj_coordinates
-from core.io.ply import pack_list_rows, read_ply_header, write_binary_ply
+from ..dual import DualMesh
+from ..errors import MeshError, MeshFileError
+from .files import atomic_write, write_index_rows, write_point_rows
+from .obj import obj_coordinates
+from .ply import pack_list_rows, read_ply_header, write_binary_ply
 
 DUAL_KIND = "mesh-duality dual"
 DUAL_SUFFIXES = (".npz", ".ply", ".obj", ".vtp")

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from core.errors import MeshFileError
+from ..errors import MeshFileError
 
 __all__ = [
     "atomic_write",

@@ -14,9 +14,9 @@ from typing import Any
 
 import numpy as np
 
-from core.errors import MeshFileError
-from core.io.polygons import Loaded, PolygonMesh, empty_csr
-from core.topology import CSR
+from ..errors import MeshFileError
+from ..topology import CSR
+from .polygons import Loaded, PolygonMesh, empty_csr
 
 __all__ = ["check_npz_members", "read_npz", "write_npz"]
 

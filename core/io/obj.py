@@ -16,10 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from core.errors import MeshFileError, describe_indices
-from core.io.files import require, write_text_mesh
-from core.io.polygons import Loaded, PolygonMesh
-from core.topology import CSR
+from ..errors import MeshFileError, describe_indices
+from ..topology import CSR
+from .files import require, write_text_mesh
+from .polygons import Loaded, PolygonMesh
 
 __all__ = ["obj_coordinates", "read_obj", "write_obj"]
 

@@ -21,9 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-from core.errors import MeshFileError, describe_indices, describe_rows
-from core.io.files import check_claims, write_text_mesh
-from core.io.polygons import Loaded, PolygonMesh
+from ..errors import MeshFileError, describe_indices, describe_rows
+from .files import check_claims, write_text_mesh
+from .polygons import Loaded, PolygonMesh
 
 __all__ = ["FaceCountWarning", "read_off", "write_off"]
 

@@ -18,9 +18,9 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from core.errors import MeshFileError, ParameterError
-from core.io.files import check_claims, require
-from core.io.polygons import Loaded, PolygonMesh
+from ..errors import MeshFileError, ParameterError
+from .files import check_claims, require
+from .polygons import Loaded, PolygonMesh
 
 __all__ = ["PlyHeader", "read_ply", "read_ply_header", "write_ply"]
 

@@ -12,7 +12,7 @@ from typing import NamedTuple, cast
 
 import numpy as np
 
-from core.errors import (
+from ..errors import (
     IndexOutOfRangeError,
     NonFiniteError,
     NonTriangleFaceError,
@@ -20,8 +20,8 @@ from core.errors import (
     describe_indices,
     describe_rows,
 )
-from core.mesh import TriMesh, points_array
-from core.topology import CSR
+from ..mesh import TriMesh, points_array
+from ..topology import CSR
 
 __all__ = ["Loaded", "PolygonMesh", "empty_csr", "to_csr"]
 

@@ -19,9 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from core.errors import MeshFileError, describe_indices
-from core.io.polygons import Loaded, PolygonMesh
-from core.numeric import power_of_two_scale
+from ..errors import MeshFileError, describe_indices
+from ..numeric import power_of_two_scale
+from .polygons import Loaded, PolygonMesh
 
 __all__ = [
     "MERGE_NOTE",

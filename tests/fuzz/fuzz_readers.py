@@ -52,9 +52,9 @@ def main() -> None:
     import atheris
 
     with atheris.instrument_imports(include=["core", "plyfile", "meshio"]):
-        from core.errors import MeshError
-        from core.io import read_mesh, read_polygons
-        from core.io.dual import load_dual
+        from mesh_duality.core.errors import MeshError
+        from mesh_duality.core.io import read_mesh, read_polygons
+        from mesh_duality.core.io.dual import load_dual
 
     fixed = os.environ.get("FUZZ_SUFFIX")
     if fixed is not None and fixed not in SUFFIXES:

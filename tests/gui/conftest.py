@@ -13,7 +13,7 @@ def _open_window(qtbot, tmp_path, **options):
     its background jobs have finished."""
     from PySide6.QtCore import QSettings
 
-    from app.gui.main_window import MainWindow
+    from mesh_duality.app.gui.main_window import MainWindow
 
     settings = QSettings(str(tmp_path / "settings.ini"), QSettings.Format.IniFormat)
     win = MainWindow(settings, **options)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 from PySide6.QtCore import QSettings
 
-from app.gui.anti_aliasing import SAMPLES, AntiAliasing, is_software
+from mesh_duality.app.gui.anti_aliasing import SAMPLES, AntiAliasing, is_software
 
 pytestmark = pytest.mark.gui
 
@@ -52,7 +52,7 @@ def _first_frame_samples(view, seen: list[int]) -> None:
 
 
 def test_software_opengl_draws_without_multisampling_from_the_first_frame(qtbot, tmp_path):
-    from app.gui.main_window import MainWindow
+    from mesh_duality.app.gui.main_window import MainWindow
 
     settings = QSettings(str(tmp_path / "settings.ini"), QSettings.Format.IniFormat)
     win = MainWindow(settings)
@@ -84,7 +84,7 @@ def test_view_anti_aliasing_turns_multisampling_on_and_is_kept(window, qtbot, tm
     assert _samples(window) == [SAMPLES, SAMPLES] and set(renders) == {SAMPLES}
     assert window.settings.value("view/anti_aliasing", False, bool) is True
 
-    from app.gui.main_window import MainWindow
+    from mesh_duality.app.gui.main_window import MainWindow
 
     again = MainWindow(window.settings)  # the next start: the choice, not the renderer
     qtbot.addWidget(again)
@@ -98,8 +98,8 @@ def test_view_anti_aliasing_turns_multisampling_on_and_is_kept(window, qtbot, tm
 
 
 def test_a_large_mesh_is_not_multisampled_even_with_anti_aliasing_on(window, qtbot):
-    from app.gui.panels.mesh_panel import MeshPanel
-    from core import generators
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.core import generators
 
     window.anti_aliasing_action.trigger()
     assert _samples(window) == [SAMPLES, SAMPLES]
@@ -111,7 +111,7 @@ def test_a_large_mesh_is_not_multisampled_even_with_anti_aliasing_on(window, qtb
 
 
 def test_a_held_smoothing_slider_draws_without_multisampling_and_release_restores_it(window, qtbot):
-    from app.gui.panels.smoothing_panel import SmoothingPanel
+    from mesh_duality.app.gui.panels.smoothing_panel import SmoothingPanel
 
     window.anti_aliasing_action.trigger()  # on: what a graphics card has by default
     panel = window.panel(SmoothingPanel)

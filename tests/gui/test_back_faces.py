@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.gui.back_faces import hidden_side
-from core import generators
-from core.mesh import TriMesh
+from mesh_duality.app.gui.back_faces import hidden_side
+from mesh_duality.core import generators
+from mesh_duality.core.mesh import TriMesh
 
 pytestmark = pytest.mark.gui
 
@@ -44,7 +44,7 @@ def _culled(view, key: str) -> str | None:
 @pytest.fixture
 def large_cow(window, qtbot):
     """The cow counted as large (its 5,804 faces above the threshold), primal and dual drawn."""
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     window.cameras.lod.face_threshold, window.cameras.lod.proxy_faces = 1_000, 800
     panel = window.panel(MeshPanel)
@@ -95,7 +95,7 @@ def test_culling_stops_while_the_camera_is_inside_the_mesh_bounds(window, large_
 
 
 def test_small_or_open_meshes_are_never_culled(window, qtbot):
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     panel = window.panel(MeshPanel)
     _image(panel.primal)

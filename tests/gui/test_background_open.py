@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from core.generators import icosphere
-from core.io import write_mesh
+from mesh_duality.core.generators import icosphere
+from mesh_duality.core.io import write_mesh
 
 BAD = Path(__file__).resolve().parents[1] / "data" / "bad"
 
@@ -34,7 +34,7 @@ def test_background_open_keeps_the_old_mesh_until_the_new_one_is_ready(
     assert window.document._dual is not None  # the dual was built in the worker
     assert window.document.dual.barycenters.shape == (5120, 3)  # one per face
     assert "5120 faces" in window.counts_label.text()
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     primal = window.panel(MeshPanel).primal
     assert primal.datasets["surface"].n_cells == 5120
@@ -47,10 +47,10 @@ def test_the_datasets_shown_after_a_background_open_were_built_in_the_worker(
     handed over with the mesh: the GUI thread only shows them."""
     import threading
 
-    import app.gui.panels.mesh_panel as mesh_panel
-    import app.scene.dual as dual_module
-    import app.scene.primal as primal_module
-    from app.gui.panels.mesh_panel import MeshPanel
+    import mesh_duality.app.gui.panels.mesh_panel as mesh_panel
+    import mesh_duality.app.scene.dual as dual_module
+    import mesh_duality.app.scene.primal as primal_module
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     built = {"surface": [], "dual faces": []}  # (on the GUI thread?, dataset)
 
@@ -85,8 +85,8 @@ def test_the_datasets_shown_after_a_background_open_were_built_in_the_worker(
 def test_a_prebuilt_dataset_is_taken_once_only_for_its_own_mesh_and_when_built():
     from concurrent.futures import Future
 
-    from app.gui.document import Document
-    from core.generators import octahedron
+    from mesh_duality.app.gui.document import Document
+    from mesh_duality.core.generators import octahedron
 
     document, mesh, other = Document(), icosphere(1), octahedron()
     document.set_mesh(mesh, datasets={"surface": "surface of the icosphere"})
@@ -122,7 +122,7 @@ def test_a_bad_file_opened_in_the_background_shows_the_dialog_and_keeps_the_mesh
 def test_cancel_keeps_the_loaded_mesh(window, wait_jobs, sphere_file, qtbot, monkeypatch):
     import threading
 
-    import app.gui.file_actions as file_actions  # where the window calls prepare_mesh
+    import mesh_duality.app.gui.file_actions as file_actions  # where the window calls prepare_mesh
 
     cow = window.document.mesh
     release = threading.Event()
@@ -146,7 +146,7 @@ def test_cancel_keeps_the_loaded_mesh(window, wait_jobs, sphere_file, qtbot, mon
 
 
 def test_large_files_choose_the_background_by_themselves(window, wait_jobs, sphere_file):
-    import app.gui.file_actions as file_actions
+    import mesh_duality.app.gui.file_actions as file_actions
 
     cow = window.document.mesh
     threshold = file_actions.BACKGROUND_BYTES

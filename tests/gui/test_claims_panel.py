@@ -9,7 +9,7 @@ import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QColor
 
-from core import generators
+from mesh_duality.core import generators
 
 MANIFEST = json.loads(
     (Path(__file__).resolve().parents[2] / "assets" / "manifest.json").read_text()
@@ -19,7 +19,7 @@ COW = next(m for m in MANIFEST["meshes"] if m["file"] == "cow.off")
 
 @pytest.fixture
 def panel(window, wait_jobs):
-    from app.gui.panels.claims_panel import ClaimsPanel
+    from mesh_duality.app.gui.panels.claims_panel import ClaimsPanel
 
     panel = window.panel(ClaimsPanel)
     window.tabs.setCurrentWidget(panel)
@@ -35,8 +35,8 @@ def _row_verdict(panel, claim_id):
 
 
 def test_every_claim_has_a_row_with_its_verdict_and_numbers(panel):
-    from app.gui.panels.claims_panel import VERDICT_COLOURS, VERDICT_TEXT
-    from core.claims import CLAIMS
+    from mesh_duality.app.gui.panels.claims_panel import VERDICT_COLOURS, VERDICT_TEXT
+    from mesh_duality.core.claims import CLAIMS
 
     assert panel.table.rowCount() == len(CLAIMS)
     for row, claim in enumerate(CLAIMS):
@@ -79,8 +79,8 @@ def test_a_new_mesh_is_measured_again(window, panel, wait_jobs):
 
 
 def test_the_tab_measures_only_once_shown(window, wait_jobs):
-    from app.gui.panels.claims_panel import ClaimsPanel
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.claims_panel import ClaimsPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     panel = window.panel(ClaimsPanel)
     window.tabs.setCurrentWidget(window.panel(MeshPanel))
@@ -117,8 +117,8 @@ def test_zero_mu_shows_an_error_and_keeps_the_verdicts(window, panel, wait_jobs)
 
 
 def test_clicking_a_claim_opens_the_tab_that_shows_it(window, panel, qtbot):
-    from app.gui.panels.inspector_panel import InspectorPanel
-    from app.gui.panels.reconstruction_panel import ReconstructionPanel
+    from mesh_duality.app.gui.panels.inspector_panel import InspectorPanel
+    from mesh_duality.app.gui.panels.reconstruction_panel import ReconstructionPanel
 
     row = panel.row_of("theorem2_condition")
     rect = panel.table.visualItemRect(panel.table.item(row, 0))
@@ -130,9 +130,11 @@ def test_clicking_a_claim_opens_the_tab_that_shows_it(window, panel, qtbot):
 
 
 def test_a_claim_whose_tab_is_absent_changes_nothing(window, panel, monkeypatch):
-    import app.gui.panels.claims_panel as claims_panel
+    import mesh_duality.app.gui.panels.claims_panel as claims_panel
 
-    monkeypatch.setitem(claims_panel.VIEW_MODULES, "noise", "app.gui.panels.no_such_panel")
+    monkeypatch.setitem(
+        claims_panel.VIEW_MODULES, "noise", "mesh_duality.app.gui.panels.no_such_panel"
+    )
     assert not panel.show_claim("noise_growth_ek")
     assert window.tabs.currentWidget() is panel
 

@@ -13,7 +13,7 @@ def test_pyvista_imports_without_pyplot_agg_or_mypy_and_finish_binds_the_real_on
     out = python_output(
         """
         import importlib.util, sys
-        from app.gui import deferred_imports
+        from mesh_duality.app.gui import deferred_imports
         mypy_installed = importlib.util.find_spec("mypy") is not None
         with deferred_imports.first_picture_imports():
             import pyvista.plotting.charts as charts
@@ -41,7 +41,7 @@ def test_a_later_import_is_a_plain_one_even_before_finish():
     out = python_output(
         """
         import sys
-        from app.gui import deferred_imports
+        from mesh_duality.app.gui import deferred_imports
         with deferred_imports.first_picture_imports():
             import pyvista.plotting.charts as charts
         # a Qt canvas subclasses the Agg canvas: it must get the real class
@@ -61,7 +61,7 @@ def test_the_stand_ins_import_the_real_module_when_used_before_finish():
     out = python_output(
         """
         import sys
-        from app.gui import deferred_imports
+        from mesh_duality.app.gui import deferred_imports
         with deferred_imports.first_picture_imports():
             import pyvista.plotting.charts as charts
             import pyvista.plotting.colors as colors
@@ -82,7 +82,7 @@ def test_modules_already_imported_are_left_as_they_are():
         import matplotlib.pyplot as plt
         import pooch
         from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from app.gui import deferred_imports
+        from mesh_duality.app.gui import deferred_imports
         with deferred_imports.first_picture_imports():
             import pyvista.plotting.charts as charts
             import pyvista.core.utilities.reader_registry as registry
@@ -97,7 +97,7 @@ def test_pooch_is_a_stand_in_until_a_file_is_fetched_by_url():
     out = python_output(
         """
         import sys
-        from app.gui import deferred_imports
+        from mesh_duality.app.gui import deferred_imports
         with deferred_imports.first_picture_imports():
             import pyvista.core.utilities.reader_registry as registry
         assert type(registry.pooch).__name__ == "DeferredModule"

@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from core.generators import icosphere, uv_torus
-from core.io import write_mesh
+from mesh_duality.core.generators import icosphere, uv_torus
+from mesh_duality.core.io import write_mesh
 
 BAD = Path(__file__).resolve().parents[1] / "data" / "bad"
 
@@ -48,7 +48,7 @@ def test_messages_panel_logs_opens_jobs_and_errors(window, wait_jobs):
     window.open_mesh(BAD / "bowtie.off")
     error_lines = [line for line in window.log_dock.lines() if "ERROR" in line]
     assert error_lines and "bow-tie" in error_lines[-1]
-    from app.gui.panels.reconstruction_panel import ReconstructionPanel
+    from mesh_duality.app.gui.panels.reconstruction_panel import ReconstructionPanel
 
     panel = window.panel(ReconstructionPanel)
     window.tabs.setCurrentWidget(panel)
@@ -79,7 +79,7 @@ def test_toolbar_holds_the_file_and_camera_actions(window, qtbot):
 def test_panels_are_listed_in_the_view_menu_and_remembered(window, qtbot, tmp_path):
     from PySide6.QtCore import QSettings
 
-    from app.gui.main_window import MainWindow
+    from mesh_duality.app.gui.main_window import MainWindow
 
     view_menu = next(a.menu() for a in window.menuBar().actions() if a.text() == "&View")
     panels = next(a.menu() for a in view_menu.actions() if a.text() == "Pa&nels")
@@ -115,7 +115,7 @@ def test_messages_panel_shows_the_newest_line(window, qtbot):
 
 
 def test_a_burst_of_slider_jobs_is_logged_once(window, wait_jobs):
-    from app.gui.panels.smoothing_panel import SmoothingPanel
+    from mesh_duality.app.gui.panels.smoothing_panel import SmoothingPanel
 
     panel = window.panel(SmoothingPanel)
     window.tabs.setCurrentWidget(panel)

@@ -7,8 +7,8 @@ import pytest
 from PySide6.QtCore import QPoint, Qt
 from scipy.spatial import cKDTree
 
-from app.gui.panels.mesh_panel import MeshPanel
-from core.theorem import theorem1_residuals
+from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
+from mesh_duality.core.theorem import theorem1_residuals
 
 pytestmark = pytest.mark.gui
 

@@ -6,8 +6,8 @@ import json
 
 import numpy as np
 
-from core.io import read_fields, read_mesh
-from core.table1 import valence_class
+from mesh_duality.core.io import read_fields, read_mesh
+from mesh_duality.core.table1 import valence_class
 
 
 def _tab(window, name):
@@ -59,7 +59,7 @@ def test_nothing_to_export_says_so(window, tmp_path):
 
 
 def test_session_round_trip(window, tmp_path):
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     panel = window.panel(MeshPanel)
     _tab(window, "Mesh")
@@ -90,7 +90,7 @@ def test_quitting_with_an_edited_mesh_asks(window, qtbot):
 
 
 def test_saving_a_smoothing_result_keeps_the_dragged_mesh_unsaved(window, qtbot, tmp_path):
-    from app.gui.panels.smoothing_panel import TASK_KEY, SmoothingPanel
+    from mesh_duality.app.gui.panels.smoothing_panel import TASK_KEY, SmoothingPanel
 
     before = np.array(window.document.mesh.points)
     v = 321

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.gui.history import ParameterChange, VertexMove
-from app.gui.panels.mesh_panel import MeshPanel
+from mesh_duality.app.gui.history import ParameterChange, VertexMove
+from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
 pytestmark = pytest.mark.gui
 

@@ -17,7 +17,7 @@ pytestmark = pytest.mark.gui
 
 @pytest.fixture
 def panel(window):
-    from app.gui.panels.inspector_panel import InspectorPanel
+    from mesh_duality.app.gui.panels.inspector_panel import InspectorPanel
 
     page = window.panel(InspectorPanel)
     window.tabs.setCurrentWidget(page)
@@ -179,7 +179,7 @@ def test_wrong_start_breaks_eq2_at_an_odd_vertex(panel, window):
 
 
 def test_boundary_vertex_says_theorem1_does_not_apply(panel, window):
-    from app.assets import asset_path
+    from mesh_duality.app.assets import asset_path
 
     assert window.open_mesh(asset_path("mannequin-devil.off"))
     mesh = window.document.mesh

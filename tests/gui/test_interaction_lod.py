@@ -29,7 +29,7 @@ def _mapped(view, key):
 
 @pytest.fixture
 def mesh_panel(window):
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     panel = window.panel(MeshPanel)
     panel.overlay.setChecked(True)  # the dual graph drawn on the primal (Fig. 1)
@@ -116,7 +116,7 @@ def test_meshes_below_the_threshold_and_a_disabled_lod_draw_full_detail(window, 
 
 def test_views_with_labels_keep_them_and_simplify_the_rest(window, qtbot, recwarn):
     """The inspector's numbered barycenters are label actors (no polygon input)."""
-    from app.gui.panels.inspector_panel import InspectorPanel
+    from mesh_duality.app.gui.panels.inspector_panel import InspectorPanel
 
     panel = window.panel(InspectorPanel)
     window.tabs.setCurrentWidget(panel)
@@ -176,7 +176,7 @@ def test_a_large_mesh_opens_with_edges_and_outlines_off(window, mesh_panel, qtbo
 def test_proxies_are_built_in_the_background_before_the_first_drag(
     window, mesh_panel, qtbot, monkeypatch, recwarn
 ):
-    import app.gui.interaction as interaction
+    import mesh_duality.app.gui.interaction as interaction
 
     lod = window.cameras.lod
     lod.face_threshold, lod.proxy_faces = 1_000, 800

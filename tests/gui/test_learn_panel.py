@@ -8,15 +8,15 @@ import textwrap
 import pytest
 from PySide6.QtWidgets import QAbstractButton, QAbstractSlider, QComboBox, QDoubleSpinBox, QSpinBox
 
-from app.lessons import builtin_lessons
-from app.lessons.loader import load_lesson
-from core.generators import octahedron
-from core.io import write_mesh
+from mesh_duality.app.lessons import builtin_lessons
+from mesh_duality.app.lessons.loader import load_lesson
+from mesh_duality.core.generators import octahedron
+from mesh_duality.core.io import write_mesh
 
 
 @pytest.fixture
 def learn(window):
-    from app.gui.panels.learn_panel import LearnPanel
+    from mesh_duality.app.gui.panels.learn_panel import LearnPanel
 
     panel = window.panel(LearnPanel)
     window.tabs.setCurrentWidget(panel)
@@ -49,7 +49,7 @@ def _counts(mesh) -> dict[str, int]:
 def test_every_step_loads_its_mesh_opens_its_tab_and_sets_its_parameters(
     window, learn, wait_jobs, qtbot, path
 ):
-    from app.gui.panels.learn_panel import panel_module, resolve
+    from mesh_duality.app.gui.panels.learn_panel import panel_module, resolve
 
     assert learn.open_lesson(path)
     lesson = load_lesson(path)
@@ -149,8 +149,8 @@ def test_a_missing_key_is_reported_with_its_step(window, learn, tmp_path):
 def test_a_teachers_lesson_with_its_own_mesh_and_a_generator_plays(
     window, learn, wait_jobs, tmp_path
 ):
-    from app.gui.panels.mesh_panel import MeshPanel
-    from app.gui.panels.reconstruction_panel import ReconstructionPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.reconstruction_panel import ReconstructionPanel
 
     write_mesh(tmp_path / "octa.ply", octahedron())
     path = _lesson(
@@ -213,7 +213,7 @@ def test_a_step_whose_mesh_cannot_be_loaded_keeps_the_current_mesh(
 def test_the_built_in_lesson_is_read_only_when_first_needed(window):
     """Start-up does not pay for checking the lesson's equations (0.3 s): the undo
     history's snapshot names the built-in lesson without reading it."""
-    from app.gui.panels.learn_panel import LearnPanel
+    from mesh_duality.app.gui.panels.learn_panel import LearnPanel
 
     learn = window.panel(LearnPanel)
     assert learn._builtin_pending and learn._lesson is None
@@ -224,7 +224,7 @@ def test_the_built_in_lesson_is_read_only_when_first_needed(window):
 
 
 def test_a_step_names_the_controls_it_sets_as_the_window_labels_them(window, learn):
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     learn.next_step()  # step 1 switches the dual graph and the dual edges on
     mesh_panel = window.panel(MeshPanel)

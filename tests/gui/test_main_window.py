@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.scene.palette import COLORBLIND_PALETTE, PAPER_PALETTE, hex_to_rgb
-from core.table1 import CLASS_NAMES, valence_class
+from mesh_duality.app.scene.palette import COLORBLIND_PALETTE, PAPER_PALETTE, hex_to_rgb
+from mesh_duality.core.table1 import CLASS_NAMES, valence_class
 
 
 def test_default_mesh_fills_primal_and_dual_views(window):
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     panel = window.panel(MeshPanel)
     surface = panel.primal.datasets["surface"]
@@ -35,7 +35,7 @@ def test_default_mesh_fills_primal_and_dual_views(window):
 
 
 def test_palette_switch_recolours_the_dual(window, qtbot):
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     panel = window.panel(MeshPanel)
     panel.palette.setCurrentText("colour-blind safe")
@@ -46,7 +46,7 @@ def test_palette_switch_recolours_the_dual(window, qtbot):
 
 
 def test_toggles_change_what_the_views_show(window):
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     panel = window.panel(MeshPanel)
     hidden = panel.primal.actors.get("vertices")
@@ -75,8 +75,8 @@ def test_bad_file_shows_dialog_and_keeps_the_mesh(window, tmp_path):
 
 
 def test_opening_another_mesh_updates_every_view(window):
-    from app.assets import asset_path
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.assets import asset_path
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     assert window.open_mesh(asset_path("mannequin-devil.off"))
     panel = window.panel(MeshPanel)
@@ -88,7 +88,7 @@ def test_opening_another_mesh_updates_every_view(window):
 
 
 def test_save_dual_from_the_window(window, tmp_path):
-    from core.dual_io import load_dual
+    from mesh_duality.core.io.dual import load_dual
 
     path = tmp_path / "cow-dual.npz"
     assert window.save_dual(path)
@@ -96,7 +96,7 @@ def test_save_dual_from_the_window(window, tmp_path):
 
 
 def test_in_place_view_updates_never_write_into_the_mesh(window):
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     mesh = window.document.mesh
     before = mesh.points.copy()
@@ -109,7 +109,7 @@ def test_in_place_view_updates_never_write_into_the_mesh(window):
 def test_the_views_first_look_down_minus_z_with_y_up_as_meshlab_and_paraview_do(window):
     """The cow of the paper stands upright, seen from its side (Figs. 4, 7), not from
     PyVista's isometric corner."""
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     panel = window.panel(MeshPanel)
     for view in (panel.primal, panel.dual_view):

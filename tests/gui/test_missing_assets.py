@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import pytest
 
-import app.assets as assets
+import mesh_duality.app.assets as assets
 
 
 @pytest.fixture
 def bare_window(qtbot, tmp_path):
     from PySide6.QtCore import QSettings
 
-    from app.gui.main_window import MainWindow
+    from mesh_duality.app.gui.main_window import MainWindow
 
     settings = QSettings(str(tmp_path / "settings.ini"), QSettings.Format.IniFormat)
     win = MainWindow(settings)

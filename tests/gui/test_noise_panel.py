@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, Qt
 
-from core.noise_propagation import PAPER_EPSILON, noise_propagation
-from core.reconstruct import reconstruct
+from mesh_duality.core.reconstruction.methods import reconstruct
+from mesh_duality.core.reconstruction.noise import PAPER_EPSILON, noise_propagation
 
 
 @pytest.fixture
 def panel(window):
-    from app.gui.panels.noise_panel import NoisePanel
+    from mesh_duality.app.gui.panels.noise_panel import NoisePanel
 
     panel = window.panel(NoisePanel)
     window.tabs.setCurrentWidget(panel)
@@ -35,14 +35,15 @@ def _plotted(panel, name):
 
 
 def _paper_reconstruction(mesh):
-    from core.dual import dual_mesh
+    from mesh_duality.core.dual import dual_mesh
 
     return reconstruct(dual_mesh(mesh), "paper")
 
 
 def _unused_and_used_faces(mesh):
     """Faces whose eq. (3) determined no vertex and which lie in neither seed fan, and the
-    faces that determined one (from the clean reconstruction, not from core.noise_propagation)."""
+    faces that determined one (from the clean reconstruction, not from
+    core.noise_propagation)."""
     rec = _paper_reconstruction(mesh)
     v, w = (int(i) for i in rec.seed_edges[0])
     determining = np.zeros(mesh.n_faces, dtype=bool)
@@ -182,8 +183,8 @@ def test_target_all_uses_sigma_and_seed(window, panel, wait_jobs):
 
 
 def test_mesh_without_odd_odd_seed_edge_shows_a_message(window, panel, wait_jobs, tmp_path):
-    from core.generators import icosphere
-    from core.io import write_mesh
+    from mesh_duality.core.generators import icosphere
+    from mesh_duality.core.io import write_mesh
 
     path = tmp_path / "icosphere2.ply"
     write_mesh(path, icosphere(2))
@@ -237,7 +238,7 @@ def test_log_toggles_change_colour_range_and_chart_axes(window, panel, wait_jobs
 
 
 def test_ring_growth_fit_recovers_a_geometric_sequence():
-    from app.scene.charts import ring_growth_fit
+    from mesh_duality.app.scene.charts import ring_growth_fit
 
     depth_max = 3e-6 * 1.25 ** np.arange(12)
     depth_max[4] = 0.0  # a depth without error is left out of the fit, as in core.noise_propagation
@@ -247,7 +248,7 @@ def test_ring_growth_fit_recovers_a_geometric_sequence():
 
 
 def test_the_amplification_is_given_in_units_of_e_like_the_cli(window, panel, wait_jobs):
-    from core.noise_propagation import noise_propagation
+    from mesh_duality.core.reconstruction.noise import noise_propagation
 
     _run(window, panel, wait_jobs)
     expected = noise_propagation(window.document.mesh, "seeds", PAPER_EPSILON)
@@ -257,7 +258,7 @@ def test_the_amplification_is_given_in_units_of_e_like_the_cli(window, panel, wa
 def test_the_overlay_holds_one_curve_per_method_with_the_measured_errors(window, panel, wait_jobs):
     """Every method on the same Gaussian noise: one sorted-d_v curve each, equal to an
     independent core run, per-depth curves for the BFS methods, and a σ sweep per method."""
-    from core.noise_propagation import NOISE_METHODS
+    from mesh_duality.core.reconstruction.noise import NOISE_METHODS
 
     mesh = window.document.mesh
     panel.sigma.setValue(1e-6)
@@ -296,7 +297,7 @@ def test_the_method_selector_drives_the_main_result(window, panel, wait_jobs):
 def test_the_method_comparison_waits_until_its_chart_is_shown(window, panel, wait_jobs):
     """The main run computes one method; the other methods and the σ sweep run only once
     their chart tab is shown, and a new run drops a comparison made for the old one."""
-    from core.noise_propagation import NOISE_METHODS
+    from mesh_duality.core.reconstruction.noise import NOISE_METHODS
 
     first = _run(window, panel, wait_jobs, "seeds")
     assert panel.comparison == {} and panel.comparison_lines() == {}

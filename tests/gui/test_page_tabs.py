@@ -32,7 +32,7 @@ def _tabs(qtbot, cls):
 
 @pytest.fixture
 def tabs(qtbot):
-    from app.gui.page_tabs import PageTabs
+    from mesh_duality.app.gui.page_tabs import PageTabs
 
     return _tabs(qtbot, PageTabs)
 
@@ -43,7 +43,7 @@ def test_a_label_change_repaints_the_label_not_its_neighbours(qtbot, kind):
     the label's layout request reaches the tab widget; PageTabs repaints the label alone."""
     from PySide6 import QtWidgets
 
-    from app.gui import page_tabs
+    from mesh_duality.app.gui import page_tabs
 
     tabs = _tabs(qtbot, getattr(page_tabs, kind, None) or getattr(QtWidgets, kind))
     page = tabs.page

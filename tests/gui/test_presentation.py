@@ -6,7 +6,7 @@ import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication
 
-from app.gui.panels.mesh_panel import MeshPanel
+from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
 pytestmark = pytest.mark.gui
 
@@ -59,7 +59,7 @@ def test_undo_and_f11_stay_reachable_with_the_menu_bar_hidden(window, qtbot):
 
 
 def test_presentation_hides_side_panels_and_darkens_views_made_later(window, qtbot):
-    from app.gui.panels.noise_panel import NoisePanel
+    from mesh_duality.app.gui.panels.noise_panel import NoisePanel
 
     window.info_dock.show()
     noise = window.panel(NoisePanel)

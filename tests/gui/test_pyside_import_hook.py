@@ -47,7 +47,7 @@ def test_the_scan_answers_as_pysides_own_on_the_applications_imports(tmp_path):
     code = """
         import json, sys
         import PySide6.QtCore
-        from app.gui import pyside_import_hook
+        from mesh_duality.app.gui import pyside_import_hook
         swapped = {swap} and pyside_import_hook.lighten()
         import pyvista, app.gui.startup, mentions_qt, plain
         feature = sys.modules["shibokensupport.feature"]
@@ -68,7 +68,7 @@ def test_modules_are_marked_by_whether_their_source_mentions_pyside(modules):
         """
         import json, sys
         import PySide6.QtCore
-        from app.gui import pyside_import_hook
+        from mesh_duality.app.gui import pyside_import_hook
         assert pyside_import_hook.lighten()
         assert not pyside_import_hook.lighten()  # once is enough
         import mentions_qt, plain, _bz2
@@ -88,7 +88,7 @@ def test_a_module_can_still_select_a_pyside_feature(modules):
         """
         import json
         import PySide6.QtCore
-        from app.gui import pyside_import_hook
+        from mesh_duality.app.gui import pyside_import_hook
         assert pyside_import_hook.lighten()
         import snake
         print(json.dumps({"name": snake.NAME}))

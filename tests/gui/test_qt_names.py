@@ -17,7 +17,7 @@ def test_pyvistaqt_gets_the_pyside6_classes_without_qtpys_star_imports():
         """
         import sys
         import PySide6.QtCore, PySide6.QtGui, PySide6.QtOpenGLWidgets, PySide6.QtWidgets
-        import app.gui.views
+        import mesh_duality.app.gui.views
         import pyvistaqt.rwi
         core, gui, widgets = (sys.modules[f"qtpy.{n}"] for n in ("QtCore", "QtGui", "QtWidgets"))
         print(type(widgets).__name__)
@@ -49,7 +49,7 @@ def test_a_qtpy_imported_before_is_left_as_it_is():
         import sys
         import PySide6.QtWidgets
         import qtpy.QtCore
-        from app.gui import qt_names
+        from mesh_duality.app.gui import qt_names
         print(qt_names.install(), type(sys.modules["qtpy.QtCore"]).__name__)
         """
     ).splitlines()

@@ -14,16 +14,16 @@ import pytest
 import scipy.sparse as sp
 from scipy.sparse.csgraph import dijkstra
 
-from core import generators
-from core.io import write_mesh
-from core.reconstruct import METHODS
+from mesh_duality.core import generators
+from mesh_duality.core.io import write_mesh
+from mesh_duality.core.reconstruction.methods import METHODS
 
 pytestmark = pytest.mark.gui
 
 
 # ---------------------------------------------------------------------- helpers
 def _panel(window, wait_jobs):
-    from app.gui.panels.reconstruction_panel import ReconstructionPanel
+    from mesh_duality.app.gui.panels.reconstruction_panel import ReconstructionPanel
 
     panel = window.panel(ReconstructionPanel)
     window.tabs.setCurrentWidget(panel)
@@ -238,7 +238,7 @@ def test_paper_on_icosphere_reports_no_seed(window, wait_jobs, tmp_path):
 
 
 def test_paper_on_a_big_mesh_shows_its_instability(window, wait_jobs):
-    from app.assets import asset_path
+    from mesh_duality.app.assets import asset_path
 
     assert window.open_mesh(asset_path("armadillo.off"))
     panel = _panel(window, wait_jobs)

@@ -1,7 +1,7 @@
 """The Smoothing tab computes a slider's next value ahead and keeps computed outcomes.
 
 Whatever path a value takes (a job, the ahead job, the kept outcomes), the views must show
-the same thing: every expectation is an independent run of core.smoothing on the same
+the same thing: every expectation is an independent run of core.smoothing.methods on the same
 noisy input, never read back from the panel.
 """
 
@@ -12,7 +12,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from core import perturbation, smoothing
+from mesh_duality.core.smoothing import methods as smoothing
+from mesh_duality.core.smoothing import perturbation
 
 SIGMA = 0.3
 ATOL = 1e-12
@@ -20,7 +21,7 @@ ATOL = 1e-12
 
 @pytest.fixture
 def panel(window, qtbot):
-    from app.gui.panels.smoothing_panel import SmoothingPanel
+    from mesh_duality.app.gui.panels.smoothing_panel import SmoothingPanel
 
     panel = window.panel(SmoothingPanel)
     window.tabs.setCurrentWidget(panel)
@@ -70,7 +71,7 @@ def test_value_at_is_the_value_the_slider_gives(panel):
 def test_a_steady_step_is_computed_ahead_and_shown_without_a_job(
     window, panel, qtbot, name, positions, field, expected
 ):
-    from app.gui.panels.smoothing_panel import TASK_KEY
+    from mesh_duality.app.gui.panels.smoothing_panel import TASK_KEY
 
     control = getattr(panel, name)
     slider = control.slider

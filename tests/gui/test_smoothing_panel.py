@@ -1,7 +1,7 @@
 """The Smoothing tab (Sec. 5, eq. 8; Figs. 7, 9, 10) against independent runs of the core.
 
-Every expectation is computed here from core.smoothing / core.perturbation / core.metrics /
-core.operators on the same inputs, never read back from the panel.
+Every expectation is computed here from core.smoothing.methods, core.smoothing.perturbation,
+core.metrics and core.operators on the same inputs, never read back from the panel.
 """
 
 from __future__ import annotations
@@ -10,9 +10,11 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from app.assets import asset_path
-from core import metrics, operators, perturbation, smoothing, transfer
-from core.errors import ParameterError
+from mesh_duality.app.assets import asset_path
+from mesh_duality.core import metrics, operators
+from mesh_duality.core.errors import ParameterError
+from mesh_duality.core.smoothing import methods as smoothing
+from mesh_duality.core.smoothing import perturbation, transfer
 
 SIGMA = 0.3  # the panel's default normal error, in mean edge lengths
 ATOL = 1e-12
@@ -20,7 +22,7 @@ ATOL = 1e-12
 
 @pytest.fixture
 def panel(window, qtbot):
-    from app.gui.panels.smoothing_panel import SmoothingPanel
+    from mesh_duality.app.gui.panels.smoothing_panel import SmoothingPanel
 
     panel = window.panel(SmoothingPanel)
     window.tabs.setCurrentWidget(panel)
@@ -237,7 +239,7 @@ def test_paper_defaults_warn_and_the_taubin_preset_clears_it(window, panel, qtbo
 
 
 def test_transfer_plot_is_the_filter_of_the_parameters(panel, qtbot):
-    from app.scene.smoothing import transfer_lines
+    from mesh_duality.app.scene.smoothing import transfer_lines
 
     def plotted():
         line = transfer_lines(panel.transfer_canvas.figure)["f_k"]
@@ -259,8 +261,8 @@ def test_transfer_plot_is_the_filter_of_the_parameters(panel, qtbot):
 
 
 def test_gap_chart_is_the_measured_gap_beside_the_bound(window, panel, qtbot):
-    from app.gui.panels.smoothing_panel import K_MAX
-    from app.scene.smoothing import gap_lines
+    from mesh_duality.app.gui.panels.smoothing_panel import K_MAX
+    from mesh_duality.app.scene.smoothing import gap_lines
 
     qtbot.waitUntil(lambda: panel.gap is not None, timeout=30000)
     report = transfer.dual_taubin_gap(_noisy(window), 0.6, -0.564, iterations=K_MAX)
@@ -291,7 +293,7 @@ def test_sparsity_pictures_count_the_non_zeros(window, panel, qtbot):
 
 # ---------------------------------------------------------------------- boundary, errors
 def test_fix_boundary_keeps_the_boundary_at_the_input(window, qtbot):
-    from app.gui.panels.smoothing_panel import SmoothingPanel
+    from mesh_duality.app.gui.panels.smoothing_panel import SmoothingPanel
 
     panel = window.panel(SmoothingPanel)
     window.tabs.setCurrentWidget(panel)
@@ -315,7 +317,7 @@ def test_fix_boundary_keeps_the_boundary_at_the_input(window, qtbot):
 
 
 def test_a_failing_job_shows_a_dialog_and_the_tab_recovers(window, panel, qtbot, monkeypatch):
-    from app.gui.panels import smoothing_panel
+    from mesh_duality.app.gui.panels import smoothing_panel
 
     original = smoothing_panel.SmoothingSession.compute
 

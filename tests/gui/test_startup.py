@@ -22,7 +22,7 @@ PANELS = (
 
 
 def _start(qtbot, tmp_path, mesh_path, **options):
-    from app.gui.startup import Startup
+    from mesh_duality.app.gui.startup import Startup
 
     settings = QSettings(str(tmp_path / "settings.ini"), QSettings.Format.IniFormat)
     ready = []
@@ -124,7 +124,7 @@ def test_the_startup_module_needs_only_qt():
     import subprocess
 
     code = (
-        "import sys; import app.gui.startup; "
+        "import sys; import mesh_duality.app.gui.startup; "
         "print(sorted(m for m in ('pyvista', 'vtkmodules', 'matplotlib', 'pyvistaqt') "
         "if m in sys.modules))"
     )
@@ -140,7 +140,7 @@ def win(deferred_window):
 def test_a_deferred_window_has_the_same_tabs_and_builds_a_panel_when_its_tab_is_shown(
     qtbot, window, win
 ):
-    from app.gui.panels.reconstruction_panel import ReconstructionPanel
+    from mesh_duality.app.gui.panels.reconstruction_panel import ReconstructionPanel
 
     full_titles = [window.tabs.tabText(i) for i in range(window.tabs.count())]
     assert [win.tabs.tabText(i) for i in range(win.tabs.count())] == full_titles
@@ -156,7 +156,7 @@ def test_a_deferred_window_has_the_same_tabs_and_builds_a_panel_when_its_tab_is_
 
 
 def test_asking_for_a_deferred_panel_builds_it_and_undo_watches_it(qtbot, win):
-    from app.gui.panels.smoothing_panel import SmoothingPanel
+    from mesh_duality.app.gui.panels.smoothing_panel import SmoothingPanel
 
     panel = win.panel(SmoothingPanel)
     assert win.tabs.widget(3) is panel and win.tabs.currentIndex() == 0
@@ -179,9 +179,9 @@ def test_the_document_waits_for_a_dual_still_being_built_in_a_thread():
     import threading
     from concurrent.futures import Future
 
-    from app.gui.document import Document
-    from core.dual import dual_mesh
-    from core.generators import octahedron
+    from mesh_duality.app.gui.document import Document
+    from mesh_duality.core.dual import dual_mesh
+    from mesh_duality.core.generators import octahedron
 
     mesh = octahedron()
     future: Future = Future()
@@ -194,7 +194,7 @@ def test_the_document_waits_for_a_dual_still_being_built_in_a_thread():
 
 
 def test_a_session_of_a_deferred_window_holds_every_tab_and_claims_find_pending_tabs(win):
-    from app.gui.panels.claims_panel import ClaimsPanel
+    from mesh_duality.app.gui.panels.claims_panel import ClaimsPanel
 
     claims = win.panel(ClaimsPanel)
     assert claims._tab_index("smoothing") == 3  # still pending: found by its module
@@ -216,8 +216,8 @@ def test_the_first_picture_waits_for_neither_pyplot_agg_mypy_imports_nor_the_col
         import gc, sys
         from PySide6.QtCore import QSettings, QTimer
         from PySide6.QtWidgets import QApplication
-        from app.gui import deferred_imports
-        from app.gui.startup import Startup
+        from mesh_duality.app.gui import deferred_imports
+        from mesh_duality.app.gui.startup import Startup
 
         app = QApplication(sys.argv[:1])
         seen = {{}}
@@ -263,8 +263,8 @@ def test_a_large_meshs_other_tabs_are_built_only_once_its_dual_is_drawn(
 ):
     """A large mesh's dual view follows its primal; the other panels (their imports and
     builds) wait for it, then are all built."""
-    from app.gui.main_window import MainWindow
-    from app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.main_window import MainWindow
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     monkeypatch.setattr(MeshPanel, "large", lambda self: True)  # the cow counts as large
     calls = []
@@ -292,13 +292,13 @@ def test_for_a_large_file_numba_is_imported_before_the_3d_stack(qtbot, tmp_path,
     """numba's import and the 3D stack's both hold the GIL: for a file large enough for
     the compiled kernels the reader imports numba first, then the 3D stack's import
     starts; a small file does not make the 3D stack wait."""
-    import app.gui.deferred_imports as deferred
-    import app.gui.startup as startup
-    import core.jit
+    import mesh_duality.app.gui.deferred_imports as deferred
+    import mesh_duality.app.gui.startup as startup
+    from mesh_duality.core import kernels
 
     events = []
-    kernels, block = core.jit.mesh_kernels, deferred.first_picture_imports
-    monkeypatch.setattr(core.jit, "mesh_kernels", lambda *a: events.append("numba") or kernels())
+    load, block = kernels.load, deferred.first_picture_imports
+    monkeypatch.setattr(kernels, "load", lambda *a: events.append("numba") or load(*a))
     monkeypatch.setattr(
         deferred, "first_picture_imports", lambda: events.append("3D stack") or block()
     )
@@ -320,8 +320,8 @@ def test_for_a_large_file_numba_is_imported_before_the_3d_stack(qtbot, tmp_path,
 def test_the_other_tabs_are_built_even_if_the_dual_never_comes(qtbot, tmp_path, monkeypatch):
     """A dual that failed never reaches its view: the other panels wait for it only up to
     the start-up's bound, then are built."""
-    import app.gui.startup as startup
-    from app.gui.panels.mesh_panel import MeshPanel
+    import mesh_duality.app.gui.startup as startup
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     monkeypatch.setattr(MeshPanel, "dual_pending", lambda self: True)
     monkeypatch.setattr(startup, "PANELS_WAIT", 0.3)
@@ -340,7 +340,7 @@ def test_the_other_tabs_are_built_even_if_the_dual_never_comes(qtbot, tmp_path, 
 def test_freeze_gc_freezes_the_collector_once_every_tab_is_built(qtbot, tmp_path, monkeypatch):
     import gc
 
-    from app.gui.main_window import PendingPanel
+    from mesh_duality.app.gui.main_window import PendingPanel
 
     frozen = []
 
@@ -381,11 +381,11 @@ def test_a_large_meshs_dual_at_startup_never_holds_the_event_loop(qtbot, tmp_pat
     import threading
     import time
 
-    import app.gui.interaction as interaction
-    import app.gui.panels.mesh_panel as mesh_panel
-    import app.loading as loading
-    import app.scene.dual as scene_dual
-    from app.gui.panels.mesh_panel import MeshPanel
+    import mesh_duality.app.gui.interaction as interaction
+    import mesh_duality.app.gui.panels.mesh_panel as mesh_panel
+    import mesh_duality.app.loading as loading
+    import mesh_duality.app.scene.dual as scene_dual
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     monkeypatch.setattr(MeshPanel, "large", lambda self: True)  # the cow counts as large
     monkeypatch.setattr(interaction, "FACE_THRESHOLD", 0)  # for the start-up's thread too

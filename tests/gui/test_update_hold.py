@@ -26,7 +26,7 @@ def top(qtbot):
 
 
 def test_held_repaints_wait_for_the_release_and_then_come_once(top, qtbot):
-    from app.gui.update_hold import WindowRepaintHold
+    from mesh_duality.app.gui.update_hold import WindowRepaintHold
 
     hold = WindowRepaintHold(top, max_hold_ms=60_000)
     paints = PaintLog(top.label)
@@ -43,7 +43,7 @@ def test_held_repaints_wait_for_the_release_and_then_come_once(top, qtbot):
 
 
 def test_a_hold_ends_by_itself_after_its_longest_time(top, qtbot):
-    from app.gui.update_hold import WindowRepaintHold
+    from mesh_duality.app.gui.update_hold import WindowRepaintHold
 
     hold = WindowRepaintHold(top, max_hold_ms=200)
     paints = PaintLog(top.label)
@@ -58,7 +58,7 @@ def test_a_hold_ends_by_itself_after_its_longest_time(top, qtbot):
 
 
 def test_a_release_without_a_held_request_repaints_nothing(top, qtbot):
-    from app.gui.update_hold import WindowRepaintHold
+    from mesh_duality.app.gui.update_hold import WindowRepaintHold
 
     hold = WindowRepaintHold(top, max_hold_ms=60_000)
     paints = PaintLog(top.label)
@@ -69,7 +69,7 @@ def test_a_release_without_a_held_request_repaints_nothing(top, qtbot):
 
 
 def test_a_smoothing_step_repaints_its_slider_once_after_both_views_rendered(window, qtbot):
-    from app.gui.panels.smoothing_panel import SmoothingPanel
+    from mesh_duality.app.gui.panels.smoothing_panel import SmoothingPanel
 
     panel = window.panel(SmoothingPanel)
     window.tabs.setCurrentWidget(panel)
@@ -96,7 +96,7 @@ def test_a_smoothing_step_repaints_its_slider_once_after_both_views_rendered(win
 
 
 def test_a_noise_experiment_holds_the_repaints_until_its_view_is_drawn(window, qtbot, wait_jobs):
-    from app.gui.panels.noise_panel import NoisePanel
+    from mesh_duality.app.gui.panels.noise_panel import NoisePanel
 
     panel = window.panel(NoisePanel)
     window.tabs.setCurrentWidget(panel)

@@ -64,8 +64,8 @@ def test_the_frame_shown_without_a_render_is_the_rendered_frame(window, qtbot):
 def test_a_new_mesh_is_rendered_once_in_each_view_of_the_tab(window, qtbot, large):
     """A frame of a 10⁶-face mesh takes a fraction of a second in software OpenGL: fitting
     the camera to the new mesh must not draw one more (PyVista's ``reset_camera`` does)."""
-    from app.gui.panels.mesh_panel import MeshPanel
-    from core import generators
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.core import generators
 
     panel = window.panel(MeshPanel)
     if large:  # the large-mesh path: the primal first, the dual a turn of the loop later

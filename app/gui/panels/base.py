@@ -9,9 +9,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from PySide6.QtWidgets import QComboBox, QWidget
 
-from app.gui.document import Document
-from app.gui.views import CameraLink, MeshView
-from app.gui.worker import TaskRunner
+from ..document import Document
+from ..views import CameraLink, MeshView
+from ..worker import TaskRunner
 
 
 def guarded(method):

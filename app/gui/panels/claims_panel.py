@@ -34,17 +34,17 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.claim_views import claim_view
-from app.gui.panels.base import Panel
-from core.claims import (
+from ....core.claims import (
     CLAIMS,
     PARAMETER_CLAIM_IDS,
     ClaimResult,
     check_claims,
     verdict_counts,
 )
-from core.errors import MeshError
-from core.smoothing import PAPER_LAMBDA, PAPER_MU, TAUBIN_LAMBDA, TAUBIN_MU
+from ....core.errors import MeshError
+from ....core.smoothing.methods import PAPER_LAMBDA, PAPER_MU, TAUBIN_LAMBDA, TAUBIN_MU
+from ...claim_views import claim_view
+from .base import Panel
 
 TASK_KEY = "claims"
 GAP_KEY = "claims (λ, μ)"
@@ -61,11 +61,11 @@ VERDICT_COLOURS = {
 }
 """(text, background) of each verdict cell."""
 VIEW_MODULES = {
-    "mesh": "app.gui.panels.mesh_panel",
-    "reconstruction": "app.gui.panels.reconstruction_panel",
-    "noise": "app.gui.panels.noise_panel",
-    "smoothing": "app.gui.panels.smoothing_panel",
-    "inspector": "app.gui.panels.inspector_panel",
+    "mesh": "mesh_duality.app.gui.panels.mesh_panel",
+    "reconstruction": "mesh_duality.app.gui.panels.reconstruction_panel",
+    "noise": "mesh_duality.app.gui.panels.noise_panel",
+    "smoothing": "mesh_duality.app.gui.panels.smoothing_panel",
+    "inspector": "mesh_duality.app.gui.panels.inspector_panel",
 }
 VIEW_NAMES = {
     "mesh": "Mesh & dual",

@@ -29,9 +29,9 @@ from PySide6.QtWidgets import (
 )
 from vtkmodules.vtkRenderingCore import vtkCellPicker
 
-from app.gui.panels.base import Panel
-from app.gui.views import MeshView
-from app.scene.neighbourhood import (
+from ....core.errors import MeshError
+from ....core.theorem import Theorem1Residuals, theorem1_residuals
+from ...scene.neighbourhood import (
     VertexNeighbourhood,
     barycenters_polydata,
     camera_pose,
@@ -47,10 +47,10 @@ from app.scene.neighbourhood import (
     segment_polydata,
     vertex_neighbourhood,
 )
-from app.scene.palette import hex_to_rgb
-from app.scene.primal import primal_polydata
-from core.errors import MeshError
-from core.theorem import Theorem1Residuals, theorem1_residuals
+from ...scene.palette import hex_to_rgb
+from ...scene.primal import primal_polydata
+from ..views import MeshView
+from .base import Panel
 
 PLUS_FACE, MINUS_FACE = "#f6c66b", "#8fc6ec"
 """Tints of the fan faces whose barycenter enters the sum with + and − (Okabe–Ito based)."""

@@ -37,21 +37,21 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.gui.panels.base import Panel
-from app.gui.panels.lesson_guide import LessonGuide
-from app.gui.panels.lesson_steps import (
+from ....core.errors import MeshError
+from ....core.generators import mesh_from_spec
+from ...lessons import builtin_lessons
+from ...lessons.loader import Lesson, LessonError, Step, load_lesson, resolve_mesh
+from ...loading import load_mesh
+from ..views import MeshView
+from .base import Panel
+from .lesson_guide import LessonGuide
+from .lesson_steps import (
     apply_parameter,
     describe_value,
     panel_module,
     resolve,
     set_equation,
 )
-from app.gui.views import MeshView
-from app.lessons import builtin_lessons
-from app.lessons.loader import Lesson, LessonError, Step, load_lesson, resolve_mesh
-from app.loading import load_mesh
-from core.errors import MeshError
-from core.generators import mesh_from_spec
 
 LESSON_FILTER = "Lessons (*.toml);;All files (*)"
 SETTLE_ROUNDS = 3

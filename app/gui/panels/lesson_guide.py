@@ -18,7 +18,7 @@ from PySide6.QtWidgets import (
 )
 
 if TYPE_CHECKING:
-    from app.gui.panels.learn_panel import LearnPanel
+    from .learn_panel import LearnPanel
 
 
 class LessonGuide(QDockWidget):

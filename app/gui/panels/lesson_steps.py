@@ -25,7 +25,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.lessons.loader import is_mathtext
+from ...lessons.loader import is_mathtext
 
 
 def describe_value(value: Any) -> str:
@@ -39,7 +39,7 @@ def describe_value(value: Any) -> str:
 
 def panel_module(tab: str) -> str:
     """The module of a lesson tab's panel (:data:`app.lessons.loader.TABS`)."""
-    return f"app.gui.panels.{tab}_panel"
+    return f"mesh_duality.app.gui.panels.{tab}_panel"
 
 
 # ---------------------------------------------------------------------- equations

@@ -6,12 +6,12 @@ import numpy as np
 from PySide6.QtCore import QTimer
 from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QVBoxLayout
 
-from app.gui.back_faces import HiddenSide, hidden_side
-from app.gui.panels.base import Panel, ResultMesh
-from app.scene.dual import dual_edges_polydata, dual_polydata
-from app.scene.palette import OUTLINE_ON_DARK, PALETTES, PAPER_PALETTE, legend_html
-from app.scene.primal import boundary_polydata, normals_polydata, primal_polydata, vertices_polydata
-from core.table1 import valence_class
+from ....core.table1 import valence_class
+from ...scene.dual import dual_edges_polydata, dual_polydata
+from ...scene.palette import OUTLINE_ON_DARK, PALETTES, PAPER_PALETTE, legend_html
+from ...scene.primal import boundary_polydata, normals_polydata, primal_polydata, vertices_polydata
+from ..back_faces import HiddenSide, hidden_side
+from .base import Panel, ResultMesh
 
 PROXIES_DELAY_MS = 100
 """How long after a large mesh's dual is drawn its views' proxies start being built."""

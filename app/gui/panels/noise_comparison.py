@@ -12,14 +12,14 @@ import numpy as np
 import pyvista as pv
 from PySide6.QtWidgets import QTabWidget
 
-from app.gui.views import MeshView
-from app.scene.charts import (
+from ....core.reconstruction.noise import NOISE_METHODS, NoiseResult, compare_methods, sigma_sweep
+from ...scene.charts import (
     comparison_figure,
     comparison_lines,
     noise_chart,
     update_comparison_figure,
 )
-from core.noise_propagation import NOISE_METHODS, NoiseResult, compare_methods, sigma_sweep
+from ..views import MeshView
 
 COMPARE_KEY = "noise comparison"
 """Task key of the comparison job (a newer main run supersedes it)."""

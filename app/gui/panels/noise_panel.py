@@ -1,6 +1,6 @@
 """The "Noise" tab (Sec. 4.3, Fig. 6): perturb the reconstruction's input, watch the error grow.
 
-The experiment of core.noise_propagation.noise_propagation: move the seeds v, w of eq. (4)
+The experiment of core.reconstruction.noise.noise_propagation: move the seeds v, w of eq. (4)
 by e (on x, y and z), or one dual vertex b_j, or every dual vertex (Gaussian σ), propagate
 by eqs. (3)–(4) and compare with the clean reconstruction. The tab shows
 
@@ -39,28 +39,28 @@ from PySide6.QtWidgets import (
 )
 from vtkmodules.vtkRenderingCore import vtkCellPicker
 
-from app.gui.panels.base import Panel
-from app.gui.panels.noise_comparison import MethodComparison
-from app.gui.panels.noise_readout import describe_result, input_size, readout_html
-from app.gui.panels.noise_widgets import ScientificSpinBox
-from app.gui.views import MeshView
-from app.scene.charts import (
-    noise_chart,
-    noise_figure,
-    noise_lines,
-    update_noise_figure,
-)
-from app.scene.palette import ERROR_CMAP
-from app.scene.primal import primal_polydata
-from core.errors import MeshError, NotReconstructibleError
-from core.noise_propagation import (
+from ....core.errors import MeshError, NotReconstructibleError
+from ....core.reconstruction.methods import NO_SEED_REASON
+from ....core.reconstruction.noise import (
     NOISE_METHODS,
     PAPER_EPSILON,
     TARGETS,
     NoiseResult,
     noise_propagation,
 )
-from core.reconstruct import NO_SEED_REASON
+from ...scene.charts import (
+    noise_chart,
+    noise_figure,
+    noise_lines,
+    update_noise_figure,
+)
+from ...scene.palette import ERROR_CMAP
+from ...scene.primal import primal_polydata
+from ..views import MeshView
+from .base import Panel
+from .noise_comparison import MethodComparison
+from .noise_readout import describe_result, input_size, readout_html
+from .noise_widgets import ScientificSpinBox
 
 TARGET_LABELS = {
     "seeds": "seeds v, w (Fig. 6a)",
@@ -341,7 +341,7 @@ class NoisePanel(Panel):
 
     # ------------------------------------------------------------------ running
     def parameters(self) -> dict:
-        """The keyword arguments of core.noise_propagation.noise_propagation that the controls
+        """The keyword arguments of core.reconstruction.noise.noise_propagation that the controls
         stand for."""
         target = self.current_target
         params: dict = {"target": target, "epsilon": float(self.epsilon.value())}

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
-from core.mesh import TriMesh
-from core.noise_propagation import NoiseResult
+from ....core.mesh import TriMesh
+from ....core.reconstruction.noise import NoiseResult
 
 
 def describe_result(result: NoiseResult, plain: bool) -> str:

@@ -26,11 +26,11 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.gui.panels.base import Panel, ResultMesh
-from app.gui.panels.base import guarded as _guarded
-from app.scene import reconstruction_readouts as readouts
-from app.scene.palette import ERROR_CMAP
-from app.scene.reconstruction import (
+from ....core.dual import DualMesh
+from ....core.reconstruction.methods import METHODS, Reconstruction, reconstruct
+from ...scene import reconstruction_readouts as readouts
+from ...scene.palette import ERROR_CMAP
+from ...scene.reconstruction import (
     DISPLAY_CAP,
     ERROR_FLOOR,
     bounding_box_diagonal,
@@ -44,8 +44,8 @@ from app.scene.reconstruction import (
     set_propagation_step,
     vertex_errors,
 )
-from core.dual import DualMesh
-from core.reconstruct import METHODS, Reconstruction, reconstruct
+from .base import Panel, ResultMesh
+from .base import guarded as _guarded
 
 METHOD_LABELS = {
     "paper": "paper (eqs. 3–4, one seed)",

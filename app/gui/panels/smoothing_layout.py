@@ -24,10 +24,11 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.gui.panels.controls import ChartCanvas, ValueControl
-from app.scene import smoothing as scene
-from core import operators, perturbation
-from core.smoothing import PAPER_ITERATIONS, PAPER_LAMBDA, PAPER_MU
+from ....core import operators
+from ....core.smoothing import perturbation
+from ....core.smoothing.methods import PAPER_ITERATIONS, PAPER_LAMBDA, PAPER_MU
+from ...scene import smoothing as scene
+from .controls import ChartCanvas, ValueControl
 
 K_MAX = 100
 """Largest k of the slider, and the K of the gap chart (k = 1..K)."""

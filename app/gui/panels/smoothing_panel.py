@@ -17,7 +17,7 @@ break both. Charts: the transfer function f_{λ,μ}^k(t) on t ∈ [0, 2], the me
 between the dual and Taubin results for k = 1..K next to Sec. 5's bound, and the sparsity
 of L and L′ (Fig. 9h).
 
-Responsiveness: smoothing runs in the task runner on :class:`core.smoothing.SmoothingRun`
+Responsiveness: smoothing runs in the task runner on :class:`core.smoothing.methods.SmoothingRun`
 objects (checkpointed iterates), so moving k costs |Δk| iterations, never k; a new request
 waits for the one in flight (the newest value wins, intermediate values are skipped) unless
 that one runs longer than ``SUPERSEDE_MS``, when it is cancelled. Results are written into
@@ -36,26 +36,33 @@ import numpy as np
 from PySide6.QtCore import QTimer
 from PySide6.QtWidgets import QSizePolicy
 
-from app.gui.panels.base import Panel
-from app.gui.panels.base import guarded as _guarded
-from app.gui.panels.controls import ValueControl
-from app.gui.panels.smoothing_layout import K_MAX, SmoothingControls
-from app.gui.views import MeshView
-from app.scene import smoothing as scene
-from app.scene.figure_layout import SURFACE
-from app.scene.palette import ERROR_CMAP
-from app.scene.smoothing_session import (
+from ....core import operators
+from ....core.errors import MeshError
+from ....core.kernels import one_thread_here
+from ....core.mesh import TriMesh
+from ....core.smoothing import transfer
+from ....core.smoothing.methods import (
+    PAPER_ITERATIONS,
+    PAPER_LAMBDA,
+    PAPER_MU,
+    TAUBIN_LAMBDA,
+    TAUBIN_MU,
+)
+from ...scene import smoothing as scene
+from ...scene.figure_layout import SURFACE
+from ...scene.palette import ERROR_CMAP
+from ...scene.smoothing_session import (
     SmoothingOutcome,
     SmoothingRequest,
     SmoothingSession,
     readout_html,
     rules_html,
 )
-from core import operators, transfer
-from core.errors import MeshError
-from core.jit import one_thread_here
-from core.mesh import TriMesh
-from core.smoothing import PAPER_ITERATIONS, PAPER_LAMBDA, PAPER_MU, TAUBIN_LAMBDA, TAUBIN_MU
+from ..views import MeshView
+from .base import Panel
+from .base import guarded as _guarded
+from .controls import ValueControl
+from .smoothing_layout import K_MAX, SmoothingControls
 
 TASK_KEY = "smoothing"
 AHEAD_KEY = "smoothing ahead"
@@ -728,7 +735,7 @@ class SmoothingPanel(SmoothingControls, Panel):
         outcome = self.outcome
         if outcome is None:
             return None
-        from app.gui.panels.base import ResultMesh
+        from .base import ResultMesh
 
         request = outcome.request
         return ResultMesh(

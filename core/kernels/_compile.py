@@ -1,17 +1,15 @@
-"""How the numba kernels of :mod:`core._mesh_kernels` and :mod:`core._engine_kernels`
-are compiled and called: cached on disk, serial, each with exactly one signature (its array
-arguments are passed as read-only C-contiguous views, but for the outputs it fills in);
-and :data:`inline`, the decorator of small helpers, which :mod:`core._fast_kernels` uses too."""
+"""How every numba kernel of :mod:`core.kernels` is compiled and called: the one place
+where the decorators are set up. All are cached on disk and release the GIL; :func:`kernel`
+gives a kernel exactly one signature (its array arguments are passed as read-only
+C-contiguous views, but for the outputs it fills in); :data:`inline` is the decorator of
+small helpers, inlined where they are called."""
 
 from __future__ import annotations
 
 import functools
 
+import numba as _nb
 import numpy as np
-
-from core.jit import import_numba
-
-_nb = import_numba()
 
 jit = _nb.njit(cache=True, boundscheck=False, nogil=True)
 prange = _nb.prange

@@ -1,20 +1,24 @@
-"""The numba kernels of :mod:`core._fast_smoothing` (imported on their first use).
+"""numba kernels of the smoothing passes (:mod:`core.smoothing.engines`, fast path).
 
-Importing numba takes about 0.3 s, so :mod:`core._fast_smoothing` loads this module only
-when a kernel is first asked for: importing :mod:`core` (and opening the window) does not
-pay for it. See :mod:`core._fast_smoothing` for what each kernel computes.
+Each kernel is one fused pass over the rows of a sparse operator: it reads a row's
+neighbours, forms their weighted average and writes the filtered value, with no
+intermediate ``L @ X`` array. One pass of ``f_c(L) = I − c L`` (eq. 7; ``L'`` for eq. 8) is
+
+    dst[i] = src[i] + c · (Σ_j w_ij src[j] − src[i])      if row i has a neighbour,
+    dst[i] = src[i]                                        otherwise,
+
+since ``L = I − N`` with ``N`` row-stochastic (rows of isolated elements are zero in L,
+see :mod:`core.operators`). Indices are 0-based rows of the operator the caller passes
+(the paper's are 1-based). Loaded by :func:`core.kernels.load` on first use.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from core._kernel_support import inline as _inline
-from core.jit import import_numba
-
-_nb = import_numba()
-
-_jit = _nb.njit(parallel=True, cache=True, boundscheck=False, nogil=True)
+from ._compile import inline as _inline
+from ._compile import parallel_jit as _jit
+from ._compile import prange
 
 
 @_inline
@@ -60,14 +64,14 @@ def step_pad3_uniform(neighbours, src, dst, c):  # pragma: no cover - compiled
 
     ``neighbours``: (n, 3) int32, ``-1`` where a face has no neighbour across an edge.
     """
-    for i in _nb.prange(src.shape[0]):
+    for i in prange(src.shape[0]):
         _pad3_row(neighbours, None, src, dst, i, c)
 
 
 @_jit
 def step_pad3_weighted(neighbours, weights, src, dst, c):  # pragma: no cover - compiled
     """One pass of ``I − c L'`` with stored row-stochastic weights (0 where padded)."""
-    for i in _nb.prange(src.shape[0]):
+    for i in prange(src.shape[0]):
         _pad3_row(neighbours, weights, src, dst, i, c)
 
 
@@ -93,7 +97,7 @@ def _csr_row(indptr, indices, data, src, dst, i, c):  # pragma: no cover - compi
 @_jit
 def step_csr(indptr, indices, data, src, dst, c):  # pragma: no cover - compiled
     """One pass of ``I − c L`` for a row-stochastic CSR average ``N`` (primal N_VV)."""
-    for i in _nb.prange(src.shape[0]):
+    for i in prange(src.shape[0]):
         _csr_row(indptr, indices, data, src, dst, i, c)
 
 
@@ -101,7 +105,7 @@ def step_csr(indptr, indices, data, src, dst, c):  # pragma: no cover - compiled
 def step_csr_uniform(indptr, indices, src, dst, c):  # pragma: no cover - compiled
     """:func:`step_csr` for uniform weights 1/row length, recomputed instead of loaded
     (a pass reads a third fewer bytes: ~20 % faster at 10⁵ vertices)."""
-    for i in _nb.prange(src.shape[0]):
+    for i in prange(src.shape[0]):
         _csr_row(indptr, indices, None, src, dst, i, c)
 
 
@@ -110,7 +114,7 @@ def face_means(corners, src, dst):  # pragma: no cover - compiled
     """``dst = N_FV @ src``: the mean of each face's three corner rows (Sec. 3, B = N_FV P)."""
     n = dst.shape[0]
     third = 1.0 / 3.0
-    for i in _nb.prange(n):
+    for i in prange(n):
         a = corners[i, 0]
         b = corners[i, 1]
         c = corners[i, 2]
@@ -127,7 +131,7 @@ def vertex_means(indptr, indices, src, rows, dst):  # pragma: no cover - compile
     Rows with no face are left untouched in ``dst``.
     """
     n = rows.shape[0]
-    for i in _nb.prange(n):
+    for i in prange(n):
         start = indptr[i]
         stop = indptr[i + 1]
         if stop > start:
@@ -149,10 +153,10 @@ def vertex_means(indptr, indices, src, rows, dst):  # pragma: no cover - compile
 @_jit
 def combine_states(coefficients, basis, out):  # pragma: no cover - compiled
     """``out = Σ_j coefficients[j] · basis[j]`` over (n, 3) states: a Chebyshev sum of
-    :class:`core.filter_basis.FilterBasis` (no BLAS: its threads would spin beside the
+    :class:`core.smoothing.filter_basis.FilterBasis` (no BLAS: its threads would spin beside the
     views' software rendering)."""
     m = coefficients.shape[0]
-    for i in _nb.prange(out.shape[0]):
+    for i in prange(out.shape[0]):
         for c in range(3):
             s = 0.0
             for j in range(m):
@@ -171,14 +175,14 @@ def _copy_row(src, i, dst, j):  # pragma: no cover - compiled
 @_jit
 def gather_rows(src, index, dst):  # pragma: no cover - compiled
     """``dst[i] = src[index[i]]`` (into the engine's vertex order)."""
-    for i in _nb.prange(index.shape[0]):
+    for i in prange(index.shape[0]):
         _copy_row(src, index[i], dst, i)
 
 
 @_jit
 def scatter_rows(src, index, dst):  # pragma: no cover - compiled
     """``dst[index[i]] = src[i]`` (back to the input's vertex order)."""
-    for i in _nb.prange(index.shape[0]):
+    for i in prange(index.shape[0]):
         _copy_row(src, i, dst, index[i])
 
 

@@ -16,10 +16,11 @@ Methods
     Eq. (4) at *every* odd–odd internal edge (each gives its two vertices exactly, from
     barycenters only), eq. (3) propagated layer by layer from all of them at once, so the
     BFS depth stays short; then one step of iterative refinement with the exact solver of
-    :mod:`core.kernel` polishes what round-off is left.
+    :mod:`core.reconstruction.null_space` polishes what round-off is left.
 ``least-squares``
     Eq. (6), N_FV P = B in the least-squares sense, solved without any dense or cubic step:
-    the opposite-vertex differences integrated along a spanning tree (:mod:`core.kernel`),
+    the opposite-vertex differences integrated along a spanning tree
+    (:mod:`core.reconstruction.null_space`),
     then, when B is not exactly a dual, conjugate gradients on the normal equations warm
     started there. Exact whenever the kernel of N_FV is 0 — no seed needed.
 ``auto``
@@ -33,7 +34,8 @@ needs that edge's primal endpoints — positions the dual does not give — so i
 dual-only step. When the kernel of N_FV is not 0 (3-colourable meshes), no method can
 recover the mesh from the dual: a whole family of meshes has the same dual. The kernel is
 counted per face-connected component (0, 1 or 2 each, PAPER-NOTES errata; see
-:func:`core.kernel.component_kernels`), so one 3-colourable component beside others leaves
+:func:`core.reconstruction.null_space.component_kernels`), so one 3-colourable component beside
+others leaves
 only that one undetermined.
 
 Corner order: F is recovered from G up to a rotation of each face's corners. A dual face
@@ -41,7 +43,8 @@ lists the primal faces around a vertex, so (i, j, k), (j, k, i) and (k, i, j) �
 oriented triangle — give the same dual, and which corner an input face listed first is not
 stored (on the cow 4,145 of 5,804 faces come back starting at another corner). Points and
 face order are kept; to compare with, or write in, the input's corner order, rotate each
-recovered face with :func:`core.corner_order.match_corner_order` (``reconstruct MESH`` does
+recovered face with :func:`core.reconstruction.corner_order.match_corner_order` (``reconstruct
+MESH`` does
 this when the primal is at hand).
 """
 
@@ -55,16 +58,15 @@ from typing import Literal
 import numpy as np
 import scipy.sparse.linalg as spla
 
-from core import numeric
-from core.coerce import DualLike, as_dual
-from core.dual import DualMesh
-from core.errors import MeshError, NotReconstructibleError, ParameterError, raise_first
-from core.jit import mesh_kernels
-from core.kernel import KernelInfo, kernel_info, kernel_reason, solve_from_dual, zero_kernel
-from core.mesh import TriMesh
-from core.numeric import row_norms, unique
-from core.operators import average_fv
-from core.topology import Topology
+from .. import kernels, numeric
+from ..coerce import DualLike, as_dual
+from ..dual import DualMesh
+from ..errors import MeshError, NotReconstructibleError, ParameterError, raise_first
+from ..mesh import TriMesh
+from ..numeric import row_norms, unique
+from ..operators import average_fv
+from ..topology import Topology
+from .null_space import KernelInfo, kernel_info, kernel_reason, solve_from_dual, zero_kernel
 
 Method = Literal["paper", "stable", "least-squares", "auto"]
 METHODS: tuple[str, ...] = ("paper", "stable", "least-squares", "auto")
@@ -177,9 +179,9 @@ def rotated_alternating_sum(
     One pass over the fans (numba) where available; the numpy path sums in the same order.
     """
     vf, vv = topology.vertex_faces, topology.vertex_vertices
-    kernels = mesh_kernels(int(barycenters.shape[0]))
-    if kernels is not None:
-        return kernels.rotated_alternating_sums(
+    compiled = kernels.load("mesh", int(barycenters.shape[0]))
+    if compiled is not None:
+        return compiled.rotated_alternating_sums(
             vf.offsets,
             vf.indices,
             vv.offsets,
@@ -372,7 +374,7 @@ def reconstruct(
 
     Examples
     --------
-    >>> from core import dual_mesh, icosphere, reconstruct, uv_torus
+    >>> from mesh_duality.core import dual_mesh, icosphere, reconstruct, uv_torus
     >>> sphere = icosphere(1)
     >>> result = reconstruct(dual_mesh(sphere), "least-squares")
     >>> bool(result.reconstructed), bool(abs(result.points - sphere.points).max() < 1e-12)

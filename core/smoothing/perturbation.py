@@ -14,9 +14,9 @@ from typing import Literal
 
 import numpy as np
 
-from core.errors import ParameterError
-from core.mesh import TriMesh
-from core.normals import vertex_normals
+from ..errors import ParameterError
+from ..mesh import TriMesh
+from ..normals import vertex_normals
 
 NoiseKind = Literal["normal", "iso"]
 NOISE_KINDS: tuple[str, ...] = ("normal", "iso")

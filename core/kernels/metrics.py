@@ -1,7 +1,5 @@
-"""The numba kernels of :func:`core.metrics.fast_error_arrays` (imported on first use).
-
-Importing numba takes about 0.3 s, so :mod:`core.metrics` loads this module only when a
-kernel is first asked for. Same formulas and operation order as the numpy path of
+"""The numba kernels of :func:`core.metrics.fast_error_arrays` (loaded by
+:func:`core.kernels.load` on first use). Same formulas and operation order as the numpy path of
 :func:`core.metrics.fast_error_arrays`, except that sums (volume, mean angle) accumulate
 sequentially instead of pairwise (differences of ~1e-15 relative).
 
@@ -19,11 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from core.jit import import_numba
-
-_nb = import_numba()
-
-_jit = _nb.njit(cache=True, nogil=True, boundscheck=False)
+from ._compile import jit as _jit
 
 
 @_jit

@@ -26,12 +26,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.polynomial import chebyshev
 
-from core import _fast_smoothing as _fast
-from core import smoothing_engines as engines
-from core.errors import ParameterError
-from core.mesh import TriMesh
-from core.operators import Weights
-from core.smoothing import check_parameters, prepare, resolve_backend
+from .. import kernels
+from ..errors import ParameterError
+from ..mesh import TriMesh
+from ..operators import Weights
+from . import engines
+from .methods import check_parameters, prepare, resolve_backend
 
 
 def filter_polynomial_degree(method: str, mu: float | None, k: int) -> int:
@@ -63,7 +63,7 @@ class FilterBasis:
     Examples
     --------
     >>> import numpy as np
-    >>> from core import generators, smoothing
+    >>> from mesh_duality.core import generators, smoothing
     >>> sphere = generators.icosphere(2)
     >>> basis = FilterBasis(sphere, dual=True, degree=20, backend="numpy")
     >>> points = basis.points("dual", 0.6307, -0.6732, 10)
@@ -116,7 +116,7 @@ class FilterBasis:
         self, method: str, lam: float, mu: float | None, k: int, fix_boundary: bool = False
     ) -> np.ndarray:
         """``P^(k)`` (nV, 3) of ``method`` (``dual`` for a dual basis, ``taubin`` or
-        ``laplacian`` for a primal one) with λ, μ: what :func:`core.smoothing.smooth` gives,
+        ``laplacian`` for a primal one) with λ, μ: what :func:`core.smoothing.methods.smooth` gives,
         to round-off, when the filter's degree is this basis's. ``fix_boundary`` only for
         the dual (its boundary is put back once, after N_VF); the primal one resets the
         boundary after every iteration, which no basis of L gives."""
@@ -138,7 +138,9 @@ class FilterBasis:
         """``Σ_j a_j W_j`` without BLAS (whose threads spin beside the views' rendering)."""
         if self._backend == "numba":
             state = np.empty(self._basis.shape[1:])
-            _fast.combine_states(np.ascontiguousarray(a, dtype=np.float64), self._basis, state)
+            kernels.require("smoothing").combine_states(
+                np.ascontiguousarray(a, dtype=np.float64), self._basis, state
+            )
             return state
         state = a[0] * self._basis[0]
         for j in range(1, a.shape[0]):

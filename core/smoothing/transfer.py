@@ -27,11 +27,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from core import numeric, operators
-from core.errors import ParameterError
-from core.mesh import TriMesh
-from core.operators import Weights
-from core.smoothing import PAPER_LAMBDA, PAPER_MU, Backend, SmoothingRun
+from .. import numeric, operators
+from ..errors import ParameterError
+from ..mesh import TriMesh
+from ..operators import Weights
+from .methods import PAPER_LAMBDA, PAPER_MU, Backend, SmoothingRun
 
 if TYPE_CHECKING:
     import scipy.sparse as sp

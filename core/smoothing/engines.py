@@ -1,4 +1,4 @@
-"""The engines behind :mod:`core.smoothing`: one implementation of one domain each.
+"""The engines behind :mod:`core.smoothing.methods`: one implementation of one domain each.
 
 An engine holds what one method needs on one mesh, built once and cached (on the
 :class:`~core.topology.Topology` for uniform weights, which depend on connectivity only; on
@@ -8,7 +8,7 @@ average back with N_VF (eq. 8). Two implementations compute the same numbers (to
 round-off, checked to 1e-12 in the tests):
 
 * ``numpy``: scipy sparse products with the operators of :mod:`core.operators`;
-* ``numba``: fused passes of :mod:`core._fast_kernels` over tables permuted once into a
+* ``numba``: fused passes of :mod:`core.kernels.smoothing` over tables permuted once into a
   breadth-first locality order; the uniform dual tables are built straight from the
   relations, without the sparse matrices (at 10⁶ faces those would double the peak memory).
 
@@ -25,11 +25,10 @@ from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
 
-from core import _fast_smoothing as _fast
-from core import operators
-from core.concurrency import side_by_side
-from core.mesh import TriMesh
-from core.operators import Weights
+from .. import kernels, operators
+from ..concurrency import side_by_side
+from ..mesh import TriMesh
+from ..operators import Weights
 
 if TYPE_CHECKING:  # (the numba dual engine never needs scipy.sparse itself)
     import scipy.sparse as sp
@@ -204,17 +203,20 @@ class _DualScipy(_SparseProducts):
         return _kept_rows(self.unreferenced, self.boundary, fix_boundary)
 
 
-def _kernels() -> ModuleType:
+def _tables() -> ModuleType:
     """The table kernels (only the numba engines call this, so numba is there)."""
-    from core import _engine_kernels
+    return kernels.require("engines")
 
-    return _engine_kernels
+
+def _passes() -> ModuleType:
+    """The smoothing passes (likewise)."""
+    return kernels.require("smoothing")
 
 
 def _locality_order(indptr: np.ndarray, indices: np.ndarray) -> np.ndarray:
     """Breadth-first order of a graph (Cuthill–McKee without its degree sort, one linear
     pass): neighbours get nearby rows, so a smoothing pass reads memory almost in order."""
-    return _kernels().bfs_order(
+    return _tables().bfs_order(
         np.ascontiguousarray(indptr, dtype=np.int64), np.ascontiguousarray(indices, dtype=np.int64)
     )
 
@@ -229,7 +231,7 @@ def _vertex_order(mesh: TriMesh) -> np.ndarray:
 
 
 _FACE_ORDER = ("face_order",)
-"""Key of the faces' breadth-first order of FF (:func:`_engine_kernels.bfs_dual_face_rows`)."""
+"""Key of the faces' breadth-first order of FF (:func:`core.kernels.engines.bfs_dual_face_rows`)."""
 
 
 def _rows_in_order(
@@ -237,7 +239,7 @@ def _rows_in_order(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """CSR arrays of ``matrix[order]`` with columns renumbered by ``column_rank``, each row
     keeping its entries' order: one linear gather, no sparse indexing."""
-    return _kernels().rows_in_order(
+    return _tables().rows_in_order(
         matrix.indptr.astype(np.int64, copy=False),
         matrix.indices.astype(np.int64, copy=False),
         matrix.data,
@@ -280,22 +282,22 @@ class _PrimalNumba(_FusedPasses):
         self.boundary = self.rank[mesh.boundary_vertices]
         self.workspace = _Workspace(mesh.n_vertices)
         step = "step_csr" if self.data is not None else "step_csr_uniform"
-        _fast.warm_up((step, "gather_rows", "scatter_rows"))
+        _passes().warm_up((step, "gather_rows", "scatter_rows"))
 
     def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         state = np.empty((self.order.shape[0], 3)) if out is None else out
-        _fast.gather_rows(_read_only(points), self.order, state)
+        _passes().gather_rows(_read_only(points), self.order, state)
         return state
 
     def step(self, src: np.ndarray, dst: np.ndarray, c: float) -> None:
         if self.data is None:
-            _fast.step_csr_uniform(self.indptr, self.indices, src, dst, c)
+            _passes().step_csr_uniform(self.indptr, self.indices, src, dst, c)
         else:
-            _fast.step_csr(self.indptr, self.indices, self.data, src, dst, c)
+            _passes().step_csr(self.indptr, self.indices, self.data, src, dst, c)
 
     def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
         result = np.empty_like(state)
-        _fast.scatter_rows(state, self.order, result)
+        _passes().scatter_rows(state, self.order, result)
         return result
 
 
@@ -322,12 +324,12 @@ class _DualNumba(_FusedPasses):
         self.vf_indptr = np.empty(mesh.n_vertices + 1, dtype=index_f)
         self.vf_indices = np.empty(3 * mesh.n_faces, dtype=index_f)
         face_order, rank = self._face_rows(mesh)
-        kernels = _kernels()
-        kernels.dual_vertex_rows(self.corners, vertex_order, self.vf_indptr, self.vf_indices)
+        tables = _tables()
+        tables.dual_vertex_rows(self.corners, vertex_order, self.vf_indptr, self.vf_indices)
         self.weights = None
         if not self.uniform:
             ff = _rows_in_order(operators.average_ff(mesh, weights), face_order, rank)
-            neighbours, self.weights = _kernels().padded3(*ff)
+            neighbours, self.weights = _tables().padded3(*ff)
             self.neighbours = neighbours.astype(index_f)
         referenced = np.diff(self.vf_indptr) > 0
         self.vf_rows = vertex_order.astype(index_f)
@@ -336,7 +338,7 @@ class _DualNumba(_FusedPasses):
         self.unreferenced = vertex_order[~referenced]
         self.workspace = _Workspace(mesh.n_faces)
         step = "step_pad3_uniform" if self.uniform else "step_pad3_weighted"
-        _fast.warm_up(("face_means", step, "vertex_means"))
+        _passes().warm_up(("face_means", step, "vertex_means"))
 
     def _face_rows(self, mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
         """Fill the face tables (``corners``, ``neighbours``) in the faces' BFS order;
@@ -344,25 +346,23 @@ class _DualNumba(_FusedPasses):
         compiled topology pass made them (:attr:`Topology.face_bfs_order`, the same
         traversal), and the rows are then written in two halves at once; else the first
         engine of a mesh finds the order and writes the rows in one pass."""
-        kernels = _kernels()
+        tables = _tables()
         faces, face_faces, m = mesh.faces, mesh.face_faces, mesh.n_faces
         store = _store(mesh.topology)
         if _FACE_ORDER not in store and mesh.topology.face_bfs_order is not None:
             store[_FACE_ORDER] = mesh.topology.face_bfs_order  # (the same traversal)
         if _FACE_ORDER not in store:
             order, rank = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
-            kernels.bfs_dual_face_rows(
-                faces, face_faces, order, rank, self.corners, self.neighbours
-            )
+            tables.bfs_dual_face_rows(faces, face_faces, order, rank, self.corners, self.neighbours)
             store[_FACE_ORDER] = order
             return order, rank
         order = store[_FACE_ORDER]
         rank, half = _inverse(order), m // 2
         side_by_side(
-            lambda: kernels.dual_face_rows(
+            lambda: tables.dual_face_rows(
                 faces, face_faces, order, rank, 0, half, self.corners, self.neighbours
             ),
-            lambda: kernels.dual_face_rows(
+            lambda: tables.dual_face_rows(
                 faces, face_faces, order, rank, half, m, self.corners, self.neighbours
             ),
         )
@@ -370,18 +370,18 @@ class _DualNumba(_FusedPasses):
 
     def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         state = np.empty((self.corners.shape[0], 3)) if out is None else out
-        _fast.face_means(self.corners, _read_only(points), state)
+        _passes().face_means(self.corners, _read_only(points), state)
         return state
 
     def step(self, src: np.ndarray, dst: np.ndarray, c: float) -> None:
         if self.weights is None:
-            _fast.step_pad3_uniform(self.neighbours, src, dst, c)
+            _passes().step_pad3_uniform(self.neighbours, src, dst, c)
         else:
-            _fast.step_pad3_weighted(self.neighbours, self.weights, src, dst, c)
+            _passes().step_pad3_weighted(self.neighbours, self.weights, src, dst, c)
 
     def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
         result = np.empty((points.shape[0], 3))
-        _fast.vertex_means(self.vf_indptr, self.vf_indices, state, self.vf_rows, result)
+        _passes().vertex_means(self.vf_indptr, self.vf_indices, state, self.vf_rows, result)
         result[self.unreferenced] = points[self.unreferenced]
         if fix_boundary:
             result[self.boundary] = points[self.boundary]

@@ -10,7 +10,8 @@ bias for less noise. The minimiser solves the normal equations
 assembled sparse and solved by a sparse LU factorisation of the symmetric matrix (SuperLU
 with a symmetric ordering; below :data:`DIRECT_MAX_VERTICES` unknowns) or by conjugate
 gradients on all three columns at once, warm-started from the exact opposite-vertex solution
-of :func:`core.kernel.solve_from_dual`. Rows and columns of unreferenced vertices are left
+of :func:`core.reconstruction.null_space.solve_from_dual`. Rows and columns of unreferenced
+vertices are left
 out (they are 0 in both operators) and those vertices get 0. At α = 0 this is eq. (6) itself
 and, where the kernel of N_FV is 0, returns M from its exact dual to round-off.
 
@@ -26,11 +27,11 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from core.errors import ParameterError
-from core.kernel import solve_from_dual
-from core.mesh import TriMesh
-from core.operators import average_fv, laplacian
-from core.topology import Topology
+from ..errors import ParameterError
+from ..mesh import TriMesh
+from ..operators import average_fv, laplacian
+from ..topology import Topology
+from .null_space import solve_from_dual
 
 DIRECT_MAX_VERTICES = 60_000
 """Up to this many referenced vertices the normal equations are factorised (SuperLU);

@@ -31,8 +31,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import breadth_first_order, connected_components
 
-from core.mesh import corner_sums
-from core.topology import Topology
+from ..mesh import corner_sums
+from ..topology import Topology
 
 
 @dataclass(frozen=True)

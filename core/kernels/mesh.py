@@ -11,21 +11,21 @@ The kernels are serial but for the half-edge pass, whose steps run over two disj
 chunks with ``prange`` (the largest pass: 0.25 -> 0.16 s at 1.5·10⁶ faces on two cores);
 :func:`topology_pass` runs the fan pass beside the duplicate scan, FF and the components
 (:func:`core.concurrency.side_by_side`). Every array argument is passed as a read-only
-C-contiguous view (:mod:`core._kernel_support`), so each kernel has exactly one compiled
+C-contiguous view (:mod:`core.kernels._compile`), so each kernel has exactly one compiled
 signature, the one :func:`warm_up` puts in the disk cache at set-up. The smoothing
-engines' table kernels are in :mod:`core._engine_kernels`.
+engines' table kernels are in :mod:`core.kernels.engines`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from core._kernel_support import counting_sort, prange, read_only, sort3
-from core._kernel_support import inline as _inline
-from core._kernel_support import jit as _jit
-from core._kernel_support import kernel as _kernel
-from core._kernel_support import parallel_jit as _parallel_jit
-from core.concurrency import side_by_side
+from ..concurrency import side_by_side
+from ._compile import counting_sort, prange, read_only, sort3
+from ._compile import inline as _inline
+from ._compile import jit as _jit
+from ._compile import kernel as _kernel
+from ._compile import parallel_jit as _parallel_jit
 
 
 @_jit
@@ -275,7 +275,7 @@ def _face_components(face_faces):  # pragma: no cover - compiled
     """Edge-connected components of faces, numbered by their smallest face (as scipy does),
     and the faces in breadth-first order: each component from its smallest face, a face's
     neighbours in FF's column order. That is the traversal of the dual smoothing engine's
-    own BFS (:func:`core._engine_kernels.bfs_dual_face_rows`), so the engine keeps its rows
+    own BFS (:func:`core.kernels.engines.bfs_dual_face_rows`), so the engine keeps its rows
     in this order (:attr:`core.topology.Topology.face_bfs_order`)."""
     m = face_faces.shape[0]
     labels = np.full(m, -1, dtype=np.int64)
@@ -594,6 +594,6 @@ def warm_up() -> None:
     one = topology_pass(faces, 4)
     vf_offsets = np.arange(0, 13, 3, dtype=np.int64)
     vertex_ring(faces, one[7], one[8], vf_offsets, np.zeros(4, dtype=np.bool_))
-    from core import _engine_kernels
+    from . import engines as _engine_kernels
 
     _engine_kernels.warm_up()

@@ -22,7 +22,7 @@ keep their positions under every method.
 
 Two implementations compute the same numbers (to round-off, checked to 1e-12 in the
 tests): fused numba kernels over operators reordered once in breadth-first order, and
-plain scipy sparse products (:mod:`core.smoothing_engines`). :data:`BACKEND` says which
+plain scipy sparse products (:mod:`core.smoothing.engines`). :data:`BACKEND` says which
 one ``backend="auto"`` uses.
 
 A slider over k uses :class:`SmoothingRun`, which keeps checkpointed iterates (a bounded
@@ -39,20 +39,19 @@ from typing import Literal
 
 import numpy as np
 
-from core import _fast_smoothing as _fast
-from core import operators
-from core import smoothing_engines as engines
-from core.coerce import MeshLike, as_mesh
-from core.errors import ParameterError
-from core.mesh import TriMesh
-from core.operators import Weights
+from .. import kernels, operators
+from ..coerce import MeshLike, as_mesh
+from ..errors import ParameterError
+from ..mesh import TriMesh
+from ..operators import Weights
+from . import engines
 
 Method = Literal["laplacian", "taubin", "dual"]
 METHODS: tuple[str, ...] = ("laplacian", "taubin", "dual")
 Backend = Literal["auto", "numba", "numpy"]
 BACKENDS: tuple[str, ...] = ("auto", "numba", "numpy")
 
-BACKEND: str = "numba" if _fast.AVAILABLE else "numpy"
+BACKEND: str = "numba" if kernels.AVAILABLE else "numpy"
 """The implementation ``backend="auto"`` uses: ``"numba"`` (fast path) or ``"numpy"``."""
 
 PAPER_LAMBDA = 0.6
@@ -103,7 +102,7 @@ def resolve_backend(backend: str = "auto") -> str:
         raise ParameterError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
     if backend == "auto":
         return BACKEND
-    if backend == "numba" and not _fast.AVAILABLE:
+    if backend == "numba" and not kernels.AVAILABLE:
         raise ParameterError("the numba backend is not available (numba is not installed)")
     return backend
 
@@ -217,8 +216,8 @@ def smooth(
 
     Examples
     --------
-    >>> from core import generators
-    >>> from core.smoothing import smooth
+    >>> from mesh_duality.core import generators
+    >>> from mesh_duality.core.smoothing.methods import smooth
     >>> sphere = generators.icosphere(2)
     >>> result = smooth(sphere, "dual", 0.6307, -0.6732, 10, backend="numpy")
     >>> result.points.shape
@@ -324,7 +323,7 @@ def taubin_smooth(
     Examples
     --------
     >>> import numpy as np
-    >>> from core import grid, taubin_smooth
+    >>> from mesh_duality.core import grid, taubin_smooth
     >>> flat = grid(4, 4)
     >>> points = taubin_smooth((flat.points, flat.faces), iterations=5)
     >>> points += 0.0  # yours to change
@@ -374,7 +373,7 @@ def dual_smooth(
 
     Examples
     --------
-    >>> from core import dual_smooth, icosphere
+    >>> from mesh_duality.core import dual_smooth, icosphere
     >>> dual_smooth(icosphere(1), iterations=3).shape
     (42, 3)
     """
@@ -402,7 +401,7 @@ class SmoothingRun:
 
     Examples
     --------
-    >>> from core import generators
+    >>> from mesh_duality.core import generators
     >>> run = SmoothingRun(generators.icosphere(2), "taubin", 0.6307, -0.6732, backend="numpy")
     >>> run.points(25).shape
     (162, 3)

@@ -1,4 +1,4 @@
-"""numba kernels that build the smoothing engines' tables (:mod:`core.smoothing_engines`):
+"""numba kernels that build the smoothing engines' tables (:mod:`core.smoothing.engines`):
 a breadth-first locality order, rows of an operator gathered in that order, and the uniform
 dual engine's tables straight from the relations. Imported by the numba engines only."""
 
@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from core._kernel_support import inline as _inline
-from core._kernel_support import kernel as _kernel
-from core._kernel_support import sort3
+from ._compile import inline as _inline
+from ._compile import kernel as _kernel
+from ._compile import sort3
 
 
 @_kernel

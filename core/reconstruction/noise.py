@@ -16,15 +16,18 @@ Methods (those of :mod:`core.reconstruct`, plus a regularized least squares):
 ``stable``
     Eq. (4) at every odd–odd internal edge, eq. (3) from all of them at once, then the
     method's refinement step δP += S(δB − N_FV δP) with S the exact solver of
-    :func:`core.kernel.solve_from_dual` (the branch the method takes for any noise below
+    :func:`core.reconstruction.null_space.solve_from_dual` (the branch the method takes for any
+    noise below
     10⁻³ of the diagonal). Linear in δB.
 ``least-squares``
-    Eq. (6): δP = argmin ‖N_FV δP − δB‖, by :func:`core.regularized.regularized_points`
+    Eq. (6): δP = argmin ‖N_FV δP − δB‖, by
+    :func:`core.reconstruction.regularized.regularized_points`
     at α = 0. Linear in δB; bounded by ‖δB‖/σ_min(N_FV).
 ``regularized``
     min ‖N_FV P − B̃‖² + α‖L P‖² on the perturbed B̃ = B + δB, compared with the true
     mesh: d_v includes the bias the regularization adds (so it is affine, not linear, in
-    δB). Without α, α is chosen on B̃ alone by the L-curve (:func:`core.regularized.l_curve`).
+    δB). Without α, α is chosen on B̃ alone by the L-curve
+    (:func:`core.reconstruction.regularized.l_curve`).
 
 Like for like: the methods other than ``paper`` read only B, so for target ``seeds`` they
 perturb the dual vertices eq. (4) computes the seeds from — every b_f of VF(v) ∪ VF(w) —
@@ -48,14 +51,14 @@ from typing import Literal
 
 import numpy as np
 
-from core.coerce import MeshLike, as_mesh
-from core.dual import dual_mesh
-from core.errors import NotReconstructibleError, ParameterError
-from core.kernel import solve_from_dual
-from core.mesh import TriMesh
-from core.metrics import compared_faces
-from core.numeric import row_norms
-from core.reconstruct import (
+from ..coerce import MeshLike, as_mesh
+from ..dual import dual_mesh
+from ..errors import NotReconstructibleError, ParameterError
+from ..mesh import TriMesh
+from ..metrics import compared_faces
+from ..numeric import row_norms
+from ..topology import Topology
+from .methods import (
     NO_SEED_REASON,
     choose_seeds,
     dual_topology,
@@ -65,8 +68,8 @@ from core.reconstruct import (
     rotated_alternating_sum,
     seed_vertices,
 )
-from core.regularized import check_alpha, l_curve, regularized_points
-from core.topology import Topology
+from .null_space import solve_from_dual
+from .regularized import check_alpha, l_curve, regularized_points
 
 Target = Literal["seeds", "dual-vertex", "all"]
 TARGETS: tuple[str, ...] = ("seeds", "dual-vertex", "all")
@@ -219,7 +222,7 @@ def noise_propagation(
 
     Examples
     --------
-    >>> from core import icosphere, noise_propagation, random_edge_flips
+    >>> from mesh_duality.core import icosphere, noise_propagation, random_edge_flips
     >>> mesh = random_edge_flips(icosphere(2), 0.1, seed=2)  # odd valences give a seed
     >>> once = noise_propagation(mesh, "seeds", 1e-6)
     >>> twice = noise_propagation(mesh, "seeds", 2e-6)

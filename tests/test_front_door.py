@@ -95,7 +95,9 @@ def test_every_front_door_function_takes_a_pair():
         core.smooth(mesh, "dual", 0.5, -0.53, 3, backend="numpy").points,
     )
     for run in (core.taubin_smooth, core.laplacian_smooth, core.dual_smooth):
-        np.testing.assert_array_equal(run(pair, iterations=2), run(mesh, iterations=2))
+        np.testing.assert_array_equal(
+            run(pair, iterations=2).points, run(mesh, iterations=2).points
+        )
     assert core.subdivide(pair).n_faces == 4 * mesh.n_faces
     assert core.jitter(pair, 0.01, seed=1).n_vertices == mesh.n_vertices
     assert core.random_edge_flips(pair, 0.1, seed=1).n_faces == mesh.n_faces
@@ -268,3 +270,20 @@ def test_trimesh_and_open3d_style_objects_convert_both_ways():
 def test_a_pair_with_the_wrong_shape_is_a_mesh_error_not_a_type_error():
     with pytest.raises(MeshError, match=r"points must have shape \(n, 3\)"):
         core.dual_mesh((np.zeros((4, 2)), TETRA_FACES))
+
+
+@pytest.mark.parametrize(
+    ("shortcut", "method"),
+    [("laplacian_smooth", "laplacian"), ("taubin_smooth", "taubin"), ("dual_smooth", "dual")],
+)
+def test_a_method_has_one_result_type_and_one_set_of_defaults(shortcut, method):
+    """``core.taubin_smooth(m)`` and ``core.smooth(m, "taubin")`` are the same call: the same
+    SmoothingResult, the same λ, μ (the paper's 0.6, −0.5640: Figs. 7, 9, 10) and points."""
+    mesh = core.random_edge_flips(core.icosphere(2), 0.1, seed=4)
+    short = getattr(core, shortcut)(mesh, backend="numpy")
+    full = core.smooth(mesh, method, backend="numpy")
+    assert type(short) is type(full) is core.SmoothingResult
+    assert short.parameters == full.parameters
+    assert short.parameters.lam == 0.6
+    assert short.parameters.mu == (None if method == "laplacian" else -0.5640)
+    np.testing.assert_array_equal(short.points, full.points)

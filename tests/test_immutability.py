@@ -119,9 +119,9 @@ def test_writing_the_laplacian_raises_and_leaves_the_cache_right(disc):
 @pytest.mark.parametrize(
     "run",
     [
-        lambda m: taubin_smooth(m, 0.5, -0.53, 3),
-        lambda m: laplacian_smooth(m, 0.5, 3),
-        lambda m: dual_smooth(m, 0.5, -0.53, 3),
+        lambda m: taubin_smooth(m, 0.5, -0.53, 3).points,
+        lambda m: laplacian_smooth(m, 0.5, 3).points,
+        lambda m: dual_smooth(m, 0.5, -0.53, 3).points,
         lambda m: smooth(m, "dual", 0.5, -0.53, 3, backend="numpy").points,
     ],
 )
@@ -148,5 +148,5 @@ def test_reconstruction_arrays_are_the_callers_own():
 
 def test_open3d_takes_a_result_as_it_is(disc):
     o3d = pytest.importorskip("open3d")
-    vectors = o3d.utility.Vector3dVector(taubin_smooth(disc, 0.5, -0.53, 2))
+    vectors = o3d.utility.Vector3dVector(taubin_smooth(disc, 0.5, -0.53, 2).points)
     assert len(vectors) == disc.n_vertices

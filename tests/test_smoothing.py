@@ -122,9 +122,9 @@ def test_tetrahedron_laplacian_and_taubin_contract_to_the_centroid_by_closed_for
     p = mesh.points
     c = p.mean(axis=0)
     k = 5
-    lap = laplacian_smooth(mesh, LAM, k, backend=backend)
+    lap = laplacian_smooth(mesh, LAM, k, backend=backend).points
     np.testing.assert_allclose(lap, c + (1 - 4 * LAM / 3) ** k * (p - c), atol=1e-14)
-    tau = taubin_smooth(mesh, LAM, MU, k, backend=backend)
+    tau = taubin_smooth(mesh, LAM, MU, k, backend=backend).points
     s = (1 - 4 * LAM / 3) * (1 - 4 * MU / 3)
     np.testing.assert_allclose(tau, c + s**k * (p - c), atol=1e-14)
 
@@ -138,9 +138,9 @@ def test_tetrahedron_dual_smoothing_is_centroid_plus_one_ninth_of_the_filter(bac
     c = p.mean(axis=0)
     s = (1 - 4 * LAM / 3) * (1 - 4 * MU / 3)
     for k in (0, 1, 4):
-        got = dual_smooth(mesh, LAM, MU, k, backend=backend)
+        got = dual_smooth(mesh, LAM, MU, k, backend=backend).points
         np.testing.assert_allclose(got, c + s**k * (p - c) / 9, atol=1e-14)
-    assert not np.allclose(dual_smooth(mesh, LAM, MU, 0, backend=backend), p)
+    assert not np.allclose(dual_smooth(mesh, LAM, MU, 0, backend=backend).points, p)
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
@@ -152,7 +152,7 @@ def test_tetrahedron_inverse_distance_laplacian_step_by_hand(backend):
         others = [j for j in range(4) if j != i]
         w = np.array([1 / np.linalg.norm(p[i] - p[j]) for j in others])
         expected[i] = (1 - LAM) * p[i] + LAM * (w[:, None] * p[others]).sum(0) / w.sum()
-    got = laplacian_smooth(mesh, LAM, 1, weights="inverse-distance", backend=backend)
+    got = laplacian_smooth(mesh, LAM, 1, weights="inverse-distance", backend=backend).points
     np.testing.assert_allclose(got, expected, atol=1e-14)
 
 
@@ -169,8 +169,8 @@ def test_square_laplacian_step_by_hand(backend):
             (1 - lam) * p3 + lam * (p0 + p2) / 2,
         ]
     )
-    np.testing.assert_allclose(laplacian_smooth(mesh, lam, 1, backend=backend), expected)
-    fixed = laplacian_smooth(mesh, lam, 3, fix_boundary=True, backend=backend)
+    np.testing.assert_allclose(laplacian_smooth(mesh, lam, 1, backend=backend).points, expected)
+    fixed = laplacian_smooth(mesh, lam, 3, fix_boundary=True, backend=backend).points
     np.testing.assert_array_equal(fixed, mesh.points)  # every vertex is on the boundary
 
 
@@ -185,9 +185,9 @@ def test_square_dual_smoothing_by_hand(backend):
         for c in (lam, mu):
             b0, b1 = (1 - c) * b0 + c * b1, (1 - c) * b1 + c * b0
     expected = np.array([(b0 + b1) / 2, b0, (b0 + b1) / 2, b1])
-    got = dual_smooth(mesh, lam, mu, k, backend=backend)
+    got = dual_smooth(mesh, lam, mu, k, backend=backend).points
     np.testing.assert_allclose(got, expected, atol=1e-15)
-    fixed = dual_smooth(mesh, lam, mu, k, fix_boundary=True, backend=backend)
+    fixed = dual_smooth(mesh, lam, mu, k, fix_boundary=True, backend=backend).points
     np.testing.assert_array_equal(fixed, mesh.points)
 
 
@@ -201,7 +201,7 @@ def test_dual_smoothing_equals_eq8_with_dense_matrices(request, mesh_name, mu, w
     n_vf, n_fv, n_ff = dense_dual_matrices(mesh.faces, mesh.n_vertices, mesh.points, weights)
     for k in (0, 3, 10):
         expected = n_vf @ dense_filter(n_ff, LAM, mu if mu != 0 else None, k) @ n_fv @ mesh.points
-        got = dual_smooth(mesh, LAM, mu, k, weights=weights, backend=backend)
+        got = dual_smooth(mesh, LAM, mu, k, weights=weights, backend=backend).points
         np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12)
 
 
@@ -211,9 +211,9 @@ def test_primal_smoothers_equal_dense_filters(noisy_sphere, weights, backend):
     mesh = noisy_sphere
     average = dense_vertex_average(mesh.faces, mesh.points, weights)
     k = 7
-    lap = laplacian_smooth(mesh, LAM, k, weights=weights, backend=backend)
+    lap = laplacian_smooth(mesh, LAM, k, weights=weights, backend=backend).points
     np.testing.assert_allclose(lap, dense_filter(average, LAM, None, k) @ mesh.points, atol=1e-12)
-    tau = taubin_smooth(mesh, LAM, MU, k, weights=weights, backend=backend)
+    tau = taubin_smooth(mesh, LAM, MU, k, weights=weights, backend=backend).points
     np.testing.assert_allclose(tau, dense_filter(average, LAM, MU, k) @ mesh.points, atol=1e-12)
 
 
@@ -330,8 +330,8 @@ def test_vertices_in_no_face_stay_put(method, backend):
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_dual_fix_boundary_resets_only_after_the_vertex_average(noisy_grid, backend):
-    free = dual_smooth(noisy_grid, LAM, MU, 5, backend=backend)
-    fixed = dual_smooth(noisy_grid, LAM, MU, 5, fix_boundary=True, backend=backend)
+    free = dual_smooth(noisy_grid, LAM, MU, 5, backend=backend).points
+    fixed = dual_smooth(noisy_grid, LAM, MU, 5, fix_boundary=True, backend=backend).points
     boundary = noisy_grid.boundary_vertices
     inner = noisy_grid.internal_vertices
     np.testing.assert_array_equal(fixed[boundary], noisy_grid.points[boundary])
@@ -348,7 +348,7 @@ def test_primal_fix_boundary_resets_after_every_iteration(noisy_grid, backend):
         p = p - LAM * (lap @ p)
         p = p - MU * (lap @ p)
         p[boundary] = noisy_grid.points[boundary]
-    got = taubin_smooth(noisy_grid, LAM, MU, 4, fix_boundary=True, backend=backend)
+    got = taubin_smooth(noisy_grid, LAM, MU, 4, fix_boundary=True, backend=backend).points
     np.testing.assert_allclose(got, p, atol=1e-13)
 
 

@@ -63,6 +63,26 @@ TAUBIN_LAMBDA = 0.6307
 TAUBIN_MU = -0.6732
 """Taubin's classic choice: −μ > λ > 0 and k_PB = 1/λ + 1/μ ≈ 0.1."""
 
+DEFAULTS: dict[str, tuple[float, float | None]] = {
+    "laplacian": (PAPER_LAMBDA, None),
+    "taubin": (PAPER_LAMBDA, PAPER_MU),
+    "dual": (PAPER_LAMBDA, PAPER_MU),
+}
+"""Each method's (λ, μ) when none is given, whichever entry point is used (:func:`smooth`,
+its shortcuts, the command line, the window): the paper's, as Figs. 7, 9 and 10 compare
+eq. (8) with Taubin "with previous λ, μ, k". They break the paper's own rules (reported
+by :mod:`core.smoothing.transfer`); Taubin's own pair: :data:`TAUBIN_LAMBDA`, :data:`TAUBIN_MU`."""
+
+
+def defaults(method: str, lam: float | None, mu: float | None) -> tuple[float, float | None]:
+    """``(lam, mu)`` with each ``None`` replaced by ``method``'s :data:`DEFAULTS`."""
+    if method not in DEFAULTS:
+        raise ParameterError(
+            f"unknown smoothing method {method!r}; choose one of {', '.join(METHODS)}"
+        )
+    default_lam, default_mu = DEFAULTS[method]
+    return (default_lam if lam is None else lam), (default_mu if mu is None else mu)
+
 
 # --------------------------------------------------------------------------- parameters
 def check_parameters(method: str, lam: float, mu: float | None, iterations: int) -> None:
@@ -183,8 +203,8 @@ def _reset_rule(
 def smooth(
     mesh: MeshLike,
     method: Method = "dual",
-    lam: float = PAPER_LAMBDA,
-    mu: float | None = PAPER_MU,
+    lam: float | None = None,
+    mu: float | None = None,
     iterations: int = PAPER_ITERATIONS,
     *,
     weights: Weights = "uniform",
@@ -199,9 +219,9 @@ def smooth(
         The mesh to smooth (its points are the input P; inverse-distance weights come from
         them).
     method : {"laplacian", "taubin", "dual"}
-    lam, mu : float
+    lam, mu : float, optional
         λ > 0 and μ ≤ 0 (μ is ignored by ``laplacian``; ``μ = 0`` with ``dual`` is the
-        plain dual Laplacian).
+        plain dual Laplacian); ``None``: the method's :data:`DEFAULTS` (the paper's).
     iterations : int
         k ≥ 0.
     weights : {"uniform", "inverse-distance"}
@@ -224,6 +244,7 @@ def smooth(
     (162, 3)
     """
     mesh = as_mesh(mesh, "smooth")
+    lam, mu = defaults(method, lam, mu)
     check_parameters(method, lam, mu, iterations)
     params = SmoothingParameters(method, lam, mu, weights, fix_boundary)
     chosen = resolve_backend(backend)
@@ -248,137 +269,96 @@ def smooth(
     )
 
 
-def _smoothed_points(
-    mesh: TriMesh,
-    method: Method,
-    lam: float,
-    mu: float | None,
-    iterations: int,
-    weights: Weights,
-    fix_boundary: bool,
-    backend: Backend,
-) -> np.ndarray:
-    """:func:`smooth`'s points, for the one-method shortcuts below."""
-    return smooth(
-        mesh,
-        method,
-        lam,
-        mu,
-        iterations,
-        weights=weights,
-        fix_boundary=fix_boundary,
-        backend=backend,
-    ).points
-
-
 def laplacian_smooth(
     mesh: MeshLike,
-    lam: float = PAPER_LAMBDA,
+    lam: float | None = None,
     iterations: int = PAPER_ITERATIONS,
     *,
     weights: Weights = "uniform",
     fix_boundary: bool = False,
     backend: Backend = "auto",
-) -> np.ndarray:
-    """Eq. (7) k times: ``P ← (I − λL) P``, ``L = I − N_VV``. Returns (nV, 3) points."""
-    return _smoothed_points(
-        as_mesh(mesh, "laplacian_smooth"),
+) -> SmoothingResult:
+    """Eq. (7) k times: ``P ← (I − λL) P``, ``L = I − N_VV``: :func:`smooth` with method
+    ``laplacian`` (same defaults, same :class:`SmoothingResult`)."""
+    mesh = as_mesh(mesh, "laplacian_smooth")
+    return smooth(
+        mesh,
         "laplacian",
         lam,
         None,
         iterations,
-        weights,
-        fix_boundary,
-        backend,
+        weights=weights,
+        fix_boundary=fix_boundary,
+        backend=backend,
     )
 
 
 def taubin_smooth(
     mesh: MeshLike,
-    lam: float = TAUBIN_LAMBDA,
-    mu: float = TAUBIN_MU,
+    lam: float | None = None,
+    mu: float | None = None,
     iterations: int = PAPER_ITERATIONS,
     *,
     weights: Weights = "uniform",
     fix_boundary: bool = False,
     backend: Backend = "auto",
-) -> np.ndarray:
-    """Taubin's λ|μ (Sec. 5): ``P_Taubin^(k) = [f_λ(L) f_μ(L)]^k P``.
-
-    Parameters
-    ----------
-    mesh : TriMesh or (points, faces)
-    lam, mu : float
-        λ > 0 > μ (Taubin's 0.6307, −0.6732 by default).
-    iterations : int
-        k.
-    weights, fix_boundary, backend
-        As in :func:`smooth`.
-
-    Returns
-    -------
-    numpy.ndarray
-        (nV, 3) smoothed points: a fresh, writable array.
+) -> SmoothingResult:
+    """Taubin's λ|μ (Sec. 5): ``P_Taubin^(k) = [f_λ(L) f_μ(L)]^k P``: :func:`smooth` with
+    method ``taubin`` (same defaults, the paper's λ, μ; same :class:`SmoothingResult`).
 
     Examples
     --------
     >>> import numpy as np
     >>> from mesh_duality.core import grid, taubin_smooth
     >>> flat = grid(4, 4)
-    >>> points = taubin_smooth((flat.points, flat.faces), iterations=5)
-    >>> points += 0.0  # yours to change
+    >>> points = taubin_smooth((flat.points, flat.faces), iterations=5).points
+    >>> points += 0.0  # a fresh, writable array: yours to change
     >>> bool(np.allclose(points[:, 2], 0.0))  # a plane stays in its plane
     True
     """
-    return _smoothed_points(
-        as_mesh(mesh, "taubin_smooth"),
+    mesh = as_mesh(mesh, "taubin_smooth")
+    return smooth(
+        mesh,
         "taubin",
         lam,
         mu,
         iterations,
-        weights,
-        fix_boundary,
-        backend,
+        weights=weights,
+        fix_boundary=fix_boundary,
+        backend=backend,
     )
 
 
 def dual_smooth(
     mesh: MeshLike,
-    lam: float = PAPER_LAMBDA,
-    mu: float = PAPER_MU,
+    lam: float | None = None,
+    mu: float | None = None,
     iterations: int = PAPER_ITERATIONS,
     *,
     weights: Weights = "uniform",
     fix_boundary: bool = False,
     backend: Backend = "auto",
-) -> np.ndarray:
-    """Eq. (8): ``P^(k) = N_VF f_{λ,μ}^k(L') N_FV P``, ``L' = I − N_FF``. Returns (nV, 3).
-
-    ``μ = 0`` gives the plain dual Laplacian ``N_VF f_λ^k(L') N_FV P``.
-
-    Parameters
-    ----------
-    mesh : TriMesh or (points, faces)
-    lam, mu : float
-        The paper's λ = 0.6, μ = −0.5640 by default (Fig. 7).
-    iterations : int
-        k.
-    weights, fix_boundary, backend
-        As in :func:`smooth`.
-
-    Returns
-    -------
-    numpy.ndarray
-        (nV, 3) smoothed points: a fresh, writable array.
+) -> SmoothingResult:
+    """Eq. (8): ``P^(k) = N_VF f_{λ,μ}^k(L') N_FV P``, ``L' = I − N_FF``: :func:`smooth`
+    with method ``dual`` (same defaults, same :class:`SmoothingResult`). ``μ = 0`` gives
+    the plain dual Laplacian ``N_VF f_λ^k(L') N_FV P``.
 
     Examples
     --------
     >>> from mesh_duality.core import dual_smooth, icosphere
-    >>> dual_smooth(icosphere(1), iterations=3).shape
+    >>> dual_smooth(icosphere(1), iterations=3).points.shape
     (42, 3)
     """
-    return _smoothed_points(
-        as_mesh(mesh, "dual_smooth"), "dual", lam, mu, iterations, weights, fix_boundary, backend
+    mesh = as_mesh(mesh, "dual_smooth")
+    return smooth(
+        mesh,
+        "dual",
+        lam,
+        mu,
+        iterations,
+        weights=weights,
+        fix_boundary=fix_boundary,
+        backend=backend,
     )
 
 

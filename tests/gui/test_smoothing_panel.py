@@ -138,7 +138,7 @@ def test_laplacian_method_and_inverse_distance_weights(window, panel, qtbot):
     _settle(panel, qtbot)
     assert not panel.mu.isEnabled()
     np.testing.assert_allclose(
-        _shown(panel.primal_view), smoothing.laplacian_smooth(noisy, 0.6, 10), atol=ATOL
+        _shown(panel.primal_view), smoothing.laplacian_smooth(noisy, 0.6, 10).points, atol=ATOL
     )
     np.testing.assert_allclose(_shown(panel.dual_view), _eq8_by_matrices(noisy, 0.6, 0.0, 10),
                                atol=ATOL)  # fmt: skip

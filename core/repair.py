@@ -568,16 +568,20 @@ def _split_fans(faces: np.ndarray, n_vertices: int) -> tuple[np.ndarray, np.ndar
 # ---------------------------------------------------------------------------- API
 def repair(
     points: object,
-    faces: object,
+    faces: object = None,
     *,
     tolerance: float = 0.0,
     drop_unreferenced: bool = False,
 ) -> RepairResult:
     """Turn ``(points, faces)`` into a valid, consistently oriented 2-manifold triangle mesh.
 
+    As every function of the front door, it takes the pair as one argument too:
+    ``repair((points, faces))``, or anything with ``points`` and ``faces`` (a
+    :class:`~core.io.polygons.PolygonMesh` as :func:`core.io.read_polygons` returns it).
+
     Parameters
     ----------
-    points : (n, 3) array_like of float
+    points : (n, 3) array_like of float, or a ``(points, faces)`` pair
         Finite coordinates (NaN/inf raise :class:`~core.errors.NonFiniteError`, magnitudes
         beyond ``core.mesh.MAX_COORDINATE`` :class:`~core.errors.CoordinateTooLargeError`).
     faces : (m, k) array_like of int, a sequence of index sequences, or a CSR
@@ -612,6 +616,8 @@ def repair(
         np.isfinite(tolerance) and tolerance >= 0
     ):
         raise ParameterError(f"tolerance must be a finite number >= 0, got {tolerance!r}")
+    if faces is None:
+        points, faces = _pair(points)
     pts, offsets, indices = _checked(points, faces)
     n_in = pts.shape[0]
     counts: dict[str, int] = {}
@@ -667,6 +673,18 @@ def repair(
     faces_out.flags.writeable = False
     points_out.flags.writeable = False
     return RepairResult(points_out, faces_out, report, vertex_map, origin)
+
+
+def _pair(mesh: object) -> tuple[object, object]:
+    """``(points, faces)`` of a pair, or of anything with those two attributes."""
+    if isinstance(mesh, tuple | list) and len(mesh) == 2:
+        return mesh[0], mesh[1]
+    if hasattr(mesh, "points") and hasattr(mesh, "faces"):
+        return mesh.points, mesh.faces
+    raise TypeError(
+        "repair takes points and faces, a (points, faces) pair, or a mesh with points and "
+        f"faces; got {type(mesh).__name__}"
+    )
 
 
 def repair_polygons(polygons: object, **options: object) -> RepairResult:

@@ -287,3 +287,37 @@ def test_a_method_has_one_result_type_and_one_set_of_defaults(shortcut, method):
     assert short.parameters.lam == 0.6
     assert short.parameters.mu == (None if method == "laplacian" else -0.5640)
     np.testing.assert_array_equal(short.points, full.points)
+
+
+def test_repair_is_in_the_front_door_and_takes_a_pair():
+    """``core.repair((points, faces))`` is ``core.repair(points, faces)``: two triangles of
+    opposite orientation sharing an edge come back one flipped (counted by hand)."""
+    points = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]]
+    faces = [[0, 1, 2], [1, 2, 3]]  # edge 1-2 used in the same direction twice
+    as_pair = core.repair((points, faces))
+    as_two = core.repair(points, faces)
+    assert as_pair.report.flipped_faces == as_two.report.flipped_faces == 1
+    np.testing.assert_array_equal(as_pair.faces, as_two.faces)
+    core.TriMesh(as_pair.points, as_pair.faces)  # valid now
+    with pytest.raises(TypeError, match="got int"):
+        core.repair(42)
+
+
+def test_reconstruction_in_the_input_corner_order_on_request():
+    """The dual stores no first corner: on a random mesh some recovered faces start at
+    another corner; with ``corner_order=`` every face equals the input's row by row."""
+    mesh = core.random_edge_flips(core.icosphere(2), 0.1, seed=7)
+    dual = core.dual_mesh(mesh)
+    plain = core.reconstruct(dual)
+    assert plain.reconstructed
+    rows_equal = (plain.faces == mesh.faces).all(axis=1)
+    assert not rows_equal.all()  # else this test shows nothing
+    # the same oriented triangles: each row is a rotation of the input's row
+    assert all(
+        tuple(f) in {tuple(np.roll(g, r)) for r in range(3)}
+        for f, g in zip(plain.faces, mesh.faces, strict=True)
+    )
+    ordered = core.reconstruct(dual, corner_order=mesh.faces)
+    np.testing.assert_array_equal(ordered.faces, mesh.faces)
+    with pytest.raises(core.ParameterError, match="shape"):
+        core.reconstruct(dual, corner_order=mesh.faces[:-1])

@@ -66,6 +66,7 @@ from ..mesh import TriMesh
 from ..numeric import row_norms, unique
 from ..operators import average_fv
 from ..topology import Topology
+from .corner_order import match_corner_order
 from .null_space import KernelInfo, kernel_info, kernel_reason, solve_from_dual, zero_kernel
 
 Method = Literal["paper", "stable", "least-squares", "auto"]
@@ -349,6 +350,8 @@ def reconstruct(
     method: Method = "auto",
     seed_edge: tuple[int, int] | None = None,
     progress: Callable[[float], None] | None = None,
+    *,
+    corner_order: np.ndarray | None = None,
 ) -> Reconstruction:
     """Rebuild (P, F) from the dual ``(B, G)`` alone by ``method`` (see module docstring).
 
@@ -365,6 +368,11 @@ def reconstruct(
         The seed of ``paper`` (default: the first odd–odd internal edge).
     progress : callable, optional
         Called with a fraction in [0, 1].
+    corner_order : (nF, 3) array_like of int, optional
+        Faces whose corner order the recovered faces take (the input mesh's, when it is at
+        hand): each recovered face that is the same oriented triangle is rotated to start
+        at the same vertex. The dual does not store which corner came first, so by default
+        a face may start at another corner (:mod:`core.reconstruction.corner_order`).
 
     Returns
     -------
@@ -381,6 +389,9 @@ def reconstruct(
     (True, True)
     >>> reconstruct(uv_torus(6, 3)).kernel.dimension  # 3-colourable: a family shares the dual
     2
+    >>> same = reconstruct(dual_mesh(sphere), corner_order=sphere.faces)
+    >>> bool((same.faces == sphere.faces).all())  # the input's corners, face by face
+    True
     """
     dual = as_dual(dual, "reconstruct")
     if method not in METHODS:
@@ -480,10 +491,13 @@ def reconstruct(
         )
     if not np.all(np.isfinite(points)):
         points = np.nan_to_num(points, nan=0.0, posinf=0.0, neginf=0.0)
+    faces = topology.faces.copy()  # the caller's own array, not the cached F
+    if corner_order is not None:
+        faces = match_corner_order(faces, _corner_reference(corner_order, faces.shape))[0]
     return Reconstruction(
         method=method,
         points=points,
-        faces=topology.faces.copy(),  # the caller's own array, not the cached F
+        faces=faces,
         determined=determined,
         reconstructed=reason is None,
         reason=reason,
@@ -500,6 +514,22 @@ def reconstruct(
         seconds=time.perf_counter() - t0,
         details=details,
     )
+
+
+def _corner_reference(corner_order: object, shape: tuple[int, ...]) -> np.ndarray:
+    """``corner_order`` as an int array of the recovered faces' shape, or a ParameterError."""
+    try:
+        reference = np.asarray(corner_order, dtype=np.int64)
+    except (TypeError, ValueError):
+        raise ParameterError(
+            f"corner_order must be an (nF, 3) array of vertex indices, got "
+            f"{type(corner_order).__name__}"
+        ) from None
+    if reference.shape != shape:
+        raise ParameterError(
+            f"corner_order must have the recovered faces' shape {shape}, got {reference.shape}"
+        )
+    return reference
 
 
 def edge_ids(topology: Topology, pairs: np.ndarray) -> np.ndarray:

@@ -70,6 +70,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module in load_all() if only is None else (load(only),):
         module.add_parser(sub)
+    parser.set_defaults(command_parsers=dict(sub.choices))
     return parser
 
 
@@ -96,7 +97,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"error: {not_a_command(given[0], list(NAMES))}", file=sys.stderr)
         return EXIT_USAGE
     parser = build_parser(args_list[0] if args_list[0] in NAMES else None)
-    args = parser.parse_args(args_list)
+    args, extra = parser.parse_known_args(args_list)
+    if extra:  # the command's own usage line, not the top-level one
+        command = args.command_parsers.get(args.command, parser)
+        command.error(f"unrecognized arguments: {' '.join(extra)}")
     try:
         with warnings.catch_warnings():
             warnings.showwarning = _warning_line

@@ -70,8 +70,17 @@ def load_mesh(path: str | Path) -> TriMesh:
         return read_mesh(path)
     except REPAIRABLE as exc:
         does = next(v for k, v in REPAIR_DOES.items() if isinstance(exc, k))
-        message = f"{exc}; `mesh-duality repair {text} -o OUT.ply` {does}"
+        message = (
+            f"{without_library_hints(str(exc))}; `mesh-duality repair {text} -o OUT.ply` {does}"
+        )
         raise type(exc)(message, exc.problems) from None
+
+
+def without_library_hints(message: str) -> str:
+    """``message`` without its clauses (``; …``) that point a library user to a function
+    (``core.io.read_polygons``): the app's users get the command or the button instead."""
+    kept = [c for c in message.split("; ") if "core.io." not in c]
+    return "; ".join(kept) if kept else message
 
 
 def prepare_mesh(

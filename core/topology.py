@@ -398,11 +398,13 @@ class Topology:
                     int(bad.size),
                     first_indices(bad),
                     describe(
-                        "edges",
+                        "face pairs",
                         int(bad.size),
                         tuple(f"{a}/{b}" for a, b in faces_on),
-                        "are traversed in the same direction by both faces, orientation "
-                        "is inconsistent (face pairs)",
+                        "traverse their shared edge in the same direction: orientation is "
+                        "inconsistent",
+                        "traverses its shared edge in the same direction: orientation is "
+                        "inconsistent",
                     ),
                     InconsistentOrientationError,
                 )

@@ -50,6 +50,18 @@ def test_a_polygon_mesh_is_refused_with_a_pointer_to_repair(capsys, tmp_path):
     assert code == 3
     (line,) = err.splitlines()
     assert "is not a triangle (size 4)" in line and f"mesh-duality repair {path}" in line
+    assert "core.io" not in line  # library advice is for library users, not the command's
+
+
+def test_extra_arguments_show_the_commands_own_usage(capsys):
+    """``info a b``: info's usage line and the extra argument named, not the top-level
+    usage of every command."""
+    with pytest.raises(SystemExit) as exit_info:
+        main(["info", "icosphere:1", "icosphere:2"])
+    err = capsys.readouterr().err
+    assert exit_info.value.code == 2
+    assert err.splitlines()[0].startswith("usage: mesh-duality info ")
+    assert err.splitlines()[-1] == "mesh-duality info: error: unrecognized arguments: icosphere:2"
 
 
 def test_a_seed_edge_vertex_out_of_range_is_named(capsys):

@@ -8,6 +8,7 @@ barycenters): 9 dual faces, counted by hand from :func:`core.generators.grid`.
 
 from __future__ import annotations
 
+import json
 import re
 
 import numpy as np
@@ -150,14 +151,17 @@ def test_a_dual_file_given_as_a_mesh_is_named_a_dual_with_the_command_that_reads
     primal_path = tmp_path / f"primal{suffix}"
     write_mesh(primal_path, mesh)
     assert is_dual_file(dual_path) and not is_dual_file(primal_path)
-    for command in ("info", "reconstruct"):
-        code = main([command, str(dual_path)])
-        err = capsys.readouterr().err.strip().splitlines()
-        assert code == 3 and len(err) == 1
-        assert err[0] == (
-            f"error: {dual_path}: a dual mesh (as `mesh-duality dual -o` writes it), not a "
-            f"triangle mesh; `mesh-duality reconstruct --from-dual {dual_path}` rebuilds the "
-            "mesh from it"
-        )
-    assert main(["reconstruct", "--from-dual", str(dual_path), "--json"]) == 0
+    code = main(["info", str(dual_path)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 3 and len(err) == 1
+    assert err[0] == (
+        f"error: {dual_path}: a dual mesh (as `mesh-duality dual -o` writes it), not a "
+        f"triangle mesh; `mesh-duality reconstruct --from-dual {dual_path}` rebuilds the "
+        "mesh from it"
+    )
+    # reconstruct recognises the dual file and reads it as one, with or without the flag
+    for flags in ([], ["--from-dual"]):
+        assert main(["reconstruct", *flags, str(dual_path), "--json"]) == 0
+        report = json.loads(capsys.readouterr().out)
+        assert report["reconstructed"] and report["max_error"] is None  # no primal given
     assert main(["info", str(primal_path)]) == 0

@@ -99,8 +99,11 @@ def test_bow_tie_is_non_manifold_vertex():
 def test_flipped_face_is_inconsistent_orientation():
     faces = TETRA_FACES.copy()
     faces[2] = faces[2, ::-1]
-    with pytest.raises(core.InconsistentOrientationError, match="3 edges"):
+    with pytest.raises(core.InconsistentOrientationError, match="3 face pairs") as info:
         TriMesh(TETRA_POINTS, faces)
+    # what is listed are pairs of faces (each with the flipped face 2), not edges
+    listed = str(info.value).split("(pairs ")[1].split(")")[0].split(", ")
+    assert len(listed) == 3 and all("2" in pair.split("/") for pair in listed)
 
 
 def test_every_failure_is_listed_not_only_the_first():

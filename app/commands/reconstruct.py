@@ -12,7 +12,7 @@ import numpy as np
 from ...core.dual import dual_mesh
 from ...core.errors import ParameterError
 from ...core.io import check_write_format, write_mesh
-from ...core.io.dual import DUAL_SUFFIXES, load_dual
+from ...core.io.dual import DUAL_SUFFIXES, is_dual_file, load_dual
 from ...core.metrics import vertex_errors
 from ...core.reconstruction.corner_order import match_corner_order
 from ...core.reconstruction.methods import METHODS, Reconstruction, dual_topology, reconstruct
@@ -26,8 +26,9 @@ NAME = "reconstruct"
 HELP = "rebuild a mesh from its dual alone and say whether it worked"
 DESCRIPTION = (
     "Rebuild (P, F) from a dual (B, G). Given a primal mesh, its dual is built first "
-    "and the result compared with the input. A dual file is read only with "
-    "--from-dual (a dual cannot be told from a primal by its shape)."
+    "and the result compared with the input. A dual file written by 'dual -o' is "
+    "recognised and read as a dual; --from-dual says so for a file that is not "
+    "recognised (a dual cannot always be told from a primal by its shape)."
 )
 
 
@@ -69,9 +70,9 @@ def run(args: argparse.Namespace) -> int:
         ensure_vtk_formats(args.output)
         check_write_format(args.output)
     reference = None
-    if args.from_dual:
-        if Path(args.input).suffix.lower() == ".vtp":
-            from .. import dual_vtp  # noqa: F401  (registers .vtp duals)
+    if Path(args.input).suffix.lower() == ".vtp":
+        from .. import dual_vtp  # noqa: F401  (registers .vtp duals)
+    if args.from_dual or is_dual_file(args.input):  # a dual file is read as one, flag or not
         dual = load_dual(args.input)
     else:
         reference = load_mesh(args.input)

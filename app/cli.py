@@ -45,7 +45,7 @@ import warnings  # noqa: E402
 from collections.abc import Sequence  # noqa: E402
 
 from ..core.errors import MeshError  # noqa: E402
-from . import __version__, huge_pages  # noqa: E402
+from . import __version__, huge_pages, warmup  # noqa: E402
 from ._compat import numba_startup  # noqa: E402
 from .commands import NAMES, load, load_all  # noqa: E402
 
@@ -102,6 +102,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         command = args.command_parsers.get(args.command, parser)
         command.error(f"unrecognized arguments: {' '.join(extra)}")
     try:
+        if args.command != "gui":  # (the window compiles its kernels as it needs them)
+            warmup.ensure_kernels()  # once per installation: numba's compiles, announced
         with warnings.catch_warnings():
             warnings.showwarning = _warning_line
             return int(args.run(args) or EXIT_OK)

@@ -298,7 +298,12 @@ def test_for_a_large_file_numba_is_imported_before_the_3d_stack(qtbot, tmp_path,
 
     events = []
     load, block = kernels.load, deferred.first_picture_imports
-    monkeypatch.setattr(kernels, "load", lambda *a: events.append("numba") or load(*a))
+    def load_and_note(name, n_faces=None):
+        if n_faces is None:  # the start-up's own load, whatever the size (not a small
+            events.append("numba")  # mesh's numpy path, which asks with its size)
+        return load(name, n_faces)
+
+    monkeypatch.setattr(kernels, "load", load_and_note)
     monkeypatch.setattr(
         deferred, "first_picture_imports", lambda: events.append("3D stack") or block()
     )

@@ -18,6 +18,7 @@ from ..core.errors import (
 from ..core.io import read_mesh
 from ..core.io.dual import is_dual_file
 from ..core.mesh import TriMesh
+from .sizes import LARGE_MESH_FACES
 
 VTK_SUFFIXES = (".vtk", ".vtp")
 REPAIR_DOES = {
@@ -32,9 +33,6 @@ REPAIR_DOES = {
 command line's pointer to it)."""
 REPAIRABLE = tuple(REPAIR_DOES)
 """Those failures: the command line points to ``repair``, the GUI offers it (Repair…)."""
-EAGER_OVERLAY_FACES = 250_000
-"""Up to this many faces the overlays' arrays are made with the mesh (the window's
-level-of-detail threshold)."""
 
 
 def ensure_vtk_formats(path: str | Path) -> None:
@@ -112,9 +110,9 @@ def prepare_dual(mesh: TriMesh, progress: Callable[[float], None] = lambda _: No
     dual = dual_mesh(mesh)
     progress(0.95)
     # what the first tab draws, so the GUI thread only wraps arrays: the dual graph, and
-    # the face normals and barycenters of the normals overlay; above EAGER_OVERLAY_FACES
+    # the face normals and barycenters of the normals overlay; above LARGE_MESH_FACES
     # the window opens with those off (0.8 s at 1.5·10⁶ faces), built when switched on
-    if mesh.n_faces <= EAGER_OVERLAY_FACES:
+    if mesh.n_faces <= LARGE_MESH_FACES:
         _ = (dual.dual_edges, mesh.face_normals, mesh.face_barycenters, mesh.mean_edge_length)
     _ = dual.valence_classes  # the dual view's colours (and its faces' sizes, the legend)
     _ = (mesh.zero_area_faces, mesh.bounding_box_diagonal)  # the information panel

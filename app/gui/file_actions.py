@@ -22,13 +22,12 @@ from ...core.io.dual import save_dual
 from ..assets import default_mesh_path, is_default_mesh
 from ..csv_columns import write_columns_csv
 from ..loading import REPAIRABLE, ensure_vtk_formats, load_mesh, prepare_mesh
+from ..sizes import is_large_file
 from .document import Document
 from .panels.mesh_panel import MeshPanel
 
 MESH_FILTER = "Meshes (*.ply *.obj *.stl *.off *.vtk *.vtp *.npz);;All files (*)"
 MAX_RECENT = 8
-BACKGROUND_BYTES = 4 * 2**20
-"""Files larger than this open in a worker thread (about 2·10⁵ faces in binary PLY)."""
 
 
 def _prepare_with_datasets(path: Path, progress) -> tuple:
@@ -41,13 +40,6 @@ def _prepare_with_datasets(path: Path, progress) -> tuple:
     mesh, dual = prepare_mesh(path, progress)
     datasets = {"surface": primal_polydata(mesh), "dual faces": dual_polydata(dual, corners=True)}
     return mesh, dual, datasets
-
-
-def _file_size(path: Path) -> int:
-    try:
-        return path.stat().st_size
-    except OSError:
-        return 0  # missing: the synchronous path reports it
 
 
 def without_command_hints(message: str) -> str:
@@ -71,13 +63,13 @@ class FileActions:
     def open_mesh(self, path: Path, background: bool | None = None) -> bool:
         """Load ``path``; on failure show the core's message and keep the current mesh.
 
-        A file above :data:`BACKGROUND_BYTES` (or ``background=True``) is read, validated
-        and given its dual in a worker thread, with progress and Cancel in the status bar;
-        the current mesh stays until the new one is ready. Returns False when the file
-        failed to open (synchronously), True when it opened or its loading started."""
+        A file of :data:`app.sizes.LARGE_FILE_BYTES` or more (or ``background=True``) is
+        read, validated and given its dual in a worker thread, with progress and Cancel in
+        the status bar; the current mesh stays until the new one is ready. Returns False
+        when the file failed to open (synchronously), True when it opened or its loading started."""
         path = Path(path)
         if background is None:
-            background = _file_size(path) > BACKGROUND_BYTES
+            background = is_large_file(path)
         if background:
             self.loading = path
             self.statusBar().showMessage(f"opening {path.name}…")

@@ -15,9 +15,10 @@ from __future__ import annotations
 from PySide6.QtCore import QObject, QRunnable, QThreadPool, QTimer, Signal
 
 from ..scene.proxy import PROXY_FACES, interaction_proxy
+from ..sizes import LARGE_MESH_FACES
 
-FACE_THRESHOLD = 250_000
-"""Faces above which a surface is drawn as a proxy while the camera moves."""
+FACE_THRESHOLD = LARGE_MESH_FACES
+"""Faces above which a surface is drawn as a proxy while the camera moves (app.sizes)."""
 
 RESTORE_DELAY_MS = 200
 """Rest after the last camera event before the full scene is drawn again."""

@@ -31,6 +31,8 @@ from PySide6.QtCore import QObject, QSettings, Qt, QTimer, Signal
 from PySide6.QtGui import QIcon
 from PySide6.QtWidgets import QLabel, QMainWindow, QProgressBar, QTabWidget
 
+from ..sizes import LARGE_MESH_FACES, is_large_file
+
 ICON = Path(__file__).resolve().parent.parent / "resources" / "mesh-duality.svg"
 TAB_TITLES = (
     "Mesh && dual",
@@ -48,9 +50,6 @@ STAGES = ("loading the 3D engine (VTK, PyVista)", "reading {name}", "showing {na
 """The progress line's steps; the bar moves one step per stage."""
 
 
-LARGE_FILE_BYTES = 4 << 20
-"""From this size on a file holds more than ~10⁵ faces (binary PLY: ~25 bytes a face), so
-its validation takes the compiled kernels (:data:`core.kernels.MIN_FACES`)."""
 PANELS_POLL_MS = 50
 """How often the start-up looks whether the first tab is complete (its dual drawn)."""
 PANELS_WAIT = 30.0
@@ -71,10 +70,7 @@ the GUI thread, after the hand-over, these last five took 45 ms."""
 
 def _needs_kernels(path: Path | None) -> bool:
     """Whether reading ``path`` will import numba for its kernels (a large file)."""
-    try:
-        return path is not None and path.stat().st_size >= LARGE_FILE_BYTES
-    except OSError:
-        return False
+    return is_large_file(path)
 
 
 class _Messenger(QObject):
@@ -169,9 +165,8 @@ def _prepare_dual_faces(mesh, dual: Future, faces: Future, stack_ready: threadin
     try:
         stack_ready.wait()  # (one thread imports PyVista at a time)
         from ..scene.dual import dual_polydata
-        from .interaction import FACE_THRESHOLD
 
-        if mesh.n_faces <= FACE_THRESHOLD or dual.exception() is not None:
+        if mesh.n_faces <= LARGE_MESH_FACES or dual.exception() is not None:
             faces.set_result(None)
             return
         faces.set_result(dual_polydata(dual.result(), corners=True))

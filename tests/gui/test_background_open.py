@@ -146,15 +146,15 @@ def test_cancel_keeps_the_loaded_mesh(window, wait_jobs, sphere_file, qtbot, mon
 
 
 def test_large_files_choose_the_background_by_themselves(window, wait_jobs, sphere_file):
-    import mesh_duality.app.gui.file_actions as file_actions
+    import mesh_duality.app.sizes as sizes
 
     cow = window.document.mesh
-    threshold = file_actions.BACKGROUND_BYTES
-    file_actions.BACKGROUND_BYTES = sphere_file.stat().st_size - 1
+    threshold = sizes.LARGE_FILE_BYTES
+    sizes.LARGE_FILE_BYTES = sphere_file.stat().st_size  # (a file of that size or more)
     try:
         assert window.open_mesh(sphere_file)
         assert window.document.mesh is cow  # not yet: it went to the worker
     finally:
-        file_actions.BACKGROUND_BYTES = threshold
+        sizes.LARGE_FILE_BYTES = threshold
     wait_jobs(window)
     assert window.document.mesh.n_faces == 5120

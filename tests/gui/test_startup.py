@@ -298,6 +298,7 @@ def test_for_a_large_file_numba_is_imported_before_the_3d_stack(qtbot, tmp_path,
 
     events = []
     load, block = kernels.load, deferred.first_picture_imports
+
     def load_and_note(name, n_faces=None):
         if n_faces is None:  # the start-up's own load, whatever the size (not a small
             events.append("numba")  # mesh's numpy path, which asks with its size)
@@ -308,7 +309,7 @@ def test_for_a_large_file_numba_is_imported_before_the_3d_stack(qtbot, tmp_path,
         deferred, "first_picture_imports", lambda: events.append("3D stack") or block()
     )
     for size, expected in ((10**12, ["3D stack"]), (0, ["numba", "3D stack"])):
-        monkeypatch.setattr(startup, "LARGE_FILE_BYTES", size)
+        monkeypatch.setattr("mesh_duality.app.sizes.LARGE_FILE_BYTES", size)
         events.clear()
         cow = startup.Path(__file__).resolve().parents[2] / "assets" / "cow.off"
         _startup, _shell, ready = _start(qtbot, tmp_path, cow)

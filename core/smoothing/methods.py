@@ -35,7 +35,7 @@ import math
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -270,27 +270,12 @@ def smooth(
 
 
 def laplacian_smooth(
-    mesh: MeshLike,
-    lam: float | None = None,
-    iterations: int = PAPER_ITERATIONS,
-    *,
-    weights: Weights = "uniform",
-    fix_boundary: bool = False,
-    backend: Backend = "auto",
+    mesh: MeshLike, lam: float | None = None, iterations: int = PAPER_ITERATIONS, **options: Any
 ) -> SmoothingResult:
     """Eq. (7) k times: ``P ← (I − λL) P``, ``L = I − N_VV``: :func:`smooth` with method
-    ``laplacian`` (same defaults, same :class:`SmoothingResult`)."""
-    mesh = as_mesh(mesh, "laplacian_smooth")
-    return smooth(
-        mesh,
-        "laplacian",
-        lam,
-        None,
-        iterations,
-        weights=weights,
-        fix_boundary=fix_boundary,
-        backend=backend,
-    )
+    ``laplacian`` (the same defaults and result; ``options``: ``weights``,
+    ``fix_boundary``, ``backend``)."""
+    return smooth(as_mesh(mesh, "laplacian_smooth"), "laplacian", lam, None, iterations, **options)
 
 
 def taubin_smooth(
@@ -298,13 +283,11 @@ def taubin_smooth(
     lam: float | None = None,
     mu: float | None = None,
     iterations: int = PAPER_ITERATIONS,
-    *,
-    weights: Weights = "uniform",
-    fix_boundary: bool = False,
-    backend: Backend = "auto",
+    **options: Any,
 ) -> SmoothingResult:
     """Taubin's λ|μ (Sec. 5): ``P_Taubin^(k) = [f_λ(L) f_μ(L)]^k P``: :func:`smooth` with
-    method ``taubin`` (same defaults, the paper's λ, μ; same :class:`SmoothingResult`).
+    method ``taubin`` (the same defaults, the paper's λ, μ, and result; ``options`` as
+    for :func:`laplacian_smooth`).
 
     Examples
     --------
@@ -316,17 +299,7 @@ def taubin_smooth(
     >>> bool(np.allclose(points[:, 2], 0.0))  # a plane stays in its plane
     True
     """
-    mesh = as_mesh(mesh, "taubin_smooth")
-    return smooth(
-        mesh,
-        "taubin",
-        lam,
-        mu,
-        iterations,
-        weights=weights,
-        fix_boundary=fix_boundary,
-        backend=backend,
-    )
+    return smooth(as_mesh(mesh, "taubin_smooth"), "taubin", lam, mu, iterations, **options)
 
 
 def dual_smooth(
@@ -334,14 +307,12 @@ def dual_smooth(
     lam: float | None = None,
     mu: float | None = None,
     iterations: int = PAPER_ITERATIONS,
-    *,
-    weights: Weights = "uniform",
-    fix_boundary: bool = False,
-    backend: Backend = "auto",
+    **options: Any,
 ) -> SmoothingResult:
     """Eq. (8): ``P^(k) = N_VF f_{λ,μ}^k(L') N_FV P``, ``L' = I − N_FF``: :func:`smooth`
-    with method ``dual`` (same defaults, same :class:`SmoothingResult`). ``μ = 0`` gives
-    the plain dual Laplacian ``N_VF f_λ^k(L') N_FV P``.
+    with method ``dual`` (the same defaults and result; ``options`` as for
+    :func:`laplacian_smooth`). ``μ = 0`` gives the plain dual Laplacian
+    ``N_VF f_λ^k(L') N_FV P``.
 
     Examples
     --------
@@ -349,17 +320,7 @@ def dual_smooth(
     >>> dual_smooth(icosphere(1), iterations=3).points.shape
     (42, 3)
     """
-    mesh = as_mesh(mesh, "dual_smooth")
-    return smooth(
-        mesh,
-        "dual",
-        lam,
-        mu,
-        iterations,
-        weights=weights,
-        fix_boundary=fix_boundary,
-        backend=backend,
-    )
+    return smooth(as_mesh(mesh, "dual_smooth"), "dual", lam, mu, iterations, **options)
 
 
 # --------------------------------------------------------------------------- slider

@@ -101,8 +101,9 @@ def test_obj_reads_barycenters_back_bit_exactly(tmp_path):
 
 
 def test_the_dual_ply_is_read_by_meshio_and_vtk_as_b_and_the_closed_faces(tmp_path):
-    meshio = pytest.importorskip("meshio")
-    pv = pytest.importorskip("pyvista")
+    import meshio  # dependencies: a broken install fails here, it is not skipped
+    import pyvista as pv
+
     dual = grid_dual()
     path = tmp_path / "d.ply"
     save_dual(path, dual)

@@ -33,7 +33,6 @@ from mesh_duality.core import generators as g
 from mesh_duality.core.claims import CLAIM_IDS
 from mesh_duality.core.io import read_polygons, write_mesh
 from mesh_duality.core.reconstruction.methods import odd_odd_edges
-from mesh_duality.core.reconstruction.noise import PAPER_EPSILON, noise_propagation
 from tests.cli_process import run_cli
 from tests.meshes import bipyramid
 
@@ -241,19 +240,115 @@ def test_the_image_comparison_notices_a_changed_image(small, tmp_path):
 
 
 # ---------------------------------------------------------------------- numbers
-def test_fig6_csv_is_the_noise_experiment_and_linear_in_e(small):
+def _hand_paper_reconstruction(faces: np.ndarray, b: np.ndarray, seeds: dict, start: int):
+    """Eq. (3) by hand, as the paper propagates: BFS layers of faces (sharing an edge) from
+    the seed face ``start``, each layer in increasing face index; a face with one unknown
+    vertex gives it u = 3 b − (its two known vertices) from the positions known when the
+    layer begins, the first face of the layer that reaches a vertex giving it. Returns the
+    points it determined and the faces in visiting order. Independent of core.reconstruction."""
+    faces = [tuple(int(x) for x in f) for f in faces]
+    by_edge: dict[frozenset, list[int]] = {}
+    for f, tri in enumerate(faces):
+        for i in range(3):
+            by_edge.setdefault(frozenset((tri[i], tri[(i + 1) % 3])), []).append(f)
+    points = {vertex: np.asarray(p, dtype=float) for vertex, p in seeds.items()}
+    seen, layer, order = {start}, [start], []
+    while layer:
+        order += layer
+        found: dict[int, np.ndarray] = {}
+        for f in layer:
+            unknown = [x for x in faces[f] if x not in points]
+            if len(unknown) == 1 and unknown[0] not in found:
+                p, q = (points[x] for x in faces[f] if x in points)
+                found[unknown[0]] = 3.0 * b[f] - p - q
+        points.update(found)
+        reached = {
+            g
+            for f in layer
+            for i in range(3)
+            for g in by_edge[frozenset((faces[f][i], faces[f][(i + 1) % 3]))]
+            if g not in seen
+        }
+        seen |= reached
+        layer = sorted(reached)
+    return points, order
+
+
+def _hand_fan_sum(faces: np.ndarray, b: np.ndarray, v: int, w: int) -> np.ndarray:
+    """α = Σ (−1)^(i+1) b_i over VF(v) in fan order from w (conventions 2–3): f_1 holds the
+    oriented edge v → w, f_(i+1) the edge v → (the third vertex of f_i)."""
+    face_of = {}
+    for f, (x, y, z) in enumerate(np.asarray(faces).tolist()):
+        for p, q, r in ((x, y, z), (y, z, x), (z, x, y)):
+            face_of[(p, q)] = (f, r)
+    total, sign, a = np.zeros(3), 1.0, w
+    while True:
+        f, a = face_of[(v, a)]
+        total += sign * b[f]
+        sign = -sign
+        if a == w:
+            return total
+
+
+def _hand_normals(points: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    p = points[faces]
+    n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    return n / np.linalg.norm(n, axis=1, keepdims=True)
+
+
+def _hand_noise(mesh, seed_edge, start: int, e: float, dual_vertex: int | None):
+    """d_v, d_n of the paper's reconstruction with (a) both seeds + e (``dual_vertex``
+    None) or (b) b_j + e, against the same reconstruction of the unperturbed input."""
+    faces, v, w = np.asarray(mesh.faces), int(seed_edge[0]), int(seed_edge[1])
+    b = mesh.points[faces].mean(axis=1)  # B = N_FV P (eq. 5), by hand
+
+    def rebuilt(bary: np.ndarray, shift: float) -> np.ndarray:
+        alpha, beta = _hand_fan_sum(faces, bary, v, w), _hand_fan_sum(faces, bary, w, v)
+        seeds = {v: 2 * beta - alpha + shift, w: 2 * alpha - beta + shift}  # eq. (4)
+        points, _ = _hand_paper_reconstruction(faces, bary, seeds, start)
+        return np.array([points[i] for i in range(mesh.n_vertices)])
+
+    clean = rebuilt(b, 0.0)
+    if dual_vertex is None:
+        noisy = rebuilt(b, e)
+    else:
+        moved = b.copy()
+        moved[dual_vertex] += e
+        noisy = rebuilt(moved, 0.0)
+    d_v = np.linalg.norm(noisy - clean, axis=1)
+    d_n = np.linalg.norm(_hand_normals(clean, faces) - _hand_normals(noisy, faces), axis=1)
+    return np.sort(d_v), np.sort(d_n)
+
+
+def test_fig6_csv_is_the_paper_experiment_computed_by_hand(small):
+    """Fig. 6's numbers against eqs. (3)–(4) run by hand on positions (not on deviations,
+    as core.reconstruction.noise does): the reconstruction of the perturbed input minus
+    that of the clean one."""
     mesh, out, manifest = small
-    csv = read_csv(out / "fig6" / "fig6a.csv")
-    d_v = column(csv, "d_v_sorted")
-    expected = noise_propagation(mesh, "seeds", epsilon=PAPER_EPSILON)
-    np.testing.assert_array_equal(d_v, np.sort(expected.d_v))
-    assert np.all(np.diff(d_v) >= 0)
-    doubled = noise_propagation(mesh, "seeds", epsilon=2 * PAPER_EPSILON)
-    ratio = manifest["figures"]["fig6"]["measured"]["seeds"]["linearity_2e"]
-    assert ratio == pytest.approx(doubled.c_v / expected.c_v) == pytest.approx(2.0)
-    b = read_csv(out / "fig6" / "fig6b.csv")
-    dual = noise_propagation(mesh, "dual-vertex", epsilon=PAPER_EPSILON)
-    np.testing.assert_array_equal(column(b, "d_n_sorted"), np.sort(dual.d_n))
+    record = manifest["figures"]["fig6"]
+    params, measured = record["parameters"], record["measured"]
+    v, w = params["seed_edge"]
+    faces = np.asarray(mesh.faces)
+    on_vw = [f for f, tri in enumerate(faces.tolist()) if v in tri and w in tri]
+    start = min(on_vw)  # the seed face: the first face of the seed edge
+    b = mesh.points[faces].mean(axis=1)
+    _, order = _hand_paper_reconstruction(faces, b, {v: mesh.points[v], w: mesh.points[w]}, start)
+    assert params["dual_vertex"] == order[1]  # "the first face visited after the seed face"
+    e = params["epsilon"]
+    for letter, dual_vertex, notes in (
+        ("a", None, measured["seeds"]),
+        ("b", params["dual_vertex"], measured["dual_vertex"]),
+    ):
+        csv = read_csv(out / "fig6" / f"fig6{letter}.csv")
+        d_v, d_n = _hand_noise(mesh, (v, w), start, e, dual_vertex)
+        assert d_v.max() > 10 * e  # amplified: a real experiment, not zeros
+        np.testing.assert_allclose(column(csv, "d_v_sorted"), d_v, rtol=1e-6, atol=1e-12 * e)
+        np.testing.assert_allclose(column(csv, "d_n_sorted"), d_n, rtol=1e-5, atol=1e-9 * e)
+        assert notes["max_d_v"] == pytest.approx(d_v.max(), rel=1e-6)
+        twice, _ = _hand_noise(mesh, (v, w), start, 2 * e, dual_vertex)
+        assert twice.max() / d_v.max() == pytest.approx(2.0, rel=1e-6)  # linear in e
+        assert notes["linearity_2e"] == pytest.approx(2.0, rel=1e-6)
+    assert np.all(np.diff(column(read_csv(out / "fig6" / "fig6a.csv"), "d_v_sorted")) >= 0)
 
 
 def _hand_operators(faces: np.ndarray, n_v: int):

@@ -228,7 +228,8 @@ def test_every_operator_takes_a_pair(pair):
 
 
 def test_a_pyvista_mesh_is_refused_by_core_and_converted_by_app():
-    pv = pytest.importorskip("pyvista")
+    import pyvista as pv  # a dependency: a broken install fails here, it is not skipped
+
     from mesh_duality.app.interop import from_pyvista, to_pyvista
 
     sphere = pv.Icosphere(nsub=1)

@@ -100,7 +100,8 @@ def test_ply_is_binary_little_endian_float64(tmp_path, meshes):
 
 
 def test_packed_ply_is_byte_identical_to_plyfiles_own_writer(tmp_path, meshes):
-    plyfile = pytest.importorskip("plyfile")
+    import plyfile  # a dependency: a broken install fails here, it is not skipped
+
     mesh = meshes["icosphere"]
     ours = tmp_path / "ours.ply"
     write_mesh(ours, mesh, point_data={"h": mesh.points[:, 2]}, face_data={"a": mesh.face_areas})
@@ -142,7 +143,8 @@ def _plyfile_polygons(path: Path, poly: PolygonMesh, face_data: dict, len_type: 
 
 
 def test_polygons_of_mixed_sizes_are_packed_as_plyfile_writes_them(tmp_path):
-    pytest.importorskip("plyfile")
+    import plyfile  # noqa: F401  (a dependency: _plyfile_polygons writes with it)
+
     with_lines = prism()
     poly = PolygonMesh.from_faces(with_lines.points, [with_lines.face(f) for f in range(9)])
     sizes = poly.face_sizes
@@ -155,7 +157,8 @@ def test_polygons_of_mixed_sizes_are_packed_as_plyfile_writes_them(tmp_path):
 
 
 def test_a_polygon_of_more_than_255_corners_is_written_with_int_counts(tmp_path):
-    pytest.importorskip("plyfile")
+    import plyfile  # noqa: F401  (a dependency: _plyfile_polygons writes with it)
+
     k = 300  # a uchar count cannot hold it
     angle = np.linspace(0, 2 * np.pi, k, endpoint=False)
     points = np.vstack([np.column_stack([np.cos(angle), np.sin(angle), np.zeros(k)]), [0, 0, 1]])
@@ -210,7 +213,8 @@ def test_stl_merges_the_triangle_soup_back_to_the_closed_mesh(tmp_path, meshes):
 
 
 def test_written_stl_reads_in_meshio_as_the_triangles_with_unit_normals(tmp_path, meshes):
-    meshio = pytest.importorskip("meshio")
+    import meshio  # a dependency: a broken install fails here, it is not skipped
+
     mesh = meshes["torus"]
     path = tmp_path / "torus.stl"
     write_mesh(path, mesh)
@@ -542,12 +546,9 @@ def test_register_format_plugs_a_reader_and_a_writer_in(registry, tmp_path):
 
 
 # ============================================================================ VTK (app side)
-needs_pyvista = pytest.mark.skipif(
-    importlib.util.find_spec("pyvista") is None, reason="pyvista is not installed"
-)
+# (pyvista is a dependency: these tests run, or fail on a broken install; never skipped)
 
 
-@needs_pyvista
 @pytest.mark.parametrize("suffix", [".vtp", ".vtk"])
 def test_vtk_formats_through_the_app(tmp_path, meshes, suffix):
     import mesh_duality.app.meshio_vtk  # noqa: F401  (registers .vtk and .vtp)
@@ -578,7 +579,6 @@ def test_vtk_formats_through_the_app(tmp_path, meshes, suffix):
     assert no_temp_files(tmp_path)
 
 
-@needs_pyvista
 def test_vtk_unstructured_grid_of_polygons(tmp_path):
     import meshio
 

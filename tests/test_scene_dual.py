@@ -6,11 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-pv = pytest.importorskip("pyvista")
-
-from mesh_duality.app.scene.dual import dual_polydata  # noqa: E402
-from mesh_duality.core.dual import dual_mesh  # noqa: E402
-from mesh_duality.core.generators import grid, octahedron  # noqa: E402
+from mesh_duality.app.scene.dual import dual_polydata
+from mesh_duality.core.dual import dual_mesh
+from mesh_duality.core.generators import grid, octahedron
 
 
 def _cells(poly) -> list[list[int]]:

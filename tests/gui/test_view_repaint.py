@@ -1,4 +1,9 @@
-"""A view renders a frame once: a repaint of an unchanged scene only shows VTK's frame."""
+"""A view renders a frame once: a repaint of an unchanged scene only shows VTK's frame.
+
+Every check that something did *not* happen (no render) comes after a positive event that
+shows the moment has passed: the paint itself (pyvistaqt's paint ends with the blit of VTK's
+frame into the widget, :func:`_event_log`), never after a fixed wait, which a late render
+would outlast."""
 
 from __future__ import annotations
 
@@ -8,12 +13,43 @@ import pytest
 pytestmark = pytest.mark.gui
 
 
-def _render_counter(view):
-    count = [0]
-    view.plotter.render_window.AddObserver(
-        "EndEvent", lambda *_: count.__setitem__(0, count[0] + 1)
+def _event_log(view) -> list[str]:
+    """``"render"`` for each frame VTK renders in ``view`` and ``"blit"`` for each paint of
+    the widget (pyvistaqt's ``paintGL`` ends with ``self._blit``, rendered or not), in the
+    order they happen. The spy is removed with the window (the instance attribute)."""
+    log: list[str] = []
+    view.plotter.render_window.AddObserver("EndEvent", lambda *_: log.append("render"))
+    base_blit = type(view.plotter)._blit
+
+    def spied(target, rect):
+        log.append("blit")
+        base_blit(view.plotter, target, rect)
+
+    view.plotter._blit = spied
+    return log
+
+
+def _settled(view, qtbot) -> None:
+    """Wait until the widget shows the frame of the current scene (the stamp its last
+    shown frame left is the scene's): a paint from now on only blits, unless the scene
+    changes."""
+    from mesh_duality.app.gui.views import scene_stamp
+
+    plotter = view.plotter
+    qtbot.waitUntil(
+        lambda: (
+            plotter._shown_stamp is not None
+            and plotter._shown_stamp == scene_stamp(plotter.render_window)
+        ),
+        timeout=10000,
     )
-    return count
+
+
+def _paint_and_wait(view, log, qtbot) -> None:
+    """Ask for a paint and wait for it (its blit)."""
+    blits = log.count("blit")
+    view.plotter.update()
+    qtbot.waitUntil(lambda: log.count("blit") > blits, timeout=5000)
 
 
 def _image(view) -> np.ndarray:
@@ -24,17 +60,26 @@ def _image(view) -> np.ndarray:
 
 def test_a_repaint_of_an_unchanged_scene_does_not_render(window, qtbot):
     view = window.cameras.views[0]
-    qtbot.wait(200)
-    renders = _render_counter(view)
-    view.plotter.update()  # what an expose or a second paint after show asks for
-    qtbot.wait(200)
-    assert renders[0] == 0
+    _settled(view, qtbot)
+    log = _event_log(view)
+    _paint_and_wait(view, log, qtbot)  # what an expose or a second paint after show asks for
+    assert "render" not in log, log  # the paint has happened, without a render
+
+
+def test_the_repaint_check_sees_a_paint_that_renders(window, qtbot):
+    """The check above can fail: a paint of a changed scene is seen rendering."""
+    view = window.cameras.views[0]
+    _settled(view, qtbot)
+    log = _event_log(view)
+    view.plotter.camera.Azimuth(15)
+    _paint_and_wait(view, log, qtbot)
+    assert log[: log.index("blit")] == ["render"], log
 
 
 def test_a_changed_camera_actor_or_dataset_renders_on_the_next_paint(window, qtbot):
     view = window.cameras.views[0]
-    qtbot.wait(200)
-    renders = _render_counter(view)
+    _settled(view, qtbot)
+    log = _event_log(view)
     changes = (
         lambda: view.plotter.camera.Azimuth(15),
         lambda: view.set_visible("surface", False),
@@ -43,40 +88,53 @@ def test_a_changed_camera_actor_or_dataset_renders_on_the_next_paint(window, qtb
     for i, change in enumerate(changes, start=1):
         change()
         view.plotter.update()
-        qtbot.waitUntil(lambda i=i: renders[0] == i, timeout=5000)
+        qtbot.waitUntil(lambda i=i: log.count("render") == i, timeout=5000)
 
 
 def test_the_frame_shown_without_a_render_is_the_rendered_frame(window, qtbot):
     view = window.cameras.views[0]
     view.plotter.camera.Azimuth(30)
     view.render()
-    qtbot.wait(200)
-    renders = _render_counter(view)
-    shown = _image(view)  # a grab of the unchanged scene: blitted, not rendered
-    assert renders[0] == 0
+    _settled(view, qtbot)
+    log = _event_log(view)
+    shown = _image(view)  # a grab of the unchanged scene: blitted, not rendered (synchronous)
+    assert log == ["blit"]
     view.plotter._shown_stamp = None  # forget the frame: the next paint renders afresh
     rendered = _image(view)
-    assert renders[0] == 1
+    assert log == ["blit", "render", "blit"]
     assert np.array_equal(shown, rendered)
 
 
 @pytest.mark.parametrize("large", [False, True], ids=["small", "large"])
 def test_a_new_mesh_is_rendered_once_in_each_view_of_the_tab(window, qtbot, large):
     """A frame of a 10⁶-face mesh takes a fraction of a second in software OpenGL: fitting
-    the camera to the new mesh must not draw one more (PyVista's ``reset_camera`` does)."""
+    the camera to the new mesh must not draw one more (PyVista's ``reset_camera`` does).
+
+    Positive events first: each view has rendered the new mesh and shown it, then one more
+    paint of each view has come, which would render if the scene had changed after its
+    frame (a camera fitted without a render); only then are the renders counted."""
     from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
     from mesh_duality.core import generators
 
     panel = window.panel(MeshPanel)
     if large:  # the large-mesh path: the primal first, the dual a turn of the loop later
         window.cameras.lod.face_threshold = 100
-    qtbot.wait(200)
-    renders = {view: _render_counter(view) for view in (panel.primal, panel.dual_view)}
+    views = (panel.primal, panel.dual_view)
+    for view in views:
+        _settled(view, qtbot)
+    logs = {view: _event_log(view) for view in views}
     window.document.set_mesh(generators.icosphere(2))  # 320 faces
     qtbot.waitUntil(lambda: not panel.dual_pending(), timeout=5000)
-    qtbot.wait(300)  # the repaints that follow blit the frames
+    for view in views:  # rendered, then that frame shown
+        log = logs[view]
+        qtbot.waitUntil(
+            lambda log=log: "render" in log and "blit" in log[log.index("render") :],
+            timeout=5000,
+        )
+        _settled(view, qtbot)
+        _paint_and_wait(view, log, qtbot)
     assert panel.primal.datasets["surface"].n_cells == 320
-    assert {view.title.text(): count[0] for view, count in renders.items()} == {
+    assert {view.title.text(): logs[view].count("render") for view in views} == {
         panel.primal.title.text(): 1,
         panel.dual_view.title.text(): 1,
     }
@@ -91,8 +149,9 @@ def test_the_frame_is_copied_to_the_widget_unfiltered_and_unchanged(window, qtbo
     view = window.cameras.views[0]
     view.plotter.camera.Azimuth(30)  # not a face-on view: edges at every slope
     view.render()
-    qtbot.wait(200)
-    renders = _render_counter(view)
+    _settled(view, qtbot)
+    renders: list[object] = []
+    view.plotter.render_window.AddObserver("EndEvent", lambda *_: renders.append(1))
     filters = []
     base_blit = QtInteractor._blit
 
@@ -108,7 +167,7 @@ def test_the_frame_is_copied_to_the_widget_unfiltered_and_unchanged(window, qtbo
     finally:
         QtInteractor._blit = base_blit
         del view.plotter._blit
-    assert renders[0] == 0  # both grabs copied the same frame, neither rendered
+    assert renders == []  # both grabs (synchronous) copied the same frame, neither rendered
     assert filters == [0x2600]  # GL_NEAREST, through the override only
     assert rwi.GL_LINEAR == 0x2601
     assert np.array_equal(nearest, linear)

@@ -111,7 +111,8 @@ def test_icosphere_99_is_refused_at_once_with_its_order_of_magnitude(capsys, tmp
     out = tmp_path / "out.ply"
     started = time.perf_counter()
     code, _, err = run(capsys, "generate", "icosphere:99", "-o", str(out))
-    assert code == 3 and time.perf_counter() - started < 5
+    # a hang guard, wide for a busy machine (building 10^61 faces would never end)
+    assert code == 3 and time.perf_counter() - started < 30
     exponent = round(math.log10(20) + 99 * math.log10(4))  # 20·4^99 ≈ 10^61
     assert f"10^{exponent} faces" in one_error(err) and not out.exists()
     code, _, err = run(capsys, "claims", "icosphere:99")  # the same spec parser

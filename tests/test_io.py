@@ -431,7 +431,7 @@ def test_a_header_claiming_1e9_elements_is_refused_without_allocating(name):
     finally:
         tracemalloc.stop()
     assert peak < 4 * 2**20, f"peak {peak / 2**20:.1f} MiB"
-    assert elapsed < 5.0  # a hang guard (allocating 10⁹ faces takes minutes), not a speed check
+    assert elapsed < 60.0  # a hang guard (allocating 10⁹ faces takes minutes), not a speed check
 
 
 # ============================================================================ atomic writes

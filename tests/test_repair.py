@@ -422,10 +422,19 @@ def test_repair_is_vectorized_on_a_large_broken_mesh():
     copy = rng.random(faces.shape) < 0.5  # half the corners use a duplicate vertex
     faces = np.where(copy, faces + n, faces)
     points = np.vstack([sphere.points, sphere.points])
+
+    def floor() -> float:  # one sort of the faces' rows: the least a repair must do
+        start = time.perf_counter()
+        np.unique(np.sort(faces, axis=1), axis=0)
+        return time.perf_counter() - start
+
+    before = floor()
     start = time.perf_counter()
     result = repair(points, faces)
     seconds = time.perf_counter() - start
     assert result.report.merged_vertices == n
     assert result.report.flipped_faces == int(flip.sum())
     assert _face_set(result.faces) == _face_set(sphere.faces)
-    assert seconds < 5.0
+    # against a floor measured beside it (the slower of two, so that a busy moment during
+    # the repair alone does not fail it): ~3x here; a loop over faces in Python is far more
+    assert seconds < 25 * max(before, floor()), (seconds, before)

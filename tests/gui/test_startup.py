@@ -373,6 +373,11 @@ def test_freeze_gc_freezes_the_collector_once_every_tab_is_built(qtbot, tmp_path
         ready[0].close()
 
 
+HELD_DUAL_S = 20.0
+"""How long the test holds the dual's thread at most (it lets it go after one second of the
+event loop; a window that waited for the thread would leave it held this long)."""
+
+
 def test_a_large_meshs_dual_at_startup_never_holds_the_event_loop(qtbot, tmp_path, monkeypatch):
     """The dual of a large mesh is still being built when its primal is drawn: the window
     answers meanwhile (it looks again later instead of waiting for the thread), and the
@@ -389,10 +394,12 @@ def test_a_large_meshs_dual_at_startup_never_holds_the_event_loop(qtbot, tmp_pat
 
     monkeypatch.setattr(MeshPanel, "large", lambda self: True)  # the cow counts as large
     monkeypatch.setattr(interaction, "FACE_THRESHOLD", 0)  # for the start-up's thread too
-    slow = 1.5  # seconds more the dual's thread takes: what a 10⁶-face dual costs
+    # the dual's thread works until the test lets it go (what a 10⁶-face dual costs, and
+    # more): a window that waited for the thread would not turn its loop until then
+    release = threading.Event()
     build_dual, build_faces = loading.prepare_dual, scene_dual.dual_polydata
     monkeypatch.setattr(
-        loading, "prepare_dual", lambda mesh: (time.sleep(slow), build_dual(mesh))[1]
+        loading, "prepare_dual", lambda mesh: (release.wait(HELD_DUAL_S), build_dual(mesh))[1]
     )
     built = []  # (on the GUI thread?, dataset)
 
@@ -410,12 +417,21 @@ def test_a_large_meshs_dual_at_startup_never_holds_the_event_loop(qtbot, tmp_pat
         panel = window.panel(MeshPanel)
         assert panel.dual_pending()  # the primal is on screen, the dual still to come
         ticks = [time.perf_counter()]
-        while panel.dual_pending() and ticks[-1] - ticks[0] < 60:
+        while ticks[-1] - ticks[0] < 1.0:  # one second of the loop while the dual is held
             qtbot.wait(10)
             ticks.append(time.perf_counter())
-        assert not panel.dual_pending() and ticks[-1] - ticks[0] > 0.5  # it came later
-        # the longest the event loop went without a turn (a blocking wait: ≥ 1 s)
-        assert max(b - a for a, b in itertools.pairwise(ticks)) < 0.5
+        assert panel.dual_pending()
+        release.set()
+        while panel.dual_pending() and ticks[-1] - ticks[0] < 2 * HELD_DUAL_S:
+            qtbot.wait(10)
+            ticks.append(time.perf_counter())
+        assert not panel.dual_pending()
+        # The longest the event loop went without a turn. A window that waits for the
+        # dual's thread goes without one until the release, or for HELD_DUAL_S when its
+        # wait is where the release would come from; a turn delayed by a busy machine, or
+        # the dual's own render once it is there, takes a fraction of a second: the margin
+        # between the two is wide, not a speed check.
+        assert max(b - a for a, b in itertools.pairwise(ticks)) < HELD_DUAL_S / 4
         assert [on_gui for on_gui, _ in built] == [False]
         shown = panel.dual_view.datasets["dual faces"]
         assert shown is built[0][1] and shown.n_cells == 2904

@@ -11,6 +11,18 @@ from tests.gui.paint_log import PaintLog
 pytestmark = pytest.mark.gui
 
 
+def _flush() -> None:
+    """Deliver every event posted so far (a window's repaint request is one) and what they
+    post in turn: a check that something was *not* painted comes after this, not after a
+    fixed wait, which a late repaint would outlast."""
+    from PySide6.QtCore import QCoreApplication
+    from PySide6.QtWidgets import QApplication
+
+    for _ in range(3):
+        QCoreApplication.sendPostedEvents()
+        QApplication.processEvents()
+
+
 @pytest.fixture
 def top(qtbot):
     from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
@@ -32,9 +44,9 @@ def test_held_repaints_wait_for_the_release_and_then_come_once(top, qtbot):
     paints = PaintLog(top.label)
     hold.hold()
     top.label.setText("during")
-    qtbot.wait(150)
+    qtbot.waitUntil(lambda: hold.held_requests >= 1, timeout=5000)  # the request came, held
+    _flush()
     assert paints.times == []
-    assert hold.held_requests >= 1
     hold.release()
     qtbot.waitUntil(lambda: len(paints.times) == 1, timeout=2000)
     top.label.setText("after")  # released: repaints come as usual again
@@ -50,8 +62,7 @@ def test_a_hold_ends_by_itself_after_its_longest_time(top, qtbot):
     start = time.perf_counter()
     hold.hold()
     top.label.setText("during")
-    qtbot.wait(50)
-    assert paints.times == []
+    qtbot.waitUntil(lambda: hold.held_requests >= 1, timeout=5000)  # the request came, held
     qtbot.waitUntil(lambda: len(paints.times) == 1, timeout=3000)
     assert paints.times[0] - start >= 0.9 * 0.2  # (a coarse timer may fire 5 % early)
     assert not hold.holding
@@ -64,7 +75,7 @@ def test_a_release_without_a_held_request_repaints_nothing(top, qtbot):
     paints = PaintLog(top.label)
     hold.hold()
     hold.release()
-    qtbot.wait(150)
+    _flush()  # a repaint the release had asked for would be painted by now
     assert paints.times == [] and hold.held_requests == 0
 
 
@@ -88,7 +99,7 @@ def test_a_smoothing_step_repaints_its_slider_once_after_both_views_rendered(win
     panel.lam.slider.setValue(panel.lam.slider.value() + 30)
     qtbot.waitUntil(lambda: panel.shows_request() and len(renders) == 2, timeout=30000)
     qtbot.waitUntil(lambda: len(paints.times) >= 1, timeout=3000)
-    qtbot.wait(100)
+    _flush()  # a second repaint already asked for would be painted by now
     assert len(paints.times) == 1
     assert paints.times[0] > max(renders.values())
     assert window.repaint_hold.held_requests > held_before

@@ -413,3 +413,44 @@ def test_least_squares_noise_is_measured_and_judged_not_applicable():
     ev = r.evidence
     assert 0 < ev["least_squares_amplification"] < ev["paper_amplification"]
     assert ev["least_squares_amplification"] <= 1.5 * ev["operator_bound"]
+
+
+def _counter_examples() -> list[tuple[str, str, str, list[str]]]:
+    """The rows of docs/PAPER-NOTES.md's "Counter-examples" table: (claim id, the cow's
+    verdict, the other verdict, the meshes that give it)."""
+    import re
+    from pathlib import Path
+
+    notes = Path(__file__).resolve().parent.parent / "docs" / "PAPER-NOTES.md"
+    section = notes.read_text(encoding="utf-8").split("## Counter-examples", 1)[1]
+    rows = []
+    for line in section.splitlines():
+        match = re.match(r"\| `(\w+)` \| (holds|fails) \| (holds|fails): (.*?) \|", line)
+        if match:
+            claim_id, cow, other, meshes = match.groups()
+            rows.append((claim_id, cow, other, re.findall(r"`([^`]+)`", meshes)))
+    return rows
+
+
+def test_the_counter_examples_of_the_docs_turn_the_cows_verdicts_around(capsys):
+    """The meshes the Claims figure's caption sends a reader to (docs/PAPER-NOTES.md) give
+    the verdicts the table says, and the cow the other one."""
+    from tests.cli_process import ROOT
+
+    rows = _counter_examples()
+    assert {row[0] for row in rows} >= {"theorem2_condition", "eq4_seed"}
+
+    def verdicts(spec: str) -> dict[str, str]:
+        assert main(["claims", spec, "--json"]) == 0
+        return {
+            k: v["verdict"]
+            for k, v in json.loads(capsys.readouterr().out).items()
+            if k in CLAIM_IDS
+        }
+
+    cow = verdicts(str(ROOT / "assets" / "cow.off"))
+    for claim_id, on_cow, other, meshes in rows:
+        assert cow[claim_id] == on_cow, claim_id
+        assert other != on_cow and meshes, claim_id
+        for spec in meshes:
+            assert verdicts(spec)[claim_id] == other, (claim_id, spec)

@@ -475,6 +475,10 @@ def test_claims_report_every_claim_of_the_registry(small):
     text = (out / "claims.md").read_text()
     for needle in ("Theorem 1", "eᵏ", "O(n_V³)", "−μ > λ > 0", "1/λ + 1/μ = 0.1", "N_FF"):
         assert needle in text
+    # the counter-examples it points to are the project's own docs, cited inside the repository
+    assert "docs/PAPER-NOTES.md, section “Counter-examples”" in text and "/work/" not in text
+    notes = (ROOT / "docs" / "PAPER-NOTES.md").read_text(encoding="utf-8")
+    assert "\n## Counter-examples\n" in notes
     csv = read_csv(out / "claims" / "claims.csv")
     assert csv["id"] == list(CLAIM_IDS)
     verdicts = dict(zip(csv["id"], csv["verdict"], strict=True))

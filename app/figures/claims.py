@@ -50,6 +50,14 @@ def convention_notes(mesh) -> list[tuple[str, str]]:
     ]
 
 
+COUNTER_EXAMPLES = (
+    "the meshes that show it are listed in docs/PAPER-NOTES.md, section “Counter-examples”, "
+    "of the mesh-duality repository (`mesh-duality claims MESH` measures any of them)"
+)
+"""Where the caption sends a reader for meshes on which a claim fails: the project's own
+notes, by a path inside the repository (never a file outside it)."""
+
+
 def report(results: dict, sentence: str, notes: list[tuple[str, str]]) -> str:
     counts = verdict_counts(results)
     lines = [
@@ -58,7 +66,7 @@ def report(results: dict, sentence: str, notes: list[tuple[str, str]]) -> str:
         f"{sentence} {len(results)} claims (core.claims registry, λ = {PAPER_LAMBDA:g}, "
         f"μ = {PAPER_MU:g}): {counts['holds']} hold, {counts['fails']} fail, "
         f"{counts['not_applicable']} do not apply to this mesh. A claim that holds here may "
-        "still fail on other meshes (see /work/shared/PAPER-NOTES.md for counter-examples).",
+        f"still fail on other meshes: {COUNTER_EXAMPLES}.",
         "",
         "| # | the paper says | where | measured on this mesh | verdict |",
         "| ---: | :--- | :--- | :--- | :--- |",

@@ -1,4 +1,4 @@
-"""core never imports Qt, VTK, pyvista or plotting (DESIGN.md layers)."""
+"""core never imports Qt, VTK, pyvista or plotting (the layers of docs/architecture.md)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Builders the off-screen figures need beyond the GUI's: polygon meshes, dashed lines, views.
 
-Pure builders, no widgets (DESIGN.md: app/scene is shared by the GUI and app/figures):
+Pure builders, no widgets (docs/architecture.md: app/scene is shared by the GUI and app/figures):
 
 * :func:`polygon_polydata` and :func:`polygon_face_pairs` draw a polygon mesh (Fig. 5's quad
   mesh, read with :func:`core.io.read_polygons`) and its dual graph;

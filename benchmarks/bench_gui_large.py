@@ -31,7 +31,7 @@ files over 4 MiB load in a worker thread). It prints
   off-screen render window of the view's size with the same PolyData, property, camera
   and lights; upload and draw, waited for with ``WaitForCompletion``): when it is above
   0.2 s, no program drawing the view in one render keeps the event loop under 0.2 s
-  (drawing a view in passes was tried: see the README);
+  (drawing a view in passes was tried: see docs/benchmarks.md);
 * **cancel**: the file opened again and cancelled after 0.5 s: time from Cancel to an
   idle window, and whether the mesh shown is still the one that was there;
 * **drag**: 30 mouse moves rotating the linked primal and dual views of the Mesh tab, each

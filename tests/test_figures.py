@@ -476,7 +476,8 @@ def test_claims_report_every_claim_of_the_registry(small):
     for needle in ("Theorem 1", "eᵏ", "O(n_V³)", "−μ > λ > 0", "1/λ + 1/μ = 0.1", "N_FF"):
         assert needle in text
     # the counter-examples it points to are the project's own docs, cited inside the repository
-    assert "docs/PAPER-NOTES.md, section “Counter-examples”" in text and "/work/" not in text
+    assert "docs/PAPER-NOTES.md, section “Counter-examples”" in text
+    assert not re.search(r"\s/[a-z]+/", text)  # no absolute path (a file outside the project)
     notes = (ROOT / "docs" / "PAPER-NOTES.md").read_text(encoding="utf-8")
     assert "\n## Counter-examples\n" in notes
     csv = read_csv(out / "claims" / "claims.csv")

@@ -16,9 +16,10 @@ from mesh_duality.core.errors import MeshError
 from mesh_duality.core.generators import grid, icosphere, jitter, random_edge_flips, uv_torus
 from mesh_duality.core.io import read_mesh
 from mesh_duality.core.reconstruction.methods import dual_topology, rotated_alternating_sum
+from tests.jit import needs_jit
 
 KERNELS = kernels.load("mesh")
-pytestmark = pytest.mark.skipif(KERNELS is None, reason="numba not installed or switched off")
+pytestmark = needs_jit
 
 ROOT = Path(__file__).resolve().parent.parent
 

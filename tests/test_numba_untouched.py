@@ -14,10 +14,11 @@ import pytest
 
 from mesh_duality.core import kernels
 from tests.cli_process import python_output
+from tests.jit import needs_jit
 
 pytestmark = [
     pytest.mark.slow,
-    pytest.mark.skipif(not kernels.AVAILABLE, reason="numba not installed or switched off"),
+    needs_jit,
 ]
 
 NUMBA_STATE = """
@@ -39,7 +40,7 @@ def test_smoothing_a_large_mesh_leaves_numbas_state_untouched():
     plain = python_output(NUMBA_STATE)
     after_core = python_output(
         "from mesh_duality import core\n"
-        "mesh = core.subdivide(core.icosphere(4), 1)\n"  # 20,480 x 4 = 81,920 faces ...
+        "mesh = core.subdivide(core.icosphere(5), 1)\n"  # 20,480 x 4 = 81,920 faces ...
         "mesh = core.subdivide(mesh, 1)\n"  # ... x 4 = 327,680: the kernels' size
         "assert mesh.n_faces >= core.kernels.MIN_FACES\n"
         "core.smooth(mesh, 'dual', iterations=2)\n"

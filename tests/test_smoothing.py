@@ -29,13 +29,12 @@ from mesh_duality.core.smoothing.methods import (
     smooth,
     taubin_smooth,
 )
+from tests.jit import needs_jit
 
 LAM, MU = 0.6, -0.5640
 BACKENDS = [
     "numpy",
-    pytest.param(
-        "numba", marks=pytest.mark.skipif(not kernels.AVAILABLE, reason="numba is not installed")
-    ),
+    pytest.param("numba", marks=needs_jit),
 ]
 WEIGHTS = ["uniform", "inverse-distance"]
 
@@ -218,7 +217,7 @@ def test_primal_smoothers_equal_dense_filters(noisy_sphere, weights, backend):
 
 
 # ------------------------------------------------------------------ the two backends
-@pytest.mark.skipif(not kernels.AVAILABLE, reason="numba is not installed")
+@needs_jit
 @pytest.mark.parametrize(
     ("method", "weights", "fix_boundary"), list(itertools.product(METHODS, WEIGHTS, [False, True]))
 )
@@ -538,7 +537,7 @@ def _python_bfs(neighbours: list[list[int]]) -> list[int]:
     return order
 
 
-@pytest.mark.skipif(not kernels.AVAILABLE, reason="numba is not installed")
+@needs_jit
 def test_dual_engine_face_tables_are_a_bfs_of_ff_by_a_python_reference():
     """The dual engine's face tables, built with the BFS (first engine of a mesh) and from
     the kept order (a second engine), against a plain-Python BFS and the rows of N_FV and
@@ -572,7 +571,7 @@ def test_dual_engine_face_tables_are_a_bfs_of_ff_by_a_python_reference():
         np.testing.assert_array_equal(engine.neighbours, neighbours)
 
 
-@pytest.mark.skipif(not kernels.AVAILABLE, reason="numba is not installed")
+@needs_jit
 def test_at_scale_the_dual_engine_takes_its_bfs_order_from_the_topology_pass():
     """From 10⁵ faces the compiled topology pass gives the faces' BFS order with the
     components: the order of a plain-Python BFS of FF, and the engine's tables built from

@@ -12,6 +12,7 @@ from mesh_duality.core import kernels
 from mesh_duality.core import topology as T
 from mesh_duality.core.generators import grid, icosphere, uv_torus
 from mesh_duality.core.io import read_polygons
+from tests.jit import needs_jit
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -26,7 +27,6 @@ ASSETS = sorted((ROOT / "assets").glob("*.off"))
 BAD = sorted((ROOT / "tests" / "data" / "bad").glob("*.off"))
 
 KERNELS = kernels.load("mesh")
-needs_jit = pytest.mark.skipif(KERNELS is None, reason="numba not installed or switched off")
 
 TETRAHEDRON = np.array([[0, 2, 1], [0, 3, 2], [0, 1, 3], [1, 2, 3]])
 

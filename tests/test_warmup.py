@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import pytest
-
 from mesh_duality.app.warmup import warm_up
 from mesh_duality.core import kernels
+from tests.jit import needs_jit
 
 
-@pytest.mark.skipif(not kernels.AVAILABLE, reason="numba is not installed or MESH_DUALITY_NO_JIT")
+@needs_jit
 def test_warm_up_compiles_the_smoothing_and_error_kernels():
     from mesh_duality.core import metrics
 

@@ -23,6 +23,13 @@ def _flush() -> None:
         QApplication.processEvents()
 
 
+def _no_deadline(window) -> None:
+    """Let the window's repaint hold wait as long as the step takes: its deadline
+    (MAX_HOLD_MS, 0.3 s) is a safety cap that a busy machine's job and renders can outlast,
+    and then the window repaints before the views by design (tested above)."""
+    window.repaint_hold._timer.setInterval(60_000)
+
+
 @pytest.fixture
 def top(qtbot):
     from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
@@ -94,6 +101,7 @@ def test_a_smoothing_step_repaints_its_slider_once_after_both_views_rendered(win
             "EndEvent", lambda *_a, k=key: renders.__setitem__(k, time.perf_counter())
         )
     paints = PaintLog(panel.lam.slider)
+    _no_deadline(window)
     held_before = window.repaint_hold.held_requests
     panel.session._outcomes.clear()  # a value never computed: the step runs a job
     panel.lam.slider.setValue(panel.lam.slider.value() + 30)
@@ -118,6 +126,7 @@ def test_a_noise_experiment_holds_the_repaints_until_its_view_is_drawn(window, q
         "EndEvent", lambda *_a: renders.append(time.perf_counter())
     )
     paints = PaintLog(panel.epsilon)
+    _no_deadline(window)
     before, held_before = panel.result, window.repaint_hold.held_requests
     panel.epsilon.setValue(panel.epsilon.value() * 2)  # a new experiment: a job
     qtbot.waitUntil(lambda: panel.result is not before and bool(renders), timeout=30000)

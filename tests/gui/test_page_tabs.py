@@ -42,6 +42,7 @@ def test_a_label_change_repaints_the_label_not_its_neighbours(qtbot, kind):
     """QTabWidget repaints a whole page (the button too) when a label of it changes text:
     the label's layout request reaches the tab widget; PageTabs repaints the label alone."""
     from PySide6 import QtWidgets
+    from PySide6.QtCore import QCoreApplication
 
     from mesh_duality.app.gui import page_tabs
 
@@ -50,7 +51,12 @@ def test_a_label_change_repaints_the_label_not_its_neighbours(qtbot, kind):
     label_paints, button_paints = PaintLog(page.label), PaintLog(page.button)
     page.label.setText("shirt")  # (the same size: nothing moves)
     qtbot.waitUntil(lambda: label_paints.count >= 1, timeout=2000)
-    qtbot.wait(100)
+    # the page's repaint, if any, comes in the same pass as the label's, or from a request
+    # already posted: deliver those (a check for "not painted" after a positive event and
+    # the posted events, not after a fixed wait)
+    for _ in range(3):
+        QCoreApplication.sendPostedEvents()
+        QtWidgets.QApplication.processEvents()
     if kind == "QTabWidget":
         assert button_paints.count >= 1
     else:

@@ -5,8 +5,8 @@ sub-commands expose the core on the command line, each with ``--json`` for scrip
 
 Exit status: 0 success, 2 usage error (also a first argument that is neither a command nor
 an existing file), 3 a mesh, file or parameter the core refused, or a file or directory
-the system refused (one line on stderr starting ``error:``), 1 an unexpected internal
-error.
+the system refused, or a missing or out-of-range dependency (app.dependencies; one line
+on stderr starting ``error:``), 1 an unexpected internal error.
 """
 
 from __future__ import annotations
@@ -45,7 +45,7 @@ import warnings  # noqa: E402
 from collections.abc import Sequence  # noqa: E402
 
 from ..core.errors import MeshError  # noqa: E402
-from . import __version__, huge_pages  # noqa: E402
+from . import __version__, dependencies, huge_pages  # noqa: E402
 from ._compat import numba_startup  # noqa: E402
 from .commands import NAMES, load, load_all  # noqa: E402
 
@@ -88,6 +88,8 @@ def routed(argv: Sequence[str]) -> list[str] | None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    if not dependencies.check():  # a missing or out-of-range library: one line each
+        return EXIT_REFUSED
     huge_pages.avoid_compaction_stalls()  # before the first large array (app.huge_pages)
     numba_startup.install()  # when numba is first imported (app._compat.numba_startup)
     given = list(sys.argv[1:] if argv is None else argv)

@@ -43,12 +43,22 @@ computed on points divided by a power of two (:attr:`TriMesh.coordinate_scale`).
 """
 
 
+def _float64(points: object, copy: bool) -> np.ndarray:
+    # (np.asarray, not np.array(copy=None): numpy 1.x refuses copy=None)
+    if copy:
+        return np.array(points, dtype=np.float64, copy=True)
+    return np.asarray(points, dtype=np.float64)
+
+
 def points_array(points: object, copy: bool = True) -> np.ndarray:
     """``points`` as an (n, 3) float64 array (a copy unless ``copy`` is False and it
     already is one), or the ShapeError that says why it cannot be."""
     try:
-        array = np.array(points, dtype=np.float64, copy=copy or None)
+        array = _float64(points, copy)
     except (TypeError, ValueError) as exc:
+        # the same call on three plain numbers tells the points' fault from numpy's own: an
+        # error there (an API numpy lacks, a broken install) is no fault of the user's file
+        _float64([[0.0, 0.0, 0.0]], copy)
         raise ShapeError(f"points cannot be read as numbers: {exc}") from None
     if array.ndim != 2 or array.shape[1] != 3:
         raise ShapeError(f"points must have shape (n, 3), got {array.shape}")

@@ -83,6 +83,12 @@ class NotReconstructibleError(MeshError):
     """The dual does not determine the mesh by the requested method (no seed, kernel ≠ 0)."""
 
 
+class DependencyError(RuntimeError):
+    """A library failed on input it must accept (plain numbers, say): its version or its
+    installation is at fault, not the mesh or the file. Not a :class:`MeshError`, so that
+    no reader reports it as the file's problem."""
+
+
 @dataclass(frozen=True)
 class Problem:
     """One validation finding: what, how many, the first offending indices, how serious."""

@@ -13,6 +13,7 @@ from . import kernels
 from .errors import (
     CoordinateTooLargeError,
     DegenerateFaceError,
+    DependencyError,
     EmptyMeshError,
     IndexOutOfRangeError,
     MeshError,
@@ -58,7 +59,12 @@ def points_array(points: object, copy: bool = True) -> np.ndarray:
     except (TypeError, ValueError) as exc:
         # the same call on three plain numbers tells the points' fault from numpy's own: an
         # error there (an API numpy lacks, a broken install) is no fault of the user's file
-        _float64([[0.0, 0.0, 0.0]], copy)
+        try:
+            _float64([[0.0, 0.0, 0.0]], copy)
+        except (TypeError, ValueError) as own:
+            raise DependencyError(
+                f"numpy {np.__version__} cannot convert plain numbers to float64: {own}"
+            ) from exc
         raise ShapeError(f"points cannot be read as numbers: {exc}") from None
     if array.ndim != 2 or array.shape[1] != 3:
         raise ShapeError(f"points must have shape (n, 3), got {array.shape}")

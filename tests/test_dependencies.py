@@ -1,5 +1,6 @@
 """The start-up check of the installed dependencies (app.dependencies): one line naming the
-package, the version found and the range needed, exit status 3, before any command runs."""
+package, the version found and the range needed, exit status 3, before any command runs;
+and a library's own error inside a reader is not blamed on the user's file."""
 
 from __future__ import annotations
 
@@ -9,10 +10,14 @@ import os
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from mesh_duality.app import cli, dependencies
 from mesh_duality.app.dependencies import installed_problems, problems, version_key
+from mesh_duality.core import mesh as mesh_module
+from mesh_duality.core.errors import DependencyError, MeshError, ShapeError
+from mesh_duality.core.mesh import points_array
 from tests.cli_process import headless_env, run_cli
 
 ASSETS = Path(__file__).resolve().parent.parent / "assets"
@@ -175,3 +180,46 @@ def test_command_with_an_old_numpy_on_the_path(tmp_path):
         "error: numpy 1.25.2 is installed; mesh-duality needs numpy>=1.26 "
         "(pip install 'numpy>=1.26')\n"
     )
+
+
+# ============== a library incompatibility is not blamed on the user's file (core.mesh)
+
+
+def test_bad_points_are_the_files_fault():
+    with pytest.raises(ShapeError, match="points cannot be read as numbers"):
+        points_array([["a", "b", "c"]])
+
+
+def test_numpys_own_error_is_not_the_files_fault(monkeypatch):
+    """numpy refusing the call itself (numpy 1.x and numpy 2's ``copy=None`` once) is a
+    DependencyError naming numpy, not ``points cannot be read as numbers``."""
+
+    def incompatible(points, copy):
+        raise ValueError("NoneType copy mode not allowed.")
+
+    monkeypatch.setattr(mesh_module, "_float64", incompatible)
+    with pytest.raises(DependencyError, match=f"numpy {np.__version__} cannot convert"):
+        points_array([[0.0, 1.0, 2.0]])
+    assert not issubclass(DependencyError, MeshError)
+
+
+def test_command_names_no_file_for_an_incompatible_numpy(monkeypatch, capsys):
+    def incompatible(points, copy):
+        raise ValueError("NoneType copy mode not allowed.")
+
+    monkeypatch.setattr(mesh_module, "_float64", incompatible)
+    assert cli.main(["info", str(ASSETS / "cow.off")]) == cli.EXIT_INTERNAL
+    err = capsys.readouterr().err
+    assert "cow.off" not in err and "cannot be read as numbers" not in err
+    assert err.startswith(
+        f"error: internal error (DependencyError: numpy {np.__version__} cannot convert plain "
+        "numbers to float64: NoneType copy mode not allowed.)"
+    )
+
+
+@pytest.mark.parametrize("copy", [True, False])
+def test_points_array_on_this_numpy(copy):
+    source = np.arange(9.0).reshape(3, 3)
+    array = points_array(source, copy)
+    assert array.dtype == np.float64 and np.array_equal(array, source)
+    assert (array is not source) if copy else (array is source)

@@ -36,6 +36,7 @@ import numpy as np
 from ..coerce import as_mesh
 from ..errors import (
     DegenerateFaceError,
+    DependencyError,
     DuplicateFaceError,
     MeshError,
     MeshFileError,
@@ -200,6 +201,8 @@ def _file_errors(path: Path, action: str, fmt: str = "") -> Iterator[None]:
         yield
     except MeshError as exc:
         raise _with_file(exc, path) from exc
+    except DependencyError:  # a library's own failure: not the file's (core.errors)
+        raise
     except MemoryError:
         raise _with_file(MeshFileError(f"not enough memory to {action} the file"), path) from None
     except OSError as exc:

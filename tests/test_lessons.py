@@ -108,10 +108,10 @@ def test_a_lesson_with_a_mesh_file_of_its_own_loads(tmp_path):
 
 
 def test_optional_keys_are_parsed(tmp_path):
-    step = GOOD_STEP + textwrap.dedent(
+    step = GOOD_STEP.replace('"mesh"', '"reconstruction"') + textwrap.dedent(
         """
         camera = "iso"
-        params = { method = "paper", "kernel_sliders.0" = 3, set_parameters = { lam = 0.5 } }
+        params = { method = "paper", "kernel_sliders.0" = 3, step_slider = 4 }
         highlight = "step_slider"
         counts = { vertices = 12, faces = 20 }
         """
@@ -119,7 +119,7 @@ def test_optional_keys_are_parsed(tmp_path):
     lesson = parse_lesson(lesson_text(step, header='title = "T"\ndescription = "D"\n'))
     s = lesson.steps[0]
     assert s.camera == "iso" and s.highlight == ("step_slider",)
-    assert s.params == {"method": "paper", "kernel_sliders.0": 3, "set_parameters": {"lam": 0.5}}
+    assert s.params == {"method": "paper", "kernel_sliders.0": 3, "step_slider": 4}
     assert s.counts == {"vertices": 12, "faces": 20}
     assert lesson.description == "D"
 

@@ -221,6 +221,18 @@ def _lines(pairs: np.ndarray) -> np.ndarray:
     return np.column_stack([np.full(pairs.shape[0], 2), pairs]).ravel()
 
 
+def _with_lines(points: np.ndarray, lines: np.ndarray | None) -> pv.PolyData:
+    """``points`` joined by ``lines`` (VTK's padded cell array), and no cell at all when there
+    are no lines: ``pv.PolyData(points)`` alone would make one vertex cell per point, and the
+    per-line cell data (empty then) would no longer fit (a vertex without neighbours, an
+    isolated triangle)."""
+    if lines is not None and len(lines):
+        return pv.PolyData(points, lines=lines)
+    poly = pv.PolyData()
+    poly.points = np.asarray(points, dtype=float).reshape(-1, 3)
+    return poly
+
+
 def _compact(mesh: TriMesh, vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The sorted unique ``vertices`` and a map from mesh index to local point index."""
     used = np.unique(vertices)
@@ -317,7 +329,7 @@ def primal_mask_polydata(
     idx = np.r_[v, cols]
     n = cols.shape[0]
     pairs = np.column_stack([np.zeros(n, np.int64), np.arange(1, n + 1)])
-    poly = pv.PolyData(_lift_vertices(mesh, idx, lift), lines=_lines(pairs) if n else None)
+    poly = _with_lines(_lift_vertices(mesh, idx, lift), _lines(pairs) if n else None)
     poly.point_data["vertex"] = idx
     poly.point_data["weight"] = np.r_[0.0, data]
     poly.cell_data["neighbour"] = cols
@@ -371,7 +383,7 @@ def dual_mask_polydata(
     mid = faces.shape[0] + np.arange(n_lines)
     lines = np.column_stack([np.full(n_lines, 3), local[src], mid, local[dst]]).ravel()
     points = np.vstack([_lift(mesh, faces, amount), middles])
-    poly = pv.PolyData(points, lines=lines if n_lines else None)
+    poly = _with_lines(points, lines if n_lines else None)
     poly.point_data["face_index"] = np.r_[faces, np.full(n_lines, -1)]
     poly.point_data["role"] = np.r_[(~np.isin(faces, fan)).astype(np.int64), np.full(n_lines, 2)]
     poly.cell_data["from_face"] = src

@@ -251,3 +251,25 @@ def test_a_drag_rotates_and_does_not_pick(panel, window, qtbot):
     qtbot.mouseRelease(plotter, Qt.MouseButton.LeftButton, pos=centre + QPoint(80, 40))
     assert not np.allclose(plotter.camera.position, before)  # it was a rotation
     assert panel.current.vertex == v
+
+
+def test_an_isolated_triangle_shows_its_masks_without_an_error(window, wait_jobs):
+    """Issue 32, defect 1: the dual mask of a triangle with no neighbour raised a
+    ValueError inside the Inspector's showEvent (its cell data did not fit its cells)."""
+    from pathlib import Path
+
+    from mesh_duality.app.gui.panels.inspector_panel import InspectorPanel
+
+    path = Path(__file__).parents[1] / "data" / "bad" / "single_triangle.obj"
+    assert window.open_mesh(path, background=False)
+    wait_jobs(window)
+    assert window.document.mesh.n_faces == 1
+    page = window.panel(InspectorPanel)
+    window.tabs.setCurrentWidget(page)
+    assert window.last_error is None
+    page.select_vertex(1)
+    assert window.last_error is None
+    dual = page.dual_mask.datasets["dual mask points"]
+    assert dual.n_points == 1
+    assert list(dual.point_data["face_index"]) == [0]
+    assert "v = 1</b>, k = 1 faces" in page.readout.text()

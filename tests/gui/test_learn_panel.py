@@ -162,7 +162,7 @@ def test_a_teachers_lesson_with_its_own_mesh_and_a_generator_plays(
             title = "An octahedron"
             mesh = "octa.ply"
             tab = "reconstruction"
-            params = { method = "least-squares", no_such_control = 3 }
+            params = { method = "least-squares", show_seed = true }
             counts = { vertices = 6, faces = 8 }
             text = "Six vertices. Eight faces."
             equation = "χ = 6 − 12 + 8 = 2"
@@ -183,8 +183,8 @@ def test_a_teachers_lesson_with_its_own_mesh_and_a_generator_plays(
     assert (window.document.mesh.n_vertices, window.document.mesh.n_faces) == (6, 8)
     recon = window.panel(ReconstructionPanel)
     assert window.tabs.currentWidget() is recon and recon.method_name == "least-squares"
-    assert learn.skipped == ["no_such_control"] and learn.applied == ["method"]
-    assert "no_such_control" in learn.step_status.text()
+    assert learn.skipped == [] and learn.applied == ["method", "show_seed"]
+    assert recon.show_seed.isChecked()
     learn.next_step()
     wait_jobs(window)
     assert window.document.mesh.n_faces == 80  # icosahedron subdivided once

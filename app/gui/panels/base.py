@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from PySide6.QtWidgets import QComboBox, QWidget
 
+from ...schema import Table
 from ..document import Document
 from ..views import CameraLink, MeshView
 from ..worker import TaskRunner
@@ -44,6 +45,8 @@ class Panel(QWidget):
     """A tab page. Subclasses build their views in ``__init__`` and redraw on the signals."""
 
     title = "Panel"
+    STATE_SCHEMA = Table(what="a table of this tab's parameters")
+    """What :meth:`set_state` accepts from a session file (checked before it is called)."""
 
     def __init__(self, document: Document, runner: TaskRunner, cameras: CameraLink) -> None:
         super().__init__()

@@ -44,6 +44,7 @@ from ....core.claims import (
 from ....core.errors import MeshError
 from ....core.smoothing.methods import PAPER_LAMBDA, PAPER_MU, TAUBIN_LAMBDA, TAUBIN_MU
 from ...claim_views import claim_view
+from ...schema import Float, Table
 from .base import Panel
 
 TASK_KEY = "claims"
@@ -67,6 +68,10 @@ VIEW_MODULES = {
     "smoothing": "mesh_duality.app.gui.panels.smoothing_panel",
     "inspector": "mesh_duality.app.gui.panels.inspector_panel",
 }
+LAMBDA_MIN, LAMBDA_MAX = 1e-4, 2.0
+MU_MIN = -2.0
+"""The λ and μ boxes: λ > 0 and μ ≤ 0, as core.smoothing.methods requires (a μ box that
+let 2.0 through gave a "μ must be <= 0" dialog at every step; issue 32)."""
 VIEW_NAMES = {
     "mesh": "Mesh & dual",
     "reconstruction": "Reconstruction",
@@ -98,10 +103,10 @@ class ClaimsPanel(Panel):
         self._build()
 
     # ------------------------------------------------------------------ widgets
-    def _spin(self, value: float, tooltip: str) -> QDoubleSpinBox:
+    def _spin(self, value: float, tooltip: str, minimum: float, maximum: float) -> QDoubleSpinBox:
         spin = QDoubleSpinBox()
         spin.setDecimals(4)
-        spin.setRange(-2.0, 2.0)
+        spin.setRange(minimum, maximum)
         spin.setSingleStep(0.01)
         spin.setValue(value)
         spin.setKeyboardTracking(False)
@@ -110,8 +115,8 @@ class ClaimsPanel(Panel):
         return spin
 
     def _build(self) -> None:
-        self.lam = self._spin(PAPER_LAMBDA, "λ of Sec. 5 (paper: 0.6)")
-        self.mu = self._spin(PAPER_MU, "μ of Sec. 5 (paper: −0.5640)")
+        self.lam = self._spin(PAPER_LAMBDA, "λ > 0 of Sec. 5 (paper: 0.6)", LAMBDA_MIN, LAMBDA_MAX)
+        self.mu = self._spin(PAPER_MU, "μ ≤ 0 of Sec. 5 (paper: −0.5640)", MU_MIN, 0.0)
         self.paper_button = QPushButton("Paper λ, μ")
         self.paper_button.setToolTip("λ = 0.6, μ = −0.5640, as in Figs. 7, 9, 10")
         self.paper_button.clicked.connect(lambda: self.set_parameters(PAPER_LAMBDA, PAPER_MU))
@@ -425,6 +430,11 @@ class ClaimsPanel(Panel):
             "view": [claim_view(r.id) for r in rows],
             "measured": [r.summary.replace(",", ";") for r in rows],
         }
+
+    STATE_SCHEMA = Table(
+        {"lambda": Float(0.0, LAMBDA_MAX, low_open=True), "mu": Float(MU_MIN, 0.0)},
+        what="a table of the Claims tab's parameters",
+    )
 
     def get_state(self) -> dict:
         lam, mu = self.parameters()

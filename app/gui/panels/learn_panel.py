@@ -40,8 +40,9 @@ from PySide6.QtWidgets import (
 from ....core.errors import MeshError
 from ....core.generators import mesh_from_spec
 from ...lessons import builtin_lessons
-from ...lessons.loader import Lesson, LessonError, Step, load_lesson, resolve_mesh
+from ...lessons.loader import MAX_STEPS, Lesson, LessonError, Step, load_lesson, resolve_mesh
 from ...loading import load_mesh
+from ...schema import Int, Maybe, Table, Text
 from ..views import MeshView
 from .base import Panel
 from .lesson_guide import LessonGuide
@@ -434,7 +435,7 @@ class LearnPanel(Panel):
         if target is not None:
             for key, value in step.params.items():
                 try:
-                    ok = apply_parameter(target, key, value)
+                    ok = apply_parameter(target, step.tab, key, value)
                 except Exception as exc:  # a panel refused the value: say so, carry on
                     ok = False
                     if not quiet:
@@ -602,6 +603,11 @@ class LearnPanel(Panel):
         guide.show()
 
     # ------------------------------------------------------------------ sessions
+    STATE_SCHEMA = Table(
+        {"lesson": Maybe(Text(4096, non_empty=True)), "step": Int(0, MAX_STEPS - 1)},
+        what="a table of the Learn tab's parameters",
+    )
+
     def get_state(self) -> dict:
         if self._builtin_pending:  # not read yet (the undo history asks at start-up)
             lessons = builtin_lessons()

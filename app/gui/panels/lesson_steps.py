@@ -1,10 +1,12 @@
 """How a lesson step reaches the tabs: its parameters set on a panel's controls, its
 equation typeset (matplotlib mathtext) into a label.
 
-A step's ``params`` (:mod:`app.lessons.loader`) name a panel attribute or a dotted path
-with list indices (``"kernel_sliders.0"``): a control gets the value (a combo box by data
-or text, a check box, a spin box, a slider, a line edit, a ``set_value`` widget), a method
-is called with it; a missing one is skipped, never an error.
+A step's ``params`` are the names of :data:`app.lessons.loader.PARAMETERS` for its tab,
+their values already checked when the file was read: a control gets the value (a combo
+box by data or text, a check box, a spin box, a slider, a ``set_value`` widget; a button
+``true`` is pressed), and only the named actions of that list are called, with the checked
+keyword arguments. Nothing else of a panel can be reached from a lesson file; a listed
+control this build does not have is skipped, never an error.
 """
 
 from __future__ import annotations
@@ -20,12 +22,12 @@ from PySide6.QtWidgets import (
     QComboBox,
     QDoubleSpinBox,
     QLabel,
-    QLineEdit,
     QSpinBox,
     QWidget,
 )
 
-from ...lessons.loader import is_mathtext
+from ...lessons.loader import PARAMETERS, Call, is_mathtext
+from ...schema import Bool, Choice, Float, Int, Press
 
 
 def describe_value(value: Any) -> str:
@@ -91,7 +93,20 @@ def resolve(target: object, key: str) -> object | None:
     return obj
 
 
-def _set_widget(widget: QWidget, value: Any) -> bool:
+def _set_widget(widget: QWidget, value: Any, spec: object) -> bool:
+    if isinstance(spec, Press):
+        if isinstance(widget, QAbstractButton) and not widget.isCheckable():
+            if widget.isEnabled():
+                widget.click()
+            return True
+        return False
+    if isinstance(spec, Bool):
+        if isinstance(widget, QAbstractButton) and widget.isCheckable():
+            widget.setChecked(value)
+            return True
+        return False
+    if not isinstance(spec, Choice | Int | Float):
+        return False
     if isinstance(widget, QComboBox):
         index = widget.findData(value)
         if index < 0:
@@ -100,46 +115,42 @@ def _set_widget(widget: QWidget, value: Any) -> bool:
             return False
         widget.setCurrentIndex(index)
         return True
-    if isinstance(widget, QAbstractButton):
-        if widget.isCheckable():
-            widget.setChecked(bool(value))
-        elif value is True:
-            widget.click()
-        else:
-            return False
-        return True
+    if isinstance(spec, Choice):
+        return False  # only a combo box takes one of its items
     if isinstance(widget, QDoubleSpinBox):
         widget.setValue(float(value))
         return True
-    if isinstance(widget, QSpinBox | QAbstractSlider):
+    if isinstance(widget, QSpinBox | QAbstractSlider) and isinstance(spec, Int):
         widget.setValue(int(value))
         return True
-    if isinstance(widget, QLineEdit):
-        widget.setText(str(value))
-        return True
-    setter = getattr(widget, "set_value", None)
+    setter = getattr(widget, "set_value", None)  # a ValueControl (slider and spin box)
     if callable(setter):
-        setter(value)
+        setter(float(value))
         return True
     return False
 
 
-def apply_parameter(target: object, key: str, value: Any) -> bool:
-    """Set ``key`` to ``value`` on a panel (see :mod:`app.lessons.loader`); False if the
-    panel has no such method or control."""
+class ParameterRefused(ValueError):
+    """A parameter that is not in :data:`app.lessons.loader.PARAMETERS` for its tab."""
+
+
+def apply_parameter(target: object, tab: str, key: str, value: Any) -> bool:
+    """Set the lesson parameter ``key`` of ``tab`` to ``value`` on its panel: False if this
+    build's panel has no such control; :class:`ParameterRefused` for a name that is not in
+    the tab's list (a step built by hand, past the loader). ``value`` is checked again
+    against its spec, so no unchecked value reaches a widget or an action."""
+    spec = PARAMETERS.get(tab, {}).get(key)
+    if spec is None:
+        raise ParameterRefused(f"{key!r} is not a parameter of the {tab} tab")
+    value = spec.check(value, f"params.{key}")
     obj = resolve(target, key)
     if obj is None:
         return False
-    if isinstance(obj, QWidget):
-        return _set_widget(obj, value)
-    if callable(obj):
-        if isinstance(value, dict):
-            obj(**value)
-        elif isinstance(value, list):
-            obj(*value)
-        elif value is True:
-            obj()
-        else:
-            obj(value)
+    if isinstance(spec, Call):
+        if isinstance(obj, QWidget) or not callable(obj):
+            return False
+        obj(**value)  # a listed action, with its listed, checked arguments only
         return True
+    if isinstance(obj, QWidget):
+        return _set_widget(obj, value, spec)
     return False

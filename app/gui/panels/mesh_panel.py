@@ -10,6 +10,7 @@ from ....core.table1 import valence_class
 from ...scene.dual import dual_edges_polydata, dual_polydata
 from ...scene.palette import OUTLINE_ON_DARK, PALETTES, PAPER_PALETTE, legend_html
 from ...scene.primal import boundary_polydata, normals_polydata, primal_polydata, vertices_polydata
+from ...schema import Bool, Choice, Table
 from ..back_faces import HiddenSide, hidden_side
 from .base import Panel, ResultMesh
 
@@ -229,6 +230,11 @@ class MeshPanel(Panel):
         "show_boundary",
         "show_dual_edges",
         "overlay",
+    )
+
+    STATE_SCHEMA = Table(
+        {**dict.fromkeys(_TOGGLES, Bool()), "palette": Choice(tuple(PALETTES))},
+        what="a table of the Mesh & dual tab's parameters",
     )
 
     def get_state(self) -> dict:

@@ -44,6 +44,7 @@ from ...scene.reconstruction import (
     set_propagation_step,
     vertex_errors,
 )
+from ...schema import Choice, Table
 from .base import Panel, ResultMesh
 from .base import guarded as _guarded
 
@@ -668,6 +669,10 @@ class ReconstructionPanel(Panel):
             point_data={"error": self.errors, "vertex_bfs_depth": result.vertex_depth},
             face_data={"face_bfs_depth": result.face_depth},
         )
+
+    STATE_SCHEMA = Table(
+        {"method": Choice(METHODS)}, what="a table of the Reconstruction tab's parameters"
+    )
 
     def get_state(self) -> dict:
         return {"method": self.method_name}

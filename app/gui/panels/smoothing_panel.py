@@ -40,7 +40,7 @@ from ....core import operators
 from ....core.errors import MeshError
 from ....core.kernels import one_thread_here
 from ....core.mesh import TriMesh
-from ....core.smoothing import transfer
+from ....core.smoothing import perturbation, transfer
 from ....core.smoothing.methods import (
     PAPER_ITERATIONS,
     PAPER_LAMBDA,
@@ -58,11 +58,18 @@ from ...scene.smoothing_session import (
     readout_html,
     rules_html,
 )
+from ...schema import Bool, Choice, Float, Int, Table
 from ..views import MeshView
 from .base import Panel
 from .base import guarded as _guarded
 from .controls import ValueControl
-from .smoothing_layout import K_MAX, SmoothingControls
+from .smoothing_layout import (
+    K_MAX,
+    LAMBDA_STEPS,
+    METHOD_LABELS,
+    SIGMA_MAX,
+    SmoothingControls,
+)
 
 TASK_KEY = "smoothing"
 AHEAD_KEY = "smoothing ahead"
@@ -745,6 +752,22 @@ class SmoothingPanel(SmoothingControls, Panel):
             point_data={"d_v": outcome.dual_errors.d_v, "d_v_primal": outcome.primal_errors.d_v},
             face_data={"d_n": outcome.dual_errors.d_n, "d_n_primal": outcome.primal_errors.d_n},
         )
+
+    STATE_SCHEMA = Table(
+        {
+            "noise": Choice(perturbation.NOISE_KINDS),
+            "sigma": Float(0.0, SIGMA_MAX),
+            "seed": Int(0, 2**31 - 1),
+            "method": Choice(tuple(METHOD_LABELS)),
+            "weights": Choice(operators.WEIGHTS),
+            "fix_boundary": Bool(),
+            "lambda": Float(1.0 / LAMBDA_STEPS, 1.0),
+            "mu": Float(-1.0, 0.0),
+            "k": Int(0, K_MAX),
+            "colour": Choice(("vertex", "normal")),
+        },
+        what="a table of the Smoothing tab's parameters",
+    )
 
     def get_state(self) -> dict:
         r = self.request()

@@ -60,6 +60,9 @@ def _is_number(value: Any) -> bool:
 
 def _range_words(minimum, maximum, whole: bool, low_open: bool = False) -> str:
     kind = "a whole number" if whole else "a number"
+    if whole:  # every digit: 2147483647, not 2.14748e+09
+        minimum = None if minimum is None else _Whole(minimum)
+        maximum = None if maximum is None else _Whole(maximum)
     if minimum is not None and maximum is not None:
         if low_open:
             return f"{kind} above {minimum:g} and at most {maximum:g}"
@@ -69,6 +72,11 @@ def _range_words(minimum, maximum, whole: bool, low_open: bool = False) -> str:
     if maximum is not None:
         return f"{kind} of at most {maximum:g}"
     return kind
+
+
+class _Whole(int):
+    def __format__(self, spec: str) -> str:
+        return str(int(self))
 
 
 class Check:

@@ -26,6 +26,9 @@ def run_application(mesh_path: str | None = None) -> int:
     from .startup import Startup
 
     app = QApplication.instance() or QApplication(sys.argv[:1])
+    from . import guard
+
+    guard.install_excepthook()  # a slot's exception: the error dialog and a log line
     app.setApplicationName("mesh-duality")
     app.setOrganizationName("mesh-duality")
     # no garbage collection until the first picture, and none of what the start-up made

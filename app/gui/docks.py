@@ -24,6 +24,7 @@ from PySide6.QtWidgets import (
 
 from ...core.table1 import CLASS_NAMES, CLASS_RANGES
 from .document import Document
+from .guard import qt_virtual
 
 
 class InfoDock(QDockWidget):
@@ -54,6 +55,7 @@ class InfoDock(QDockWidget):
         if self.isVisible():
             self.refresh()
 
+    @qt_virtual()
     def showEvent(self, event) -> None:
         super().showEvent(event)
         if self._stale:
@@ -143,6 +145,7 @@ class LogDock(QDockWidget):
         bar = self.text.verticalScrollBar()
         bar.setValue(bar.maximum())
 
+    @qt_virtual()
     def showEvent(self, event) -> None:
         super().showEvent(event)
         self.scroll_to_newest()  # lines logged while hidden: show the latest

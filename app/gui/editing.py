@@ -30,6 +30,8 @@ from PySide6.QtWidgets import (
 )
 from vtkmodules.vtkRenderingCore import vtkCellPicker
 
+from .guard import qt_virtual
+
 if TYPE_CHECKING:
     from .document import Document
     from .history import History
@@ -253,6 +255,7 @@ class VertexEditor(QObject):
             self.displace(index.value(), np.array([s.value() for s in spins]))
 
     # ------------------------------------------------------------------ mouse
+    @qt_virtual(False)
     def eventFilter(self, obj, event) -> bool:  # Qt API name
         kind = event.type()
         if not self.enabled and self.vertex is None:

@@ -23,6 +23,7 @@ from ..assets import default_mesh_path, is_default_mesh
 from ..csv_columns import write_columns_csv
 from ..loading import REPAIRABLE, ensure_vtk_formats, load_mesh, prepare_mesh
 from .document import Document
+from .guard import qt_virtual
 from .panels.mesh_panel import MeshPanel
 
 MESH_FILTER = "Meshes (*.ply *.obj *.stl *.off *.vtk *.vtp *.npz);;All files (*)"
@@ -299,10 +300,12 @@ class FileActions:
         for p in self.settings.value("recent", [], list):
             self._action(self.recent_menu, p, lambda _=False, q=p: self.open_mesh(Path(q)))
 
+    @qt_virtual()
     def dragEnterEvent(self, event) -> None:
         if event.mimeData().hasUrls():
             event.acceptProposedAction()
 
+    @qt_virtual()
     def dropEvent(self, event) -> None:
         urls = event.mimeData().urls()
         if urls:

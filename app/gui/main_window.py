@@ -18,6 +18,7 @@ from . import deferred_imports
 from .docks import InfoDock, LogDock
 from .document import Document
 from .file_actions import FileActions
+from .guard import qt_virtual
 from .job_status import JobStatus
 from .menus import MenusAndToolbar
 from .page_tabs import PageTabs
@@ -356,6 +357,7 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
         )
         return answer == QMessageBox.StandardButton.Discard
 
+    @qt_virtual()
     def closeEvent(self, event) -> None:
         if self.document.modified and not self.confirm_discard():
             event.ignore()

@@ -15,6 +15,8 @@ from __future__ import annotations
 from PySide6.QtCore import QEvent
 from PySide6.QtWidgets import QTabWidget, QWidget
 
+from .guard import qt_virtual
+
 
 class PageTabs(QTabWidget):
     """A QTabWidget that lays out (and repaints) again only when its tab bar, its size or
@@ -36,6 +38,7 @@ class PageTabs(QTabWidget):
         )
         return (self.size(), self.count(), bar.sizeHint(), bar.minimumSizeHint(), limits)
 
+    @qt_virtual(False)
     def event(self, event: QEvent) -> bool:
         if event.type() == QEvent.Type.LayoutRequest and self.isVisible():
             key = self._layout_key()
@@ -45,6 +48,7 @@ class PageTabs(QTabWidget):
             self._laid_out = key
         return super().event(event)
 
+    @qt_virtual()
     def resizeEvent(self, event) -> None:
         self._laid_out = None  # (QTabWidget lays out on resize itself)
         super().resizeEvent(event)

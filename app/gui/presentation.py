@@ -13,6 +13,8 @@ from typing import TYPE_CHECKING
 from PySide6.QtCore import QEvent, QObject, Qt
 from PySide6.QtWidgets import QApplication, QToolBar, QWidget
 
+from .guard import qt_virtual
+
 if TYPE_CHECKING:
     from .main_window import MainWindow
 
@@ -123,6 +125,7 @@ class PresentationMode(QObject):
         self._saved = {}
         w.cameras.render_all()
 
+    @qt_virtual(False)
     def eventFilter(self, obj, event) -> bool:  # Qt API name
         if (
             self.active

@@ -17,6 +17,8 @@ from __future__ import annotations
 from PySide6.QtCore import QCoreApplication, QEvent, QObject, QTimer
 from PySide6.QtWidgets import QWidget
 
+from .guard import qt_virtual
+
 MAX_HOLD_MS = 300
 """A hold ends by itself after this long (the window then repaints as usual)."""
 
@@ -62,6 +64,7 @@ class WindowRepaintHold(QObject):
             self._held = False
             QCoreApplication.postEvent(self.window, QEvent(QEvent.Type.UpdateRequest))
 
+    @qt_virtual(False)
     def eventFilter(self, watched: QObject, event: QEvent) -> bool:
         if self._holding and watched is self.window and event.type() == QEvent.Type.UpdateRequest:
             self._held = True

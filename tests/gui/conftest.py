@@ -39,6 +39,17 @@ def deferred_window(qtbot, tmp_path):
 
 
 @pytest.fixture(autouse=True)
+def no_guarded_exception():
+    """An exception that a Qt-virtual guard turned into a dialog (app.gui.guard) fails the
+    test like one pytest-qt catches; a test that raises on purpose clears ``reported``."""
+    from mesh_duality.app.gui import guard
+
+    guard.reported.clear()
+    yield
+    assert guard.reported == [], f"exceptions reported by app.gui.guard: {guard.reported}"
+
+
+@pytest.fixture(autouse=True)
 def no_interactor_survives():
     """Like pyvistaqt's own tests: every QtInteractor made in a test is closed by its end."""
     yield

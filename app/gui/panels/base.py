@@ -11,6 +11,7 @@ from PySide6.QtWidgets import QComboBox, QWidget
 
 from ...schema import Table
 from ..document import Document
+from ..guard import qt_virtual
 from ..views import CameraLink, MeshView
 from ..worker import TaskRunner
 
@@ -88,6 +89,7 @@ class Panel(QWidget):
         (:class:`app.gui.interaction.InteractionLOD`)."""
         self.cameras.lod.prepare(self.views)
 
+    @qt_virtual()
     def showEvent(self, event) -> None:
         super().showEvent(event)
         for view in self.views:

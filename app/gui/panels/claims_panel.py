@@ -45,6 +45,7 @@ from ....core.errors import MeshError
 from ....core.smoothing.methods import PAPER_LAMBDA, PAPER_MU, TAUBIN_LAMBDA, TAUBIN_MU
 from ...claim_views import claim_view
 from ...schema import Float, Table
+from ..guard import qt_virtual
 from .base import Panel
 
 TASK_KEY = "claims"
@@ -238,6 +239,7 @@ class ClaimsPanel(Panel):
     def _fit_rows(self) -> None:
         self.table.resizeRowsToContents()
 
+    @qt_virtual()
     def resizeEvent(self, event) -> None:
         super().resizeEvent(event)
         self._fit_rows()
@@ -336,6 +338,7 @@ class ClaimsPanel(Panel):
         else:
             self._update_status()
 
+    @qt_virtual()
     def showEvent(self, event) -> None:
         super().showEvent(event)
         if self._stale and self.document.mesh is not None:

@@ -14,6 +14,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from ..guard import qt_virtual
+
 
 class ValueControl(QWidget):
     """A slider and a spin box for one number; ``changed(value)`` fires on either."""
@@ -111,6 +113,7 @@ class ChartCanvas(FigureCanvasQTAgg):
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.mpl_connect("draw_event", self._on_draw)
 
+    @qt_virtual()
     def resizeEvent(self, event) -> None:
         self._relayout = True
         self._background = None

@@ -43,6 +43,7 @@ from ...lessons import builtin_lessons
 from ...lessons.loader import MAX_STEPS, Lesson, LessonError, Step, load_lesson, resolve_mesh
 from ...loading import load_mesh
 from ...schema import Int, Maybe, Table, Text
+from ..guard import qt_virtual
 from ..views import MeshView
 from .base import Panel
 from .lesson_guide import LessonGuide
@@ -136,6 +137,7 @@ class LearnPanel(Panel):
                 self._open_builtin()
         return self._lesson
 
+    @qt_virtual()
     def showEvent(self, event) -> None:
         _ = self.lesson  # reads the built-in lesson the first time the tab is shown
         super().showEvent(event)

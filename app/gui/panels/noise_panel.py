@@ -56,6 +56,7 @@ from ...scene.charts import (
 )
 from ...scene.palette import ERROR_CMAP
 from ...scene.primal import primal_polydata
+from ..guard import qt_virtual
 from ..views import MeshView
 from .base import Panel
 from .noise_comparison import MethodComparison
@@ -334,6 +335,7 @@ class NoisePanel(Panel):
         else:
             self.view.render()
 
+    @qt_virtual()
     def showEvent(self, event) -> None:
         super().showEvent(event)
         if self._stale and self.document.mesh is not None:

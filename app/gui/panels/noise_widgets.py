@@ -7,6 +7,8 @@ import math
 from PySide6.QtGui import QValidator
 from PySide6.QtWidgets import QDoubleSpinBox
 
+from ..guard import qt_virtual
+
 
 class ScientificSpinBox(QDoubleSpinBox):
     """A positive value in scientific notation (``5.000e-06``); the arrows halve / double it."""
@@ -37,5 +39,6 @@ class ScientificSpinBox(QDoubleSpinBox):
         ok = math.isfinite(value) and self.minimum() <= value <= self.maximum()
         return (QValidator.State.Acceptable if ok else QValidator.State.Intermediate), text, pos
 
+    @qt_virtual()
     def stepBy(self, steps: int) -> None:
         self.setValue(min(self.maximum(), max(self.minimum(), self.value() * 2.0**steps)))

@@ -59,6 +59,7 @@ from ...scene.smoothing_session import (
     rules_html,
 )
 from ...schema import Bool, Choice, Float, Int, Table
+from ..guard import qt_virtual
 from ..views import MeshView
 from .base import Panel
 from .base import guarded as _guarded
@@ -350,6 +351,7 @@ class SmoothingPanel(SmoothingControls, Panel):
         )  # fmt: skip
         self._bar_title = title
 
+    @qt_virtual()
     def showEvent(self, event) -> None:
         super().showEvent(event)
         if self.document.mesh is not None:

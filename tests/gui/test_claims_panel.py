@@ -152,3 +152,30 @@ def test_claims_export_as_csv_columns(panel):
     data = panel.plot_data()
     assert len(data["claim"]) == panel.table.rowCount()
     assert data["verdict"][data["claim"].index("taubin_rule")] == "fails"
+
+
+def test_no_mu_box_takes_a_positive_value_and_no_lambda_box_a_negative_one(window):
+    """Issue 32, defect 5: the Claims tab's μ box took 2.0 (then "μ must be <= 0" at every
+    check); every tab's λ and μ boxes keep λ > 0 and μ <= 0."""
+    from PySide6.QtWidgets import QDoubleSpinBox
+
+    from mesh_duality.app.gui.panels.claims_panel import ClaimsPanel
+
+    claims = window.panel(ClaimsPanel)
+    claims.mu.setValue(2.0)
+    claims.lam.setValue(-1.0)
+    assert claims.mu.value() == 0.0 and claims.lam.value() > 0
+    found = 0
+    for panel in window.panels:
+        for name in ("mu", "lam"):
+            box = getattr(panel, name, None)
+            if box is None:
+                continue
+            spin = box if isinstance(box, QDoubleSpinBox) else box.spin
+            found += 1
+            if name == "mu":
+                assert spin.maximum() <= 0.0, type(panel).__name__
+            else:
+                assert spin.minimum() > 0.0, type(panel).__name__
+    assert found >= 4  # Claims and Smoothing, λ and μ each
+    assert window.last_error is None

@@ -317,3 +317,24 @@ def test_the_method_comparison_waits_until_its_chart_is_shown(window, panel, wai
     panel.epsilon.setValue(PAPER_EPSILON)
     wait_jobs(window)
     assert panel.result.epsilon == PAPER_EPSILON and panel.comparison == {}
+
+
+def test_save_result_writes_the_run_on_screen(window, panel, wait_jobs, tmp_path):
+    """Issue 32, defect 6: Save result said "This tab has no computed mesh yet." while a
+    run was on screen."""
+    from mesh_duality.core.io import read_mesh
+
+    assert panel.result_mesh() is None  # nothing run yet: nothing to save
+    result = _run(window, panel, wait_jobs, "seeds")
+    assert window.current_panel() is panel
+    path = tmp_path / "noise.ply"
+    assert window.save_result(path), window.last_error
+    assert window.last_error is None
+    saved = read_mesh(path)
+    mesh = window.document.mesh
+    assert (saved.n_vertices, saved.n_faces) == (mesh.n_vertices, mesh.n_faces)
+    from plyfile import PlyData
+
+    ply = PlyData.read(str(path))
+    np.testing.assert_allclose(np.asarray(ply["vertex"]["d_v"]), result.d_v)
+    assert float(np.max(ply["vertex"]["d_v"])) > 0

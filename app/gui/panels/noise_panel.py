@@ -58,7 +58,7 @@ from ...scene.palette import ERROR_CMAP
 from ...scene.primal import primal_polydata
 from ..guard import qt_virtual
 from ..views import MeshView
-from .base import Panel
+from .base import Panel, ResultMesh
 from .noise_comparison import MethodComparison
 from .noise_readout import describe_result, input_size, readout_html
 from .noise_widgets import ScientificSpinBox
@@ -664,6 +664,28 @@ class NoisePanel(Panel):
         self.message.setVisible(bool(html))
 
     # ------------------------------------------------------------------ export
+    def result_mesh(self) -> ResultMesh | None:
+        """The mesh on screen with the run's deviations (File → Save result): per vertex
+        ``d_v`` (‖p_i − p̃_i‖, the colours) and the BFS depth; per face ``d_n`` when every
+        face has one (zero-area faces have none). None before a run (issue 32: Save result
+        said "no computed mesh" while a run was on screen)."""
+        mesh, result = self.document.mesh, self.result
+        if mesh is None or result is None or result.d_v.shape[0] != mesh.n_vertices:
+            return None
+        point_data = {"d_v": np.asarray(result.d_v, dtype=float)}
+        if result.vertex_depth.shape[0] == mesh.n_vertices:
+            point_data["vertex_bfs_depth"] = np.asarray(result.vertex_depth)
+        face_data = {}
+        if result.d_n.shape[0] == mesh.n_faces:
+            face_data["d_n"] = np.asarray(result.d_n, dtype=float)
+        return ResultMesh(
+            f"noise-{result.target}-{result.method}",
+            np.asarray(mesh.points),
+            np.asarray(mesh.faces),
+            point_data=point_data,
+            face_data=face_data,
+        )
+
     def plot_data(self) -> dict[str, list]:
         """CSV columns of the charts: sorted d_v (n_V rows), sorted d_n (n_F) and per BFS depth
         k = 0..D the max and mean of d_v (D + 1); columns have their own lengths."""

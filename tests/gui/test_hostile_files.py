@@ -161,3 +161,50 @@ def test_apply_parameter_checks_the_value_again(window):
         apply_parameter(panel, "reconstruction", "step_slider", 1e30)
     assert apply_parameter(panel, "reconstruction", "show_seed", True)
     assert panel.show_seed.isChecked()
+
+
+def test_every_listed_lesson_parameter_is_a_control_or_action_of_its_tab(window, wait_jobs):
+    """app.lessons.loader.PARAMETERS against the real panels: each name is there, of the
+    kind its checker says (a check box for true/false, a button to press, an action to
+    call, a combo box for a choice, a number box or slider for a number), so the list
+    cannot drift from the widgets."""
+    from PySide6.QtWidgets import QAbstractButton, QAbstractSlider, QComboBox, QWidget
+
+    from mesh_duality.app.gui.panels.lesson_steps import resolve
+    from mesh_duality.app.gui.panels.reconstruction_panel import (
+        KERNEL_STEPS,
+        ReconstructionPanel,
+    )
+    from mesh_duality.app.lessons.loader import PARAMETERS, Call
+    from mesh_duality.app.schema import Bool, Choice, Float, Int, Press
+
+    panels = {p.__module__.rsplit(".", 1)[1].removesuffix("_panel"): p for p in window.panels}
+    recon = window.panel(ReconstructionPanel)
+    window.tabs.setCurrentWidget(recon)
+    recon.run()
+    wait_jobs(window)  # (its kernel sliders exist once a reconstruction has run)
+    for tab, names in PARAMETERS.items():
+        panel = panels[tab]
+        for name, spec in names.items():
+            obj = resolve(panel, name)
+            if name.startswith("kernel_sliders.") and obj is None:
+                continue  # (as many as the kernel's dimension)
+            assert obj is not None, (tab, name)
+            if isinstance(spec, Call):
+                assert callable(obj) and not isinstance(obj, QWidget), (tab, name)
+            elif isinstance(spec, Press):
+                assert isinstance(obj, QAbstractButton) and not obj.isCheckable(), (tab, name)
+            elif isinstance(spec, Bool):
+                assert isinstance(obj, QAbstractButton) and obj.isCheckable(), (tab, name)
+            elif isinstance(spec, Choice):
+                assert isinstance(obj, QComboBox), (tab, name)
+                items = {obj.itemData(i) or obj.itemText(i) for i in range(obj.count())}
+                assert set(spec.choices) <= items | {obj.itemText(i) for i in range(obj.count())}
+            else:
+                assert isinstance(spec, Int | Float)
+                assert (
+                    isinstance(obj, QAbstractSlider)
+                    or hasattr(obj, "setValue")
+                    or hasattr(obj, "set_value")
+                ), (tab, name)
+    assert PARAMETERS["reconstruction"]["kernel_sliders.0"].maximum == KERNEL_STEPS

@@ -249,7 +249,9 @@ class Monkey:
         if box is not None and box.isVisible():
             text = box.text()
             if PYTHON_WORDS.search(text):
-                self.report.failures.append(f"action {n}: a dialog with Python's words: {text}")
+                self.report.failures.append(
+                    f"action {n}: a dialog with Python's words: {box.windowTitle()}: {text}"
+                )
             self.report.actions.append(f"       dialog: {box.windowTitle()}: {text[:160]}")
         self._close_dialogs()
 

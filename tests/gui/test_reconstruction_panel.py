@@ -345,3 +345,31 @@ def test_plot_data_has_per_vertex_error_and_bfs_depth(window, wait_jobs):
         np.minimum.at(vf_min, mesh.faces[:, corner], face_depth)
     others = np.setdiff1d(np.arange(mesh.n_vertices), [v, w])
     assert np.all(depth[others] >= vf_min[others])
+
+
+def test_a_job_started_while_the_tab_is_hidden_after_a_new_mesh_shows_that_mesh(window, wait_jobs):
+    """Issue 32's monkey: a session set the method of the hidden Reconstruction tab just
+    after a new mesh opened; the job's result was written into the step view's datasets of
+    the old mesh ("could not broadcast input array from shape (12977,3) into (5,3)")."""
+    from pathlib import Path
+
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.reconstruction_panel import ReconstructionPanel
+
+    panel = window.panel(ReconstructionPanel)
+    window.tabs.setCurrentWidget(panel)
+    wait_jobs(window)
+    assert panel.step_view.datasets["ghost"].n_points == window.document.mesh.n_vertices
+    window.tabs.setCurrentWidget(window.panel(MeshPanel))
+    pyramid = Path(__file__).parents[1] / "data" / "io" / "pyramid.off"
+    assert window.open_mesh(pyramid, background=False)
+    wait_jobs(window)
+    panel.set_state({"method": "paper" if panel.method_name != "paper" else "stable"})
+    wait_jobs(window)
+    assert window.last_error is None, window.last_error
+    assert panel.result is not None
+    assert panel.step_view.datasets["ghost"].n_points == window.document.mesh.n_vertices
+    window.tabs.setCurrentWidget(panel)
+    wait_jobs(window)
+    assert window.last_error is None, window.last_error
+    assert panel.step_view.datasets["ghost"].n_points == window.document.mesh.n_vertices == 5

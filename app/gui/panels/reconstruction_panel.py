@@ -401,9 +401,13 @@ class ReconstructionPanel(Panel):
                 point_size=14,
                 render_points_as_spheres=True,
             )
+        # (in place only when the datasets are of this mesh: a job started while the tab
+        # was hidden, e.g. by a session's method, delivers before the tab has redrawn for
+        # a new mesh, whose views still hold the old one's; issue 32's monkey)
         ghost = self.step_view.datasets.get("ghost")
-        if ghost is None:
+        if ghost is None or ghost.n_points != shown.shape[0]:
             ghost_poly = pv.PolyData.from_regular_faces(shown, np.asarray(result.faces))
+            self.step_view.remove("ghost")
             self.step_view.show(
                 "ghost", ghost_poly, color="#d0d0d0", opacity=0.2, show_scalar_bar=False
             )
@@ -411,7 +415,9 @@ class ReconstructionPanel(Panel):
             ghost.points[:] = shown
             ghost.Modified()
         propagation = self.step_view.datasets.get("propagation")
-        if propagation is not None:
+        if propagation is not None and propagation.n_points != shown.shape[0]:
+            self.step_view.remove("propagation")  # (drawn again for this mesh below)
+        elif propagation is not None:
             propagation.points[:] = shown
             propagation.Modified()
         self.residual = dual_residual(points, result.faces, self._barycenters(), result.determined)

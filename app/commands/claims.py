@@ -46,6 +46,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     options.add_json_option(p)
 
 
+def claims_report(results: dict[str, ClaimResult]) -> dict[str, dict]:
+    """The JSON of ``claims --json`` (without ``schema_version``): each claim's entry and
+    the GUI view that shows it. One implementation for the command and ``study``."""
+    return {i: {**r.as_dict(), "view": claim_view(i)} for i, r in results.items()}
+
+
 def format_table(results: dict[str, ClaimResult], width: int | None = None) -> str:
     """The claims as a plain-text table: id, verdict, and the evidence in words."""
     width = width or max(80, min(shutil.get_terminal_size((110, 20)).columns, 140))
@@ -63,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
     mesh = source_mesh(args.mesh)
     results = check_claims(mesh, args.lam, args.mu, gap_iterations=args.iterations)
     if args.json:
-        emit_json({i: {**r.as_dict(), "view": claim_view(i)} for i, r in results.items()})
+        emit_json(claims_report(results))
         return 0
     counts = verdict_counts(results)
     print(

@@ -14,6 +14,7 @@ from pathlib import Path
 from ...core.dual import dual_mesh
 from ...core.errors import MeshFileError, ParameterError
 from ...core.io import write_error
+from ...core.mesh import TriMesh
 from ...core.reconstruction.methods import dual_topology
 from ...core.reconstruction.noise import (
     NOISE_METHODS,
@@ -112,6 +113,15 @@ def noise_report(result: NoiseResult, operator_bound: float | None = None) -> di
     }
 
 
+def operator_bound(mesh: TriMesh, method: str) -> float | None:
+    """1/σ_min(N_FV), the bound on the amplification of the least-squares methods, where it
+    is computed (``None`` for the propagations, a kernel, or a mesh too large for it)."""
+    if method in ("least-squares", "regularized") and mesh.n_vertices <= DIRECT_MAX_VERTICES:
+        s_min = smallest_singular_value(dual_topology(dual_mesh(mesh)))
+        return None if not s_min else 1.0 / s_min
+    return None
+
+
 def write_csv(path: str | Path, result: NoiseResult) -> None:
     """Columns: rank, d_v sorted, d_n sorted, and per BFS depth the max and mean of d_v."""
     dv, dn = result.d_v_sorted, result.d_n_sorted
@@ -193,11 +203,7 @@ def run(args: argparse.Namespace) -> int:
         method=args.method,
         alpha=args.alpha if args.method == "regularized" else None,
     )
-    bound = None
-    if args.method in ("least-squares", "regularized") and mesh.n_vertices <= DIRECT_MAX_VERTICES:
-        s_min = smallest_singular_value(dual_topology(dual_mesh(mesh)))
-        bound = None if not s_min else 1.0 / s_min
-    report = noise_report(result, bound)
+    report = noise_report(result, operator_bound(mesh, args.method))
     if args.csv:
         write_csv(args.csv, result)
         report["csv"] = args.csv

@@ -9,10 +9,11 @@ from typing import Any
 
 import numpy as np
 
-from ...core.dual import dual_mesh
+from ...core.dual import DualMesh, dual_mesh
 from ...core.errors import ParameterError
 from ...core.io import check_write_format, write_mesh
 from ...core.io.dual import DUAL_SUFFIXES, is_dual_file, load_dual
+from ...core.mesh import TriMesh
 from ...core.metrics import vertex_errors
 from ...core.reconstruction.corner_order import match_corner_order
 from ...core.reconstruction.methods import METHODS, Reconstruction, dual_topology, reconstruct
@@ -78,15 +79,7 @@ def run(args: argparse.Namespace) -> int:
         reference = load_mesh(args.input)
         dual = dual_mesh(reference)
     _check_seed_edge(args.seed_edge, dual.n_primal_vertices)
-    result = reconstruct(dual, args.method, seed_edge=args.seed_edge)
-    report = reconstruction_report(result, reference)
-    report.update(component_report(result, dual_topology(dual), reference))
-    faces = result.faces
-    if reference is not None:
-        faces, corners = corner_report(result.faces, reference.faces)
-        report.update(corners)
-    else:  # the dual alone: corners stay as G's fans give them
-        report.update(dict.fromkeys(CORNER_KEYS), corner_order="dual")
+    result, faces, report = reconstruct_report(dual, args.method, args.seed_edge, reference)
     refused = None
     if args.output:
         referenced = np.bincount(result.faces.ravel(), minlength=result.points.shape[0]) > 0
@@ -113,6 +106,24 @@ def run(args: argparse.Namespace) -> int:
         print(f"error: {refused}", file=sys.stderr)
         return EXIT_REFUSED
     return 0
+
+
+def reconstruct_report(
+    dual: DualMesh, method: str, seed_edge=None, reference: TriMesh | None = None
+) -> tuple[Reconstruction, np.ndarray, dict[str, Any]]:
+    """Reconstruct ``dual`` by ``method``: the result, its faces (in ``reference``'s corner
+    order when there is one) and the JSON of ``reconstruct --json`` (without ``output``).
+    One implementation for the command and ``mesh-duality study`` (:mod:`app.study`)."""
+    result = reconstruct(dual, method, seed_edge=seed_edge)
+    report = reconstruction_report(result, reference)
+    report.update(component_report(result, dual_topology(dual), reference))
+    faces = result.faces
+    if reference is not None:
+        faces, corners = corner_report(result.faces, reference.faces)
+        report.update(corners)
+    else:  # the dual alone: corners stay as G's fans give them
+        report.update(dict.fromkeys(CORNER_KEYS), corner_order="dual")
+    return result, faces, report
 
 
 def reconstruction_report(result: Reconstruction, reference=None) -> dict[str, Any]:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -18,7 +19,7 @@ from ...core import metrics, numeric, operators
 from ...core.concurrency import side_by_side
 from ...core.errors import ParameterError
 from ...core.io import check_write_format, write_mesh
-from ...core.mesh import MAX_COORDINATE, all_representable
+from ...core.mesh import MAX_COORDINATE, TriMesh, all_representable
 from ...core.smoothing import methods as smoothing
 from ...core.smoothing import perturbation
 from ...core.smoothing.transfer import DIVERGENCE_RATIO, parameter_claims, transfer_function
@@ -141,20 +142,57 @@ def run(args: argparse.Namespace) -> int:
     clean = load_mesh(args.mesh)
     for message in notes:
         note(message)
+    facts = smooth_report(
+        clean,
+        args.method,
+        lam,
+        mu,
+        k,
+        weights=args.weights,
+        fix_boundary=bool(args.fix_boundary),
+        noise=args.noise,
+        seed=args.seed,
+        output=args.output,
+        on_problems=lambda problems: [warn(p.message) for p in problems],
+    )
+    if args.json:
+        emit_json(facts)
+        return 0
+    _print_text(facts)
+    return 0
+
+
+def smooth_report(
+    clean: TriMesh,
+    method: str,
+    lam: float,
+    mu: float | None,
+    k: int,
+    *,
+    weights: str = "uniform",
+    fix_boundary: bool = False,
+    noise: tuple[str, float] | None = None,
+    seed: int = 0,
+    output: str | None = None,
+    on_problems: Callable[[list], object] | None = None,
+) -> dict[str, Any]:
+    """The facts ``smooth --json`` prints (parameters checked by the caller): ``clean``
+    perturbed by ``noise`` (kind, σ) when given, smoothed, measured; written to ``output``
+    when given (``"output"`` is then one of the facts). One implementation for the command
+    and ``mesh-duality study`` (:mod:`app.study`)."""
     source = clean
-    if args.noise is not None:
-        kind, sigma = args.noise
-        source = perturbation.perturb(clean, kind, sigma, args.seed)
+    if noise is not None:
+        source = perturbation.perturb(clean, noise[0], noise[1], seed)
 
     # the warnings' scans (zero-area faces, components) beside the operators' build: both
     # are compiled passes that release the GIL (method and weights are checked already)
     problems, seconds_prepare = side_by_side(
-        clean.warnings, lambda: smoothing.prepare(source, args.method, args.weights)
+        clean.warnings, lambda: smoothing.prepare(source, method, weights)
     )
-    for problem in problems:
-        warn(problem.message)
+    if on_problems is not None:
+        on_problems(problems)
     result = smoothing.smooth(
-        source, args.method, lam, mu, k, weights=args.weights, fix_boundary=args.fix_boundary
+        source, method, lam, mu, k, weights=weights, fix_boundary=fix_boundary
     )
     seconds_operators = seconds_prepare + result.seconds_operators
     if not all_representable(result.points):
@@ -171,10 +209,12 @@ def run(args: argparse.Namespace) -> int:
             metrics.bounding_box_diagonal_ratio(smoothed, source),
         )
 
-    # the file is written while the reports are computed (writing releases the GIL)
-    _, (displacement, volume_ratio, growth) = side_by_side(
-        lambda: write_mesh(args.output, smoothed), reports
-    )
+    if output is not None:  # the file is written while the reports are computed
+        _, (displacement, volume_ratio, growth) = side_by_side(
+            lambda: write_mesh(output, smoothed), reports
+        )
+    else:
+        displacement, volume_ratio, growth = reports()
     if growth is not None and growth > DIVERGENCE_RATIO:
         warn(
             f"the iteration diverged: the bounding-box diagonal grew {growth:.3g}× "
@@ -182,40 +222,37 @@ def run(args: argparse.Namespace) -> int:
         )
 
     facts: dict[str, Any] = {
-        "method": args.method,
+        "method": method,
         "lam": lam,
         "mu": mu,
         "iterations": k,
-        "weights": args.weights,
-        "fix_boundary": bool(args.fix_boundary),
+        "weights": weights,
+        "fix_boundary": bool(fix_boundary),
         "backend": result.backend,
         "seconds_operators": seconds_operators,
         "seconds_smoothing": result.seconds_smoothing,
         "volume_ratio": volume_ratio,
         "bbox_diagonal_ratio": growth,
         "rms_displacement": numeric.rms(displacement),
-        "output": str(args.output),
     }
-    if args.noise is not None:
-        kind, sigma = args.noise
+    if output is not None:
+        facts["output"] = str(output)
+    if noise is not None:
+        kind, sigma = noise
         after = metrics.compare(smoothed, clean)
         before = metrics.compare(source, clean)
         facts.update(
             {
                 "noise": kind,
                 "noise_sigma": sigma,
-                "seed": args.seed,
+                "seed": seed,
                 "rms_error": after.rms_vertex_error,
                 "mean_normal_angle_deg": after.mean_normal_angle_deg,
                 "noisy_rms_error": before.rms_vertex_error,
                 "noisy_mean_normal_angle_deg": before.mean_normal_angle_deg,
             }
         )
-    if args.json:
-        emit_json(facts)
-        return 0
-    _print_text(facts)
-    return 0
+    return facts
 
 
 def transfer_gain_text(lam: float, mu: float | None, k: int) -> str:

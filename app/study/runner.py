@@ -1,0 +1,385 @@
+"""The study runner: one :func:`~app.study.row.study_row` per mesh, on Dask.
+
+The engine is ``dask.distributed``: a :class:`~distributed.LocalCluster` of one
+single-threaded worker process per core by default, or an existing cluster's scheduler
+(``scheduler="tcp://host:8786"``), unchanged. Nothing here schedules work itself; it keeps
+as many tasks in flight as the cluster has threads, so that a task's clock starts when it
+starts running, and it writes every row as it arrives.
+
+Nothing is lost:
+
+- a bad or hostile file gives a row with its error class and message (:func:`study_row`
+  never raises for a mesh);
+- each worker has a memory limit (its nanny restarts it past the limit) and each task a
+  time limit (past it the task is cancelled, its worker restarted and the row recorded as
+  a ``TimeoutError``);
+- a worker that dies mid-mesh (a crash, the memory limit) is retried ``retries`` times by
+  the scheduler (``distributed.scheduler.allowed-failures``), then the row is recorded as
+  a ``KilledWorker``;
+- rows go to an append-only journal (``rows.jsonl``, one line each, flushed and synced),
+  so a rerun after Ctrl-C, a crash or a killed run computes nothing twice: a row's key is
+  the path, the content hash and the parameters' hash.
+
+The Parquet table (``rows.parquet``) is written from the journal at the end, also after
+Ctrl-C.
+"""
+
+from __future__ import annotations
+
+import glob
+import json
+import os
+import time
+import uuid
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..json_values import plain
+from .row import MeshSource, StudyParameters, content_hash, source_name, study_row
+
+JOURNAL = "rows.jsonl"
+TABLE = "rows.parquet"
+CSV = "rows.csv"
+
+MESH_SUFFIXES = (".off", ".obj", ".ply", ".stl", ".vtk", ".vtp", ".npz")
+"""What a folder given to a study contributes (recursively): files with these suffixes."""
+
+DEFAULT_TIMEOUT = 600.0
+DEFAULT_MEMORY_LIMIT = "2GiB"
+DEFAULT_RETRIES = 1
+
+
+@dataclass(frozen=True)
+class Progress:
+    """What the progress callback gets after each row: ``done`` of ``total`` (rows resumed
+    from the journal included), ``computed`` in this run, its rate (rows/s) and ETA (s)."""
+
+    done: int
+    total: int
+    computed: int
+    failed: int
+    elapsed: float
+
+    @property
+    def rate(self) -> float:
+        return self.computed / self.elapsed if self.elapsed > 0 else 0.0
+
+    @property
+    def eta(self) -> float | None:
+        rate = self.rate
+        return (self.total - self.done) / rate if rate > 0 else None
+
+    def line(self) -> str:
+        eta = "—" if self.eta is None else _duration(self.eta)
+        return (
+            f"{self.done}/{self.total} meshes  {self.rate:.2f}/s  ETA {eta}  ({self.failed} failed)"
+        )
+
+
+def _duration(seconds: float) -> str:
+    seconds = round(seconds)
+    h, rest = divmod(seconds, 3600)
+    m, s = divmod(rest, 60)
+    return f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
+
+
+def expand_paths(paths: Iterable[str | Path]) -> list[str]:
+    """Files, folders (recursive: :data:`MESH_SUFFIXES`) and globs, in a stable order, each
+    once. A name that is none of these (a generator spec, a missing file) is kept as given:
+    its row says what it is."""
+    out: list[str] = []
+    for given in paths:
+        text = str(given)
+        p = Path(text)
+        if p.is_dir():
+            out += sorted(
+                str(f) for f in p.rglob("*") if f.is_file() and f.suffix.lower() in MESH_SUFFIXES
+            )
+        elif not p.exists() and glob.has_magic(text):
+            out += sorted(f for f in glob.glob(text, recursive=True) if Path(f).is_file())
+        else:
+            out.append(text)
+    seen: set[str] = set()
+    unique = []
+    for f in out:
+        k = source_name(f)
+        if k not in seen:
+            seen.add(k)
+            unique.append(f)
+    return unique
+
+
+def row_key(name: str, digest: str, parameters: StudyParameters) -> str:
+    return f"{name}|{digest}|{parameters.digest()}"
+
+
+def read_journal(path: str | Path) -> dict[str, dict[str, Any]]:
+    """The rows of a journal by key (a later line wins; a torn last line is skipped)."""
+    rows: dict[str, dict[str, Any]] = {}
+    try:
+        with open(path, encoding="utf-8") as f:
+            for line in f:
+                try:
+                    row = json.loads(line)
+                except json.JSONDecodeError:
+                    continue
+                if isinstance(row, dict) and "key" in row:
+                    rows[row["key"]] = row
+    except FileNotFoundError:
+        pass
+    return rows
+
+
+class _Journal:
+    def __init__(self, path: Path | None) -> None:
+        self.file = None
+        if path is not None:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            self.file = open(path, "a", encoding="utf-8")
+
+    def write(self, row: dict[str, Any]) -> None:
+        if self.file is None:
+            return
+        self.file.write(json.dumps(plain(row), allow_nan=False) + "\n")
+        self.file.flush()
+        os.fsync(self.file.fileno())
+
+    def close(self) -> None:
+        if self.file is not None:
+            self.file.close()
+
+
+def _task(
+    row_function: Callable[..., dict[str, Any]],
+    source: MeshSource,
+    parameters: StudyParameters,
+    name: str,
+) -> dict[str, Any]:
+    """What runs on a worker: the row, with the worker's pid (for the record)."""
+    row = row_function(source, parameters, name=name)
+    row["worker_pid"] = os.getpid()
+    return row
+
+
+def failed_row(name: str, error_class: str, message: str) -> dict[str, Any]:
+    return {
+        "path": name,
+        "status": "failed",
+        "error_class": error_class,
+        "error_message": message,
+        "n_vertices": None,
+        "n_faces": None,
+        "seconds": None,
+        "warnings": [],
+        "sections": {},
+    }
+
+
+def make_client(
+    scheduler: str | None = None,
+    n_workers: int | None = None,
+    memory_limit: str | None = DEFAULT_MEMORY_LIMIT,
+):
+    """A Dask client: of the cluster at ``scheduler``, or of a new LocalCluster of
+    ``n_workers`` single-threaded processes (default: one per core), each limited to
+    ``memory_limit``. Returns ``(client, cluster or None)``."""
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        return Client(scheduler), None
+    n = n_workers or os.cpu_count() or 1
+    cluster = LocalCluster(
+        n_workers=n,
+        threads_per_worker=1,
+        processes=True,
+        memory_limit=memory_limit or 0,
+        dashboard_address=":0",
+        silence_logs=40,  # errors only: a restarted worker is reported in its row
+    )
+    return Client(cluster), cluster
+
+
+def run_study(
+    sources: Sequence[MeshSource],
+    out: str | Path | None = None,
+    parameters: StudyParameters | None = None,
+    *,
+    scheduler: str | None = None,
+    client=None,
+    n_workers: int | None = None,
+    memory_limit: str | None = DEFAULT_MEMORY_LIMIT,
+    timeout: float | None = DEFAULT_TIMEOUT,
+    retries: int = DEFAULT_RETRIES,
+    names: Sequence[str] | None = None,
+    progress: Callable[[Progress], None] | None = None,
+    row_function: Callable[..., dict[str, Any]] = study_row,
+    write_table: bool = True,
+) -> list[dict[str, Any]]:
+    """Rows for ``sources`` (paths, generator specs, meshes or ``(points, faces)`` pairs),
+    in their order; computed on Dask, journaled in ``out`` (a folder) when given.
+
+    ``client``: an existing ``distributed.Client`` to use (it is left open); else one of
+    ``scheduler``'s cluster, else a new LocalCluster of ``n_workers`` processes.
+    ``row_function(source, parameters, name=...)`` is :func:`study_row` unless a test
+    passes another. Rows already in ``out``'s journal (same key) are not recomputed.
+    """
+    parameters = parameters or StudyParameters()
+    items = []
+    for i, source in enumerate(sources):
+        name = names[i] if names is not None else source_name(source, i)
+        items.append((row_key(name, content_hash(source), parameters), name, source))
+    out_dir = Path(out) if out is not None else None
+    journal_path = out_dir / JOURNAL if out_dir is not None else None
+    done = read_journal(journal_path) if journal_path is not None else {}
+    todo = [item for item in items if item[0] not in done]
+    todo_keys = {item[0] for item in todo}
+    resumed = sum(1 for item in items if item[0] not in todo_keys)
+    fresh: dict[str, dict[str, Any]] = {}
+    journal = _Journal(journal_path)
+    start = time.perf_counter()
+    failed = sum(1 for item in items if done.get(item[0], {}).get("status") == "failed")
+
+    def record(key: str, name: str, row: dict[str, Any]) -> None:
+        nonlocal failed
+        row = {"key": key, **row, "path": name}
+        row["content_hash"], row["parameters_digest"] = key.split("|")[-2:]
+        row["parameters"] = parameters.as_dict()
+        fresh[key] = plain(row)
+        journal.write(row)
+        failed += row["status"] == "failed"
+        if progress is not None:
+            progress(
+                Progress(
+                    resumed + len(fresh),
+                    len(items),
+                    len(fresh),
+                    failed,
+                    time.perf_counter() - start,
+                )
+            )
+
+    own = client is None
+    cluster = None
+    try:
+        if todo:
+            if own:
+                client, cluster = make_client(scheduler, n_workers, memory_limit)
+            _set_allowed_failures(client, retries)
+            _drive(client, todo, parameters, row_function, timeout, record)
+    finally:
+        journal.close()
+        if own and client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+        if out_dir is not None and write_table:
+            from .table import write_table as write
+
+            write(out_dir)
+    rows = {**done, **fresh}
+    return [rows[key] for key, _, _ in items if key in rows]
+
+
+def _set_allowed_failures(client, retries: int) -> None:
+    """A task whose worker dies is tried ``retries`` more times, then ``KilledWorker``: the
+    scheduler's ``allowed_failures``, set on the scheduler itself (a LocalCluster's or an
+    existing one's: it reads its config once, when it starts)."""
+
+    def set_on(dask_scheduler, n=retries) -> None:
+        dask_scheduler.allowed_failures = n
+
+    client.run_on_scheduler(set_on)
+
+
+def _drive(client, todo, parameters, row_function, timeout, record) -> None:
+    """Keep one task per cluster thread in flight; record each row as it finishes. On
+    Ctrl-C or an error what is still in flight is cancelled (it is not journaled)."""
+    running: dict[Any, tuple[str, str, float]] = {}
+    try:
+        _loop(client, todo, parameters, row_function, timeout, record, running)
+    finally:
+        if running:
+            client.cancel(list(running))
+
+
+def _loop(client, todo, parameters, row_function, timeout, record, running) -> None:
+    from distributed import KilledWorker, wait
+    from distributed.client import FIRST_COMPLETED
+
+    slots = max(1, sum(client.nthreads().values()))
+    queue = list(reversed(todo))
+
+    def submit() -> None:
+        key, name, source = queue.pop()
+        future = client.submit(
+            _task,
+            row_function,
+            source,
+            parameters,
+            name,
+            key=f"study-row-{Path(name).stem[:40]}-{uuid.uuid4().hex[:12]}",
+            pure=False,
+        )
+        running[future] = (key, name, time.perf_counter())
+
+    while queue or running:
+        while queue and len(running) < slots:
+            submit()
+        now = time.perf_counter()
+        wait_for = 1.0
+        if timeout is not None:
+            wait_for = min(
+                wait_for, max(0.01, min(t + timeout for *_, t in running.values()) - now)
+            )
+        try:
+            finished, _ = wait(list(running), timeout=wait_for, return_when=FIRST_COMPLETED)
+        except TimeoutError:
+            finished = set()
+        for future in finished:
+            key, name, _ = running.pop(future)
+            if future.status == "finished":
+                record(key, name, future.result())
+            elif future.status == "cancelled":  # e.g. the cluster lost it: try again
+                queue.append(next(item for item in todo if item[0] == key))
+            else:
+                exc = future.exception()
+                if isinstance(exc, KilledWorker):
+                    message = (
+                        "the worker died while computing this mesh (a crash, or the memory "
+                        f"limit), on every attempt: {exc}"
+                    )
+                else:
+                    message = str(exc)
+                record(key, name, failed_row(name, type(exc).__name__, message))
+        if timeout is not None:
+            now = time.perf_counter()
+            for future, (key, name, t) in list(running.items()):
+                if now - t > timeout:
+                    running.pop(future)
+                    _stop(client, future)
+                    record(
+                        key,
+                        name,
+                        failed_row(
+                            name,
+                            "TimeoutError",
+                            f"no row within the time limit of {timeout:g} s; the task was "
+                            "cancelled and its worker restarted",
+                        ),
+                    )
+
+
+def _stop(client, future) -> None:
+    """Cancel ``future`` and restart the worker running it (a thread cannot be stopped)."""
+    try:
+        workers = [w for w, keys in client.processing().items() if future.key in keys]
+    except Exception:
+        workers = []
+    future.cancel()
+    if workers:
+        try:
+            client.restart_workers(workers, timeout=60, raise_for_error=False)
+        except Exception:  # e.g. a worker without a nanny on a foreign cluster
+            pass

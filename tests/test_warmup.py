@@ -1,4 +1,4 @@
-"""``python -m app.warmup`` (run by scripts/setup.sh) leaves the numba kernels compiled."""
+"""``python -m mesh_duality.app.warmup`` (scripts/setup.sh runs it) leaves the kernels compiled."""
 
 from __future__ import annotations
 
@@ -27,7 +27,7 @@ def test_warm_up_compiles_the_smoothing_and_error_kernels():
     assert compiled and all(k.signatures for k in compiled)
 
 
-@pytest.mark.skipif(not kernels.AVAILABLE, reason="numba is not installed or MESH_DUALITY_NO_JIT")
+@needs_jit
 def test_the_first_command_after_an_install_compiles_the_kernels_once_and_says_so(
     tmp_path, monkeypatch
 ):

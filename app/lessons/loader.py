@@ -108,19 +108,18 @@ class Call(Table):
 
 _LAMBDA = Float(1e-4, 1.0)
 _MU = Float(-1.0, 0.0)
+MESH_TOGGLES = (
+    "show_edges",
+    "show_vertices",
+    "show_normals",
+    "show_boundary",
+    "show_dual_edges",
+    "overlay",
+)
+"""The Mesh tab's check boxes, by the name a lesson or a session gives them."""
 PARAMETERS: dict[str, dict[str, Check]] = {
     "mesh": {
-        **{
-            name: Bool()
-            for name in (
-                "show_edges",
-                "show_vertices",
-                "show_normals",
-                "show_boundary",
-                "show_dual_edges",
-                "overlay",
-            )
-        },
+        **{name: Bool() for name in MESH_TOGGLES},
         "palette": Choice(tuple(PALETTES)),
     },
     "reconstruction": {

@@ -334,6 +334,14 @@ def diverged(comparison: MeshComparison) -> bool:
     return transfer.diverged(comparison.bounding_box_diagonal_ratio)
 
 
+def input_title(request: SmoothingRequest) -> str:
+    """The input view's title: the loaded mesh (Fig. 7) or the noise that perturbed it."""
+    if request.sigma <= 0:
+        return "Input: the loaded mesh (no noise, Fig. 7)"
+    kind = "normal error" if request.noise == "normal" else "isotropic noise"
+    return f"Noisy input: {kind}, σ = {request.sigma:g} ℓ̄, seed {request.seed}"
+
+
 def readout_html(outcome: SmoothingOutcome) -> tuple[str, list[str]]:
     """The readout table (RMS and max d_v, mean normal angle, volume ratio of the input and
     of both results) as rich text, and the names of the results that diverged."""

@@ -7,6 +7,7 @@ from PySide6.QtCore import QTimer
 from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QVBoxLayout
 
 from ....core.table1 import valence_class
+from ...lessons.loader import MESH_TOGGLES
 from ...scene.dual import dual_edges_polydata, dual_polydata
 from ...scene.palette import OUTLINE_ON_DARK, PALETTES, PAPER_PALETTE, legend_html
 from ...scene.primal import boundary_polydata, normals_polydata, primal_polydata, vertices_polydata
@@ -223,14 +224,7 @@ class MeshPanel(Panel):
             point_data={"valence": k, "table1_class": valence_class(k)},
         )
 
-    _TOGGLES = (
-        "show_edges",
-        "show_vertices",
-        "show_normals",
-        "show_boundary",
-        "show_dual_edges",
-        "overlay",
-    )
+    _TOGGLES = MESH_TOGGLES
 
     STATE_SCHEMA = Table(
         {**dict.fromkeys(_TOGGLES, Bool()), "palette": Choice(tuple(PALETTES))},

@@ -39,20 +39,25 @@ from PySide6.QtWidgets import (
 )
 from vtkmodules.vtkRenderingCore import vtkCellPicker
 
-from ....core.errors import MeshError, NotReconstructibleError
-from ....core.reconstruction.methods import NO_SEED_REASON
-from ....core.reconstruction.noise import (
-    NOISE_METHODS,
-    PAPER_EPSILON,
-    TARGETS,
-    NoiseResult,
-    noise_propagation,
-)
+from ....core.reconstruction.noise import NOISE_METHODS, PAPER_EPSILON, TARGETS, NoiseResult
 from ...scene.charts import (
     noise_chart,
     noise_figure,
     noise_lines,
     update_noise_figure,
+)
+from ...scene.noise_session import (
+    D_V_BAR,
+    NoiseOutcome,
+    NoiseRequest,
+    colour_range,
+    failure,
+    picked_barycenter_polydata,
+    picked_face_polydata,
+    plot_columns,
+    run_noise_experiment,
+    seed_edge_polydata,
+    unused_dual_vertex_html,
 )
 from ...scene.palette import ERROR_CMAP
 from ...scene.primal import primal_polydata
@@ -71,10 +76,6 @@ TARGET_LABELS = {
 SEED_COLOUR = "#ff1f5b"
 PICK_COLOUR = "#ff00ff"
 ZERO_COLOUR = "#d9d9d9"
-ROUND_OFF_FRACTION = 1e-3
-"""Errors below this fraction of the input perturbation are round-off of cancellations (the
-true error is the perturbation times integer multipliers, or exactly 0): log colours start
-there and draw them in the grey of zero, labelled below the bar."""
 CLICK_TOLERANCE_PX = 4
 """A press and release closer than this (pixels) is a click (a pick), not a rotation."""
 
@@ -278,51 +279,23 @@ class NoisePanel(Panel):
             show_edges=False,
             smooth_shading=False,
             below_color=ZERO_COLOUR,
-            scalar_bar_args={
-                "title": "d_v",
-                "fmt": "%.1e",
-                "n_labels": 5,
-                "vertical": True,
-                "position_x": 0.86,
-                "position_y": 0.12,
-                "width": 0.07,
-                "height": 0.76,
-                "title_font_size": 14,
-                "label_font_size": 12,
-                "color": "black",
-            },
+            scalar_bar_args=dict(D_V_BAR),
         )
         self._surface_actor = self.view.actors["surface"]
         self._picker.InitializePickList()
         self._picker.AddPickList(self._surface_actor)
-        points = np.asarray(mesh.points)
-        self.view.show(
-            "seed edge",
-            pv.PolyData(points[:2].copy(), lines=np.array([2, 0, 1])),
-            color=SEED_COLOUR,
-            line_width=8,
-            point_size=18,
-            render_points_as_spheres=True,
-            render_lines_as_tubes=True,
-            pickable=False,
-        )
-        tri = points[mesh.faces[0]]
-        self.view.show(
-            "picked face",
-            pv.PolyData(tri.copy(), lines=np.array([4, 0, 1, 2, 0])),
-            color=PICK_COLOUR,
-            line_width=5,
-            render_lines_as_tubes=True,
-            pickable=False,
-        )
-        self.view.show(
-            "picked b_j",
-            pv.PolyData(mesh.face_barycenters[:1].copy()),
-            color=PICK_COLOUR,
-            point_size=11,
-            render_points_as_spheres=True,
-            pickable=False,
-        )
+        markers = {
+            "seed edge": (seed_edge_polydata(mesh.points), SEED_COLOUR, 8, 18),
+            "picked face": (picked_face_polydata(mesh), PICK_COLOUR, 5, None),
+            "picked b_j": (picked_barycenter_polydata(mesh), PICK_COLOUR, None, 11),
+        }
+        for key, (poly, colour, line_width, point_size) in markers.items():
+            style = {"pickable": False, "color": colour}
+            if line_width is not None:
+                style.update(line_width=line_width, render_lines_as_tubes=True)
+            if point_size is not None:
+                style.update(point_size=point_size, render_points_as_spheres=True)
+            self.view.show(key, poly, **style)
         for key in ("seed edge", "picked face", "picked b_j"):
             self.view.set_visible(key, False)
         self._colour_mesh(render=False)
@@ -342,20 +315,25 @@ class NoisePanel(Panel):
             self.run()
 
     # ------------------------------------------------------------------ running
+    def request(self) -> NoiseRequest:
+        """The experiment the controls stand for (app.scene.noise_session)."""
+        target, method = self.current_target, self.current_method
+        sigma = float(self.sigma.value())
+        manual_alpha = method == "regularized" and not self.alpha_auto.isChecked()
+        return NoiseRequest(
+            method=method,
+            target=target,
+            epsilon=sigma if target == "all" else float(self.epsilon.value()),
+            sigma=sigma if target == "all" else 0.0,
+            seed=int(self.random_seed.value()),
+            dual_vertex=self.dual_vertex.value() if self.dual_vertex.value() >= 0 else None,
+            alpha=float(self.alpha.value()) if manual_alpha else None,
+        )
+
     def parameters(self) -> dict:
         """The keyword arguments of core.reconstruction.noise.noise_propagation that the controls
         stand for."""
-        target = self.current_target
-        params: dict = {"target": target, "epsilon": float(self.epsilon.value())}
-        if self.current_method == "regularized" and not self.alpha_auto.isChecked():
-            params["alpha"] = float(self.alpha.value())
-        if target == "dual-vertex" and self.dual_vertex.value() >= 0:
-            params["dual_vertex"] = int(self.dual_vertex.value())
-        if target == "all":
-            params["epsilon"] = float(self.sigma.value())
-            params["sigma"] = float(self.sigma.value())
-            params["seed"] = int(self.random_seed.value())
-        return params
+        return self.request().kwargs()
 
     def run(self) -> None:
         """Run the experiment (and the same at 2e, for the linearity readout) in the background."""
@@ -363,24 +341,10 @@ class NoisePanel(Panel):
         if mesh is None:
             return
         self._stale = False
-        params = self.parameters()
-        method = self.current_method
-        alpha = params.pop("alpha", None)
+        request = self.request()
 
-        def job(progress):
-            own = {"alpha": alpha} if method == "regularized" else {}
-            result = noise_propagation(mesh, method=method, **params, **own)
-            progress(0.5)
-            doubled = dict(params, epsilon=2.0 * params["epsilon"])
-            if "sigma" in doubled:
-                doubled["sigma"] = 2.0 * params["sigma"]
-            if result.dual_vertex is not None:
-                doubled["dual_vertex"] = result.dual_vertex
-            twice = noise_propagation(mesh, method=method, **doubled, **own)
-            progress(1.0)
-            ratio = twice.c_v / result.c_v if result.c_v > 0 else float("nan")
-            same = dict(params, dual_vertex=result.dual_vertex) if result.dual_vertex else params
-            return mesh, result, ratio, (mesh, method, result, same, alpha)
+        def job(progress) -> NoiseOutcome:
+            return run_noise_experiment(mesh, request, progress)
 
         self.readout.setText(self.readout.text() or "running…")
         self.hold_repaints()  # the controls, texts and view appear together (update_hold)
@@ -392,55 +356,34 @@ class NoisePanel(Panel):
         finally:
             self.release_repaints()
 
-    def _show_done(self, value) -> None:
-        mesh, result, ratio, compare_request = value
-        if mesh is not self.document.mesh:
+    def _show_done(self, outcome: NoiseOutcome) -> None:
+        if outcome.mesh is not self.document.mesh:
             return  # a result for a mesh that has since been replaced
-        self.result, self.linearity, self.error_message = result, ratio, None
+        result = outcome.result
+        self.result, self.linearity, self.error_message = result, outcome.linearity, None
         if result.target == "dual-vertex" and result.dual_vertex is not None:
             self.dual_vertex.blockSignals(True)
             self.dual_vertex.setValue(int(result.dual_vertex))
             self.dual_vertex.blockSignals(False)
         self.document.set_result("noise", result)
         if result.target == "dual-vertex" and not result.used_by_propagation:
-            j = result.dual_vertex
-            self._set_message(
-                f"<b>b<sub>{j}</sub> is not used by the propagation</b>: eq. (3) determined every "
-                f"vertex of face {j} from other faces and face {j} is in neither seed fan, so "
-                "moving its barycenter changes nothing — <b>the error is zero everywhere</b>. "
-                "(The BFS uses only about half of the barycenters; pick another face.)",
-                "warning",
-            )
+            self._set_message(unused_dual_vertex_html(int(result.dual_vertex)), "warning")
         else:
             self._set_message("")
         self._show_result()
-        self.comparer.ask(compare_request)
+        self.comparer.ask(outcome.compare_request)
 
     def _on_error(self, exc: Exception) -> None:
         self.release_repaints()  # (before a dialog opens)
         self.result, self.linearity = None, None
         self.comparer.clear()
-        self.chart_message = "No experiment: see the message above the views"
-        if isinstance(exc, NotReconstructibleError):
-            reason = NO_SEED_REASON if NO_SEED_REASON in str(exc) else str(exc)
-            text = (
-                f"<b>No noise experiment on this mesh</b>: {reason}. Sec. 4.3 perturbs the "
-                "input of the reconstruction, which starts from eq. (4) at such an edge "
-                "(Theorem 2's condition is not sufficient; see PAPER-NOTES)."
-            )
-            self.chart_message = (
-                "No odd–odd seed edge (v, w) for eq. (4):\nno noise experiment on this mesh"
-            )
-        elif isinstance(exc, MeshError):
-            text = f"<b>Noise experiment failed:</b> {exc}"
+        shown = failure(exc)
+        self.chart_message = shown.chart_message
+        if shown.dialog is not None:
             show_error = getattr(self.window(), "show_error", None)
             if show_error is not None:
-                show_error("Noise experiment failed", str(exc))
-        else:
-            text = f"<b>Unexpected error in the noise experiment:</b> {type(exc).__name__}: {exc}"
-            show_error = getattr(self.window(), "show_error", None)
-            if show_error is not None:
-                show_error("Noise experiment failed", text)
+                show_error("Noise experiment failed", shown.dialog)
+        text = shown.html
         self.error_message = text
         self._set_message(text, "error")
         self._show_result()
@@ -535,28 +478,14 @@ class NoisePanel(Panel):
         surface.Modified()
         actor = self.view.actors["surface"]
         lut = actor.mapper.lookup_table
-        positive = d_v[d_v > 0]
         bars = self.view.plotter.scalar_bars
         bar = bars["d_v"] if "d_v" in bars.keys() else None
-        coloured = bool(positive.size)  # no result, or zero everywhere: plain grey, no bar
-        actor.mapper.scalar_visibility = coloured
+        perturbation = input_size(self.result) if self.result else 0.0
+        scale = colour_range(d_v, self.log_colours.isChecked(), perturbation)
+        coloured, clim, zeros = scale.coloured, scale.clim, scale.zeros_below
+        actor.mapper.scalar_visibility = coloured  # no result, or d_v = 0: grey, no bar
         actor.prop.color = ZERO_COLOUR
-        below = "0"
-        if coloured and self.log_colours.isChecked():
-            high = float(positive.max())
-            floor = ROUND_OFF_FRACTION * input_size(self.result) if self.result else 0.0
-            low = max(float(positive.min()), floor)
-            if high <= low:
-                low = high / 10.0
-            if np.any(positive < low):
-                below = f"<{low:.0e}"
-            lut.log_scale = True
-            clim = (low, high)
-            zeros = bool(np.any(d_v < low))
-        else:
-            lut.log_scale = False
-            clim = (0.0, float(positive.max()) if coloured else 1.0)
-            zeros = False
+        lut.log_scale = scale.log_scale
         # the below-range colour only when something is below: with it always on, values
         # exactly at the lower limit sample the grey texel along interpolation seams
         lut.below_range_color = ZERO_COLOUR if zeros else None
@@ -565,7 +494,7 @@ class NoisePanel(Panel):
         if bar is not None:
             bar.SetVisibility(coloured)
             bar.SetDrawBelowRangeSwatch(zeros)
-            bar.SetBelowRangeAnnotation(below)
+            bar.SetBelowRangeAnnotation(scale.below_label)
             bar.SetTitle("d_v (log)" if lut.log_scale else "d_v")
         if render:
             self.view.render()
@@ -689,16 +618,7 @@ class NoisePanel(Panel):
     def plot_data(self) -> dict[str, list]:
         """CSV columns of the charts: sorted d_v (n_V rows), sorted d_n (n_F) and per BFS depth
         k = 0..D the max and mean of d_v (D + 1); columns have their own lengths."""
-        result = self.result
-        if result is None:
-            return {}
-        return {
-            "d_v_sorted": result.d_v_sorted.tolist(),
-            "d_n_sorted": result.d_n_sorted.tolist(),
-            "depth": list(range(result.depth_max.shape[0])),
-            "d_v_max_at_depth": result.depth_max.tolist(),
-            "d_v_mean_at_depth": result.depth_mean.tolist(),
-        }
+        return plot_columns(self.result) if self.result is not None else {}
 
     def chart_lines(self) -> dict:
         """The matplotlib lines of the charts by name (d_v, d_n, depth_max, depth_mean, fit)."""

@@ -11,7 +11,6 @@ P + t·basis[:, j] of eq. (6) while the dual residual max‖N_FV P − B‖ stay
 from __future__ import annotations
 
 import numpy as np
-import pyvista as pv
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (
     QCheckBox,
@@ -32,17 +31,27 @@ from ...scene import reconstruction_readouts as readouts
 from ...scene.palette import ERROR_CMAP
 from ...scene.reconstruction import (
     DISPLAY_CAP,
-    ERROR_FLOOR,
     bounding_box_diagonal,
     display_points,
     dual_residual,
-    kernel_family_points,
-    newest_count,
     propagation_polydata,
     reconstruction_polydata,
     seed_polydata,
     set_propagation_step,
     vertex_errors,
+)
+from ...scene.reconstruction_session import (
+    DEPTH_BAR,
+    KERNEL_STEPS,
+    KernelFamily,
+    error_bar,
+    kernel_family,
+    plot_columns,
+    replay_note,
+    result_title,
+    step_note,
+    step_texts,
+    surface_polydata,
 )
 from ...schema import Choice, Table
 from .base import Panel, ResultMesh
@@ -56,10 +65,6 @@ METHOD_LABELS = {
 }
 COLOUR_MODES = ("newest faces", "BFS depth")
 AXES = ("x", "y", "z")
-KERNEL_STEPS = 1000
-"""Kernel sliders run over −KERNEL_STEPS..KERNEL_STEPS."""
-KERNEL_REACH = 0.25
-"""At a kernel slider's end the vertex that moves most moves this × the bbox diagonal."""
 MAX_KERNEL_SLIDERS = 8
 NAN_COLOUR = "#d9d9d9"
 """Undetermined vertices (no seed reached them)."""
@@ -83,8 +88,7 @@ class ReconstructionPanel(Panel):
         self.result_dual: DualMesh | None = None
         self.reference: np.ndarray | None = None
         self.diagonal = 1.0
-        self.offsets = np.zeros((0, 3))
-        self.amplitudes = np.zeros(0)
+        self.family: KernelFamily | None = None  # same dual (eq. 6); the sliders' member
         self.residual = float("nan")
         self._reset_camera = True
         self._bar_titles: dict[str, str] = {}
@@ -95,8 +99,18 @@ class ReconstructionPanel(Panel):
 
         self.result_view = self.add_view("Reconstruction from the dual: error per vertex")
         self.step_view = self.add_view("Propagation of eq. (3) in BFS order")
+        controls = self._build_controls()
+        views = QHBoxLayout()
+        views.addWidget(self.result_view, 1)
+        views.addWidget(self.step_view, 1)
+        layout = QVBoxLayout(self)
+        layout.addLayout(controls)
+        layout.addLayout(views, 1)
+        layout.addWidget(self._build_bottom())
+        self._connect()
 
-        # ---- top controls
+    def _build_controls(self) -> QHBoxLayout:
+        """Method, Reconstruct and the display toggles (the row above the views)."""
         self.method = QComboBox()
         for name in METHODS:
             self.method.addItem(METHOD_LABELS.get(name, name), name)
@@ -127,12 +141,10 @@ class ReconstructionPanel(Panel):
         controls.addStretch(1)
         controls.addWidget(QLabel("Propagation colour"))
         controls.addWidget(self.colour_by)
+        return controls
 
-        views = QHBoxLayout()
-        views.addWidget(self.result_view, 1)
-        views.addWidget(self.step_view, 1)
-
-        # ---- step slider
+    def _build_bottom(self) -> QWidget:
+        """The step slider of the replay, the kernel family's box and the readouts."""
         self.step_slider = QSlider(Qt.Orientation.Horizontal)
         self.step_slider.setRange(0, 0)
         self.step_label = QLabel("step 0 / 0")
@@ -144,7 +156,26 @@ class ReconstructionPanel(Panel):
         steps.addWidget(self.step_slider, 1)
         steps.addWidget(self.step_label)
 
-        # ---- kernel family
+        bottom = QWidget()
+        bottom_layout = QVBoxLayout(bottom)
+        bottom_layout.setContentsMargins(0, 0, 0, 0)
+        bottom_layout.addLayout(steps)
+        bottom_layout.addWidget(self.step_note)
+        bottom_layout.addWidget(self._build_kernel_box())
+        # ---- readouts
+        self.verdict = QLabel("no result")
+        self.verdict.setObjectName("verdictReadout")
+        self.verdict.setWordWrap(True)
+        self.verdict.setTextFormat(Qt.TextFormat.RichText)
+        self.stats = QLabel("")
+        self.stats.setObjectName("instabilityReadout")
+        self.stats.setWordWrap(True)
+        bottom_layout.addWidget(self.verdict)
+        bottom_layout.addWidget(self.stats)
+        return bottom
+
+    def _build_kernel_box(self) -> QGroupBox:
+        """The kernel family: one slider per direction of ker N_FV (shown when d > 0)."""
         self.kernel_box = QGroupBox("Kernel of N_FV: different meshes, the same dual")
         self.axis = QComboBox()
         self.axis.addItems(AXES)
@@ -171,30 +202,9 @@ class ReconstructionPanel(Panel):
         kernel_layout.addLayout(self.kernel_grid)
         kernel_layout.addWidget(self.residual_label)
         self.kernel_box.hide()
+        return self.kernel_box
 
-        # ---- readouts
-        self.verdict = QLabel("no result")
-        self.verdict.setObjectName("verdictReadout")
-        self.verdict.setWordWrap(True)
-        self.verdict.setTextFormat(Qt.TextFormat.RichText)
-        self.stats = QLabel("")
-        self.stats.setObjectName("instabilityReadout")
-        self.stats.setWordWrap(True)
-
-        bottom = QWidget()
-        bottom_layout = QVBoxLayout(bottom)
-        bottom_layout.setContentsMargins(0, 0, 0, 0)
-        bottom_layout.addLayout(steps)
-        bottom_layout.addWidget(self.step_note)
-        bottom_layout.addWidget(self.kernel_box)
-        bottom_layout.addWidget(self.verdict)
-        bottom_layout.addWidget(self.stats)
-
-        layout = QVBoxLayout(self)
-        layout.addLayout(controls)
-        layout.addLayout(views, 1)
-        layout.addWidget(bottom)
-
+    def _connect(self) -> None:
         self.run_button.clicked.connect(self.run)
         self.method.currentIndexChanged.connect(lambda _: self.run())
         self.log_scale.toggled.connect(lambda _: self.refresh_geometry())
@@ -218,6 +228,7 @@ class ReconstructionPanel(Panel):
     def on_mesh_changed(self) -> None:
         self.result = None
         self.result_dual = None
+        self.family = None
         self._reset_camera = True
         for view in self.views:
             view.clear()
@@ -276,42 +287,15 @@ class ReconstructionPanel(Panel):
         self.result_dual = dual if dual is not None else self.document.dual
         self.reference = np.asarray(mesh.points, dtype=np.float64)
         self.diagonal = max(bounding_box_diagonal(self.reference), np.finfo(float).tiny)
-        d = int(result.kernel.basis.shape[1]) if result.kernel.basis.ndim == 2 else 0
-        self.offsets = np.zeros((d, 3))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            peak = np.abs(result.kernel.basis).max(axis=0) if d else np.zeros(0)
-        self.amplitudes = np.where(peak > 0, KERNEL_REACH * self.diagonal / peak, 0.0)
-        if d:  # the sliders must reach the input mesh, which is in the family
-            reach = np.abs(self._input_offsets()).max(axis=1)
-            self.amplitudes = np.where(
-                peak > 0, np.maximum(self.amplitudes, 1.25 * np.nan_to_num(reach)), 0.0
-            )
-        self._build_kernel_sliders(d)
+        self.family = kernel_family(result, self.reference, self.diagonal)
+        self._build_kernel_sliders(self.family.dimension)
         order = np.asarray(result.visiting_order)
         self.step_slider.blockSignals(True)
         self.step_slider.setRange(0, int(order.shape[0]))
         self.step_slider.setValue(int(order.shape[0]))
         self.step_slider.blockSignals(False)
         self.step_slider.setEnabled(order.shape[0] > 0)
-        if result.method == "least-squares":
-            self.step_note.setText(
-                "Least squares (eq. 6) solves every face equation at once: there is no "
-                "propagation to replay, so the step slider is disabled."
-            )
-        elif order.shape[0] == 0:
-            self.step_note.setText(
-                "No seed edge, so eq. (3) never started: nothing to replay (step slider disabled)."
-            )
-        elif order.shape[0] < mesh.n_faces:
-            self.step_note.setText(
-                f"The BFS reached {order.shape[0]} of {mesh.n_faces} faces "
-                "(components without a seed are not visited)."
-            )
-        else:
-            self.step_note.setText(
-                f"Replay eq. (3) face by face; the newest {newest_count(mesh.n_faces)} faces "
-                "(~1 %) are highlighted."
-            )
+        self.step_note.setText(step_note(result, mesh.n_faces))
         self.refresh_geometry(render=False)
         self.refresh_propagation(True, render=False)
         self._update_verdict()
@@ -326,10 +310,13 @@ class ReconstructionPanel(Panel):
 
     def current_points(self) -> np.ndarray:
         """The reconstructed P moved along the kernel by the sliders (P + basis @ T)."""
-        assert self.result is not None
-        if self.offsets.shape[0] == 0:
-            return np.asarray(self.result.points, dtype=np.float64)
-        return kernel_family_points(self.result.points, self.result.kernel.basis, self.offsets)
+        assert self.result is not None and self.family is not None
+        return self.family.member()
+
+    @property
+    def offsets(self) -> np.ndarray:
+        """T (d × 3), the sliders' member of the kernel family."""
+        return self.family.offsets if self.family is not None else np.zeros((0, 3))
 
     def _show_with_bar(self, view, key: str, poly, style: str, **kwargs) -> object:
         """``view.show`` that re-adds the actor (and the view's only scalar bar) when the
@@ -370,25 +357,10 @@ class ReconstructionPanel(Panel):
             **({"above_color": NONFINITE_COLOUR} if display.n_nonfinite else {}),
             show_edges=self.show_edges.isChecked(),
             edge_color="#444444",
-            scalar_bar_args={
-                "title": display.title,
-                **({"above_label": "inf"} if display.n_nonfinite else {}),
-                "fmt": "%.1f" if display.log else "%.2e",
-                "n_labels": 5,
-                "vertical": True,
-                "position_x": 0.86,
-                "position_y": 0.1,
-                "height": 0.8,
-                "width": 0.08,
-            },
+            scalar_bar_args=error_bar(display),
         )
         actor.mapper.scalar_range = display.clim
-        title = "Reconstruction from the dual: error ‖p − p_input‖ per vertex"
-        if display.n_undetermined:
-            title += f" (grey: {display.n_undetermined} undetermined)"
-        if display.n_nonfinite:
-            title += f" (magenta: {display.n_nonfinite} non-finite)"
-        self.result_view.title.setText(title)
+        self.result_view.title.setText(result_title(display))
         lines, ends = seed_polydata(shown, result.seed_edges[:1])
         others, _ = seed_polydata(shown, result.seed_edges[1:])
         for view in (self.result_view, self.step_view):
@@ -406,7 +378,7 @@ class ReconstructionPanel(Panel):
         # a new mesh, whose views still hold the old one's; issue 32's monkey)
         ghost = self.step_view.datasets.get("ghost")
         if ghost is None or ghost.n_points != shown.shape[0]:
-            ghost_poly = pv.PolyData.from_regular_faces(shown, np.asarray(result.faces))
+            ghost_poly = surface_polydata(shown, result.faces)
             self.step_view.remove("ghost")
             self.step_view.show(
                 "ghost", ghost_poly, color="#d0d0d0", opacity=0.2, show_scalar_bar=False
@@ -461,15 +433,7 @@ class ReconstructionPanel(Panel):
                     show_scalar_bar=has_bfs,
                     show_edges=self.show_edges.isChecked(),
                     edge_color="#444444",
-                    scalar_bar_args={
-                        "title": "BFS depth",
-                        "fmt": "%.0f",
-                        "vertical": True,
-                        "position_x": 0.86,
-                        "position_y": 0.1,
-                        "height": 0.8,
-                        "width": 0.08,
-                    },
+                    scalar_bar_args=dict(DEPTH_BAR),
                 )
             else:
                 view.show(
@@ -486,7 +450,7 @@ class ReconstructionPanel(Panel):
             if "input" not in view.datasets and self.reference is not None:
                 view.show(
                     "input",
-                    pv.PolyData.from_regular_faces(self.reference, np.asarray(result.faces)),
+                    surface_polydata(self.reference, result.faces),
                     color="#c6dbef",
                     show_edges=True,
                     edge_color="#6b8bb0",
@@ -496,9 +460,7 @@ class ReconstructionPanel(Panel):
                 view.plotter.remove_actor("note", render=False)
             else:
                 view.plotter.add_text(
-                    "least squares (eq. 6): no propagation to replay; the input mesh is shown"
-                    if result.method == "least-squares"
-                    else "no seed edge: eq. (3) never started; the input mesh is shown",
+                    replay_note(result),
                     name="note",
                     position="upper_left",
                     font_size=11,
@@ -535,19 +497,8 @@ class ReconstructionPanel(Panel):
         result = self.result
         if result is None:
             return
-        order = result.visiting_order
-        s = self.step_slider.value()
-        text = f"step {s} / {order.shape[0]}"
-        if s:
-            last = int(order[s - 1])
-            text += f"  (face {last}, BFS depth {int(result.face_depth[last])})"
-        self.step_label.setText(text)
-        if order.shape[0]:
-            title = f"Propagation of eq. (3): {s} of {self.document.mesh.n_faces} faces visited"
-        elif result.method == "least-squares":
-            title = "No propagation (least squares): the input mesh M, for comparison"
-        else:
-            title = "No propagation (no seed edge): the input mesh M, for comparison"
+        label, title = step_texts(result, self.step_slider.value(), self.document.mesh.n_faces)
+        self.step_label.setText(label)
         self.step_view.title.setText(title)
 
     # ------------------------------------------------------------------ kernel family
@@ -583,46 +534,39 @@ class ReconstructionPanel(Panel):
     @_guarded
     def set_kernel_offset(self, j: int, value: int) -> None:
         """Move the chosen coordinate along kernel direction j: P + t·basis[:, j]."""
-        if self.result is None or j >= self.offsets.shape[0]:
+        family = self.family
+        if self.result is None or family is None or j >= family.dimension:
             return
         axis = self.axis.currentIndex()
-        self.offsets[j, axis] = value / KERNEL_STEPS * self.amplitudes[j]
-        self.kernel_labels[j].setText(f"t = {self.offsets[j, axis]:.4g} ({AXES[axis]})")
+        offset = family.set_offset(j, axis, value)
+        self.kernel_labels[j].setText(f"t = {offset:.4g} ({AXES[axis]})")
         self.refresh_geometry()
 
     @_guarded
     def _sync_kernel_sliders(self) -> None:
         """Show the chosen coordinate's offsets on the sliders (no geometry change)."""
         axis = self.axis.currentIndex()
+        if self.family is None:
+            return
         for j, slider in enumerate(self.kernel_sliders):
-            amplitude = self.amplitudes[j] if self.amplitudes[j] > 0 else 1.0
             slider.blockSignals(True)
-            position = round(float(self.offsets[j, axis] / amplitude * KERNEL_STEPS))
-            slider.setValue(max(-KERNEL_STEPS, min(KERNEL_STEPS, position)))
+            slider.setValue(self.family.position(j, axis))
             slider.blockSignals(False)
-            self.kernel_labels[j].setText(f"t = {self.offsets[j, axis]:.4g} ({AXES[axis]})")
-
-    def _input_offsets(self) -> np.ndarray:
-        """(d, 3) t that moves P onto the input mesh's component in the kernel (basis is
-        orthonormal, so it is basisᵀ (P_input − P))."""
-        assert self.result is not None and self.reference is not None
-        basis = np.asarray(self.result.kernel.basis, dtype=np.float64)
-        with np.errstate(all="ignore"):
-            delta = self.reference - np.asarray(self.result.points, dtype=np.float64)
-            return basis.T @ np.where(np.isfinite(delta), delta, 0.0)
+            self.kernel_labels[j].setText(f"t = {self.family.offsets[j, axis]:.4g} ({AXES[axis]})")
 
     @_guarded
     def snap_kernel_to_input(self) -> None:
         """Move along the family to the member closest to the input mesh."""
-        if self.result is None or self.offsets.shape[0] == 0:
+        if self.result is None or self.family is None or self.family.dimension == 0:
             return
-        self.offsets = self._input_offsets()
+        self.family.offsets = self.family.input_offsets()
         self._sync_kernel_sliders()
         self.refresh_geometry()
 
     @_guarded
     def reset_kernel_offsets(self) -> None:
-        self.offsets[:] = 0.0
+        if self.family is not None:
+            self.family.offsets[:] = 0.0
         self._sync_kernel_sliders()
         self.refresh_geometry()
 
@@ -693,13 +637,4 @@ class ReconstructionPanel(Panel):
         result = self.result
         if result is None:
             return {}
-        errors = self.errors
-        with np.errstate(divide="ignore", invalid="ignore"):
-            log10 = np.log10(np.maximum(errors, ERROR_FLOOR))
-        return {
-            "vertex": list(range(errors.shape[0])),
-            "error": errors.tolist(),
-            "log10_error": log10.tolist(),
-            "vertex_bfs_depth": np.asarray(result.vertex_depth).tolist(),
-            "determined": np.asarray(result.determined, dtype=int).tolist(),
-        }
+        return plot_columns(result, self.errors)

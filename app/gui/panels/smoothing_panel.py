@@ -38,9 +38,8 @@ from PySide6.QtWidgets import QSizePolicy
 
 from ....core import operators
 from ....core.errors import MeshError
-from ....core.kernels import one_thread_here
 from ....core.mesh import TriMesh
-from ....core.smoothing import perturbation, transfer
+from ....core.smoothing import perturbation
 from ....core.smoothing.methods import (
     PAPER_ITERATIONS,
     PAPER_LAMBDA,
@@ -55,6 +54,7 @@ from ...scene.smoothing_session import (
     SmoothingOutcome,
     SmoothingRequest,
     SmoothingSession,
+    input_title,
     readout_html,
     rules_html,
 )
@@ -64,6 +64,7 @@ from ..views import MeshView
 from .base import Panel
 from .base import guarded as _guarded
 from .controls import ValueControl
+from .smoothing_charts import GAP_KEY, SmoothingCharts
 from .smoothing_layout import (
     K_MAX,
     LAMBDA_STEPS,
@@ -77,12 +78,8 @@ AHEAD_KEY = "smoothing ahead"
 """The job computing the slider's predicted next value while the views render."""
 AHEAD_FIELDS = {"lam": "lam", "mu": "mu", "k": "k"}
 """Controls whose steady steps are computed ahead, by the request field they set."""
-GAP_KEY = "smoothing gap"
-SPARSITY_KEY = "smoothing sparsity"
 SUPERSEDE_MS = 250
 """A job in flight longer than this is cancelled by a newer request instead of awaited."""
-GAP_DELAY_MS = 400
-"""The gap chart is recomputed this long after the last parameter change (not mid-drag)."""
 PRIMAL_TITLES = {"taubin": "Taubin λ|μ: f^k(L) P", "laplacian": "Laplacian, eq. (7): f_λ^k(L) P"}
 DUAL_TITLES = {
     "taubin": "Dual smoothing, eq. (8): N_VF f^k(L′) N_FV P",
@@ -92,7 +89,7 @@ DUAL_TITLES = {
 
 # --------------------------------------------------------------------------- widgets
 # --------------------------------------------------------------------------- panel
-class SmoothingPanel(SmoothingControls, Panel):
+class SmoothingPanel(SmoothingControls, SmoothingCharts, Panel):
     """Sec. 5: noise, dual Laplacian smoothing (eq. 8) against Taubin, errors, claims."""
 
     title = "Smoothing (Figs. 7, 9, 10)"
@@ -521,7 +518,7 @@ class SmoothingPanel(SmoothingControls, Panel):
                 self.input_view.datasets["surface"], outcome.noisy.points, noisy.d_v, noisy.d_n
             )
             self._shown_noisy = outcome.noisy
-            self.input_view.title.setText(self._input_title(outcome.request))
+            self.input_view.title.setText(input_title(outcome.request))
             changed.insert(0, self.input_view)
         method = outcome.request.method
         for view, titles in ((self.dual_view, DUAL_TITLES), (self.primal_view, PRIMAL_TITLES)):
@@ -590,13 +587,6 @@ class SmoothingPanel(SmoothingControls, Panel):
                 actor.prop.show_edges = bool(checked)
         self._render(self.views)
 
-    @staticmethod
-    def _input_title(request: SmoothingRequest) -> str:
-        if request.sigma <= 0:
-            return "Input: the loaded mesh (no noise, Fig. 7)"
-        kind = "normal error" if request.noise == "normal" else "isotropic noise"
-        return f"Noisy input: {kind}, σ = {request.sigma:g} ℓ̄, seed {request.seed}"
-
     # ------------------------------------------------------------------ readouts
     def _update_readout(self) -> None:
         if self.outcome is None:
@@ -628,116 +618,6 @@ class SmoothingPanel(SmoothingControls, Panel):
         self._transfer_key = key
         scene.update_transfer(self.transfer_canvas.figure, request.lam, request.dual_mu, request.k)
         self.transfer_canvas.update_animated()
-
-    # ------------------------------------------------------------------ gap chart
-    def _schedule_gap(self) -> None:
-        outcome = self.outcome
-        if outcome is None:
-            return
-        key = outcome.request.run_key
-        if key != self._gap_key:
-            self._gap_timer.start(GAP_DELAY_MS)
-
-    @_guarded
-    def _run_gap(self) -> None:
-        outcome, session = self.outcome, self.session
-        if outcome is None or session is None or outcome.clean is not session.clean:
-            return
-        if self._dragging or self._inflight is not None:
-            self._gap_timer.start(GAP_DELAY_MS)
-            return
-        request, noisy = outcome.request, outcome.noisy
-        self._gap_key = request.run_key
-        cached = self._norms.get(id(noisy.topology))
-        norms = cached[1] if cached is not None and cached[0] is noisy.topology else None
-        scene.update_gap(self.gap_canvas.figure, self.gap, "measuring…")
-        self.gap_canvas.draw_idle()
-
-        def job(progress):
-            one_thread_here()
-            found = norms
-            if found is None and request.method == "taubin":
-                found = (
-                    transfer.spectral_norm(operators.average_fv(noisy)),
-                    transfer.spectral_norm(operators.average_vf(noisy)),
-                )
-            progress(0.3)
-            series = scene.gap_series(
-                noisy, request.lam, request.mu, K_MAX, found or (float("nan"),) * 2,
-                primal_method=request.method, weights=request.weights,
-                fix_boundary=request.fix_boundary, progress=progress,
-            )  # fmt: skip
-            return request, noisy, found, series
-
-        self.runner.submit(GAP_KEY, job, self._gap_done, self._gap_error)
-
-    @_guarded
-    def _gap_done(self, value) -> None:
-        _request, noisy, norms, series = value
-        if self.session is None or self.outcome is None or noisy is not self.outcome.noisy:
-            return
-        if norms is not None:
-            self._norms[id(noisy.topology)] = (noisy.topology, norms)
-        self.gap = series
-        scene.update_gap(self.gap_canvas.figure, series)
-        scene.set_gap_marker(self.gap_canvas.figure, self.outcome.request.k)
-        self.gap_canvas.draw_idle()
-
-    def _gap_error(self, exc: Exception) -> None:
-        self._gap_key = None
-        scene.update_gap(self.gap_canvas.figure, None, f"gap not measured: {exc}")
-        self.gap_canvas.draw_idle()
-
-    # ------------------------------------------------------------------ sparsity
-    @_guarded
-    def _update_sparsity(self) -> None:
-        mesh = self.document.mesh
-        if mesh is None or self._sparsity_for is mesh.topology:
-            return
-        self._sparsity_for = mesh.topology
-        figure = self.sparsity_canvas.figure
-        figure.clear()
-        figure.text(0.5, 0.5, "sparsity of L and L′…", ha="center", va="center")
-        self.sparsity_canvas.draw_idle()
-
-        def job(progress):
-            lap, dual_lap = operators.laplacian(mesh), operators.dual_laplacian(mesh)
-            progress(0.5)
-            images = (scene.sparsity_image(lap), scene.sparsity_image(dual_lap))
-            return mesh, lap, dual_lap, images
-
-        self.runner.submit(SPARSITY_KEY, job, self._sparsity_done, self._sparsity_error)
-
-    @_guarded
-    def _sparsity_done(self, value) -> None:
-        mesh, lap, dual_lap, images = value
-        if mesh is not self.document.mesh:
-            return
-        scene.draw_sparsity(self.sparsity_canvas.figure, lap, dual_lap, images)
-        self.sparsity_canvas._relayout = True
-        self.sparsity_canvas.draw_idle()
-
-    def _sparsity_error(self, exc: Exception) -> None:
-        self._sparsity_for = None
-        self._report(f"sparsity of L and L′: {exc}")
-
-    # ------------------------------------------------------------------ export
-    def plot_data(self) -> dict[str, list]:
-        """CSV columns: the transfer function (t, f^k), the gap chart (k, gap, bound) and
-        the errors per vertex of the two compared meshes."""
-        data: dict[str, list] = {}
-        lines = scene.transfer_lines(self.transfer_canvas.figure)
-        data["t"] = np.asarray(lines["f_k"].get_xdata(), dtype=float).tolist()
-        data["f_k"] = np.asarray(lines["f_k"].get_ydata(), dtype=float).tolist()
-        if self.gap is not None:
-            data["gap_k"] = self.gap.iterations.tolist()
-            data["gap"] = self.gap.gap.tolist()
-            if self.gap.bound is not None:
-                data["bound"] = self.gap.bound.tolist()
-        if self.outcome is not None:
-            data["d_v_dual"] = self.outcome.dual_errors.d_v.tolist()
-            data["d_v_primal"] = self.outcome.primal_errors.d_v.tolist()
-        return data
 
     def result_mesh(self):
         """The dual-smoothed mesh (eq. 8) with its errors (File → Save result)."""

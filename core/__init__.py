@@ -11,6 +11,17 @@ a :class:`TriMesh` or a ``(points, faces)`` pair of plain arrays (:mod:`core.coe
 >>> core.reconstruct(dual, "least-squares").reconstructed
 True
 
+Functions by task (the classes and exceptions follow them in ``help``):
+
+- meshes: ``read_mesh``, ``write_mesh``, ``read_polygons``, ``validate``, ``repair``,
+  ``as_mesh`` and the generators (``icosphere``, ``uv_torus``, ``grid``, ``subdivide``, …);
+- the dual (Sec. 3, Table 1, Theorem 1): ``dual_mesh``, ``save_dual``, ``load_dual``,
+  ``theorem1_residuals``;
+- reconstruction from the dual (Sec. 4.2, eq. 6): ``reconstruct``, ``match_corner_order``;
+- noise propagation (Sec. 4.3, Fig. 6): ``noise_propagation``;
+- smoothing (Sec. 5, eq. 8): ``smooth``, ``dual_smooth``, ``taubin_smooth``,
+  ``laplacian_smooth`` (each returns a ``SmoothingResult``), ``compare``.
+
 The names are listed once, in ``__init__.pyi`` beside this file; each loads its module the
 first time it is used (scientific-python's lazy_loader), so ``import`` stays cheap. No Qt,
 VTK or plotting is imported here (the import contracts in ``pyproject.toml`` enforce it).

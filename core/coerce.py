@@ -104,8 +104,13 @@ def as_mesh(mesh: object, function: str, argument: str = "mesh") -> TriMesh:
         got = problem
     else:
         got = _kind(mesh)
+    from .dual import DualMesh  # (here: core.dual imports this module)
+
+    hint = ""
+    if isinstance(mesh, DualMesh):  # e.g. write_mesh("d.ply", dual): duals have their own files
+        hint = "; a dual is written by core.save_dual and read back by core.load_dual"
     raise TypeError(
-        f"{function}: {argument} must be a TriMesh or a (points, faces) pair, got {got}"
+        f"{function}: {argument} must be a TriMesh or a (points, faces) pair, got {got}{hint}"
     )
 
 

@@ -160,6 +160,14 @@ def test_write_mesh_refuses_anything_else_with_a_type_error_and_writes_nothing(
     assert list(tmp_path.iterdir()) == []
 
 
+def test_write_mesh_given_a_dual_names_the_functions_that_write_and_read_duals(tmp_path):
+    path = tmp_path / "d.ply"
+    with pytest.raises(TypeError) as caught:
+        core.write_mesh(path, core.dual_mesh(core.icosphere(1)))
+    assert "core.save_dual" in str(caught.value) and "core.load_dual" in str(caught.value)
+    assert not path.exists()
+
+
 @pytest.mark.parametrize("suffix", [".off", ".ply", ".obj", ".stl", ".npz"])
 @pytest.mark.parametrize(
     "pair",

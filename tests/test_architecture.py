@@ -45,3 +45,21 @@ def test_importing_all_of_core_loads_no_gui_or_vtk_module():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+APP = CORE.parent / "app"
+DATASET_BUILDERS = {"PolyData", "UnstructuredGrid", "from_regular_faces", "from_irregular_faces"}
+
+
+def test_the_gui_builds_no_dataset_of_its_own():
+    """PolyData is built in app.scene only (docs/architecture.md): a panel binds widgets to
+    the scene's builders, so the headless figures and the window draw the same data."""
+    found = []
+    for path in sorted((APP / "gui").rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Call):
+                func = node.func
+                name = func.attr if isinstance(func, ast.Attribute) else getattr(func, "id", "")
+                if name in DATASET_BUILDERS:
+                    found.append(f"{path.relative_to(APP)}:{node.lineno} {name}(...)")
+    assert found == []

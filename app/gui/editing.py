@@ -17,7 +17,6 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
-import pyvista as pv
 from PySide6.QtCore import QEvent, QObject, Qt, QTimer
 from PySide6.QtWidgets import (
     QCheckBox,
@@ -30,6 +29,7 @@ from PySide6.QtWidgets import (
 )
 from vtkmodules.vtkRenderingCore import vtkCellPicker
 
+from ..scene.primal import point_polydata
 from .guard import qt_virtual
 
 if TYPE_CHECKING:
@@ -192,7 +192,7 @@ class VertexEditor(QObject):
         self._pending = None
         self.view.show(
             "edited vertex",
-            pv.PolyData(points[self.vertex][None, :]),
+            point_polydata(points[self.vertex]),
             color="#ff7f0e",
             point_size=14,
             render_points_as_spheres=True,

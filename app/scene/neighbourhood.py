@@ -421,3 +421,18 @@ def dual_face_polydata(mesh: TriMesh, nb: VertexNeighbourhood, lift: float | Non
     if nb.internal and nb.k >= 3:
         return pv.PolyData(points, lines=np.r_[nb.k + 1, order, 0])
     return pv.PolyData(points, lines=np.r_[nb.k, order])
+
+
+def point_subset(poly: pv.PolyData, chosen: np.ndarray, arrays: tuple[str, ...]) -> pv.PolyData:
+    """The ``chosen`` points of ``poly`` with copies of its point ``arrays``.
+
+    Copies on purpose: a slice of a pyvista array keeps a reference to the whole VTK array,
+    which pyvista would then attach to the new dataset with the old length.
+    """
+    chosen = np.asarray(chosen, dtype=bool)
+    if poly.n_points == 0 or not chosen.any():
+        return pv.PolyData()
+    subset = pv.PolyData(np.array(poly.points)[chosen])
+    for name in arrays:
+        subset.point_data[name] = np.array(poly.point_data[name])[chosen]
+    return subset

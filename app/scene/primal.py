@@ -43,3 +43,8 @@ def normals_polydata(mesh: TriMesh, scale: float | None = None) -> pv.PolyData:
 def vertices_polydata(mesh: TriMesh) -> pv.PolyData:
     """The referenced vertices as points."""
     return pv.PolyData(np.array(mesh.points, copy=True)[mesh.vertex_valence > 0])
+
+
+def point_polydata(point: np.ndarray) -> pv.PolyData:
+    """One point (a marker: the vertex being moved, a picked position)."""
+    return pv.PolyData(np.array(point, dtype=np.float64).reshape(1, 3))

@@ -40,6 +40,7 @@ from ...scene.neighbourhood import (
     dual_mask_polydata,
     faces_polydata,
     markers_polydata,
+    point_subset,
     primal_mask_polydata,
     ring_edges_polydata,
     ring_polydata,
@@ -83,21 +84,6 @@ def _sub(i: int) -> str:
 def _by_sign(sign: np.ndarray, plus: str, minus: str) -> np.ndarray:
     """(n, 3) uint8 colours: ``plus`` where the sign is positive, else ``minus``."""
     return np.where(np.asarray(sign)[:, None] > 0, hex_to_rgb(plus), hex_to_rgb(minus))
-
-
-def _point_subset(poly: pv.PolyData, chosen: np.ndarray, arrays: tuple[str, ...]) -> pv.PolyData:
-    """The ``chosen`` points of ``poly`` with copies of its point ``arrays``.
-
-    Copies on purpose: a slice of a pyvista array keeps a reference to the whole VTK array,
-    which pyvista would then attach to the new dataset with the old length.
-    """
-    chosen = np.asarray(chosen, dtype=bool)
-    if poly.n_points == 0 or not chosen.any():
-        return pv.PolyData()
-    subset = pv.PolyData(np.array(poly.points)[chosen])
-    for name in arrays:
-        subset.point_data[name] = np.array(poly.point_data[name])[chosen]
-    return subset
 
 
 def _legend_html() -> str:
@@ -387,7 +373,7 @@ class InspectorPanel(Panel):
             ("labels +", sign > 0, PLUS_POINT, "black"),
             ("labels -", sign < 0, MINUS_POINT, "white"),
         ):
-            subset = _point_subset(bary, chosen, ("label", "fan_slot", "face_index"))
+            subset = point_subset(bary, chosen, ("label", "fan_slot", "face_index"))
             self._labels(view, key, subset, colour, text_color=text)
         if nb.k == 0:
             for key in ("vw", "v a2", "markers", "vertex labels"):
@@ -428,7 +414,7 @@ class InspectorPanel(Panel):
         self._show_or_remove(
             self.primal_mask, "mask spokes", primal, color=PRIMAL_MASK_COLOUR, line_width=5
         )
-        ends = _point_subset(primal, np.arange(primal.n_points) > 0, ("vertex", "weight"))
+        ends = point_subset(primal, np.arange(primal.n_points) > 0, ("vertex", "weight"))
         self._show_or_remove(
             self.primal_mask,
             "mask vertices",
@@ -455,7 +441,7 @@ class InspectorPanel(Panel):
             self.dual_mask, "dual mask", dual, color=DUAL_MASK_COLOUR, line_width=4
         )
         barycenter = dual.point_data["role"] < 2 if dual.n_points else np.zeros(0, bool)
-        nodes = _point_subset(dual, barycenter, ("face_index", "role"))
+        nodes = point_subset(dual, barycenter, ("face_index", "role"))
         if nodes.n_points:
             nodes.point_data["rgb"] = np.where(
                 np.asarray(nodes.point_data["role"])[:, None] == 1,

@@ -70,22 +70,12 @@ class Sessions:
 
     def session_state(self) -> dict:
         self.build_all_pending()  # every tab's parameters, also of tabs not built yet
-        camera = self.cameras.views[0].plotter.camera if self.cameras.views else None
         mesh_path = self.document.path
         return {
             "schema_version": 1,
             "mesh": str(mesh_path.resolve()) if mesh_path else None,
             "mesh_sha256": _sha256(mesh_path) if mesh_path else None,
-            "tab": self.tabs.tabText(self.tabs.currentIndex()),
-            "camera": None
-            if camera is None
-            else {
-                "position": list(camera.position),
-                "focal_point": list(camera.focal_point),
-                "up": list(camera.up),
-                "parallel": bool(camera.parallel_projection),
-            },
-            "panels": {type(p).__name__: p.get_state() for p in self.panels},
+            **self._applied_state(),
         }
 
     def save_session_dialog(self) -> None:
@@ -190,16 +180,17 @@ class Sessions:
         return True
 
     def _applied_state(self) -> dict:
-        """What :meth:`_apply_session` sets, as it is now (to undo a failed session)."""
+        """The tab, camera and panel parameters: what :meth:`_apply_session` sets, as they
+        are now (saved in a session, and kept to undo a session that fails)."""
         camera = self.cameras.views[0].plotter.camera if self.cameras.views else None
         return {
             "tab": self.tabs.tabText(self.tabs.currentIndex()),
             "camera": None
             if camera is None
             else {
-                "position": tuple(camera.position),
-                "focal_point": tuple(camera.focal_point),
-                "up": tuple(camera.up),
+                "position": list(camera.position),
+                "focal_point": list(camera.focal_point),
+                "up": list(camera.up),
                 "parallel": bool(camera.parallel_projection),
             },
             "panels": {type(p).__name__: p.get_state() for p in self.panels},

@@ -38,20 +38,29 @@ _POLYGON_CELLS = (pv.CellType.TRIANGLE, pv.CellType.QUAD, pv.CellType.POLYGON)
 @contextmanager
 def _vtk_errors(action: str) -> Iterator[None]:
     """Turn VTK's logged errors and warnings (and pyvista's warnings) into MeshFileError."""
+    # (the catcher itself, not what ``with`` gives: pyvista 0.45's __enter__ returns None)
+    catcher = pv.VtkErrorCatcher(raise_errors=False, send_to_logging=False)
     with (
         pv.vtk_verbosity("off"),
-        pv.VtkErrorCatcher(raise_errors=False, send_to_logging=False) as catcher,
+        catcher,
         warnings.catch_warnings(record=True) as caught,
     ):
         warnings.simplefilter("always")
         yield
-    messages = [str(e.alert).strip() for e in catcher.error_events]
-    messages += [str(e.alert).strip() for e in catcher.warning_events]
+    messages = [str(e.alert).strip() for e in _vtk_events(catcher)]
     messages += [str(w.message).strip() for w in caught]
     if messages:
         first = messages[0].splitlines()[0] if messages[0] else "unknown error"
         more = f" (and {len(messages) - 1} more messages)" if len(messages) > 1 else ""
         raise MeshFileError(f"VTK could not {action} the file: {first}{more}")
+
+
+def _vtk_events(catcher: pv.VtkErrorCatcher) -> list:
+    """The errors, then the warnings, that ``catcher`` saw: pyvista ≥ 0.46 keeps them apart
+    (``error_events``, ``warning_events``); 0.45 observes errors only, in ``events``."""
+    if hasattr(catcher, "error_events"):
+        return [*catcher.error_events, *catcher.warning_events]
+    return list(getattr(catcher, "events", []))
 
 
 def _cells(cells: Any) -> tuple[np.ndarray, np.ndarray]:

@@ -1,4 +1,4 @@
-"""Triangulating a polygon file whose polygons are mostly non-convex: ``core.repair``'s ear
+"""Triangulating a polygon file whose polygons are mostly non-convex: ``core.mesh_repair``'s ear
 clipping of many small polygons at once against one polygon at a time.
 
     python benchmarks/bench_repair_polygons.py [--polygons 100000] [--repeat 3]
@@ -8,9 +8,9 @@ polygons, each with corners around a centre at random radii (star-shaped: simple
 non-convex for most of them; sizes 4 to 8, three in four of them quads), then prints,
 interleaved (A B A B …) and with the CPU's name:
 
-- in this process, the triangulation step (``core.repair._triangulate``) with small
+- in this process, the triangulation step (``core.mesh_repair._triangulate``) with small
   polygons clipped together (A) and, for comparison, with every polygon clipped alone
-  (B: :data:`core.repair.BATCH_SIZE_MAX` set to 0, the way every polygon was clipped
+  (B: :data:`core.mesh_repair.BATCH_SIZE_MAX` set to 0, the way every polygon was clipped
   before);
 - ``mesh-duality repair FILE -o OUT`` as a whole process, and the triangles it wrote;
 - what trimesh and Open3D make of the same file (the ``bench`` extra), once each: the
@@ -76,8 +76,8 @@ def polygon_file(folder: Path, count: int, seed: int = 0) -> Path:
 
 
 def triangulation_seconds(path: Path, batch_size_max: int) -> float:
-    """Seconds of ``core.repair._triangulate`` on the file's polygons."""
-    from mesh_duality.core import repair
+    """Seconds of ``core.mesh_repair._triangulate`` on the file's polygons."""
+    from mesh_duality.core import mesh_repair as repair
     from mesh_duality.core.io import read_polygons
 
     polygons = read_polygons(path)

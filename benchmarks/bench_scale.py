@@ -16,7 +16,7 @@ Stages: ``read`` (core.io.read_polygons: the NPZ), ``validate`` (TriMesh: every 
 core.errors, which builds the half-edges and fans), ``relations`` (edges, FF, VF and VV in
 fan order, boundary loops, components), ``dual`` (core.dual.dual_mesh), ``smooth operators``
 and ``smooth k=10`` (core.smoothing.methods.smooth, dual method, the paper's λ, μ), ``repair``
-(core.repair.repair on the raw arrays: it finds nothing to change, but runs every step).
+(core.mesh_repair.repair on the raw arrays: it finds nothing to change, but runs every step).
 """
 
 from __future__ import annotations
@@ -84,7 +84,7 @@ def child(path: str) -> None:
     from mesh_duality.core import TriMesh
     from mesh_duality.core.dual import dual_mesh
     from mesh_duality.core.io import read_polygons
-    from mesh_duality.core.repair import repair
+    from mesh_duality.core.mesh_repair import repair
     from mesh_duality.core.smoothing.methods import PAPER_LAMBDA, PAPER_MU, prepare, smooth
 
     stages: list[dict] = []

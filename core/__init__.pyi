@@ -43,6 +43,8 @@ from .io.dual import load_dual as load_dual
 from .io.dual import save_dual as save_dual
 from .mesh import TriMesh as TriMesh
 from .mesh import validate as validate
+from .mesh_repair import RepairResult as RepairResult
+from .mesh_repair import repair as repair
 from .metrics import (
     compare as compare,
 )
@@ -53,8 +55,6 @@ from .reconstruction.methods import Reconstruction as Reconstruction
 from .reconstruction.methods import reconstruct as reconstruct
 from .reconstruction.noise import NoiseResult as NoiseResult
 from .reconstruction.noise import noise_propagation as noise_propagation
-from .repair import RepairResult as RepairResult
-from .repair import repair as repair
 from .smoothing.methods import SmoothingResult as SmoothingResult
 from .smoothing.methods import dual_smooth as dual_smooth
 from .smoothing.methods import laplacian_smooth as laplacian_smooth

@@ -21,8 +21,8 @@ from mesh_duality.core.dual import dual_mesh
 from mesh_duality.core.errors import CoordinateTooLargeError, NonFiniteError
 from mesh_duality.core.io import read_mesh, write_mesh
 from mesh_duality.core.mesh import MAX_COORDINATE, validate
+from mesh_duality.core.mesh_repair import repair
 from mesh_duality.core.reconstruction.methods import reconstruct
-from mesh_duality.core.repair import repair
 from mesh_duality.core.smoothing import perturbation
 from mesh_duality.core.theorem import theorem1_residuals
 

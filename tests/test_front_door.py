@@ -50,13 +50,34 @@ def test_every_public_name_is_what_its_name_says():
     assert "dual" not in core.__all__
 
 
+def test_no_public_function_shares_its_name_with_a_module_of_core():
+    """Importing ``core/<name>.py`` binds the module as ``core.<name>`` (the import system
+    does it, whatever loaded it), hiding a function of that name: ``core.repair`` became
+    the module at lazy_loader 0.4 once anything had imported it. So no such pair exists."""
+    import types
+
+    folder = Path(core.__file__).parent
+    modules = {p.stem for p in folder.glob("*.py")} | {
+        p.name for p in folder.iterdir() if p.is_dir()
+    }
+    functions = {n for n in core.__all__ if not isinstance(getattr(core, n), types.ModuleType)}
+    assert functions & modules == set()
+    __import__("mesh_duality.core.mesh_repair")  # imported first, the function still wins
+    assert callable(core.repair) and not isinstance(core.repair, types.ModuleType)
+
+
 def test_import_core_loads_only_the_mesh_model():
     code = (
         "import sys; from mesh_duality import core; "
         "print(sorted(m for m in sys.modules if m.startswith('mesh_duality')))"
     )
     out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        cwd=ROOT,
+        check=True,
     ).stdout
     for heavy in (
         "mesh_duality.core.reconstruction.methods",

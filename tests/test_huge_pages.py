@@ -51,7 +51,10 @@ def test_unreadable_settings_leave_numpy_alone():
 
 CHILD = """
     import json, numpy as np
-    from numpy._core.multiarray import _get_madvise_hugepage
+    try:
+        from numpy._core.multiarray import _get_madvise_hugepage  # numpy >= 2
+    except ImportError:
+        from numpy.core.multiarray import _get_madvise_hugepage  # numpy 1.26 (the floor)
     from mesh_duality.app import huge_pages
     huge_pages.kernel_setting = lambda name: {{"enabled": {enabled!r}, "defrag": {defrag!r}}}[name]
     before = _get_madvise_hugepage()
@@ -91,7 +94,10 @@ def test_the_command_line_applies_the_policy():
     settings = {"enabled": ENABLED["madvise"], "defrag": DEFRAG["madvise"]}
     code = f"""
         import json
-        from numpy._core.multiarray import _get_madvise_hugepage
+        try:
+            from numpy._core.multiarray import _get_madvise_hugepage
+        except ImportError:
+            from numpy.core.multiarray import _get_madvise_hugepage
         from mesh_duality.app import cli, huge_pages
         huge_pages.kernel_setting = {settings!r}.get
         try:

@@ -46,7 +46,9 @@ window.close()
 
 def build_floor() -> str:
     """``setuptools==X.*`` for the ``setuptools>=X`` that pyproject declares."""
-    requires = tomllib.loads((ROOT / "pyproject.toml").read_text())["build-system"]["requires"]
+    requires = tomllib.loads((ROOT / "pyproject.toml").read_text("utf-8"))["build-system"][
+        "requires"
+    ]
     found = [re.fullmatch(r"setuptools>=([\d.]+)", r) for r in requires]
     floors = [m.group(1) for m in found if m]
     assert floors, f"no setuptools>=X floor in {requires}"
@@ -61,7 +63,7 @@ def clean_env(**extra: str) -> dict[str, str]:
 
 def run(command: list[str], cwd: Path, env: dict[str, str], timeout: float = 300):
     result = subprocess.run(
-        command, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout
+        command, cwd=cwd, env=env, capture_output=True, text=True, encoding="utf-8", timeout=timeout
     )
     assert result.returncode == 0, f"{command}: {result.returncode}\n{result.stderr[-3000:]}"
     return result
@@ -127,7 +129,7 @@ def test_installed_figures_run_from_another_folder(installed):
     )
     times["figures"] = time.perf_counter() - start
     assert (out / "fig4.png").stat().st_size > 10_000
-    table = (out / "table1" / "table1.md").read_text()
+    table = (out / "table1" / "table1.md").read_text("utf-8")
     for count in ("664", "1359", "879"):  # the cow's cyan, blue, red dual faces
         assert count in table
 
@@ -147,6 +149,7 @@ def test_installed_window_opens_on_its_default_mesh(installed):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        encoding="utf-8",
         start_new_session=True,  # xvfb-run and its children end together
     )
     try:

@@ -1,4 +1,4 @@
-"""Repair on request (core.repair, ``mesh-duality repair``): fixes what TriMesh refuses, says what.
+"""Repair on request (core.mesh_repair, ``mesh-duality repair``): fixes what TriMesh refuses.
 
 Expectations are independent of the code: the corpus files are made from meshes whose
 repaired form is known (the icosahedron before its faces were flipped, its vertex
@@ -26,7 +26,7 @@ from mesh_duality.core.errors import (
     ParameterError,
 )
 from mesh_duality.core.io import read_mesh, read_polygons
-from mesh_duality.core.repair import ACTIONS, RepairReport, repair, repair_polygons
+from mesh_duality.core.mesh_repair import ACTIONS, RepairReport, repair, repair_polygons
 from tests.meshes import canonical_faces
 
 BAD = Path(__file__).resolve().parent / "data" / "bad"

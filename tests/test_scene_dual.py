@@ -39,7 +39,7 @@ def test_boundary_grid_dual_has_polygons_inside_and_chains_and_points_on_the_bou
     n_single = int((valence == 1).sum())  # corners with one triangle
     assert poly.n_cells == mesh.n_vertices
     assert poly.n_verts == n_single
-    assert poly.n_faces == 4  # the 2 × 2 interior vertices
+    assert poly.GetNumberOfPolys() == 4  # the 2 × 2 interior vertices (0.45: n_faces = n_cells)
     assert poly.n_lines == mesh.n_vertices - 4 - n_single
     closed = poly.cell_data["closed"]
     for i, (cell, v) in enumerate(zip(_cells(poly), poly.cell_data["primal_vertex"], strict=True)):

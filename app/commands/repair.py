@@ -2,7 +2,7 @@
 
 Every other command refuses a broken mesh with one line naming the problem; this one reads
 the file without validation (:func:`core.io.read_polygons`), applies the steps of
-:mod:`core.repair` (triangulate, merge vertices, drop degenerate/duplicate/extra faces,
+:mod:`core.mesh_repair` (triangulate, merge vertices, drop degenerate/duplicate/extra faces,
 orient, cut non-orientable strips, split non-manifold vertices) and prints how many elements
 each step changed. Nothing is changed silently: the counts are printed (or in ``--json``)
 even when they are all 0.
@@ -18,7 +18,7 @@ import numpy as np
 
 from ...core.errors import MeshError, counted
 from ...core.io import check_write_format, read_polygons, write_mesh
-from ...core.repair import ACTIONS, repair_polygons
+from ...core.mesh_repair import ACTIONS, repair_polygons
 from ..loading import ensure_vtk_formats
 from . import options
 from .output import emit_json, warn_problems

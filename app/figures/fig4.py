@@ -50,7 +50,7 @@ def split_dual(poly: pv.PolyData) -> tuple[pv.PolyData, pv.PolyData]:
     rgb = np.array(poly.cell_data["rgb"])  # a plain copy: slices of a VTK array stay whole
     n_verts, n_lines = poly.n_verts, poly.n_lines
     points = np.asarray(poly.points)
-    closed = pv.PolyData(points, faces=poly.faces) if poly.n_faces else pv.PolyData()
+    closed = pv.PolyData(points, faces=poly.faces) if poly.GetNumberOfPolys() else pv.PolyData()
     if closed.n_cells:
         closed.cell_data["rgb"] = rgb[n_verts + n_lines :]
     open_kwargs = {}

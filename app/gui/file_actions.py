@@ -138,8 +138,8 @@ class FileActions:
         button.clicked.connect(lambda: self.repair_and_open(path))
 
     def repair_and_open(self, path: Path) -> bool:
-        """Repair ``path`` in memory (core.repair), say what changed, and open the result."""
-        from ...core.repair import repair_polygons
+        """Repair ``path`` in memory (core.mesh_repair), say what changed, and open the result."""
+        from ...core.mesh_repair import repair_polygons
 
         try:
             ensure_vtk_formats(path)

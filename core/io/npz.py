@@ -122,5 +122,9 @@ def write_npz(
             arrays["line_indices"] = poly.lines.indices
     arrays.update({f"point_data.{k}": v for k, v in point_data.items()})
     arrays.update({f"face_data.{k}": v for k, v in face_data.items()})
+    arrays = {name: np.asarray(value) for name, value in arrays.items()}
+    pickled = sorted(name for name, value in arrays.items() if value.dtype.hasobject)
+    if pickled:  # (np.savez would pickle them; numpy < 2.1 has no allow_pickle to refuse it)
+        raise TypeError(f"write_npz: arrays of Python objects cannot be written: {pickled}")
     with open(path, "wb") as fh:  # a file object: numpy would append '.npz' to a name
-        np.savez(fh, allow_pickle=False, **arrays)
+        np.savez(fh, **arrays)  # type: ignore[arg-type]  # (numpy >= 2.1 stubs: allow_pickle)

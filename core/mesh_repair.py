@@ -604,7 +604,7 @@ def repair(
 
     Examples
     --------
-    >>> from mesh_duality.core.repair import repair
+    >>> from mesh_duality.core.mesh_repair import repair
     >>> square = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]
     >>> result = repair(square, [[0, 1, 2, 3], [0, 1, 2, 3]])  # the same quad twice
     >>> result.faces.tolist()  # quads are split into triangles (fans) first

@@ -61,7 +61,7 @@ def small(tmp_path_factory):
     out = base / "out"
     code = main(["figures", str(path), "--out", str(out), "--size", SIZE, "--seed", str(SEED)])
     assert code == 0
-    manifest = json.loads((out / "manifest.json").read_text())
+    manifest = json.loads((out / "manifest.json").read_text("utf-8"))
     return mesh, out, manifest
 
 
@@ -143,7 +143,7 @@ def test_plots_are_also_svg(small):
     panels = {(f["figure"], f["panel"]) for f in svgs}
     assert {("fig6", "a"), ("fig6", "b"), ("fig7", "e"), ("fig9", "h"), ("fig10", "g")} <= panels
     for f in svgs:
-        text = (out / f["path"]).read_text()
+        text = (out / f["path"]).read_text("utf-8")
         assert text.lstrip().startswith("<?xml") and "<svg" in text
 
 
@@ -185,7 +185,7 @@ def test_fig4_counts_an_open_dual_as_convention_6_does(tmp_path):
     write_mesh(path, mesh)
     out = tmp_path / "out"
     assert main(["figures", str(path), "--only", "fig4", "--out", str(out), "--size", SIZE]) == 0
-    manifest = json.loads((out / "manifest.json").read_text())
+    manifest = json.loads((out / "manifest.json").read_text("utf-8"))
     caption = manifest["figures"]["fig4"]["caption"]
     assert "40 vertices (one per face of M), 12 faces (one per internal vertex of M)" in caption
     assert "and 18 open chains" in caption and "51 edges; χ(M′) = 1 = χ(M)" in caption
@@ -422,7 +422,7 @@ def test_table1_counts_are_the_valence_classes(small):
     counts = dict(zip(csv["class"], (int(c) for c in csv["count"]), strict=True))
     for name, (lo, hi) in CLASS_OF_K.items():
         assert counts[name] == int(((k >= lo) & (k <= hi)).sum())
-    md = (out / "table1" / "table1.md").read_text()
+    md = (out / "table1" / "table1.md").read_text("utf-8")
     assert "| Color |" in md and f"| blue | k = 6 | k = 6 | {counts['blue']} |" in md
 
 
@@ -472,7 +472,7 @@ def test_fig8_masks_are_the_uniform_rows(small):
 
 def test_claims_report_every_claim_of_the_registry(small):
     mesh, out, _ = small
-    text = (out / "claims.md").read_text()
+    text = (out / "claims.md").read_text("utf-8")
     for needle in ("Theorem 1", "eᵏ", "O(n_V³)", "−μ > λ > 0", "1/λ + 1/μ = 0.1", "N_FF"):
         assert needle in text
     # the counter-examples it points to are the project's own docs, cited inside the repository
@@ -500,7 +500,7 @@ def test_runs_without_a_display(tmp_path):
         "figures", str(path), "--only", "fig2,table1", "--out", str(out), "--size", "160x120"
     )
     assert result.returncode == 0, result.stderr
-    manifest = json.loads((out / "manifest.json").read_text())
+    manifest = json.loads((out / "manifest.json").read_text("utf-8"))
     # what matters without a display: a VTK window rendered real pictures (not blank)
     assert re.fullmatch(r"vtk\w*RenderWindow", manifest["renderer"]), manifest["renderer"]
     assert all((out / f["path"]).is_file() for f in manifest["files"])
@@ -592,7 +592,7 @@ def test_a_mesh_without_seed_edge_still_gets_figs_3_and_6_saying_why(tmp_path):
     out = tmp_path / "out"
     argv = ["figures", str(path), "--only", "fig3,fig6", "--out", str(out), "--size", "160x120"]
     assert main(argv) == 0
-    manifest = json.loads((out / "manifest.json").read_text())
+    manifest = json.loads((out / "manifest.json").read_text("utf-8"))
     assert "eq. (4) has no seed" in manifest["figures"]["fig3"]["caption"]
     assert "neither experiment can run" in manifest["figures"]["fig6"]["caption"]
     assert (out / "fig6.png").is_file() and (out / "fig6" / "fig6a.svg").is_file()

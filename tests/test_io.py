@@ -573,7 +573,9 @@ def test_vtk_formats_through_the_app(tmp_path, meshes, suffix):
     (tmp_path / f"cut{suffix}").write_bytes(content[: len(content) // 2])
     (tmp_path / f"junk{suffix}").write_bytes(b"not a VTK file\n")
     for name in (f"cut{suffix}", f"junk{suffix}"):
-        with pytest.raises(MeshFileError) as info:
+        # (VTK 9.4's legacy reader reads a cut file without an error: its cells then point
+        # past its points, which the mesh check refuses, naming the file all the same)
+        with pytest.raises(MeshError) as info:
             read_mesh(tmp_path / name)
         assert str(info.value).startswith(f"{name}: ")
     assert no_temp_files(tmp_path)

@@ -112,10 +112,14 @@ def installed(tmp_path_factory):
 def test_the_wheel_holds_the_packages_and_assets_but_no_tests(installed):
     *_, wheel, _times = installed
     names = zipfile.ZipFile(wheel).namelist()
-    assert "app/_assets/cow.off" in names and "app/_assets/README.md" in names
-    assert "app/resources/mesh-duality.svg" in names and "app/lessons/paper.toml" in names
-    assert "core/py.typed" in names and "core/coerce.py" in names
-    assert not [n for n in names if n.split("/")[0] in ("tests", "benchmarks", "assets")]
+    app, core = "mesh_duality/app", "mesh_duality/core"
+    assert f"{app}/_assets/cow.off" in names and f"{app}/_assets/README.md" in names
+    assert f"{app}/resources/mesh-duality.svg" in names and f"{app}/lessons/paper.toml" in names
+    assert f"{core}/py.typed" in names and f"{core}/__init__.pyi" in names
+    assert f"{core}/coerce.py" in names
+    # one namespace of our own: no top-level core/ or app/ that another project could share
+    top = {n.split("/")[0] for n in names if not n.split("/")[0].endswith(".dist-info")}
+    assert top == {"mesh_duality"}, top
 
 
 def test_installed_figures_run_from_another_folder(installed):

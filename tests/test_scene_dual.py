@@ -64,10 +64,10 @@ def test_corners_give_every_cell_copies_of_its_barycenters_and_its_colour(make):
     faces = np.asarray(mesh.faces)
     barycenters = np.asarray(mesh.points)[faces].mean(axis=1)  # by hand
     assert own.n_cells == shared.n_cells == mesh.n_vertices
-    assert (own.n_verts, own.n_lines, own.n_faces) == (
+    assert (own.n_verts, own.n_lines, own.GetNumberOfPolys()) == (
         shared.n_verts,
         shared.n_lines,
-        shared.n_faces,
+        shared.GetNumberOfPolys(),
     )
     # a triangle's barycenter is a corner of the dual faces of its 3 vertices: 3F corners
     assert own.n_points == 3 * mesh.n_faces

@@ -394,12 +394,14 @@ def test_a_large_meshs_dual_at_startup_never_holds_the_event_loop(qtbot, tmp_pat
 
     import mesh_duality.app.gui.interaction as interaction
     import mesh_duality.app.gui.panels.mesh_panel as mesh_panel
+    import mesh_duality.app.gui.startup as startup_module
     import mesh_duality.app.loading as loading
     import mesh_duality.app.scene.dual as scene_dual
     from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     monkeypatch.setattr(MeshPanel, "large", lambda self: True)  # the cow counts as large
-    monkeypatch.setattr(interaction, "FACE_THRESHOLD", 0)  # for the start-up's thread too
+    monkeypatch.setattr(interaction, "FACE_THRESHOLD", 0)
+    monkeypatch.setattr(startup_module, "LARGE_MESH_FACES", 0)  # for the start-up's thread too
     # the dual's thread works until the test lets it go (what a 10⁶-face dual costs, and
     # more): a window that waited for the thread would not turn its loop until then
     release = threading.Event()

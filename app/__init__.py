@@ -1,9 +1,8 @@
-"""mesh-duality application: command line, PyVista scenes, Qt GUI, off-screen figures."""
+"""mesh-duality application: command line, PyVista scenes, Qt GUI, off-screen figures.
 
-import os
-
-# pyvistaqt reads QT_API when it is first imported; we ship PySide6 only.
-os.environ.setdefault("QT_API", "pyside6")
+Importing it changes nothing in the process: the patches to other libraries
+(:mod:`app._compat`) and ``QT_API`` (``app/gui/views.py``) are applied by the entry points
+and the GUI only."""
 
 from ..core import __version__
 

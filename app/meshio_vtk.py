@@ -36,10 +36,29 @@ _POLYGON_CELLS = (pv.CellType.TRIANGLE, pv.CellType.QUAD, pv.CellType.POLYGON)
 
 
 @contextmanager
+def _vtk_log_off() -> Iterator[None]:
+    """VTK's log to stderr off meanwhile: ``pv.vtk_verbosity("off")`` where pyvista has it
+    (0.45 on), else the same through ``vtkLogger`` (its level restored afterwards)."""
+    quiet = getattr(pv, "vtk_verbosity", None)
+    if quiet is not None:
+        with quiet("off"):
+            yield
+        return
+    from vtkmodules.vtkCommonCore import vtkLogger
+
+    level = vtkLogger.GetCurrentVerbosityCutoff()
+    vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_OFF)
+    try:
+        yield
+    finally:
+        vtkLogger.SetStderrVerbosity(level)
+
+
+@contextmanager
 def _vtk_errors(action: str) -> Iterator[None]:
     """Turn VTK's logged errors and warnings (and pyvista's warnings) into MeshFileError."""
     with (
-        pv.vtk_verbosity("off"),
+        _vtk_log_off(),
         pv.VtkErrorCatcher(raise_errors=False, send_to_logging=False) as catcher,
         warnings.catch_warnings(record=True) as caught,
     ):

@@ -11,7 +11,10 @@ alone costs; OFF files only). All are timed by polling the screen the same way
 (``bench_gui_screen.py``): **first window** (the first pixels that differ from the empty
 screen) and **drawn** (the first grab equal to the settled picture, once the dual's
 colours, or the grey mesh of MeshLab or the bare viewer, are on screen). Prints the
-medians, their ratios and the CPU name. ``--shots DIR``
+medians, their ratios and the CPU name. ``--off PATCHES`` (repeatable) adds the
+``mesh-duality`` command run with ``MESH_DUALITY_NO_COMPAT=PATCHES`` (``1``: the plain
+path, no patch of ``app._compat``; ``pyside,qtpy``: those off), interleaved with the others
+(``docs/compat.md``); ``--only-app`` leaves MeshLab and the bare viewer out. ``--shots DIR``
 keeps grabs at 0.5, 1.0, 2.0 s and the final picture of the first run of each, to check
 that the early window is a real window with a progress line.
 """
@@ -42,6 +45,8 @@ ENTRY_POINT = "import sys; from mesh_duality.app.cli import main; sys.exit(main(
 BARE_VIEWER = "bare_qt_vtk_viewer.py"
 """The smallest Python + Qt + VTK program showing the mesh: what the stack alone costs."""
 FRESH_SETTINGS = ("env", f"XDG_CONFIG_HOME={tempfile.mkdtemp()}")
+COMPAT_OFF = "MESH_DUALITY_NO_COMPAT"
+"""Switches the patches of ``app._compat`` off: all (``1``) or those named."""
 """A first start: no window geometry or docks saved by an earlier session."""
 
 
@@ -64,15 +69,22 @@ def main(argv: list[str]) -> int:
     parser.add_argument(
         "--timeline", action="store_true", help="print every change of the screen of each run"
     )
+    parser.add_argument("--off", action="append", default=[], metavar="PATCHES")
+    parser.add_argument("--only-app", action="store_true")
     args = parser.parse_args(argv)
-    programs = {"mesh-duality": [*FRESH_SETTINGS, sys.executable, "-c", ENTRY_POINT, args.mesh]}
-    if args.mesh.endswith(".off"):  # the bare viewer reads OFF only
+    command = [sys.executable, "-c", ENTRY_POINT, args.mesh]
+    programs = {"mesh-duality": [*FRESH_SETTINGS, f"{COMPAT_OFF}=", *command]}
+    for patches in args.off:
+        programs[f"off: {patches}"] = [*FRESH_SETTINGS, f"{COMPAT_OFF}={patches}", *command]
+    if args.only_app:
+        pass
+    elif args.mesh.endswith(".off"):  # the bare viewer reads OFF only
         programs["bare Qt+VTK"] = [sys.executable, str(ROOT / "benchmarks" / BARE_VIEWER)]
         programs["bare Qt+VTK"].append(args.mesh)
-    lab = meshlab()
-    if lab is None:
+    lab = None if args.only_app else meshlab()
+    if lab is None and not args.only_app:
         print("meshlab not installed (apt-get install meshlab): MeshLab comparison skipped")
-    else:
+    elif lab is not None:
         programs["MeshLab"] = [lab, args.mesh]
     print(f"CPU: {cpu_name()}; mesh {Path(args.mesh).name}; {args.runs} runs each, interleaved")
     env = {"PYTHONPATH": str(ROOT)}
@@ -85,7 +97,7 @@ def main(argv: list[str]) -> int:
             timeout=args.timeout,
             keep=(0.5, 1.0, 2.0) if args.shots else (),
             ready={
-                "mesh-duality": dual_drawn,
+                **{name: dual_drawn for name in programs if name.startswith(("mesh", "off"))},
                 "MeshLab": meshlab_mesh_drawn,
                 "bare Qt+VTK": bare_mesh_drawn,
             },

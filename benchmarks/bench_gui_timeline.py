@@ -18,7 +18,10 @@ observers, an import-time hook): the seconds from the process's start (``/proc``
 
 Prints the median and spread of each milestone. ``--compare DIR`` times another checkout
 (e.g. an older commit from ``git archive``) alternately with this one (A B A B …) and
-prints both. The screen itself is timed by ``bench_gui_startup.py``.
+prints both; ``--off PATCHES`` (repeatable) times this checkout also with
+``MESH_DUALITY_NO_COMPAT=PATCHES`` (``1``: the plain path; ``pyside,qtpy``: those patches
+of ``app._compat`` off), interleaved the same way (``docs/compat.md``). The screen itself
+is timed by ``bench_gui_startup.py``.
 """
 
 from __future__ import annotations
@@ -37,6 +40,9 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from _common import cpu_name  # noqa: E402
 from bench_gui_screen import Xvfb  # noqa: E402
+
+COMPAT_OFF = "MESH_DUALITY_NO_COMPAT"
+"""Switches the patches of ``app._compat`` off: all (``1``) or those named."""
 
 CHILD = r'''
 import importlib.abc, importlib.machinery, json, os, sys, threading, time
@@ -166,7 +172,11 @@ sys.exit(run_application(sys.argv[1]))
 
 
 def time_once(
-    checkout: Path, display: str, timeout: float, mesh: Path | None = None
+    checkout: Path,
+    display: str,
+    timeout: float,
+    mesh: Path | None = None,
+    extra_env: dict[str, str] | None = None,
 ) -> dict[str, float]:
     out = Path(tempfile.mkstemp(suffix=".json")[1])
     env = dict(
@@ -177,6 +187,8 @@ def time_once(
         TIMELINE_OUT=str(out),
     )
     env.pop("WAYLAND_DISPLAY", None)
+    env.pop(COMPAT_OFF, None)
+    env.update(extra_env or {})
     subprocess.run(
         [sys.executable, "-c", CHILD, str(mesh or checkout / "assets" / "cow.off")],
         cwd=checkout,  # `-c` puts the working folder first on sys.path
@@ -196,19 +208,29 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--compare", type=Path, default=None, help="another checkout to time")
     parser.add_argument("--timeout", type=float, default=90.0)
     parser.add_argument("--mesh", type=Path, default=None, help="a file instead of the cow")
+    parser.add_argument(
+        "--off",
+        action="append",
+        default=[],
+        metavar="PATCHES",
+        help=f"also time this checkout with {COMPAT_OFF}=PATCHES (repeatable)",
+    )
     args = parser.parse_args(argv)
-    checkouts = {"this": ROOT}
+    checkouts: dict[str, tuple[Path, dict[str, str]]] = {"this": (ROOT, {})}
     if args.compare is not None:
-        checkouts = {"other": args.compare.resolve(), **checkouts}
+        checkouts = {"other": (args.compare.resolve(), {}), **checkouts}
+    for patches in args.off:
+        checkouts[f"off: {patches}"] = (ROOT, {COMPAT_OFF: patches})
     shown = args.mesh.name if args.mesh else "cow.off"
     print(f"CPU: {cpu_name()}; {shown}; {args.runs} runs each, interleaved")
     results: dict[str, list[dict[str, float]]] = {name: [] for name in checkouts}
     with Xvfb() as display:
         for _ in range(args.runs):
-            for name, checkout in checkouts.items():
-                results[name].append(time_once(checkout, display, args.timeout, args.mesh))
+            for name, (checkout, extra_env) in checkouts.items():
+                times = time_once(checkout, display, args.timeout, args.mesh, extra_env)
+                results[name].append(times)
     for name, runs in results.items():
-        print(f"{name} ({checkouts[name]}): seconds from the process's start")
+        print(f"{name} ({checkouts[name][0]}): seconds from the process's start")
         milestones = sorted({k for run in runs for k in run}, key=lambda k: _median(runs, k))
         for milestone in milestones:
             values = [run[milestone] for run in runs if milestone in run]

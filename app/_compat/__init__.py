@@ -8,7 +8,10 @@ never broken). Only the application's entry points apply them (the command line 
 window own their process); ``core`` and a program importing the library get none.
 
 ``MESH_DUALITY_NO_COMPAT=1`` turns every patch off (``tests/gui/test_plain_path.py`` opens
-the window that way), and :func:`enabled` is what each patch asks.
+the window that way), and :func:`enabled` is what each patch asks; a comma-separated list
+of the modules' names (``MESH_DUALITY_NO_COMPAT=pyside,qtpy``) turns those off only (how
+``benchmarks/bench_compat.py`` measures each patch against the plain path). The measured
+gains and what was deleted: ``docs/compat.md``.
 """
 
 from __future__ import annotations
@@ -18,9 +21,13 @@ import os
 ENVIRONMENT = "MESH_DUALITY_NO_COMPAT"
 
 
-def enabled() -> bool:
-    """Whether the patches may be applied (not switched off by :data:`ENVIRONMENT`)."""
-    return os.environ.get(ENVIRONMENT, "") not in ("1", "true", "yes")
+def enabled(name: str | None = None) -> bool:
+    """Whether the patches may be applied (not switched off by :data:`ENVIRONMENT`): all of
+    them, or with ``name`` (a module of this package: ``"pyside"``), that one."""
+    value = os.environ.get(ENVIRONMENT, "").strip()
+    if value.lower() in ("1", "true", "yes"):
+        return False
+    return name is None or name not in {part.strip() for part in value.split(",")}
 
 
 def version_tuple(text: str) -> tuple[int, ...]:

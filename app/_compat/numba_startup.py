@@ -41,7 +41,7 @@ _LAYER_SETTINGS = ("NUMBA_THREADING_LAYER", "NUMBA_THREADING_LAYER_PRIORITY")
 def install() -> bool:
     """Tune numba when it is imported (now, if it already is); returns whether anything
     will be done (False: switched off, numba absent)."""
-    if not enabled() or importlib.util.find_spec("numba") is None:
+    if not enabled("numba_startup") or importlib.util.find_spec("numba") is None:
         return False
     if "numba" in sys.modules:
         tune(sys.modules["numba"])

@@ -14,7 +14,7 @@ from PySide6.QtWidgets import (
 )
 
 from .. import __version__
-from . import deferred_imports
+from .._compat import imports as deferred_imports
 from .docks import InfoDock, LogDock
 from .document import Document
 from .file_actions import FileActions
@@ -191,7 +191,7 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
     def build_pending_later(self) -> None:
         """Build the pending panels one per event-loop turn, their modules imported in a
         thread first, so the window stays responsive meanwhile; that thread first imports
-        what the start-up deferred (:mod:`app.gui.deferred_imports`)."""
+        what the start-up deferred (:mod:`app._compat.imports`)."""
         import concurrent.futures.thread  # noqa: F401  (registers its exit handler here)
         import threading
 

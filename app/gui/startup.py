@@ -12,7 +12,7 @@ has painted, so the screen is never blank in between.
 The mesh's dual is still being built in the worker thread while the window draws the
 primal (the document holds a future of it). What the first picture does not need waits
 until it is drawn: matplotlib's pyplot and Agg canvas and mypy, which PyVista would
-import (:mod:`app.gui.deferred_imports`), the other tabs (``defer_panels``), and, from
+import (:mod:`app._compat.imports`), the other tabs (``defer_panels``), and, from
 the entry point, the garbage collector (``pause_gc``). This module must not import
 numpy, VTK, PyVista or the panels at module level.
 """
@@ -265,7 +265,7 @@ class Startup:
         reader.start()
         kernels_ready.wait(KERNELS_WAIT)
         try:
-            from .deferred_imports import first_picture_imports
+            from .._compat.imports import first_picture_imports
 
             with first_picture_imports():  # without what the first picture does not need
                 for name in FIRST_PICTURE_MODULES:

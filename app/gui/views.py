@@ -9,6 +9,7 @@ changed (:class:`_Interactor`), so an expose or a tab shown again costs a blit.
 from __future__ import annotations
 
 import functools
+import os
 import weakref
 from collections.abc import Callable
 
@@ -16,16 +17,21 @@ import numpy as np
 import pyvista as pv
 from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
 
-from . import qt_names
+from .._compat import pyvistaqt as pyvistaqt_compat
+from .._compat import qtpy as qtpy_compat
 from .anti_aliasing import GL_RENDERER, AntiAliasing
 from .back_faces import FaceCulling
 from .interaction import InteractionLOD
 
-qt_names.install()  # before pyvistaqt imports its Qt classes through qtpy (0.15 s less)
+# pyvistaqt takes its Qt classes through qtpy, which picks its binding when first imported
+# (here): QT_API's, else (qtpy 2.4) the binding already imported unless FORCE_QT_API is
+# set, else PyQt5 first (qtpy's default). The window is PySide6 throughout, and a second Qt
+# binding in the process would load a second Qt: an installed PyQt5 must never be taken.
+# Set here, right before the views (the GUI only) first import qtpy, and not at
+# ``import mesh_duality.app``, which leaves the environment alone; a user's QT_API wins.
+os.environ.setdefault("QT_API", "pyside6")
+qtpy_compat.install()  # before pyvistaqt imports its Qt classes through qtpy (app._compat.qtpy)
 from pyvistaqt import QtInteractor  # noqa: E402
-from pyvistaqt import rwi as _rwi  # noqa: E402
-
-GL_NEAREST = 0x2600
 
 VIEW_PRESETS = {
     "+X": ((1, 0, 0), (0, 0, 1)),
@@ -102,27 +108,6 @@ class _Interactor(QtInteractor):
         self._shown_stamp = None
         super().resizeGL(w, h)
 
-    def _blit(self, target_id, rect) -> None:
-        """pyvistaqt's copy of VTK's frame into the widget's framebuffer, filtered
-        ``GL_NEAREST`` when the two are the same size (always but at a fractional device
-        pixel ratio), which copies the same pixels as its ``GL_LINEAR``: Mesa then copies
-        the memory, where a linear blit makes llvmpipe compile a shader in each view's new
-        OpenGL context, 33–38 ms of the view's first frame (0.5 ms nearest)."""
-        render_window = self._RenderWindow
-        same_size = render_window is not None and tuple(render_window.GetSize()) == (
-            rect.width(),
-            rect.height(),
-        )
-        linear = getattr(_rwi, "GL_LINEAR", None)
-        if not same_size or linear is None:
-            super()._blit(target_id, rect)
-            return
-        _rwi.GL_LINEAR = GL_NEAREST  # the filter pyvistaqt's blit reads (a module name)
-        try:
-            super()._blit(target_id, rect)
-        finally:
-            _rwi.GL_LINEAR = linear
-
     def paintGL(self) -> None:
         render_window = self._RenderWindow
         if (
@@ -132,6 +117,9 @@ class _Interactor(QtInteractor):
         ):
             self._frame_fresh = True  # pyvistaqt then blits without rendering
         super().paintGL()
+
+
+pyvistaqt_compat.nearest_blit(_Interactor)  # each view's first frame (app._compat.pyvistaqt)
 
 
 def _frame_shown(widget_ref, render_window, _event) -> None:

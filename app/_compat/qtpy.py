@@ -1,15 +1,24 @@
 """qtpy's QtCore, QtGui and QtWidgets for PySide6, each name looked up when first used.
 
-pyvistaqt (the 3D views) imports its Qt classes through qtpy. qtpy's QtCore, QtGui and
-QtWidgets begin with ``from PySide6.QtX import *``, which makes every class of those
-modules at once (PySide6 otherwise makes a class the first time it is used), and then
-patch Qt 5 spellings onto PySide6's classes (``exec_``, ``Qt.MidButton`` …) that neither
-pyvistaqt nor this application uses: 0.15 s of the window's start-up, for the few dozen
-classes pyvistaqt takes. When qtpy's binding is PySide6, :func:`install` puts modules in
-front of those three that answer each name from the PySide6 module qtpy takes it from, on
-first use: QtGui also from QtOpenGL, and QtWidgets also the classes Qt 6 moved out of it
-(QAction, QActionGroup, QShortcut, QUndoCommand, QOpenGLWidget), as qtpy does. qtpy's
-package and its other modules are the real ones.
+Upstream behaviour: pyvistaqt (the 3D views) imports its Qt classes through qtpy. qtpy's
+QtCore, QtGui and QtWidgets begin with ``from PySide6.QtX import *``, which makes every
+class of those modules at once (PySide6 otherwise makes a class the first time it is
+used), and then patch Qt 5 spellings onto PySide6's classes (``exec_``,
+``Qt.MidButton`` …) that neither pyvistaqt nor this application uses: ~0.15 s of the
+window's start-up, for the few dozen classes pyvistaqt takes.
+
+When qtpy's binding is PySide6, :func:`install` puts modules in front of those three
+(in ``sys.modules`` and on the ``qtpy`` package) that answer each name from the PySide6
+module qtpy takes it from, on first use: QtGui also from QtOpenGL, and QtWidgets also the
+classes Qt 6 moved out of it (QAction, QActionGroup, QShortcut, QUndoCommand,
+QOpenGLWidget), as qtpy does. qtpy's package and its other modules are the real ones.
+
+Written against qtpy 2.4 (run with 2.4.3: the names :data:`MOVED` are those its three
+modules take from elsewhere for PySide6); outside :data:`TESTED`, when qtpy's binding is
+not PySide6, when one of the three is imported already, or when
+:func:`app._compat.enabled` says no, qtpy is left as it is. Applied where the views import
+pyvistaqt (``app/gui/views.py``), so only in a process that opens 3D views. Measured gain
+and the decision to keep it: ``docs/compat.md``.
 """
 
 from __future__ import annotations
@@ -19,6 +28,10 @@ import importlib.util
 import sys
 import types
 
+from . import enabled, within
+
+TESTED = ((2, 4), (2, 5))
+"""The qtpy versions ``[low, high)`` the lazy modules were written and tested against."""
 SOURCES: dict[str, tuple[str, ...]] = {
     "QtCore": ("PySide6.QtCore",),
     "QtGui": ("PySide6.QtGui", "PySide6.QtOpenGL"),
@@ -67,15 +80,19 @@ _MISSING = object()
 
 def install() -> bool:
     """Put the lazy QtCore, QtGui and QtWidgets in front of qtpy's when qtpy is installed,
-    its binding is PySide6 and none of the three is imported yet; returns whether it did
-    (otherwise qtpy stays as it is)."""
-    if importlib.util.find_spec("qtpy") is None or any(
-        f"qtpy.{name}" in sys.modules for name in SOURCES
+    within :data:`TESTED`, its binding is PySide6 and none of the three is imported yet;
+    returns whether it did (otherwise qtpy stays as it is)."""
+    if (
+        not enabled("qtpy")
+        or importlib.util.find_spec("qtpy") is None
+        or any(f"qtpy.{name}" in sys.modules for name in SOURCES)
     ):
         return False
     import qtpy  # the package alone: it picks the binding (PySide6 is imported already)
 
-    if not getattr(qtpy, "PYSIDE6", False):
+    if not getattr(qtpy, "PYSIDE6", False) or not within(
+        getattr(qtpy, "__version__", "0"), *TESTED
+    ):
         return False
     for name, sources in SOURCES.items():
         full = f"qtpy.{name}"

@@ -1,13 +1,18 @@
-"""Imports the start-up does not wait for: matplotlib's pyplot and Agg canvas, pooch and mypy.
+"""Imports PyVista makes that the window's first picture does not wait for: matplotlib's
+pyplot and Agg canvas, pooch and mypy.
 
-PyVista imports ``matplotlib.pyplot`` (0.2 s) and ``matplotlib.backends.backend_agg``
-(0.15 s, matplotlib's whole drawing stack) at import time but uses them only when a chart
-is made or a theme asks for matplotlib's colour cycler; it imports ``pooch`` (~0.02 s,
-with ssl, ftplib and platformdirs) only to download a file given by URL; and its typing
-helpers import ``mypy.nodes`` (0.1 s) whenever mypy is installed, only to define a plugin
-that mypy loads in its own process. The window's first picture needs none of them, and in
-the start-up's import thread they come in front of it (imports hold the GIL: they cannot
-overlap).
+Upstream behaviour: PyVista imports ``matplotlib.pyplot`` (0.2 s) and
+``matplotlib.backends.backend_agg`` (0.15 s, matplotlib's whole drawing stack) at import
+time (``pyvista.plotting.colors``, ``pyvista.plotting.charts``) but uses them only when a
+chart is made or a theme asks for matplotlib's colour cycler; it imports ``pooch`` (with
+ssl, ftplib and platformdirs) only to download a file given by URL
+(``pyvista.core.utilities.reader_registry``); and its typing helpers
+(``pyvista.typing.mypy_plugin``) import ``mypy.nodes`` (0.1 s) whenever mypy is installed,
+only to define a plugin that mypy loads in its own process. PyVista's import time is
+reported upstream in pyvista/pyvistaqt#736 (closed there: "the vast majority is in
+pyvista, and then a lot of that in matplotlib"). The window's first picture needs none
+of them, and in the start-up's import thread they come in front of it (imports hold the
+GIL: they cannot overlap).
 
 Within :func:`first_picture_imports` an import of one of :data:`DEFERRED` binds a
 stand-in: a module that imports the real one the first time an attribute is read from
@@ -17,11 +22,18 @@ the stand-ins leave ``sys.modules``, so any later import is a plain one; only th
 modules imported in the block (PyVista's) still hold them. After the first picture
 :func:`finish` imports the real modules and binds them wherever a stand-in was bound, so
 every module then holds what a plain import would have given it.
+
+Written against PyVista 0.44–0.49 (run with 0.49.3; the names :data:`DEFERRED` lists
+are what its modules import from them) and matplotlib 3.8–3.11; outside :data:`TESTED`,
+or when :func:`app._compat.enabled` says no, the block imports plainly. Used by the
+window's start-up (``app/gui/startup.py``) only. Measured gains, and what was deleted
+(pooch's stand-in: ``docs/compat.md``).
 """
 
 from __future__ import annotations
 
 import importlib
+import importlib.metadata
 import importlib.util
 import sys
 import threading
@@ -29,6 +41,14 @@ import types
 from collections.abc import Iterator
 from contextlib import contextmanager
 
+from . import enabled, within
+
+TESTED: dict[str, tuple[tuple[int, ...], tuple[int, ...]]] = {
+    "pyvista": ((0, 44), (0, 50)),
+    "matplotlib": ((3, 8), (3, 12)),
+}
+"""The versions ``[low, high)`` of the importer (PyVista) and of the deferred library
+this was written and tested against."""
 DEFERRED: dict[str, tuple[str, ...]] = {
     "matplotlib.pyplot": (),
     "matplotlib.backends.backend_agg": ("FigureCanvasAgg",),
@@ -36,6 +56,10 @@ DEFERRED: dict[str, tuple[str, ...]] = {
 }
 """Deferred modules, with the names imported from them by ``from … import`` at PyVista's
 import time (only ever called later: ``FigureCanvasAgg(figure)`` in a chart)."""
+PARTS = {"matplotlib.pyplot": "matplotlib", "matplotlib.backends.backend_agg": "matplotlib"}
+"""The part each deferred module belongs to; ``imports.matplotlib``, ``imports.pooch`` and
+``imports.mypy`` can each be switched off alone (:data:`app._compat.ENVIRONMENT`), as the
+measurements of ``docs/compat.md`` did."""
 HIDDEN = "mypy"
 
 _lock = threading.Lock()
@@ -106,12 +130,17 @@ def _real(stand_in: DeferredModule) -> types.ModuleType:
 def first_picture_imports() -> Iterator[None]:
     """Import what the first picture needs (VTK, PyVista, the first tab) within this
     block: the modules of :data:`DEFERRED` are stand-ins and mypy is hidden meanwhile (see
-    the module's docstring). A module already imported is left as it is."""
-    hide = HIDDEN not in sys.modules
+    the module's docstring). A module already imported is left as it is; with the patch
+    switched off, or PyVista outside :data:`TESTED`, the block imports plainly."""
+    if not enabled("imports") or "pyvista" in sys.modules or not _tested("pyvista"):
+        yield
+        return
+    hide = HIDDEN not in sys.modules and enabled("imports.mypy")
     before = set(sys.modules)
     installed = []
     for name, names in DEFERRED.items():
-        if name in sys.modules:
+        part = PARTS.get(name, name)
+        if name in sys.modules or not enabled(f"imports.{part}") or not _tested(part):
             continue
         parent_name, _, child = name.rpartition(".")
         # (a package's parent: PyVista imports it anyway)
@@ -137,6 +166,18 @@ def first_picture_imports() -> Iterator[None]:
             _unbind(stand_in)
         with _lock:
             _holders.extend(name for name in list(sys.modules) if name not in before)
+
+
+def _tested(distribution: str) -> bool:
+    """Whether ``distribution`` is installed within its :data:`TESTED` range (True for a
+    part that has none, such as pooch: only its being found counts)."""
+    if distribution not in TESTED:
+        return True
+    try:
+        version = importlib.metadata.version(distribution)
+    except importlib.metadata.PackageNotFoundError:
+        return False
+    return within(version, *TESTED[distribution])
 
 
 def pending() -> bool:

@@ -14,7 +14,9 @@ observers, an import-time hook): the seconds from the process's start (``/proc``
   since it defers matplotlib's pyplot and Agg canvas, comes before that start);
 * the hand-over, the real window built, each view's first render (start and end), the
   window shown, and the start-up window closed (the first picture is on screen by then:
-  the screen harness sees it within one 0.1 s grab).
+  the screen harness sees it within one 0.1 s grab);
+* and the CPU seconds the process (all its threads) had used when the window was shown:
+  steadier than the clock on a machine whose cores other programs share.
 
 Prints the median and spread of each milestone. ``--compare DIR`` times another checkout
 (e.g. an older commit from ``git archive``) alternately with this one (A B A B …) and
@@ -128,6 +130,15 @@ def hand_over(self, result):
 
     wrap(main_window.MainWindow, "__init__", after="window built")
     wrap(main_window.MainWindow, "show", after="window shown")
+    show = main_window.MainWindow.show
+
+    def shown(self):
+        show(self)
+        # the process's CPU time (every thread) by then: steadier than the clock when
+        # other programs share the cores
+        TIMES.setdefault("CPU seconds to window shown", time.process_time())
+
+    main_window.MainWindow.show = shown
     create = views.MeshView._create
 
     def _create(self):

@@ -46,7 +46,9 @@ def nearest_blit(interactor_class: type) -> bool:
         or "_blit" in interactor_class.__dict__
     ):
         return False
-    base_blit = interactor_class._blit  # pyvistaqt's (inherited)
+
+    def base_blit(self, target_id, rect) -> None:  # pyvistaqt's (looked up at each call)
+        super(interactor_class, self)._blit(target_id, rect)
 
     def _blit(self, target_id, rect) -> None:
         render_window = getattr(self, "_RenderWindow", None)

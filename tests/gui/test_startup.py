@@ -216,7 +216,7 @@ def test_the_first_picture_waits_for_neither_pyplot_agg_mypy_imports_nor_the_col
         import gc, sys
         from PySide6.QtCore import QSettings, QTimer
         from PySide6.QtWidgets import QApplication
-        from mesh_duality.app.gui import deferred_imports
+        from mesh_duality.app._compat import imports as deferred_imports
         from mesh_duality.app.gui.startup import Startup
 
         app = QApplication(sys.argv[:1])
@@ -292,7 +292,7 @@ def test_for_a_large_file_numba_is_imported_before_the_3d_stack(qtbot, tmp_path,
     """numba's import and the 3D stack's both hold the GIL: for a file large enough for
     the compiled kernels the reader imports numba first, then the 3D stack's import
     starts; a small file does not make the 3D stack wait."""
-    import mesh_duality.app.gui.deferred_imports as deferred
+    import mesh_duality.app._compat.imports as deferred
     import mesh_duality.app.gui.startup as startup
     from mesh_duality.core import kernels
 

@@ -1,4 +1,4 @@
-"""pyvistaqt takes its Qt classes through qtpy; app.gui.qt_names answers them lazily.
+"""pyvistaqt takes its Qt classes through qtpy; app._compat.qtpy answers them lazily.
 
 Fresh processes: which modules an import makes is decided once per process.
 """
@@ -49,8 +49,29 @@ def test_a_qtpy_imported_before_is_left_as_it_is():
         import sys
         import PySide6.QtWidgets
         import qtpy.QtCore
-        from mesh_duality.app.gui import qt_names
-        print(qt_names.install(), type(sys.modules["qtpy.QtCore"]).__name__)
+        from mesh_duality.app._compat import qtpy as qtpy_compat
+        print(qtpy_compat.install(), type(sys.modules["qtpy.QtCore"]).__name__)
         """
     ).splitlines()
     assert out == ["False module"]
+
+
+@pytest.mark.parametrize(("version", "switch"), [("2.5.0", ""), ("2.3.1", ""), ("", "qtpy")])
+def test_outside_the_tested_versions_or_switched_off_qtpy_is_left_as_it_is(version, switch):
+    import os
+
+    env = dict(os.environ, MESH_DUALITY_NO_COMPAT=switch)
+    out = python_output(
+        f"""
+        import sys
+        import PySide6.QtWidgets
+        import qtpy
+        qtpy.__version__ = {version!r} or qtpy.__version__
+        from mesh_duality.app._compat import qtpy as qtpy_compat
+        print(qtpy_compat.install(), "qtpy.QtCore" in sys.modules)
+        import qtpy.QtCore
+        print(type(sys.modules["qtpy.QtCore"]).__name__)
+        """,
+        env=env,
+    ).splitlines()
+    assert out == ["False False", "module"]  # qtpy's own modules, imported plainly

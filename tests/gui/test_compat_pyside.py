@@ -1,4 +1,4 @@
-"""PySide's per-import scan, swapped for a file read (app.gui.pyside_import_hook): the same
+"""PySide's per-import scan, swapped for a file read (app._compat.pyside): the same
 answers as PySide's own, and ``from __feature__ import`` still works.
 
 Each case runs in a fresh interpreter: the scan is process-wide state."""
@@ -47,9 +47,9 @@ def test_the_scan_answers_as_pysides_own_on_the_applications_imports(tmp_path):
     code = """
         import json, sys
         import PySide6.QtCore
-        from mesh_duality.app.gui import pyside_import_hook
-        swapped = {swap} and pyside_import_hook.lighten()
-        import pyvista, app.gui.startup, mentions_qt, plain
+        from mesh_duality.app._compat import pyside
+        swapped = {swap} and pyside.lighten()
+        import pyvista, mesh_duality.app.gui.startup, mentions_qt, plain
         feature = sys.modules["shibokensupport.feature"]
         print(json.dumps({{"swapped": swapped, "table": dict(feature.pyside_feature_dict)}}))
         """
@@ -68,9 +68,9 @@ def test_modules_are_marked_by_whether_their_source_mentions_pyside(modules):
         """
         import json, sys
         import PySide6.QtCore
-        from mesh_duality.app.gui import pyside_import_hook
-        assert pyside_import_hook.lighten()
-        assert not pyside_import_hook.lighten()  # once is enough
+        from mesh_duality.app._compat import pyside
+        assert pyside.lighten()
+        assert not pyside.lighten()  # once is enough
         import mentions_qt, plain, _bz2
         assert _bz2.__file__.endswith(".so")
         table = sys.modules["shibokensupport.feature"].pyside_feature_dict
@@ -88,11 +88,57 @@ def test_a_module_can_still_select_a_pyside_feature(modules):
         """
         import json
         import PySide6.QtCore
-        from mesh_duality.app.gui import pyside_import_hook
-        assert pyside_import_hook.lighten()
+        from mesh_duality.app._compat import pyside
+        assert pyside.lighten()
         import snake
         print(json.dumps({"name": snake.NAME}))
         """,
         modules,
     )
     assert result == {"name": "named"}
+
+
+def test_outside_the_tested_versions_pysides_own_scan_stays(tmp_path):
+    result = run(
+        """
+        import json, sys
+        import PySide6, PySide6.QtCore
+        from mesh_duality.app._compat import pyside
+        feature = sys.modules["shibokensupport.feature"]
+        own = feature._mod_uses_pyside
+        real = PySide6.__version__
+        swapped = []
+        for fake in ("6.13.0", "6.5.3", "7.0"):
+            PySide6.__version__ = fake
+            swapped.append(pyside.lighten())
+        unchanged = feature._mod_uses_pyside is own
+        PySide6.__version__ = real
+        print(json.dumps({"swapped": swapped, "unchanged": unchanged,
+                          "in range": pyside.lighten()}))
+        """,
+        tmp_path,
+    )
+    assert result == {"swapped": [False, False, False], "unchanged": True, "in range": True}
+
+
+def test_switched_off_or_without_the_private_scan_nothing_is_swapped(tmp_path):
+    result = run(
+        """
+        import json, os, sys, types
+        import PySide6.QtCore
+        from mesh_duality.app._compat import pyside
+        os.environ["MESH_DUALITY_NO_COMPAT"] = "pyside"
+        off = pyside.lighten()
+        os.environ["MESH_DUALITY_NO_COMPAT"] = ""
+        feature = sys.modules[pyside.FEATURE_MODULE]
+        own = feature._mod_uses_pyside
+        # a PySide whose feature module lacks the private name (PySide's own hook keeps
+        # calling the real module's)
+        sys.modules[pyside.FEATURE_MODULE] = types.ModuleType(pyside.FEATURE_MODULE)
+        missing = pyside.lighten()
+        sys.modules[pyside.FEATURE_MODULE] = feature
+        print(json.dumps({"off": off, "missing": missing, "own": feature._mod_uses_pyside is own}))
+        """,
+        tmp_path,
+    )
+    assert result == {"off": False, "missing": False, "own": True}

@@ -13,24 +13,24 @@ def test_pyvista_imports_without_pyplot_agg_or_mypy_and_finish_binds_the_real_on
     out = python_output(
         """
         import importlib.util, sys
-        from mesh_duality.app.gui import deferred_imports
+        from mesh_duality.app._compat import imports
         mypy_installed = importlib.util.find_spec("mypy") is not None
-        with deferred_imports.first_picture_imports():
+        with imports.first_picture_imports():
             import pyvista.plotting.charts as charts
             import pyvista.plotting.colors as colors
-        assert type(colors.plt).__name__ == "DeferredModule" and deferred_imports.pending()
+        assert type(colors.plt).__name__ == "DeferredModule" and imports.pending()
         gone = ("matplotlib.pyplot", "matplotlib.backend_bases", "mypy.nodes", "mypy")
         assert [name for name in gone if name in sys.modules] == []  # mypy not hidden now
         assert (importlib.util.find_spec("mypy") is not None) == mypy_installed
-        deferred_imports.finish()
+        imports.finish()
         import matplotlib, matplotlib.pyplot
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         real = sys.modules["matplotlib.pyplot"]
         assert type(real).__name__ == "module" and real is matplotlib.pyplot
         assert colors.plt is real and charts.plt is real  # rebound where it was bound
         assert charts.FigureCanvasAgg is FigureCanvasAgg
-        assert not deferred_imports.pending()
-        deferred_imports.finish()  # again: nothing to do
+        assert not imports.pending()
+        imports.finish()  # again: nothing to do
         print(colors.get_matplotlib_theme_cycler() == real.rcParams["axes.prop_cycle"])
         """
     )
@@ -41,8 +41,8 @@ def test_a_later_import_is_a_plain_one_even_before_finish():
     out = python_output(
         """
         import sys
-        from mesh_duality.app.gui import deferred_imports
-        with deferred_imports.first_picture_imports():
+        from mesh_duality.app._compat import imports
+        with imports.first_picture_imports():
             import pyvista.plotting.charts as charts
         # a Qt canvas subclasses the Agg canvas: it must get the real class
         from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
@@ -50,7 +50,7 @@ def test_a_later_import_is_a_plain_one_even_before_finish():
         assert issubclass(FigureCanvasQTAgg, FigureCanvasAgg)
         assert type(FigureCanvasAgg).__name__ == "type"
         assert type(charts.FigureCanvasAgg).__name__ == "DeferredName"
-        deferred_imports.finish()
+        imports.finish()
         print(charts.FigureCanvasAgg is FigureCanvasAgg)
         """
     )
@@ -61,8 +61,8 @@ def test_the_stand_ins_import_the_real_module_when_used_before_finish():
     out = python_output(
         """
         import sys
-        from mesh_duality.app.gui import deferred_imports
-        with deferred_imports.first_picture_imports():
+        from mesh_duality.app._compat import imports
+        with imports.first_picture_imports():
             import pyvista.plotting.charts as charts
             import pyvista.plotting.colors as colors
         cycler = colors.get_matplotlib_theme_cycler()  # reads plt.rcParams
@@ -82,12 +82,12 @@ def test_modules_already_imported_are_left_as_they_are():
         import matplotlib.pyplot as plt
         import pooch
         from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from mesh_duality.app.gui import deferred_imports
-        with deferred_imports.first_picture_imports():
+        from mesh_duality.app._compat import imports
+        with imports.first_picture_imports():
             import pyvista.plotting.charts as charts
             import pyvista.core.utilities.reader_registry as registry
         print(charts.plt is plt, charts.FigureCanvasAgg is FigureCanvasAgg,
-              registry.pooch is pooch, deferred_imports.pending())
+              registry.pooch is pooch, imports.pending())
         """
     )
     assert out == "True True True False"
@@ -97,14 +97,50 @@ def test_pooch_is_a_stand_in_until_a_file_is_fetched_by_url():
     out = python_output(
         """
         import sys
-        from mesh_duality.app.gui import deferred_imports
-        with deferred_imports.first_picture_imports():
+        from mesh_duality.app._compat import imports
+        with imports.first_picture_imports():
             import pyvista.core.utilities.reader_registry as registry
         assert type(registry.pooch).__name__ == "DeferredModule"
         assert [n for n in ("pooch", "pooch.core", "ftplib") if n in sys.modules] == []
-        deferred_imports.finish()
+        imports.finish()
         import pooch
         print(registry.pooch is pooch, callable(pooch.retrieve))
         """
     )
     assert out == "True True"
+
+
+FAKE_VERSIONS = """
+        import importlib.metadata, importlib.util, sys, types
+        real = importlib.metadata.version
+        fake = {fake!r}
+        importlib.metadata.version = lambda name: fake.get(name) or real(name)
+        from mesh_duality.app._compat import imports
+        with imports.first_picture_imports():
+            import pyvista.plotting.colors as colors
+        mypy_loaded = "mypy.nodes" in sys.modules
+        print(type(colors.plt) is types.ModuleType, imports.pending(),
+              mypy_loaded == (importlib.util.find_spec("mypy") is not None))
+        """
+
+
+@pytest.mark.parametrize("pyvista", ["0.50.0", "0.43.2"])
+def test_outside_pyvistas_tested_versions_the_block_imports_plainly(pyvista):
+    """A PyVista outside the tested range: pyplot, Agg and mypy as its plain import gives."""
+    out = python_output(FAKE_VERSIONS.format(fake={"pyvista": pyvista}))
+    assert out == "True False True"  # the real pyplot, no stand-in, mypy as installed
+
+
+def test_outside_matplotlibs_tested_versions_matplotlib_is_imported_plainly():
+    out = python_output(FAKE_VERSIONS.format(fake={"matplotlib": "3.12.0"}))
+    assert out.split()[:2] == ["True", "False"]  # pyplot real; nothing left to finish
+
+
+def test_each_part_can_be_switched_off_alone():
+    import os
+
+    env = dict(os.environ, MESH_DUALITY_NO_COMPAT="imports.mypy")
+    out = python_output(FAKE_VERSIONS.format(fake={}), env=env)
+    assert out == "False True True"  # pyplot deferred, mypy imported as installed
+    env["MESH_DUALITY_NO_COMPAT"] = "imports"
+    assert python_output(FAKE_VERSIONS.format(fake={}), env=env) == "True False True"

@@ -13,7 +13,7 @@ screen) and **drawn** (the first grab equal to the settled picture, once the dua
 colours, or the grey mesh of MeshLab or the bare viewer, are on screen). Prints the
 medians, their ratios and the CPU name. ``--off PATCHES`` (repeatable) adds the
 ``mesh-duality`` command run with ``MESH_DUALITY_NO_COMPAT=PATCHES`` (``1``: the plain
-path, no patch of ``app._compat``; ``pyside,qtpy``: those off), interleaved with the others
+path, no patch of ``app._compat``; ``qtpy,pyvistaqt``: those off), interleaved with the others
 (``docs/compat.md``); ``--only-app`` leaves MeshLab and the bare viewer out. ``--shots DIR``
 keeps grabs at 0.5, 1.0, 2.0 s and the final picture of the first run of each, to check
 that the early window is a real window with a progress line.

@@ -15,13 +15,14 @@ observers, an import-time hook): the seconds from the process's start (``/proc``
 * the hand-over, the real window built, each view's first render (start and end), the
   window shown, and the start-up window closed (the first picture is on screen by then:
   the screen harness sees it within one 0.1 s grab);
-* and the CPU seconds the process (all its threads) had used when the window was shown:
-  steadier than the clock on a machine whose cores other programs share.
+* and CPU seconds, steadier than the clock on a machine whose cores other programs share:
+  the process's (all its threads) when the window was shown, the import thread's for the
+  first picture's imports, and the GUI thread's from the hand-over to the window shown.
 
 Prints the median and spread of each milestone. ``--compare DIR`` times another checkout
 (e.g. an older commit from ``git archive``) alternately with this one (A B A B …) and
 prints both; ``--off PATCHES`` (repeatable) times this checkout also with
-``MESH_DUALITY_NO_COMPAT=PATCHES`` (``1``: the plain path; ``pyside,qtpy``: those patches
+``MESH_DUALITY_NO_COMPAT=PATCHES`` (``1``: the plain path; ``qtpy,pyvistaqt``: those patches
 of ``app._compat`` off), interleaved the same way (``docs/compat.md``). The screen itself
 is timed by ``bench_gui_startup.py``.
 """
@@ -80,6 +81,9 @@ class _Watch(importlib.abc.MetaPathFinder):
             mark("3D stack import start")
             run(module)
             mark("3D stack import end")
+            # the import thread's own CPU seconds (it started with the start-up and does
+            # nothing else before): the first picture's imports, whoever else runs
+            TIMES.setdefault("CPU seconds, import thread", time.thread_time())
 
         spec.loader.exec_module = exec_module
         return spec
@@ -126,6 +130,7 @@ def render_ended(title):
 
 def hand_over(self, result):
     mark("hand-over")
+    gui_cpu = time.thread_time()
     from mesh_duality.app.gui import main_window, views
 
     wrap(main_window.MainWindow, "__init__", after="window built")
@@ -134,9 +139,11 @@ def hand_over(self, result):
 
     def shown(self):
         show(self)
-        # the process's CPU time (every thread) by then: steadier than the clock when
-        # other programs share the cores
+        # the process's CPU time (every thread) by then, and the GUI thread's from the
+        # hand-over (the window built, each view's first frame): steadier than the clock
+        # when other programs share the cores
         TIMES.setdefault("CPU seconds to window shown", time.process_time())
+        TIMES.setdefault("CPU seconds, GUI thread from hand-over", time.thread_time() - gui_cpu)
 
     main_window.MainWindow.show = shown
     create = views.MeshView._create

@@ -9,8 +9,8 @@ window own their process); ``core`` and a program importing the library get none
 
 ``MESH_DUALITY_NO_COMPAT=1`` turns every patch off (``tests/gui/test_plain_path.py`` opens
 the window that way), and :func:`enabled` is what each patch asks; a comma-separated list
-of the modules' names (``MESH_DUALITY_NO_COMPAT=pyside,qtpy``) turns those off only (how
-``benchmarks/bench_compat.py`` measures each patch against the plain path). The measured
+of the modules' names (``MESH_DUALITY_NO_COMPAT=qtpy,pyvistaqt``) turns those off only (how
+``benchmarks/bench_gui_timeline.py --off`` measures each patch against the plain path). The measured
 gains and what was deleted: ``docs/compat.md``.
 """
 
@@ -23,7 +23,7 @@ ENVIRONMENT = "MESH_DUALITY_NO_COMPAT"
 
 def enabled(name: str | None = None) -> bool:
     """Whether the patches may be applied (not switched off by :data:`ENVIRONMENT`): all of
-    them, or with ``name`` (a module of this package: ``"pyside"``), that one."""
+    them, or with ``name`` (a module of this package: ``"qtpy"``), that one."""
     value = os.environ.get(ENVIRONMENT, "").strip()
     if value.lower() in ("1", "true", "yes"):
         return False

@@ -1,33 +1,28 @@
-"""Imports PyVista makes that the window's first picture does not wait for: matplotlib's
-pyplot and Agg canvas, pooch and mypy.
+"""Imports of matplotlib that PyVista makes and the window's first picture does not wait for.
 
-Upstream behaviour: PyVista imports ``matplotlib.pyplot`` (0.2 s) and
-``matplotlib.backends.backend_agg`` (0.15 s, matplotlib's whole drawing stack) at import
-time (``pyvista.plotting.colors``, ``pyvista.plotting.charts``) but uses them only when a
-chart is made or a theme asks for matplotlib's colour cycler; it imports ``pooch`` (with
-ssl, ftplib and platformdirs) only to download a file given by URL
-(``pyvista.core.utilities.reader_registry``); and its typing helpers
-(``pyvista.typing.mypy_plugin``) import ``mypy.nodes`` (0.1 s) whenever mypy is installed,
-only to define a plugin that mypy loads in its own process. PyVista's import time is
-reported upstream in pyvista/pyvistaqt#736 (closed there: "the vast majority is in
-pyvista, and then a lot of that in matplotlib"). The window's first picture needs none
-of them, and in the start-up's import thread they come in front of it (imports hold the
-GIL: they cannot overlap).
+Upstream behaviour: PyVista imports ``matplotlib.pyplot`` and
+``matplotlib.backends.backend_agg`` (matplotlib's whole drawing stack) at import time
+(``pyvista.plotting.colors``, ``pyvista.plotting.charts``) but uses them only when a chart
+is made or a theme asks for matplotlib's colour cycler. PyVista's import time is reported
+upstream in pyvista/pyvistaqt#736 (closed there: "the vast majority is in pyvista, and
+then a lot of that in matplotlib"). The window's first picture needs neither, and in the
+start-up's import thread they come in front of it (imports hold the GIL: they cannot
+overlap): 0.57 s of that thread's CPU on the measuring machine (``docs/compat.md``).
 
 Within :func:`first_picture_imports` an import of one of :data:`DEFERRED` binds a
 stand-in: a module that imports the real one the first time an attribute is read from
-it, whose names in :data:`DEFERRED` are callables that import it when called; and mypy
-counts as absent (``importlib.util.find_spec("mypy")`` is ``None``). When the block ends
-the stand-ins leave ``sys.modules``, so any later import is a plain one; only the
-modules imported in the block (PyVista's) still hold them. After the first picture
+it, whose names in :data:`DEFERRED` are callables that import it when called. When the
+block ends the stand-ins leave ``sys.modules``, so any later import is a plain one; only
+the modules imported in the block (PyVista's) still hold them. After the first picture
 :func:`finish` imports the real modules and binds them wherever a stand-in was bound, so
 every module then holds what a plain import would have given it.
 
-Written against PyVista 0.44–0.49 (run with 0.49.3; the names :data:`DEFERRED` lists
-are what its modules import from them) and matplotlib 3.8–3.11; outside :data:`TESTED`,
-or when :func:`app._compat.enabled` says no, the block imports plainly. Used by the
-window's start-up (``app/gui/startup.py``) only. Measured gains, and what was deleted
-(pooch's stand-in: ``docs/compat.md``).
+Written against PyVista 0.44–0.49 (run with 0.49.3; the names :data:`DEFERRED` lists are
+what its modules import from them) and matplotlib 3.8–3.11 (run with 3.11.2); outside
+:data:`TESTED`, with PyVista imported already, or when :func:`app._compat.enabled` says
+no, the block imports plainly. Used by the window's start-up (``app/gui/startup.py``)
+only. (PyVista's ``pooch`` and, where mypy is installed, ``mypy.nodes`` were deferred
+too, and are no longer: 0.03 s and 0.055 s, ``docs/compat.md``.)
 """
 
 from __future__ import annotations
@@ -52,15 +47,9 @@ this was written and tested against."""
 DEFERRED: dict[str, tuple[str, ...]] = {
     "matplotlib.pyplot": (),
     "matplotlib.backends.backend_agg": ("FigureCanvasAgg",),
-    "pooch": (),
 }
 """Deferred modules, with the names imported from them by ``from … import`` at PyVista's
 import time (only ever called later: ``FigureCanvasAgg(figure)`` in a chart)."""
-PARTS = {"matplotlib.pyplot": "matplotlib", "matplotlib.backends.backend_agg": "matplotlib"}
-"""The part each deferred module belongs to; ``imports.matplotlib``, ``imports.pooch`` and
-``imports.mypy`` can each be switched off alone (:data:`app._compat.ENVIRONMENT`), as the
-measurements of ``docs/compat.md`` did."""
-HIDDEN = "mypy"
 
 _lock = threading.Lock()
 _stand_ins: list[DeferredModule] = []
@@ -129,18 +118,21 @@ def _real(stand_in: DeferredModule) -> types.ModuleType:
 @contextmanager
 def first_picture_imports() -> Iterator[None]:
     """Import what the first picture needs (VTK, PyVista, the first tab) within this
-    block: the modules of :data:`DEFERRED` are stand-ins and mypy is hidden meanwhile (see
-    the module's docstring). A module already imported is left as it is; with the patch
-    switched off, or PyVista outside :data:`TESTED`, the block imports plainly."""
-    if not enabled("imports") or "pyvista" in sys.modules or not _tested("pyvista"):
+    block: the modules of :data:`DEFERRED` are stand-ins meanwhile (see the module's
+    docstring). A module already imported is left as it is; with the patch switched off,
+    PyVista imported already, or PyVista or matplotlib outside :data:`TESTED`, the block
+    imports plainly."""
+    if (
+        not enabled("imports")
+        or "pyvista" in sys.modules
+        or not all(_tested(name) for name in TESTED)
+    ):
         yield
         return
-    hide = HIDDEN not in sys.modules and enabled("imports.mypy")
     before = set(sys.modules)
     installed = []
     for name, names in DEFERRED.items():
-        part = PARTS.get(name, name)
-        if name in sys.modules or not enabled(f"imports.{part}") or not _tested(part):
+        if name in sys.modules:
             continue
         parent_name, _, child = name.rpartition(".")
         # (a package's parent: PyVista imports it anyway)
@@ -155,13 +147,9 @@ def first_picture_imports() -> Iterator[None]:
         installed.append(stand_in)
     with _lock:
         _stand_ins.extend(installed)
-    if hide:
-        sys.modules[HIDDEN] = None  # type: ignore[assignment]  # find_spec then says absent
     try:
         yield
     finally:
-        if hide and HIDDEN in sys.modules and sys.modules[HIDDEN] is None:
-            del sys.modules[HIDDEN]
         for stand_in in installed:
             _unbind(stand_in)
         with _lock:
@@ -169,10 +157,7 @@ def first_picture_imports() -> Iterator[None]:
 
 
 def _tested(distribution: str) -> bool:
-    """Whether ``distribution`` is installed within its :data:`TESTED` range (True for a
-    part that has none, such as pooch: only its being found counts)."""
-    if distribution not in TESTED:
-        return True
+    """Whether ``distribution`` is installed within its :data:`TESTED` range."""
     try:
         version = importlib.metadata.version(distribution)
     except importlib.metadata.PackageNotFoundError:

@@ -16,12 +16,10 @@ def run_application(mesh_path: str | None = None) -> int:
     from PySide6.QtWidgets import QApplication
 
     from .. import huge_pages
-    from .._compat import numba_startup, pyside
+    from .._compat import numba_startup
 
     huge_pages.avoid_compaction_stalls()  # (done already when started by app.cli.main)
     numba_startup.install()  # (likewise)
-
-    pyside.lighten()  # before the modules that follow Qt are imported (app._compat.pyside)
     from .startup import Startup
 
     app = QApplication.instance() or QApplication(sys.argv[:1])

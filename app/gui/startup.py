@@ -11,7 +11,7 @@ has painted, so the screen is never blank in between.
 
 The mesh's dual is still being built in the worker thread while the window draws the
 primal (the document holds a future of it). What the first picture does not need waits
-until it is drawn: matplotlib's pyplot and Agg canvas and mypy, which PyVista would
+until it is drawn: matplotlib's pyplot and Agg canvas, which PyVista would
 import (:mod:`app._compat.imports`), the other tabs (``defer_panels``), and, from
 the entry point, the garbage collector (``pause_gc``). This module must not import
 numpy, VTK, PyVista or the panels at module level.

@@ -56,14 +56,14 @@ def test_the_switch_turns_off_all_patches_or_those_named(monkeypatch):
         ("", (True, True, True)),
         ("1", (False, False, False)),
         ("yes", (False, False, False)),
-        ("pyside", (True, False, True)),
-        ("qtpy, pyside", (True, False, False)),
-        ("imports.mypy", (True, True, True)),
+        ("pyvistaqt", (True, False, True)),
+        ("qtpy, pyvistaqt", (True, False, False)),
+        ("imports", (True, True, True)),
     ]:
         monkeypatch.setenv("MESH_DUALITY_NO_COMPAT", value)
-        assert (enabled(), enabled("pyside"), enabled("qtpy")) == expected, value
-    monkeypatch.setenv("MESH_DUALITY_NO_COMPAT", "imports.mypy")
-    assert not enabled("imports.mypy") and enabled("imports")
+        assert (enabled(), enabled("pyvistaqt"), enabled("qtpy")) == expected, value
+    monkeypatch.setenv("MESH_DUALITY_NO_COMPAT", "imports")
+    assert not enabled("imports") and enabled("pyvistaqt")
 
 
 def test_vtk_files_are_read_and_refused_without_pyvistas_vtk_verbosity(tmp_path, monkeypatch):

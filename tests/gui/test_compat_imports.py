@@ -1,4 +1,5 @@
-"""The start-up's import of PyVista without matplotlib's pyplot and Agg canvas and mypy."""
+"""The start-up's import of PyVista without matplotlib's pyplot and Agg canvas
+(app._compat.imports), and PyVista's plain import outside the tested versions."""
 
 from __future__ import annotations
 
@@ -9,19 +10,17 @@ from tests.cli_process import python_output
 pytestmark = pytest.mark.slow
 
 
-def test_pyvista_imports_without_pyplot_agg_or_mypy_and_finish_binds_the_real_ones():
+def test_pyvista_imports_without_pyplot_or_agg_and_finish_binds_the_real_ones():
     out = python_output(
         """
-        import importlib.util, sys
+        import sys
         from mesh_duality.app._compat import imports
-        mypy_installed = importlib.util.find_spec("mypy") is not None
         with imports.first_picture_imports():
             import pyvista.plotting.charts as charts
             import pyvista.plotting.colors as colors
         assert type(colors.plt).__name__ == "DeferredModule" and imports.pending()
-        gone = ("matplotlib.pyplot", "matplotlib.backend_bases", "mypy.nodes", "mypy")
-        assert [name for name in gone if name in sys.modules] == []  # mypy not hidden now
-        assert (importlib.util.find_spec("mypy") is not None) == mypy_installed
+        gone = ("matplotlib.pyplot", "matplotlib.backend_bases")
+        assert [name for name in gone if name in sys.modules] == []
         imports.finish()
         import matplotlib, matplotlib.pyplot
         from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -80,67 +79,39 @@ def test_modules_already_imported_are_left_as_they_are():
     out = python_output(
         """
         import matplotlib.pyplot as plt
-        import pooch
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from mesh_duality.app._compat import imports
         with imports.first_picture_imports():
             import pyvista.plotting.charts as charts
-            import pyvista.core.utilities.reader_registry as registry
-        print(charts.plt is plt, charts.FigureCanvasAgg is FigureCanvasAgg,
-              registry.pooch is pooch, imports.pending())
+        print(charts.plt is plt, charts.FigureCanvasAgg is FigureCanvasAgg, imports.pending())
         """
     )
-    assert out == "True True True False"
-
-
-def test_pooch_is_a_stand_in_until_a_file_is_fetched_by_url():
-    out = python_output(
-        """
-        import sys
-        from mesh_duality.app._compat import imports
-        with imports.first_picture_imports():
-            import pyvista.core.utilities.reader_registry as registry
-        assert type(registry.pooch).__name__ == "DeferredModule"
-        assert [n for n in ("pooch", "pooch.core", "ftplib") if n in sys.modules] == []
-        imports.finish()
-        import pooch
-        print(registry.pooch is pooch, callable(pooch.retrieve))
-        """
-    )
-    assert out == "True True"
+    assert out == "True True False"
 
 
 FAKE_VERSIONS = """
-        import importlib.metadata, importlib.util, sys, types
+        import importlib.metadata, sys, types
         real = importlib.metadata.version
         fake = {fake!r}
         importlib.metadata.version = lambda name: fake.get(name) or real(name)
         from mesh_duality.app._compat import imports
         with imports.first_picture_imports():
             import pyvista.plotting.colors as colors
-        mypy_loaded = "mypy.nodes" in sys.modules
-        print(type(colors.plt) is types.ModuleType, imports.pending(),
-              mypy_loaded == (importlib.util.find_spec("mypy") is not None))
+        print(type(colors.plt) is types.ModuleType, imports.pending())
         """
 
 
-@pytest.mark.parametrize("pyvista", ["0.50.0", "0.43.2"])
-def test_outside_pyvistas_tested_versions_the_block_imports_plainly(pyvista):
-    """A PyVista outside the tested range: pyplot, Agg and mypy as its plain import gives."""
-    out = python_output(FAKE_VERSIONS.format(fake={"pyvista": pyvista}))
-    assert out == "True False True"  # the real pyplot, no stand-in, mypy as installed
+@pytest.mark.parametrize(
+    "fake", [{"pyvista": "0.50.0"}, {"pyvista": "0.43.2"}, {"matplotlib": "3.12.0"}]
+)
+def test_outside_the_tested_versions_the_block_imports_plainly(fake):
+    """A PyVista or matplotlib outside the tested range: the real pyplot, no stand-in."""
+    assert python_output(FAKE_VERSIONS.format(fake=fake)) == "True False"
 
 
-def test_outside_matplotlibs_tested_versions_matplotlib_is_imported_plainly():
-    out = python_output(FAKE_VERSIONS.format(fake={"matplotlib": "3.12.0"}))
-    assert out.split()[:2] == ["True", "False"]  # pyplot real; nothing left to finish
-
-
-def test_each_part_can_be_switched_off_alone():
+def test_in_the_tested_versions_pyplot_is_a_stand_in_unless_switched_off():
     import os
 
-    env = dict(os.environ, MESH_DUALITY_NO_COMPAT="imports.mypy")
-    out = python_output(FAKE_VERSIONS.format(fake={}), env=env)
-    assert out == "False True True"  # pyplot deferred, mypy imported as installed
-    env["MESH_DUALITY_NO_COMPAT"] = "imports"
-    assert python_output(FAKE_VERSIONS.format(fake={}), env=env) == "True False True"
+    assert python_output(FAKE_VERSIONS.format(fake={})) == "False True"
+    env = dict(os.environ, MESH_DUALITY_NO_COMPAT="imports")
+    assert python_output(FAKE_VERSIONS.format(fake={}), env=env) == "True False"

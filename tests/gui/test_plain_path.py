@@ -50,9 +50,7 @@ def ready(window):
     from mesh_duality.app._compat import imports, numba_startup
     from mesh_duality.app.gui import views
 
-    feature = sys.modules["shibokensupport.feature"]
     seen["plain"] = {
-        "pyside": not hasattr(feature._mod_uses_pyside, "pyside_own"),
         "qtpy": all(type(sys.modules[f"qtpy.{n}"]) is types.ModuleType
                     for n in ("QtCore", "QtGui", "QtWidgets")),
         "pyvistaqt": "_blit" not in views._Interactor.__dict__ and rwi.GL_LINEAR == 0x2601,
@@ -90,6 +88,4 @@ def test_the_window_opens_and_draws_the_cow_without_any_patch(tmp_path):
     assert dual_faces > 0 and dual_points > 0  # the dual view's dataset
     assert seen["rendered"] == [True, True]
     assert seen["colours"] > 3  # more than the background: a mesh on it
-    assert seen["plain"] == dict.fromkeys(
-        ("pyside", "qtpy", "pyvistaqt", "imports", "numba_startup"), True
-    )
+    assert seen["plain"] == dict.fromkeys(("qtpy", "pyvistaqt", "imports", "numba_startup"), True)

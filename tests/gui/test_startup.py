@@ -204,7 +204,7 @@ def test_a_session_of_a_deferred_window_holds_every_tab_and_claims_find_pending_
 
 
 @pytest.mark.slow
-def test_the_first_picture_waits_for_neither_pyplot_agg_mypy_imports_nor_the_collector(
+def test_the_first_picture_waits_for_neither_pyplot_agg_imports_nor_the_collector(
     tmp_path,
 ):
     """A fresh process (modules are imported once per process) starts as the app does."""
@@ -221,7 +221,7 @@ def test_the_first_picture_waits_for_neither_pyplot_agg_mypy_imports_nor_the_col
 
         app = QApplication(sys.argv[:1])
         seen = {{}}
-        names = ("matplotlib.pyplot", "matplotlib.backend_bases", "mypy.nodes")
+        names = ("matplotlib.pyplot", "matplotlib.backend_bases")
         hand_over = Startup._hand_over
 
         def watched(self, result):

@@ -5,8 +5,8 @@ sub-commands expose the core on the command line, each with ``--json`` for scrip
 
 Exit status: 0 success, 2 usage error (also a first argument that is neither a command nor
 an existing file), 3 a mesh, file or parameter the core refused, or a file or directory
-the system refused (one line on stderr starting ``error:``), 1 an unexpected internal
-error.
+the system refused, or a missing or out-of-range dependency (app.dependencies; one line
+on stderr starting ``error:``), 1 an unexpected internal error.
 """
 
 from __future__ import annotations
@@ -45,7 +45,7 @@ import warnings  # noqa: E402
 from collections.abc import Sequence  # noqa: E402
 
 from ..core.errors import MeshError  # noqa: E402
-from . import __version__, huge_pages  # noqa: E402
+from . import __version__, dependencies, huge_pages, warmup  # noqa: E402
 from ._compat import numba_startup  # noqa: E402
 from .commands import NAMES, load, load_all  # noqa: E402
 
@@ -70,6 +70,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module in load_all() if only is None else (load(only),):
         module.add_parser(sub)
+    parser.set_defaults(command_parsers=dict(sub.choices))
     return parser
 
 
@@ -88,6 +89,8 @@ def routed(argv: Sequence[str]) -> list[str] | None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    if not dependencies.check():  # a missing or out-of-range library: one line each
+        return EXIT_REFUSED
     huge_pages.avoid_compaction_stalls()  # before the first large array (app.huge_pages)
     numba_startup.install()  # when numba is first imported (app._compat.numba_startup)
     given = list(sys.argv[1:] if argv is None else argv)
@@ -96,8 +99,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"error: {not_a_command(given[0], list(NAMES))}", file=sys.stderr)
         return EXIT_USAGE
     parser = build_parser(args_list[0] if args_list[0] in NAMES else None)
-    args = parser.parse_args(args_list)
+    args, extra = parser.parse_known_args(args_list)
+    if extra:  # the command's own usage line, not the top-level one
+        command = args.command_parsers.get(args.command, parser)
+        command.error(f"unrecognized arguments: {' '.join(extra)}")
     try:
+        if args.command != "gui":  # (the window compiles its kernels as it needs them)
+            warmup.ensure_kernels()  # once per installation: numba's compiles, announced
         with warnings.catch_warnings():
             warnings.showwarning = _warning_line
             return int(args.run(args) or EXIT_OK)

@@ -95,7 +95,9 @@ def test_every_front_door_function_takes_a_pair():
         core.smooth(mesh, "dual", 0.5, -0.53, 3, backend="numpy").points,
     )
     for run in (core.taubin_smooth, core.laplacian_smooth, core.dual_smooth):
-        np.testing.assert_array_equal(run(pair, iterations=2), run(mesh, iterations=2))
+        np.testing.assert_array_equal(
+            run(pair, iterations=2).points, run(mesh, iterations=2).points
+        )
     assert core.subdivide(pair).n_faces == 4 * mesh.n_faces
     assert core.jitter(pair, 0.01, seed=1).n_vertices == mesh.n_vertices
     assert core.random_edge_flips(pair, 0.1, seed=1).n_faces == mesh.n_faces
@@ -228,7 +230,8 @@ def test_every_operator_takes_a_pair(pair):
 
 
 def test_a_pyvista_mesh_is_refused_by_core_and_converted_by_app():
-    pv = pytest.importorskip("pyvista")
+    import pyvista as pv  # a dependency: a broken install fails here, it is not skipped
+
     from mesh_duality.app.interop import from_pyvista, to_pyvista
 
     sphere = pv.Icosphere(nsub=1)
@@ -268,3 +271,54 @@ def test_trimesh_and_open3d_style_objects_convert_both_ways():
 def test_a_pair_with_the_wrong_shape_is_a_mesh_error_not_a_type_error():
     with pytest.raises(MeshError, match=r"points must have shape \(n, 3\)"):
         core.dual_mesh((np.zeros((4, 2)), TETRA_FACES))
+
+
+@pytest.mark.parametrize(
+    ("shortcut", "method"),
+    [("laplacian_smooth", "laplacian"), ("taubin_smooth", "taubin"), ("dual_smooth", "dual")],
+)
+def test_a_method_has_one_result_type_and_one_set_of_defaults(shortcut, method):
+    """``core.taubin_smooth(m)`` and ``core.smooth(m, "taubin")`` are the same call: the same
+    SmoothingResult, the same λ, μ (the paper's 0.6, −0.5640: Figs. 7, 9, 10) and points."""
+    mesh = core.random_edge_flips(core.icosphere(2), 0.1, seed=4)
+    short = getattr(core, shortcut)(mesh, backend="numpy")
+    full = core.smooth(mesh, method, backend="numpy")
+    assert type(short) is type(full) is core.SmoothingResult
+    assert short.parameters == full.parameters
+    assert short.parameters.lam == 0.6
+    assert short.parameters.mu == (None if method == "laplacian" else -0.5640)
+    np.testing.assert_array_equal(short.points, full.points)
+
+
+def test_repair_is_in_the_front_door_and_takes_a_pair():
+    """``core.repair((points, faces))`` is ``core.repair(points, faces)``: two triangles of
+    opposite orientation sharing an edge come back one flipped (counted by hand)."""
+    points = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]]
+    faces = [[0, 1, 2], [1, 2, 3]]  # edge 1-2 used in the same direction twice
+    as_pair = core.repair((points, faces))
+    as_two = core.repair(points, faces)
+    assert as_pair.report.flipped_faces == as_two.report.flipped_faces == 1
+    np.testing.assert_array_equal(as_pair.faces, as_two.faces)
+    core.TriMesh(as_pair.points, as_pair.faces)  # valid now
+    with pytest.raises(TypeError, match="got int"):
+        core.repair(42)
+
+
+def test_reconstruction_in_the_input_corner_order_on_request():
+    """The dual stores no first corner: on a random mesh some recovered faces start at
+    another corner; with ``corner_order=`` every face equals the input's row by row."""
+    mesh = core.random_edge_flips(core.icosphere(2), 0.1, seed=7)
+    dual = core.dual_mesh(mesh)
+    plain = core.reconstruct(dual)
+    assert plain.reconstructed
+    rows_equal = (plain.faces == mesh.faces).all(axis=1)
+    assert not rows_equal.all()  # else this test shows nothing
+    # the same oriented triangles: each row is a rotation of the input's row
+    assert all(
+        tuple(f) in {tuple(np.roll(g, r)) for r in range(3)}
+        for f, g in zip(plain.faces, mesh.faces, strict=True)
+    )
+    ordered = core.reconstruct(dual, corner_order=mesh.faces)
+    np.testing.assert_array_equal(ordered.faces, mesh.faces)
+    with pytest.raises(core.ParameterError, match="shape"):
+        core.reconstruct(dual, corner_order=mesh.faces[:-1])

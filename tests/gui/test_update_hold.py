@@ -11,6 +11,25 @@ from tests.gui.paint_log import PaintLog
 pytestmark = pytest.mark.gui
 
 
+def _flush() -> None:
+    """Deliver every event posted so far (a window's repaint request is one) and what they
+    post in turn: a check that something was *not* painted comes after this, not after a
+    fixed wait, which a late repaint would outlast."""
+    from PySide6.QtCore import QCoreApplication
+    from PySide6.QtWidgets import QApplication
+
+    for _ in range(3):
+        QCoreApplication.sendPostedEvents()
+        QApplication.processEvents()
+
+
+def _no_deadline(window) -> None:
+    """Let the window's repaint hold wait as long as the step takes: its deadline
+    (MAX_HOLD_MS, 0.3 s) is a safety cap that a busy machine's job and renders can outlast,
+    and then the window repaints before the views by design (tested above)."""
+    window.repaint_hold._timer.setInterval(60_000)
+
+
 @pytest.fixture
 def top(qtbot):
     from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
@@ -32,9 +51,9 @@ def test_held_repaints_wait_for_the_release_and_then_come_once(top, qtbot):
     paints = PaintLog(top.label)
     hold.hold()
     top.label.setText("during")
-    qtbot.wait(150)
+    qtbot.waitUntil(lambda: hold.held_requests >= 1, timeout=5000)  # the request came, held
+    _flush()
     assert paints.times == []
-    assert hold.held_requests >= 1
     hold.release()
     qtbot.waitUntil(lambda: len(paints.times) == 1, timeout=2000)
     top.label.setText("after")  # released: repaints come as usual again
@@ -50,8 +69,7 @@ def test_a_hold_ends_by_itself_after_its_longest_time(top, qtbot):
     start = time.perf_counter()
     hold.hold()
     top.label.setText("during")
-    qtbot.wait(50)
-    assert paints.times == []
+    qtbot.waitUntil(lambda: hold.held_requests >= 1, timeout=5000)  # the request came, held
     qtbot.waitUntil(lambda: len(paints.times) == 1, timeout=3000)
     assert paints.times[0] - start >= 0.9 * 0.2  # (a coarse timer may fire 5 % early)
     assert not hold.holding
@@ -64,7 +82,7 @@ def test_a_release_without_a_held_request_repaints_nothing(top, qtbot):
     paints = PaintLog(top.label)
     hold.hold()
     hold.release()
-    qtbot.wait(150)
+    _flush()  # a repaint the release had asked for would be painted by now
     assert paints.times == [] and hold.held_requests == 0
 
 
@@ -83,12 +101,13 @@ def test_a_smoothing_step_repaints_its_slider_once_after_both_views_rendered(win
             "EndEvent", lambda *_a, k=key: renders.__setitem__(k, time.perf_counter())
         )
     paints = PaintLog(panel.lam.slider)
+    _no_deadline(window)
     held_before = window.repaint_hold.held_requests
     panel.session._outcomes.clear()  # a value never computed: the step runs a job
     panel.lam.slider.setValue(panel.lam.slider.value() + 30)
     qtbot.waitUntil(lambda: panel.shows_request() and len(renders) == 2, timeout=30000)
     qtbot.waitUntil(lambda: len(paints.times) >= 1, timeout=3000)
-    qtbot.wait(100)
+    _flush()  # a second repaint already asked for would be painted by now
     assert len(paints.times) == 1
     assert paints.times[0] > max(renders.values())
     assert window.repaint_hold.held_requests > held_before
@@ -107,6 +126,7 @@ def test_a_noise_experiment_holds_the_repaints_until_its_view_is_drawn(window, q
         "EndEvent", lambda *_a: renders.append(time.perf_counter())
     )
     paints = PaintLog(panel.epsilon)
+    _no_deadline(window)
     before, held_before = panel.result, window.repaint_hold.held_requests
     panel.epsilon.setValue(panel.epsilon.value() * 2)  # a new experiment: a job
     qtbot.waitUntil(lambda: panel.result is not before and bool(renders), timeout=30000)

@@ -1,8 +1,8 @@
 """mesh-duality application: command line, PyVista scenes, Qt GUI, off-screen figures.
 
-Importing it changes nothing in the process: the patches to other libraries
-(:mod:`app._compat`) and ``QT_API`` (``app/gui/views.py``) are applied by the entry points
-and the GUI only."""
+Importing it, or any of its modules, changes nothing in the process: the patches to other
+libraries (:mod:`app._compat`) are applied by the entry points only (the command line and
+the window's ``run_application``), and nothing sets ``QT_API``."""
 
 from ..core import __version__
 

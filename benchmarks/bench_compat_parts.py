@@ -12,9 +12,10 @@ changes:
 * ``imports.matplotlib``: PyVista imported within
   :func:`app._compat.imports.first_picture_imports` (what the start-up does), then the
   import of what it deferred (what the plain path pays before the first picture);
-  ``imports.pooch``, ``imports.mypy``: likewise, the import of ``pooch`` and of
-  ``mypy.nodes`` and ``mypy.plugin`` (PyVista's, where mypy is installed), which the
-  start-up deferred and hid before ``docs/compat.md`` deleted those two patches;
+* ``imports.pooch``, ``imports.mypy``: likewise, with ``pooch`` made a stand-in too (resp.
+  mypy hidden: ``find_spec("mypy")`` is ``None``) as the start-up did before
+  ``docs/compat.md`` deleted those two patches (restored here only to measure them), then
+  the import of ``pooch`` (resp. ``mypy.nodes`` and ``mypy.plugin``);
 * ``qtpy``: ``import pyvistaqt`` (PySide6 and PyVista imported before), with and without
   :func:`app._compat.qtpy.install`;
 * ``pyside``: the first picture's imports (``app.gui.startup.FIRST_PICTURE_MODULES``, the
@@ -43,23 +44,29 @@ from _common import cpu_name  # noqa: E402
 DEFERRED_PART = """
 import sys, time
 from mesh_duality.app._compat import imports
+{restore}
 with imports.first_picture_imports():
     import pyvista, pyvista.plotting  # noqa
 start = time.thread_time()
 {late}
 print(time.thread_time() - start)
 """
-LATE = {
-    "imports.matplotlib": "import matplotlib.pyplot, matplotlib.backends.backend_agg",
-    "imports.pooch": "import pooch",
-    "imports.mypy": "import mypy.nodes, mypy.plugin",
+LATE = {"imports.matplotlib": "import matplotlib.pyplot, matplotlib.backends.backend_agg"}
+DELETED = {
+    # the deleted stand-in of pooch (PyVista imports it only to fetch a file by URL)
+    "imports.pooch": ('imports.DEFERRED["pooch"] = ()', "import pooch"),
+    # the deleted hiding of mypy (PyVista's typing helpers import mypy.nodes if found)
+    "imports.mypy": (
+        'sys.modules["mypy"] = None',
+        'del sys.modules["mypy"]; import mypy.nodes, mypy.plugin',
+    ),
 }
+"""Each deleted part: what restores it for the measurement, and what the plain path imports
+before the first picture that it deferred."""
 QTPY = """
 import time
 import PySide6.QtCore, PySide6.QtGui, PySide6.QtWidgets, PySide6.QtOpenGLWidgets  # noqa
 import pyvista, pyvista.plotting  # noqa
-import os
-os.environ.setdefault("QT_API", "pyside6")
 from mesh_duality.app._compat import qtpy
 start = time.thread_time()
 {install}
@@ -101,9 +108,17 @@ print(time.thread_time() - start)
 def cases() -> dict[str, dict[str, str]]:
     """Each patch: the code timed with it (``on``) and on the plain path (``off``)."""
     out = {
-        part: {"on": DEFERRED_PART.format(late="pass"), "off": DEFERRED_PART.format(late=late)}
+        part: {
+            "on": DEFERRED_PART.format(restore="", late="pass"),
+            "off": DEFERRED_PART.format(restore="", late=late),
+        }
         for part, late in LATE.items()
     }
+    for part, (restore, late) in DELETED.items():
+        out[part] = {
+            "on": DEFERRED_PART.format(restore=restore, late="pass"),
+            "off": DEFERRED_PART.format(restore=restore, late=late),
+        }
     out["qtpy"] = {
         "on": QTPY.format(install="assert qtpy.install()"),
         "off": QTPY.format(install="pass"),

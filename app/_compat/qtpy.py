@@ -16,9 +16,10 @@ QOpenGLWidget), as qtpy does. qtpy's package and its other modules are the real 
 Written against qtpy 2.4 (run with 2.4.3: the names :data:`MOVED` are those its three
 modules take from elsewhere for PySide6); outside :data:`TESTED`, when qtpy's binding is
 not PySide6, when one of the three is imported already, or when
-:func:`app._compat.enabled` says no, qtpy is left as it is. Applied where the views import
-pyvistaqt (``app/gui/views.py``), so only in a process that opens 3D views. Measured gain
-and the decision to keep it: ``docs/compat.md``.
+:func:`app._compat.enabled` says no, qtpy is left as it is. Applied by the window's entry
+point (:func:`app.gui.application.run_application`) only, before the views import
+pyvistaqt; importing the views leaves qtpy alone. Measured gain and the decision to keep
+it: ``docs/compat.md``.
 """
 
 from __future__ import annotations

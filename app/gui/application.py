@@ -16,10 +16,12 @@ def run_application(mesh_path: str | None = None) -> int:
     from PySide6.QtWidgets import QApplication
 
     from .. import huge_pages
-    from .._compat import numba_startup
+    from .._compat import numba_startup, pyside, qtpy
 
     huge_pages.avoid_compaction_stalls()  # (done already when started by app.cli.main)
     numba_startup.install()  # (likewise)
+    pyside.lighten()  # before the modules that follow Qt are imported (app._compat.pyside)
+    qtpy.install()  # before the views import pyvistaqt, which takes Qt through qtpy
     from .startup import Startup
 
     app = QApplication.instance() or QApplication(sys.argv[:1])

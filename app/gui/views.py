@@ -9,7 +9,6 @@ changed (:class:`_Interactor`), so an expose or a tab shown again costs a blit.
 from __future__ import annotations
 
 import functools
-import os
 import weakref
 from collections.abc import Callable
 
@@ -17,21 +16,16 @@ import numpy as np
 import pyvista as pv
 from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
 
+# pyvistaqt takes its Qt classes through qtpy, which picks its binding when first imported
+# (here, or by app._compat.qtpy in the window's entry point): with PySide6 imported already
+# (above) and no FORCE_QT_API, qtpy takes PySide6 whatever QT_API says, so the window never
+# loads a second Qt; nothing of ours sets QT_API.
+from pyvistaqt import QtInteractor
+
 from .._compat import pyvistaqt as pyvistaqt_compat
-from .._compat import qtpy as qtpy_compat
 from .anti_aliasing import GL_RENDERER, AntiAliasing
 from .back_faces import FaceCulling
 from .interaction import InteractionLOD
-
-# pyvistaqt takes its Qt classes through qtpy, which picks its binding when first imported
-# (here): QT_API's, else (qtpy 2.4) the binding already imported unless FORCE_QT_API is
-# set, else PyQt5 first (qtpy's default). The window is PySide6 throughout, and a second Qt
-# binding in the process would load a second Qt: an installed PyQt5 must never be taken.
-# Set here, right before the views (the GUI only) first import qtpy, and not at
-# ``import mesh_duality.app``, which leaves the environment alone; a user's QT_API wins.
-os.environ.setdefault("QT_API", "pyside6")
-qtpy_compat.install()  # before pyvistaqt imports its Qt classes through qtpy (app._compat.qtpy)
-from pyvistaqt import QtInteractor  # noqa: E402
 
 VIEW_PRESETS = {
     "+X": ((1, 0, 0), (0, 0, 1)),

@@ -1,9 +1,12 @@
-"""The library leaves the process as it found it: ``import mesh_duality.app`` sets no
-environment variable and applies no patch; QT_API is set (unless the user set it) only
-where the GUI's views first import qtpy; and app._compat's switch, by name."""
+"""The library leaves the process as it found it: importing ``mesh_duality.app`` (and its
+command line, and the window's modules) sets no environment variable and puts no stand-in
+into ``sys.modules`` or importer into ``sys.meta_path``: every other library's module and
+importer there is the one a plain import of it gives. Nothing of ours sets QT_API: qtpy
+takes PySide6 because the window imported it first. And app._compat's switch, by name."""
 
 from __future__ import annotations
 
+import json
 import os
 
 import pytest
@@ -12,41 +15,99 @@ from tests.cli_process import python_output
 
 pytestmark = pytest.mark.slow
 
+IMPORTED = """
+import json, os, sys
+environ, finders, before = dict(os.environ), list(sys.meta_path), dict(sys.modules)
+import {modules}
+print(json.dumps({{
+    "environ": {{k: [environ.get(k), os.environ.get(k)]
+                for k in set(environ) | set(os.environ) if environ.get(k) != os.environ.get(k)}},
+    "finders": [type(f).__qualname__ for f in sys.meta_path if f not in finders],
+    "replaced": sorted(n for n, m in before.items() if sys.modules.get(n) is not m),
+    "new": {{n: type(m).__name__ for n, m in sys.modules.items()
+            if n not in before and not n.startswith("mesh_duality")}},
+}}))
+"""
+PLAIN = """
+import importlib, json, sys
+names = {names!r}
+finders = list(sys.meta_path)
+for name in names:  # in the order the first process imported them
+    if name not in sys.modules:  # (not brought in by an earlier one, as aliases are)
+        try:
+            importlib.import_module(name)
+        except ModuleNotFoundError:  # a name a later import registers (PySide's, say)
+            pass
+print(json.dumps({{
+    "new": {{n: type(sys.modules.get(n)).__name__ for n in names}},
+    "finders": [type(f).__qualname__ for f in sys.meta_path if f not in finders],
+}}))
+"""
 
-def test_importing_the_application_changes_neither_the_environment_nor_the_importers():
-    env = {k: v for k, v in os.environ.items() if k not in ("QT_API", "MESH_DUALITY_NO_COMPAT")}
-    out = python_output(
-        """
-        import os, sys
-        environ, finders = dict(os.environ), list(sys.meta_path)
-        import mesh_duality.app, mesh_duality.app.cli
-        print(dict(os.environ) == environ, sys.meta_path == finders,
-              [m for m in ("qtpy", "pyvistaqt", "PySide6") if m in sys.modules])
-        """,
-        env=env,
-    )
-    assert out == "True True []"
+
+def _clean_env() -> dict[str, str]:
+    return {k: v for k, v in os.environ.items() if k not in ("QT_API", "MESH_DUALITY_NO_COMPAT")}
+
+
+@pytest.mark.parametrize(
+    "modules",
+    [
+        "mesh_duality.app, mesh_duality.app.cli",
+        "mesh_duality.app.gui.application, mesh_duality.app.gui.startup",
+        pytest.param("mesh_duality.app.gui.main_window", marks=pytest.mark.gui),
+    ],
+)
+def test_importing_the_application_changes_no_variable_importer_or_other_librarys_module(
+    modules,
+):
+    """The window's modules included: the GUI's patches are applied by its entry point
+    (``run_application``), never by an import. Each other library's module that the import
+    brought in is, name by name, the type a plain import of that name gives in a fresh
+    process (a stand-in of app._compat's would be a DeferredModule or QtNames)."""
+    env = _clean_env()
+    seen = json.loads(python_output(IMPORTED.format(modules=modules), env=env).splitlines()[-1])
+    # qtpy itself writes back the binding it took (its own behaviour, not ours)
+    environ = {k: v for k, v in seen["environ"].items() if k != "QT_API"}
+    assert environ == {}
+    assert seen["replaced"] == []
+    if "main_window" in modules:  # the views' 3D stack: qtpy, pyvistaqt, matplotlib
+        assert {"qtpy.QtWidgets", "pyvistaqt", "matplotlib"} <= set(seen["new"])
+        assert seen["environ"].get("QT_API", [None, "pyside6"]) == [None, "pyside6"]
+    names = list(seen["new"])
+    plain = json.loads(python_output(PLAIN.format(names=names), env=env).splitlines()[-1])
+    assert seen["new"] == plain["new"]
+    assert seen["finders"] == plain["finders"]  # (VTK's own VTKMetaHook, say: VTK's import)
 
 
 @pytest.mark.gui
-@pytest.mark.parametrize(("given", "expected"), [(None, "pyside6"), ("PySide6", "pyside6")])
-def test_qt_api_is_set_where_the_views_import_qtpy_and_a_users_choice_wins(given, expected):
-    """(qtpy itself then writes the binding it took back to QT_API, in lower case.)"""
-    env = {k: v for k, v in os.environ.items() if k != "QT_API"}
+@pytest.mark.parametrize("given", [None, "pyqt5", "PySide6"])
+def test_qtpy_takes_pyside6_whatever_qt_api_says_and_nothing_of_ours_sets_it(given):
+    """qtpy picks the binding imported already (PySide6, by the window) unless FORCE_QT_API
+    is set; it then writes the binding it took to QT_API (in lower case). Our views import
+    qtpy and leave QT_API to it: right before qtpy's import it is what the user gave."""
+    env = _clean_env()
+    env.pop("FORCE_QT_API", None)
     if given:
         env["QT_API"] = given
     out = python_output(
         """
-        import os
-        import mesh_duality.app.gui.application, mesh_duality.app.gui.startup
-        before = os.environ.get("QT_API")
+        import importlib.abc, os, sys
+        seen = []
+
+        class Watch(importlib.abc.MetaPathFinder):
+            def find_spec(self, name, path, target=None):
+                if name == "qtpy" and not seen:
+                    seen.append(os.environ.get("QT_API"))
+                return None
+
+        sys.meta_path.insert(0, Watch())
         import mesh_duality.app.gui.views
         import qtpy
-        print(before, os.environ["QT_API"], qtpy.API_NAME)
+        print(seen[0], qtpy.API_NAME)
         """,
         env=env,
     ).split()
-    assert out == [str(given), expected, "PySide6"]
+    assert out == [str(given), "PySide6"]
 
 
 def test_the_switch_turns_off_all_patches_or_those_named(monkeypatch):

@@ -11,7 +11,7 @@ pytestmark = pytest.mark.gui
 
 @pytest.fixture
 def compat():
-    import mesh_duality.app.gui.views  # noqa: F401  (QT_API, then pyvistaqt as the views do)
+    import mesh_duality.app.gui.views  # noqa: F401  (pyvistaqt, as the views import it)
     from mesh_duality.app._compat import pyvistaqt as compat
 
     return compat

@@ -17,6 +17,8 @@ def test_pyvistaqt_gets_the_pyside6_classes_without_qtpys_star_imports():
         """
         import sys
         import PySide6.QtCore, PySide6.QtGui, PySide6.QtOpenGLWidgets, PySide6.QtWidgets
+        from mesh_duality.app._compat import qtpy as qtpy_compat
+        assert qtpy_compat.install()  # as the window's entry point does, before the views
         import mesh_duality.app.gui.views
         import pyvistaqt.rwi
         core, gui, widgets = (sys.modules[f"qtpy.{n}"] for n in ("QtCore", "QtGui", "QtWidgets"))

@@ -14,19 +14,20 @@ sets ``rwi.GL_LINEAR`` to ``GL_NEAREST`` around pyvistaqt's own blit when the si
 match, and restores it (pyvistaqt's filter is left as it was; a different size keeps the
 linear blit).
 
-Written against pyvistaqt 0.14 (run with 0.14.1, whose ``rwi`` blits with
-``BlitDisplayFramebuffer`` in ``_blit``); outside :data:`TESTED`, when ``_blit`` or
-``rwi.GL_LINEAR`` is missing, or when :func:`app._compat.enabled` says no, the subclass
-keeps pyvistaqt's blit. Applied by ``app/gui/views.py`` to its interactor class only
-(never to pyvistaqt's classes). Measured gain and the decision to keep it:
-``docs/compat.md``.
+Written against pyvistaqt 0.13–0.14 (run with 0.14.1, whose ``rwi`` blits with
+``BlitDisplayFramebuffer`` in ``_blit``, and with 0.13.0, the declared floor); outside
+:data:`TESTED`, when ``_blit`` or ``rwi.GL_LINEAR`` is missing, or when
+:func:`app._compat.enabled` says no, the subclass keeps pyvistaqt's blit. Applied by
+``app/gui/views.py`` to its own interactor class only (never to pyvistaqt's classes; the
+module name is swapped only around that class's blit, in the GUI thread). Measured gain
+and the decision to keep it: ``docs/compat.md``.
 """
 
 from __future__ import annotations
 
 from . import enabled, within
 
-TESTED = ((0, 14), (0, 15))
+TESTED = ((0, 13), (0, 15))
 """The pyvistaqt versions ``[low, high)`` the blit was written and tested against."""
 GL_NEAREST = 0x2600
 

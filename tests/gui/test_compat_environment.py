@@ -152,3 +152,36 @@ def test_vtk_files_are_read_and_refused_without_pyvistas_vtk_verbosity(tmp_path,
     with pytest.raises(MeshFileError):
         meshio_vtk.read_vtk(broken)
     assert vtkLogger.GetCurrentVerbosityCutoff() == level
+
+
+PRIVATE = {
+    "pyside": "PySide6-Essentials",
+    "qtpy": "QtPy",
+    "pyvistaqt": "pyvistaqt",
+    "numba_startup": "numba",
+}
+"""Each patch of app._compat that relies on another library's private names or internal
+layout, and the distribution it is pinned below. (``imports`` is not here: it only defers
+imports through the import system, and a stand-in imports the real module on first use.)"""
+
+
+def test_an_upper_bound_exactly_where_a_patch_touches_a_private_api():
+    """pyproject declares ``<X`` for a distribution iff a patch touches its private names,
+    and that bound is the end of the range the patch's guard accepts."""
+    import importlib
+    import re
+    import tomllib
+
+    from tests.cli_process import ROOT
+
+    dependencies = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"]
+    bounds = {}
+    for requirement in dependencies:
+        name = re.match(r"[A-Za-z0-9_.-]+", requirement).group()
+        upper = re.search(r"<\s*([0-9.]+)", requirement)
+        if upper:
+            bounds[name] = tuple(int(part) for part in upper.group(1).split("."))
+    assert set(bounds) == set(PRIVATE.values())
+    for module, distribution in PRIVATE.items():
+        compat = importlib.import_module(f"mesh_duality.app._compat.{module}")
+        assert compat.TESTED[1] == bounds[distribution], module

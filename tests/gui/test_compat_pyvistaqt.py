@@ -38,7 +38,7 @@ def test_the_views_interactor_has_it_and_pyvistaqt_keeps_its_own(compat):
     assert not compat.nearest_blit(fresh)  # once is enough
 
 
-@pytest.mark.parametrize("version", ["0.15.0", "0.13.2", "1.0"])
+@pytest.mark.parametrize("version", ["0.15.0", "0.12.3", "1.0"])
 def test_outside_the_tested_versions_the_blit_stays_pyvistaqts(compat, monkeypatch, version):
     import pyvistaqt
 

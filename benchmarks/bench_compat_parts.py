@@ -19,8 +19,8 @@ changes:
 * ``qtpy``: ``import pyvistaqt`` (PySide6 and PyVista imported before), with and without
   :func:`app._compat.qtpy.install`;
 * ``pyside``: the first picture's imports (``app.gui.startup.FIRST_PICTURE_MODULES``, the
-  other patches on) after PySide6, with and without the swap of PySide's per-import
-  source scan for a read of the file (the deleted ``app._compat.pyside``, inlined here).
+  other patches on) after PySide6, with and without :func:`app._compat.pyside.lighten`
+  (PySide's per-import source scan as a read of the file).
 
 The blit of ``app._compat.pyvistaqt`` is a cost of each view's first frame, on the GUI
 thread: ``bench_gui_timeline.py`` reports that thread's CPU seconds from the hand-over to
@@ -80,21 +80,7 @@ from mesh_duality.app.gui import startup
 from mesh_duality.app._compat.imports import first_picture_imports
 
 
-def lighten():  # the deleted app._compat.pyside: PySide's scan as a read of the file
-    feature = sys.modules["shibokensupport.feature"]
-    own = feature._mod_uses_pyside
-
-    def mod_uses_pyside(module):
-        path = getattr(module, "__file__", None)
-        if isinstance(path, str) and path.endswith(".py"):
-            with open(path, "rb") as file:
-                return b"PySide6" in file.read()
-        if isinstance(path, str) and path.endswith(".so"):
-            return False
-        return own(module)
-
-    feature._mod_uses_pyside = mod_uses_pyside
-
+from mesh_duality.app._compat import pyside
 
 {lighten}
 start = time.thread_time()
@@ -124,7 +110,7 @@ def cases() -> dict[str, dict[str, str]]:
         "off": QTPY.format(install="pass"),
     }
     out["pyside"] = {
-        "on": PYSIDE.format(lighten="lighten()"),
+        "on": PYSIDE.format(lighten="assert pyside.lighten()"),
         "off": PYSIDE.format(lighten="pass"),
     }
     return out

@@ -62,23 +62,33 @@ def tune(numba: ModuleType) -> bool:
 
 
 class _NumbaHook(importlib.abc.MetaPathFinder):
-    """Finds nothing itself: when ``numba`` is imported it lets the usual finders find it,
-    then runs :func:`tune` once the module has run, and steps out of ``sys.meta_path``."""
+    """Finds nothing itself: when ``numba`` is looked for it lets the other finders find it
+    and wraps the loader, which runs :func:`tune` once the module has run, and only then
+    steps out of ``sys.meta_path``. A probe (``importlib.util.find_spec("numba")``, as
+    ``core.kernels`` asks whether numba is installed) executes nothing and leaves the hook
+    in place for the import that follows."""
 
     def find_spec(self, fullname, path=None, target=None):
         if fullname != "numba":
             return None
-        sys.meta_path.remove(self)
-        spec = importlib.util.find_spec("numba")
+        spec = None
+        for finder in sys.meta_path:
+            if finder is self or not hasattr(finder, "find_spec"):
+                continue
+            spec = finder.find_spec(fullname, path, target)
+            if spec is not None:
+                break
         if spec is None or spec.loader is None:
             return spec
-        loader = spec.loader
+        loader, hook = spec.loader, self
 
         class _Tuned(importlib.abc.Loader):
             def create_module(self, spec):
                 return loader.create_module(spec)
 
             def exec_module(self, module):
+                if hook in sys.meta_path:
+                    sys.meta_path.remove(hook)
                 loader.exec_module(module)
                 tune(module)
 

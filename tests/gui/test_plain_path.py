@@ -50,13 +50,18 @@ def ready(window):
     from mesh_duality.app._compat import imports, numba_startup
     from mesh_duality.app.gui import views
 
+    feature = sys.modules["shibokensupport.feature"]
     seen["plain"] = {
+        "pyside": not hasattr(feature._mod_uses_pyside, "pyside_own"),
         "qtpy": all(type(sys.modules[f"qtpy.{n}"]) is types.ModuleType
                     for n in ("QtCore", "QtGui", "QtWidgets")),
         "pyvistaqt": "_blit" not in views._Interactor.__dict__ and rwi.GL_LINEAR == 0x2601,
         "imports": type(colors.plt) is types.ModuleType and not imports.pending(),
         "numba_startup": not any(
             isinstance(f, numba_startup._NumbaHook) for f in sys.meta_path
+        ) and not getattr(
+            getattr(sys.modules.get("numba.core.caching"), "Cache", None),
+            "_loads_without_refresh", False,
         ),
     }
     print(json.dumps(seen))
@@ -77,8 +82,11 @@ sys.exit(run_application(None))
 """
 
 
-def test_the_window_opens_and_draws_the_cow_without_any_patch(tmp_path):
-    env = dict(os.environ, MESH_DUALITY_NO_COMPAT="1", XDG_CONFIG_HOME=str(tmp_path))
+@pytest.mark.parametrize("switch", ["1", ""], ids=["every patch off", "every patch on"])
+def test_the_window_opens_and_draws_the_cow_without_any_patch(tmp_path, switch):
+    """With every patch on, the same checks of the libraries' state all say "patched": they
+    see the difference that the plain path must not have."""
+    env = dict(os.environ, MESH_DUALITY_NO_COMPAT=switch, XDG_CONFIG_HOME=str(tmp_path))
     env.pop("QT_API", None)
     assert env.get("DISPLAY"), "pytest-xvfb gives this test a display"
     seen = json.loads(python_output(CHILD, env=env, timeout=240).splitlines()[-1])
@@ -88,4 +96,8 @@ def test_the_window_opens_and_draws_the_cow_without_any_patch(tmp_path):
     assert dual_faces > 0 and dual_points > 0  # the dual view's dataset
     assert seen["rendered"] == [True, True]
     assert seen["colours"] > 3  # more than the background: a mesh on it
-    assert seen["plain"] == dict.fromkeys(("qtpy", "pyvistaqt", "imports", "numba_startup"), True)
+    plain = switch == "1"
+    assert seen["plain"] == {
+        **dict.fromkeys(("pyside", "qtpy", "pyvistaqt", "numba_startup"), plain),
+        "imports": True,  # patched or not: once drawn, the real pyplot is bound everywhere
+    }

@@ -7,7 +7,7 @@ is made or a theme asks for matplotlib's colour cycler. PyVista's import time is
 upstream in pyvista/pyvistaqt#736 (closed there: "the vast majority is in pyvista, and
 then a lot of that in matplotlib"). The window's first picture needs neither, and in the
 start-up's import thread they come in front of it (imports hold the GIL: they cannot
-overlap): 0.57 s of that thread's CPU on the measuring machine (``docs/compat.md``).
+overlap; what this saves: ``docs/compat.md``).
 
 Within :func:`first_picture_imports` an import of one of :data:`DEFERRED` binds a
 stand-in: a module that imports the real one the first time an attribute is read from
@@ -22,7 +22,7 @@ what its modules import from them) and matplotlib 3.8–3.11 (run with 3.11.2); 
 :data:`TESTED`, with PyVista imported already, or when :func:`app._compat.enabled` says
 no, the block imports plainly. Used by the window's start-up (``app/gui/startup.py``)
 only. (PyVista's ``pooch`` and, where mypy is installed, ``mypy.nodes`` were deferred
-too, and are no longer: 0.03 s and 0.055 s, ``docs/compat.md``.)
+too, and are no longer: each saved under 0.1 s, ``docs/compat.md``.)
 """
 
 from __future__ import annotations

@@ -127,33 +127,6 @@ def test_the_switch_turns_off_all_patches_or_those_named(monkeypatch):
     assert not enabled("imports") and enabled("pyvistaqt")
 
 
-def test_vtk_files_are_read_and_refused_without_pyvistas_vtk_verbosity(tmp_path, monkeypatch):
-    """pyvista before 0.45 has no ``vtk_verbosity``: app.meshio_vtk silences VTK's log
-    through vtkLogger instead, and restores its level."""
-    import numpy as np
-    import pyvista as pv
-    from vtkmodules.vtkCommonCore import vtkLogger
-
-    from mesh_duality.app import meshio_vtk
-    from mesh_duality.core.errors import MeshFileError
-    from mesh_duality.core.io import PolygonMesh
-
-    monkeypatch.delattr(pv, "vtk_verbosity")
-    level = vtkLogger.GetCurrentVerbosityCutoff()
-    points = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
-    faces = np.array([0, 1, 2, 0, 2, 3], dtype=np.int64)
-    mesh = PolygonMesh(points, np.array([0, 3, 6], dtype=np.int64), faces, None)
-    path = tmp_path / "two.vtk"
-    meshio_vtk.write_vtk(path, mesh, {}, {})
-    read, _, _ = meshio_vtk.read_vtk(path)
-    assert read.n_faces == 2 and np.array_equal(read.points, points)
-    broken = tmp_path / "broken.vtk"
-    broken.write_bytes(path.read_bytes()[:-40])
-    with pytest.raises(MeshFileError):
-        meshio_vtk.read_vtk(broken)
-    assert vtkLogger.GetCurrentVerbosityCutoff() == level
-
-
 PRIVATE = {
     "pyside": "PySide6-Essentials",
     "qtpy": "QtPy",

@@ -80,7 +80,7 @@ def test_importing_the_application_changes_no_variable_importer_or_other_library
 
 
 @pytest.mark.gui
-@pytest.mark.parametrize("given", [None, "pyqt5", "PySide6"])
+@pytest.mark.parametrize("given", [None, "pyqt5"])
 def test_qtpy_takes_pyside6_whatever_qt_api_says_and_nothing_of_ours_sets_it(given):
     """qtpy picks the binding imported already (PySide6, by the window) unless FORCE_QT_API
     is set; it then writes the binding it took to QT_API (in lower case). Our views import

@@ -24,7 +24,7 @@ CORE = Path(__file__).resolve().parent.parent / "core"
 def test_core_sources_import_no_gui_or_vtk_module():
     offenders = []
     for path in sorted(CORE.rglob("*.py")):
-        tree = ast.parse(path.read_text(), filename=str(path))
+        tree = ast.parse(path.read_text("utf-8"), filename=str(path))
         for node in ast.walk(tree):
             names = []
             if isinstance(node, ast.Import):

@@ -19,7 +19,7 @@ def test_the_checkout_finds_the_top_level_assets_folder():
     assert assets.ASSETS_DIR == ROOT / "assets"
     assert assets.default_mesh_path() == ROOT / "assets" / "cow.off"
     # the real cow of Figs. 4 and 7: OFF header counts 2,904 vertices and 5,804 faces
-    header = assets.default_mesh_path().read_text().split()[:4]
+    header = assets.default_mesh_path().read_text("utf-8").split()[:4]
     assert header[0] == "OFF" and header[1:3] == ["2904", "5804"]
 
 

@@ -33,7 +33,7 @@ EXPECTED_ERRORS = {
 
 def has_polygons(path: Path) -> bool:
     """True when a face line of the (plain-text) OFF file lists 4+ vertices."""
-    lines = [ln.split("#", 1)[0].split() for ln in path.read_text().splitlines()]
+    lines = [ln.split("#", 1)[0].split() for ln in path.read_text("utf-8").splitlines()]
     lines = [ln for ln in lines if ln]
     head = lines[0][1:] or lines[1]
     start = 1 if lines[0][1:] else 2

@@ -16,7 +16,7 @@ from mesh_duality.core.reconstruction.methods import odd_odd_edges
 from tests.cli_process import headless_env, run_cli
 
 ASSETS = Path(__file__).resolve().parent.parent / "assets"
-MANIFEST = json.loads((ASSETS / "manifest.json").read_text())
+MANIFEST = json.loads((ASSETS / "manifest.json").read_text("utf-8"))
 
 
 def run_json(capsys, *argv) -> dict:
@@ -173,7 +173,7 @@ def test_noise_json_and_csv(tmp_path, capsys):
         "growth_per_ring",
     }
     assert keys <= set(report) and report["epsilon"] == 5e-6
-    rows = csv.read_text().splitlines()
+    rows = csv.read_text("utf-8").splitlines()
     d_v = [float(r.split(",")[1]) for r in rows[1:] if r.split(",")[1]]
     assert len(d_v) == 162 and d_v == sorted(d_v) and max(d_v) == report["max_d_v"]
 

@@ -162,5 +162,5 @@ def test_ctrl_c_during_a_write_leaves_the_old_file_and_no_temporary(tmp_path):
         cwd=ROOT, timeout=60,
     )  # fmt: skip
     assert result.returncode == 130 and result.stderr == "error: interrupted\n"
-    assert target.read_text() == "the user's file\n"
+    assert target.read_text("utf-8") == "the user's file\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mesh.off"]

@@ -180,7 +180,7 @@ def test_noise_csv_that_cannot_be_written_is_one_line_before_any_output(
         code, stdout, err = run(capsys, "noise", str(sphere_file), "--csv", str(target))
         assert code == 3 and stdout == ""
         assert one_error(err).startswith(f"error: {target}: cannot write: {reason}")
-    assert a_file.read_text() == "keep" and no_temporaries(tmp_path)
+    assert a_file.read_text("utf-8") == "keep" and no_temporaries(tmp_path)
 
 
 def test_noise_csv_into_a_read_only_directory(capsys, read_only_dir, sphere_file):
@@ -214,7 +214,7 @@ def test_figures_out_an_existing_file_is_refused_and_left_alone(capsys, tmp_path
     assert one_error(err) == f"error: {readme}: the output directory is an existing file"
     code, _, err = run(capsys, "figures", "--only", "fig4", "--out", str(readme / "sub"))
     assert code == 3 and "cannot create the output directory" in one_error(err)
-    assert readme.read_text() == "# keep me\n" and sorted(tmp_path.iterdir()) == [readme]
+    assert readme.read_text("utf-8") == "# keep me\n" and sorted(tmp_path.iterdir()) == [readme]
 
 
 @pytest.mark.parametrize(
@@ -281,7 +281,7 @@ def test_write_errors_name_the_target_and_the_reason_only(capsys, tmp_path, comm
         lines = [line for line in err if not line.startswith(("note:", "warning:"))]
         assert code == 3
         assert one_error(lines) == f"error: {target}: cannot write: {reason}"
-    assert no_temporaries(tmp_path) and a_file.read_text() == "keep"
+    assert no_temporaries(tmp_path) and a_file.read_text("utf-8") == "keep"
 
 
 @pytest.mark.parametrize("command", sorted(WRITERS))
@@ -499,7 +499,7 @@ def test_figures_json_summarises_the_manifest(capsys, tmp_path):
     )
     assert code == 0
     summary = json.loads(stdout)
-    manifest = json.loads((out / "manifest.json").read_text())
+    manifest = json.loads((out / "manifest.json").read_text("utf-8"))
     assert summary["schema_version"] == 1 and list(summary["figures"]) == ["table1"]
     assert summary["n_files"] == len(manifest["files"]) + 1  # + manifest.json
     listed = summary["figures"]["table1"]["files"]

@@ -234,7 +234,7 @@ def _assert_file_finite(path: Path) -> None:
                 if array.dtype.kind in "fc":
                     assert np.all(np.isfinite(array)), f"{path.name}:{key} has NaN/inf"
     elif path.suffix == ".csv":
-        lines = path.read_text().splitlines()
+        lines = path.read_text("utf-8").splitlines()
         for line in lines[1:]:
             for cell in line.split(","):
                 if cell:

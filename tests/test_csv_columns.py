@@ -14,7 +14,7 @@ def test_cells_are_exact_floats_ints_and_flags_and_short_columns_are_padded(tmp_
     path = tmp_path / "t.csv"
     third = 1.0 / 3.0
     write_columns_csv(path, {"x": np.array([third, np.nan]), "k": [np.int64(7)], "ok": [True]})
-    assert path.read_text() == f"x,k,ok\n{third!r},7,1\nnan,,\n"
+    assert path.read_text("utf-8") == f"x,k,ok\n{third!r},7,1\nnan,,\n"
     assert float(read_columns_csv(path)["x"][0]) == third  # reads back to the same float
 
 
@@ -40,4 +40,4 @@ def test_a_failed_write_leaves_the_target_untouched_and_no_temporary(tmp_path, m
     with pytest.raises(Refused):
         write_columns_csv(path, {"a": [1.0]})
     monkeypatch.undo()
-    assert path.read_text() == "keep" and [p.name for p in tmp_path.iterdir()] == ["t.csv"]
+    assert path.read_text("utf-8") == "keep" and [p.name for p in tmp_path.iterdir()] == ["t.csv"]

@@ -49,7 +49,7 @@ def test_npz_and_ply_keep_every_array(tmp_path, suffix):
 def test_obj_writes_faces_chains_and_points_with_their_own_keywords(tmp_path):
     path = tmp_path / "d.obj"
     save_dual(path, grid_dual())
-    lines = path.read_text().splitlines()
+    lines = path.read_text("utf-8").splitlines()
     tags = [line.split()[0] for line in lines if line and not line.startswith("#")]
     assert tags.count("v") == 8  # one barycenter per primal triangle
     assert tags.count("f") == 1 and tags.count("l") == 6 and tags.count("p") == 2

@@ -210,13 +210,26 @@ def _compare(actual: Path, name: str) -> None:
     )
 
 
+def _matplotlib_version() -> tuple[int, ...]:
+    import matplotlib
+
+    return tuple(int(part) for part in matplotlib.__version__.split(".")[:2])
+
+
+NEWEST_MATPLOTLIB = pytest.mark.skipif(
+    _matplotlib_version() < (3, 10),
+    reason="Fig. 6a's chart reference was approved as matplotlib >= 3.10 draws it; the floor "
+    "3.8 draws it otherwise (mean |Δ| 13 of 255); its numbers are checked at every version",
+)
+
+
 @pytest.mark.parametrize(
     "path, ref",
     [
         ("fig2/fig2.png", "fig2.png"),
         ("fig4/fig4b.png", "fig4b.png"),
         ("fig5/fig5b.png", "fig5b.png"),
-        ("fig6/fig6a.png", "fig6a.png"),
+        pytest.param("fig6/fig6a.png", "fig6a.png", marks=NEWEST_MATPLOTLIB),
         ("table1/table1.png", "table1.png"),
     ],
 )

@@ -62,10 +62,11 @@ FIRST_PICTURE_MODULES = (
     "mesh_duality.app.gui.history",
     "mesh_duality.app.gui.presentation",
     "vtkmodules.vtkInteractionWidgets",  # what PyVista imports as a view's interactor is made
+    "vtkmodules.vtkInteractionStyle",  # (pyvistaqt 0.13 / pyvista 0.45 import it there too)
     "vtkmodules.vtkViewsContext2D",
 )
 """What the window imports before its first picture, imported in the start-up's thread: on
-the GUI thread, after the hand-over, these last five took 45 ms."""
+the GUI thread, after the hand-over, the last five took 45 ms."""
 
 
 def _needs_kernels(path: Path | None) -> bool:

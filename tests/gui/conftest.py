@@ -58,7 +58,14 @@ def no_interactor_survives():
     from pyvistaqt import QtInteractor
 
     gc.collect()
-    alive = [o for o in gc.get_objects() if isinstance(o, QtInteractor) and not o._closed]
+
+    def open_interactor(o: object) -> bool:
+        try:
+            return isinstance(o, QtInteractor) and not o._closed
+        except ReferenceError:  # a weak proxy whose object is gone (seen at the floors)
+            return False
+
+    alive = [o for o in gc.get_objects() if open_interactor(o)]
     assert alive == [], f"{len(alive)} QtInteractor(s) left open"
 
 

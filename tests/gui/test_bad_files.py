@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 BAD = Path(__file__).resolve().parent.parent / "data" / "bad"
-CORPUS = json.loads((BAD / "CORPUS.json").read_text())
+CORPUS = json.loads((BAD / "CORPUS.json").read_text("utf-8"))
 INVALID = [entry for entry in CORPUS if not entry["valid"]]
 
 

@@ -12,7 +12,7 @@ from PySide6.QtGui import QColor
 from mesh_duality.core import generators
 
 MANIFEST = json.loads(
-    (Path(__file__).resolve().parents[2] / "assets" / "manifest.json").read_text()
+    (Path(__file__).resolve().parents[2] / "assets" / "manifest.json").read_text("utf-8")
 )
 COW = next(m for m in MANIFEST["meshes"] if m["file"] == "cow.off")
 

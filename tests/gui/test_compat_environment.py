@@ -147,7 +147,9 @@ def test_an_upper_bound_exactly_where_a_patch_touches_a_private_api():
 
     from tests.cli_process import ROOT
 
-    dependencies = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"]
+    dependencies = tomllib.loads((ROOT / "pyproject.toml").read_text("utf-8"))["project"][
+        "dependencies"
+    ]
     bounds = {}
     for requirement in dependencies:
         name = re.match(r"[A-Za-z0-9_.-]+", requirement).group()

@@ -48,7 +48,7 @@ def test_export_csv_pads_columns(window, tmp_path, qtbot):
     qtbot.waitUntil(lambda: panel.result is not None, timeout=30000)
     path = tmp_path / "plot.csv"
     assert window.export_csv(path)
-    rows = path.read_text().splitlines()
+    rows = path.read_text("utf-8").splitlines()
     assert len(rows) == 1 + 2904 and rows[0].startswith("vertex,error")
 
 
@@ -69,7 +69,7 @@ def test_session_round_trip(window, tmp_path):
     camera.position = (5.0, 1.0, 2.0)
     session = tmp_path / "demo.mdsession"
     assert window.save_session(session)
-    state = json.loads(session.read_text())
+    state = json.loads(session.read_text("utf-8"))
     assert state["mesh"].endswith("cow.off") and len(state["mesh_sha256"]) == 64
     panel.show_vertices.setChecked(False)
     panel.palette.setCurrentText("paper")

@@ -86,7 +86,7 @@ def test_a_good_session_still_opens_and_applies_everything(window, tmp_path):
     mesh_panel, claims = window.panel(MeshPanel), window.panel(ClaimsPanel)
     path = tmp_path / "good.json"
     assert window.save_session(path)
-    state = json.loads(path.read_text())
+    state = json.loads(path.read_text("utf-8"))
     state["panels"]["MeshPanel"]["show_vertices"] = not mesh_panel.show_vertices.isChecked()
     state["panels"]["ClaimsPanel"] = {"lambda": 0.5, "mu": -0.55}
     state["camera"] = {"position": [3, 2, 1], "focal_point": [0, 0, 0], "up": [0, 0, 1],

@@ -38,6 +38,9 @@ if __name__ == "__main__" or os.path.basename(sys.argv[0]) == "mesh-duality":
     # take a good part of a second without compiled bytecode (console_main gives the GUI
     # Python's own handler back)
     signal.signal(signal.SIGINT, _end_interrupted)
+    from . import blas_threads
+
+    blas_threads.one_thread()  # before numpy loads OpenBLAS (app.blas_threads)
 
 import argparse  # noqa: E402
 import difflib  # noqa: E402

@@ -67,6 +67,27 @@ def _operators(topology: Topology) -> tuple[sp.csr_matrix, sp.csr_matrix]:
     return average_fv(bare), laplacian(bare, "uniform")
 
 
+def factorise(matrix: sp.spmatrix, ordering: str = "MMD_AT_PLUS_A") -> spla.SuperLU:
+    """SuperLU of a symmetric positive (semi-)definite ``matrix``, as a Cholesky would do it.
+
+    The normal matrices here are symmetric and positive semidefinite, so no pivoting is
+    needed: SuperLU's symmetric mode and a diagonal pivot threshold of 0 keep the fill-
+    reducing ``ordering`` of the columns. SuperLU's default (threshold 1, partial pivoting
+    by rows) breaks that ordering wherever a pivot is small, and its fill then grew without
+    bound: minutes at 4.6·10⁴ unknowns (α = 10⁻⁴, the cow subdivided twice) instead of 2 s.
+    ``ordering``: a minimum degree on Aᵀ + A (the default, best on the two-ring pattern of
+    N_FVᵀN_FV + αLᵀL) or ``"COLAMD"`` (for N_FVᵀN_FV alone, a one-ring pattern on which the
+    minimum degree took 13 s to order that mesh and COLAMD 0.9 s to factorise it).
+    Raises RuntimeError on an exactly zero pivot.
+    """
+    return spla.splu(
+        matrix.tocsc(),
+        permc_spec=ordering,
+        diag_pivot_thresh=0.0,
+        options={"SymmetricMode": True},
+    )
+
+
 def check_alpha(alpha: float) -> float:
     """α as a float; :class:`~core.errors.ParameterError` unless finite and >= 0."""
     if isinstance(alpha, bool) or not isinstance(alpha, int | float | np.integer | np.floating):
@@ -152,7 +173,7 @@ class _System:
         )
         if use_direct:
             try:
-                solution = spla.splu(normal.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(rhs)
+                solution = factorise(normal, "MMD_AT_PLUS_A" if alpha else "COLAMD").solve(rhs)
                 if np.all(np.isfinite(solution)):
                     points[ref] = solution
                     info["solver"] = "direct (SuperLU)"
@@ -263,7 +284,10 @@ def smallest_singular_value(topology: Topology) -> float | None:
         eig = float(np.linalg.eigvalsh(normal.toarray())[0])
     else:
         try:
-            eig = float(spla.eigsh(normal, k=1, sigma=-1e-3, which="LM")[0][0])
+            shift = -1e-3
+            lu = factorise(normal - shift * sp.identity(n, format="csc"), "COLAMD")
+            inverse = spla.LinearOperator((n, n), matvec=lu.solve, dtype=np.float64)
+            eig = float(spla.eigsh(normal, k=1, sigma=shift, which="LM", OPinv=inverse)[0][0])
         except (RuntimeError, spla.ArpackNoConvergence):
             return None
     return float(np.sqrt(max(eig, 0.0))) if eig > 1e-12 else 0.0

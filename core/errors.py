@@ -79,6 +79,11 @@ class ParameterError(MeshError):
     """A parameter is out of its valid range (k < 0, λ ≤ 0, NaN, …)."""
 
 
+class MeshTooLargeError(MeshError):
+    """The mesh has more faces than a size rule allows for this computation (each rule is
+    listed in docs/architecture.md, "Size rules"); the message says what to do instead."""
+
+
 class NotReconstructibleError(MeshError):
     """The dual does not determine the mesh by the requested method (no seed, kernel ≠ 0)."""
 

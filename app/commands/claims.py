@@ -18,11 +18,13 @@ import shutil
 import textwrap
 
 from ...core.claims import GAP_ITERATIONS, ClaimResult, check_claims, verdict_counts
+from ...core.claims.registry import MAX_FACES, check_size
 from ...core.smoothing.methods import PAPER_LAMBDA, PAPER_MU
 from ..claim_views import claim_view
 from . import options
 from .generate import source_mesh
 from .output import emit_json
+from .slow_steps import SlowSteps
 
 NAME = "claims"
 HELP = "measure every claim of the paper on a mesh: holds, fails or not applicable"
@@ -42,6 +44,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default=GAP_ITERATIONS,
         metavar="K",
         help=f"k = 1..K for the dual–Taubin gap (default: {GAP_ITERATIONS})",
+    )
+    p.add_argument(
+        "--max-faces",
+        type=int,
+        default=MAX_FACES,
+        metavar="N",
+        help=f"refuse meshes of more faces (default: {MAX_FACES:,}; 0: no limit)",
     )
     options.add_json_option(p)
 
@@ -67,7 +76,20 @@ def format_table(results: dict[str, ClaimResult], width: int | None = None) -> s
 
 def run(args: argparse.Namespace) -> int:
     mesh = source_mesh(args.mesh)
-    results = check_claims(mesh, args.lam, args.mu, gap_iterations=args.iterations)
+    limit = args.max_faces if args.max_faces > 0 else None
+    check_size(mesh.n_faces, limit, "claims", "pass --max-faces 0 to measure anyway")
+    steps = SlowSteps(NAME)
+    try:
+        results = check_claims(
+            mesh,
+            args.lam,
+            args.mu,
+            gap_iterations=args.iterations,
+            max_faces=None,
+            status=steps.step,
+        )
+    finally:
+        steps.close()
     if args.json:
         emit_json(claims_report(results))
         return 0

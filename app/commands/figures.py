@@ -19,6 +19,7 @@ from ...core.errors import MeshFileError
 from ..figures import FIGURE_NAMES, FIGURES
 from . import options
 from .output import emit_json
+from .slow_steps import SlowSteps
 
 NAME = "figures"
 HELP = "render every figure and table of the paper off-screen (no display needed)"
@@ -79,6 +80,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="multiply pixels, fonts and line widths (2 for print)",
     )
     p.add_argument("--seed", metavar="N", type=int, default=0, help="seed of the random noise")
+    p.add_argument(
+        "--max-faces",
+        type=int,
+        default=None,
+        metavar="N",
+        help="refuse a MESH of more faces (default: 200,000; 0: no limit)",
+    )
     options.add_json_option(
         p, "print a summary of manifest.json as JSON (figures, their files, seconds)"
     )
@@ -137,6 +145,8 @@ class ProgressBar:
         self.name = ""
         self.index = 0
         self.text = ""
+        # without a terminal, a step still running after a second gets a line of its own
+        self.slow = None if self.tty else SlowSteps(NAME, self.stream)
 
     def _bar(self, fraction: float) -> str:
         filled = round(BAR_WIDTH * fraction)
@@ -157,12 +167,18 @@ class ProgressBar:
     def begin(self, name: str, index: int, total: int) -> None:
         self.name, self.index, self.text = name, index, "starting"
         self._draw()
+        if self.slow is not None:
+            self.slow.step(f"[{index + 1}/{total}] {name}: starting")
 
     def status(self, text: str) -> None:
         self.text = text
         self._draw()
+        if self.slow is not None:
+            self.slow.step(f"[{self.index + 1}/{self.total}] {self.name}: {text}")
 
     def done(self, name: str, index: int, total: int, seconds: float) -> None:
+        if self.slow is not None:
+            self.slow.idle()
         self.index = index + 1
         if self.tty:
             self.text = f"done in {seconds:.1f} s"
@@ -176,6 +192,8 @@ class ProgressBar:
             self.stream.flush()
 
     def finish(self) -> None:
+        if self.slow is not None:
+            self.slow.close()
         if self.tty:
             self.stream.write("\n")
             self.stream.flush()
@@ -191,6 +209,7 @@ def run(args: argparse.Namespace) -> int:
         scale=args.scale,
         seed=args.seed,
         mesh_path=None if args.mesh is None else Path(args.mesh),
+        max_faces=args.max_faces,
     )
     check_output_directory(settings.out)
     bar = ProgressBar(len(names))

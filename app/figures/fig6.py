@@ -150,6 +150,7 @@ def make(run) -> None:
     compared = compare_methods(mesh, target="all", sigma=sigma)
     sigmas = np.asarray(SWEEP) * mesh.bounding_box_diagonal
     reg = compared.get("regularized")
+    run.status(f"sweeping σ over {len(SWEEP)} values for every method")
     sweep = sigma_sweep(mesh, sigmas, alpha=reg.alpha if reg else None)
     size = run.settings.size
     compare_fig = comparison_figure(

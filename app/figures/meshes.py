@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from ...core import generators
+from ...core.claims.registry import check_size
 from ...core.errors import MeshError, NonTriangleFaceError
 from ...core.io import PolygonMesh, read_polygons
 from ...core.mesh import TriMesh
@@ -122,6 +123,13 @@ class MeshSource:
                     f"({', '.join(wanting)} {'needs' if len(wanting) == 1 else 'need'} "
                     "triangles): use --only fig5"
                 )
+
+    def check_size(self, max_faces: int | None) -> None:
+        """Refuse a MESH of more than ``max_faces`` faces (None: no limit), before any work."""
+        if self._user is not None:
+            check_size(
+                self._user.mesh.n_faces, max_faces, "figures", "pass --max-faces 0 to run anyway"
+            )
 
     def _asset(self, name: str, levels: int = 0) -> FigureMesh:
         key = (name, levels)

@@ -30,6 +30,12 @@ MANIFEST_SCHEMA = 1
 DEFAULT_SIZE = (800, 600)
 
 
+MAX_FACES = 200_000
+"""The size rule of ``figures MESH``: a MESH of more faces is refused before any figure is
+made. Fig. 6 solves eq. (6) and its regularized form on the whole mesh for every method and
+every σ of its sweep (sparse factorisations and conjugate gradients, super-linear in the
+faces); at 9.3·10⁴ faces all figures take minutes (docs/benchmarks.md)."""
+
 MAX_PANEL_PIXELS = 8192
 """Largest side of a rendered panel (after ``scale``): a larger one needs gigabytes and
 more than many OpenGL drivers' largest framebuffer."""
@@ -47,6 +53,8 @@ class Settings:
     seed: int = 0
     """Seeds every random choice (the normal noise of Figs. 9–10)."""
     mesh_path: Path | None = None
+    max_faces: int | None = None
+    """Refuse a MESH of more faces (None: :data:`MAX_FACES`; 0: no limit)."""
 
     def __post_init__(self) -> None:
         w, h = self.size
@@ -173,6 +181,8 @@ def run_figures(
     out = Path(settings.out)
     run = Run(settings, progress or _Silent())  # reads MESH: a bad file fails here
     run.meshes.check(list(names))
+    limit = MAX_FACES if settings.max_faces is None else settings.max_faces or None
+    run.meshes.check_size(limit)
     out.mkdir(parents=True, exist_ok=True)
     try:
         for index, name in enumerate(names):

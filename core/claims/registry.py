@@ -7,7 +7,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..errors import ParameterError
+from ..errors import MeshTooLargeError, ParameterError
 from ..mesh import TriMesh
 from ..smoothing.methods import PAPER_LAMBDA, PAPER_MU
 from . import judges
@@ -234,6 +234,24 @@ def claim(claim_id: str) -> Claim:
     raise ParameterError(f"unknown claim {claim_id!r}; known: {', '.join(CLAIM_IDS)}")
 
 
+MAX_FACES = 200_000
+"""The size rule of :func:`check_claims`: meshes of more faces are refused (``max_faces``
+lifts it). The least-squares noise claim solves eq. (6) (a sparse factorisation or
+conjugate gradients whose iterations grow with the mesh) and σ_min(N_FV) needs a
+shift-invert factorisation: 13 s for every claim at 92,864 faces on a 2-core EPYC,
+super-linear beyond (docs/benchmarks.md, "figures and claims against size")."""
+
+
+def check_size(n_faces: int, max_faces: int | None, what: str, lift: str) -> None:
+    """Refuse ``n_faces`` above ``max_faces`` (None: no limit) with what to do instead."""
+    if max_faces is not None and n_faces > max_faces:
+        raise MeshTooLargeError(
+            f"{what} takes meshes of up to {max_faces:,} faces and this one has "
+            f"{n_faces:,}: its sparse solves grow faster than the mesh (minutes to hours "
+            f"above that); run it on a part or a coarser version of the mesh, or {lift}"
+        )
+
+
 def check_claims(
     mesh: TriMesh,
     lam: float = PAPER_LAMBDA,
@@ -242,13 +260,19 @@ def check_claims(
     ids: Iterable[str] | None = None,
     gap_iterations: int = GAP_ITERATIONS,
     progress: Callable[[float], None] | None = None,
+    max_faces: int | None = MAX_FACES,
+    status: Callable[[str], None] | None = None,
 ) -> dict[str, ClaimResult]:
     """Measure the claims ``ids`` (default: all of :data:`CLAIMS`) on ``mesh``.
 
     λ and μ (default: the paper's 0.6 and −0.5640) enter the claims of Sec. 5 only
     (:data:`PARAMETER_CLAIM_IDS`). ``progress(fraction)`` is called before each claim (it
-    may raise to cancel). Returns the results keyed by claim id, in registry order.
+    may raise to cancel), ``status(title)`` too, with the claim's title. A mesh of more
+    than ``max_faces`` faces (default :data:`MAX_FACES`; None for no limit) is refused
+    with :class:`~core.errors.MeshTooLargeError` before anything is measured. Returns the
+    results keyed by claim id, in registry order.
     """
+    check_size(mesh.n_faces, max_faces, "claims", "pass max_faces=None to measure anyway")
     wanted = CLAIM_IDS if ids is None else tuple(ids)
     chosen = [claim(i) for i in wanted]
     if int(gap_iterations) != gap_iterations or gap_iterations < 1:
@@ -259,6 +283,8 @@ def check_claims(
     for i, c in enumerate(sorted(chosen, key=lambda c: CLAIM_IDS.index(c.id))):
         if progress is not None:
             progress(i / len(chosen))
+        if status is not None:
+            status(f"[{i + 1}/{len(chosen)}] {c.title}")
         results[c.id] = c.check(measurements)
     if progress is not None:
         progress(1.0)

@@ -52,7 +52,7 @@ from typing import Literal
 import numpy as np
 
 from ..coerce import MeshLike, as_mesh
-from ..dual import dual_mesh
+from ..dual import DualMesh, dual_mesh
 from ..errors import NotReconstructibleError, ParameterError
 from ..mesh import TriMesh
 from ..metrics import compared_faces
@@ -190,6 +190,7 @@ def noise_propagation(
     seed: int = 0,
     method: NoiseMethod = "paper",
     alpha: float | None = None,
+    _dual: DualMesh | None = None,
 ) -> NoiseResult:
     """Run one of the Sec. 4.3 experiments on ``mesh`` (its dual is the input) by ``method``.
 
@@ -237,7 +238,7 @@ def noise_propagation(
         raise ParameterError(f"epsilon must be finite, got {epsilon}")
     if alpha is not None:
         alpha = check_alpha(alpha)
-    dual = dual_mesh(mesh)
+    dual = dual_mesh(mesh) if _dual is None else _dual  # (a sweep passes one dual to all)
     topology = dual_topology(dual)
     b = dual.barycenters
     seeds_all = odd_odd_edges(topology)
@@ -291,7 +292,11 @@ def noise_propagation(
     else:
         noisy = b + delta_b
         if alpha is None:
-            chosen_alpha, alpha_choice = l_curve(topology, noisy).alpha, "l-curve"
+            curve = l_curve(topology, noisy)
+            chosen_alpha = curve.alpha
+            alpha_choice = (
+                f"l-curve on a patch of {curve.n_faces} faces" if curve.patch else "l-curve"
+            )
         else:
             chosen_alpha, alpha_choice = alpha, "given"
         rebuilt, _ = regularized_points(topology, noisy, chosen_alpha)
@@ -426,6 +431,7 @@ def compare_methods(
     dual vertex is resolved once, so every method perturbs the same b_j.
     """
     results: dict[str, NoiseResult] = {}
+    params = {"_dual": dual_mesh(mesh), **params}
     for method in methods:
         try:
             result = noise_propagation(mesh, method=method, **params)
@@ -448,12 +454,19 @@ def sigma_sweep(
     method; NaN where a method cannot run. ``alpha`` is the regularized method's (None: the
     L-curve at every σ)."""
     out: dict[str, np.ndarray] = {}
+    dual = dual_mesh(mesh)  # one dual, so one topology and one factorisation per method
     for method in methods:
         values = np.full(len(sigmas), np.nan)
         for i, sigma in enumerate(sigmas):
             try:
                 r = noise_propagation(
-                    mesh, "all", sigma=float(sigma), seed=seed, method=method, alpha=alpha
+                    mesh,
+                    "all",
+                    sigma=float(sigma),
+                    seed=seed,
+                    method=method,
+                    alpha=alpha,
+                    _dual=dual,
                 )
             except NotReconstructibleError:
                 break

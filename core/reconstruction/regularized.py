@@ -43,6 +43,15 @@ CG_RTOL = 1e-13
 L_CURVE_ALPHAS = tuple(float(a) for a in np.logspace(-8, 2, 21))
 """The grid of α on which the L-curve is traced (two points per decade)."""
 
+L_CURVE_MAX_FACES = 10_000
+"""The size rule of :func:`l_curve`: on a mesh of more faces the curve is traced on a
+face-connected patch of at most this many faces around face 0 (whole BFS rings), with the
+patch's own B̃ (its faces' entries of the data, unchanged). Each point of the curve is a
+factorisation of the normal matrix (21 of them), whose fill grows faster than the mesh:
+the whole curve took minutes at 9.3·10⁴ faces, 17.5 s on a patch of 2·10⁴ and 2.8 s on the
+cow (5,804), all under load on a 2-core EPYC. The α at the corner
+depends on the noise and on the local shape of the mesh, which a patch of 10⁴ faces has."""
+
 
 @dataclass(frozen=True)
 class LCurve:
@@ -57,6 +66,10 @@ class LCurve:
     smoothness_norms: np.ndarray
     curvature: np.ndarray
     alpha: float
+    n_faces: int = 0
+    """Faces of the mesh the curve was traced on (fewer than the mesh's on a patch)."""
+    patch: bool = False
+    """Whether it was traced on a patch (:data:`L_CURVE_MAX_FACES`)."""
 
 
 def _operators(topology: Topology) -> tuple[sp.csr_matrix, sp.csr_matrix]:
@@ -132,13 +145,25 @@ def regularized_points(
         raise ParameterError(f"unknown start {start!r}; choose dual or zero")
     if solver not in ("auto", "direct", "cg"):
         raise ParameterError(f"unknown solver {solver!r}; choose auto, direct or cg")
-    return _System(topology).solve(barycenters, alpha, solver, rtol, maxiter, start)
+    return system_of(topology).solve(barycenters, alpha, solver, rtol, maxiter, start)
+
+
+def system_of(topology: Topology) -> _System:
+    """The normal equations of ``topology``, built once and kept on it (they depend on the
+    connectivity only), with the factorisation of the last α solved directly: a σ sweep at
+    one α factorises once."""
+    system = topology.__dict__.get("_regularized_system")
+    if system is None:
+        system = _System(topology)
+        topology.__dict__["_regularized_system"] = system
+    return system
 
 
 class _System:
     """N_FVᵀN_FV and LᵀL restricted to the referenced vertices, built once per topology."""
 
     def __init__(self, topology: Topology) -> None:
+        self._factor: tuple[float, spla.SuperLU] | None = None
         self.topology = topology
         self.n_fv, self.lap = _operators(topology)
         self.referenced = np.flatnonzero(topology.is_referenced)
@@ -173,7 +198,11 @@ class _System:
         )
         if use_direct:
             try:
-                solution = factorise(normal, "MMD_AT_PLUS_A" if alpha else "COLAMD").solve(rhs)
+                if self._factor is None or self._factor[0] != alpha:
+                    self._factor = None  # the old one freed before the new one is made
+                    ordering = "MMD_AT_PLUS_A" if alpha else "COLAMD"
+                    self._factor = (alpha, factorise(normal, ordering))
+                solution = self._factor[1].solve(rhs)
                 if np.all(np.isfinite(solution)):
                     points[ref] = solution
                     info["solver"] = "direct (SuperLU)"
@@ -231,14 +260,46 @@ def l_curve(
     if grid.shape[0] < 3 or grid[0] <= 0:
         raise ParameterError("the L-curve needs at least three values of alpha > 0")
     b = np.asarray(barycenters, dtype=np.float64)
-    system = _System(topology)
+    n_faces, on_patch = int(topology.n_faces), False
+    if topology.n_faces > L_CURVE_MAX_FACES:
+        piece = face_patch(topology, L_CURVE_MAX_FACES)
+        if piece is not None:
+            topology, chosen = piece
+            b, n_faces, on_patch = b[chosen], int(chosen.shape[0]), True
+    system = system_of(topology)
     rho = np.empty(grid.shape[0])
     eta = np.empty(grid.shape[0])
     for i, alpha in enumerate(grid):
         points, _ = system.solve(b, float(alpha), "auto", CG_RTOL, 20_000)
         rho[i] = np.linalg.norm(system.n_fv @ points - b)
         eta[i] = np.linalg.norm(system.lap @ points)
-    return LCurve(grid, rho, eta, *_corner(grid, rho, eta))
+    return LCurve(grid, rho, eta, *_corner(grid, rho, eta), n_faces=n_faces, patch=on_patch)
+
+
+def face_patch(topology: Topology, n_faces: int) -> tuple[Topology, np.ndarray] | None:
+    """A face-connected piece of at most ``n_faces`` faces: whole BFS rings of faces around
+    face 0, re-indexed, and the indices of its faces; None if no such piece is a manifold
+    (a smaller ball is tried each time the front meets itself in a bow-tie)."""
+    ff = topology.face_faces
+    depth = np.full(topology.n_faces, -1, dtype=np.int64)
+    depth[0] = 0
+    layer = np.array([0])
+    sizes = [1]
+    while layer.size and sum(sizes) < n_faces:
+        nxt = ff[layer].ravel()
+        nxt = np.unique(nxt[nxt >= 0])
+        nxt = nxt[depth[nxt] < 0]
+        depth[nxt] = len(sizes)
+        sizes.append(int(nxt.size))
+        layer = nxt
+    cumulative = np.cumsum(sizes)
+    for last in range(int(np.searchsorted(cumulative, n_faces, side="right")) - 1, 0, -1):
+        chosen = np.flatnonzero((depth >= 0) & (depth <= last))
+        used, inverse = np.unique(topology.faces[chosen], return_inverse=True)
+        piece = Topology(inverse.reshape(-1, 3), int(used.shape[0]))
+        if not any(p.is_fatal for p in piece.problems()):
+            return piece, chosen
+    return None
 
 
 def _corner(grid: np.ndarray, rho: np.ndarray, eta: np.ndarray) -> tuple[np.ndarray, float]:
@@ -279,7 +340,7 @@ def smallest_singular_value(topology: Topology) -> float | None:
     n = referenced.shape[0]
     if n == 0 or n > DIRECT_MAX_VERTICES:
         return None
-    normal = _System(topology).data_term
+    normal = system_of(topology).data_term
     if n < 200:
         eig = float(np.linalg.eigvalsh(normal.toarray())[0])
     else:

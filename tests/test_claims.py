@@ -454,3 +454,31 @@ def test_the_counter_examples_of_the_docs_turn_the_cows_verdicts_around(capsys):
         assert other != on_cow and meshes, claim_id
         for spec in meshes:
             assert verdicts(spec)[claim_id] == other, (claim_id, spec)
+
+
+def test_claims_above_the_size_rule_are_refused_before_any_measurement(icosahedron):
+    from mesh_duality.core.errors import MeshTooLargeError
+
+    with pytest.raises(MeshTooLargeError, match=r"up to 19 faces and this one has 20"):
+        check_claims(icosahedron, max_faces=19)
+    assert len(check_claims(icosahedron, max_faces=20)) == len(CLAIM_IDS)  # 20 ≤ 20 runs
+
+
+def test_claims_command_refuses_a_mesh_above_max_faces_in_one_line(capsys):
+    assert main(["claims", "icosahedron", "--max-faces", "19"]) == 3
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: claims takes meshes of up to 19 faces")
+    assert "--max-faces 0" in err[0]
+    assert main(["claims", "icosahedron", "--max-faces", "0", "--json"]) == 0
+
+
+def test_figures_command_refuses_a_mesh_above_max_faces_before_any_figure(capsys, tmp_path):
+    from mesh_duality.core.io import write_mesh
+
+    path = tmp_path / "ico.ply"
+    write_mesh(path, g.icosahedron())
+    out = tmp_path / "figs"
+    assert main(["figures", str(path), "--max-faces", "19", "-o", str(out)]) == 3
+    err = capsys.readouterr().err
+    assert "figures takes meshes of up to 19 faces and this one has 20" in err
+    assert not out.exists()  # refused before the output directory was made

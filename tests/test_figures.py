@@ -506,11 +506,12 @@ def test_runs_without_a_display(tmp_path):
     assert all((out / f["path"]).is_file() for f in manifest["files"])
     fig2 = Image.open(out / "fig2.png").convert("RGB")
     assert len(fig2.getcolors(maxcolors=1 << 16) or range(1 << 16)) > 10  # shaded, not empty
-    # stderr is not a terminal: one plain progress line per figure, no X warnings
+    # stderr is not a terminal: one plain progress line per figure, a line for each step
+    # still running after a second (app.commands.slow_steps), no X warnings
     lines = result.stderr.strip().splitlines()
-    assert lines == [line for line in lines if line.startswith("figures [")] and len(lines) == 2, (
-        result.stderr
-    )
+    done = [line for line in lines if line.startswith("figures [")]
+    slow = [line for line in lines if re.fullmatch(r"figures: \[[12]/2\] fig[23]: .+ …", line)]
+    assert len(done) == 2 and len(done) + len(slow) == len(lines), result.stderr
     assert "wrote" in result.stdout
 
 

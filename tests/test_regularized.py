@@ -102,3 +102,48 @@ def test_the_l_curve_trades_residual_for_smoothness(mesh):
     assert np.all(np.diff(curve.residual_norms) >= -1e-12)  # ρ(α) non-decreasing
     assert np.all(np.diff(curve.smoothness_norms) <= 1e-12)  # η(α) non-increasing
     assert curve.alpha in curve.alphas
+
+
+def test_the_l_curve_above_its_size_rule_is_traced_on_a_patch_with_its_own_data(monkeypatch):
+    """Above L_CURVE_MAX_FACES the curve is that of a face-connected piece of at most that
+    many faces, fed the piece's own entries of B: checked against dense solves on the
+    sub-mesh of exactly those faces (vertices re-indexed by hand)."""
+    from scipy.sparse.csgraph import connected_components
+
+    from mesh_duality.core.reconstruction import regularized
+
+    mesh = g.random_edge_flips(g.icosphere(2), 0.1, seed=3)  # 320 faces
+    noisy = mesh.face_barycenters + np.random.default_rng(4).normal(
+        scale=1e-3, size=(mesh.n_faces, 3)
+    )
+    topology = _topology(mesh)
+    whole = l_curve(topology, noisy)
+    assert (whole.patch, whole.n_faces) == (False, 320)
+    monkeypatch.setattr(regularized, "L_CURVE_MAX_FACES", 60)
+    curve = l_curve(topology, noisy)
+    assert curve.patch and 10 <= curve.n_faces <= 60
+    _, chosen = regularized.face_patch(topology, 60)
+    assert chosen.shape[0] == curve.n_faces and 0 in chosen
+    sub = mesh.faces[chosen]
+    used = np.unique(sub)
+    local = np.searchsorted(used, sub)
+    # one piece: the faces' edge adjacency has a single component
+    pairs = [
+        (a, b)
+        for a in range(len(sub))
+        for b in range(len(sub))
+        if a != b and len(set(sub[a]) & set(sub[b])) == 2
+    ]
+    adjacency = np.zeros((len(sub), len(sub)))
+    for a, b in pairs:
+        adjacency[a, b] = 1
+    assert connected_components(adjacency, directed=False)[0] == 1
+    n_fv = dense_n_fv(local, used.shape[0])
+    lap = dense_laplacian(local, used.shape[0])
+    b = noisy[chosen]
+    for alpha, rho, eta in zip(
+        curve.alphas, curve.residual_norms, curve.smoothness_norms, strict=True
+    ):
+        p = np.linalg.solve(n_fv.T @ n_fv + alpha * lap.T @ lap, n_fv.T @ b)
+        assert rho == pytest.approx(np.linalg.norm(n_fv @ p - b), rel=1e-6, abs=1e-12)
+        assert eta == pytest.approx(np.linalg.norm(lap @ p), rel=1e-6, abs=1e-12)

@@ -14,6 +14,9 @@ LARGE_MESH_FACES    250,000       a surface is drawn as a clustered proxy while 
                                   (dual graph, normals) are made only when switched on
                                   (:func:`app.loading.prepare_dual`); the start-up builds
                                   the dual's view dataset in the reader thread
+FIGURES_MAX_FACES   200,000       ``figures MESH`` refuses the MESH (``--max-faces`` lifts
+                                  it): Fig. 6 solves eq. (6) and its regularized form on the
+                                  whole mesh for every method and every σ of its sweep
 ==================  ============  ==========================================================
 """
 
@@ -23,6 +26,7 @@ from pathlib import Path
 
 LARGE_FILE_BYTES = 4 << 20
 LARGE_MESH_FACES = 250_000
+FIGURES_MAX_FACES = 200_000
 
 
 def is_large_file(path: Path | str | None) -> bool:

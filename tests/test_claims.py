@@ -482,3 +482,10 @@ def test_figures_command_refuses_a_mesh_above_max_faces_before_any_figure(capsys
     err = capsys.readouterr().err
     assert "figures takes meshes of up to 19 faces and this one has 20" in err
     assert not out.exists()  # refused before the output directory was made
+
+
+def test_the_commands_default_k_is_the_cores():
+    from mesh_duality.app.commands import claims as command
+    from mesh_duality.core.claims import GAP_ITERATIONS
+
+    assert command.GAP_ITERATIONS == GAP_ITERATIONS

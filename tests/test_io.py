@@ -637,3 +637,20 @@ def test_an_unknown_suffix_lists_every_format_the_command_handles(tmp_path, acti
         read_mesh(path) if action == "read" else write_mesh(path, generators.octahedron())
     listed = str(info.value).split(f"can {action} ")[1]
     assert set(listed.split(", ")) == {".ply", ".obj", ".stl", ".off", ".npz", ".vtk", ".vtp"}
+
+
+def test_the_claimed_face_count_is_read_from_the_header_alone(tmp_path):
+    """PLY, OFF and binary STL headers give the face count without reading the file; a
+    format without one, a missing file or a garbled header give None."""
+    from mesh_duality.core import generators
+    from mesh_duality.core.io import claimed_face_count, write_mesh
+
+    mesh = generators.icosphere(1)  # 80 faces
+    for suffix in ("ply", "off", "stl"):
+        write_mesh(tmp_path / f"m.{suffix}", mesh)
+        assert claimed_face_count(tmp_path / f"m.{suffix}") == 80
+    write_mesh(tmp_path / "m.obj", mesh)
+    assert claimed_face_count(tmp_path / "m.obj") is None
+    assert claimed_face_count(tmp_path / "none.ply") is None
+    (tmp_path / "bad.off").write_text("OFF\nnot numbers\n")
+    assert claimed_face_count(tmp_path / "bad.off") is None

@@ -16,15 +16,25 @@ from __future__ import annotations
 import argparse
 import shutil
 import textwrap
+from typing import TYPE_CHECKING
 
-from ...core.claims import GAP_ITERATIONS, ClaimResult, check_claims, verdict_counts
-from ...core.claims.registry import MAX_FACES, check_size
+from ...core.generators import is_spec
+from ...core.io import claimed_face_count
+from ...core.limits import CLAIMS_MAX_FACES as MAX_FACES
+from ...core.limits import check_size
 from ...core.smoothing.methods import PAPER_LAMBDA, PAPER_MU
 from ..claim_views import claim_view
 from . import options
 from .generate import source_mesh
 from .output import emit_json
 from .slow_steps import SlowSteps
+
+if TYPE_CHECKING:
+    from ...core.claims import ClaimResult
+
+GAP_ITERATIONS = 20
+"""The default K of ``--iterations`` (:data:`core.claims.GAP_ITERATIONS`, checked by the
+tests; the claims are imported only once the mesh has passed the size rule)."""
 
 NAME = "claims"
 HELP = "measure every claim of the paper on a mesh: holds, fails or not applicable"
@@ -75,9 +85,14 @@ def format_table(results: dict[str, ClaimResult], width: int | None = None) -> s
 
 
 def run(args: argparse.Namespace) -> int:
-    mesh = source_mesh(args.mesh)
     limit = args.max_faces if args.max_faces > 0 else None
-    check_size(mesh.n_faces, limit, "claims", "pass --max-faces 0 to measure anyway")
+    lift = "pass --max-faces 0 to measure anyway"
+    if not is_spec(args.mesh):  # a file's header count refuses it before it is read
+        check_size(claimed_face_count(args.mesh) or 0, limit, "claims", lift)
+    mesh = source_mesh(args.mesh)
+    check_size(mesh.n_faces, limit, "claims", lift)
+    from ...core.claims import check_claims, verdict_counts  # (scipy: after the size rule)
+
     steps = SlowSteps(NAME)
     try:
         results = check_claims(

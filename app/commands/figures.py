@@ -85,7 +85,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         type=int,
         default=None,
         metavar="N",
-        help="refuse a MESH of more faces (default: 200,000; 0: no limit)",
+        help="refuse a MESH of more faces (default: 200,000, app.sizes.FIGURES_MAX_FACES; "
+        "0: no limit)",
     )
     options.add_json_option(
         p, "print a summary of manifest.json as JSON (figures, their files, seconds)"
@@ -200,6 +201,14 @@ class ProgressBar:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.mesh is not None:  # a file's header count refuses it before anything is loaded
+        from ...core.io import claimed_face_count
+        from ...core.limits import check_size
+        from ..sizes import FIGURES_MAX_FACES
+
+        limit = FIGURES_MAX_FACES if args.max_faces is None else args.max_faces or None
+        claimed = claimed_face_count(args.mesh) or 0
+        check_size(claimed, limit, "figures", "pass --max-faces 0 to run anyway")
     from ..figures.runner import Settings, run_figures
 
     names = args.only if args.only is not None else list(FIGURE_NAMES)

@@ -27,9 +27,9 @@ from pathlib import Path
 import numpy as np
 
 from ...core import generators
-from ...core.claims.registry import check_size
 from ...core.errors import MeshError, NonTriangleFaceError
 from ...core.io import PolygonMesh, read_polygons
+from ...core.limits import check_size
 from ...core.mesh import TriMesh
 from ...core.numeric import unique
 from ..assets import asset_path

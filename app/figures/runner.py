@@ -21,6 +21,7 @@ from ...core.errors import ParameterError
 from ...core.io import atomic_write
 from .. import __version__
 from ..json_values import plain
+from ..sizes import FIGURES_MAX_FACES
 from . import FIGURE_NAMES, FIGURES, recipe_module
 from .base import FigureWriter, MeshInfo
 from .meshes import MeshSource
@@ -30,11 +31,11 @@ MANIFEST_SCHEMA = 1
 DEFAULT_SIZE = (800, 600)
 
 
-MAX_FACES = 200_000
-"""The size rule of ``figures MESH``: a MESH of more faces is refused before any figure is
-made. Fig. 6 solves eq. (6) and its regularized form on the whole mesh for every method and
-every σ of its sweep (sparse factorisations and conjugate gradients, super-linear in the
-faces); at 9.3·10⁴ faces all figures take minutes (docs/benchmarks.md)."""
+MAX_FACES = FIGURES_MAX_FACES
+"""The size rule of ``figures MESH`` (:data:`app.sizes.FIGURES_MAX_FACES`): a MESH of more
+faces is refused before any figure is made. Fig. 6 solves eq. (6) and its regularized form
+on the whole mesh for every method and every σ of its sweep (sparse factorisations and
+conjugate gradients, super-linear in the faces; docs/benchmarks.md)."""
 
 MAX_PANEL_PIXELS = 8192
 """Largest side of a rendered panel (after ``scale``): a larger one needs gigabytes and

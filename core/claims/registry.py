@@ -7,7 +7,8 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..errors import MeshTooLargeError, ParameterError
+from ..errors import ParameterError
+from ..limits import CLAIMS_MAX_FACES, check_size
 from ..mesh import TriMesh
 from ..smoothing.methods import PAPER_LAMBDA, PAPER_MU
 from . import judges
@@ -234,22 +235,8 @@ def claim(claim_id: str) -> Claim:
     raise ParameterError(f"unknown claim {claim_id!r}; known: {', '.join(CLAIM_IDS)}")
 
 
-MAX_FACES = 200_000
-"""The size rule of :func:`check_claims`: meshes of more faces are refused (``max_faces``
-lifts it). The least-squares noise claim solves eq. (6) (a sparse factorisation or
-conjugate gradients whose iterations grow with the mesh) and σ_min(N_FV) needs a
-shift-invert factorisation: 13 s for every claim at 92,864 faces on a 2-core EPYC,
-super-linear beyond (docs/benchmarks.md, "figures and claims against size")."""
-
-
-def check_size(n_faces: int, max_faces: int | None, what: str, lift: str) -> None:
-    """Refuse ``n_faces`` above ``max_faces`` (None: no limit) with what to do instead."""
-    if max_faces is not None and n_faces > max_faces:
-        raise MeshTooLargeError(
-            f"{what} takes meshes of up to {max_faces:,} faces and this one has "
-            f"{n_faces:,}: its sparse solves grow faster than the mesh (minutes to hours "
-            f"above that); run it on a part or a coarser version of the mesh, or {lift}"
-        )
+MAX_FACES = CLAIMS_MAX_FACES
+"""The size rule of :func:`check_claims` (:data:`core.limits.CLAIMS_MAX_FACES`)."""
 
 
 def check_claims(

@@ -279,6 +279,32 @@ def read_mesh(path: PathLike) -> TriMesh:
             raise type(exc)(f"{exc}; {fmt.merge_note}", exc.problems) from None
 
 
+def claimed_face_count(path: PathLike) -> int | None:
+    """The number of faces a file's header claims, read without reading the file (PLY's
+    ``element face``, OFF's counts line, binary STL's triangle count); None for other
+    formats or a header that cannot be read (the reader then says what is wrong). For a
+    size rule to refuse a large file at once: reading and validating 1.5·10⁶ faces takes
+    seconds."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    try:
+        size = path.stat().st_size
+        if suffix == ".ply":
+            return _ply.read_ply_header(path, size).counts.get("face")
+        with open(path, "rb") as fh:
+            head = fh.read(4096)
+        if suffix == ".stl" and not head.lstrip().startswith(b"solid") and size >= 84:
+            return int(np.frombuffer(head[80:84], dtype="<u4")[0])
+        if suffix == ".off":
+            text = re.sub(rb"#[^\n]*", b"", head).split(b"\n")
+            lines = [line.split() for line in text if line.strip()]
+            counts = lines[0][1:] if len(lines[0]) > 1 else lines[1]
+            return int(counts[1])
+    except (OSError, MeshError, ValueError, IndexError):
+        return None
+    return None
+
+
 def read_fields(path: PathLike) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
     """``(point_data, face_data)`` stored in the file (PLY extra properties, NPZ fields)."""
     _, loaded = _load(Path(path))

@@ -48,26 +48,37 @@ def run_process(argv: list[str], expect: int = 0) -> tuple[float, float]:
 
 
 def make_meshes(folder: Path, refusal: bool) -> dict[str, Path]:
-    from mesh_duality.core import generators
-    from mesh_duality.core.io import read_mesh, write_mesh
-
-    cow = read_mesh(ROOT / "assets" / "cow.off")
-    paths = {"cow": ROOT / "assets" / "cow.off"}
-    for levels in (1, 2):
-        mesh = generators.random_edge_flips(generators.subdivide(cow, levels), 0.01, seed=0)
-        paths[f"cow x{4**levels}"] = folder / f"cow{levels}.ply"
-        write_mesh(paths[f"cow x{4**levels}"], mesh)
-    if refusal:
-        mesh = generators.random_edge_flips(generators.subdivide(cow, 4), 0.01, seed=0)
-        paths["cow x256"] = folder / "cow4.ply"
-        write_mesh(paths["cow x256"], mesh)
+    """The meshes, made by ``mesh-duality generate`` in child processes (so that this
+    process stays small: a child's ``ru_maxrss`` must not start from its parent's)."""
+    cow = ROOT / "assets" / "cow.off"
+    paths = {"cow": cow}
+    for levels in (1, 2, 4) if refusal else (1, 2):
+        path = folder / f"cow{levels}.ply"
+        subprocess.run(
+            [
+                *COMMAND,
+                "generate",
+                str(cow),
+                "--subdivide",
+                str(levels),
+                "--flip",
+                "0.01",
+                "--seed",
+                "0",
+                "-o",
+                str(path),
+            ],
+            check=True,
+            stdout=subprocess.DEVNULL,
+        )
+        paths[f"cow x{4**levels}"] = path
     return paths
 
 
 def n_faces(path: Path) -> int:
-    from mesh_duality.core.io import read_mesh
+    from mesh_duality.core.io import claimed_face_count
 
-    return int(read_mesh(path).n_faces)
+    return int(claimed_face_count(path) or 0)
 
 
 def jobs(path: Path, out: Path) -> dict[str, list[str]]:

@@ -237,6 +237,9 @@ def claim(claim_id: str) -> Claim:
 
 MAX_FACES = CLAIMS_MAX_FACES
 """The size rule of :func:`check_claims` (:data:`core.limits.CLAIMS_MAX_FACES`)."""
+CLAIMS_LIFT = (
+    "lift the limit (check_claims(..., max_faces=None); on the command line --max-faces 0)"
+)
 
 
 def check_claims(
@@ -259,7 +262,7 @@ def check_claims(
     with :class:`~core.errors.MeshTooLargeError` before anything is measured. Returns the
     results keyed by claim id, in registry order.
     """
-    check_size(mesh.n_faces, max_faces, "claims", "pass max_faces=None to measure anyway")
+    check_size(mesh.n_faces, max_faces, "claims", CLAIMS_LIFT)
     wanted = CLAIM_IDS if ids is None else tuple(ids)
     chosen = [claim(i) for i in wanted]
     if int(gap_iterations) != gap_iterations or gap_iterations < 1:

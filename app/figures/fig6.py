@@ -164,6 +164,8 @@ def make(run) -> None:
         compare_fig,
         "max d_v per BFS depth, sorted d_v and max d_v against σ for every method",
     )
+    choice = (reg.alpha_choice or "") if reg else ""
+    how_alpha = f" (α by the {choice.replace('l-curve', 'L-curve')})" if choice else ""
     amplifications = ", ".join(f"{m} ×{r.amplification:.3g}" for m, r in compared.items())
     fig.notes["methods"] = {
         m: {"amplification": r.amplification, "max_d_v": r.c_v, "alpha": r.alpha}
@@ -201,6 +203,6 @@ def make(run) -> None:
         f'geometric in the depth, not "proportional to e^k" as Sec. 4.3 says. (c) The same '
         f"Gaussian noise (σ = {sci(sigma)}) on every dual vertex through every method; "
         f"amplification (max d_v over the largest coordinate perturbation): {amplifications}"
-        f"{' (α by the L-curve)' if reg else ''}. {source.info.sentence}"
+        f"{how_alpha}. {source.info.sentence}"
     )
     fig.finish(caption, columns=2)

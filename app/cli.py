@@ -40,7 +40,7 @@ if __name__ == "__main__" or os.path.basename(sys.argv[0]) == "mesh-duality":
     signal.signal(signal.SIGINT, _end_interrupted)
     from . import blas_threads
 
-    blas_threads.one_thread()  # before numpy loads OpenBLAS (app.blas_threads)
+    blas_threads.one_thread(sys.argv)  # before numpy loads OpenBLAS (app.blas_threads)
 
 import argparse  # noqa: E402
 import difflib  # noqa: E402

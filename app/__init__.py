@@ -1,9 +1,8 @@
-"""mesh-duality application: command line, PyVista scenes, Qt GUI, off-screen figures."""
+"""mesh-duality application: command line, PyVista scenes, Qt GUI, off-screen figures.
 
-import os
-
-# pyvistaqt reads QT_API when it is first imported; we ship PySide6 only.
-os.environ.setdefault("QT_API", "pyside6")
+Importing it, or any of its modules, changes nothing in the process: the patches to other
+libraries (:mod:`app._compat`) are applied by the entry points only (the command line and
+the window's ``run_application``), and nothing sets ``QT_API``."""
 
 from ..core import __version__
 

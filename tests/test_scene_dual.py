@@ -39,7 +39,7 @@ def test_boundary_grid_dual_has_polygons_inside_and_chains_and_points_on_the_bou
     n_single = int((valence == 1).sum())  # corners with one triangle
     assert poly.n_cells == mesh.n_vertices
     assert poly.n_verts == n_single
-    assert poly.n_faces == 4  # the 2 × 2 interior vertices
+    assert poly.GetNumberOfPolys() == 4  # the 2 × 2 interior vertices (0.45: n_faces = n_cells)
     assert poly.n_lines == mesh.n_vertices - 4 - n_single
     closed = poly.cell_data["closed"]
     for i, (cell, v) in enumerate(zip(_cells(poly), poly.cell_data["primal_vertex"], strict=True)):
@@ -64,10 +64,10 @@ def test_corners_give_every_cell_copies_of_its_barycenters_and_its_colour(make):
     faces = np.asarray(mesh.faces)
     barycenters = np.asarray(mesh.points)[faces].mean(axis=1)  # by hand
     assert own.n_cells == shared.n_cells == mesh.n_vertices
-    assert (own.n_verts, own.n_lines, own.n_faces) == (
+    assert (own.n_verts, own.n_lines, own.GetNumberOfPolys()) == (
         shared.n_verts,
         shared.n_lines,
-        shared.n_faces,
+        shared.GetNumberOfPolys(),
     )
     # a triangle's barycenter is a corner of the dual faces of its 3 vertices: 3F corners
     assert own.n_points == 3 * mesh.n_faces

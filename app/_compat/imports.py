@@ -1,27 +1,34 @@
-"""Imports the start-up does not wait for: matplotlib's pyplot and Agg canvas, pooch and mypy.
+"""Imports of matplotlib that PyVista makes and the window's first picture does not wait for.
 
-PyVista imports ``matplotlib.pyplot`` (0.2 s) and ``matplotlib.backends.backend_agg``
-(0.15 s, matplotlib's whole drawing stack) at import time but uses them only when a chart
-is made or a theme asks for matplotlib's colour cycler; it imports ``pooch`` (~0.02 s,
-with ssl, ftplib and platformdirs) only to download a file given by URL; and its typing
-helpers import ``mypy.nodes`` (0.1 s) whenever mypy is installed, only to define a plugin
-that mypy loads in its own process. The window's first picture needs none of them, and in
-the start-up's import thread they come in front of it (imports hold the GIL: they cannot
-overlap).
+Upstream behaviour: PyVista imports ``matplotlib.pyplot`` and
+``matplotlib.backends.backend_agg`` (matplotlib's whole drawing stack) at import time
+(``pyvista.plotting.colors``, ``pyvista.plotting.charts``) but uses them only when a chart
+is made or a theme asks for matplotlib's colour cycler. PyVista's import time is reported
+upstream in pyvista/pyvistaqt#736 (closed there: "the vast majority is in pyvista, and
+then a lot of that in matplotlib"). The window's first picture needs neither, and in the
+start-up's import thread they come in front of it (imports hold the GIL: they cannot
+overlap; what this saves: ``docs/compat.md``).
 
 Within :func:`first_picture_imports` an import of one of :data:`DEFERRED` binds a
 stand-in: a module that imports the real one the first time an attribute is read from
-it, whose names in :data:`DEFERRED` are callables that import it when called; and mypy
-counts as absent (``importlib.util.find_spec("mypy")`` is ``None``). When the block ends
-the stand-ins leave ``sys.modules``, so any later import is a plain one; only the
-modules imported in the block (PyVista's) still hold them. After the first picture
+it, whose names in :data:`DEFERRED` are callables that import it when called. When the
+block ends the stand-ins leave ``sys.modules``, so any later import is a plain one; only
+the modules imported in the block (PyVista's) still hold them. After the first picture
 :func:`finish` imports the real modules and binds them wherever a stand-in was bound, so
 every module then holds what a plain import would have given it.
+
+Written against PyVista 0.44–0.49 (run with 0.49.3; the names :data:`DEFERRED` lists are
+what its modules import from them) and matplotlib 3.8–3.11 (run with 3.11.2); outside
+:data:`TESTED`, with PyVista imported already, or when :func:`app._compat.enabled` says
+no, the block imports plainly. Used by the window's start-up (``app/gui/startup.py``)
+only. (PyVista's ``pooch`` and, where mypy is installed, ``mypy.nodes`` were deferred
+too, and are no longer: each saved under 0.1 s, ``docs/compat.md``.)
 """
 
 from __future__ import annotations
 
 import importlib
+import importlib.metadata
 import importlib.util
 import sys
 import threading
@@ -29,14 +36,20 @@ import types
 from collections.abc import Iterator
 from contextlib import contextmanager
 
+from . import enabled, within
+
+TESTED: dict[str, tuple[tuple[int, ...], tuple[int, ...]]] = {
+    "pyvista": ((0, 44), (0, 50)),
+    "matplotlib": ((3, 8), (3, 12)),
+}
+"""The versions ``[low, high)`` of the importer (PyVista) and of the deferred library
+this was written and tested against."""
 DEFERRED: dict[str, tuple[str, ...]] = {
     "matplotlib.pyplot": (),
     "matplotlib.backends.backend_agg": ("FigureCanvasAgg",),
-    "pooch": (),
 }
 """Deferred modules, with the names imported from them by ``from … import`` at PyVista's
 import time (only ever called later: ``FigureCanvasAgg(figure)`` in a chart)."""
-HIDDEN = "mypy"
 
 _lock = threading.Lock()
 _stand_ins: list[DeferredModule] = []
@@ -105,9 +118,17 @@ def _real(stand_in: DeferredModule) -> types.ModuleType:
 @contextmanager
 def first_picture_imports() -> Iterator[None]:
     """Import what the first picture needs (VTK, PyVista, the first tab) within this
-    block: the modules of :data:`DEFERRED` are stand-ins and mypy is hidden meanwhile (see
-    the module's docstring). A module already imported is left as it is."""
-    hide = HIDDEN not in sys.modules
+    block: the modules of :data:`DEFERRED` are stand-ins meanwhile (see the module's
+    docstring). A module already imported is left as it is; with the patch switched off,
+    PyVista imported already, or PyVista or matplotlib outside :data:`TESTED`, the block
+    imports plainly."""
+    if (
+        not enabled("imports")
+        or "pyvista" in sys.modules
+        or not all(_tested(name) for name in TESTED)
+    ):
+        yield
+        return
     before = set(sys.modules)
     installed = []
     for name, names in DEFERRED.items():
@@ -126,17 +147,22 @@ def first_picture_imports() -> Iterator[None]:
         installed.append(stand_in)
     with _lock:
         _stand_ins.extend(installed)
-    if hide:
-        sys.modules[HIDDEN] = None  # type: ignore[assignment]  # find_spec then says absent
     try:
         yield
     finally:
-        if hide and HIDDEN in sys.modules and sys.modules[HIDDEN] is None:
-            del sys.modules[HIDDEN]
         for stand_in in installed:
             _unbind(stand_in)
         with _lock:
             _holders.extend(name for name in list(sys.modules) if name not in before)
+
+
+def _tested(distribution: str) -> bool:
+    """Whether ``distribution`` is installed within its :data:`TESTED` range."""
+    try:
+        version = importlib.metadata.version(distribution)
+    except importlib.metadata.PackageNotFoundError:
+        return False
+    return within(version, *TESTED[distribution])
 
 
 def pending() -> bool:

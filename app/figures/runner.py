@@ -21,6 +21,7 @@ from ...core.errors import ParameterError
 from ...core.io import atomic_write
 from .. import __version__
 from ..json_values import plain
+from ..sizes import FIGURES_MAX_FACES
 from . import FIGURE_NAMES, FIGURES, recipe_module
 from .base import FigureWriter, MeshInfo
 from .meshes import MeshSource
@@ -29,6 +30,12 @@ MANIFEST_SCHEMA = 1
 
 DEFAULT_SIZE = (800, 600)
 
+
+MAX_FACES = FIGURES_MAX_FACES
+"""The size rule of ``figures MESH`` (:data:`app.sizes.FIGURES_MAX_FACES`): a MESH of more
+faces is refused before any figure is made. Fig. 6 solves eq. (6) and its regularized form
+on the whole mesh for every method and every σ of its sweep (sparse factorisations and
+conjugate gradients, super-linear in the faces; docs/benchmarks.md)."""
 
 MAX_PANEL_PIXELS = 8192
 """Largest side of a rendered panel (after ``scale``): a larger one needs gigabytes and
@@ -47,6 +54,8 @@ class Settings:
     seed: int = 0
     """Seeds every random choice (the normal noise of Figs. 9–10)."""
     mesh_path: Path | None = None
+    max_faces: int | None = None
+    """Refuse a MESH of more faces (None: :data:`MAX_FACES`; 0: no limit)."""
 
     def __post_init__(self) -> None:
         w, h = self.size
@@ -173,6 +182,8 @@ def run_figures(
     out = Path(settings.out)
     run = Run(settings, progress or _Silent())  # reads MESH: a bad file fails here
     run.meshes.check(list(names))
+    limit = MAX_FACES if settings.max_faces is None else settings.max_faces or None
+    run.meshes.check_size(limit)
     out.mkdir(parents=True, exist_ok=True)
     try:
         for index, name in enumerate(names):

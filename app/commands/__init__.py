@@ -21,6 +21,7 @@ NAMES = (
     "figures",
     "claims",
     "repair",
+    "animate",
 )
 """Command names in the order ``--help`` lists them (each is a module of this package)."""
 

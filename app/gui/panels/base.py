@@ -9,7 +9,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from PySide6.QtWidgets import QComboBox, QWidget
 
+from ...schema import Table
 from ..document import Document
+from ..guard import qt_virtual
 from ..views import CameraLink, MeshView
 from ..worker import TaskRunner
 
@@ -44,6 +46,8 @@ class Panel(QWidget):
     """A tab page. Subclasses build their views in ``__init__`` and redraw on the signals."""
 
     title = "Panel"
+    STATE_SCHEMA = Table(what="a table of this tab's parameters")
+    """What :meth:`set_state` accepts from a session file (checked before it is called)."""
 
     def __init__(self, document: Document, runner: TaskRunner, cameras: CameraLink) -> None:
         super().__init__()
@@ -85,6 +89,7 @@ class Panel(QWidget):
         (:class:`app.gui.interaction.InteractionLOD`)."""
         self.cameras.lod.prepare(self.views)
 
+    @qt_virtual()
     def showEvent(self, event) -> None:
         super().showEvent(event)
         for view in self.views:

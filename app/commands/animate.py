@@ -29,7 +29,9 @@ def _size(text: str) -> tuple[int, int]:
     try:
         w, h = (int(v) for v in text.lower().split("x"))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT, e.g. 960x540, got {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"expected WIDTHxHEIGHT, e.g. 960x540, got {text!r}"
+        ) from None
     return w, h
 
 
@@ -40,7 +42,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("kind", choices=KINDS, help="which replay")
     options.add_mesh_argument(p)
     options.add_output_option(p, "the video: .mp4 (H.264) or .gif", required=True)
-    p.add_argument("--fps", type=float, default=DEFAULT_FPS, help=f"frames a second ({DEFAULT_FPS})")
+    p.add_argument(
+        "--fps", type=float, default=DEFAULT_FPS, help=f"frames a second ({DEFAULT_FPS})"
+    )
     p.add_argument(
         "--seconds",
         type=float,
@@ -99,14 +103,17 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         animation.write(anim, args.output, args.fps, progress)
+    except animation.AnimationError as exc:
+        raise ParameterError(str(exc)) from None
     finally:
         anim.close()
+    shown = len(set(anim.frames.tolist()))
     seconds = time.perf_counter() - start
     report = {
         "kind": args.kind,
         "output": args.output,
         "frames": anim.n_frames,
-        "states": len(anim.states),
+        "states": shown,
         "size": list(anim.size),
         "fps": args.fps,
         "seconds_prepare": round(prepared, 3),
@@ -117,7 +124,7 @@ def run(args: argparse.Namespace) -> int:
         emit_json(report)
     else:
         print(
-            f"wrote {args.output}: {anim.n_frames} frames ({len(anim.states)} distinct) of "
+            f"wrote {args.output}: {anim.n_frames} frames ({shown} distinct) of "
             f"{anim.size[0]}x{anim.size[1]} at {args.fps:g} fps in {seconds:.1f} s"
         )
     return 0

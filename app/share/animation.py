@@ -5,9 +5,9 @@ k, the noise up to ring r) and, for each of ``fps × seconds`` frames, the state
 (spread evenly, first state on the first frame, last on the last). Each state is rendered
 once by :meth:`Animation.frame`: the scene of :mod:`app.scene.replay` on an
 :class:`app.figures.render.OffscreenRenderer`, with a header saying what is shown and a
-colour bar where colours carry numbers. :func:`write` encodes the frames: MP4 (H.264,
-yuv420p) through the ffmpeg that the ``imageio-ffmpeg`` wheel ships, GIF through
-``imageio``'s pillow plugin.
+colour bar where colours carry numbers. :func:`write` encodes the frames
+(:mod:`app.share.encode`: MP4 through the ffmpeg of the ``imageio-ffmpeg`` wheel, GIF
+through Pillow), atomically.
 
 Cameras: :func:`app.scene.figure_layout.principal_view` of the input mesh, the same for
 every frame (the scene moves, the camera does not).
@@ -24,21 +24,22 @@ import pyvista as pv
 from PIL import Image, ImageDraw
 
 from ...core import metrics
+from ...core.io.files import atomic_write
 from ...core.mesh import TriMesh
 from ...core.reconstruction.methods import reconstruct
 from ...core.reconstruction.noise import PAPER_EPSILON, noise_propagation
 from ...core.smoothing import perturbation
 from ...core.smoothing.methods import PAPER_ITERATIONS, PAPER_LAMBDA, PAPER_MU, smooth
-from ..figures.compose import BLACK, GREY, WHITE, colorbar, font, line_height
+from ..figures.compose import BLACK, WHITE, colorbar, font, line_height
 from ..figures.render import OffscreenRenderer
 from ..scene import replay
 from ..scene.figure_layout import principal_view
 from ..scene.neighbourhood import CameraPose
 from ..scene.palette import ERROR_CMAP
 from ..scene.smoothing import error_lookup_table, nice_ceiling, smoothing_polydata
+from .encode import FORMATS, EncodeError, encode
 
 KINDS = ("reconstruction", "smoothing", "noise")
-FORMATS = (".mp4", ".gif")
 DEFAULT_SIZE = (960, 540)
 DEFAULT_FPS = 15
 DEFAULT_SECONDS = {"reconstruction": 8.0, "smoothing": 6.0, "noise": 6.0}
@@ -138,11 +139,15 @@ def _frame(
     image = Image.new("RGB", size, WHITE)
     draw = ImageDraw.Draw(image)
     px = _text_px(size)
-    bold, regular = font(px, bold=True), font(px)
+    margin = round(0.6 * px)
     y = round(0.3 * px)
     for i, line in enumerate(header[:HEADER_LINES]):
-        draw.text((round(0.6 * px), y), line, font=bold if i == 0 else regular, fill=BLACK)
-        y += line_height(regular)
+        face = font(px, bold=i == 0)
+        width = draw.textlength(line, font=face)
+        if width > size[0] - 2 * margin:  # a narrow frame: this line smaller, not cut
+            face = font(px * (size[0] - 2 * margin) / width, bold=i == 0)
+        draw.text((margin, y), line, font=face, fill=BLACK)
+        y += line_height(font(px))
     top = _header_height(size)
     x = 0
     for panel in panels:
@@ -272,9 +277,7 @@ def smoothing_animation(
         (metrics.vertex_errors(d, mesh.points), metrics.vertex_errors(t, mesh.points))
         for d, t in results
     ]
-    top = max(
-        metrics.upper_value(e, True, SMOOTHING_PERCENTILE) for pair in errors for e in pair
-    )
+    top = max(metrics.upper_value(e, True, SMOOTHING_PERCENTILE) for pair in errors for e in pair)
     clim = (0.0, nice_ceiling(top))
     lut = error_lookup_table(palette)
     bar_w = _bar_width(size)
@@ -386,40 +389,17 @@ def write(
     fps: float = DEFAULT_FPS,
     progress: Callable[[int, int], None] | None = None,
 ) -> Path:
-    """Encode every frame to ``path`` (.mp4: H.264; .gif: looping, palette per frame)."""
+    """Encode every frame to ``path`` atomically (.mp4: H.264; .gif: looping): a failed
+    or interrupted export leaves no partial file and an existing ``path`` untouched."""
     path = Path(path)
-    suffix = path.suffix.lower()
-    if suffix not in FORMATS:
+    if path.suffix.lower() not in FORMATS:
         raise AnimationError(f"unknown animation format {path.suffix!r}: use .mp4 or .gif")
-    n = animation.n_frames
-    if suffix == ".mp4":
-        import imageio_ffmpeg
 
-        writer = imageio_ffmpeg.write_frames(
-            str(path),
-            animation.size,
-            fps=float(fps),
-            codec="libx264",
-            pix_fmt_out="yuv420p",
-            quality=8,
-            macro_block_size=2,
-            ffmpeg_log_level="error",
-        )
-        writer.send(None)
+    def write_to(tmp: Path) -> None:
         try:
-            for i, image in enumerate(animation.iter_frames()):
-                writer.send(np.ascontiguousarray(image))
-                if progress:
-                    progress(i + 1, n)
-        finally:
-            writer.close()
-    else:
-        import imageio.v3 as iio
+            encode(animation.iter_frames(), animation.n_frames, animation.size, tmp, fps, progress)
+        except EncodeError as exc:
+            raise AnimationError(str(exc)) from None
 
-        duration = 1000.0 / float(fps)
-        with iio.imopen(path, "w", plugin="pillow", extension=".gif") as file:
-            for i, image in enumerate(animation.iter_frames()):
-                file.write(image, duration=duration, loop=0, is_batch=False)
-                if progress:
-                    progress(i + 1, n)
+    atomic_write(path, write_to)
     return path

@@ -68,6 +68,18 @@ else
     say "not a Debian/Ubuntu system: make sure EGL/OpenGL, the Qt xcb libraries and Xvfb are installed"
 fi
 
+# --- 2b. A headless Chromium for the test of `mesh-duality export-html`'s page
+#         (tests/test_export_html.py opens it offline). Optional: where the package cannot
+#         be installed (not Debian, no root), that test skips and says why.
+if ! command -v chromium-headless-shell >/dev/null 2>&1 && ! command -v chromium >/dev/null 2>&1 &&
+    command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" -eq 0 ]; then
+    say "installing chromium-headless-shell (for the web page's test; optional)"
+    if ! DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+        chromium-headless-shell >/dev/null 2>&1; then
+        say "warning: chromium-headless-shell could not be installed; the web page's test will skip"
+    fi
+fi
+
 # --- 3. Virtual environment and the project -------------------------------------------
 venv="$root/.venv"
 if [ ! -x "$venv/bin/python" ]; then

@@ -23,13 +23,15 @@ NAMES = (
     "repair",
     "study",
     "animate",
+    "export-html",
 )
 """Command names in the order ``--help`` lists them (each is a module of this package)."""
 
 
 def load(name: str) -> ModuleType:
-    """The module of command ``name`` (one of :data:`NAMES`)."""
-    return importlib.import_module(f"mesh_duality.app.commands.{name}")
+    """The module of command ``name`` (one of :data:`NAMES`; a dash in it is an
+    underscore in the module's name)."""
+    return importlib.import_module(f"mesh_duality.app.commands.{name.replace('-', '_')}")
 
 
 def load_all() -> tuple[ModuleType, ...]:

@@ -10,6 +10,7 @@ from PySide6.QtWidgets import (
 )
 
 from ..assets import ASSETS_DIR
+from . import share_actions
 from .views import VIEW_PRESETS
 
 
@@ -66,6 +67,12 @@ class MenusAndToolbar:
             file_menu, "Export &screenshot…", self.screenshot_dialog, "Ctrl+P"
         )
         self._action(file_menu, "Export plot &data (CSV)…", self.export_csv_dialog, "Ctrl+E")
+        self.export_animation_action = self._action(
+            file_menu, "Export &animation…", lambda: share_actions.export_animation_dialog(self)
+        )
+        self.export_web_page_action = self._action(
+            file_menu, "Export &web page…", lambda: share_actions.export_web_page_dialog(self)
+        )
         file_menu.addSeparator()
         self._action(file_menu, "&Quit", self.close, QKeySequence.StandardKey.Quit)
         view_menu = bar.addMenu("&View")

@@ -40,10 +40,10 @@ from ..scene.primal import primal_polydata
 
 VIEWS = ("mesh", "dual", "both")
 MAX_FACES = 500_000
-"""Largest primal face count a page is written for (about 60 MB for ``both``)."""
-BYTES_PER_FACE = {"mesh": 60, "dual": 75, "both": 130}
-"""Rough page bytes per primal face beyond the viewer (measured on the cow and at 10⁵
-faces; used only for the refusal message)."""
+"""Largest primal face count a page is written for (about 56 MB for ``both``)."""
+BYTES_PER_FACE = 110
+"""Page bytes per primal face beyond the viewer, measured for ``both`` (11.2 MB at 92,864
+faces, 1.5 MB at 5,804); an upper bound for one view. Used only in the refusal message."""
 WINDOW = (1200, 700)
 PRIMAL_COLOUR = "lightgray"
 PRIMAL_EDGES = "#555555"
@@ -54,7 +54,7 @@ class WebPageError(ValueError):
 
 
 def estimated_bytes(n_faces: int, view: str) -> int:
-    return 1_050_000 + BYTES_PER_FACE[view] * int(n_faces)
+    return 1_050_000 + BYTES_PER_FACE * int(n_faces)
 
 
 def _scene(mesh: TriMesh, dual: DualMesh, view: str) -> pv.Plotter:

@@ -2,6 +2,7 @@
 
     python benchmarks/bench_share.py                 # the cow and a 10^5-face cow
     python benchmarks/bench_share.py --frames 60     # frames of each animation (default 60)
+    python benchmarks/bench_share.py --html-only     # the web page alone
 
 Each figure is a whole process (``/usr/bin/time -f '%e %M'``: wall seconds and peak RSS),
 with no display (VTK's EGL path). Peers, run interleaved with ours in the same loop:
@@ -88,6 +89,7 @@ def chromium(page: Path, shot: Path) -> float:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--frames", type=int, default=60)
+    parser.add_argument("--html-only", action="store_true", help="only the web page's figures")
     args = parser.parse_args()
     py = sys.executable
     print(f"CPU: {cpu_name()}")
@@ -101,7 +103,7 @@ def main() -> int:
         )  # fmt: skip
         seconds = args.frames / 15.0
         for name, mesh in (("cow 5,804 faces", "assets/cow.off"), ("cow 92,864 faces", big)):
-            for kind in ("reconstruction", "smoothing", "noise"):
+            for kind in () if args.html_only else ("reconstruction", "smoothing", "noise"):
                 ours = timed(
                     [py, "-m", "mesh_duality.app.cli", "animate", kind, str(mesh), "-o",
                      str(out / f"{kind}.mp4"), "--fps", "15", "--seconds", f"{seconds:g}"]

@@ -57,8 +57,12 @@ def add_propagation_step(
     show_edges: bool = False,
     lines: Lines | None = None,
     depth_cmap: str = "plasma",
+    other_seeds: bool = False,
 ) -> pv.PolyData:
-    """The step view of eq. (3) after ``step`` faces; returns the propagation dataset."""
+    """The step view of eq. (3) after ``step`` faces; returns the propagation dataset.
+
+    ``other_seeds``: also the seed edges of the other face-connected components (the tab's
+    "All seed edges", off by default as there)."""
     lines = lines or Lines()
     faces = np.asarray(faces)
     ghost = pv.PolyData.from_regular_faces(np.asarray(points, dtype=np.float64), faces)
@@ -82,7 +86,7 @@ def add_propagation_step(
     seeds = np.asarray(seed_edges, dtype=np.int64).reshape(-1, 2)
     first, ends = seed_polydata(points, seeds[:1])
     others, _ = seed_polydata(points, seeds[1:])
-    if others.n_cells:
+    if other_seeds and others.n_cells:
         pl.add_mesh(others, color=OTHER_SEEDS_COLOUR, line_width=lines.other_seeds, render=False)
     if first.n_cells:
         pl.add_mesh(first, color=SEED_COLOUR, line_width=lines.seed, render=False)

@@ -1,8 +1,8 @@
 """File → Export animation… and File → Export web page…: the sharing commands from the window.
 
-The animation is the one of the current tab (Reconstruction: eq. (3) face by face in the
-step view's colouring; Smoothing: k = 0…K with the tab's noise, λ, μ and K; Noise: the
-error ring by ring), made by :mod:`app.share.animation` exactly as ``mesh-duality
+The animation is the one of the current tab (Reconstruction: eq. (3) face by face by the
+tab's method, in the step view's colouring; Smoothing: k = 0…K with the tab's noise, λ, μ
+and K; Noise: the error ring by ring), made by :mod:`app.share.animation` exactly as ``mesh-duality
 animate`` makes it, with a progress dialog whose Cancel stops it and leaves no file. On
 another tab the user picks which (:mod:`app.share` is imported on first use, not at
 start-up: it brings matplotlib and the renderers). The web page is
@@ -39,7 +39,12 @@ def animation_options(window, kind: str) -> dict:
     """The builder's keyword arguments that follow the tab's own controls."""
     panel = window.current_panel()
     if kind == "reconstruction" and hasattr(panel, "colour_by"):
-        return {"mode": panel.colour_by.currentText()}
+        from ...core.reconstruction.methods import METHODS
+
+        return {
+            "mode": panel.colour_by.currentText(),
+            "method": METHODS[panel.method.currentIndex()],
+        }
     if kind == "smoothing" and hasattr(panel, "request"):
         request = panel.request()
         return {

@@ -29,6 +29,8 @@ def test_reconstruction_tab_exports_its_replay_as_a_gif(window, wait_jobs, tmp_p
 
     _tab(window, wait_jobs, "reconstruction")
     assert share_actions.animation_kind(window) == "reconstruction"
+    options = share_actions.animation_options(window, "reconstruction")
+    assert options == {"mode": "newest faces", "method": "auto"}  # the tab's defaults
     mesh = window.document.mesh
     out = tmp_path / "rec.gif"
     assert share_actions.export_animation(

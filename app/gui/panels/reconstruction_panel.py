@@ -47,6 +47,7 @@ from ...scene.reconstruction import (
 from ...schema import Choice, Table
 from .base import Panel, ResultMesh
 from .base import guarded as _guarded
+from .player import Player
 
 METHOD_LABELS = {
     "paper": "paper (eqs. 3–4, one seed)",
@@ -139,8 +140,10 @@ class ReconstructionPanel(Panel):
         self.step_label.setMinimumWidth(260)
         self.step_note = QLabel("")
         self.step_note.setObjectName("stepNote")
+        self.step_player = Player(self.step_slider, "the propagation of eq. (3)")
         steps = QHBoxLayout()
         steps.addWidget(QLabel("Step"))
+        steps.addWidget(self.step_player)
         steps.addWidget(self.step_slider, 1)
         steps.addWidget(self.step_label)
 

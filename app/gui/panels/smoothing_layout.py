@@ -29,6 +29,7 @@ from ....core.smoothing import perturbation
 from ....core.smoothing.methods import PAPER_ITERATIONS, PAPER_LAMBDA, PAPER_MU
 from ...scene import smoothing as scene
 from .controls import ChartCanvas, ValueControl
+from .player import Player
 
 K_MAX = 100
 """Largest k of the slider, and the K of the gap chart (k = 1..K)."""
@@ -105,6 +106,7 @@ class SmoothingControls:
             "μ ≤ 0, the inflating step f_μ(L) = I − μL (Taubin: −μ > λ)",
         )  # fmt: skip
         self.k = ValueControl(0, K_MAX, PAPER_ITERATIONS, 1, 0, "k, the number of iterations")
+        self.k_player = Player(self.k.slider, "k = 0, 1, 2, …")
         self.paper_button = QPushButton("Paper values")
         self.paper_button.setToolTip("λ = 0.6, μ = −0.5640, k = 10 (Figs. 7, 10)")
         self.taubin_button = QPushButton("Taubin preset")
@@ -146,6 +148,7 @@ class SmoothingControls:
         add(row2, "λ", self.lam, 2)
         add(row2, "μ", self.mu, 2)
         add(row2, "k", self.k, 2)
+        row2.addWidget(self.k_player)
         add(row2, "Colour", self.colour)
         row2.addWidget(self.clip_range)
         row2.addWidget(self.hold_range)

@@ -16,6 +16,8 @@ import time
 from pathlib import Path
 
 from ...core.errors import ParameterError
+from ...core.reconstruction.methods import METHODS
+from ...core.smoothing.methods import PAPER_LAMBDA, PAPER_MU
 from ..loading import load_mesh
 from . import options
 from .output import emit_json
@@ -71,7 +73,38 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--iterations", "-k", type=int, default=10, metavar="K", help="smoothing: K (10)"
     )
+    p.add_argument(
+        "--method",
+        choices=METHODS,
+        default="paper",
+        help="reconstruction: the method whose propagation is replayed (paper)",
+    )
+    p.add_argument("--lam", type=float, default=PAPER_LAMBDA, help="smoothing: λ (0.6)")
+    p.add_argument("--mu", type=float, default=PAPER_MU, help="smoothing: μ (-0.564)")
+    p.add_argument(
+        "--noise",
+        default="normal:0.3",
+        metavar="KIND:SIGMA",
+        help="smoothing: the noise on the input, normal:S or iso:S (× the mean edge), or "
+        "none (normal:0.3)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="smoothing: the noise's seed (0)")
+    # one "frame I N" line a frame on stderr, for the window's progress bar
+    p.add_argument("--progress-lines", action="store_true", help=argparse.SUPPRESS)
     options.add_json_option(p)
+
+
+def _noise(text: str) -> tuple[str, float] | None:
+    if text.lower() == "none":
+        return None
+    kind, _, sigma = text.partition(":")
+    try:
+        value = float(sigma)
+    except ValueError:
+        value = -1.0
+    if kind not in ("normal", "iso") or not value >= 0:
+        raise ParameterError(f"--noise must be normal:S, iso:S (S >= 0) or none, got {text!r}")
+    return kind, value
 
 
 def run(args: argparse.Namespace) -> int:
@@ -88,8 +121,10 @@ def run(args: argparse.Namespace) -> int:
                     "palette": args.palette}  # fmt: skip
     if args.kind == "reconstruction":
         kwargs["mode"] = "BFS depth" if args.colour_by == "depth" else "newest faces"
+        kwargs["method"] = args.method
     if args.kind == "smoothing":
-        kwargs["iterations"] = args.iterations
+        kwargs.update(iterations=args.iterations, lam=args.lam, mu=args.mu, seed=args.seed,
+                      noise=_noise(args.noise))  # fmt: skip
     try:
         anim = animation.BUILDERS[args.kind](mesh, **kwargs)
     except animation.AnimationError as exc:
@@ -98,7 +133,9 @@ def run(args: argparse.Namespace) -> int:
     interactive = sys.stderr.isatty() and not args.json
 
     def progress(i: int, n: int) -> None:
-        if interactive:
+        if args.progress_lines:
+            print(f"frame {i} {n}", file=sys.stderr, flush=True)
+        elif interactive:
             print(f"\rframe {i}/{n}", end="" if i < n else "\n", file=sys.stderr, flush=True)
 
     try:

@@ -144,6 +144,10 @@ def test_bad_requests_exit_with_one_line_and_write_nothing(tmp_path, capsys, sph
     assert main(["animate", "noise", sphere, "-o", str(small), "--size", "100x50"]) == 3
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "too small" in err[0] and not small.exists()
+    noisy = tmp_path / "noisy.gif"
+    assert main(["animate", "smoothing", sphere, "-o", str(noisy), "--noise", "pink:1"]) == 3
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--noise must be normal:S, iso:S" in err[0] and not noisy.exists()
     # the plain icosphere has no edge of two odd valences: eq. (4) has no seed to replay
     clean = tmp_path / "clean.gif"
     assert main(["animate", "reconstruction", "icosphere:2", "-o", str(clean)]) == 3

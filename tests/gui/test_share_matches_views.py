@@ -49,3 +49,32 @@ def test_first_and_last_steps_match_the_reconstruction_tabs_step_view(window, wa
     # ... and at each, the replay's scene is the view's, up to anti-aliased edge pixels
     for d in diffs:
         assert d.mean() < 3.0 and (d.max(axis=2) > 40).mean() < 0.02
+
+
+def test_the_smoothing_frame_is_the_smoothing_tabs_dual_view(window, wait_jobs, tmp_path):
+    """At the tab's k, the dual smoothing drawn by :func:`app.scene.replay.add_smoothed_surface`
+    (the animation's panel) against the tab's own dual view, same camera and size."""
+    from mesh_duality.app.figures.render import OffscreenRenderer
+    from mesh_duality.app.gui.panels.smoothing_panel import SmoothingPanel
+    from mesh_duality.app.scene import replay
+    from mesh_duality.app.scene.neighbourhood import CameraPose
+
+    panel = window.panel(SmoothingPanel)
+    window.tabs.setCurrentWidget(panel)
+    wait_jobs(window)
+    view = panel.dual_view
+    view.render()
+    gui = np.asarray(view.plotter.screenshot(return_img=True))[..., :3]
+    poly = view.datasets["surface"].copy()
+    cam = view.plotter.camera
+    pose = CameraPose(cam.position, cam.focal_point, cam.up, cam.parallel_scale)
+    h, w = gui.shape[:2]
+    with OffscreenRenderer((w, h)) as r:
+        ours = r.render(
+            lambda pl: replay.add_smoothed_surface(pl, poly, panel.lut, panel.clim), pose
+        )
+    Image.fromarray(np.concatenate([gui, ours], 1)).save(tmp_path / "smoothing.png")
+    d = np.abs(gui.astype(int) - ours.astype(int))
+    coloured = (gui.max(axis=2).astype(int) - gui.min(axis=2)) > 40
+    assert coloured.mean() > 0.05  # the view shows a coloured mesh
+    assert d.mean() < 3.0 and (d.max(axis=2) > 40).mean() < 0.02

@@ -14,11 +14,17 @@ observers, an import-time hook): the seconds from the process's start (``/proc``
   since it defers matplotlib's pyplot and Agg canvas, comes before that start);
 * the hand-over, the real window built, each view's first render (start and end), the
   window shown, and the start-up window closed (the first picture is on screen by then:
-  the screen harness sees it within one 0.1 s grab).
+  the screen harness sees it within one 0.1 s grab);
+* and CPU seconds, steadier than the clock on a machine whose cores other programs share:
+  the process's (all its threads) when the window was shown, the import thread's for the
+  first picture's imports, and the GUI thread's from the hand-over to the window shown.
 
 Prints the median and spread of each milestone. ``--compare DIR`` times another checkout
 (e.g. an older commit from ``git archive``) alternately with this one (A B A B …) and
-prints both. The screen itself is timed by ``bench_gui_startup.py``.
+prints both; ``--off PATCHES`` (repeatable) times this checkout also with
+``MESH_DUALITY_NO_COMPAT=PATCHES`` (``1``: the plain path; ``qtpy,pyvistaqt``: those patches
+of ``app._compat`` off), interleaved the same way (``docs/compat.md``). The screen itself
+is timed by ``bench_gui_startup.py``.
 """
 
 from __future__ import annotations
@@ -37,6 +43,9 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from _common import cpu_name  # noqa: E402
 from bench_gui_screen import Xvfb  # noqa: E402
+
+COMPAT_OFF = "MESH_DUALITY_NO_COMPAT"
+"""Switches the patches of ``app._compat`` off: all (``1``) or those named."""
 
 CHILD = r'''
 import importlib.abc, importlib.machinery, json, os, sys, threading, time
@@ -72,6 +81,9 @@ class _Watch(importlib.abc.MetaPathFinder):
             mark("3D stack import start")
             run(module)
             mark("3D stack import end")
+            # the import thread's own CPU seconds (it started with the start-up and does
+            # nothing else before): the first picture's imports, whoever else runs
+            TIMES.setdefault("CPU seconds, import thread", time.thread_time())
 
         spec.loader.exec_module = exec_module
         return spec
@@ -118,10 +130,22 @@ def render_ended(title):
 
 def hand_over(self, result):
     mark("hand-over")
+    gui_cpu = time.thread_time()
     from mesh_duality.app.gui import main_window, views
 
     wrap(main_window.MainWindow, "__init__", after="window built")
     wrap(main_window.MainWindow, "show", after="window shown")
+    show = main_window.MainWindow.show
+
+    def shown(self):
+        show(self)
+        # the process's CPU time (every thread) by then, and the GUI thread's from the
+        # hand-over (the window built, each view's first frame): steadier than the clock
+        # when other programs share the cores
+        TIMES.setdefault("CPU seconds to window shown", time.process_time())
+        TIMES.setdefault("CPU seconds, GUI thread from hand-over", time.thread_time() - gui_cpu)
+
+    main_window.MainWindow.show = shown
     create = views.MeshView._create
 
     def _create(self):
@@ -166,7 +190,11 @@ sys.exit(run_application(sys.argv[1]))
 
 
 def time_once(
-    checkout: Path, display: str, timeout: float, mesh: Path | None = None
+    checkout: Path,
+    display: str,
+    timeout: float,
+    mesh: Path | None = None,
+    extra_env: dict[str, str] | None = None,
 ) -> dict[str, float]:
     out = Path(tempfile.mkstemp(suffix=".json")[1])
     env = dict(
@@ -177,6 +205,8 @@ def time_once(
         TIMELINE_OUT=str(out),
     )
     env.pop("WAYLAND_DISPLAY", None)
+    env.pop(COMPAT_OFF, None)
+    env.update(extra_env or {})
     subprocess.run(
         [sys.executable, "-c", CHILD, str(mesh or checkout / "assets" / "cow.off")],
         cwd=checkout,  # `-c` puts the working folder first on sys.path
@@ -196,19 +226,29 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--compare", type=Path, default=None, help="another checkout to time")
     parser.add_argument("--timeout", type=float, default=90.0)
     parser.add_argument("--mesh", type=Path, default=None, help="a file instead of the cow")
+    parser.add_argument(
+        "--off",
+        action="append",
+        default=[],
+        metavar="PATCHES",
+        help=f"also time this checkout with {COMPAT_OFF}=PATCHES (repeatable)",
+    )
     args = parser.parse_args(argv)
-    checkouts = {"this": ROOT}
+    checkouts: dict[str, tuple[Path, dict[str, str]]] = {"this": (ROOT, {})}
     if args.compare is not None:
-        checkouts = {"other": args.compare.resolve(), **checkouts}
+        checkouts = {"other": (args.compare.resolve(), {}), **checkouts}
+    for patches in args.off:
+        checkouts[f"off: {patches}"] = (ROOT, {COMPAT_OFF: patches})
     shown = args.mesh.name if args.mesh else "cow.off"
     print(f"CPU: {cpu_name()}; {shown}; {args.runs} runs each, interleaved")
     results: dict[str, list[dict[str, float]]] = {name: [] for name in checkouts}
     with Xvfb() as display:
         for _ in range(args.runs):
-            for name, checkout in checkouts.items():
-                results[name].append(time_once(checkout, display, args.timeout, args.mesh))
+            for name, (checkout, extra_env) in checkouts.items():
+                times = time_once(checkout, display, args.timeout, args.mesh, extra_env)
+                results[name].append(times)
     for name, runs in results.items():
-        print(f"{name} ({checkouts[name]}): seconds from the process's start")
+        print(f"{name} ({checkouts[name][0]}): seconds from the process's start")
         milestones = sorted({k for run in runs for k in run}, key=lambda k: _median(runs, k))
         for milestone in milestones:
             values = [run[milestone] for run in runs if milestone in run]

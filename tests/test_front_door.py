@@ -50,13 +50,34 @@ def test_every_public_name_is_what_its_name_says():
     assert "dual" not in core.__all__
 
 
+def test_no_public_function_shares_its_name_with_a_module_of_core():
+    """Importing ``core/<name>.py`` binds the module as ``core.<name>`` (the import system
+    does it, whatever loaded it), hiding a function of that name: ``core.repair`` became
+    the module at lazy_loader 0.4 once anything had imported it. So no such pair exists."""
+    import types
+
+    folder = Path(core.__file__).parent
+    modules = {p.stem for p in folder.glob("*.py")} | {
+        p.name for p in folder.iterdir() if p.is_dir()
+    }
+    functions = {n for n in core.__all__ if not isinstance(getattr(core, n), types.ModuleType)}
+    assert functions & modules == set()
+    __import__("mesh_duality.core.mesh_repair")  # imported first, the function still wins
+    assert callable(core.repair) and not isinstance(core.repair, types.ModuleType)
+
+
 def test_import_core_loads_only_the_mesh_model():
     code = (
         "import sys; from mesh_duality import core; "
         "print(sorted(m for m in sys.modules if m.startswith('mesh_duality')))"
     )
     out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        cwd=ROOT,
+        check=True,
     ).stdout
     for heavy in (
         "mesh_duality.core.reconstruction.methods",
@@ -158,6 +179,14 @@ def test_write_mesh_refuses_anything_else_with_a_type_error_and_writes_nothing(
     assert message.startswith("write_mesh: mesh must be a TriMesh or a (points, faces) pair")
     assert said in message
     assert list(tmp_path.iterdir()) == []
+
+
+def test_write_mesh_given_a_dual_names_the_functions_that_write_and_read_duals(tmp_path):
+    path = tmp_path / "d.ply"
+    with pytest.raises(TypeError) as caught:
+        core.write_mesh(path, core.dual_mesh(core.icosphere(1)))
+    assert "core.save_dual" in str(caught.value) and "core.load_dual" in str(caught.value)
+    assert not path.exists()
 
 
 @pytest.mark.parametrize("suffix", [".off", ".ply", ".obj", ".stl", ".npz"])

@@ -46,7 +46,9 @@ window.close()
 
 def build_floor() -> str:
     """``setuptools==X.*`` for the ``setuptools>=X`` that pyproject declares."""
-    requires = tomllib.loads((ROOT / "pyproject.toml").read_text())["build-system"]["requires"]
+    requires = tomllib.loads((ROOT / "pyproject.toml").read_text("utf-8"))["build-system"][
+        "requires"
+    ]
     found = [re.fullmatch(r"setuptools>=([\d.]+)", r) for r in requires]
     floors = [m.group(1) for m in found if m]
     assert floors, f"no setuptools>=X floor in {requires}"
@@ -61,7 +63,7 @@ def clean_env(**extra: str) -> dict[str, str]:
 
 def run(command: list[str], cwd: Path, env: dict[str, str], timeout: float = 300):
     result = subprocess.run(
-        command, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout
+        command, cwd=cwd, env=env, capture_output=True, text=True, encoding="utf-8", timeout=timeout
     )
     assert result.returncode == 0, f"{command}: {result.returncode}\n{result.stderr[-3000:]}"
     return result
@@ -110,10 +112,14 @@ def installed(tmp_path_factory):
 def test_the_wheel_holds_the_packages_and_assets_but_no_tests(installed):
     *_, wheel, _times = installed
     names = zipfile.ZipFile(wheel).namelist()
-    assert "app/_assets/cow.off" in names and "app/_assets/README.md" in names
-    assert "app/resources/mesh-duality.svg" in names and "app/lessons/paper.toml" in names
-    assert "core/py.typed" in names and "core/coerce.py" in names
-    assert not [n for n in names if n.split("/")[0] in ("tests", "benchmarks", "assets")]
+    app, core = "mesh_duality/app", "mesh_duality/core"
+    assert f"{app}/_assets/cow.off" in names and f"{app}/_assets/README.md" in names
+    assert f"{app}/resources/mesh-duality.svg" in names and f"{app}/lessons/paper.toml" in names
+    assert f"{core}/py.typed" in names and f"{core}/__init__.pyi" in names
+    assert f"{core}/coerce.py" in names
+    # one namespace of our own: no top-level core/ or app/ that another project could share
+    top = {n.split("/")[0] for n in names if not n.split("/")[0].endswith(".dist-info")}
+    assert top == {"mesh_duality"}, top
 
 
 def test_installed_figures_run_from_another_folder(installed):
@@ -127,7 +133,7 @@ def test_installed_figures_run_from_another_folder(installed):
     )
     times["figures"] = time.perf_counter() - start
     assert (out / "fig4.png").stat().st_size > 10_000
-    table = (out / "table1" / "table1.md").read_text()
+    table = (out / "table1" / "table1.md").read_text("utf-8")
     for count in ("664", "1359", "879"):  # the cow's cyan, blue, red dual faces
         assert count in table
 
@@ -147,6 +153,7 @@ def test_installed_window_opens_on_its_default_mesh(installed):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        encoding="utf-8",
         start_new_session=True,  # xvfb-run and its children end together
     )
     try:

@@ -16,16 +16,16 @@ import numpy as np
 import pyvista as pv
 from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
 
-from . import qt_names
+# pyvistaqt takes its Qt classes through qtpy, which picks its binding when first imported
+# (here, or by app._compat.qtpy in the window's entry point): with PySide6 imported already
+# (above) and no FORCE_QT_API, qtpy takes PySide6 whatever QT_API says, so the window never
+# loads a second Qt; nothing of ours sets QT_API.
+from pyvistaqt import QtInteractor
+
+from .._compat import pyvistaqt as pyvistaqt_compat
 from .anti_aliasing import GL_RENDERER, AntiAliasing
 from .back_faces import FaceCulling
 from .interaction import InteractionLOD
-
-qt_names.install()  # before pyvistaqt imports its Qt classes through qtpy (0.15 s less)
-from pyvistaqt import QtInteractor  # noqa: E402
-from pyvistaqt import rwi as _rwi  # noqa: E402
-
-GL_NEAREST = 0x2600
 
 VIEW_PRESETS = {
     "+X": ((1, 0, 0), (0, 0, 1)),
@@ -102,27 +102,6 @@ class _Interactor(QtInteractor):
         self._shown_stamp = None
         super().resizeGL(w, h)
 
-    def _blit(self, target_id, rect) -> None:
-        """pyvistaqt's copy of VTK's frame into the widget's framebuffer, filtered
-        ``GL_NEAREST`` when the two are the same size (always but at a fractional device
-        pixel ratio), which copies the same pixels as its ``GL_LINEAR``: Mesa then copies
-        the memory, where a linear blit makes llvmpipe compile a shader in each view's new
-        OpenGL context, 33–38 ms of the view's first frame (0.5 ms nearest)."""
-        render_window = self._RenderWindow
-        same_size = render_window is not None and tuple(render_window.GetSize()) == (
-            rect.width(),
-            rect.height(),
-        )
-        linear = getattr(_rwi, "GL_LINEAR", None)
-        if not same_size or linear is None:
-            super()._blit(target_id, rect)
-            return
-        _rwi.GL_LINEAR = GL_NEAREST  # the filter pyvistaqt's blit reads (a module name)
-        try:
-            super()._blit(target_id, rect)
-        finally:
-            _rwi.GL_LINEAR = linear
-
     def paintGL(self) -> None:
         render_window = self._RenderWindow
         if (
@@ -132,6 +111,9 @@ class _Interactor(QtInteractor):
         ):
             self._frame_fresh = True  # pyvistaqt then blits without rendering
         super().paintGL()
+
+
+pyvistaqt_compat.nearest_blit(_Interactor)  # each view's first frame (app._compat.pyvistaqt)
 
 
 def _frame_shown(widget_ref, render_window, _event) -> None:

@@ -204,7 +204,7 @@ def test_a_session_of_a_deferred_window_holds_every_tab_and_claims_find_pending_
 
 
 @pytest.mark.slow
-def test_the_first_picture_waits_for_neither_pyplot_agg_mypy_imports_nor_the_collector(
+def test_the_first_picture_waits_for_neither_pyplot_agg_imports_nor_the_collector(
     tmp_path,
 ):
     """A fresh process (modules are imported once per process) starts as the app does."""
@@ -216,12 +216,12 @@ def test_the_first_picture_waits_for_neither_pyplot_agg_mypy_imports_nor_the_col
         import gc, sys
         from PySide6.QtCore import QSettings, QTimer
         from PySide6.QtWidgets import QApplication
-        from mesh_duality.app.gui import deferred_imports
+        from mesh_duality.app._compat import imports as deferred_imports
         from mesh_duality.app.gui.startup import Startup
 
         app = QApplication(sys.argv[:1])
         seen = {{}}
-        names = ("matplotlib.pyplot", "matplotlib.backend_bases", "mypy.nodes")
+        names = ("matplotlib.pyplot", "matplotlib.backend_bases")
         hand_over = Startup._hand_over
 
         def watched(self, result):
@@ -292,7 +292,7 @@ def test_for_a_large_file_numba_is_imported_before_the_3d_stack(qtbot, tmp_path,
     """numba's import and the 3D stack's both hold the GIL: for a file large enough for
     the compiled kernels the reader imports numba first, then the 3D stack's import
     starts; a small file does not make the 3D stack wait."""
-    import mesh_duality.app.gui.deferred_imports as deferred
+    import mesh_duality.app._compat.imports as deferred
     import mesh_duality.app.gui.startup as startup
     from mesh_duality.core import kernels
 
@@ -394,12 +394,14 @@ def test_a_large_meshs_dual_at_startup_never_holds_the_event_loop(qtbot, tmp_pat
 
     import mesh_duality.app.gui.interaction as interaction
     import mesh_duality.app.gui.panels.mesh_panel as mesh_panel
+    import mesh_duality.app.gui.startup as startup_module
     import mesh_duality.app.loading as loading
     import mesh_duality.app.scene.dual as scene_dual
     from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 
     monkeypatch.setattr(MeshPanel, "large", lambda self: True)  # the cow counts as large
-    monkeypatch.setattr(interaction, "FACE_THRESHOLD", 0)  # for the start-up's thread too
+    monkeypatch.setattr(interaction, "FACE_THRESHOLD", 0)
+    monkeypatch.setattr(startup_module, "LARGE_MESH_FACES", 0)  # for the start-up's thread too
     # the dual's thread works until the test lets it go (what a 10⁶-face dual costs, and
     # more): a window that waited for the thread would not turn its loop until then
     release = threading.Event()

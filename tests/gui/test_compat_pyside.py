@@ -58,7 +58,7 @@ def test_the_scan_answers_as_pysides_own_on_the_applications_imports(tmp_path):
     own = run(code.format(swap=False), tmp_path)
     light = run(code.format(swap=True), tmp_path)
     assert light["swapped"] is True and own["swapped"] is False
-    assert len(own["table"]) > 300  # VTK, PyVista, numpy, matplotlib's base
+    assert len(own["table"]) > 200  # VTK, PyVista, numpy, matplotlib's base (248 at the floors)
     assert light["table"] == own["table"]
     assert own["table"]["mentions_qt"] == 0 and own["table"]["plain"] == -1
 

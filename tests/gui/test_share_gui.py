@@ -22,9 +22,12 @@ def _tab(window, wait_jobs, name: str):
 
 
 def test_reconstruction_tab_exports_its_replay_as_a_gif(window, wait_jobs, tmp_path, qtbot):
+    from PySide6.QtWidgets import QMenu
+
     from mesh_duality.app.gui import share_actions
 
-    texts = [a.text() for a in window.menuBar().actions()[0].menu().actions()]
+    # (the menus by their parent: PySide 6.6 deletes the wrapper QAction.menu() returns)
+    texts = [a.text() for m in window.menuBar().findChildren(QMenu) for a in m.actions()]
     assert "Export &animation…" in texts and "Export &web page…" in texts
 
     _tab(window, wait_jobs, "reconstruction")

@@ -14,11 +14,12 @@ from ..core.errors import (
     NonManifoldEdgeError,
     NonManifoldVertexError,
     NonTriangleFaceError,
+    ParameterError,
 )
 from ..core.io import read_mesh
 from ..core.io.dual import is_dual_file
 from ..core.mesh import TriMesh
-from .sizes import LARGE_MESH_FACES
+from .sizes import LARGE_MESH_FACES, window_face_limit
 
 VTK_SUFFIXES = (".vtk", ".vtp")
 REPAIR_DOES = {
@@ -72,6 +73,34 @@ def load_mesh(path: str | Path) -> TriMesh:
             f"{without_library_hints(str(exc))}; `mesh-duality repair {text} -o OUT.ply` {does}"
         )
         raise type(exc)(message, exc.problems) from None
+
+
+def generator_spec(path: str | Path) -> str | None:
+    """``path`` as a generator spec (``icosphere:6``) when it names a generator and no file
+    (as :func:`load_mesh` reads it), else None."""
+    from ..core.generators import is_spec
+
+    text = str(path)
+    return text if is_spec(text) and not Path(text).exists() else None
+
+
+def check_window_size(path: str | Path) -> int | None:
+    """The faces of the generator spec ``path`` (None for a file or a malformed spec);
+    :class:`~core.errors.ParameterError` naming the limit when they are more than
+    :func:`app.sizes.window_face_limit` (the window refuses such a spec before building
+    anything)."""
+    from ..core.generators import spec_faces
+
+    spec = generator_spec(path)
+    faces = spec_faces(spec) if spec is not None else None
+    limit = window_face_limit()
+    if faces is not None and faces > limit:
+        raise ParameterError(
+            f"{spec} would have {faces:,} faces, more than the limit of {limit:,} for a "
+            "generated mesh in the window (a quarter of this machine's memory); "
+            "`mesh-duality generate` writes larger ones to a file"
+        )
+    return faces
 
 
 def without_library_hints(message: str) -> str:

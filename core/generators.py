@@ -414,6 +414,25 @@ def is_spec(source: str) -> bool:
     return source.split(":")[0] in SPECS
 
 
+def spec_faces(spec: str) -> int | None:
+    """How many faces the generator ``spec`` makes, from its parameters alone, before
+    anything is built (None when it is not a spec this module counts or is malformed:
+    :func:`mesh_from_spec` then says what is wrong). Levels past 64 count as 64 (4^64 is
+    past any limit)."""
+    name, *params = spec.split(":")
+    counter = SPEC_FACES.get(name)
+    if counter is None:
+        return None
+    try:
+        count = counter(*params)
+    except (TypeError, ValueError):
+        return None
+    base, levels = count if isinstance(count, tuple) else (count, 0)
+    if levels < 0 or base < 0:
+        return None
+    return int(base) * 4 ** min(int(levels), 64)
+
+
 def check_spec_size(source: str, subdivide: int = 0) -> None:
     """Refuse a spec (with ``subdivide`` more levels) beyond :data:`MAX_FACES` before
     building anything; a file is checked by :func:`subdivide` once read."""

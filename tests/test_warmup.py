@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from mesh_duality.app.warmup import warm_up
 from mesh_duality.core import kernels
 from tests.jit import needs_jit

@@ -7,6 +7,7 @@ Every file is written atomically (``core.io``)."""
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -21,8 +22,15 @@ from ...core.io import atomic_write, read_polygons
 from ...core.io.dual import save_dual
 from ..assets import default_mesh_path, is_default_mesh
 from ..csv_columns import write_columns_csv
-from ..loading import REPAIRABLE, ensure_vtk_formats, load_mesh, prepare_mesh
-from ..sizes import is_large_file
+from ..loading import (
+    REPAIRABLE,
+    check_window_size,
+    ensure_vtk_formats,
+    generator_spec,
+    load_mesh,
+    prepare_mesh,
+)
+from ..sizes import GENERATED_BACKGROUND_FACES, is_large_file
 from .document import Document
 from .guard import qt_virtual
 from .panels.mesh_panel import MeshPanel
@@ -61,16 +69,38 @@ class FileActions:
         if path:
             self.open_mesh(Path(path))
 
-    def open_mesh(self, path: Path, background: bool | None = None) -> bool:
-        """Load ``path``; on failure show the core's message and keep the current mesh.
+    def open_mesh(
+        self,
+        path: Path,
+        background: bool | None = None,
+        then: Callable[[], None] | None = None,
+    ) -> bool:
+        """Load ``path`` (a file, or a generator spec such as ``icosphere:6`` that names
+        no file); on failure show the core's message and keep the current mesh.
 
-        A file of :data:`app.sizes.LARGE_FILE_BYTES` or more (or ``background=True``) is
-        read, validated and given its dual in a worker thread, with progress and Cancel in
-        the status bar; the current mesh stays until the new one is ready. Returns False
-        when the file failed to open (synchronously), True when it opened or its loading started."""
+        A file of :data:`app.sizes.LARGE_FILE_BYTES` or more, a spec of
+        :data:`app.sizes.GENERATED_BACKGROUND_FACES` or more (or ``background=True``) is
+        read or built, validated and given its dual in a worker thread, with progress and
+        Cancel in the status bar; the current mesh stays until the new one is ready. A
+        spec beyond :func:`app.sizes.window_face_limit` is refused with a dialog naming the
+        limit. ``then()`` runs once the mesh is shown (at once when it was loaded here).
+        The newest open wins: one started here drops a background open still running.
+        Returns False when the mesh failed to open (synchronously), True when it opened
+        or its loading started."""
         path = Path(path)
-        if background is None:
+        spec = generator_spec(path)
+        if spec is not None:
+            try:
+                faces = check_window_size(spec)
+            except MeshError as exc:
+                self.show_error("Cannot make mesh", str(exc))
+                return False
+            if background is None:
+                background = faces is not None and faces >= GENERATED_BACKGROUND_FACES
+        elif background is None:
             background = is_large_file(path)
+        if self.runner.busy("open"):
+            self.runner.cancel("open")  # the newest request wins
         if background:
             self.loading = path
             self.statusBar().showMessage(f"opening {path.name}…")
@@ -78,7 +108,7 @@ class FileActions:
             self.runner.submit(
                 "open",
                 lambda progress: _prepare_with_datasets(path, progress),
-                on_done=lambda result: self._opened(path, *result[:2], start, result[2]),
+                on_done=lambda result: self._opened(path, *result[:2], start, result[2], then),
                 on_error=lambda exc: self._open_failed(path, exc),
             )
             return True
@@ -88,19 +118,20 @@ class FileActions:
         except MeshError as exc:
             self._open_failed(path, exc)
             return False
-        self._opened(path, mesh, None, start)
+        self._opened(path, mesh, None, start, None, then)
         return True
 
-    def _opened(self, path: Path, mesh, dual, start: float, datasets=None) -> None:
+    def _opened(self, path: Path, mesh, dual, start: float, datasets=None, then=None) -> None:
         self.loading = None
         self.statusBar().clearMessage()
-        self.document.set_mesh(mesh, path, dual, datasets)
-        self.setWindowTitle(f"mesh-duality — {path.name}")
+        spec = generator_spec(path)
+        self.document.set_mesh(mesh, None if spec else path, dual, datasets)
+        self.setWindowTitle(f"mesh-duality — {spec or path.name}")
         elapsed = (time.perf_counter() - start) * 1000
         self.time_label.setText(f"open: {elapsed:.0f} ms")
         self.log_dock.log(
-            f"opened {path} ({mesh.n_vertices:,} vertices, {mesh.n_faces:,} faces) "
-            f"in {elapsed:.0f} ms"
+            f"{'made' if spec else 'opened'} {path} ({mesh.n_vertices:,} vertices, "
+            f"{mesh.n_faces:,} faces) in {elapsed:.0f} ms"
         )
         if mesh.n_faces > self.panel(MeshPanel).edges_off_faces:
             note = (
@@ -111,7 +142,10 @@ class FileActions:
                 note += ", and a coarse proxy is drawn while the camera moves"
             self.log_dock.log(note)
             self.statusBar().showMessage(note, 15000)
-        self._remember(path)
+        if spec is None:
+            self._remember(path)
+        if then is not None:
+            then()
 
     def _open_failed(self, path: Path, exc: Exception) -> None:
         self.loading = None

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 
+from PySide6.QtCore import QTimer
 from PySide6.QtWidgets import (
     QLabel,
     QProgressBar,
@@ -12,6 +13,8 @@ from PySide6.QtWidgets import (
 
 from ...core.errors import counted
 
+SHOW_PROGRESS_SECONDS = 0.3
+"""A job running this long shows its progress bar and Cancel."""
 LOGGED_JOB_SECONDS = 0.3
 QUIET_SECONDS = 2.0
 """A job logged less than QUIET_SECONDS ago under the same key is logged again only when
@@ -55,11 +58,21 @@ class JobStatus:
 
     def _job_started(self, key: str) -> None:
         self._running.add(key)
-        self._job_start[key] = time.perf_counter()
+        started = self._job_start[key] = time.perf_counter()
         self.progress.setValue(0)
+        # a job whose first stage is long (building a mesh) reports no progress for a
+        # while: its bar and Cancel appear after SHOW_PROGRESS_SECONDS all the same
+        QTimer.singleShot(
+            int(SHOW_PROGRESS_SECONDS * 1000), self, lambda: self._show_progress(key, started)
+        )
+
+    def _show_progress(self, key: str, started: float) -> None:
+        if key in self._running and self._job_start.get(key) == started:
+            self.progress.show()
+            self.cancel_button.show()
 
     def _job_progress(self, key: str, fraction: float) -> None:
-        if time.perf_counter() - self._job_start.get(key, 0.0) > 0.3:
+        if time.perf_counter() - self._job_start.get(key, 0.0) > SHOW_PROGRESS_SECONDS:
             self.progress.show()
             self.cancel_button.show()
         self.progress.setValue(int(1000 * fraction))

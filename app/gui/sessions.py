@@ -162,16 +162,30 @@ class Sessions:
 
     def open_session(self, path: Path) -> bool:
         """Load the session's mesh (warning if its file changed), tab, parameters and camera:
-        all of them once the whole file has passed :meth:`read_session`, or none."""
+        all of them once the whole file has passed :meth:`read_session`, or none.
+
+        A large mesh (a file or a generator spec, :meth:`open_mesh`) is loaded in the
+        background; the rest of the session is applied once it is shown. Returns False
+        when the session was refused, True when it was applied or its mesh is loading."""
         try:
             state = self.read_session(path)
         except SessionError as exc:
             self.show_error("Cannot open session", f"{path}: {exc}")
             return False
         mesh = Path(state["mesh"]) if state.get("mesh") else None
-        if mesh is not None:
-            if not self.open_mesh(mesh, background=False):
-                return False  # (its own dialog; nothing else was applied)
+        if mesh is None:
+            return self._apply_checked_session(path, state, None)
+        outcome: list[bool] = []
+        started = self.open_mesh(
+            mesh, then=lambda: outcome.append(self._apply_checked_session(path, state, mesh))
+        )
+        if not started:
+            return False  # (its own dialog; nothing else was applied)
+        return outcome[0] if outcome else True
+
+    def _apply_checked_session(self, path: Path, state: dict, mesh: Path | None) -> bool:
+        """The rest of :meth:`open_session`, once its mesh is shown."""
+        if mesh is not None and mesh.is_file():
             if state.get("mesh_sha256") and _sha256(mesh) != state["mesh_sha256"]:
                 self.statusBar().showMessage(
                     f"warning: {mesh.name} changed since the session was saved", 10000
@@ -242,11 +256,21 @@ def _check_camera(camera: dict) -> None:
 
 def _check_lesson(path: str) -> None:
     """The Learn tab's lesson must itself be a valid lesson file (or the session would be
-    applied in part)."""
-    from ..lessons.loader import LessonError, load_lesson
+    applied in part). Its equations are parsed here only when they are short
+    (:data:`app.lessons.loader.SYNC_MATHTEXT_CHARS`); a long lesson's are parsed in a worker
+    when the Learn tab opens it, and one that fails there leaves the previous lesson (the
+    rest of the session applied)."""
+    from ..lessons.loader import (
+        SYNC_MATHTEXT_CHARS,
+        LessonError,
+        load_lesson,
+        mathtext_characters,
+    )
 
     try:
-        load_lesson(path)
+        lesson = load_lesson(path, check_equations=False)
+        if mathtext_characters(lesson) <= SYNC_MATHTEXT_CHARS:
+            load_lesson(path)
     except LessonError as exc:
         raise SchemaError("panels.LearnPanel.lesson", f"{exc}") from None
 

@@ -134,10 +134,11 @@ def _prepare(path: Path | None) -> tuple[Path, object]:
     main window reports it the way File → Open does (``dual`` then stays unset)."""
     from ...core.errors import MeshError
     from ..assets import default_mesh_path
-    from ..loading import prepare_primal
+    from ..loading import check_window_size, prepare_primal
 
     path = Path(path) if path is not None else default_mesh_path()
     try:
+        check_window_size(path)
         return path, prepare_primal(path)
     except MeshError as exc:
         return path, exc

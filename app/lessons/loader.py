@@ -36,13 +36,15 @@ reports one), the step number and the key.
 from __future__ import annotations
 
 import re
+import threading
 import tomllib
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ...core.errors import MeshError
-from ...core.generators import SPEC_FACES, SPECS
+from ...core.generators import SPECS, spec_faces
 from ...core.operators import WEIGHTS
 from ...core.reconstruction.methods import METHODS as RECONSTRUCTION_METHODS
 from ...core.reconstruction.noise import NOISE_METHODS, TARGETS
@@ -83,10 +85,16 @@ MAX_STEPS = 200
 MAX_TITLE = 200
 MAX_TEXT = 4000
 MAX_EQUATION = 400
-"""Longest equation: typesetting runs on the GUI thread (3,000 fractions froze it 18 s)."""
+"""Longest equation: a step's equation is typeset on the GUI thread (3,000 fractions froze
+it 18 s; 35 fractions, 400 characters, take 0.1–0.5 s)."""
 MAX_GENERATED_FACES = 250_000
-"""Most faces a step's generator spec may make (it is built on the GUI thread; the cow
+"""Most faces a step's generator spec may make (the window builds it in a worker; the cow
 has 5,804, icosphere:6 81,920, icosphere:8 1.3 M)."""
+SYNC_MATHTEXT_CHARS = 600
+"""A lesson whose mathtext equations hold more characters than this in all is checked in
+a worker thread with progress and Cancel (``check_equations=False`` first, on the GUI
+thread, for everything else): matplotlib parses ~1,000 characters of mathtext a second on
+a busy core, and 200 steps of 400 characters froze the window for 92 s."""
 INT32 = 2**31 - 1
 
 
@@ -312,22 +320,55 @@ def is_mathtext(equation: str) -> bool:
     return equation.count("$") >= 2
 
 
-def equation_problem(equation: str) -> str | None:
-    """Why matplotlib cannot typeset ``equation`` (None if it can, or if it is plain text)."""
-    if not is_mathtext(equation):
-        return None
+def mathtext_characters(lesson: Lesson) -> int:
+    """How many characters of mathtext the equations of ``lesson`` hold in all."""
+    return sum(len(s.equation) for s in lesson.steps if is_mathtext(s.equation))
+
+
+_thread_parsers = threading.local()
+
+
+def _mathtext_parser():
+    """A matplotlib ``MathTextParser("path")``: matplotlib's own on the main thread, one
+    of the thread's own in any other. matplotlib keeps one grammar per parser class, whose
+    parse state is not safe to share between threads, and the GUI thread's charts use
+    matplotlib's; a subclass per thread gets a grammar of its own (fonts are cached per
+    thread by matplotlib itself)."""
     from matplotlib.mathtext import MathTextParser
 
+    if threading.current_thread() is threading.main_thread():
+        return MathTextParser("path")
+    cls = getattr(_thread_parsers, "cls", None)
+    if cls is None:
+        cls = type("ThreadMathTextParser", (MathTextParser,), {"_parser": None})
+        _thread_parsers.cls = cls
+    return cls("path")
+
+
+def equation_problem(equation: str) -> str | None:
+    """Why matplotlib cannot typeset ``equation`` (None if it can, or if it is plain text).
+    Safe to call from a worker thread."""
+    if not is_mathtext(equation):
+        return None
     try:
-        MathTextParser("path").parse(equation)
+        _mathtext_parser().parse(equation)
     except ValueError as exc:
         return " ".join(str(exc).split()) or "cannot parse"
     return None
 
 
-def parse_lesson(text: str, path: Path | None = None) -> Lesson:
+def parse_lesson(
+    text: str,
+    path: Path | None = None,
+    check_equations: bool = True,
+    progress: Callable[[float], None] | None = None,
+) -> Lesson:
     """Parse and validate the TOML ``text`` of a lesson (``path`` is used in messages and
-    to find meshes named relative to the lesson)."""
+    to find meshes named relative to the lesson).
+
+    ``check_equations=False`` leaves out the one slow check, matplotlib parsing each
+    mathtext equation (:data:`SYNC_MATHTEXT_CHARS`); ``progress(fraction)`` is called after
+    each step and may raise to stop (a worker's Cancel)."""
     if len(text) > MAX_LESSON_BYTES:
         raise LessonError(
             f"the file is {len(text):,} characters long, more than the limit of "
@@ -394,11 +435,15 @@ def parse_lesson(text: str, path: Path | None = None) -> Lesson:
     for number, raw in enumerate(raw_steps, start=1):
         if not isinstance(raw, dict):
             raise fail("a step must be a table", step=number)
-        steps.append(_parse_step(raw, number, fail, base, headers))
+        steps.append(_parse_step(raw, number, fail, base, headers, check_equations))
+        if progress is not None:
+            progress(number / len(raw_steps))
     return Lesson(data["title"].strip(), description.strip(), path, tuple(steps))
 
 
-def _parse_step(raw: dict, number: int, fail, base: Path | None, headers: list[int]) -> Step:
+def _parse_step(
+    raw: dict, number: int, fail, base: Path | None, headers: list[int], check_equations: bool
+) -> Step:
     for key in raw:
         if key not in REQUIRED_STEP + OPTIONAL_STEP:
             known = ", ".join(REQUIRED_STEP + OPTIONAL_STEP)
@@ -448,7 +493,7 @@ def _parse_step(raw: dict, number: int, fail, base: Path | None, headers: list[i
             )
         if not isinstance(value, int) or isinstance(value, bool) or value < 0:
             raise fail(f"count {key!r} must be an integer >= 0, got {value!r}", number, "counts")
-    problem = equation_problem(raw["equation"].strip())
+    problem = equation_problem(raw["equation"].strip()) if check_equations else None
     if problem:
         raise fail(f"the equation is not valid mathtext: {problem}", number, "equation")
     mesh = raw["mesh"].strip()
@@ -483,18 +528,7 @@ def _parse_step(raw: dict, number: int, fail, base: Path | None, headers: list[i
 def generated_faces(spec: str) -> int | None:
     """How many faces the generator ``spec`` makes (None when its form is not one
     core.generators counts: mesh_from_spec then says what is wrong)."""
-    name, *args = spec.split(":")
-    counter = SPEC_FACES.get(name)
-    if counter is None:
-        return None
-    try:
-        count = counter(*args)
-    except (TypeError, ValueError):
-        return None
-    base, levels = count if isinstance(count, tuple) else (count, 0)
-    if levels < 0:
-        return None
-    return int(base) * 4 ** min(int(levels), 64)
+    return spec_faces(spec)
 
 
 def _check_params(params: dict, tab: str, number: int, fail) -> dict[str, Any]:
@@ -518,8 +552,12 @@ def _check_params(params: dict, tab: str, number: int, fail) -> dict[str, Any]:
     return checked
 
 
-def load_lesson(path: str | Path) -> Lesson:
-    """Read and validate the lesson file ``path``."""
+def load_lesson(
+    path: str | Path,
+    check_equations: bool = True,
+    progress: Callable[[float], None] | None = None,
+) -> Lesson:
+    """Read and validate the lesson file ``path`` (the options as for :func:`parse_lesson`)."""
     path = Path(path)
     try:
         size = path.stat().st_size
@@ -537,4 +575,4 @@ def load_lesson(path: str | Path) -> Lesson:
     except UnicodeDecodeError as exc:
         line = raw[: exc.start].count(b"\n") + 1
         raise LessonError("not UTF-8 text", path, line) from None
-    return parse_lesson(text, path)
+    return parse_lesson(text, path, check_equations, progress)

@@ -40,7 +40,16 @@ from PySide6.QtWidgets import (
 from ....core.errors import MeshError
 from ....core.generators import mesh_from_spec
 from ...lessons import builtin_lessons
-from ...lessons.loader import MAX_STEPS, Lesson, LessonError, Step, load_lesson, resolve_mesh
+from ...lessons.loader import (
+    MAX_STEPS,
+    SYNC_MATHTEXT_CHARS,
+    Lesson,
+    LessonError,
+    Step,
+    load_lesson,
+    mathtext_characters,
+    resolve_mesh,
+)
 from ...loading import load_mesh
 from ...schema import Int, Maybe, Table, Text
 from ..guard import qt_virtual
@@ -116,6 +125,10 @@ class LearnPanel(Panel):
         self.guide: LessonGuide | None = None
         self._loaded: tuple[str, str] | None = None
         self._loaded_mesh = None
+        self._pending: object | None = None
+        """The step whose mesh is loading in the background (its token)."""
+        self._lesson_job: Path | None = None
+        """A lesson file whose equations a worker is checking."""
         self._active: set[str] = set()
         self._settle_rounds = 0
         self._settle_until = 0.0
@@ -280,16 +293,67 @@ class LearnPanel(Panel):
     def _open_builtin(self) -> None:
         lessons = builtin_lessons()
         if lessons:
-            self.open_lesson(lessons[0])
+            self.open_lesson(lessons[0], builtin=True)
 
-    def open_lesson(self, path: str | Path) -> bool:
-        """Read the lesson file ``path``; on an error show it and keep the current lesson."""
+    def open_lesson(self, path: str | Path, builtin: bool = False, then=None) -> bool:
+        """Read the lesson file ``path``; on an error show it and keep the current lesson.
+
+        Everything but its equations is checked here; a lesson with more than
+        :data:`~app.lessons.loader.SYNC_MATHTEXT_CHARS` characters of mathtext has them
+        checked in a worker, with progress and Cancel, and is shown once they pass.
+        The built-in lessons' equations are not parsed (``builtin``, or ``path`` is one of
+        :func:`app.lessons.builtin_lessons`: the suite parses them; 1.1 s on a busy core).
+        Returns False when it was refused here, True when it is shown or being checked;
+        ``then()`` runs once it is shown."""
+        path = Path(path)
+        builtin = builtin or path.resolve() in {p.resolve() for p in builtin_lessons()}
         try:
-            lesson = load_lesson(path)
+            lesson = load_lesson(path, check_equations=False)
         except LessonError as exc:
             self._error("Cannot open lesson", str(exc))
             return False
-        self.set_lesson(lesson)
+        if builtin:
+            self.set_lesson(lesson)
+            if then is not None:
+                then()
+            return True
+        if mathtext_characters(lesson) <= SYNC_MATHTEXT_CHARS:
+            try:
+                lesson = load_lesson(path)
+            except LessonError as exc:
+                self._error("Cannot open lesson", str(exc))
+                return False
+            self.set_lesson(lesson)
+            if then is not None:
+                then()
+            return True
+        window = self._window()
+        if window is None:
+            return False
+        self._lesson_job = path
+        window.statusBar().showMessage(f"checking the equations of {path.name}…")
+
+        def done(checked: Lesson) -> None:
+            self._lesson_job = None
+            window.statusBar().clearMessage()
+            self.set_lesson(checked)
+            if then is not None:
+                then()
+
+        def failed(exc: Exception) -> None:
+            self._lesson_job = None
+            window.statusBar().clearMessage()
+            if isinstance(exc, LessonError):
+                self._error("Cannot open lesson", str(exc))
+            else:
+                self._error("Cannot open lesson", f"{path}: {type(exc).__name__}: {exc}")
+
+        self.runner.submit(
+            "lesson",
+            lambda progress: load_lesson(path, progress=progress),
+            on_done=done,
+            on_error=failed,
+        )
         return True
 
     def set_lesson(self, lesson: Lesson) -> None:
@@ -339,15 +403,30 @@ class LearnPanel(Panel):
             window.tabs.setCurrentWidget(self)
 
     def go_to(self, index: int) -> bool:
-        """Enter step ``index`` (0-based): mesh, tab, parameters, camera, highlights."""
+        """Enter step ``index`` (0-based): mesh, tab, parameters, camera, highlights.
+
+        A mesh loaded in the background (a large file, a generator spec) is shown first;
+        the step's tab, parameters, camera and highlights follow once it is there (the
+        tab is shown at once). The newest step wins: entering another one drops a mesh
+        still loading for this one."""
         if self.lesson is None or not 0 <= index < len(self.lesson.steps):
             return False
         step = self.lesson.steps[index]
         self.index = index
         self.started = True
         self._clear_highlights()
+        window = self._window()
+        if self._pending is not None and window is not None and window.runner.busy("open"):
+            window.runner.cancel("open")  # a mesh of the step we left
+        token = self._pending = object()
+
+        def enter() -> None:  # the mesh is shown
+            if self._pending is token:
+                self._pending = None
+                self._enter(step, True)
+
         try:
-            loaded = self._load_mesh(step)
+            loaded = self._load_mesh(step, enter)
         except Exception as exc:  # never let a lesson break the event loop
             loaded = False
             self._error(
@@ -355,6 +434,20 @@ class LearnPanel(Panel):
                 f"step {index + 1} ({step.title}): {type(exc).__name__}: {exc}\n"
                 + traceback.format_exc(),
             )
+        if loaded == "pending":
+            target = self.target_panel(step)
+            if window is not None and target is not None:
+                window.tabs.setCurrentWidget(target)
+            self.mesh_loaded = True
+            self._show_text()
+            return True
+        if self._pending is token:
+            self._pending = None
+            self._enter(step, bool(loaded))
+        return True
+
+    def _enter(self, step: Step, loaded: bool) -> None:
+        """The step once its mesh is in place (or failed to load)."""
         self._check_counts(step)
         target = self.target_panel(step)
         window = self._window()
@@ -367,7 +460,6 @@ class LearnPanel(Panel):
         self._settle_until = time.monotonic() + SETTLE_SECONDS
         QTimer.singleShot(0, self._settle)
         self._show_text()
-        return True
 
     # ------------------------------------------------------------------ step actions
     def target_panel(self, step: Step) -> QWidget | None:
@@ -384,7 +476,10 @@ class LearnPanel(Panel):
                 return window.build_pending(i)
         return None
 
-    def _load_mesh(self, step: Step) -> bool:
+    def _load_mesh(self, step: Step, then) -> bool | str:
+        """Load the step's mesh: True when it is shown, False when it failed (its dialog
+        is up), ``"pending"`` when it loads in the background (``then()`` runs once it is
+        shown; never when it fails)."""
         base = self.lesson.path.parent if self.lesson and self.lesson.path else None
         try:
             source = resolve_mesh(step.mesh, base)
@@ -395,25 +490,27 @@ class LearnPanel(Panel):
         if key == self._loaded and self.document.mesh is self._loaded_mesh:
             return True
         window = self._window()
-        if source.kind == "file":
-            if window is not None and hasattr(window, "open_mesh"):
-                if not window.open_mesh(source.path, background=False):
-                    return False
-            else:
-                try:
-                    self.document.set_mesh(load_mesh(source.path), source.path)
-                except MeshError as exc:
-                    self._error("Cannot open mesh", str(exc))
-                    return False
-        else:
-            try:
-                mesh = mesh_from_spec(source.spec)
-            except MeshError as exc:
-                self._error("Cannot make mesh", f"step {self.index + 1}: {exc}")
+        if window is not None and hasattr(window, "open_mesh"):
+            shown: list[bool] = []
+
+            def opened() -> None:
+                self._loaded = key
+                self._loaded_mesh = self.document.mesh
+                shown.append(True)
+                then()
+
+            path = source.path if source.kind == "file" else Path(source.spec)
+            if not window.open_mesh(path, then=opened):
                 return False
-            self.document.set_mesh(mesh, None)
-            if window is not None:
-                window.setWindowTitle(f"mesh-duality — {source.spec}")
+            return True if shown else "pending"
+        try:  # a panel outside a window: here and now
+            if source.kind == "file":
+                self.document.set_mesh(load_mesh(source.path), source.path)
+            else:
+                self.document.set_mesh(mesh_from_spec(source.spec), None)
+        except MeshError as exc:
+            self._error("Cannot open mesh", f"step {self.index + 1}: {exc}")
+            return False
         self._loaded = key
         self._loaded_mesh = self.document.mesh
         return True
@@ -620,9 +717,14 @@ class LearnPanel(Panel):
 
     def set_state(self, state: dict) -> None:
         path = state.get("lesson")
-        if path and (self.lesson is None or str(self.lesson.path) != path):
-            self.open_lesson(Path(path))
         step = state.get("step")
-        if isinstance(step, int) and self.lesson and 0 <= step < len(self.lesson.steps):
-            self.index = step
-            self._show_text()
+
+        def go() -> None:
+            if isinstance(step, int) and self.lesson and 0 <= step < len(self.lesson.steps):
+                self.index = step
+                self._show_text()
+
+        if path and (self.lesson is None or str(self.lesson.path) != path):
+            self.open_lesson(Path(path), then=go)  # (a long lesson is shown later)
+        else:
+            go()

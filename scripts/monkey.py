@@ -313,12 +313,17 @@ class Monkey:
         lo, hi = slider.minimum(), slider.maximum()
         steps = self.rng.randint(1, 6)
         values = [self.rng.randint(lo, hi) for _ in range(steps)]
+        from shiboken6 import isValid
+
+        name = _name(slider)
         slider.setSliderDown(True)
-        for value in values:
+        for i, value in enumerate(values):
             slider.setValue(value)
             self.wait(0.01)
+            if not isValid(slider):  # a job's result rebuilt the tab's sliders mid-drag
+                return f"slider {name} -> {values[: i + 1]} (rebuilt under the drag)"
         slider.setSliderDown(False)
-        return f"slider {_name(slider)} -> {values}"
+        return f"slider {name} -> {values}"
 
     def spin_box(self) -> str:
         from PySide6.QtWidgets import QAbstractSpinBox, QDoubleSpinBox, QSpinBox

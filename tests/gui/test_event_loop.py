@@ -17,7 +17,7 @@ import pytest
 
 from mesh_duality.app.lessons.loader import SYNC_MATHTEXT_CHARS, equation_problem
 from mesh_duality.app.sizes import GENERATED_BACKGROUND_FACES, window_face_limit
-from mesh_duality.core.generators import octahedron
+from mesh_duality.core.generators import icosahedron, octahedron
 from mesh_duality.core.io import write_mesh
 
 pytestmark = pytest.mark.gui
@@ -207,3 +207,28 @@ def test_an_open_started_later_wins_over_a_background_one(window, qtbot, wait_jo
     qtbot.wait(50)  # anything the pool posted is delivered
     assert window.document.path == tmp_path / "octa.ply"
     assert window.document.mesh.n_faces == 8
+
+
+def test_a_hidden_noise_tab_draws_its_chart_when_shown_not_on_every_new_mesh(
+    window, qtbot, wait_jobs, tmp_path
+):
+    """Fig. 6's figure takes 0.5–5 s of the GUI thread to draw (the monkey's longest gaps);
+    a mesh opened on another tab no longer draws it there and then."""
+    from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
+    from mesh_duality.app.gui.panels.noise_panel import NoisePanel
+
+    noise = window.panel(NoisePanel)
+    window.tabs.setCurrentWidget(noise)
+    qtbot.waitUntil(lambda: noise.chart is not None, timeout=30000)
+    wait_jobs(window)
+    draws: list[int] = []
+    noise.figure.canvas.mpl_connect("draw_event", lambda _event: draws.append(1))
+    window.tabs.setCurrentWidget(window.panel(MeshPanel))
+    write_mesh(tmp_path / "ico.ply", icosahedron())
+    assert window.open_mesh(tmp_path / "ico.ply")
+    wait_jobs(window)
+    assert draws == []
+    window.tabs.setCurrentWidget(noise)
+    wait_jobs(window)
+    qtbot.waitUntil(lambda: noise.result is not None and len(draws) >= 1, timeout=30000)
+    assert noise.result.d_v_sorted.shape == (12,)  # the icosahedron's 12 vertices

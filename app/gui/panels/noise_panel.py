@@ -96,6 +96,8 @@ class NoisePanel(Panel):
         self.error_message: str | None = None
         self.chart_message = ""
         self._stale = True
+        self._chart_stale = False
+        """The figure changed while the tab was hidden: drawn when it is shown."""
         self._press: tuple[int, int] | None = None
 
         self.view = self.add_view(
@@ -340,6 +342,8 @@ class NoisePanel(Panel):
         super().showEvent(event)
         if self._stale and self.document.mesh is not None:
             self.run()
+        if self._chart_stale:
+            self._draw_charts()
 
     # ------------------------------------------------------------------ running
     def parameters(self) -> dict:
@@ -625,8 +629,13 @@ class NoisePanel(Panel):
                 log_sorted=self.log_sorted.isChecked(),
             )
         if self.chart is not None:
-            self.figure.canvas.draw()
-            self.chart_view.render()
+            if self.isVisible():
+                self._chart_stale = False
+                self.figure.canvas.draw()
+                self.chart_view.render()
+            else:  # a hidden tab's chart is drawn when shown (a draw of this figure
+                # takes 0.5-5 s of the GUI thread, and every new mesh asked for one)
+                self._chart_stale = True
         self.comparer.draw()
 
     # ------------------------------------------------------------------ every method

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from mesh_duality.app.sizes import (
     LARGE_MESH_FACES,
     WINDOW_BYTES_PER_FACE,
@@ -21,3 +23,20 @@ def test_the_window_face_limit_is_a_quarter_of_the_memory_in_steps_of_250000():
     assert window_face_limit(64 * GIB) == WINDOW_MAX_FACES  # capped
     assert window_face_limit(1 * GIB) == LARGE_MESH_FACES  # never below
     assert window_face_limit() >= LARGE_MESH_FACES
+
+
+def test_a_generator_spec_beyond_the_window_limit_is_refused_before_it_is_built(tmp_path):
+    from mesh_duality.app.loading import check_window_size
+    from mesh_duality.core.errors import ParameterError
+
+    limit = window_face_limit()
+    assert check_window_size("icosphere:2") == 320  # 20·4²
+    assert check_window_size("torus:10x6") == 120  # 2·10·6
+    assert check_window_size(tmp_path / "mesh.ply") is None  # a file: not a spec
+    with pytest.raises(ParameterError) as caught:
+        check_window_size("icosphere:30")  # 20·4³⁰ ≈ 2.3·10¹⁹ faces: never built
+    assert str(caught.value) == (
+        f"icosphere:30 would have {20 * 4**30:,} faces, more than the limit of {limit:,} for "
+        "a generated mesh in the window (a quarter of this machine's memory); "
+        "`mesh-duality generate` writes larger ones to a file"
+    )

@@ -38,6 +38,12 @@ def rss_mb() -> float:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--opens", type=int, default=200)
+    parser.add_argument(
+        "--tabs",
+        action="store_true",
+        help="two meshes in turn (cow, elk), and every tab shown after each open (its jobs "
+        "run and its charts are drawn)",
+    )
     args = parser.parse_args(argv)
     if not os.environ.get("DISPLAY"):
         os.execvp(
@@ -57,6 +63,8 @@ def main(argv: list[str] | None = None) -> int:
 
     good, _broken, _repairable = monkey.mesh_files()
     files = sorted(set(good), key=lambda p: (p.parent.name, p.name))
+    if args.tabs:
+        files = [ROOT / "assets" / "cow.off", ROOT / "assets" / "elk.off"]
 
     def wait(seconds: float) -> None:
         end = time.perf_counter() + seconds
@@ -95,8 +103,13 @@ def main(argv: list[str] | None = None) -> int:
                 if box is not None:
                     box.close()
             settle(window)
+            if args.tabs:
+                for index in range(window.tabs.count()):
+                    window.tabs.setCurrentIndex(index)
+                    settle(window)
+                window.tabs.setCurrentIndex(0)
             times.append(time.perf_counter() - start)
-            if n == len(files) or n in (50, 100, 200) or n == args.opens:
+            if n == len(files) or n in (10, 20, 50, 100, 200) or n == args.opens:
                 gc.collect()
                 marks[f"after {n}"] = rss_mb()
                 print(f"  after {n} opens: RSS {marks[f'after {n}']:.0f} MB", flush=True)

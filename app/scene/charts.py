@@ -17,6 +17,8 @@ The figure has three axes:
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pyvista as pv
 from matplotlib.axes import Axes
@@ -320,3 +322,13 @@ def update_comparison_figure(
         ax.autoscale_view()
         if ax.lines:
             ax.legend(fontsize=6.5, loc="best", framealpha=0.9)
+
+
+def draw_figure(figure) -> None:
+    """``figure.canvas.draw()`` without matplotlib's warning that constrained layout could
+    not fit a view shrunk to a few pixels (a window resized small, a collapsed dock): the
+    chart is drawn as it fits and drawn again when the view grows, nothing to tell a user."""
+    with warnings.catch_warnings():
+        # (matplotlib attributes it to its caller: no module filter)
+        warnings.filterwarnings("ignore", "constrained_layout not applied", UserWarning)
+        figure.canvas.draw()

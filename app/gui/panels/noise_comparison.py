@@ -16,6 +16,7 @@ from ....core.reconstruction.noise import NOISE_METHODS, NoiseResult, compare_me
 from ...scene.charts import (
     comparison_figure,
     comparison_lines,
+    draw_figure,
     noise_chart,
     update_comparison_figure,
 )
@@ -113,7 +114,7 @@ class MethodComparison:
         # a hidden chart has no size yet (matplotlib's layout would collapse): it is drawn
         # when its tab is shown
         if self.chart is not None and self.shown():
-            self.figure.canvas.draw()
+            draw_figure(self.figure)
             self.view.render()
 
     def _make_chart(self) -> None:

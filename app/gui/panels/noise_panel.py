@@ -41,6 +41,7 @@ from vtkmodules.vtkRenderingCore import vtkCellPicker
 
 from ....core.reconstruction.noise import NOISE_METHODS, PAPER_EPSILON, TARGETS, NoiseResult
 from ...scene.charts import (
+    draw_figure,
     noise_chart,
     noise_figure,
     noise_lines,
@@ -560,7 +561,7 @@ class NoisePanel(Panel):
         if self.chart is not None:
             if self.isVisible():
                 self._chart_stale = False
-                self.figure.canvas.draw()
+                draw_figure(self.figure)
                 self.chart_view.render()
             else:  # a hidden tab's chart is drawn when shown (a draw of this figure
                 # takes 0.5-5 s of the GUI thread, and every new mesh asked for one)

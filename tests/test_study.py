@@ -1,0 +1,305 @@
+"""mesh-duality study (app.study): rows equal to the single commands' --json, on a Dask
+LocalCluster of 2 workers; a hostile file's row; a worker killed mid-mesh; a timeout; an
+interrupted run resumed with nothing computed twice; the report remade from the table."""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+import cloudpickle
+import numpy as np
+import pytest
+
+from mesh_duality.app import cli
+from mesh_duality.app.study import (
+    StudyParameters,
+    expand_paths,
+    read_table,
+    run_study,
+    study_row,
+    write_report,
+)
+from mesh_duality.app.study.runner import JOURNAL, TABLE, read_journal
+from mesh_duality.core import generators
+from mesh_duality.core.io import write_mesh
+
+cloudpickle.register_pickle_by_value(sys.modules[__name__])  # (workers cannot import tests)
+
+ROOT = Path(__file__).resolve().parent.parent
+TIMING = {"seconds", "seconds_operators", "seconds_smoothing", "output"}
+INFO_ONLY = StudyParameters(sections=("info",))
+
+
+@pytest.fixture(scope="module")
+def corpus(tmp_path_factory) -> list[str]:
+    """~10 small meshes: generated ones written as files, shipped ones, and hostile files."""
+    d = tmp_path_factory.mktemp("corpus")
+    meshes = {
+        "icosahedron.off": generators.icosahedron(),
+        "octahedron.ply": generators.octahedron(),
+        "torus.off": generators.mesh_from_spec("torus:8x6"),
+        "grid.obj": generators.mesh_from_spec("grid:4x4"),
+        "flipped.off": generators.random_edge_flips(generators.icosphere(2), 0.08, seed=3),
+        "sub/icosphere1.stl": generators.icosphere(1),
+    }
+    for name, mesh in meshes.items():
+        (d / name).parent.mkdir(exist_ok=True)
+        write_mesh(d / name, mesh)
+    (d / "garbage.off").write_bytes(b"OFF\n3 1 0\n0 0 0\n1 nan 0\n\x00\xff\x13")
+    (d / "huge-count.off").write_text("OFF\n999999999999 999999999999 0\n0 0 0\n")
+    (d / "empty.ply").write_bytes(b"")
+    return [
+        *expand_paths([d]),
+        str(ROOT / "assets" / "double-torus-example.off"),
+        str(ROOT / "assets" / "cross_quad.off"),
+    ]
+
+
+@pytest.fixture(scope="module")
+def client():
+    from distributed import Client, LocalCluster
+
+    cluster = LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        memory_limit="1GiB",
+        dashboard_address=":0",
+        silence_logs=50,
+    )
+    with Client(cluster) as c:
+        yield c
+    cluster.close()
+
+
+def _without_timing(value):
+    if isinstance(value, dict):
+        return {k: _without_timing(v) for k, v in value.items() if k not in TIMING}
+    if isinstance(value, list):
+        return [_without_timing(v) for v in value]
+    return value
+
+
+def _command_json(argv: list[str], capsys, tmp_path: Path) -> dict:
+    argv = [str(tmp_path / "out.ply") if a == "OUT" else a for a in argv]
+    capsys.readouterr()
+    code = cli.main(argv)
+    out, err = capsys.readouterr()
+    if code != 0:  # the section holds the same error the command printed
+        return {"exit": code, "error": err.strip().splitlines()[-1]}
+    data = json.loads(out)
+    assert data.pop("schema_version") == 1
+    return data
+
+
+def _section_as_command(entry: dict) -> dict:
+    if "error_class" in entry:
+        return {"exit": 3, "error": "error: " + cli.one_line(entry["error_message"])}
+    return entry
+
+
+@pytest.mark.parametrize(
+    "mesh", ["torus.off", "flipped.off", "grid.obj"], ids=lambda m: m
+)
+def test_rows_equal_the_commands_json(mesh, corpus, capsys, tmp_path):
+    path = next(p for p in corpus if p.endswith(mesh))
+    parameters = StudyParameters()
+    row = study_row(path, parameters)
+    assert row["status"] == "ok", row
+    lines = parameters.command_lines(path)
+    for section, argvs in lines.items():
+        got = row["sections"][section]
+        if section in ("reconstruct", "noise", "smooth"):
+            methods = list(got)
+            assert len(methods) == len(argvs)
+            pairs = [(got[m], argv) for m, argv in zip(methods, argvs, strict=True)]
+        else:
+            pairs = [(got, argvs[0])]
+        for entry, argv in pairs:
+            expected = _without_timing(_command_json(argv, capsys, tmp_path))
+            assert _without_timing(_section_as_command(entry)) == expected, argv
+
+
+def test_study_on_a_local_cluster_of_two_workers(corpus, client, tmp_path):
+    seen = []
+    rows = run_study(corpus, tmp_path / "s", client=client, progress=seen.append)
+    assert [r["path"] for r in rows] == [str(Path(p).resolve()) for p in corpus]
+    by_name = {Path(r["path"]).name: r for r in rows}
+    assert {n for n, r in by_name.items() if r["status"] == "failed"} == {
+        "garbage.off",
+        "huge-count.off",
+        "empty.ply",
+        "cross_quad.off",
+        "double-torus-example.off",
+    }
+    assert by_name["cross_quad.off"]["error_class"] == "NonTriangleFaceError"
+    assert "repair" in by_name["cross_quad.off"]["error_message"]
+    assert len({r["worker_pid"] for r in rows}) == 2  # both workers took meshes
+    # the rows computed on the cluster are the rows of the per-mesh function
+    local = study_row(by_name["torus.off"]["path"])
+    assert _without_timing(local["sections"]) == _without_timing(by_name["torus.off"]["sections"])
+    assert seen[-1].done == seen[-1].total == len(corpus) and seen[-1].rate > 0
+    assert (tmp_path / "s" / TABLE).exists()
+    assert [r["key"] for r in read_table(tmp_path / "s")] == [r["key"] for r in rows]
+
+
+@pytest.mark.parametrize(
+    ("content", "error_class"),
+    [
+        (b"OFF\n3 1 0\n0 0 0\n1 nan 0\n\x00\xff\x13", "MeshFileError"),
+        (b"OFF\n999999999999 999999999999 0\n0 0 0\n", "MeshFileError"),
+        (b"", "MeshFileError"),
+        (b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "MeshFileError"),
+    ],
+    ids=["binary-garbage", "huge-counts", "empty", "index-out-of-range"],
+)
+def test_a_hostile_file_gives_a_row_with_its_error(tmp_path, content, error_class):
+    path = tmp_path / "hostile.off"
+    path.write_bytes(content)
+    row = study_row(path)
+    assert row["status"] == "failed"
+    assert row["error_class"].endswith("Error") and row["error_message"]
+    assert row["sections"] == {}
+
+
+def test_a_mesh_given_as_arrays(client):
+    mesh = generators.icosphere(1)
+    rows = run_study([(mesh.points, mesh.faces), mesh], client=client, parameters=INFO_ONLY)
+    assert [r["path"] for r in rows] == ["mesh[0]", "mesh[1]"]
+    assert rows[0]["sections"] == rows[1]["sections"]
+    assert rows[0]["content_hash"] == rows[1]["content_hash"]
+    assert rows[0]["sections"]["info"]["n_faces"] == 80
+
+
+def counting(log: Path, die_on: str = "", sleep_on: str = ""):
+    """A row function that notes each call in ``log`` (one line: the mesh), then dies with
+    its worker on ``die_on``, sleeps on ``sleep_on``, else computes the row."""
+
+    def row_function(source, parameters, name=None):
+        with open(log, "a") as f:
+            f.write(f"{name}\n")
+        if die_on and die_on in name:
+            os._exit(1)
+        if sleep_on and sleep_on in name:
+            time.sleep(60)
+        return study_row(source, parameters, name=name)
+
+    return row_function
+
+
+def _calls(log: Path) -> list[str]:
+    return log.read_text().split() if log.exists() else []
+
+
+def test_a_worker_killed_mid_mesh_is_retried_then_recorded(corpus, client, tmp_path):
+    log = tmp_path / "calls"
+    sources = [*corpus[:4], "icosphere:1-crash"]
+    rows = run_study(
+        sources,
+        tmp_path / "s",
+        INFO_ONLY,
+        client=client,
+        retries=1,
+        row_function=counting(log, die_on="crash"),
+    )
+    crashed = rows[-1]
+    assert crashed["status"] == "failed" and crashed["error_class"] == "KilledWorker"
+    assert _calls(log).count("icosphere:1-crash") == 2  # tried, retried once, recorded
+    assert all(r["status"] == "ok" for r in rows[:4])
+    # the crash is journaled: a rerun does not try it again
+    log.unlink()
+    run_study(sources, tmp_path / "s", INFO_ONLY, client=client, row_function=counting(log))
+    assert _calls(log) == []
+
+
+def test_a_mesh_past_the_time_limit_is_recorded_and_the_study_goes_on(corpus, client, tmp_path):
+    log = tmp_path / "calls"
+    sources = ["icosphere:1-slow", *corpus[:3]]
+    rows = run_study(
+        sources, None, INFO_ONLY, client=client, timeout=4, row_function=counting(log, sleep_on="slow")
+    )
+    assert rows[0]["error_class"] == "TimeoutError"
+    assert [r["status"] for r in rows[1:]] == ["ok"] * 3
+
+
+def test_an_interrupted_study_resumes_computing_nothing_twice(corpus, client, tmp_path):
+    log = tmp_path / "calls"
+    sources = [p for p in corpus if "hostile" not in p][:8]
+    study = tmp_path / "s"
+
+    def interrupt_after_three(progress):
+        if progress.computed == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_study(
+            sources,
+            study,
+            INFO_ONLY,
+            client=client,
+            row_function=counting(log),
+            progress=interrupt_after_three,
+        )
+    journaled = {r["path"] for r in read_journal(study / JOURNAL).values()}
+    assert len(journaled) == 3
+    assert (study / TABLE).exists()  # the table is written after Ctrl-C too
+    time.sleep(0.5)  # (what was in flight when interrupted may still note its call)
+    log.unlink()
+    rows = run_study(sources, study, INFO_ONLY, client=client, row_function=counting(log))
+    second = _calls(log)
+    assert len(rows) == len(sources)
+    assert sorted(second) == sorted(
+        str(Path(p).resolve()) for p in sources if str(Path(p).resolve()) not in journaled
+    )
+    # parameters are part of the key: others recompute, the same ones compute nothing
+    log.unlink()
+    run_study(sources, study, INFO_ONLY, client=client, row_function=counting(log))
+    assert _calls(log) == []
+    # a file whose content changed is computed again, alone
+    changed = next(p for p in sources if p.endswith("torus.off"))
+    text = Path(changed).read_text()
+    try:
+        Path(changed).write_text(text.replace("OFF", "OFF\n# changed", 1))
+        run_study(sources, study, INFO_ONLY, client=client, row_function=counting(log))
+    finally:
+        Path(changed).write_text(text)
+    assert _calls(log) == [str(Path(changed).resolve())]
+
+
+def test_the_report_is_remade_from_the_table(corpus, client, tmp_path, capsys):
+    study = tmp_path / "s"
+    sources = [p for p in corpus if "icosahedron" in p or "garbage" in p or "flipped" in p]
+    rows = run_study(sources, study, client=client)
+    write_report(study, rows)
+    first = (study / "report.md").read_text()
+    for f in [study / "report.md", *(study / "plots").iterdir()]:
+        f.unlink()
+    assert cli.main(["study", "--report", str(study), "--csv", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["meshes"] == 3 and summary["failed"] == 1
+    assert (study / "report.md").read_text() == first
+    for plot in ("claims", "kernel_dim", "amplification", "failures"):
+        for suffix in ("png", "svg"):
+            assert (study / "plots" / f"{plot}.{suffix}").stat().st_size > 0
+    assert "| `theorem2_condition` |" in first
+    header = (study / "rows.csv").read_text().splitlines()[0]
+    assert "info.genus" in header and "claims.theorem2_condition.verdict" in header
+
+
+def test_study_command_end_to_end(tmp_path, capsys):
+    mesh = tmp_path / "m.off"
+    write_mesh(mesh, generators.icosahedron())
+    code = cli.main(
+        ["study", str(mesh), "icosphere:1", "-o", str(tmp_path / "s"), "--workers", "2", "--json"]
+    )
+    out = capsys.readouterr()
+    assert code == 0, out.err
+    assert json.loads(out.out)["meshes"] == 2
+    assert "2/2 meshes" in out.err
+    rows = read_table(tmp_path / "s")
+    assert rows[0]["sections"]["info"]["n_faces"] == 20
+    assert np.isfinite(rows[1]["sections"]["reconstruct"]["least-squares"]["kernel_dim"])

@@ -7,11 +7,10 @@ from __future__ import annotations
 import json
 import os
 import sys
-import time
+import threading
 from pathlib import Path
 
 import cloudpickle
-import numpy as np
 import pytest
 
 from mesh_duality.app import cli
@@ -76,6 +75,21 @@ def client():
     cluster.close()
 
 
+GOOD = (
+    "icosahedron.off",
+    "octahedron.ply",
+    "torus.off",
+    "grid.obj",
+    "flipped.off",
+    "icosphere1.stl",
+)
+"""The corpus's meshes that are measured (the others are refused when read)."""
+
+
+def named(corpus: list[str], *names: str) -> list[str]:
+    return [p for name in names for p in corpus if Path(p).name == name]
+
+
 def _without_timing(value):
     if isinstance(value, dict):
         return {k: _without_timing(v) for k, v in value.items() if k not in TIMING}
@@ -102,9 +116,7 @@ def _section_as_command(entry: dict) -> dict:
     return entry
 
 
-@pytest.mark.parametrize(
-    "mesh", ["torus.off", "flipped.off", "grid.obj"], ids=lambda m: m
-)
+@pytest.mark.parametrize("mesh", ["torus.off", "flipped.off", "grid.obj"], ids=lambda m: m)
 def test_rows_equal_the_commands_json(mesh, corpus, capsys, tmp_path):
     path = next(p for p in corpus if p.endswith(mesh))
     parameters = StudyParameters()
@@ -126,7 +138,8 @@ def test_rows_equal_the_commands_json(mesh, corpus, capsys, tmp_path):
 
 def test_study_on_a_local_cluster_of_two_workers(corpus, client, tmp_path):
     seen = []
-    rows = run_study(corpus, tmp_path / "s", client=client, progress=seen.append)
+    parameters = StudyParameters(sections=("info", "dual", "reconstruct"))
+    rows = run_study(corpus, tmp_path / "s", parameters, client=client, progress=seen.append)
     assert [r["path"] for r in rows] == [str(Path(p).resolve()) for p in corpus]
     by_name = {Path(r["path"]).name: r for r in rows}
     assert {n for n, r in by_name.items() if r["status"] == "failed"} == {
@@ -140,7 +153,7 @@ def test_study_on_a_local_cluster_of_two_workers(corpus, client, tmp_path):
     assert "repair" in by_name["cross_quad.off"]["error_message"]
     assert len({r["worker_pid"] for r in rows}) == 2  # both workers took meshes
     # the rows computed on the cluster are the rows of the per-mesh function
-    local = study_row(by_name["torus.off"]["path"])
+    local = study_row(by_name["torus.off"]["path"], parameters)
     assert _without_timing(local["sections"]) == _without_timing(by_name["torus.off"]["sections"])
     assert seen[-1].done == seen[-1].total == len(corpus) and seen[-1].rate > 0
     assert (tmp_path / "s" / TABLE).exists()
@@ -153,7 +166,7 @@ def test_study_on_a_local_cluster_of_two_workers(corpus, client, tmp_path):
         (b"OFF\n3 1 0\n0 0 0\n1 nan 0\n\x00\xff\x13", "MeshFileError"),
         (b"OFF\n999999999999 999999999999 0\n0 0 0\n", "MeshFileError"),
         (b"", "MeshFileError"),
-        (b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "MeshFileError"),
+        (b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "IndexOutOfRangeError"),
     ],
     ids=["binary-garbage", "huge-counts", "empty", "index-out-of-range"],
 )
@@ -162,7 +175,7 @@ def test_a_hostile_file_gives_a_row_with_its_error(tmp_path, content, error_clas
     path.write_bytes(content)
     row = study_row(path)
     assert row["status"] == "failed"
-    assert row["error_class"].endswith("Error") and row["error_message"]
+    assert row["error_class"] == error_class and row["error_message"]
     assert row["sections"] == {}
 
 
@@ -185,7 +198,7 @@ def counting(log: Path, die_on: str = "", sleep_on: str = ""):
         if die_on and die_on in name:
             os._exit(1)
         if sleep_on and sleep_on in name:
-            time.sleep(60)
+            threading.Event().wait()  # a mesh that never finishes
         return study_row(source, parameters, name=name)
 
     return row_function
@@ -197,7 +210,7 @@ def _calls(log: Path) -> list[str]:
 
 def test_a_worker_killed_mid_mesh_is_retried_then_recorded(corpus, client, tmp_path):
     log = tmp_path / "calls"
-    sources = [*corpus[:4], "icosphere:1-crash"]
+    sources = [*named(corpus, *GOOD[:4]), "icosphere:1-crash"]
     rows = run_study(
         sources,
         tmp_path / "s",
@@ -211,63 +224,79 @@ def test_a_worker_killed_mid_mesh_is_retried_then_recorded(corpus, client, tmp_p
     assert _calls(log).count("icosphere:1-crash") == 2  # tried, retried once, recorded
     assert all(r["status"] == "ok" for r in rows[:4])
     # the crash is journaled: a rerun does not try it again
-    log.unlink()
-    run_study(sources, tmp_path / "s", INFO_ONLY, client=client, row_function=counting(log))
-    assert _calls(log) == []
+    again = tmp_path / "calls-again"
+    run_study(sources, tmp_path / "s", INFO_ONLY, client=client, row_function=counting(again))
+    assert _calls(again) == []
 
 
 def test_a_mesh_past_the_time_limit_is_recorded_and_the_study_goes_on(corpus, client, tmp_path):
     log = tmp_path / "calls"
-    sources = ["icosphere:1-slow", *corpus[:3]]
+    sources = ["icosphere:1-slow", *named(corpus, *GOOD[:3])]
     rows = run_study(
-        sources, None, INFO_ONLY, client=client, timeout=4, row_function=counting(log, sleep_on="slow")
+        sources,
+        None,
+        INFO_ONLY,
+        client=client,
+        timeout=4,
+        row_function=counting(log, sleep_on="slow"),
     )
     assert rows[0]["error_class"] == "TimeoutError"
     assert [r["status"] for r in rows[1:]] == ["ok"] * 3
 
 
 def test_an_interrupted_study_resumes_computing_nothing_twice(corpus, client, tmp_path):
-    log = tmp_path / "calls"
-    sources = [p for p in corpus if "hostile" not in p][:8]
+    sources = named(corpus, *GOOD, "garbage.off", "empty.ply")
+    assert len(sources) == 8
     study = tmp_path / "s"
 
     def interrupt_after_three(progress):
         if progress.computed == 3:
             raise KeyboardInterrupt
 
+    # each run notes its calls in its own log: a task still in flight when the first run
+    # was interrupted (cancelled, but a running thread cannot be stopped) notes it there
     with pytest.raises(KeyboardInterrupt):
         run_study(
             sources,
             study,
             INFO_ONLY,
             client=client,
-            row_function=counting(log),
+            row_function=counting(tmp_path / "calls1"),
             progress=interrupt_after_three,
         )
     journaled = {r["path"] for r in read_journal(study / JOURNAL).values()}
     assert len(journaled) == 3
-    assert (study / TABLE).exists()  # the table is written after Ctrl-C too
-    time.sleep(0.5)  # (what was in flight when interrupted may still note its call)
-    log.unlink()
-    rows = run_study(sources, study, INFO_ONLY, client=client, row_function=counting(log))
-    second = _calls(log)
-    assert len(rows) == len(sources)
-    assert sorted(second) == sorted(
+    assert [r["path"] for r in read_table(study)] == [  # the table is written after Ctrl-C too
+        str(Path(p).resolve()) for p in sources if str(Path(p).resolve()) in journaled
+    ]
+    rows = run_study(
+        sources, study, INFO_ONLY, client=client, row_function=counting(tmp_path / "calls2")
+    )
+    assert [r["status"] for r in rows] == ["ok"] * 6 + ["failed"] * 2
+    assert sorted(_calls(tmp_path / "calls2")) == sorted(
         str(Path(p).resolve()) for p in sources if str(Path(p).resolve()) not in journaled
     )
-    # parameters are part of the key: others recompute, the same ones compute nothing
-    log.unlink()
-    run_study(sources, study, INFO_ONLY, client=client, row_function=counting(log))
-    assert _calls(log) == []
+    # the same parameters again compute nothing; other parameters recompute
+    run_study(sources, study, INFO_ONLY, client=client, row_function=counting(tmp_path / "calls3"))
+    assert _calls(tmp_path / "calls3") == []
+    other = StudyParameters(sections=("info", "dual"))
+    rows = run_study(
+        sources[:2], study, other, client=client, row_function=counting(tmp_path / "calls4")
+    )
+    assert len(_calls(tmp_path / "calls4")) == 2 and "dual" in rows[0]["sections"]
     # a file whose content changed is computed again, alone
     changed = next(p for p in sources if p.endswith("torus.off"))
     text = Path(changed).read_text()
     try:
         Path(changed).write_text(text.replace("OFF", "OFF\n# changed", 1))
-        run_study(sources, study, INFO_ONLY, client=client, row_function=counting(log))
+        run_study(
+            sources, study, INFO_ONLY, client=client, row_function=counting(tmp_path / "calls5")
+        )
     finally:
         Path(changed).write_text(text)
-    assert _calls(log) == [str(Path(changed).resolve())]
+    assert _calls(tmp_path / "calls5") == [str(Path(changed).resolve())]
+    # the table holds this run's rows only, one per source (not the journal's older ones)
+    assert len(read_table(study)) == len(sources)
 
 
 def test_the_report_is_remade_from_the_table(corpus, client, tmp_path, capsys):
@@ -294,7 +323,10 @@ def test_study_command_end_to_end(tmp_path, capsys):
     mesh = tmp_path / "m.off"
     write_mesh(mesh, generators.icosahedron())
     code = cli.main(
-        ["study", str(mesh), "icosphere:1", "-o", str(tmp_path / "s"), "--workers", "2", "--json"]
+        [
+            *("study", str(mesh), "icosphere:1", "-o", str(tmp_path / "s"), "--workers", "1"),
+            *("--sections", "info,reconstruct", "--json"),
+        ]
     )
     out = capsys.readouterr()
     assert code == 0, out.err
@@ -302,4 +334,34 @@ def test_study_command_end_to_end(tmp_path, capsys):
     assert "2/2 meshes" in out.err
     rows = read_table(tmp_path / "s")
     assert rows[0]["sections"]["info"]["n_faces"] == 20
-    assert np.isfinite(rows[1]["sections"]["reconstruct"]["least-squares"]["kernel_dim"])
+    assert set(rows[1]["sections"]) == {"info", "reconstruct"}
+    # icosphere:1 is not 3-colourable (12 vertices of valence 5): N_FV's kernel is 0
+    assert rows[1]["sections"]["reconstruct"]["least-squares"]["kernel_dim"] == 0
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--sections", "info,bogus"], "--sections: unknown bogus"),
+        (["--sigma", "-1"], "--sigma must be a finite number > 0"),
+        (["--timeout", "0"], "--timeout must be > 0"),
+    ],
+)
+def test_bad_study_options_are_one_line_errors(argv, message, tmp_path, capsys):
+    code = cli.main(["study", "icosphere:1", "-o", str(tmp_path / "s"), *argv])
+    err = capsys.readouterr().err
+    assert code != 0 and message in err and "Traceback" not in err
+    assert not (tmp_path / "s").exists()  # refused before anything is computed
+
+
+@pytest.mark.parametrize(
+    "table", [None, b"PAR1 not parquet", b""], ids=["none", "garbage", "empty"]
+)
+def test_a_report_of_a_folder_without_a_table_is_a_one_line_error(table, tmp_path, capsys):
+    if table is not None:
+        (tmp_path / TABLE).write_bytes(table)
+    code = cli.main(["study", "--report", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert code != 0 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert "study table" in err and "internal error" not in err
+    assert not (tmp_path / "report.md").exists()

@@ -17,6 +17,7 @@ limit and a worker that died on it (crash or memory limit; retried first) are ro
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
 from ...core.errors import ParameterError
@@ -80,6 +81,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         metavar="S",
         help="σ of the noise experiment (noise --target all; default: the paper's 5e-6)",
     )
+    p.add_argument(
+        "--sections",
+        metavar="NAMES",
+        help="comma-separated sections of each row (default: all, "
+        "info,dual,reconstruct,noise,smooth,claims); fewer is faster",
+    )
     options.add_json_option(p, "print the summary (counts) as JSON")
 
 
@@ -93,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
             raise ParameterError("--report STUDY remakes a report: give no PATH and no -o")
         rows = read_table(args.report)
         if args.csv:
-            write_table(args.report, csv=True)
+            write_table(args.report, rows, csv=True)
         path = write_report(args.report, rows)
         return _summary(args, rows, path, claim_counts, failure_reasons)
     if not args.output:
@@ -104,9 +111,7 @@ def run(args: argparse.Namespace) -> int:
         raise ParameterError(f"--timeout must be > 0, got {args.timeout:g}")
     if args.retries < 0:
         raise ParameterError(f"--retries must be >= 0, got {args.retries}")
-    parameters = (
-        StudyParameters() if args.sigma is None else StudyParameters(noise_sigma=args.sigma)
-    )
+    parameters = _parameters(args, StudyParameters)
     paths = expand_paths(args.paths)
     if not paths:
         raise ParameterError("no mesh files under the PATHs given")
@@ -140,9 +145,29 @@ def run(args: argparse.Namespace) -> int:
         if tty:
             print(file=sys.stderr)
     if args.csv:
-        write_table(args.output, csv=True)
+        write_table(args.output, rows, csv=True)
     path = write_report(args.output, rows)
     return _summary(args, rows, path, claim_counts, failure_reasons)
+
+
+def _parameters(args: argparse.Namespace, StudyParameters):
+    """The rows' parameters from --sigma and --sections (each checked)."""
+    given = {}
+    if args.sigma is not None:
+        if not (math.isfinite(args.sigma) and args.sigma > 0):
+            raise ParameterError(f"--sigma must be a finite number > 0, got {args.sigma:g}")
+        given["noise_sigma"] = args.sigma
+    if args.sections is not None:
+        known = StudyParameters().sections
+        names = tuple(n.strip() for n in args.sections.split(",") if n.strip())
+        unknown = [n for n in names if n not in known]
+        if unknown or not names:
+            raise ParameterError(
+                f"--sections: unknown {', '.join(unknown) or '(none given)'}; "
+                f"choose from {','.join(known)}"
+            )
+        given["sections"] = tuple(n for n in known if n in names)
+    return StudyParameters(**given)
 
 
 def _summary(args, rows, report_path, claim_counts, failure_reasons) -> int:

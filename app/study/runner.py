@@ -20,8 +20,8 @@ Nothing is lost:
   so a rerun after Ctrl-C, a crash or a killed run computes nothing twice: a row's key is
   the path, the content hash and the parameters' hash.
 
-The Parquet table (``rows.parquet``) is written from the journal at the end, also after
-Ctrl-C.
+The Parquet table (``rows.parquet``) is written at the end, also after Ctrl-C: the rows of
+this run's sources (resumed or computed), in their order.
 """
 
 from __future__ import annotations
@@ -277,7 +277,14 @@ def run_study(
         if out_dir is not None and write_table:
             from .table import write_table as write
 
-            write(out_dir)
+            write(out_dir, _in_order(items, done, fresh))
+    return _in_order(items, done, fresh)
+
+
+def _in_order(items, done, fresh) -> list[dict[str, Any]]:
+    """The rows of ``items`` that exist (all of them, unless interrupted), in their order:
+    the table holds this run's rows, not the journal's older ones (other parameters, a
+    file's earlier content)."""
     rows = {**done, **fresh}
     return [rows[key] for key, _, _ in items if key in rows]
 

@@ -15,6 +15,8 @@ import json
 from pathlib import Path
 from typing import Any
 
+from ...core.errors import MeshFileError
+
 CLAIM_FIELDS = ("verdict", "summary", "evidence")
 """What a claim contributes to the table (its statement, source and view are constants)."""
 
@@ -82,15 +84,20 @@ def _column(values: list[Any]):
     )
 
 
-def write_table(out_dir: str | Path, csv: bool | None = None) -> Path:
+def write_table(
+    out_dir: str | Path, rows: list[dict[str, Any]] | None = None, csv: bool | None = None
+) -> Path:
     """Write ``rows.parquet`` (and ``rows.csv`` when ``csv``, or when one exists already)
-    in ``out_dir`` from its journal; atomically. Returns the Parquet path."""
+    in ``out_dir`` from ``rows``, else from the table already there, else from the
+    journal; atomically. Returns the Parquet path."""
     import pyarrow.parquet as pq
 
     from .runner import CSV, JOURNAL, TABLE, read_journal
 
     out_dir = Path(out_dir)
-    rows = list(read_journal(out_dir / JOURNAL).values())
+    if rows is None:
+        has_table = (out_dir / TABLE).exists()
+        rows = read_table(out_dir) if has_table else list(read_journal(out_dir / JOURNAL).values())
     table = to_arrow(rows)
     target = out_dir / TABLE
     tmp = target.with_suffix(".parquet.tmp")
@@ -113,6 +120,7 @@ def write_csv(table, path: str | Path) -> None:
 def read_table(study: str | Path) -> list[dict[str, Any]]:
     """The rows of a study (a folder with ``rows.parquet``, or the file itself), nested as
     :func:`study_row` gives them (from each row's ``row_json``)."""
+    import pyarrow as pa
     import pyarrow.parquet as pq
 
     from .runner import TABLE
@@ -120,5 +128,12 @@ def read_table(study: str | Path) -> list[dict[str, Any]]:
     path = Path(study)
     if path.is_dir():
         path = path / TABLE
-    table = pq.read_table(path, columns=["row_json"])
-    return [json.loads(text) for text in table.column("row_json").to_pylist()]
+    if not path.is_file():
+        raise MeshFileError(
+            f"{path}: no study table here; `mesh-duality study PATH… -o {study}` makes one"
+        )
+    try:
+        table = pq.read_table(path, columns=["row_json"])
+        return [json.loads(text) for text in table.column("row_json").to_pylist()]
+    except (pa.ArrowException, KeyError, ValueError) as exc:
+        raise MeshFileError(f"{path}: not a study table ({type(exc).__name__}: {exc})") from exc

@@ -4,6 +4,7 @@ the overhead per mesh against running the single commands in one process.
     python benchmarks/bench_study.py                  # CGAL's samples + assets + generated
     python benchmarks/bench_study.py --repeat 3       # more interleaved runs (medians)
     python benchmarks/bench_study.py --cgal DIR       # CGAL's .off files elsewhere
+    python benchmarks/bench_study.py --sections info,dual,reconstruct   # lighter rows
 
 The corpus: the ``.off`` files of Debian's ``libcgal-demo`` (``scripts/setup.sh`` puts them
 in ``.cache/cgal-data``, ignored by git; else ``apt-get download libcgal-demo`` and extract
@@ -52,10 +53,13 @@ import contextlib, io, sys, tempfile
 from pathlib import Path
 from mesh_duality.app import cli
 from mesh_duality.app.study import StudyParameters, expand_paths
-parameters = StudyParameters()
+sections = tuple(sys.argv[1].split(","))
+parameters = StudyParameters(sections=sections)
 out = str(Path(tempfile.mkdtemp()) / "out.ply")
-for path in expand_paths(sys.argv[1:]):
-    for argvs in parameters.command_lines(path).values():
+for path in expand_paths(sys.argv[2:]):
+    for section, argvs in parameters.command_lines(path).items():
+        if section not in sections:
+            continue
         for argv in argvs:
             argv = [out if a == "OUT" else a for a in argv]
             sink = io.StringIO()
@@ -65,9 +69,10 @@ for path in expand_paths(sys.argv[1:]):
 
 PEER_ROWS = """
 import sys
-from mesh_duality.app.study import expand_paths, study_row
-for path in expand_paths(sys.argv[1:]):
-    study_row(path)
+from mesh_duality.app.study import StudyParameters, expand_paths, study_row
+parameters = StudyParameters(sections=tuple(sys.argv[1].split(",")))
+for path in expand_paths(sys.argv[2:]):
+    study_row(path, parameters)
 """
 
 
@@ -124,6 +129,11 @@ def main() -> int:
     ap.add_argument("--cgal", type=Path, default=ROOT / ".cache" / "cgal-data")
     ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--only", nargs="*", default=["A", "B", "C", "D"])
+    ap.add_argument(
+        "--sections",
+        default="info,dual,reconstruct,noise,smooth,claims",
+        help="the rows' sections (study --sections), the same for every process",
+    )
     args = ap.parse_args()
 
     from mesh_duality.app.study import expand_paths
@@ -140,12 +150,14 @@ def main() -> int:
     exe = str(Path(sys.executable).with_name("mesh-duality"))
     env = dict(os.environ)
     runs: dict[str, list[tuple[float, float]]] = {k: [] for k in args.only}
+    study = [exe, "study", *corpus, "--sections", args.sections]
+    print(f"sections: {args.sections}")
     with tempfile.TemporaryDirectory() as tmp:
         argvs = {
-            "A": lambda i: [exe, "study", *corpus, "-o", f"{tmp}/a{i}", "--workers", "1"],
-            "B": lambda i: [exe, "study", *corpus, "-o", f"{tmp}/b{i}", "--workers", "2"],
-            "C": lambda i: [sys.executable, "-c", PEER_COMMANDS, *corpus],
-            "D": lambda i: [sys.executable, "-c", PEER_ROWS, *corpus],
+            "A": lambda i: [*study, "-o", f"{tmp}/a{i}", "--workers", "1"],
+            "B": lambda i: [*study, "-o", f"{tmp}/b{i}", "--workers", "2"],
+            "C": lambda i: [sys.executable, "-c", PEER_COMMANDS, args.sections, *corpus],
+            "D": lambda i: [sys.executable, "-c", PEER_ROWS, args.sections, *corpus],
         }
         for i in range(args.repeat):
             for key in args.only:

@@ -11,6 +11,7 @@ import threading
 from pathlib import Path
 
 import cloudpickle
+import numpy as np
 import pytest
 
 from mesh_duality.app import cli
@@ -229,6 +230,25 @@ def test_a_worker_killed_mid_mesh_is_retried_then_recorded(corpus, client, tmp_p
     assert _calls(again) == []
 
 
+def hungry(source, parameters, name=None):
+    """A row function that takes 1.5 GiB (the fixture's workers have 1 GiB) and holds it."""
+    if "hungry" in name:
+        block = np.ones(3 << 27)  # 1.5 GiB, touched
+        threading.Event().wait()
+        return {"block": block}
+    return study_row(source, parameters, name=name)
+
+
+def test_a_mesh_past_the_memory_limit_is_recorded_and_the_study_goes_on(corpus, client):
+    sources = ["icosphere:1-hungry", *named(corpus, *GOOD[:2])]
+    rows = run_study(
+        sources, None, INFO_ONLY, client=client, retries=0, timeout=120, row_function=hungry
+    )
+    assert rows[0]["status"] == "failed" and rows[0]["error_class"] == "KilledWorker"
+    assert "memory limit" in rows[0]["error_message"]
+    assert [r["status"] for r in rows[1:]] == ["ok", "ok"]
+
+
 def test_a_mesh_past_the_time_limit_is_recorded_and_the_study_goes_on(corpus, client, tmp_path):
     log = tmp_path / "calls"
     sources = ["icosphere:1-slow", *named(corpus, *GOOD[:3])]
@@ -299,22 +319,39 @@ def test_an_interrupted_study_resumes_computing_nothing_twice(corpus, client, tm
     assert len(read_table(study)) == len(sources)
 
 
-def test_the_report_is_remade_from_the_table(corpus, client, tmp_path, capsys):
+def test_the_report_is_remade_from_the_table(corpus, client, tmp_path, capsys, monkeypatch):
     study = tmp_path / "s"
-    sources = [p for p in corpus if "icosahedron" in p or "garbage" in p or "flipped" in p]
-    rows = run_study(sources, study, client=client)
+    sources = named(corpus, "icosahedron.off", "garbage.off", "flipped.off")
+    parameters = StudyParameters(sections=("info", "dual", "reconstruct", "noise", "claims"))
+    rows = run_study(sources, study, parameters, client=client)
     write_report(study, rows)
     first = (study / "report.md").read_text()
+    journal = (study / JOURNAL).read_bytes()
     for f in [study / "report.md", *(study / "plots").iterdir()]:
         f.unlink()
+
+    def no_computing(*args, **kwargs):
+        raise AssertionError("--report computed something")
+
+    from mesh_duality.app import study as package
+    from mesh_duality.app.study import row, runner
+
+    for module in (package, runner, row):
+        for name in ("run_study", "make_client", "study_row"):
+            if hasattr(module, name):
+                monkeypatch.setattr(module, name, no_computing)
     assert cli.main(["study", "--report", str(study), "--csv", "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["meshes"] == 3 and summary["failed"] == 1
+    assert (study / JOURNAL).read_bytes() == journal
     assert (study / "report.md").read_text() == first
     for plot in ("claims", "kernel_dim", "amplification", "failures"):
-        for suffix in ("png", "svg"):
-            assert (study / "plots" / f"{plot}.{suffix}").stat().st_size > 0
-    assert "| `theorem2_condition` |" in first
+        assert (study / "plots" / f"{plot}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert "<svg" in (study / "plots" / f"{plot}.svg").read_text()[:2000]
+    # Theorem 1 holds on every mesh; neither mesh is 3-colourable (odd valences): kernel 0
+    assert "| `theorem1` | 2 | 0 | 0 |" in first
+    assert "| 0 | 2 |" in first.split("## Kernel dimension")[1].split("##")[0]
+    assert "| 1 | mesh: MeshFileError:" in first
     header = (study / "rows.csv").read_text().splitlines()[0]
     assert "info.genus" in header and "claims.theorem2_condition.verdict" in header
 

@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 import re
+import textwrap
 from collections import Counter
 from pathlib import Path
 from typing import Any
@@ -58,13 +59,23 @@ def amplifications(rows: list[dict[str, Any]]) -> dict[str, list[tuple[int, floa
     return out
 
 
+NUMBER = re.compile(
+    r"(?<!eq\. \()(?<!footnote )(?<!Theorem )(?<!Table )(?<!Fig\. )(?<![\w.])"
+    r"\d+(\.\d+)?(e[-+]?\d+)?(?![\w-])"
+)
+"""A number in a message, not one that names the paper's equation, footnote, theorem,
+table or figure, nor one in a word (N_FV, 3-coloured), nor in a file name."""
+
+
 def _reason(text: str | None) -> str:
-    """A reason with its numbers replaced by N and its file names cut, so that alike
-    failures count together."""
+    """A reason with its measured numbers replaced by N and its file names cut, so that
+    alike failures count together; the paper's own numbers ("eq. (4)") are kept."""
     text = (text or "").split("\n")[0]
     text = re.sub(r"^\S*/", "", text)
-    text = re.sub(r"\d+(\.\d+)?(e[-+]?\d+)?", "N", text)
-    return text[:120]
+    text = re.sub(r"^[^\s:]+\.(off|obj|ply|stl|vtk|vtp|npz): ", "FILE: ", text)
+    text = re.sub(r"`[^`]*`", "`…`", text)
+    text = NUMBER.sub("N", text)
+    return text[:160]
 
 
 def failure_reasons(rows: list[dict[str, Any]]) -> Counter:
@@ -106,15 +117,19 @@ def summary_table(rows: list[dict[str, Any]]) -> str:
 
 
 def _save(fig, out_dir: Path, name: str) -> None:
+    """``name.png`` and ``name.svg``, each written whole then renamed (atomic)."""
     for suffix in ("png", "svg"):
-        fig.savefig(out_dir / f"{name}.{suffix}", dpi=110, bbox_inches="tight")
+        target = out_dir / f"{name}.{suffix}"
+        tmp = target.with_name(f".{target.name}.tmp")
+        fig.savefig(tmp, format=suffix, dpi=110, bbox_inches="tight")
+        tmp.replace(target)
 
 
 def make_plots(rows: list[dict[str, Any]], out_dir: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
+    """The four plots of :data:`PLOTS` in ``out_dir``, PNG and SVG (matplotlib's
+    ``Figure`` alone: no pyplot, no backend chosen, nothing global changed)."""
     from matplotlib.figure import Figure
+    from matplotlib.ticker import MaxNLocator
 
     out_dir.mkdir(parents=True, exist_ok=True)
     counts = claim_counts(rows)
@@ -129,9 +144,10 @@ def make_plots(rows: list[dict[str, Any]], out_dir: Path) -> None:
             left = [a + b for a, b in zip(left, values, strict=True)]
     ax.invert_yaxis()
     ax.set_xlabel("meshes")
-    ax.set_title("Verdict of each claim")
-    if ids:
-        ax.legend(loc="lower right", fontsize="small")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.set_title("Verdict of each claim", pad=24)
+    if ids:  # above the bars, never over them
+        ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=4, fontsize="small")
     _save(fig, out_dir, "claims")
 
     dims = kernel_dims(rows)
@@ -141,6 +157,7 @@ def make_plots(rows: list[dict[str, Any]], out_dir: Path) -> None:
     ax.bar([str(x) for x in xs], [dims[x] for x in xs], color="#4a78b0")
     ax.set_xlabel("dimension of the kernel of N_FV (per coordinate)")
     ax.set_ylabel("meshes")
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_title("Kernel dimension")
     _save(fig, out_dir, "kernel_dim")
 
@@ -159,12 +176,14 @@ def make_plots(rows: list[dict[str, Any]], out_dir: Path) -> None:
     _save(fig, out_dir, "amplification")
 
     reasons = failure_reasons(rows).most_common(TOP_REASONS)
-    fig = Figure(figsize=(9, 0.35 * max(len(reasons), 3) + 1.2))
+    fig = Figure(figsize=(11, 0.55 * max(len(reasons), 3) + 1.2))
     ax = fig.subplots()
-    labels = [r if len(r) <= 70 else r[:69] + "…" for r, _ in reasons]
-    ax.barh(labels, [n for _, n in reasons], color="#c8453b")
+    labels = ["\n".join(textwrap.wrap(r, 80, max_lines=2, placeholder=" …")) for r, _ in reasons]
+    ax.barh(range(len(reasons)), [n for _, n in reasons], color="#c8453b")
+    ax.set_yticks(range(len(reasons)), labels)
     ax.invert_yaxis()
     ax.set_xlabel("count")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_title("Failure reasons")
     ax.tick_params(axis="y", labelsize=7)
     _save(fig, out_dir, "failures")
@@ -223,5 +242,7 @@ def write_report(study: str | Path, rows: list[dict[str, Any]] | None = None) ->
         "",
     ]
     path = study / REPORT
-    path.write_text("\n".join(lines), encoding="utf-8")
+    tmp = path.with_name(f".{REPORT}.tmp")
+    tmp.write_text("\n".join(lines), encoding="utf-8")
+    tmp.replace(path)
     return path

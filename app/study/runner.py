@@ -3,8 +3,8 @@
 The engine is ``dask.distributed``: a :class:`~distributed.LocalCluster` of one
 single-threaded worker process per core by default, or an existing cluster's scheduler
 (``scheduler="tcp://host:8786"``), unchanged. Nothing here schedules work itself; it keeps
-as many tasks in flight as the cluster has threads, so that a task's clock starts when it
-starts running, and it writes every row as it arrives.
+two tasks per cluster thread in flight (one running, one ready beside it), starts a task's
+clock when it may be running, and writes every row as it arrives.
 
 Nothing is lost:
 
@@ -300,10 +300,16 @@ def _set_allowed_failures(client, retries: int) -> None:
     client.run_on_scheduler(set_on)
 
 
+PREFETCH = 2
+"""Tasks in flight per cluster thread: one running, one waiting beside it, so that a
+worker never idles for the round trip of a finished row and its next task."""
+
+
 def _drive(client, todo, parameters, row_function, timeout, record) -> None:
-    """Keep one task per cluster thread in flight; record each row as it finishes. On
-    Ctrl-C or an error what is still in flight is cancelled (it is not journaled)."""
-    running: dict[Any, tuple[str, str, float]] = {}
+    """Keep :data:`PREFETCH` tasks per cluster thread in flight; record each row as it
+    finishes. On Ctrl-C or an error what is still in flight is cancelled (it is not
+    journaled)."""
+    running: dict[Any, list] = {}
     try:
         _loop(client, todo, parameters, row_function, timeout, record, running)
     finally:
@@ -315,7 +321,7 @@ def _loop(client, todo, parameters, row_function, timeout, record, running) -> N
     from distributed import KilledWorker, wait
     from distributed.client import FIRST_COMPLETED
 
-    slots = max(1, sum(client.nthreads().values()))
+    threads = max(1, sum(client.nthreads().values()))
     queue = list(reversed(todo))
 
     def submit() -> None:
@@ -329,25 +335,36 @@ def _loop(client, todo, parameters, row_function, timeout, record, running) -> N
             key=f"study-row-{Path(name).stem[:40]}-{uuid.uuid4().hex[:12]}",
             pure=False,
         )
-        running[future] = (key, name, time.perf_counter())
+        running[future] = [key, name, None]  # its clock starts when it may be running
+
+    def start_clocks() -> None:
+        """The ``threads`` oldest tasks in flight are taken as running (the scheduler
+        gives a free thread the oldest waiting task): their time limit starts now."""
+        now = time.perf_counter()
+        for entry in list(running.values())[:threads]:
+            if entry[2] is None:
+                entry[2] = now
 
     while queue or running:
-        while queue and len(running) < slots:
+        while queue and len(running) < PREFETCH * threads:
             submit()
+        start_clocks()
         now = time.perf_counter()
         wait_for = 1.0
         if timeout is not None:
-            wait_for = min(
-                wait_for, max(0.01, min(t + timeout for *_, t in running.values()) - now)
-            )
+            starts = [t for *_, t in running.values() if t is not None]
+            wait_for = min(wait_for, max(0.01, min(starts) + timeout - now))
         try:
             finished, _ = wait(list(running), timeout=wait_for, return_when=FIRST_COMPLETED)
         except TimeoutError:
             finished = set()
-        for future in finished:
+        done = [f for f in running if f in finished]  # in submission order
+        ok = [f for f in done if f.status == "finished"]
+        results = _gather(client, ok, running)
+        for future in done:
             key, name, _ = running.pop(future)
-            if future.status == "finished":
-                record(key, name, future.result())
+            if future in results:
+                record(key, name, results[future])
             elif future.status == "cancelled":  # e.g. the cluster lost it: try again
                 queue.append(next(item for item in todo if item[0] == key))
             else:
@@ -363,7 +380,7 @@ def _loop(client, todo, parameters, row_function, timeout, record, running) -> N
         if timeout is not None:
             now = time.perf_counter()
             for future, (key, name, t) in list(running.items()):
-                if now - t > timeout:
+                if t is not None and now - t > timeout:
                     running.pop(future)
                     _stop(client, future)
                     record(
@@ -376,6 +393,24 @@ def _loop(client, todo, parameters, row_function, timeout, record, running) -> N
                             "cancelled and its worker restarted",
                         ),
                     )
+
+
+def _gather(client, futures, running) -> dict[Any, dict[str, Any]]:
+    """The rows of finished ``futures``, fetched in one round trip; a row that cannot be
+    fetched (its worker died since) is a failed row."""
+    if not futures:
+        return {}
+    try:
+        return dict(zip(futures, client.gather(futures), strict=True))
+    except Exception:
+        results = {}
+        for future in futures:
+            try:
+                results[future] = future.result()
+            except Exception as exc:
+                name = running[future][1]
+                results[future] = failed_row(name, type(exc).__name__, str(exc))
+        return results
 
 
 def _stop(client, future) -> None:

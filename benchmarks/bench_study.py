@@ -28,8 +28,10 @@ D     one Python process calling :func:`app.study.study_row` on every mesh, no D
 
 Printed: meshes/s of each (meshes over the process's wall time, so a cluster's start is
 in it), B's speed-up over A (goal ≥ 1.8× on 2 cores), A over C and A over D (goal ≤ 1.2×)
-and the CPU's name. On a machine shared with other jobs the 2-worker figure is bounded by
-the cores the others leave free: the load average is printed before and after.
+in wall time and in CPU time (user + system of the process and the workers it waited
+for: the figure other jobs on the machine disturb least), and the CPU's name. On a
+machine shared with other jobs the 2-worker figure is bounded by the cores the others
+leave free: the load average is printed with every run.
 """
 
 from __future__ import annotations
@@ -109,8 +111,9 @@ def generated(folder: Path) -> Path:
     return folder
 
 
-def run_process(argv: list[str], env: dict[str, str]) -> tuple[float, float]:
-    """Wall seconds and peak RSS (MiB) of one child process; raises if it fails."""
+def run_process(argv: list[str], env: dict[str, str]) -> tuple[float, float, float]:
+    """Wall seconds, CPU seconds (user + system, with the descendants it waited for: a
+    study's Dask workers) and peak RSS (MiB) of one child process; raises if it fails."""
     start = time.perf_counter()
     child = subprocess.Popen(
         argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, close_fds=False, env=env
@@ -121,7 +124,7 @@ def run_process(argv: list[str], env: dict[str, str]) -> tuple[float, float]:
     stderr = child.stderr.read().decode() if child.stderr else ""
     if code != 0:
         raise RuntimeError(f"{' '.join(argv[:4])}… failed ({code}): {stderr[-600:]}")
-    return seconds, usage.ru_maxrss / 1024.0
+    return seconds, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024.0
 
 
 def main() -> int:
@@ -149,7 +152,7 @@ def main() -> int:
     print(f"load average before: {os.getloadavg()}")
     exe = str(Path(sys.executable).with_name("mesh-duality"))
     env = dict(os.environ)
-    runs: dict[str, list[tuple[float, float]]] = {k: [] for k in args.only}
+    runs: dict[str, list[tuple[float, float, float]]] = {k: [] for k in args.only}
     study = [exe, "study", *corpus, "--sections", args.sections]
     print(f"sections: {args.sections}")
     with tempfile.TemporaryDirectory() as tmp:
@@ -161,14 +164,16 @@ def main() -> int:
         }
         for i in range(args.repeat):
             for key in args.only:
-                seconds, mib = run_process(argvs[key](i), env)
-                runs[key].append((seconds, mib))
-                rate = n / seconds
+                seconds, cpu, mib = run_process(argvs[key](i), env)
+                runs[key].append((seconds, cpu, mib))
                 print(
-                    f"  run {i + 1} {key}: {seconds:7.1f} s  {rate:5.2f} meshes/s  {mib:6.0f} MiB"
+                    f"  run {i + 1} {key}: {seconds:7.1f} s  {n / seconds:5.2f} meshes/s  "
+                    f"CPU {cpu:7.1f} s  {mib:6.0f} MiB  load {os.getloadavg()[0]:.1f}",
+                    flush=True,
                 )
     print(f"load average after: {os.getloadavg()}")
-    med = {k: statistics.median(s for s, _ in v) for k, v in runs.items()}
+    wall = {k: statistics.median(w for w, _, _ in v) for k, v in runs.items()}
+    cpu = {k: statistics.median(c for _, c, _ in v) for k, v in runs.items()}
     label = {
         "A": "study, 1 worker",
         "B": "study, 2 workers",
@@ -176,16 +181,19 @@ def main() -> int:
         "D": "study_row loop, no Dask",
     }
     print(f"\nmedians of {args.repeat} interleaved runs, {n} meshes:")
-    for k, s in med.items():
+    for k, w in wall.items():
         print(
-            f"  {k} {label[k]:<30} {s:7.1f} s  {n / s:5.2f} meshes/s  {s / n * 1000:6.0f} ms/mesh"
+            f"  {k} {label[k]:<30} {w:7.1f} s  {n / w:5.2f} meshes/s  "
+            f"{w / n * 1000:6.0f} ms/mesh  CPU {cpu[k]:7.1f} s"
         )
-    if "A" in med and "B" in med:
-        print(f"  speed-up 2 workers / 1 worker: {med['A'] / med['B']:.2f}x (goal >= 1.8x)")
-    if "A" in med and "C" in med:
-        print(f"  study 1 worker / single commands: {med['A'] / med['C']:.2f}x (goal <= 1.2x)")
-    if "A" in med and "D" in med:
-        print(f"  study 1 worker / study_row loop: {med['A'] / med['D']:.2f}x (Dask's own cost)")
+    if "A" in wall and "B" in wall:
+        print(f"  speed-up 2 workers / 1 worker: {wall['A'] / wall['B']:.2f}x (goal >= 1.8x)")
+    for peer, what in (("C", "single commands (goal <= 1.2x)"), ("D", "study_row loop")):
+        if "A" in wall and peer in wall:
+            print(
+                f"  study 1 worker / {what}: wall {wall['A'] / wall[peer]:.2f}x, "
+                f"CPU {cpu['A'] / cpu[peer]:.2f}x"
+            )
     return 0
 
 

@@ -402,3 +402,46 @@ def test_a_report_of_a_folder_without_a_table_is_a_one_line_error(table, tmp_pat
     assert code != 0 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
     assert "study table" in err and "internal error" not in err
     assert not (tmp_path / "report.md").exists()
+
+
+def test_the_summary_table_counts_verdicts_per_claim():
+    from mesh_duality.app.study.report import summary_table
+
+    def claims(a: str, b: str, c: str) -> dict:
+        return {
+            "sections": {"claims": {"a": {"verdict": a}, "b": {"verdict": b}, "c": {"verdict": c}}}
+        }
+
+    rows = [
+        claims("holds", "fails", "not_applicable"),
+        claims("holds", "holds", "fails"),
+        {"status": "failed", "sections": {}},  # not measured: counted nowhere
+    ]
+    assert summary_table(rows, per_line=2).splitlines()[2:] == [
+        "| `a` | 2 | 0 | 0 | `b` | 1 | 1 | 0 |",
+        "| `c` | 0 | 1 | 1 | | | | |",
+    ]
+
+
+def test_failure_reasons_count_alike_failures_together():
+    from mesh_duality.app.study.report import failure_reasons
+
+    def failed(message: str) -> dict:
+        return {"status": "failed", "error_class": "MeshFileError", "error_message": message}
+
+    rows = [
+        failed("/a/x.off: line 12: 3 values, expected 4"),
+        failed("/b/y.off: line 7: 2 values, expected 4"),
+        {
+            "status": "ok",
+            "sections": {
+                "reconstruct": {
+                    "paper": {"reconstructed": False, "reason": "eq. (4) has no seed; 3-coloured"}
+                }
+            },
+        },
+    ]
+    assert failure_reasons(rows) == {
+        "mesh: MeshFileError: FILE: line N: N values, expected N": 2,
+        "reconstruct[paper]: not reconstructed: eq. (4) has no seed; 3-coloured": 1,
+    }

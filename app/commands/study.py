@@ -2,6 +2,7 @@
 
     mesh-duality study assets/ .cache/cgal-data -o cgal-study
     mesh-duality study 'corpus/**/*.stl' -o big --scheduler tcp://10.0.0.5:8786 --csv
+    mesh-duality study corpus/ -o quick --sections info,dual,reconstruct
     mesh-duality study --report cgal-study
 
 One row per mesh with what info, dual, reconstruct (paper, stable, least-squares), noise
@@ -12,6 +13,7 @@ rows.csv with --csv), report.md and plots/ (PNG and SVG). Run the same command a
 Ctrl-C, a crash or a killed worker: rows already in the journal are not computed again
 (key: path, content hash, parameters). A file that cannot be read, a mesh past the time
 limit and a worker that died on it (crash or memory limit; retried first) are rows too.
+The progress line (meshes done/total, rate, ETA, failures) goes to stderr.
 """
 
 from __future__ import annotations

@@ -107,12 +107,20 @@ def failure_reasons(rows: list[dict[str, Any]]) -> Counter:
     return reasons
 
 
-def summary_table(rows: list[dict[str, Any]]) -> str:
-    """The Markdown table of verdict counts per claim (the README's summary)."""
-    counts = claim_counts(rows)
-    lines = ["| claim | holds | fails | n/a |", "| --- | ---: | ---: | ---: |"]
-    for cid, c in counts.items():
-        lines.append(f"| `{cid}` | {c['holds']} | {c['fails']} | {c['not_applicable']} |")
+def summary_table(rows: list[dict[str, Any]], per_line: int = 1) -> str:
+    """The Markdown table of verdict counts per claim; ``per_line`` claims side by side
+    (the README's summary has 2)."""
+    counts = list(claim_counts(rows).items())
+    head = "| claim | holds | fails | n/a " * per_line + "|"
+    rule = "| --- | ---: | ---: | ---: " * per_line + "|"
+    lines = [head, rule]
+    for i in range(0, len(counts), per_line):
+        cells = [
+            f"| `{cid}` | {c['holds']} | {c['fails']} | {c['not_applicable']} "
+            for cid, c in counts[i : i + per_line]
+        ]
+        cells += ["| | | | "] * (per_line - len(cells))
+        lines.append("".join(cells) + "|")
     return "\n".join(lines)
 
 

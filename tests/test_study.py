@@ -445,3 +445,24 @@ def test_failure_reasons_count_alike_failures_together():
         "mesh: MeshFileError: FILE: line N: N values, expected N": 2,
         "reconstruct[paper]: not reconstructed: eq. (4) has no seed; 3-coloured": 1,
     }
+
+
+def test_a_cluster_left_without_workers_stops_the_study_with_its_rows_journaled(
+    tmp_path, monkeypatch
+):
+    from distributed import Client, LocalCluster
+
+    from mesh_duality.app.study import runner
+
+    monkeypatch.setattr(runner, "NO_WORKERS_LIMIT", 1.0)
+    cluster = LocalCluster(
+        n_workers=1, threads_per_worker=1, dashboard_address=":0", silence_logs=50
+    )
+    with Client(cluster) as c:
+        run_study(["icosphere:1"], tmp_path / "s", INFO_ONLY, client=c)
+        c.retire_workers(close_workers=True)  # returns once they are gone
+        assert not c.nthreads()
+        with pytest.raises(RuntimeError, match="no worker"):
+            run_study(["icosphere:1", "icosphere:2"], tmp_path / "s", INFO_ONLY, client=c)
+    cluster.close()
+    assert [r["path"] for r in read_journal(tmp_path / "s" / JOURNAL).values()] == ["icosphere:1"]

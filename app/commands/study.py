@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import signal
 import sys
 
 from ...core.errors import ParameterError
@@ -131,6 +132,9 @@ def run(args: argparse.Namespace) -> int:
             last[0] = now
 
     print(f"study: {len(paths)} meshes -> {args.output}", file=sys.stderr)
+    # Ctrl-C as KeyboardInterrupt (not the commands' immediate exit): the study stops its
+    # cluster and writes its table of the rows so far; the journal has them all anyway
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         rows = run_study(
             paths,
@@ -144,6 +148,7 @@ def run(args: argparse.Namespace) -> int:
             progress=progress,
         )
     finally:
+        signal.signal(signal.SIGINT, previous)
         if tty:
             print(file=sys.stderr)
     if args.csv:

@@ -300,6 +300,12 @@ def _set_allowed_failures(client, retries: int) -> None:
     client.run_on_scheduler(set_on)
 
 
+NO_WORKERS_LIMIT = 120.0
+"""Seconds a study waits on a cluster with no worker at all before it stops (its rows so
+far are journaled: a rerun resumes). A LocalCluster's nannies restart a dead worker in
+seconds; a cluster that stays empty (every worker lost, a foreign cluster scaled to
+zero) would otherwise be waited on for ever."""
+
 PREFETCH = 2
 """Tasks in flight per cluster thread: one running, one waiting beside it, so that a
 worker never idles for the round trip of a finished row and its next task."""
@@ -345,9 +351,19 @@ def _loop(client, todo, parameters, row_function, timeout, record, running) -> N
             if entry[2] is None:
                 entry[2] = now
 
+    empty_since: float | None = None
     while queue or running:
         while queue and len(running) < PREFETCH * threads:
             submit()
+        if client.nthreads():
+            empty_since = None
+        elif empty_since is None:
+            empty_since = time.perf_counter()
+        elif time.perf_counter() - empty_since > NO_WORKERS_LIMIT:
+            raise RuntimeError(
+                f"the Dask cluster has had no worker for {NO_WORKERS_LIMIT:g} s; the rows so "
+                "far are journaled: run the same study again to resume"
+            )
         start_clocks()
         now = time.perf_counter()
         wait_for = 1.0
@@ -380,9 +396,11 @@ def _loop(client, todo, parameters, row_function, timeout, record, running) -> N
         if timeout is not None:
             now = time.perf_counter()
             for future, (key, name, t) in list(running.items()):
-                if t is not None and now - t > timeout:
+                if future in running and t is not None and now - t > timeout:
                     running.pop(future)
-                    _stop(client, future)
+                    for other in _stop(client, future, running):  # they start again
+                        okey = running.pop(other)[0]
+                        queue.append(next(item for item in todo if item[0] == okey))
                     record(
                         key,
                         name,
@@ -413,15 +431,24 @@ def _gather(client, futures, running) -> dict[Any, dict[str, Any]]:
         return results
 
 
-def _stop(client, future) -> None:
-    """Cancel ``future`` and restart the worker running it (a thread cannot be stopped)."""
+def _stop(client, future, running) -> list:
+    """Cancel ``future`` and restart the worker running it (a thread cannot be stopped).
+    Returns the other tasks in flight that the scheduler had given that worker: they are
+    cancelled too, to be submitted again as new tasks (a restart would otherwise count as
+    a death of their worker, and a mesh in no fault be recorded as ``KilledWorker``)."""
     try:
-        workers = [w for w, keys in client.processing().items() if future.key in keys]
+        processing = client.processing()
+        workers = [w for w, keys in processing.items() if future.key in keys]
     except Exception:
-        workers = []
+        processing, workers = {}, []
+    keys = {k for w in workers for k in processing.get(w, ())}
+    others = [f for f in running if f is not future and f.key in keys]
     future.cancel()
+    if others:
+        client.cancel(others)
     if workers:
         try:
             client.restart_workers(workers, timeout=60, raise_for_error=False)
         except Exception:  # e.g. a worker without a nanny on a foreign cluster
             pass
+    return others

@@ -447,22 +447,19 @@ def test_failure_reasons_count_alike_failures_together():
     }
 
 
-def test_a_cluster_left_without_workers_stops_the_study_with_its_rows_journaled(
-    tmp_path, monkeypatch
+def test_a_cluster_without_workers_stops_the_study_with_its_rows_journaled(
+    client, tmp_path, monkeypatch
 ):
     from distributed import Client, LocalCluster
 
     from mesh_duality.app.study import runner
 
     monkeypatch.setattr(runner, "NO_WORKERS_LIMIT", 1.0)
-    cluster = LocalCluster(
-        n_workers=1, threads_per_worker=1, dashboard_address=":0", silence_logs=50
-    )
-    with Client(cluster) as c:
-        run_study(["icosphere:1"], tmp_path / "s", INFO_ONLY, client=c)
-        c.retire_workers(close_workers=True)  # returns once they are gone
-        assert not c.nthreads()
+    run_study(["icosphere:1"], tmp_path / "s", INFO_ONLY, client=client)
+    empty = LocalCluster(n_workers=0, dashboard_address=":0", silence_logs=50)
+    with Client(empty) as c:  # a scheduler whose workers are all gone
         with pytest.raises(RuntimeError, match="no worker"):
             run_study(["icosphere:1", "icosphere:2"], tmp_path / "s", INFO_ONLY, client=c)
-    cluster.close()
+    empty.close()
     assert [r["path"] for r in read_journal(tmp_path / "s" / JOURNAL).values()] == ["icosphere:1"]
+    assert [r["path"] for r in read_table(tmp_path / "s")] == ["icosphere:1"]

@@ -463,3 +463,15 @@ def test_a_cluster_without_workers_stops_the_study_with_its_rows_journaled(
     empty.close()
     assert [r["path"] for r in read_journal(tmp_path / "s" / JOURNAL).values()] == ["icosphere:1"]
     assert [r["path"] for r in read_table(tmp_path / "s")] == ["icosphere:1"]
+
+
+def test_the_progress_line_gives_done_total_rate_and_eta():
+    from mesh_duality.app.study import Progress
+
+    # 10 computed in 5 s: 2/s; 90 to go: 45 s
+    assert Progress(10, 100, 10, 1, 5.0).line() == "10/100 meshes  2.00/s  ETA 0:45  (1 failed)"
+    # 2 computed in 630 s (134 resumed): 0.19/min; 3 to go at 2/630 per s: 945 s
+    assert Progress(136, 139, 2, 27, 630.0).line() == (
+        "136/139 meshes  0.19/min  ETA 15:45  (27 failed)"
+    )
+    assert Progress(0, 5, 0, 0, 1.0).eta is None

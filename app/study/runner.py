@@ -73,9 +73,9 @@ class Progress:
 
     def line(self) -> str:
         eta = "—" if self.eta is None else _duration(self.eta)
-        return (
-            f"{self.done}/{self.total} meshes  {self.rate:.2f}/s  ETA {eta}  ({self.failed} failed)"
-        )
+        rate = self.rate
+        speed = f"{rate:.2f}/s" if rate >= 0.1 or rate == 0 else f"{rate * 60:.2f}/min"
+        return f"{self.done}/{self.total} meshes  {speed}  ETA {eta}  ({self.failed} failed)"
 
 
 def _duration(seconds: float) -> str:

@@ -573,7 +573,9 @@ def test_vtk_formats_through_the_app(tmp_path, meshes, suffix):
     (tmp_path / f"cut{suffix}").write_bytes(content[: len(content) // 2])
     (tmp_path / f"junk{suffix}").write_bytes(b"not a VTK file\n")
     for name in (f"cut{suffix}", f"junk{suffix}"):
-        with pytest.raises(MeshFileError) as info:
+        # (VTK 9.4's legacy reader reads a cut file without an error: its cells then point
+        # past its points, which the mesh check refuses, naming the file all the same)
+        with pytest.raises(MeshError) as info:
             read_mesh(tmp_path / name)
         assert str(info.value).startswith(f"{name}: ")
     assert no_temp_files(tmp_path)
@@ -637,3 +639,20 @@ def test_an_unknown_suffix_lists_every_format_the_command_handles(tmp_path, acti
         read_mesh(path) if action == "read" else write_mesh(path, generators.octahedron())
     listed = str(info.value).split(f"can {action} ")[1]
     assert set(listed.split(", ")) == {".ply", ".obj", ".stl", ".off", ".npz", ".vtk", ".vtp"}
+
+
+def test_the_claimed_face_count_is_read_from_the_header_alone(tmp_path):
+    """PLY, OFF and binary STL headers give the face count without reading the file; a
+    format without one, a missing file or a garbled header give None."""
+    from mesh_duality.core import generators
+    from mesh_duality.core.io import claimed_face_count, write_mesh
+
+    mesh = generators.icosphere(1)  # 80 faces
+    for suffix in ("ply", "off", "stl"):
+        write_mesh(tmp_path / f"m.{suffix}", mesh)
+        assert claimed_face_count(tmp_path / f"m.{suffix}") == 80
+    write_mesh(tmp_path / "m.obj", mesh)
+    assert claimed_face_count(tmp_path / "m.obj") is None
+    assert claimed_face_count(tmp_path / "none.ply") is None
+    (tmp_path / "bad.off").write_text("OFF\nnot numbers\n")
+    assert claimed_face_count(tmp_path / "bad.off") is None

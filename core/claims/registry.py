@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import ParameterError
+from ..limits import CLAIMS_MAX_FACES, check_size
 from ..mesh import TriMesh
 from ..smoothing.methods import PAPER_LAMBDA, PAPER_MU
 from . import judges
@@ -234,6 +235,13 @@ def claim(claim_id: str) -> Claim:
     raise ParameterError(f"unknown claim {claim_id!r}; known: {', '.join(CLAIM_IDS)}")
 
 
+MAX_FACES = CLAIMS_MAX_FACES
+"""The size rule of :func:`check_claims` (:data:`core.limits.CLAIMS_MAX_FACES`)."""
+CLAIMS_LIFT = (
+    "lift the limit (check_claims(..., max_faces=None); on the command line --max-faces 0)"
+)
+
+
 def check_claims(
     mesh: TriMesh,
     lam: float = PAPER_LAMBDA,
@@ -242,13 +250,19 @@ def check_claims(
     ids: Iterable[str] | None = None,
     gap_iterations: int = GAP_ITERATIONS,
     progress: Callable[[float], None] | None = None,
+    max_faces: int | None = MAX_FACES,
+    status: Callable[[str], None] | None = None,
 ) -> dict[str, ClaimResult]:
     """Measure the claims ``ids`` (default: all of :data:`CLAIMS`) on ``mesh``.
 
     λ and μ (default: the paper's 0.6 and −0.5640) enter the claims of Sec. 5 only
     (:data:`PARAMETER_CLAIM_IDS`). ``progress(fraction)`` is called before each claim (it
-    may raise to cancel). Returns the results keyed by claim id, in registry order.
+    may raise to cancel), ``status(title)`` too, with the claim's title. A mesh of more
+    than ``max_faces`` faces (default :data:`MAX_FACES`; None for no limit) is refused
+    with :class:`~core.errors.MeshTooLargeError` before anything is measured. Returns the
+    results keyed by claim id, in registry order.
     """
+    check_size(mesh.n_faces, max_faces, "claims", CLAIMS_LIFT)
     wanted = CLAIM_IDS if ids is None else tuple(ids)
     chosen = [claim(i) for i in wanted]
     if int(gap_iterations) != gap_iterations or gap_iterations < 1:
@@ -259,6 +273,8 @@ def check_claims(
     for i, c in enumerate(sorted(chosen, key=lambda c: CLAIM_IDS.index(c.id))):
         if progress is not None:
             progress(i / len(chosen))
+        if status is not None:
+            status(f"[{i + 1}/{len(chosen)}] {c.title}")
         results[c.id] = c.check(measurements)
     if progress is not None:
         progress(1.0)

@@ -292,10 +292,17 @@ def _in_order(items, done, fresh) -> list[dict[str, Any]]:
 def _set_allowed_failures(client, retries: int) -> None:
     """A task whose worker dies is tried ``retries`` more times, then ``KilledWorker``: the
     scheduler's ``allowed_failures``, set on the scheduler itself (a LocalCluster's or an
-    existing one's: it reads its config once, when it starts)."""
+    existing one's: it reads its config once, when it starts).
+
+    Its ``WORKER_SATURATION`` is set to 1 too: a worker holds only the tasks it runs and
+    the others wait on the scheduler (the default, 1.1, gives a one-thread worker a second
+    task in waiting). A worker killed past its memory limit would otherwise take the mesh
+    waiting beside it down too, counted as that mesh's failure: on CGAL's corpus a mesh
+    that needs 15 s and 0.45 GiB alone was recorded ``KilledWorker`` that way."""
 
     def set_on(dask_scheduler, n=retries) -> None:
         dask_scheduler.allowed_failures = n
+        dask_scheduler.WORKER_SATURATION = 1.0
 
     client.run_on_scheduler(set_on)
 

@@ -359,10 +359,11 @@ def _loop(client, todo, parameters, row_function, timeout, record, running) -> N
                 entry[2] = now
 
     empty_since: float | None = None
+    finished: set = set()
     while queue or running:
         while queue and len(running) < PREFETCH * threads:
             submit()
-        if client.nthreads():
+        if finished or client.nthreads():  # (asked only when nothing finished: a round trip)
             empty_since = None
         elif empty_since is None:
             empty_since = time.perf_counter()

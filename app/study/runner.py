@@ -3,8 +3,8 @@
 The engine is ``dask.distributed``: a :class:`~distributed.LocalCluster` of one
 single-threaded worker process per core by default, or an existing cluster's scheduler
 (``scheduler="tcp://host:8786"``), unchanged. Nothing here schedules work itself; it keeps
-as many tasks in flight as the cluster has threads, so that a task's clock starts when it
-starts running, and it writes every row as it arrives.
+two tasks per cluster thread in flight (one running, one ready beside it), starts a task's
+clock when it may be running, and writes every row as it arrives.
 
 Nothing is lost:
 
@@ -20,8 +20,8 @@ Nothing is lost:
   so a rerun after Ctrl-C, a crash or a killed run computes nothing twice: a row's key is
   the path, the content hash and the parameters' hash.
 
-The Parquet table (``rows.parquet``) is written from the journal at the end, also after
-Ctrl-C.
+The Parquet table (``rows.parquet``) is written at the end, also after Ctrl-C: the rows of
+this run's sources (resumed or computed), in their order.
 """
 
 from __future__ import annotations
@@ -73,9 +73,9 @@ class Progress:
 
     def line(self) -> str:
         eta = "—" if self.eta is None else _duration(self.eta)
-        return (
-            f"{self.done}/{self.total} meshes  {self.rate:.2f}/s  ETA {eta}  ({self.failed} failed)"
-        )
+        rate = self.rate
+        speed = f"{rate:.2f}/s" if rate >= 0.1 or rate == 0 else f"{rate * 60:.2f}/min"
+        return f"{self.done}/{self.total} meshes  {speed}  ETA {eta}  ({self.failed} failed)"
 
 
 def _duration(seconds: float) -> str:
@@ -277,7 +277,14 @@ def run_study(
         if out_dir is not None and write_table:
             from .table import write_table as write
 
-            write(out_dir)
+            write(out_dir, _in_order(items, done, fresh))
+    return _in_order(items, done, fresh)
+
+
+def _in_order(items, done, fresh) -> list[dict[str, Any]]:
+    """The rows of ``items`` that exist (all of them, unless interrupted), in their order:
+    the table holds this run's rows, not the journal's older ones (other parameters, a
+    file's earlier content)."""
     rows = {**done, **fresh}
     return [rows[key] for key, _, _ in items if key in rows]
 
@@ -285,18 +292,37 @@ def run_study(
 def _set_allowed_failures(client, retries: int) -> None:
     """A task whose worker dies is tried ``retries`` more times, then ``KilledWorker``: the
     scheduler's ``allowed_failures``, set on the scheduler itself (a LocalCluster's or an
-    existing one's: it reads its config once, when it starts)."""
+    existing one's: it reads its config once, when it starts).
+
+    Its ``WORKER_SATURATION`` is set to 1 too: a worker holds only the tasks it runs and
+    the others wait on the scheduler (the default, 1.1, gives a one-thread worker a second
+    task in waiting). A worker killed past its memory limit would otherwise take the mesh
+    waiting beside it down too, counted as that mesh's failure: on CGAL's corpus a mesh
+    that needs 15 s and 0.45 GiB alone was recorded ``KilledWorker`` that way."""
 
     def set_on(dask_scheduler, n=retries) -> None:
         dask_scheduler.allowed_failures = n
+        dask_scheduler.WORKER_SATURATION = 1.0
 
     client.run_on_scheduler(set_on)
 
 
+NO_WORKERS_LIMIT = 120.0
+"""Seconds a study waits on a cluster with no worker at all before it stops (its rows so
+far are journaled: a rerun resumes). A LocalCluster's nannies restart a dead worker in
+seconds; a cluster that stays empty (every worker lost, a foreign cluster scaled to
+zero) would otherwise be waited on for ever."""
+
+PREFETCH = 2
+"""Tasks in flight per cluster thread: one running, one waiting beside it, so that a
+worker never idles for the round trip of a finished row and its next task."""
+
+
 def _drive(client, todo, parameters, row_function, timeout, record) -> None:
-    """Keep one task per cluster thread in flight; record each row as it finishes. On
-    Ctrl-C or an error what is still in flight is cancelled (it is not journaled)."""
-    running: dict[Any, tuple[str, str, float]] = {}
+    """Keep :data:`PREFETCH` tasks per cluster thread in flight; record each row as it
+    finishes. On Ctrl-C or an error what is still in flight is cancelled (it is not
+    journaled)."""
+    running: dict[Any, list] = {}
     try:
         _loop(client, todo, parameters, row_function, timeout, record, running)
     finally:
@@ -308,7 +334,7 @@ def _loop(client, todo, parameters, row_function, timeout, record, running) -> N
     from distributed import KilledWorker, wait
     from distributed.client import FIRST_COMPLETED
 
-    slots = max(1, sum(client.nthreads().values()))
+    threads = max(1, sum(client.nthreads().values()))
     queue = list(reversed(todo))
 
     def submit() -> None:
@@ -322,25 +348,47 @@ def _loop(client, todo, parameters, row_function, timeout, record, running) -> N
             key=f"study-row-{Path(name).stem[:40]}-{uuid.uuid4().hex[:12]}",
             pure=False,
         )
-        running[future] = (key, name, time.perf_counter())
+        running[future] = [key, name, None]  # its clock starts when it may be running
 
+    def start_clocks() -> None:
+        """The ``threads`` oldest tasks in flight are taken as running (the scheduler
+        gives a free thread the oldest waiting task): their time limit starts now."""
+        now = time.perf_counter()
+        for entry in list(running.values())[:threads]:
+            if entry[2] is None:
+                entry[2] = now
+
+    empty_since: float | None = None
+    finished: set = set()
     while queue or running:
-        while queue and len(running) < slots:
+        while queue and len(running) < PREFETCH * threads:
             submit()
+        if finished or client.nthreads():  # (asked only when nothing finished: a round trip)
+            empty_since = None
+        elif empty_since is None:
+            empty_since = time.perf_counter()
+        elif time.perf_counter() - empty_since > NO_WORKERS_LIMIT:
+            raise RuntimeError(
+                f"the Dask cluster has had no worker for {NO_WORKERS_LIMIT:g} s; the rows so "
+                "far are journaled: run the same study again to resume"
+            )
+        start_clocks()
         now = time.perf_counter()
         wait_for = 1.0
         if timeout is not None:
-            wait_for = min(
-                wait_for, max(0.01, min(t + timeout for *_, t in running.values()) - now)
-            )
+            starts = [t for *_, t in running.values() if t is not None]
+            wait_for = min(wait_for, max(0.01, min(starts) + timeout - now))
         try:
             finished, _ = wait(list(running), timeout=wait_for, return_when=FIRST_COMPLETED)
         except TimeoutError:
             finished = set()
-        for future in finished:
+        done = [f for f in running if f in finished]  # in submission order
+        ok = [f for f in done if f.status == "finished"]
+        results = _gather(client, ok, running)
+        for future in done:
             key, name, _ = running.pop(future)
-            if future.status == "finished":
-                record(key, name, future.result())
+            if future in results:
+                record(key, name, results[future])
             elif future.status == "cancelled":  # e.g. the cluster lost it: try again
                 queue.append(next(item for item in todo if item[0] == key))
             else:
@@ -356,9 +404,11 @@ def _loop(client, todo, parameters, row_function, timeout, record, running) -> N
         if timeout is not None:
             now = time.perf_counter()
             for future, (key, name, t) in list(running.items()):
-                if now - t > timeout:
+                if future in running and t is not None and now - t > timeout:
                     running.pop(future)
-                    _stop(client, future)
+                    for other in _stop(client, future, running):  # they start again
+                        okey = running.pop(other)[0]
+                        queue.append(next(item for item in todo if item[0] == okey))
                     record(
                         key,
                         name,
@@ -371,15 +421,42 @@ def _loop(client, todo, parameters, row_function, timeout, record, running) -> N
                     )
 
 
-def _stop(client, future) -> None:
-    """Cancel ``future`` and restart the worker running it (a thread cannot be stopped)."""
+def _gather(client, futures, running) -> dict[Any, dict[str, Any]]:
+    """The rows of finished ``futures``, fetched in one round trip; a row that cannot be
+    fetched (its worker died since) is a failed row."""
+    if not futures:
+        return {}
     try:
-        workers = [w for w, keys in client.processing().items() if future.key in keys]
+        return dict(zip(futures, client.gather(futures), strict=True))
     except Exception:
-        workers = []
+        results = {}
+        for future in futures:
+            try:
+                results[future] = future.result()
+            except Exception as exc:
+                name = running[future][1]
+                results[future] = failed_row(name, type(exc).__name__, str(exc))
+        return results
+
+
+def _stop(client, future, running) -> list:
+    """Cancel ``future`` and restart the worker running it (a thread cannot be stopped).
+    Returns the other tasks in flight that the scheduler had given that worker: they are
+    cancelled too, to be submitted again as new tasks (a restart would otherwise count as
+    a death of their worker, and a mesh in no fault be recorded as ``KilledWorker``)."""
+    try:
+        processing = client.processing()
+        workers = [w for w, keys in processing.items() if future.key in keys]
+    except Exception:
+        processing, workers = {}, []
+    keys = {k for w in workers for k in processing.get(w, ())}
+    others = [f for f in running if f is not future and f.key in keys]
     future.cancel()
+    if others:
+        client.cancel(others)
     if workers:
         try:
             client.restart_workers(workers, timeout=60, raise_for_error=False)
         except Exception:  # e.g. a worker without a nanny on a foreign cluster
             pass
+    return others

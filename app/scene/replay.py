@@ -89,14 +89,7 @@ def add_propagation_step(
     if other_seeds and others.n_cells:
         pl.add_mesh(others, color=OTHER_SEEDS_COLOUR, line_width=lines.other_seeds, render=False)
     if first.n_cells:
-        pl.add_mesh(first, color=SEED_COLOUR, line_width=lines.seed, render=False)
-        pl.add_mesh(
-            ends,
-            color=SEED_COLOUR,
-            point_size=lines.seed_points,
-            render_points_as_spheres=True,
-            render=False,
-        )
+        _add_seed_edge(pl, first, ends, lines)
     return poly
 
 
@@ -178,12 +171,17 @@ def add_noise_rings(
     )
     if seed_edge is not None:
         first, ends = seed_polydata(points, np.asarray(seed_edge).reshape(1, 2))
-        pl.add_mesh(first, color=SEED_COLOUR, line_width=lines.seed, render=False)
-        pl.add_mesh(
-            ends,
-            color=SEED_COLOUR,
-            point_size=lines.seed_points,
-            render_points_as_spheres=True,
-            render=False,
-        )
+        _add_seed_edge(pl, first, ends, lines)
     return poly
+
+
+def _add_seed_edge(pl, edge, ends, lines) -> None:
+    """The seed edge (v, w) of eq. (4) and its two vertices, as the tabs draw them."""
+    pl.add_mesh(edge, color=SEED_COLOUR, line_width=lines.seed, render=False)
+    pl.add_mesh(
+        ends,
+        color=SEED_COLOUR,
+        point_size=lines.seed_points,
+        render_points_as_spheres=True,
+        render=False,
+    )

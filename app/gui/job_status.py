@@ -62,9 +62,12 @@ class JobStatus:
         self.progress.setValue(0)
         # a job whose first stage is long (building a mesh) reports no progress for a
         # while: its bar and Cancel appear after SHOW_PROGRESS_SECONDS all the same
-        QTimer.singleShot(
-            int(SHOW_PROGRESS_SECONDS * 1000), self, lambda: self._show_progress(key, started)
-        )
+        # (a timer the window owns: QTimer.singleShot(ms, context, functor) needs PySide 6.7)
+        timer = QTimer(self)
+        timer.setSingleShot(True)
+        timer.timeout.connect(lambda: self._show_progress(key, started))
+        timer.timeout.connect(timer.deleteLater)
+        timer.start(int(SHOW_PROGRESS_SECONDS * 1000))
 
     def _show_progress(self, key: str, started: float) -> None:
         if key in self._running and self._job_start.get(key) == started:

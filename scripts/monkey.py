@@ -47,8 +47,10 @@ QT_NOISE = (
     # Xvfb has no window manager: Qt says it cannot honour full screen's size hints
     "This plugin does not support propagateSizeHints()",
     "QXcbConnection",
+    # Qt 6.6 (the PySide6 floor) on its own painter's state while VTK's widget paints
+    "QPainter::end: Painter ended with",
 )
-"""Qt messages that describe the headless display, not the program."""
+"""Qt messages that describe the headless display or Qt itself, not the program."""
 LARGE_BYTES = 2_000_000
 """Good files above this size are left out (a render of a 10⁶-face file is bounded by the
 README, not by the monkey)."""

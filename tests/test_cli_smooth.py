@@ -233,6 +233,7 @@ def test_subprocess_refusal_prints_one_line_and_exits_3(tmp_path, sphere_file):
         ],
         capture_output=True,
         text=True,
+        encoding="utf-8",
         cwd=ROOT,
     )
     assert result.returncode == 3

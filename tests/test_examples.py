@@ -23,6 +23,7 @@ def output(tmp_path_factory: pytest.TempPathFactory) -> str:
         [sys.executable, "-W", "error", str(EXAMPLE)],
         capture_output=True,
         text=True,
+        encoding="utf-8",
         cwd=tmp_path_factory.mktemp("elsewhere"),
         timeout=180,
     )

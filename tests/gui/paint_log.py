@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 
+import pytest
 from PySide6.QtCore import QEvent, QObject
 
 
@@ -24,3 +25,17 @@ class PaintLog(QObject):
         if event.type() == QEvent.Type.Paint:
             self.times.append(time.perf_counter())
         return False
+
+
+def _pyvistaqt_version() -> tuple[int, ...]:
+    import pyvistaqt
+
+    return tuple(int(p) for p in pyvistaqt.__version__.split(".")[:2] if p.isdigit())
+
+
+PAINT_REUSES_FRAMES = pytest.mark.skipif(
+    _pyvistaqt_version() < (0, 14),
+    reason="pyvistaqt 0.13 (the floor) renders the scene on every paint; a paint that only "
+    "shows the last frame (what these tests count) came with pyvistaqt 0.14",
+)
+"""For tests that count renders per paint."""

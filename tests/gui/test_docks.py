@@ -78,11 +78,14 @@ def test_toolbar_holds_the_file_and_camera_actions(window, qtbot):
 
 def test_panels_are_listed_in_the_view_menu_and_remembered(window, qtbot, tmp_path):
     from PySide6.QtCore import QSettings
+    from PySide6.QtWidgets import QMenu
 
     from mesh_duality.app.gui.main_window import MainWindow
 
-    view_menu = next(a.menu() for a in window.menuBar().actions() if a.text() == "&View")
-    panels = next(a.menu() for a in view_menu.actions() if a.text() == "Pa&nels")
+    # (menus by their parent: PySide 6.6 deletes the wrapper QAction.menu() returns)
+    menus = {m.title(): m for m in window.menuBar().findChildren(QMenu)}
+    assert "&View" in menus
+    panels = menus["Pa&nels"]
     names = [a.text() for a in panels.actions()]
     assert names == ["Toolbar", "Mesh information", "Messages"]
     assert not window.info_dock.isVisible()  # a first run leaves the room to the views

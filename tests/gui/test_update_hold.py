@@ -6,7 +6,7 @@ import time
 
 import pytest
 
-from tests.gui.paint_log import PaintLog
+from tests.gui.paint_log import PAINT_REUSES_FRAMES, PaintLog
 
 pytestmark = pytest.mark.gui
 
@@ -86,6 +86,7 @@ def test_a_release_without_a_held_request_repaints_nothing(top, qtbot):
     assert paints.times == [] and hold.held_requests == 0
 
 
+@PAINT_REUSES_FRAMES
 def test_a_smoothing_step_repaints_its_slider_once_after_both_views_rendered(window, qtbot):
     from mesh_duality.app.gui.panels.smoothing_panel import SmoothingPanel
 
@@ -114,6 +115,7 @@ def test_a_smoothing_step_repaints_its_slider_once_after_both_views_rendered(win
     assert not window.repaint_hold.holding
 
 
+@PAINT_REUSES_FRAMES
 def test_a_noise_experiment_holds_the_repaints_until_its_view_is_drawn(window, qtbot, wait_jobs):
     from mesh_duality.app.gui.panels.noise_panel import NoisePanel
 

@@ -10,6 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from tests.gui.paint_log import PAINT_REUSES_FRAMES
+
 pytestmark = pytest.mark.gui
 
 
@@ -58,6 +60,7 @@ def _image(view) -> np.ndarray:
     return np.array(ptr, copy=True).reshape(image.height(), image.bytesPerLine())
 
 
+@PAINT_REUSES_FRAMES
 def test_a_repaint_of_an_unchanged_scene_does_not_render(window, qtbot):
     view = window.cameras.views[0]
     _settled(view, qtbot)
@@ -91,6 +94,7 @@ def test_a_changed_camera_actor_or_dataset_renders_on_the_next_paint(window, qtb
         qtbot.waitUntil(lambda i=i: log.count("render") == i, timeout=5000)
 
 
+@PAINT_REUSES_FRAMES
 def test_the_frame_shown_without_a_render_is_the_rendered_frame(window, qtbot):
     view = window.cameras.views[0]
     view.plotter.camera.Azimuth(30)
@@ -105,6 +109,7 @@ def test_the_frame_shown_without_a_render_is_the_rendered_frame(window, qtbot):
     assert np.array_equal(shown, rendered)
 
 
+@PAINT_REUSES_FRAMES
 @pytest.mark.parametrize("large", [False, True], ids=["small", "large"])
 def test_a_new_mesh_is_rendered_once_in_each_view_of_the_tab(window, qtbot, large):
     """A frame of a 10⁶-face mesh takes a fraction of a second in software OpenGL: fitting
@@ -140,6 +145,7 @@ def test_a_new_mesh_is_rendered_once_in_each_view_of_the_tab(window, qtbot, larg
     }
 
 
+@PAINT_REUSES_FRAMES
 def test_the_frame_is_copied_to_the_widget_unfiltered_and_unchanged(window, qtbot):
     """The widget's copy of VTK's frame is a nearest blit when both have one size (Mesa
     copies memory; a linear one compiles a shader per view): the pixels of pyvistaqt's

@@ -28,6 +28,9 @@ def _monkey_module():
     return module
 
 
+# (matplotlib warns when a chart's view is resized to a few pixels and pyvista's own chart
+# redraw hits it; a warning in a real session, an exception only under filterwarnings=error)
+@pytest.mark.filterwarnings("ignore:constrained_layout not applied:UserWarning")
 @pytest.mark.parametrize("seed", [7, 20251224])
 def test_the_monkey_finds_nothing(window, wait_jobs, tmp_path, seed, capsys):
     monkey_module = _monkey_module()

@@ -194,7 +194,7 @@ def counting(log: Path, die_on: str = "", sleep_on: str = ""):
     its worker on ``die_on``, sleeps on ``sleep_on``, else computes the row."""
 
     def row_function(source, parameters, name=None):
-        with open(log, "a") as f:
+        with open(log, "a", encoding="utf-8") as f:
             f.write(f"{name}\n")
         if die_on and die_on in name:
             os._exit(1)
@@ -206,7 +206,7 @@ def counting(log: Path, die_on: str = "", sleep_on: str = ""):
 
 
 def _calls(log: Path) -> list[str]:
-    return log.read_text().split() if log.exists() else []
+    return log.read_text("utf-8").split() if log.exists() else []
 
 
 def test_a_worker_killed_mid_mesh_is_retried_then_recorded(corpus, client, tmp_path):
@@ -306,7 +306,7 @@ def test_an_interrupted_study_resumes_computing_nothing_twice(corpus, client, tm
     assert len(_calls(tmp_path / "calls4")) == 2 and "dual" in rows[0]["sections"]
     # a file whose content changed is computed again, alone
     changed = next(p for p in sources if p.endswith("torus.off"))
-    text = Path(changed).read_text()
+    text = Path(changed).read_text("utf-8")
     try:
         Path(changed).write_text(text.replace("OFF", "OFF\n# changed", 1))
         run_study(
@@ -325,7 +325,7 @@ def test_the_report_is_remade_from_the_table(corpus, client, tmp_path, capsys, m
     parameters = StudyParameters(sections=("info", "dual", "reconstruct", "noise", "claims"))
     rows = run_study(sources, study, parameters, client=client)
     write_report(study, rows)
-    first = (study / "report.md").read_text()
+    first = (study / "report.md").read_text("utf-8")
     journal = (study / JOURNAL).read_bytes()
     for f in [study / "report.md", *(study / "plots").iterdir()]:
         f.unlink()
@@ -344,15 +344,15 @@ def test_the_report_is_remade_from_the_table(corpus, client, tmp_path, capsys, m
     summary = json.loads(capsys.readouterr().out)
     assert summary["meshes"] == 3 and summary["failed"] == 1
     assert (study / JOURNAL).read_bytes() == journal
-    assert (study / "report.md").read_text() == first
+    assert (study / "report.md").read_text("utf-8") == first
     for plot in ("claims", "kernel_dim", "amplification", "failures"):
         assert (study / "plots" / f"{plot}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-        assert "<svg" in (study / "plots" / f"{plot}.svg").read_text()[:2000]
+        assert "<svg" in (study / "plots" / f"{plot}.svg").read_text("utf-8")[:2000]
     # Theorem 1 holds on every mesh; neither mesh is 3-colourable (odd valences): kernel 0
     assert "| `theorem1` | 2 | 0 | 0 |" in first
     assert "| 0 | 2 |" in first.split("## Kernel dimension")[1].split("##")[0]
     assert "| 1 | mesh: MeshFileError:" in first
-    header = (study / "rows.csv").read_text().splitlines()[0]
+    header = (study / "rows.csv").read_text("utf-8").splitlines()[0]
     assert "info.genus" in header and "claims.theorem2_condition.verdict" in header
 
 

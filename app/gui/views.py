@@ -14,6 +14,7 @@ from collections.abc import Callable
 
 import numpy as np
 import pyvista as pv
+import shiboken6
 from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
 
 # pyvistaqt takes its Qt classes through qtpy, which picks its binding when first imported
@@ -97,6 +98,23 @@ class _Interactor(QtInteractor):
             context = self.context()
             renderer = context.functions().glGetString(GL_RENDERER) if context else None
             self.context_made(renderer)
+
+    def close(self) -> None:
+        """pyvistaqt's close, then the Python wrapper of the context's surface is let go.
+
+        Qt deletes that surface (a ``QSurface``, not a QObject: shiboken is not told) with
+        the widget, but pyvistaqt keeps its wrapper when the window goes first, so shiboken
+        keeps the wrapper registered at a freed address. At PySide 6.6 a Qt object made
+        later at that address came back to Python as that ``QSurface`` (CI: a ``QAction``
+        and a ``QOpenGLContext`` of the next window, 2 of ~900 windows). The surface is
+        taken through the public ``context().surface()`` (shiboken hands back the wrapper
+        pyvistaqt holds) and invalidated; pyvistaqt treats an invalid wrapper as a context
+        already gone."""
+        context = self.context() if shiboken6.isValid(self) else None
+        surface = context.surface() if context is not None else None
+        super().close()
+        if surface is not None and shiboken6.isValid(surface):
+            shiboken6.invalidate(surface)
 
     def resizeGL(self, w: int, h: int) -> None:
         self._shown_stamp = None

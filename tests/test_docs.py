@@ -56,11 +56,13 @@ def test_nothing_cites_a_file_outside_the_repository():
 
 def test_the_readme_is_a_short_users_guide():
     lines = (ROOT / "README.md").read_text(encoding="utf-8").splitlines()
-    assert len(lines) <= 220, "history and per-round figures belong in docs/benchmarks.md"
+    assert len(lines) <= 205, "history and per-round figures belong in docs/benchmarks.md"
     headings = [line for line in lines if line.startswith("## ")]
     for needed in ("## The two commands", "## Command line", "## Library"):
         assert needed in headings
     text = "\n".join(lines)
     assert "scripts/run.sh" in text and "scripts/test.sh" in text
     # one table of ratios against peers, and the CPU they were measured on
-    assert text.count("## Speed against peers") == 1 and "Intel(R) Xeon(R) Processor" in text
+    assert text.count("## Speed against peers") == 1
+    speed = text[text.index("## Speed against peers") :].split("\n## ")[0]
+    assert re.search(r"\*\*(Intel|AMD)[^*]+\*\*", speed), "the CPU the ratios were measured on"

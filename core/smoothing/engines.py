@@ -131,6 +131,15 @@ class Engine:
         :meth:`output` is linear in the state."""
         return np.zeros(0, dtype=np.int64)
 
+    def _keep_input_rows(
+        self, result: np.ndarray, points: np.ndarray, fix_boundary: bool
+    ) -> np.ndarray:
+        """``result`` (an (nV, 3) output) with the rows :meth:`kept_rows` set back to the
+        input points."""
+        kept = self.kept_rows(fix_boundary)
+        result[kept] = points[kept]
+        return result
+
     def iterate(
         self,
         state: np.ndarray,
@@ -193,11 +202,7 @@ class _DualScipy(_SparseProducts):
         return np.asarray(self.average_fv @ points)
 
     def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
-        result = np.asarray(self.average_vf @ state)
-        result[self.unreferenced] = points[self.unreferenced]
-        if fix_boundary:
-            result[self.boundary] = points[self.boundary]
-        return result
+        return self._keep_input_rows(np.asarray(self.average_vf @ state), points, fix_boundary)
 
     def kept_rows(self, fix_boundary: bool) -> np.ndarray:
         return _kept_rows(self.unreferenced, self.boundary, fix_boundary)
@@ -231,7 +236,7 @@ def _vertex_order(mesh: TriMesh) -> np.ndarray:
 
 
 _FACE_ORDER = ("face_order",)
-"""Key of the faces' breadth-first order of FF (:func:`core.kernels.engines.bfs_dual_face_rows`)."""
+"""Key of the faces' breadth-first order of FF (:meth:`_DualNumba._face_rows`)."""
 
 
 def _rows_in_order(
@@ -341,22 +346,20 @@ class _DualNumba(_FusedPasses):
         _passes().warm_up(("face_means", step, "vertex_means"))
 
     def _face_rows(self, mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
-        """Fill the face tables (``corners``, ``neighbours``) in the faces' BFS order;
-        returns that order and its inverse. The order comes with the relations when the
-        compiled topology pass made them (:attr:`Topology.face_bfs_order`, the same
-        traversal), and the rows are then written in two halves at once; else the first
-        engine of a mesh finds the order and writes the rows in one pass."""
+        """Fill the face tables (``corners``, ``neighbours``) in the faces' BFS order, in
+        two halves at once; returns that order and its inverse. The order comes with the
+        relations when the compiled topology pass made them (:attr:`Topology.face_bfs_order`,
+        the same traversal); else the first engine of a mesh finds it
+        (:func:`core.kernels.engines.bfs_order` of the padded FF)."""
         tables = _tables()
         faces, face_faces, m = mesh.faces, mesh.face_faces, mesh.n_faces
-        store = _store(mesh.topology)
-        if _FACE_ORDER not in store and mesh.topology.face_bfs_order is not None:
-            store[_FACE_ORDER] = mesh.topology.face_bfs_order  # (the same traversal)
-        if _FACE_ORDER not in store:
-            order, rank = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
-            tables.bfs_dual_face_rows(faces, face_faces, order, rank, self.corners, self.neighbours)
-            store[_FACE_ORDER] = order
-            return order, rank
-        order = store[_FACE_ORDER]
+
+        def face_order() -> np.ndarray:
+            if mesh.topology.face_bfs_order is not None:
+                return mesh.topology.face_bfs_order
+            return _locality_order(np.arange(0, 3 * m + 1, 3), face_faces.ravel())
+
+        order = _cached(mesh.topology, _FACE_ORDER, face_order)
         rank, half = _inverse(order), m // 2
         side_by_side(
             lambda: tables.dual_face_rows(
@@ -382,10 +385,7 @@ class _DualNumba(_FusedPasses):
     def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
         result = np.empty((points.shape[0], 3))
         _passes().vertex_means(self.vf_indptr, self.vf_indices, state, self.vf_rows, result)
-        result[self.unreferenced] = points[self.unreferenced]
-        if fix_boundary:
-            result[self.boundary] = points[self.boundary]
-        return result
+        return self._keep_input_rows(result, points, fix_boundary)
 
     def kept_rows(self, fix_boundary: bool) -> np.ndarray:
         return _kept_rows(self.unreferenced, self.boundary, fix_boundary)

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..concurrency import side_by_side
-from ._compile import counting_sort, prange, read_only, sort3
+from ._compile import breadth_first, counting_sort, prange, read_only, scaled_point, sort3
 from ._compile import inline as _inline
 from ._compile import jit as _jit
 from ._compile import kernel as _kernel
@@ -271,47 +271,19 @@ def _duplicate_faces(faces, n_vertices):  # pragma: no cover - compiled
 
 
 @_jit
-def _face_components(face_faces):  # pragma: no cover - compiled
-    """Edge-connected components of faces, numbered by their smallest face (as scipy does),
-    and the faces in breadth-first order: each component from its smallest face, a face's
-    neighbours in FF's column order. That is the traversal of the dual smoothing engine's
-    own BFS (:func:`core.kernels.engines.bfs_dual_face_rows`), so the engine keeps its rows
-    in this order (:attr:`core.topology.Topology.face_bfs_order`)."""
-    m = face_faces.shape[0]
-    labels = np.full(m, -1, dtype=np.int64)
-    order = np.empty(m, dtype=np.int64)
-    head = 0
-    tail = 0
-    n = 0
-    for root in range(m):
-        if labels[root] >= 0:
-            continue
-        labels[root] = n
-        order[tail] = root
-        tail += 1
-        while head < tail:
-            f = order[head]
-            head += 1
-            for c in range(3):
-                g = face_faces[f, c]
-                if g >= 0 and labels[g] < 0:
-                    labels[g] = n
-                    order[tail] = g
-                    tail += 1
-        n += 1
-    return labels, order
-
-
-@_jit
 def _face_faces_and_components(twin):  # pragma: no cover - compiled
     """FF from the twins (the face across each half-edge, −1 where it has none), the
-    edge-connected components of faces through them and the faces' breadth-first order."""
+    edge-connected components of faces through them (numbered by their smallest face, as
+    scipy does) and the faces in breadth-first order: each component from its smallest
+    face, a face's neighbours in FF's column order. That order is the dual smoothing
+    engine's row order (:attr:`core.topology.Topology.face_bfs_order`,
+    :func:`core.kernels.engines.bfs_order` of the padded FF)."""
     m = twin.shape[0] // 3
     face_faces = np.empty((m, 3), dtype=np.int64)
     for h in range(3 * m):
         t = twin[h]
         face_faces[h // 3, h % 3] = t // 3 if t >= 0 else -1
-    labels, order = _face_components(face_faces)
+    labels, order = breadth_first(np.arange(0, 3 * m + 1, 3), face_faces.ravel())
     return face_faces, labels, order
 
 
@@ -345,18 +317,11 @@ def face_cross(points, faces, scale, with_cross):  # pragma: no cover - compiled
     area = np.empty(m, dtype=np.float64)
     inv = 1.0 / scale
     for f in range(m):
-        i = faces[f, 0]
-        j = faces[f, 1]
-        k = faces[f, 2]
-        ax = points[i, 0] * inv
-        ay = points[i, 1] * inv
-        az = points[i, 2] * inv
-        ux = points[j, 0] * inv - ax
-        uy = points[j, 1] * inv - ay
-        uz = points[j, 2] * inv - az
-        vx = points[k, 0] * inv - ax
-        vy = points[k, 1] * inv - ay
-        vz = points[k, 2] * inv - az
+        ix, iy, iz = scaled_point(points, faces[f, 0], inv)
+        jx, jy, jz = scaled_point(points, faces[f, 1], inv)
+        kx, ky, kz = scaled_point(points, faces[f, 2], inv)
+        ux, uy, uz = jx - ix, jy - iy, jz - iz
+        vx, vy, vz = kx - ix, ky - iy, kz - iz
         cx = uy * vz - uz * vy
         cy = uz * vx - ux * vz
         cz = ux * vy - uy * vx
@@ -371,18 +336,9 @@ def face_cross(points, faces, scale, with_cross):  # pragma: no cover - compiled
 @_inline
 def _triple_product(points, faces, f, inv):  # pragma: no cover - compiled
     """``p_a · (p_b × p_c)`` of face ``f`` on ``P · inv``."""
-    a = faces[f, 0]
-    b = faces[f, 1]
-    c = faces[f, 2]
-    ax = points[a, 0] * inv
-    ay = points[a, 1] * inv
-    az = points[a, 2] * inv
-    bx = points[b, 0] * inv
-    by = points[b, 1] * inv
-    bz = points[b, 2] * inv
-    cx = points[c, 0] * inv
-    cy = points[c, 1] * inv
-    cz = points[c, 2] * inv
+    ax, ay, az = scaled_point(points, faces[f, 0], inv)
+    bx, by, bz = scaled_point(points, faces[f, 1], inv)
+    cx, cy, cz = scaled_point(points, faces[f, 2], inv)
     return ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx)
 
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._compile import jit as _jit
+from ._compile import scaled_point
 
 
 @_jit
@@ -54,9 +55,9 @@ def face_pass(
     volume = 0.0
     for f in range(corners.shape[0]):
         a, b, c = corners[f, 0], corners[f, 1], corners[f, 2]
-        pa0, pa1, pa2 = points[a, 0] * inv, points[a, 1] * inv, points[a, 2] * inv
-        pb0, pb1, pb2 = points[b, 0] * inv, points[b, 1] * inv, points[b, 2] * inv
-        pc0, pc1, pc2 = points[c, 0] * inv, points[c, 1] * inv, points[c, 2] * inv
+        pa0, pa1, pa2 = scaled_point(points, a, inv)
+        pb0, pb1, pb2 = scaled_point(points, b, inv)
+        pc0, pc1, pc2 = scaled_point(points, c, inv)
         e10 = pb0 - pa0
         e11 = pb1 - pa1
         e12 = pb2 - pa2

@@ -118,22 +118,20 @@ class History(QObject):
         return bool(self.redo_stack)
 
     def undo(self) -> bool:
-        self.watcher.flush()
-        if not self.undo_stack:
-            return False
-        change = self.undo_stack.pop()
-        self._apply(change, forward=False)
-        self.redo_stack.append(change)
-        self.changed.emit()
-        return True
+        return self._step(self.undo_stack, self.redo_stack, forward=False)
 
     def redo(self) -> bool:
+        return self._step(self.redo_stack, self.undo_stack, forward=True)
+
+    def _step(self, source: list[Change], target: list[Change], forward: bool) -> bool:
+        """Apply the last change of ``source`` (backward for undo, forward for redo) and
+        move it onto ``target``; False when ``source`` is empty."""
         self.watcher.flush()
-        if not self.redo_stack:
+        if not source:
             return False
-        change = self.redo_stack.pop()
-        self._apply(change, forward=True)
-        self.undo_stack.append(change)
+        change = source.pop()
+        self._apply(change, forward=forward)
+        target.append(change)
         self.changed.emit()
         return True
 

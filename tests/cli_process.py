@@ -17,33 +17,37 @@ def headless_env(*also: str) -> dict[str, str]:
     return {k: v for k, v in os.environ.items() if k not in dropped}
 
 
-def run_cli(
-    *argv: str, cwd: Path = ROOT, env: dict[str, str] | None = None
+def run_python(
+    args: list[str], env: dict[str, str] | None = None, cwd: Path = ROOT, timeout: float = 180
 ) -> subprocess.CompletedProcess:
-    """``python -m mesh_duality.app.cli ARGV`` in a fresh process: nothing registered by other tests
-    (e.g. the VTK formats), no display unless ``env`` gives one."""
+    """``python ARGS`` in a fresh process (this interpreter), its output read as UTF-8 text."""
     return subprocess.run(
-        [sys.executable, "-m", "mesh_duality.app.cli", *argv],
+        [sys.executable, *args],
         capture_output=True,
         text=True,
         encoding="utf-8",
+        env=env,
+        cwd=cwd,
+        timeout=timeout,
+    )
+
+
+def run_cli(
+    *argv: str, cwd: Path = ROOT, env: dict[str, str] | None = None, timeout: float = 180
+) -> subprocess.CompletedProcess:
+    """``python -m mesh_duality.app.cli ARGV`` in a fresh process: nothing registered by other tests
+    (e.g. the VTK formats), no display unless ``env`` gives one."""
+    return run_python(
+        ["-m", "mesh_duality.app.cli", *argv],
         env=headless_env() if env is None else env,
         cwd=cwd,
-        timeout=180,
+        timeout=timeout,
     )
 
 
 def python_output(code: str, env: dict[str, str] | None = None, timeout: float = 300) -> str:
     """The output of ``python -c CODE`` (dedented) in a fresh process started from this
     checkout (modules imported once per process), which must succeed."""
-    result = subprocess.run(
-        [sys.executable, "-c", textwrap.dedent(code)],
-        capture_output=True,
-        text=True,
-        encoding="utf-8",
-        env=env,
-        cwd=ROOT,
-        timeout=timeout,
-    )
+    result = run_python(["-c", textwrap.dedent(code)], env=env, timeout=timeout)
     assert result.returncode == 0, result.stderr
     return result.stdout.strip()

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +19,7 @@ from mesh_duality.core.smoothing.methods import (
     TAUBIN_MU,
     smooth,
 )
+from tests.cli_process import run_cli
 
 ROOT = Path(__file__).resolve().parent.parent
 JSON_KEYS = {
@@ -219,23 +218,7 @@ def test_malformed_values_are_usage_errors(capsys, tmp_path, sphere_file, bad):
 
 
 def test_subprocess_refusal_prints_one_line_and_exits_3(tmp_path, sphere_file):
-    result = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "mesh_duality.app.cli",
-            "smooth",
-            str(sphere_file),
-            "--lam",
-            "-1",
-            "-o",
-            str(tmp_path / "x.npz"),
-        ],
-        capture_output=True,
-        text=True,
-        encoding="utf-8",
-        cwd=ROOT,
-    )
+    result = run_cli("smooth", str(sphere_file), "--lam", "-1", "-o", str(tmp_path / "x.npz"))
     assert result.returncode == 3
     assert result.stderr.strip().splitlines() == [
         "error: λ must be > 0 (it scales the smoothing step), got -1.0"

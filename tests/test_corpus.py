@@ -13,8 +13,6 @@ from __future__ import annotations
 import importlib.util
 import json
 import math
-import subprocess
-import sys
 import tracemalloc
 from pathlib import Path
 
@@ -26,6 +24,7 @@ from mesh_duality.app.cli import main
 from mesh_duality.core import errors
 from mesh_duality.core.errors import MeshError
 from mesh_duality.core.io import read_mesh
+from tests.cli_process import run_cli, run_python
 
 ROOT = Path(__file__).resolve().parent.parent
 BAD = ROOT / "tests" / "data" / "bad"
@@ -172,35 +171,14 @@ def test_the_installed_command_exits_3_without_traceback():
         "codes = [main(['info', f]) for f in sys.argv[1:]]\n"
         "sys.exit(0 if codes == [3] * len(codes) else 1)\n"
     )
-    done = subprocess.run(
-        [sys.executable, "-c", code, *[str(BAD / f) for f in files]],
-        capture_output=True,
-        text=True,
-        encoding="utf-8",
-        cwd=ROOT,
-        env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"},
-        timeout=60,
-    )
+    env = {"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"}
+    done = run_python(["-c", code, *[str(BAD / f) for f in files]], env=env, timeout=60)
     assert done.returncode == 0, done.stderr
     lines = done.stderr.splitlines()
     assert len(lines) == len(files)
     assert all(line.startswith("error: ") for line in lines)
     assert "Traceback" not in done.stderr
-    single = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "mesh_duality.app.cli",
-            "info",
-            str(BAD / "three_faces_on_edge.off"),
-        ],
-        capture_output=True,
-        text=True,
-        encoding="utf-8",
-        cwd=ROOT,
-        env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"},
-        timeout=60,
-    )
+    single = run_cli("info", str(BAD / "three_faces_on_edge.off"), env=env, timeout=60)
     assert single.returncode == 3
     assert single.stderr.count("\n") == 1 and "3 or more faces" in single.stderr
 

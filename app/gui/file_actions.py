@@ -32,10 +32,13 @@ from ..loading import (
 )
 from ..sizes import GENERATED_BACKGROUND_FACES, is_large_file
 from .document import Document
+from .file_dialogs import open_dialog, save_dialog
 from .guard import qt_virtual
 from .panels.mesh_panel import MeshPanel
 
 MESH_FILTER = "Meshes (*.ply *.obj *.stl *.off *.vtk *.vtp *.npz);;All files (*)"
+DUAL_FILTER = "Dual (*.npz *.ply *.obj *.vtp)"
+RESULT_FILTER = "Meshes (*.ply *.npz *.vtp *.vtk *.obj *.off)"
 MAX_RECENT = 8
 
 
@@ -65,9 +68,7 @@ class FileActions:
 
     # ------------------------------------------------------------------ files
     def open_dialog(self) -> None:
-        path, _ = QFileDialog.getOpenFileName(self, "Open mesh", str(Path.cwd()), MESH_FILTER)
-        if path:
-            self.open_mesh(Path(path))
+        open_dialog(self, "Open mesh", MESH_FILTER, self.open_mesh)
 
     def open_mesh(
         self,
@@ -203,13 +204,8 @@ class FileActions:
         return self.open_mesh(path)
 
     def save_dual_dialog(self) -> None:
-        if self.document.dual is None:
-            return
-        path, _ = QFileDialog.getSaveFileName(
-            self, "Save dual", "dual.npz", "Dual (*.npz *.ply *.obj *.vtp)"
-        )
-        if path:
-            self.save_dual(Path(path))
+        if self.document.dual is not None:
+            save_dialog(self, "Save dual", "dual.npz", DUAL_FILTER, self.save_dual)
 
     def save_dual(self, path: Path) -> bool:
         try:
@@ -236,14 +232,7 @@ class FileActions:
         if result is None:
             self.show_error("Nothing to save", "This tab has no computed mesh yet.")
             return
-        path, _ = QFileDialog.getSaveFileName(
-            self,
-            "Save result",
-            f"{result.name}.ply",
-            "Meshes (*.ply *.npz *.vtp *.vtk *.obj *.off)",
-        )
-        if path:
-            self.save_result(Path(path))
+        save_dialog(self, "Save result", f"{result.name}.ply", RESULT_FILTER, self.save_result)
 
     def save_result(self, path: Path) -> bool:
         """Write the current tab's mesh with its fields (PLY/NPZ/VTK keep them)."""
@@ -273,9 +262,7 @@ class FileActions:
         return True
 
     def export_csv_dialog(self) -> None:
-        path, _ = QFileDialog.getSaveFileName(self, "Export plot data", "plot.csv", "CSV (*.csv)")
-        if path:
-            self.export_csv(Path(path))
+        save_dialog(self, "Export plot data", "plot.csv", "CSV (*.csv)", self.export_csv)
 
     def export_csv(self, path: Path) -> bool:
         """The current tab's plot data as CSV; shorter columns are padded with blanks."""

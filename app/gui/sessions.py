@@ -15,10 +15,6 @@ import json
 import math
 from pathlib import Path
 
-from PySide6.QtWidgets import (
-    QFileDialog,
-)
-
 from ...core.io import atomic_write
 from ..schema import (
     Bool,
@@ -31,7 +27,9 @@ from ..schema import (
     Vector3,
     check_depth,
 )
+from .file_dialogs import open_dialog, save_dialog
 
+SESSION_FILTER = "Sessions (*.mdsession *.json)"
 MAX_SESSION_BYTES = 1_000_000
 """Largest session file (a saved one is about 1 kB)."""
 CAMERA = Table(
@@ -79,11 +77,7 @@ class Sessions:
         }
 
     def save_session_dialog(self) -> None:
-        path, _ = QFileDialog.getSaveFileName(
-            self, "Save session", "demo.mdsession", "Sessions (*.mdsession *.json)"
-        )
-        if path:
-            self.save_session(Path(path))
+        save_dialog(self, "Save session", "demo.mdsession", SESSION_FILTER, self.save_session)
 
     def save_session(self, path: Path) -> bool:
         text = json.dumps(self.session_state(), indent=2)
@@ -95,11 +89,7 @@ class Sessions:
         return True
 
     def open_session_dialog(self) -> None:
-        path, _ = QFileDialog.getOpenFileName(
-            self, "Open session", str(Path.cwd()), "Sessions (*.mdsession *.json)"
-        )
-        if path:
-            self.open_session(Path(path))
+        open_dialog(self, "Open session", SESSION_FILTER, self.open_session)
 
     def read_session(self, path: Path) -> dict:
         """The checked contents of the session file ``path`` (nothing is applied);

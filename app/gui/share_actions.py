@@ -20,9 +20,10 @@ import tempfile
 from pathlib import Path
 
 from PySide6.QtCore import QObject, QProcess, Qt, Signal
-from PySide6.QtWidgets import QApplication, QFileDialog, QInputDialog, QProgressDialog
+from PySide6.QtWidgets import QApplication, QInputDialog, QProgressDialog
 
 from ...core.io import write_mesh
+from .file_dialogs import save_dialog
 
 ANIMATION_FILTER = "Animations (*.mp4 *.gif)"
 
@@ -87,11 +88,13 @@ def export_animation_dialog(window) -> None:
         kind, ok = QInputDialog.getItem(window, "Export animation", "Replay", KINDS, 0, False)
         if not ok:
             return
-    path, _ = QFileDialog.getSaveFileName(
-        window, "Export animation", f"{kind}.mp4", ANIMATION_FILTER
+    save_dialog(
+        window,
+        "Export animation",
+        f"{kind}.mp4",
+        ANIMATION_FILTER,
+        lambda path: export_animation(window, path, kind),
     )
-    if path:
-        export_animation(window, Path(path), kind)
 
 
 class AnimationExport(QObject):
@@ -190,13 +193,14 @@ def export_animation(
 
 
 def export_web_page_dialog(window) -> None:
-    if window.document.mesh is None:
-        return
-    path, _ = QFileDialog.getSaveFileName(
-        window, "Export web page", "mesh.html", "Web page (*.html)"
-    )
-    if path:
-        export_web_page(window, Path(path))
+    if window.document.mesh is not None:
+        save_dialog(
+            window,
+            "Export web page",
+            "mesh.html",
+            "Web page (*.html)",
+            lambda path: export_web_page(window, path),
+        )
 
 
 def export_web_page(window, path: Path, view: str = "both") -> bool:

@@ -95,6 +95,38 @@ def test_save_dual_from_the_window(window, tmp_path):
     assert load_dual(path).n_dual_faces == 2904
 
 
+def test_save_dialogs_write_the_chosen_file_and_nothing_when_cancelled(
+    window, tmp_path, monkeypatch
+):
+    import json
+
+    from PySide6.QtWidgets import QFileDialog
+
+    from mesh_duality.core.io.dual import load_dual
+
+    out = tmp_path / "chosen"
+    out.mkdir()
+    chosen = {"path": ""}
+    asked = []
+
+    def answer(parent, title, name, filters):
+        asked.append((title, name))
+        return chosen["path"], filters
+
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(answer))
+    window.save_dual_dialog()  # cancelled
+    window.save_session_dialog()
+    assert asked == [("Save dual", "dual.npz"), ("Save session", "demo.mdsession")]
+    assert list(out.iterdir()) == []
+    chosen["path"] = str(out / "cow-dual.npz")
+    window.save_dual_dialog()
+    assert load_dual(out / "cow-dual.npz").n_dual_faces == 2904
+    chosen["path"] = str(out / "demo.mdsession")
+    window.save_session_dialog()
+    session = json.loads((out / "demo.mdsession").read_text("utf-8"))
+    assert session["mesh"] == str(window.document.path.resolve())
+
+
 def test_in_place_view_updates_never_write_into_the_mesh(window):
     from mesh_duality.app.gui.panels.mesh_panel import MeshPanel
 

@@ -26,7 +26,6 @@ from PySide6.QtCore import Qt, QTimer
 from PySide6.QtGui import QColor
 from PySide6.QtWidgets import (
     QAbstractButton,
-    QFileDialog,
     QGraphicsDropShadowEffect,
     QListWidgetItem,
     QWidget,
@@ -47,6 +46,7 @@ from ...lessons.loader import (
 )
 from ...loading import load_mesh
 from ...schema import Int, Maybe, Table, Text
+from ..file_dialogs import open_dialog
 from ..guard import qt_virtual
 from ..views import MeshView
 from .base import Panel
@@ -153,12 +153,8 @@ class LearnPanel(LearnLayout, Panel):
             self.step_status.setText(f"<span style='color:#9b1c1c'>{html.escape(message)}</span>")
 
     def open_dialog(self) -> None:
-        start = (
-            str(self.lesson.path.parent) if self.lesson and self.lesson.path else str(Path.cwd())
-        )
-        path, _ = QFileDialog.getOpenFileName(self, "Open lesson", start, LESSON_FILTER)
-        if path:
-            self.open_lesson(Path(path))
+        start = self.lesson.path.parent if self.lesson and self.lesson.path else None
+        open_dialog(self, "Open lesson", LESSON_FILTER, self.open_lesson, start)
 
     def _open_builtin(self) -> None:
         lessons = builtin_lessons()

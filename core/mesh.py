@@ -7,6 +7,8 @@ Points are (nV, 3) float64 and faces (nF, 3) int64, both read-only. Relations li
 
 from __future__ import annotations
 
+from typing import Generic, NoReturn, TypeVar, overload
+
 import numpy as np
 
 from . import kernels
@@ -210,6 +212,32 @@ def geometry_problems(points: np.ndarray, faces: np.ndarray) -> list[Problem]:
     return found
 
 
+T = TypeVar("T")
+
+
+class _FromTopology(Generic[T]):
+    """A read-only attribute of :class:`TriMesh` that is the relation of the same name of
+    its :class:`core.topology.Topology` (the one property all of them are)."""
+
+    def __init__(self, doc: str | None = None) -> None:
+        self.__doc__ = doc
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    @overload
+    def __get__(self, mesh: None, owner: type | None = None) -> _FromTopology[T]: ...
+    @overload
+    def __get__(self, mesh: TriMesh, owner: type | None = None) -> T: ...
+    def __get__(self, mesh: TriMesh | None, owner: type | None = None) -> T | _FromTopology[T]:
+        if mesh is None:
+            return self
+        return getattr(mesh.topology, self.name)
+
+    def __set__(self, mesh: TriMesh, value: object) -> NoReturn:
+        raise AttributeError(f"property {self.name!r} of 'TriMesh' object has no setter")
+
+
 class TriMesh:
     """A validated, immutable 2-manifold triangle mesh ``M = (P, F)``.
 
@@ -311,78 +339,30 @@ class TriMesh:
         )
 
     # ------------------------------------------------------------------ relations
-    @property
-    def edges(self) -> np.ndarray:
-        """(nE, 2) int64 undirected edges ``(i, j)``, ``i < j``."""
-        return self._topology.edges
-
-    @property
-    def n_edges(self) -> int:
-        return self._topology.n_edges
-
-    @property
-    def edge_faces(self) -> np.ndarray:
-        return self._topology.edge_faces
-
-    @property
-    def face_faces(self) -> np.ndarray:
-        """FF (nF, 3): face across edge ``(faces[f,c], faces[f,(c+1)%3])``; -1 on the boundary."""
-        return self._topology.face_faces
-
-    @property
-    def vertex_faces(self) -> CSR:
-        """VF in fan order (PAPER-NOTES convention 2)."""
-        return self._topology.vertex_faces
-
-    @property
-    def vertex_vertices(self) -> CSR:
-        """VV in fan order: ``a_1 .. a_k`` (plus ``a_{k+1}`` for boundary vertices)."""
-        return self._topology.vertex_vertices
-
-    @property
-    def vertex_valence(self) -> np.ndarray:
-        """Number of faces incident to each vertex (Table 1's ``k``)."""
-        return self._topology.vertex_valence
-
-    @property
-    def boundary_edges(self) -> np.ndarray:
-        return self._topology.boundary_edges
-
-    @property
-    def boundary_vertices(self) -> np.ndarray:
-        return self._topology.boundary_vertices
-
-    @property
-    def internal_vertices(self) -> np.ndarray:
-        return self._topology.internal_vertices
-
-    @property
-    def boundary_loops(self) -> list[np.ndarray]:
-        return self._topology.boundary_loops
-
-    @property
-    def n_boundary_loops(self) -> int:
-        return self._topology.n_boundary_loops
-
-    @property
-    def face_components(self) -> np.ndarray:
-        return self._topology.face_components
-
-    @property
-    def n_components(self) -> int:
-        return self._topology.n_components
-
-    @property
-    def euler_characteristic(self) -> int:
-        return self._topology.euler_characteristic
-
-    @property
-    def genus(self) -> int:
-        return self._topology.genus
-
-    @property
-    def is_closed(self) -> bool:
-        return self._topology.is_closed
+    # each the relation of the same name of the mesh's Topology, built once and shared
+    edges = _FromTopology[np.ndarray]("(nE, 2) int64 undirected edges ``(i, j)``, ``i < j``.")
+    n_edges = _FromTopology[int]()
+    edge_faces = _FromTopology[np.ndarray]()
+    face_faces = _FromTopology[np.ndarray](
+        "FF (nF, 3): face across edge ``(faces[f,c], faces[f,(c+1)%3])``; -1 on the boundary."
+    )
+    vertex_faces = _FromTopology[CSR]("VF in fan order (PAPER-NOTES convention 2).")
+    vertex_vertices = _FromTopology[CSR](
+        "VV in fan order: ``a_1 .. a_k`` (plus ``a_{k+1}`` for boundary vertices)."
+    )
+    vertex_valence = _FromTopology[np.ndarray](
+        "Number of faces incident to each vertex (Table 1's ``k``)."
+    )
+    boundary_edges = _FromTopology[np.ndarray]()
+    boundary_vertices = _FromTopology[np.ndarray]()
+    internal_vertices = _FromTopology[np.ndarray]()
+    boundary_loops = _FromTopology[list[np.ndarray]]()
+    n_boundary_loops = _FromTopology[int]()
+    face_components = _FromTopology[np.ndarray]()
+    n_components = _FromTopology[int]()
+    euler_characteristic = _FromTopology[int]()
+    genus = _FromTopology[int]()
+    is_closed = _FromTopology[bool]()
 
     # ------------------------------------------------------------------ geometry
     @cached_property

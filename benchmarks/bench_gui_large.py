@@ -43,6 +43,7 @@ files over 4 MiB load in a worker thread). It prints
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import resource
 import subprocess
@@ -60,7 +61,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import bench_gui_screen as polled  # noqa: E402
 from _common import cpu_name  # noqa: E402
-from bench_gui_smoothing import _percentiles, _under_xvfb, bare_copies  # noqa: E402
+from bench_gui_smoothing import _percentiles, _under_xvfb, bare_copies, wait_for  # noqa: E402
 
 MOVES = 30
 ENTRY_POINT = "import sys; from mesh_duality.app.cli import main; sys.exit(main())"
@@ -154,13 +155,7 @@ def main(argv: list[str]) -> int:
     timer.setInterval(10)
     timer.timeout.connect(lambda: ticks.append(time.perf_counter()))
 
-    def pump(condition, timeout: float = 600.0) -> None:
-        end = time.perf_counter() + timeout
-        while not condition():
-            if time.perf_counter() > end:
-                raise TimeoutError("timed out")
-            app.processEvents()
-            time.sleep(0.001)
+    pump = functools.partial(wait_for, app, timeout=600.0, pause=0.001)
 
     # ---------------------------------------------------------------- open in the background
     timer.start()

@@ -47,6 +47,7 @@ after a drag) has finished, and the median over all blocks is used.
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import shutil
 import sys
@@ -164,6 +165,19 @@ def _percentiles(values: list[float]) -> str:
     )
 
 
+def wait_for(
+    app, condition, timeout: float = 60.0, what: str = "timed out", pause: float = 0.0005
+) -> None:
+    """Process Qt's events (sleeping ``pause`` s between rounds) until ``condition()``;
+    TimeoutError ``what`` after ``timeout`` s."""
+    end = time.perf_counter() + timeout
+    while not condition():
+        if time.perf_counter() > end:
+            raise TimeoutError(what)
+        app.processEvents()
+        time.sleep(pause)
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--mesh", default="mannequin-devil.off", help="asset to subdivide once")
@@ -197,13 +211,7 @@ def main(argv: list[str]) -> int:
     panel = window.panel(SmoothingPanel)
     window.tabs.setCurrentWidget(panel)
 
-    def pump(condition, timeout: float = 60.0) -> None:
-        end = time.perf_counter() + timeout
-        while not condition():
-            if time.perf_counter() > end:
-                raise TimeoutError("the Smoothing tab did not finish in time")
-            app.processEvents()
-            time.sleep(0.0005)
+    pump = functools.partial(wait_for, app, what="the Smoothing tab did not finish in time")
 
     settled = panel.settled
     # a step ends when its views show its request (a job may then compute the next value

@@ -12,7 +12,7 @@ from ...core.mesh import TriMesh
 from ...core.theorem import theorem1_residuals
 from ..loading import load_mesh
 from . import options
-from .output import emit_json, print_table1, warn_problems
+from .output import emit_json, print_fields, print_table1, warn_problems
 
 NAME = "dual"
 HELP = "build the barycentric dual, report its counts and Table 1 classes, save it"
@@ -22,6 +22,8 @@ DESCRIPTION = (
     "save it so it can be reconstructed from alone (reconstruct --from-dual)."
 )
 
+FIELD_WIDTH = 15
+"""Width of the label column of the plain-text output."""
 COUNTING = (
     "convention 6: n'_V = faces, n'_E = interior edges, n'_F = closed dual faces "
     "(internal vertices); open chains of boundary vertices are not counted as faces"
@@ -64,19 +66,27 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(report)
         return 0
-    print(f"dual of        {args.mesh}")
-    print(f"dual vertices  {report['n_dual_vertices']}  (= faces)")
-    print(f"dual edges     {report['n_dual_edges']}  (= interior edges)")
-    print(f"dual faces     {report['n_dual_faces']} closed + {report['n_open_chains']} open chains")
-    print(
-        f"chi(M')        {report['euler_characteristic']}  "
-        f"(chi(M) = {report['primal_euler_characteristic']}; {COUNTING})"
+    chi, chi_primal = report["euler_characteristic"], report["primal_euler_characteristic"]
+    print_fields(
+        (
+            ("dual of", args.mesh),
+            ("dual vertices", f"{report['n_dual_vertices']}  (= faces)"),
+            ("dual edges", f"{report['n_dual_edges']}  (= interior edges)"),
+            (
+                "dual faces",
+                f"{report['n_dual_faces']} closed + {report['n_open_chains']} open chains",
+            ),
+            ("chi(M')", f"{chi}  (chi(M) = {chi_primal}; {COUNTING})"),
+        ),
+        FIELD_WIDTH,
     )
     print_table1("Table 1 classes of the dual faces:", report["valence_classes"])
-    print(
-        f"Theorem 1      max relative residual {report['theorem1_max_relative_residual']:.2e} "
+    theorem = (
+        f"max relative residual {report['theorem1_max_relative_residual']:.2e} "
         f"over {report['internal_vertices_checked']} internal vertices"
     )
+    rows = [("Theorem 1", theorem)]
     if args.output:
-        print(f"saved          {args.output}")
+        rows.append(("saved", args.output))
+    print_fields(rows, FIELD_WIDTH)
     return 0

@@ -9,7 +9,7 @@ from ...core.mesh import TriMesh
 from ...core.table1 import class_counts
 from ..loading import load_mesh
 from . import options
-from .output import emit_json, print_table1, warn_problems
+from .output import emit_json, print_fields, print_table1, warn_problems
 
 NAME = "info"
 HELP = "counts, Euler characteristic, genus, boundary and Table 1 classes of a mesh"
@@ -46,14 +46,19 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(facts)
         return 0
-    print(f"mesh            {args.mesh}")
-    print(f"vertices        {facts['n_vertices']}")
-    print(f"edges           {facts['n_edges']} ({facts['n_boundary_edges']} on the boundary)")
-    print(f"faces           {facts['n_faces']}")
-    print(f"boundary loops  {facts['boundary_loops']}")
-    print(f"components      {facts['components']}")
-    print(f"Euler char.     {facts['euler_characteristic']}  (V - E + F, referenced vertices)")
-    print(f"genus           {facts['genus']}")
-    print(f"closed          {'yes' if facts['is_closed'] else 'no'}")
+    print_fields(
+        (
+            ("mesh", args.mesh),
+            ("vertices", facts["n_vertices"]),
+            ("edges", f"{facts['n_edges']} ({facts['n_boundary_edges']} on the boundary)"),
+            ("faces", facts["n_faces"]),
+            ("boundary loops", facts["boundary_loops"]),
+            ("components", facts["components"]),
+            ("Euler char.", f"{facts['euler_characteristic']}  (V - E + F, referenced vertices)"),
+            ("genus", facts["genus"]),
+            ("closed", "yes" if facts["is_closed"] else "no"),
+        ),
+        width=16,
+    )
     print_table1("Table 1 classes (k = faces at a vertex):", facts["valence_classes"])
     return 0

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
+from collections.abc import Iterable
 from typing import Any
 
 from ...core.mesh import TriMesh
@@ -29,6 +30,13 @@ def warn_problems(mesh: TriMesh, prefix: str = "") -> None:
     """One ``warning:`` line for each of ``mesh.warnings()`` (suspicious but valid)."""
     for problem in mesh.warnings():
         warn(prefix + problem.message)
+
+
+def print_fields(fields: Iterable[tuple[str, object]], width: int) -> None:
+    """One line per ``(label, value)``: the label in a column ``width`` characters wide,
+    then the value."""
+    for label, value in fields:
+        print(f"{label:<{width}}{value}")
 
 
 def print_table1(heading: str, counts: dict[str, int]) -> None:

@@ -44,6 +44,15 @@ class JobStatus:
         self._job_logged: dict[str, float] = {}  # key -> when it was last logged
         self._job_start: dict[str, float] = {}
 
+    def _connect_status_bar(self) -> None:
+        """Keep the counts current with the document and the progress with the runner's
+        jobs (once every other part of the window is built)."""
+        for changed in (self.document.mesh_changed, self.document.geometry_changed):
+            changed.connect(self._update_status)
+        self.runner.started.connect(self._job_started)
+        self.runner.finished.connect(self._job_finished)
+        self.runner.progressed.connect(self._job_progress)
+
     def _update_status(self) -> None:
         mesh = self.document.mesh
         if mesh is None:

@@ -111,11 +111,7 @@ class MainWindow(FileActions, Sessions, MenusAndToolbar, JobStatus, QMainWindow)
         self.toolbar.setObjectName("mainToolbar")
         self._build_menus()
         self._build_toolbar()
-        self.document.mesh_changed.connect(self._update_status)
-        self.document.geometry_changed.connect(self._update_status)
-        self.runner.started.connect(self._job_started)
-        self.runner.finished.connect(self._job_finished)
-        self.runner.progressed.connect(self._job_progress)
+        self._connect_status_bar()
         self.tabs.currentChanged.connect(self._tab_changed)
         for view in self.tabs.currentWidget().views:
             view.ensure_created()  # see MeshView.ensure_created; other tabs make theirs later

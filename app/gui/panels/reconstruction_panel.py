@@ -53,6 +53,9 @@ from ...scene.reconstruction_session import (
     step_texts,
     surface_polydata,
 )
+from ...scene.replay import NEWEST_COLOUR, OTHER_SEEDS_COLOUR, SEED_COLOUR, VISITED_COLOUR
+from ...scene.replay import PROPAGATION_MODES as COLOUR_MODES
+from ...scene.smoothing import NAN_COLOUR  # (undetermined vertices: no seed reached them)
 from ...schema import Choice, Table
 from .base import Panel, ResultMesh
 from .base import guarded as _guarded
@@ -64,17 +67,10 @@ METHOD_LABELS = {
     "least-squares": "least squares (eq. 6)",
     "auto": "auto",
 }
-COLOUR_MODES = ("newest faces", "BFS depth")
 AXES = ("x", "y", "z")
 MAX_KERNEL_SLIDERS = 8
-NAN_COLOUR = "#d9d9d9"
-"""Undetermined vertices (no seed reached them)."""
 NONFINITE_COLOUR = "#ff00ff"
 """Vertices whose reconstruction overflowed (drawn above the colour range)."""
-SEED_COLOUR = "#e41a1c"
-OTHER_SEEDS_COLOUR = "#ff7f00"
-VISITED_COLOUR = "#4a90c2"
-NEWEST_COLOUR = "#ff7f00"
 TASK_KEY = "reconstruction"
 
 

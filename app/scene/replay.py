@@ -17,7 +17,8 @@ No widgets and no Qt: the figures and the command line use these off-screen.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, fields
 
 import numpy as np
 import pyvista as pv
@@ -43,6 +44,11 @@ class Lines:
     other_seeds: float = 2.0
     seed_points: float = 14.0
     edges: float = 1.0
+
+    def scaled(self, px: Callable[[float], float]) -> Lines:
+        """Each size through ``px`` (a renderer's scale to its panel, e.g.
+        :meth:`app.figures.render.OffscreenRenderer.px`)."""
+        return Lines(*(px(getattr(self, f.name)) for f in fields(self)))
 
 
 def add_propagation_step(

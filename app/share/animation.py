@@ -174,6 +174,19 @@ def _bar(cmap: str, clim: tuple[float, float], title: str, size: tuple[int, int]
     return colorbar(cmap, clim, title, height, scale, None, fmt)
 
 
+def _panel_size(size: tuple[int, int], bar_width: int, n_panels: int = 1) -> tuple[int, int]:
+    """Each of ``n_panels`` side by side below the header, beside a colour bar
+    ``bar_width`` wide, rounded down to even pixels."""
+    width, height = (size[0] - bar_width) // n_panels, size[1] - _header_height(size)
+    return width - width % 2, height - height % 2
+
+
+def _n_frames(kind: str, fps: float, seconds: float | None) -> int:
+    """Frames of ``seconds`` at ``fps`` (the kind's :data:`DEFAULT_SECONDS` when None), at
+    least 2."""
+    return max(2, round(fps * (seconds or DEFAULT_SECONDS[kind])))
+
+
 def _camera(points: np.ndarray, panel: tuple[int, int]) -> CameraPose:
     return principal_view(points, aspect=panel[0] / panel[1], fill=0.9)
 
@@ -197,7 +210,7 @@ def reconstruction_animation(
             "nothing to replay: "
             + (result.reason or "the reconstruction visited no face (no seed edge)")
         )
-    n_frames = max(2, round(fps * (seconds or DEFAULT_SECONDS["reconstruction"])))
+    n_frames = _n_frames("reconstruction", fps, seconds)
     n_states = order.shape[0] + 1  # step 0 (seeds only) … every visited face
     if n_states > n_frames:  # states shown: the steps of the frames only
         steps = np.unique(np.rint(np.linspace(0, order.shape[0], n_frames)).astype(np.int64))
@@ -206,17 +219,18 @@ def reconstruction_animation(
     frames = frame_states(steps.shape[0], n_frames)
     depth = np.asarray(result.face_depth)
     top_depth = int(depth[order].max(initial=0))
-    bar_w = _bar_width(size) if mode == "BFS depth" else 0
-    panel = (size[0] - bar_w, size[1] - _header_height(size))
-    panel = (panel[0] - panel[0] % 2, panel[1] - panel[1] % 2)
+    with_bar = mode == "BFS depth"  # (the depth's colours carry numbers)
+    panel = _panel_size(size, _bar_width(size) if with_bar else 0)
     points = np.asarray(mesh.points, dtype=np.float64)
     camera = _camera(points, panel)
     depth_cmap = palette or DEPTH_CMAP
-    bar = _bar(depth_cmap, (0, max(top_depth, 1)), "BFS depth", size, "{:.0f}") if bar_w else None
+    bar = (
+        _bar(depth_cmap, (0, max(top_depth, 1)), "BFS depth", size, "{:.0f}") if with_bar else None
+    )
 
     def draw(r: OffscreenRenderer, step: object) -> Image.Image:
         s = int(step)  # type: ignore[call-overload]
-        lines = replay.Lines(*(r.px(v) for v in (8.0, 2.0, 14.0, 1.0)))
+        lines = replay.Lines().scaled(r.px)
 
         def build(pl: pv.Plotter) -> None:
             replay.add_propagation_step(
@@ -280,13 +294,10 @@ def smoothing_animation(
     top = max(metrics.upper_value(e, True, SMOOTHING_PERCENTILE) for pair in errors for e in pair)
     clim = (0.0, nice_ceiling(top))
     lut = error_lookup_table(palette)
-    bar_w = _bar_width(size)
-    height = size[1] - _header_height(size)
-    half = ((size[0] - bar_w) // 2, height)
-    half = (half[0] - half[0] % 2, half[1] - half[1] % 2)
+    half = _panel_size(size, _bar_width(size), 2)
     camera = _camera(np.asarray(mesh.points), half)
     bar = _bar(palette, clim, "d_v", size, "{:.3g}")
-    frames = frame_states(iterations + 1, max(2, round(fps * (seconds or 6.0))))
+    frames = frame_states(iterations + 1, _n_frames("smoothing", fps, seconds))
     noise_text = "no noise" if noise is None else f"{noise[0]} noise σ = {noise[1]:g} ℓ̄"
 
     def draw(r: OffscreenRenderer, k: object) -> Image.Image:
@@ -336,17 +347,15 @@ def noise_animation(
     if rings < 0:
         raise AnimationError("the noise experiment determined no vertex along a BFS")
     clim = replay.noise_clim(result.d_v, depth)
-    bar_w = _bar_width(size)
-    panel = (size[0] - bar_w, size[1] - _header_height(size))
-    panel = (panel[0] - panel[0] % 2, panel[1] - panel[1] % 2)
+    panel = _panel_size(size, _bar_width(size))
     points = np.asarray(mesh.points, dtype=np.float64)
     camera = _camera(points, panel)
     bar = _bar(palette, clim, "log10 d_v", size, "decades")
-    frames = frame_states(rings + 1, max(2, round(fps * (seconds or 6.0))))
+    frames = frame_states(rings + 1, _n_frames("noise", fps, seconds))
 
     def draw(r: OffscreenRenderer, ring: object) -> Image.Image:
         ring = int(ring)  # type: ignore[call-overload]
-        lines = replay.Lines(*(r.px(v) for v in (8.0, 2.0, 14.0, 1.0)))
+        lines = replay.Lines().scaled(r.px)
 
         def build(pl: pv.Plotter) -> None:
             replay.add_noise_rings(

@@ -537,19 +537,6 @@ def _python_bfs(neighbours: list[list[int]]) -> list[int]:
     return order
 
 
-def _face_tables(
-    faces: np.ndarray, across: list[list[int]], order: list[int]
-) -> tuple[np.ndarray, list[list[int]]]:
-    """The dual engine's face tables written out in plain Python for faces taken in
-    ``order``: each face's vertices ascending (N_FV's row) and its FF neighbours ascending
-    by index, as their ranks in ``order``, −1 padded (N_FF's row)."""
-    rank = np.empty(len(order), dtype=np.int64)
-    rank[order] = np.arange(len(order))
-    corners = np.sort(faces[order], axis=1)
-    neighbours = [sorted(g for g in across[f] if g >= 0) for f in order]
-    return corners, [[int(rank[g]) for g in row] + [-1] * (3 - len(row)) for row in neighbours]
-
-
 @needs_jit
 def test_dual_engine_face_tables_are_a_bfs_of_ff_by_a_python_reference():
     """The dual engine's face tables, built with the BFS (first engine of a mesh) and from
@@ -572,7 +559,12 @@ def test_dual_engine_face_tables_are_a_bfs_of_ff_by_a_python_reference():
         for k, (u, v) in enumerate(((a, b), (b, c), (c, a))):
             others = [g for g in by_edge[(min(u, v), max(u, v))] if g != f]
             across[f][k] = others[0] if others else -1
-    corners, neighbours = _face_tables(faces, across, _python_bfs(across))
+    order = _python_bfs(across)
+    rank = np.empty(len(order), dtype=np.int64)
+    rank[order] = np.arange(len(order))
+    corners = np.sort(faces[order], axis=1)
+    neighbours = [sorted(g for g in across[f] if g >= 0) for f in order]
+    neighbours = [[int(rank[g]) for g in row] + [-1] * (3 - len(row)) for row in neighbours]
     for _ in range(2):  # the first engine finds the order, the second reuses it
         engine = _DualNumba(mesh, "uniform")
         np.testing.assert_array_equal(engine.corners, corners)
@@ -583,9 +575,10 @@ def test_dual_engine_face_tables_are_a_bfs_of_ff_by_a_python_reference():
 def test_at_scale_the_dual_engine_takes_its_bfs_order_from_the_topology_pass():
     """From 10⁵ faces the compiled topology pass gives the faces' BFS order with the
     components: the order of a plain-Python BFS of FF, and the engine's tables built from
-    it are the rows written out in plain Python (grid with a boundary, faces shuffled)."""
+    it are the ones the engine's own BFS pass writes (grid with a boundary, faces shuffled)."""
 
     from mesh_duality.core import kernels as jit
+    from mesh_duality.core.kernels import engines as _engine_kernels
     from mesh_duality.core.smoothing.engines import _DualNumba
     from mesh_duality.core.topology import components_numpy
 
@@ -593,11 +586,15 @@ def test_at_scale_the_dual_engine_takes_its_bfs_order_from_the_topology_pass():
     faces = grid.faces[np.random.default_rng(5).permutation(grid.n_faces)]
     mesh = TriMesh(grid.points, faces)
     assert mesh.n_faces >= jit.MIN_FACES  # (the compiled pass's size)
-    across = mesh.face_faces.tolist()
-    order = _python_bfs(across)
+    order = _python_bfs(mesh.face_faces.tolist())
     np.testing.assert_array_equal(mesh.topology.face_bfs_order, order)
     np.testing.assert_array_equal(mesh.topology.face_components, components_numpy(mesh.face_faces))
     engine = _DualNumba(mesh, "uniform")
-    corners, neighbours = _face_tables(faces, across, order)
+    corners = np.empty_like(engine.corners)
+    neighbours = np.empty_like(engine.neighbours)
+    own_order, rank = np.empty(mesh.n_faces, np.int64), np.empty(mesh.n_faces, np.int64)
+    _engine_kernels.bfs_dual_face_rows(mesh.faces, mesh.face_faces, own_order, rank, corners,
+                                       neighbours)  # fmt: skip
+    np.testing.assert_array_equal(own_order, order)
     np.testing.assert_array_equal(engine.corners, corners)
     np.testing.assert_array_equal(engine.neighbours, neighbours)

@@ -81,35 +81,3 @@ def counting_sort(keys, n_keys):  # pragma: no cover - compiled
         order[fill[k]] = i
         fill[k] += 1
     return start, order
-
-
-@jit
-def breadth_first(indptr, indices):  # pragma: no cover - compiled
-    """Breadth-first traversal of a graph given as CSR rows: each component from its
-    smallest node, a node's neighbours in row order. Negative entries are no neighbour, so
-    a padded (n, k) table is its ravel with ``indptr = 0, k, 2k, …``. Returns ``(labels,
-    order)``: each node's component, numbered in the order of their smallest nodes (as
-    scipy numbers them), and the nodes in the order visited."""
-    n = indptr.shape[0] - 1
-    labels = np.full(n, -1, dtype=np.int64)
-    order = np.empty(n, dtype=np.int64)
-    head = 0
-    tail = 0
-    n_components = 0
-    for root in range(n):
-        if labels[root] >= 0:
-            continue
-        labels[root] = n_components
-        order[tail] = root
-        tail += 1
-        while head < tail:
-            node = order[head]
-            head += 1
-            for e in range(indptr[node], indptr[node + 1]):
-                j = indices[e]
-                if j >= 0 and labels[j] < 0:
-                    labels[j] = n_components
-                    order[tail] = j
-                    tail += 1
-        n_components += 1
-    return labels, order

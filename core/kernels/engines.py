@@ -6,18 +6,37 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._compile import breadth_first, sort3
 from ._compile import inline as _inline
 from ._compile import kernel as _kernel
+from ._compile import sort3
 
 
 @_kernel
 def bfs_order(indptr, indices):  # pragma: no cover - compiled
-    """Breadth-first order of a graph given as CSR rows (:func:`breadth_first`: each
-    component from its smallest node; negative entries are no neighbour, so a padded (n, k)
-    table is its ravel with ``indptr = 0, k, 2k, …``): a Cuthill–McKee-like locality order
-    in one linear pass."""
-    return breadth_first(indptr, indices)[1]
+    """Breadth-first order of a graph given as CSR rows (each component from its smallest
+    node): a Cuthill–McKee-like locality order in one linear pass. Negative entries are
+    no neighbour, so a padded (n, k) table is its ravel with ``indptr = 0, k, 2k, …``."""
+    n = indptr.shape[0] - 1
+    order = np.empty(n, dtype=np.int64)
+    seen = np.zeros(n, dtype=np.bool_)
+    head = 0
+    tail = 0
+    for root in range(n):
+        if seen[root]:
+            continue
+        seen[root] = True
+        order[tail] = root
+        tail += 1
+        while head < tail:
+            node = order[head]
+            head += 1
+            for e in range(indptr[node], indptr[node + 1]):
+                j = indices[e]
+                if j >= 0 and not seen[j]:
+                    seen[j] = True
+                    order[tail] = j
+                    tail += 1
+    return order
 
 
 @_kernel
@@ -89,6 +108,35 @@ def dual_face_rows(
         _face_row(faces, face_faces, face_order[i], i, rank, corners, neighbours)
 
 
+@_kernel(writes=4)
+def bfs_dual_face_rows(faces, face_faces, order, rank, corners, neighbours):  # pragma: no cover
+    """:func:`bfs_order` of the padded FF table and :func:`dual_face_rows` of all faces in
+    that order, in one pass: a face's row is written as it leaves the queue, when every
+    neighbour of it has been given its rank (the ones seen before, and the ones it puts in
+    the queue). Fills ``order``, its inverse ``rank`` and the two tables."""
+    m = faces.shape[0]
+    for f in range(m):
+        rank[f] = -1
+    head = 0
+    tail = 0
+    for root in range(m):
+        if rank[root] >= 0:
+            continue
+        rank[root] = tail
+        order[tail] = root
+        tail += 1
+        while head < tail:
+            f = order[head]
+            for k in range(3):
+                g = face_faces[f, k]
+                if g >= 0 and rank[g] < 0:
+                    rank[g] = tail
+                    order[tail] = g
+                    tail += 1
+            _face_row(faces, face_faces, f, head, rank, corners, neighbours)
+            head += 1
+
+
 @_kernel(writes=3)
 def dual_vertex_rows(corners, vertex_order, vf_indptr, vf_faces):  # pragma: no cover
     """From the face table ``corners`` (:func:`dual_face_rows`): the vertex order (by the
@@ -139,4 +187,5 @@ def warm_up() -> None:
     face_order = bfs_order(np.arange(0, 13, 3, dtype=np.int64), ff.ravel())
     vertex_order = np.empty(4, dtype=np.int64)
     dual_face_rows(faces, ff, face_order, face_order, 0, 4, corners, neighbours)
+    bfs_dual_face_rows(faces, ff, np.empty(4, np.int64), np.empty(4, np.int64), corners, neighbours)
     dual_vertex_rows(corners, vertex_order, vf_indptr, vf_faces)

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..concurrency import side_by_side
-from ._compile import breadth_first, counting_sort, prange, read_only, scaled_point, sort3
+from ._compile import counting_sort, prange, read_only, scaled_point, sort3
 from ._compile import inline as _inline
 from ._compile import jit as _jit
 from ._compile import kernel as _kernel
@@ -271,19 +271,47 @@ def _duplicate_faces(faces, n_vertices):  # pragma: no cover - compiled
 
 
 @_jit
+def _face_components(face_faces):  # pragma: no cover - compiled
+    """Edge-connected components of faces, numbered by their smallest face (as scipy does),
+    and the faces in breadth-first order: each component from its smallest face, a face's
+    neighbours in FF's column order. That is the traversal of the dual smoothing engine's
+    own BFS (:func:`core.kernels.engines.bfs_dual_face_rows`), so the engine keeps its rows
+    in this order (:attr:`core.topology.Topology.face_bfs_order`)."""
+    m = face_faces.shape[0]
+    labels = np.full(m, -1, dtype=np.int64)
+    order = np.empty(m, dtype=np.int64)
+    head = 0
+    tail = 0
+    n = 0
+    for root in range(m):
+        if labels[root] >= 0:
+            continue
+        labels[root] = n
+        order[tail] = root
+        tail += 1
+        while head < tail:
+            f = order[head]
+            head += 1
+            for c in range(3):
+                g = face_faces[f, c]
+                if g >= 0 and labels[g] < 0:
+                    labels[g] = n
+                    order[tail] = g
+                    tail += 1
+        n += 1
+    return labels, order
+
+
+@_jit
 def _face_faces_and_components(twin):  # pragma: no cover - compiled
     """FF from the twins (the face across each half-edge, −1 where it has none), the
-    edge-connected components of faces through them (numbered by their smallest face, as
-    scipy does) and the faces in breadth-first order: each component from its smallest
-    face, a face's neighbours in FF's column order. That order is the dual smoothing
-    engine's row order (:attr:`core.topology.Topology.face_bfs_order`,
-    :func:`core.kernels.engines.bfs_order` of the padded FF)."""
+    edge-connected components of faces through them and the faces' breadth-first order."""
     m = twin.shape[0] // 3
     face_faces = np.empty((m, 3), dtype=np.int64)
     for h in range(3 * m):
         t = twin[h]
         face_faces[h // 3, h % 3] = t // 3 if t >= 0 else -1
-    labels, order = breadth_first(np.arange(0, 3 * m + 1, 3), face_faces.ravel())
+    labels, order = _face_components(face_faces)
     return face_faces, labels, order
 
 

@@ -236,7 +236,7 @@ def _vertex_order(mesh: TriMesh) -> np.ndarray:
 
 
 _FACE_ORDER = ("face_order",)
-"""Key of the faces' breadth-first order of FF (:meth:`_DualNumba._face_rows`)."""
+"""Key of the faces' breadth-first order of FF (:func:`core.kernels.engines.bfs_dual_face_rows`)."""
 
 
 def _rows_in_order(
@@ -346,20 +346,22 @@ class _DualNumba(_FusedPasses):
         _passes().warm_up(("face_means", step, "vertex_means"))
 
     def _face_rows(self, mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
-        """Fill the face tables (``corners``, ``neighbours``) in the faces' BFS order, in
-        two halves at once; returns that order and its inverse. The order comes with the
-        relations when the compiled topology pass made them (:attr:`Topology.face_bfs_order`,
-        the same traversal); else the first engine of a mesh finds it
-        (:func:`core.kernels.engines.bfs_order` of the padded FF)."""
+        """Fill the face tables (``corners``, ``neighbours``) in the faces' BFS order;
+        returns that order and its inverse. The order comes with the relations when the
+        compiled topology pass made them (:attr:`Topology.face_bfs_order`, the same
+        traversal), and the rows are then written in two halves at once; else the first
+        engine of a mesh finds the order and writes the rows in one pass."""
         tables = _tables()
         faces, face_faces, m = mesh.faces, mesh.face_faces, mesh.n_faces
-
-        def face_order() -> np.ndarray:
-            if mesh.topology.face_bfs_order is not None:
-                return mesh.topology.face_bfs_order
-            return _locality_order(np.arange(0, 3 * m + 1, 3), face_faces.ravel())
-
-        order = _cached(mesh.topology, _FACE_ORDER, face_order)
+        store = _store(mesh.topology)
+        if _FACE_ORDER not in store and mesh.topology.face_bfs_order is not None:
+            store[_FACE_ORDER] = mesh.topology.face_bfs_order  # (the same traversal)
+        if _FACE_ORDER not in store:
+            order, rank = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
+            tables.bfs_dual_face_rows(faces, face_faces, order, rank, self.corners, self.neighbours)
+            store[_FACE_ORDER] = order
+            return order, rank
+        order = store[_FACE_ORDER]
         rank, half = _inverse(order), m // 2
         side_by_side(
             lambda: tables.dual_face_rows(

@@ -66,9 +66,8 @@ class InfoDock(QDockWidget):
         mesh = self.document.mesh
         if mesh is None:
             return [("mesh", "none")]
-        path = self.document.path
         rows = [
-            ("file", path.name if path else "(in memory)"),
+            ("file", self.document.file_name("(in memory)")),
             ("vertices", f"{mesh.n_vertices:,}"),
             ("edges", f"{mesh.n_edges:,}"),
             ("faces", f"{mesh.n_faces:,}"),

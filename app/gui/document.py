@@ -77,6 +77,10 @@ class Document(QObject):
         self.modified = False
         self.mesh_changed.emit()
 
+    def file_name(self, unnamed: str) -> str:
+        """The name of the mesh's file, or ``unnamed`` for a mesh not read from one."""
+        return self.path.name if self.path else unnamed
+
     def dataset_pending(self, name: str) -> bool:
         """Whether the dataset ``name`` of the current mesh is still being built."""
         held = self._datasets

@@ -58,7 +58,7 @@ class JobStatus:
         if mesh is None:
             self.counts_label.setText("no mesh")
             return
-        name = self.document.path.name if self.document.path else "mesh"
+        name = self.document.file_name("mesh")
         self.counts_label.setText(
             f"{name}: {mesh.n_vertices} vertices, {mesh.n_edges} edges, {mesh.n_faces} faces"
             f" | χ = {mesh.euler_characteristic}, genus {mesh.genus}, "

@@ -254,7 +254,7 @@ class ClaimsPanel(Panel):
         if mesh is None:
             self.status.setText("no mesh")
             return
-        name = self.document.path.name if self.document.path else "this mesh"
+        name = self.document.file_name("this mesh")
         if not self.results:
             self.status.setText(f"measuring the claims on {html.escape(name)}…")
             return

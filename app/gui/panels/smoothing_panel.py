@@ -156,22 +156,13 @@ class SmoothingPanel(SmoothingControls, SmoothingCharts, Panel):
             control.changed.connect(self._parameters_changed)
             control.slider.sliderPressed.connect(self._drag_started)
             control.slider.sliderReleased.connect(self._drag_finished)
-        recompute = (
-            self.seed.valueChanged,
-            self.noise.currentIndexChanged,
-            self.method.currentIndexChanged,
-            self.weights.currentIndexChanged,
-            self.fix_boundary.toggled,
-        )
-        for signal in recompute:
+        for signal in (self.seed.valueChanged, self.fix_boundary.toggled):
             signal.connect(self._parameters_changed)
-        recolour = (
-            self.colour.currentIndexChanged,
-            self.hold_range.toggled,
-            self.clip_range.toggled,
-        )
-        for signal in recolour:
-            signal.connect(self._colour_changed)
+        for combo in (self.noise, self.method, self.weights):
+            combo.currentIndexChanged.connect(self._parameters_changed)
+        self.colour.currentIndexChanged.connect(self._colour_changed)
+        for toggle in (self.hold_range, self.clip_range):
+            toggle.toggled.connect(self._colour_changed)
         self.show_edges.toggled.connect(self._edges_changed)
         self.paper_button.clicked.connect(self.paper_preset)
         self.taubin_button.clicked.connect(self.taubin_preset)

@@ -58,6 +58,12 @@ def sort3(a, b, c):  # pragma: no cover - compiled
     return a, b, c
 
 
+@inline
+def scaled_point(points, v, inv):  # pragma: no cover - compiled
+    """Point ``v`` of ``P · inv`` as three scalars (the kernels' geometry on ``P / s``)."""
+    return points[v, 0] * inv, points[v, 1] * inv, points[v, 2] * inv
+
+
 @jit
 def counting_sort(keys, n_keys):  # pragma: no cover - compiled
     """Stable counting sort of ``0 .. len(keys) − 1`` by ``keys`` (each in ``0 .. n_keys −

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..concurrency import side_by_side
-from ._compile import counting_sort, prange, read_only, sort3
+from ._compile import counting_sort, prange, read_only, scaled_point, sort3
 from ._compile import inline as _inline
 from ._compile import jit as _jit
 from ._compile import kernel as _kernel
@@ -345,18 +345,11 @@ def face_cross(points, faces, scale, with_cross):  # pragma: no cover - compiled
     area = np.empty(m, dtype=np.float64)
     inv = 1.0 / scale
     for f in range(m):
-        i = faces[f, 0]
-        j = faces[f, 1]
-        k = faces[f, 2]
-        ax = points[i, 0] * inv
-        ay = points[i, 1] * inv
-        az = points[i, 2] * inv
-        ux = points[j, 0] * inv - ax
-        uy = points[j, 1] * inv - ay
-        uz = points[j, 2] * inv - az
-        vx = points[k, 0] * inv - ax
-        vy = points[k, 1] * inv - ay
-        vz = points[k, 2] * inv - az
+        ix, iy, iz = scaled_point(points, faces[f, 0], inv)
+        jx, jy, jz = scaled_point(points, faces[f, 1], inv)
+        kx, ky, kz = scaled_point(points, faces[f, 2], inv)
+        ux, uy, uz = jx - ix, jy - iy, jz - iz
+        vx, vy, vz = kx - ix, ky - iy, kz - iz
         cx = uy * vz - uz * vy
         cy = uz * vx - ux * vz
         cz = ux * vy - uy * vx
@@ -371,18 +364,9 @@ def face_cross(points, faces, scale, with_cross):  # pragma: no cover - compiled
 @_inline
 def _triple_product(points, faces, f, inv):  # pragma: no cover - compiled
     """``p_a · (p_b × p_c)`` of face ``f`` on ``P · inv``."""
-    a = faces[f, 0]
-    b = faces[f, 1]
-    c = faces[f, 2]
-    ax = points[a, 0] * inv
-    ay = points[a, 1] * inv
-    az = points[a, 2] * inv
-    bx = points[b, 0] * inv
-    by = points[b, 1] * inv
-    bz = points[b, 2] * inv
-    cx = points[c, 0] * inv
-    cy = points[c, 1] * inv
-    cz = points[c, 2] * inv
+    ax, ay, az = scaled_point(points, faces[f, 0], inv)
+    bx, by, bz = scaled_point(points, faces[f, 1], inv)
+    cx, cy, cz = scaled_point(points, faces[f, 2], inv)
     return ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx)
 
 

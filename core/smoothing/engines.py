@@ -131,6 +131,15 @@ class Engine:
         :meth:`output` is linear in the state."""
         return np.zeros(0, dtype=np.int64)
 
+    def _keep_input_rows(
+        self, result: np.ndarray, points: np.ndarray, fix_boundary: bool
+    ) -> np.ndarray:
+        """``result`` (an (nV, 3) output) with the rows :meth:`kept_rows` set back to the
+        input points."""
+        kept = self.kept_rows(fix_boundary)
+        result[kept] = points[kept]
+        return result
+
     def iterate(
         self,
         state: np.ndarray,
@@ -193,11 +202,7 @@ class _DualScipy(_SparseProducts):
         return np.asarray(self.average_fv @ points)
 
     def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
-        result = np.asarray(self.average_vf @ state)
-        result[self.unreferenced] = points[self.unreferenced]
-        if fix_boundary:
-            result[self.boundary] = points[self.boundary]
-        return result
+        return self._keep_input_rows(np.asarray(self.average_vf @ state), points, fix_boundary)
 
     def kept_rows(self, fix_boundary: bool) -> np.ndarray:
         return _kept_rows(self.unreferenced, self.boundary, fix_boundary)
@@ -382,10 +387,7 @@ class _DualNumba(_FusedPasses):
     def output(self, state: np.ndarray, points: np.ndarray, fix_boundary: bool) -> np.ndarray:
         result = np.empty((points.shape[0], 3))
         _passes().vertex_means(self.vf_indptr, self.vf_indices, state, self.vf_rows, result)
-        result[self.unreferenced] = points[self.unreferenced]
-        if fix_boundary:
-            result[self.boundary] = points[self.boundary]
-        return result
+        return self._keep_input_rows(result, points, fix_boundary)
 
     def kept_rows(self, fix_boundary: bool) -> np.ndarray:
         return _kept_rows(self.unreferenced, self.boundary, fix_boundary)

@@ -189,9 +189,10 @@ def test_a_mesh_given_as_arrays(client):
     assert rows[0]["sections"]["info"]["n_faces"] == 80
 
 
-def counting(log: Path, die_on: str = "", sleep_on: str = ""):
+def counting(log: Path, die_on: str = "", sleep_on: str = "", pause: float = 0.0):
     """A row function that notes each call in ``log`` (one line: the mesh), then dies with
-    its worker on ``die_on``, sleeps on ``sleep_on``, else computes the row."""
+    its worker on ``die_on``, sleeps on ``sleep_on``, else computes the row (after
+    ``pause`` seconds: tasks that overlap, so that a worker has work to lose)."""
 
     def row_function(source, parameters, name=None):
         with open(log, "a", encoding="utf-8") as f:
@@ -200,6 +201,7 @@ def counting(log: Path, die_on: str = "", sleep_on: str = ""):
             os._exit(1)
         if sleep_on and sleep_on in name:
             threading.Event().wait()  # a mesh that never finishes
+        threading.Event().wait(pause)
         return study_row(source, parameters, name=name)
 
     return row_function
@@ -211,31 +213,50 @@ def _calls(log: Path) -> list[str]:
 
 def test_a_worker_killed_mid_mesh_is_retried_then_recorded(corpus, client, tmp_path):
     log = tmp_path / "calls"
-    sources = [*named(corpus, *GOOD[:4]), "icosphere:1-crash"]
+    good = named(corpus, *GOOD)
+    sources = [*good[:2], "icosphere:1-crash", *good[2:]]
     rows = run_study(
         sources,
         tmp_path / "s",
         INFO_ONLY,
         client=client,
         retries=1,
-        row_function=counting(log, die_on="crash"),
+        row_function=counting(log, die_on="crash", pause=0.3),
     )
-    crashed = rows[-1]
+    crashed = rows[2]
     assert crashed["status"] == "failed" and crashed["error_class"] == "KilledWorker"
+    assert "died while computing this mesh" in crashed["error_message"]
     assert _calls(log).count("icosphere:1-crash") == 2  # tried, retried once, recorded
-    lost = [r["path"] for r in rows[:4] if r["status"] != "ok"]
-    # (a good row lost with the dying worker comes back failed, as KilledWorker or with
-    # error class "NoneType" and no message: the defect below; nothing else may go wrong)
-    assert all(r["status"] in ("ok", "failed") for r in rows[:4])
+    # only that mesh: the others, queued or finished on the dying worker, are computed
+    assert [r["status"] for r in rows[:2] + rows[3:]] == ["ok"] * len(good), [
+        (r["path"], r.get("error_class")) for r in rows
+    ]
+    assert [r["sections"]["info"]["n_faces"] for r in rows[:2]] == [20, 8]
     # the crash is journaled: a rerun does not try it again
     again = tmp_path / "calls-again"
     run_study(sources, tmp_path / "s", INFO_ONLY, client=client, row_function=counting(again))
     assert _calls(again) == []
-    if lost:  # seen in 3 of 9 runs beside other tests on 2 cores, never alone
-        pytest.xfail(
-            f"known defect (issue 30): {lost} was with the dying worker and is recorded as "
-            "failed (KilledWorker, or error class NoneType) instead of being re-queued"
-        )
+
+
+def crowded(source, parameters, name=None):
+    """A row function that reports how many tasks its worker holds (running or waiting to
+    run) while it runs, after a pause that lets the scheduler hand out what it would."""
+    from distributed import get_worker
+
+    threading.Event().wait(0.3)
+    state = get_worker().state
+    held = [k for k, ts in state.tasks.items() if ts.state in ("ready", "executing")]
+    return {"status": "ok", "held": len(held), "sections": {}}
+
+
+def test_a_worker_is_given_one_mesh_at_a_time(client):
+    # a second task waiting on a worker dies with the mesh that kills it, charged as if it
+    # had killed it: the scheduler must keep it in its queue (the runner's tasks are
+    # queued "root-ish" tasks, and the saturation is 1)
+    rows = run_study(
+        [f"icosphere:1-{i}" for i in range(8)], None, client=client, row_function=crowded
+    )
+    assert [r["held"] for r in rows] == [1] * 8
 
 
 def hungry(source, parameters, name=None):

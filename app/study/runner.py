@@ -15,7 +15,11 @@ Nothing is lost:
   a ``TimeoutError``);
 - a worker that dies mid-mesh (a crash, the memory limit) is retried ``retries`` times by
   the scheduler (``distributed.scheduler.allowed-failures``), then the row is recorded as
-  a ``KilledWorker``;
+  a ``KilledWorker``. Only that mesh: each single-threaded worker is given one task at a
+  time (the tasks are queued on the scheduler, see :func:`_submit`), so a death is
+  charged to the mesh that was running; a row that had finished on the dead worker but
+  was not fetched yet is computed again by Dask and waited for; a task taken down by a
+  restart the runner itself asked for (a time limit) is submitted again, uncharged;
 - rows go to an append-only journal (``rows.jsonl``, one line each, flushed and synced),
   so a rerun after Ctrl-C, a crash or a killed run computes nothing twice: a row's key is
   the path, the content hash and the parameters' hash.
@@ -177,6 +181,14 @@ def failed_row(name: str, error_class: str, message: str) -> dict[str, Any]:
     }
 
 
+LOST_WORKER_TIMEOUT = "3650 days"
+"""``distributed.deploy.lost-worker-timeout`` while a study runs. A LocalCluster closes for
+good a nanny whose worker is not registered 15 s (the default) after a death of that
+worker: a nanny still restarting it after a later death (a second crash, a time limit's
+restart) was closed, and on a corpus with crashes the cluster shrank to no worker at all.
+Its nanny restarts a dead worker by itself; the cluster is closed at the study's end."""
+
+
 def make_client(
     scheduler: str | None = None,
     n_workers: int | None = None,
@@ -260,20 +272,25 @@ def run_study(
                 )
             )
 
+    import dask  # (here: the other commands never import dask)
+
     own = client is None
     cluster = None
     try:
         if todo:
-            if own:
-                client, cluster = make_client(scheduler, n_workers, memory_limit)
-            _set_allowed_failures(client, retries)
-            _drive(client, todo, parameters, row_function, timeout, record)
+            with dask.config.set({"distributed.deploy.lost-worker-timeout": LOST_WORKER_TIMEOUT}):
+                try:
+                    if own:
+                        client, cluster = make_client(scheduler, n_workers, memory_limit)
+                    _set_allowed_failures(client, retries)
+                    _drive(client, todo, parameters, row_function, timeout, record)
+                finally:
+                    if own and client is not None:
+                        client.close()
+                    if cluster is not None:
+                        cluster.close()
     finally:
         journal.close()
-        if own and client is not None:
-            client.close()
-        if cluster is not None:
-            cluster.close()
         if out_dir is not None and write_table:
             from .table import write_table as write
 
@@ -294,11 +311,13 @@ def _set_allowed_failures(client, retries: int) -> None:
     scheduler's ``allowed_failures``, set on the scheduler itself (a LocalCluster's or an
     existing one's: it reads its config once, when it starts).
 
-    Its ``WORKER_SATURATION`` is set to 1 too: a worker holds only the tasks it runs and
-    the others wait on the scheduler (the default, 1.1, gives a one-thread worker a second
-    task in waiting). A worker killed past its memory limit would otherwise take the mesh
-    waiting beside it down too, counted as that mesh's failure: on CGAL's corpus a mesh
-    that needs 15 s and 0.45 GiB alone was recorded ``KilledWorker`` that way."""
+    Its ``WORKER_SATURATION`` is set to 1 too: a worker is given only the tasks it can run
+    at once (one per thread) and the others wait in the scheduler's queue (the default,
+    1.1, gives a one-thread worker a second task in waiting). A worker killed past its
+    memory limit would otherwise take the mesh waiting beside it down too, counted as that
+    mesh's failure: on CGAL's corpus a mesh that needs 15 s and 0.45 GiB alone was
+    recorded ``KilledWorker`` that way. The saturation applies only to queued ("root-ish")
+    tasks: :func:`_submit` marks each task so."""
 
     def set_on(dask_scheduler, n=retries) -> None:
         dask_scheduler.allowed_failures = n
@@ -314,8 +333,22 @@ seconds; a cluster that stays empty (every worker lost, a foreign cluster scaled
 zero) would otherwise be waited on for ever."""
 
 PREFETCH = 2
-"""Tasks in flight per cluster thread: one running, one waiting beside it, so that a
-worker never idles for the round trip of a finished row and its next task."""
+"""Tasks in flight per cluster thread: one running, one queued on the scheduler, which
+hands it to the thread the moment its row is done (no round trip to this process)."""
+
+
+def _submit(client, function: Callable[..., Any], *args: Any, name: str):
+    """``function(*args)`` as one task, a future of it. The task is marked a data producer,
+    which makes the scheduler queue it ("root-ish") and hand a worker only as many tasks
+    as it has threads (:func:`_set_allowed_failures`). ``client.submit`` cannot mark it:
+    its task would be a group of one (the key's prefix names the group), which the
+    scheduler never queues but sends to a worker at once, where it waits beside the
+    running one and dies with it, charged as if it had killed the worker: the defect of
+    a good mesh recorded ``KilledWorker`` beside a crashing one."""
+    from dask._task_spec import Task
+
+    key = f"study-row-{Path(name).stem[:40]}-{uuid.uuid4().hex[:12]}"
+    return client.get({key: Task(key, function, *args, _data_producer=True)}, key, sync=False)
 
 
 def _drive(client, todo, parameters, row_function, timeout, record) -> None:
@@ -336,23 +369,21 @@ def _loop(client, todo, parameters, row_function, timeout, record, running) -> N
 
     threads = max(1, sum(client.nthreads().values()))
     queue = list(reversed(todo))
+    by_key = {item[0]: item for item in todo}
+    restarted: set[str] = set()  # workers this run restarted (time limits)
 
     def submit() -> None:
         key, name, source = queue.pop()
-        future = client.submit(
-            _task,
-            row_function,
-            source,
-            parameters,
-            name,
-            key=f"study-row-{Path(name).stem[:40]}-{uuid.uuid4().hex[:12]}",
-            pure=False,
-        )
+        future = _submit(client, _task, row_function, source, parameters, name, name=name)
         running[future] = [key, name, None]  # its clock starts when it may be running
+
+    def again(key: str) -> None:
+        """Submit the mesh of ``key`` again, as a new task, next."""
+        queue.append(by_key[key])
 
     def start_clocks() -> None:
         """The ``threads`` oldest tasks in flight are taken as running (the scheduler
-        gives a free thread the oldest waiting task): their time limit starts now."""
+        gives a free thread the oldest queued task): their time limit starts now."""
         now = time.perf_counter()
         for entry in list(running.values())[:threads]:
             if entry[2] is None:
@@ -383,32 +414,34 @@ def _loop(client, todo, parameters, row_function, timeout, record, running) -> N
         except TimeoutError:
             finished = set()
         done = [f for f in running if f in finished]  # in submission order
-        ok = [f for f in done if f.status == "finished"]
-        results = _gather(client, ok, running)
+        results = _gather(client, [f for f in done if f.status == "finished"], running)
         for future in done:
-            key, name, _ = running.pop(future)
+            key, name, _ = running[future]
+            status = future.status
             if future in results:
+                running.pop(future)
                 record(key, name, results[future])
-            elif future.status == "cancelled":  # e.g. the cluster lost it: try again
-                queue.append(next(item for item in todo if item[0] == key))
-            else:
+            elif status == "cancelled":  # e.g. the cluster lost it: try again
+                running.pop(future)
+                again(key)
+            elif status == "error":
+                running.pop(future)
                 exc = future.exception()
-                if isinstance(exc, KilledWorker):
-                    message = (
-                        "the worker died while computing this mesh (a crash, or the memory "
-                        f"limit), on every attempt: {exc}"
-                    )
+                if isinstance(exc, KilledWorker) and _worker_of(exc) in restarted:
+                    again(key)  # taken down by a restart this run asked for: not its fault
                 else:
-                    message = str(exc)
-                record(key, name, failed_row(name, type(exc).__name__, message))
+                    record(key, name, _error_row(name, exc))
+            else:
+                # finished, then lost with its worker before it was fetched: Dask computes
+                # it again (no fault of its own: not charged); it stays in flight
+                running[future][2] = None
         if timeout is not None:
             now = time.perf_counter()
             for future, (key, name, t) in list(running.items()):
                 if future in running and t is not None and now - t > timeout:
                     running.pop(future)
-                    for other in _stop(client, future, running):  # they start again
-                        okey = running.pop(other)[0]
-                        queue.append(next(item for item in todo if item[0] == okey))
+                    for other in _stop(client, future, running, restarted):  # they start again
+                        again(running.pop(other)[0])
                     record(
                         key,
                         name,
@@ -421,9 +454,29 @@ def _loop(client, todo, parameters, row_function, timeout, record, running) -> N
                     )
 
 
+def _worker_of(exc) -> str | None:
+    """The address of the worker whose death ended a ``KilledWorker``'s task."""
+    return getattr(getattr(exc, "last_worker", None), "address", None)
+
+
+def _error_row(name: str, exc: BaseException | None) -> dict[str, Any]:
+    from distributed import KilledWorker
+
+    if isinstance(exc, KilledWorker):
+        message = (
+            "the worker died while computing this mesh (a crash, or the memory limit), on "
+            f"every attempt: {exc}"
+        )
+    else:
+        message = str(exc)
+    return failed_row(name, type(exc).__name__, message)
+
+
 def _gather(client, futures, running) -> dict[Any, dict[str, Any]]:
-    """The rows of finished ``futures``, fetched in one round trip; a row that cannot be
-    fetched (its worker died since) is a failed row."""
+    """The rows of finished ``futures``, fetched in one round trip. A future that cannot
+    be fetched because it erred or was lost since is left out, for its status to tell the
+    loop (a lost row is computed again by Dask, and fetched when it is); a row fetched
+    but unreadable here is a failed row."""
     if not futures:
         return {}
     try:
@@ -432,18 +485,25 @@ def _gather(client, futures, running) -> dict[Any, dict[str, Any]]:
         results = {}
         for future in futures:
             try:
-                results[future] = future.result()
+                results[future] = future.result(timeout=GATHER_TIMEOUT)
             except Exception as exc:
-                name = running[future][1]
-                results[future] = failed_row(name, type(exc).__name__, str(exc))
+                if future.status == "finished" and not isinstance(exc, TimeoutError):
+                    results[future] = failed_row(running[future][1], type(exc).__name__, str(exc))
         return results
 
 
-def _stop(client, future, running) -> list:
-    """Cancel ``future`` and restart the worker running it (a thread cannot be stopped).
-    Returns the other tasks in flight that the scheduler had given that worker: they are
-    cancelled too, to be submitted again as new tasks (a restart would otherwise count as
-    a death of their worker, and a mesh in no fault be recorded as ``KilledWorker``)."""
+GATHER_TIMEOUT = 10.0
+"""Seconds to wait for one row being fetched again after a failed fetch of several."""
+
+
+def _stop(client, future, running, restarted: set[str]) -> list:
+    """Cancel ``future`` and restart the worker running it (a thread cannot be stopped);
+    that worker's address goes into ``restarted``. Returns the other tasks in flight that
+    the scheduler had given that worker (a worker of several threads): they are cancelled
+    too, to be submitted again as new tasks (a restart would otherwise count as a death
+    of their worker, and a mesh in no fault be recorded as ``KilledWorker``). A task
+    handed to it between the cancel and the restart dies with it: its ``KilledWorker``
+    names a worker in ``restarted``, and the loop submits it again."""
     try:
         processing = client.processing()
         workers = [w for w, keys in processing.items() if future.key in keys]
@@ -451,6 +511,7 @@ def _stop(client, future, running) -> list:
         processing, workers = {}, []
     keys = {k for w in workers for k in processing.get(w, ())}
     others = [f for f in running if f is not future and f.key in keys]
+    restarted.update(workers)
     future.cancel()
     if others:
         client.cancel(others)

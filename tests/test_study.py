@@ -23,7 +23,13 @@ from mesh_duality.app.study import (
     study_row,
     write_report,
 )
-from mesh_duality.app.study.runner import JOURNAL, TABLE, read_journal
+from mesh_duality.app.study.runner import (
+    JOURNAL,
+    TABLE,
+    largest_first,
+    read_journal,
+    source_bytes,
+)
 from mesh_duality.core import generators
 from mesh_duality.core.io import write_mesh
 
@@ -214,7 +220,12 @@ def _calls(log: Path) -> list[str]:
 def test_a_worker_killed_mid_mesh_is_retried_then_recorded(corpus, client, tmp_path):
     log = tmp_path / "calls"
     good = named(corpus, *GOOD)
-    sources = [*good[:2], "icosphere:1-crash", *good[2:]]
+    crash = tmp_path / "crash.off"
+    write_mesh(crash, generators.icosphere(1))
+    sources = [*good[:2], str(crash), *good[2:]]
+    # (the runner submits the largest first: this one has meshes before and after it)
+    order = [item[2] for item in largest_first([(s, s, s) for s in sources])]
+    assert 0 < order.index(str(crash)) < len(sources) - 1
     rows = run_study(
         sources,
         tmp_path / "s",
@@ -226,7 +237,7 @@ def test_a_worker_killed_mid_mesh_is_retried_then_recorded(corpus, client, tmp_p
     crashed = rows[2]
     assert crashed["status"] == "failed" and crashed["error_class"] == "KilledWorker"
     assert "died while computing this mesh" in crashed["error_message"]
-    assert _calls(log).count("icosphere:1-crash") == 2  # tried, retried once, recorded
+    assert _calls(log).count(str(crash.resolve())) == 2  # tried, retried once, recorded
     # only that mesh: the others, queued or finished on the dying worker, are computed
     assert [r["status"] for r in rows[:2] + rows[3:]] == ["ok"] * len(good), [
         (r["path"], r.get("error_class")) for r in rows
@@ -504,3 +515,35 @@ def test_the_progress_line_gives_done_total_rate_and_eta():
         "136/139 meshes  0.19/min  ETA 15:45  (27 failed)"
     )
     assert Progress(0, 5, 0, 0, 1.0).eta is None
+
+
+def test_meshes_are_submitted_largest_first(tmp_path):
+    small, large = tmp_path / "small.off", tmp_path / "large.off"
+    small.write_bytes(b"x" * 10)
+    large.write_bytes(b"x" * 1000)
+    mesh = generators.icosphere(1)  # 42 points, 80 faces
+    assert source_bytes((mesh.points, mesh.faces)) == 42 * 3 * 8 + 80 * 3 * mesh.faces.itemsize
+    items = [
+        ("a", "a", str(small)),
+        ("b", "b", "icosphere:3"),  # a spec: its cost is unknown, it goes last
+        ("c", "c", str(large)),
+        ("d", "d", mesh),
+        ("e", "e", str(tmp_path / "missing.off")),
+    ]
+    assert [key for key, _, _ in largest_first(items)] == ["d", "c", "a", "b", "e"]
+
+
+def test_a_local_cluster_has_single_threaded_workers():
+    from mesh_duality.app.study.runner import make_client
+
+    names = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
+    before = {n: os.environ.get(n) for n in names}
+    client, cluster = make_client(n_workers=1)
+    try:
+        (seen,) = client.run(lambda: {n: os.environ.get(n) for n in names}).values()
+        assert seen == dict.fromkeys(names, "1")
+        assert list(client.nthreads().values()) == [1]
+    finally:
+        client.close()
+        cluster.close()
+    assert {n: os.environ.get(n) for n in names} == before  # the caller's process untouched

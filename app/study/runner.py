@@ -2,9 +2,11 @@
 
 The engine is ``dask.distributed``: a :class:`~distributed.LocalCluster` of one
 single-threaded worker process per core by default, or an existing cluster's scheduler
-(``scheduler="tcp://host:8786"``), unchanged. Nothing here schedules work itself; it keeps
-two tasks per cluster thread in flight (one running, one ready beside it), starts a task's
-clock when it may be running, and writes every row as it arrives.
+(``scheduler="tcp://host:8786"``), unchanged. Nothing here schedules work itself; it
+submits the largest meshes first, keeps two tasks per cluster thread in flight (one
+running, one queued on the scheduler), starts a task's clock when it may be running, and
+writes every row as it arrives. A LocalCluster's workers run BLAS, OpenMP and numba on one
+thread each (:data:`WORKER_ENV`).
 
 Nothing is lost:
 
@@ -115,6 +117,26 @@ def expand_paths(paths: Iterable[str | Path]) -> list[str]:
     return unique
 
 
+def source_bytes(source: MeshSource) -> int:
+    """A mesh's size in bytes, the runner's guess of its cost: a file's size, an array
+    mesh's points and faces; 0 for a generator spec or a missing file."""
+    if isinstance(source, str | Path):
+        try:
+            return os.path.getsize(source)
+        except OSError:
+            return 0
+    points, faces = (source.points, source.faces) if hasattr(source, "faces") else source[:2]
+    return int(getattr(points, "nbytes", 0)) + int(getattr(faces, "nbytes", 0))
+
+
+def largest_first(items: list[tuple[str, str, MeshSource]]) -> list[tuple[str, str, MeshSource]]:
+    """``(key, name, source)`` items in the order they are submitted: largest first (a
+    stable sort by :func:`source_bytes`), so that the last task to finish is a small one,
+    not a long tail that one worker runs while the others idle. The rows are returned and
+    tabled in the order given all the same."""
+    return sorted(items, key=lambda item: -source_bytes(item[2]))
+
+
 def row_key(name: str, digest: str, parameters: StudyParameters) -> str:
     return f"{name}|{digest}|{parameters.digest()}"
 
@@ -181,6 +203,17 @@ def failed_row(name: str, error_class: str, message: str) -> dict[str, Any]:
     }
 
 
+WORKER_ENV = {
+    "OMP_NUM_THREADS": "1",
+    "OPENBLAS_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+    "NUMBA_NUM_THREADS": "1",
+}
+"""The environment of a LocalCluster's worker processes (set by their nannies before they
+start; the caller's process is left as it is): one thread each for BLAS, OpenMP and
+numba's parallel loops, since the cluster already runs one single-threaded worker per
+core and a worker's second thread would only contend with the next worker's."""
+
 LOST_WORKER_TIMEOUT = "3650 days"
 """``distributed.deploy.lost-worker-timeout`` while a study runs. A LocalCluster closes for
 good a nanny whose worker is not registered 15 s (the default) after a death of that
@@ -207,6 +240,7 @@ def make_client(
         threads_per_worker=1,
         processes=True,
         memory_limit=memory_limit or 0,
+        env=WORKER_ENV,
         dashboard_address=":0",
         silence_logs=40,  # errors only: a restarted worker is reported in its row
     )
@@ -245,7 +279,7 @@ def run_study(
     out_dir = Path(out) if out is not None else None
     journal_path = out_dir / JOURNAL if out_dir is not None else None
     done = read_journal(journal_path) if journal_path is not None else {}
-    todo = [item for item in items if item[0] not in done]
+    todo = largest_first([item for item in items if item[0] not in done])
     todo_keys = {item[0] for item in todo}
     resumed = sum(1 for item in items if item[0] not in todo_keys)
     fresh: dict[str, dict[str, Any]] = {}

@@ -5,6 +5,7 @@ the overhead per mesh against running the single commands in one process.
     python benchmarks/bench_study.py --repeat 3       # more interleaved runs (medians)
     python benchmarks/bench_study.py --cgal DIR       # CGAL's .off files elsewhere
     python benchmarks/bench_study.py --sections info,dual,reconstruct   # lighter rows
+    python benchmarks/bench_study.py --max-bytes 70000   # full rows on the files <= 70 kB
 
 The corpus: the ``.off`` files of Debian's ``libcgal-demo`` (``scripts/setup.sh`` puts them
 in ``.cache/cgal-data``, ignored by git; else ``apt-get download libcgal-demo`` and extract
@@ -137,6 +138,14 @@ def main() -> int:
         default="info,dual,reconstruct,noise,smooth,claims",
         help="the rows' sections (study --sections), the same for every process",
     )
+    ap.add_argument(
+        "--max-bytes",
+        type=int,
+        default=None,
+        help="only the corpus's files of at most this many bytes (full rows on CGAL's "
+        "largest samples take minutes each; 70000 keeps 107 of the 166 meshes, CGAL's up "
+        "to ~2,400 faces)",
+    )
     args = ap.parse_args()
 
     from mesh_duality.app.study import expand_paths
@@ -146,14 +155,19 @@ def main() -> int:
         corpus.insert(0, str(args.cgal))
     else:
         print(f"no CGAL meshes in {args.cgal}: run scripts/setup.sh as root", file=sys.stderr)
+    if args.max_bytes is not None:
+        corpus = [f for f in expand_paths(corpus) if os.path.getsize(f) <= args.max_bytes]
     n = len(expand_paths(corpus))
     print(f"CPU: {cpu_name()}  ({os.cpu_count()} cores)")
-    print(f"corpus: {n} meshes ({', '.join(corpus)})")
+    shown = corpus if args.max_bytes is None else [f"files <= {args.max_bytes} bytes"]
+    print(f"corpus: {n} meshes ({', '.join(shown)})")
     print(f"load average before: {os.getloadavg()}")
-    exe = str(Path(sys.executable).with_name("mesh-duality"))
+    # (this interpreter's module, not the console script beside it: a script's shebang may
+    # name another environment's interpreter, and with it another checkout's code)
+    exe = [sys.executable, "-m", "mesh_duality.app.cli"]
     env = dict(os.environ)
     runs: dict[str, list[tuple[float, float, float]]] = {k: [] for k in args.only}
-    study = [exe, "study", *corpus, "--sections", args.sections]
+    study = [*exe, "study", *corpus, "--sections", args.sections]
     print(f"sections: {args.sections}")
     with tempfile.TemporaryDirectory() as tmp:
         argvs = {

@@ -124,12 +124,24 @@ def summary_table(rows: list[dict[str, Any]], per_line: int = 1) -> str:
     return "\n".join(lines)
 
 
+DPI = 110
+
+
 def _save(fig, out_dir: Path, name: str) -> None:
-    """``name.png`` and ``name.svg``, each written whole then renamed (atomic)."""
+    """``name.png`` and ``name.svg``, each written whole then renamed (atomic). The tight
+    box around the figure's artists is measured once for both (``bbox_inches="tight"``
+    measures it again in each ``savefig``: a layout pass per file, a quarter of the
+    report's time, which a study pays after its last row, on one core)."""
+    from matplotlib import rcParams
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig.set_dpi(DPI)
+    box = fig.get_tightbbox(FigureCanvasAgg(fig).get_renderer())
+    box = box.padded(rcParams["savefig.pad_inches"])  # (what "tight" pads by)
     for suffix in ("png", "svg"):
         target = out_dir / f"{name}.{suffix}"
         tmp = target.with_name(f".{target.name}.tmp")
-        fig.savefig(tmp, format=suffix, dpi=110, bbox_inches="tight")
+        fig.savefig(tmp, format=suffix, dpi=DPI, bbox_inches=box)
         tmp.replace(target)
 
 

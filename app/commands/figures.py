@@ -25,8 +25,9 @@ NAME = "figures"
 HELP = "render every figure and table of the paper off-screen (no display needed)"
 DESCRIPTION = (
     "Render the paper's figures and tables without a display and write, per figure, "
-    "a composed PNG with panel letters and caption, the single panels, plots as SVG, "
-    "the plotted data as CSV, and manifest.json. Without MESH each figure uses the "
+    "the composed figure laid out for an 85 or 178 mm print width as PNG (300 dpi) and "
+    "PDF (vector plots and text), its caption as text, the single panels, plots as SVG "
+    "and PDF, the plotted data as CSV, and manifest.json. Without MESH each figure uses the "
     "shipped asset that fits it (cow.off; cross_quad.off for fig5; knot1.off "
     "subdivided once for fig9, elk.off subdivided twice for fig10)."
 )
@@ -78,6 +79,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         type=float,
         default=1.0,
         help="multiply pixels, fonts and line widths (2 for print)",
+    )
+    p.add_argument(
+        "--captions",
+        choices=("file", "burn"),
+        default="file",
+        help="file: each caption in FIG.caption.txt and manifest.json (default); "
+        "burn: also drawn below the panels, for slides",
     )
     p.add_argument("--seed", metavar="N", type=int, default=0, help="seed of the random noise")
     p.add_argument(
@@ -219,6 +227,7 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         mesh_path=None if args.mesh is None else Path(args.mesh),
         max_faces=args.max_faces,
+        captions=args.captions,
     )
     check_output_directory(settings.out)
     bar = ProgressBar(len(names))

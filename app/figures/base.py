@@ -4,10 +4,12 @@ A recipe is a module of :mod:`app.figures` with ``NAME``, ``TITLE``, ``make(run)
 ``run`` for its mesh (:meth:`Run.mesh_for`), computes with :mod:`core`, renders panels with
 ``run.renderer`` (or matplotlib), and writes everything through a :class:`FigureWriter`:
 
-* one PNG per panel under ``OUT/<name>/`` (``fig4a.png`` …), plots also as SVG;
+* one PNG per panel under ``OUT/<name>/`` (``fig4a.png`` …), plots also as SVG and PDF;
 * the plotted or measured numbers as CSV (full float precision, ``repr``);
-* the composed figure ``OUT/<name>.png``: lettered panels and the caption, which states the
-  mesh, its counts and every parameter.
+* the composed figure ``OUT/<name>.png`` (300 dpi at its printed width) and ``OUT/<name>.pdf``
+  (vector plots and text), laid out by :mod:`app.figures.page` for an 85 or 178 mm width;
+* the caption, which states the mesh, its counts and every parameter, in
+  ``OUT/<name>.caption.txt`` (or burned in below the panels: ``captions="burn"``).
 
 Each file is recorded with its figure, kind, panel, the mesh and the parameters, and
 :mod:`app.figures.runner` writes them all to ``manifest.json``.
@@ -32,7 +34,7 @@ from ...core.errors import counted
 from ...core.io import atomic_write
 from ...core.mesh import TriMesh
 from ..csv_columns import write_columns_csv as write_csv
-from . import compose
+from . import compose, page
 
 SVG_SALT = "mesh-duality"
 """Fixed salt for matplotlib's SVG ids, so the same run writes the same SVG bytes."""
@@ -110,7 +112,8 @@ class FileRecord:
     """Relative to the output directory, with forward slashes."""
     figure: str
     kind: str
-    """``figure`` (composed), ``panel``, ``plot-svg``, ``csv``, ``markdown``."""
+    """``figure`` (composed PNG), ``figure-pdf``, ``caption``, ``panel``, ``plot-svg``,
+    ``plot-pdf``, ``csv``, ``markdown``."""
     panel: str
     description: str
 
@@ -125,8 +128,14 @@ class FigureWriter:
     mesh: MeshInfo | None = None
     parameters: dict[str, Any] = field(default_factory=dict)
     records: list[FileRecord] = field(default_factory=list)
-    panels: list[tuple[str, str, Image.Image]] = field(default_factory=list)
+    captions: str = "file"
+    """``file``: the caption in ``<name>.caption.txt``; ``burn``: also below the panels."""
+    panels: list[page.Panel] = field(default_factory=list)
     caption: str = ""
+    label: str = ""
+    print_info: dict[str, Any] = field(default_factory=dict)
+    """The composed figure's print: layout, width, dpi, smallest plot font (the manifest's)."""
+    smallest_font_pt: float | None = None
     started: float = field(default_factory=time.perf_counter)
     seconds: float = 0.0
     notes: dict[str, Any] = field(default_factory=dict)
@@ -160,22 +169,37 @@ class FigureWriter:
         path = self.folder / f"{self.name}{letter}.png"
         atomic_write(path, lambda tmp: img.save(tmp, optimize=False, compress_level=6))
         self._record(path, "panel", letter, description or title)
-        self.panels.append((letter, title, compose_image if compose_image is not None else img))
+        shown = compose_image if compose_image is not None else img
+        self.panels.append(page.Panel(letter, title, shown))
         return path
 
     def plot(self, letter: str, title: str, fig: Figure, description: str = "") -> Path:
-        """Save a matplotlib figure as PNG (for the composition) and SVG; return the PNG path.
+        """Save a matplotlib figure as PNG (for the composition), SVG and PDF; return the PNG.
 
-        The PNG is drawn first; its constrained layout is then frozen so the SVG is drawn
-        with the same positions without laying the figure out again.
+        ``fig`` is made at its printed size (:func:`plot_figure`): its type is brought to
+        7–8 pt (:func:`app.figures.page.print_fonts`). The PNG is drawn first; its
+        constrained layout is then frozen so the SVG, the PDF and the composed figure draw
+        the same positions without laying the figure out again.
         """
+        smallest = page.print_fonts(fig)
+        self.smallest_font_pt = min(smallest, self.smallest_font_pt or smallest)
         image = figure_image(fig)
         fig.set_layout_engine("none")
-        with matplotlib.rc_context({"svg.hashsalt": SVG_SALT}):
+        with matplotlib.rc_context({"svg.hashsalt": SVG_SALT, **page.PDF_RC}):
             svg = self.folder / f"{self.name}{letter}.svg"
             atomic_write(svg, lambda tmp: fig.savefig(tmp, format="svg", metadata={"Date": None}))
+            pdf = self.folder / f"{self.name}{letter}.pdf"
+            atomic_write(
+                pdf,
+                lambda tmp: fig.savefig(
+                    tmp, format="pdf", metadata={"CreationDate": None, "Producer": None}
+                ),
+            )
         self._record(svg, "plot-svg", letter, description or title)
-        return self.panel(letter, title, image, description)
+        self._record(pdf, "plot-pdf", letter, description or title)
+        path = self.panel(letter, title, image, description)
+        self.panels[-1].figure = fig
+        return path
 
     def extra_image(self, stem: str, image: Image.Image, description: str) -> Path:
         """An image that is part of the figure's files but not a panel of it."""
@@ -205,14 +229,35 @@ class FigureWriter:
         return path
 
     # ------------------------------------------------------------------ composition
-    def finish(self, caption: str, columns: int, label: str | None = None) -> Path:
-        """Compose the panels with ``caption`` into ``OUT/<name>.png``."""
+    def finish(self, caption: str, label: str | None = None) -> Path:
+        """Compose the panels into ``OUT/<name>.png`` and ``.pdf``; the caption into
+        ``OUT/<name>.caption.txt`` (and below the panels when ``captions == "burn"``)."""
         self.caption = caption
-        figure_label = label if label is not None else f"Figure {self.name[3:]}."
-        image = compose.compose(self.panels, caption, figure_label, columns, self.scale)
+        self.label = label if label is not None else f"Figure {self.name[3:]}."
+        layout = page.layout_of(self.name)
+        burn = self.captions == "burn"
+        dpi = page.PRINT_DPI * self.scale
+        image = page.render_png(self.panels, layout, self.label, caption, burn, dpi)
         path = self.out / f"{self.name}.png"
-        atomic_write(path, lambda tmp: image.save(tmp, compress_level=6))
-        self._record(path, "figure", "", f"{figure_label} composed: panels and caption")
+        atomic_write(path, lambda tmp: image.save(tmp, compress_level=6, dpi=(dpi, dpi)))
+        what = "panels and caption" if burn else "panels (caption in the .caption.txt)"
+        self._record(path, "figure", "", f"{self.label} composed: {what}")
+        pdf = self.out / f"{self.name}.pdf"
+        page.write_pdf(pdf, self.panels, layout, self.label, caption, burn)
+        self._record(pdf, "figure-pdf", "", f"{self.label} composed, vector plots and text")
+        text = self.out / f"{self.name}.caption.txt"
+        atomic_write(text, lambda tmp: tmp.write_text(caption_text(self), encoding="utf-8"))
+        self._record(text, "caption", "", f"{self.label} caption")
+        self.print_info = {
+            **layout.as_dict(),
+            "height_mm": round(image.height / dpi * page.MM_PER_INCH, 1),
+            "png_pixels": [image.width, image.height],
+            "png_dpi": dpi,
+            "panel_dpi": page.panel_dpi(self.panels, layout),
+            "smallest_plot_font_pt": self.smallest_font_pt,
+            "title_font_pt": page.TITLE_PT,
+            "captions": self.captions,
+        }
         self.done()
         return path
 
@@ -230,19 +275,31 @@ def figure_image(fig: Figure) -> Image.Image:
     return Image.open(buffer).convert("RGB")
 
 
-PLOT_WIDTH_INCHES = 8.0
-"""Plots are laid out on an 8-inch-wide page and rasterised at the panel's pixel width, so a
-small ``--size`` shrinks them instead of collapsing their layout."""
+def caption_text(writer: FigureWriter) -> str:
+    """The caption file's text: the figure's label and its caption on one line."""
+    return f"{writer.label} {writer.caption}\n"
 
 
-def plot_dpi(size: tuple[int, int], scale: float) -> float:
-    return size[0] * scale / PLOT_WIDTH_INCHES
+def plot_geometry(
+    run, name: str, letter: str, height_ratio: float = 1.0, height_inches: float | None = None
+) -> tuple[tuple[float, float], float]:
+    """(figsize, dpi) of plot ``letter`` of figure ``name``: as wide as it is printed
+    (:func:`app.figures.page.cell_inches`), ``height_ratio`` × the panel's aspect tall (or
+    ``height_inches``), rasterised at the panel's pixels (× its span) for its own PNG."""
+    width = page.cell_inches(name, letter)
+    span = page.layout_of(name).spans.get(letter, 1)
+    size = run.settings.size
+    height = height_inches if height_inches is not None else width * size[1] / size[0]
+    inches = (width, height * (height_ratio if height_inches is None else 1.0))
+    return inches, span * size[0] * run.scale / width
 
 
-def plot_figure(size: tuple[int, int], scale: float, height_ratio: float = 1.0) -> Figure:
-    """An empty matplotlib figure of ``size`` × ``scale`` pixels (height × ``height_ratio``)."""
-    inches = (PLOT_WIDTH_INCHES, PLOT_WIDTH_INCHES * size[1] / size[0] * height_ratio)
-    return Figure(figsize=inches, dpi=plot_dpi(size, scale), layout="constrained")
+def plot_figure(
+    run, name: str, letter: str, height_ratio: float = 1.0, height_inches: float | None = None
+) -> Figure:
+    """An empty matplotlib figure for plot ``letter`` of ``name`` (:func:`plot_geometry`)."""
+    inches, dpi = plot_geometry(run, name, letter, height_ratio, height_inches)
+    return Figure(figsize=inches, dpi=dpi, layout="constrained")
 
 
 ProgressCallback = Callable[[str], None]

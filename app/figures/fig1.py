@@ -81,4 +81,4 @@ def make(run) -> None:
         f"{v}. Nodes are drawn 0.1 mean edge length above their face. "
         f"{source.info.sentence}"
     )
-    fig.finish(caption, columns=2)
+    fig.finish(caption)

@@ -91,7 +91,7 @@ def make(run) -> None:
         f"relative residual of eqs. (1)–(2) is {all_res.max_relative:.1e} (round-off: "
         f"Theorem 1 holds). Vertex chosen as {choice.why}. {source.info.sentence}"
     )
-    fig.finish(caption, columns=1)
+    fig.finish(caption)
 
 
 def measured_residual(mesh: TriMesh, nb: VertexNeighbourhood, w: int) -> tuple[float, float]:

@@ -129,4 +129,4 @@ def make(run) -> None:
         f"numbered from v. {sums} {result} Edge chosen as {choice.why}. "
         f"{source.info.sentence}"
     )
-    fig.finish(caption, columns=2)
+    fig.finish(caption)

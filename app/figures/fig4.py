@@ -224,4 +224,4 @@ def make(run) -> None:
         f"auto → {rec.method} ({rec.seed_edges.shape[0]:,} seed edges), coloured by log10 of "
         f"‖p_rec − p‖. {verdict}. {paper_text} {source.info.sentence}"
     )
-    fig.finish(caption, columns=3)
+    fig.finish(caption)

@@ -217,4 +217,4 @@ def make(run) -> None:
         f"{tri_prop.rounds} rounds. Computed by core.polygon_dual.polygon_propagation. "
         f"{source.info.sentence}"
     )
-    fig.finish(caption, columns=3)
+    fig.finish(caption)

@@ -28,11 +28,14 @@ from ..scene.charts import (
     update_comparison_figure,
     update_noise_figure,
 )
-from .base import PLOT_WIDTH_INCHES, plot_dpi
+from .base import plot_geometry
 from .text import sci, sub
 
 SWEEP = tuple(float(x) for x in np.logspace(-9, -2, 8))
 """σ of panel (c), as fractions of the bounding-box diagonal."""
+
+COMPARISON_HEIGHT_INCHES = 2.5
+"""Printed height of panel (c)."""
 
 NAME = "fig6"
 TITLE = "Noise propagation"
@@ -50,12 +53,14 @@ def _csv_columns(result: NoiseResult) -> dict[str, list]:
     }
 
 
-def chart(run, result: NoiseResult, linearity: float, title: str):
-    size = run.settings.size
-    fig = noise_figure(
-        dpi=plot_dpi(size, run.scale),
-        figsize=(PLOT_WIDTH_INCHES, PLOT_WIDTH_INCHES * size[1] / size[0] * 1.25),
-    )
+def _noise_figure(run, letter: str):
+    """The Noise tab's chart at the printed width of panel ``letter`` (one column of two)."""
+    figsize, dpi = plot_geometry(run, NAME, letter, height_ratio=1.5)
+    return noise_figure(dpi=dpi, figsize=figsize)
+
+
+def chart(run, letter: str, result: NoiseResult, linearity: float, title: str):
+    fig = _noise_figure(run, letter)
     update_noise_figure(
         fig,
         result.d_v_sorted,
@@ -66,21 +71,28 @@ def chart(run, result: NoiseResult, linearity: float, title: str):
         linearity=linearity,
         title=title,
     )
-    # the panel letters of the composed figure are (a) and (b): drop the chart's own
+    # the panel letters of the composed figure are (a) and (b): drop the chart's own; the
+    # sorted charts are half a column wide: their titles in two lines, or "(C_N = 1)" is cut
     for ax in noise_axes(fig):
-        ax.set_title(re.sub(r"^\([a-z]\)\s*", "", ax.get_title()), fontsize=10)
+        text = re.sub(r"^\([a-z]\)\s*", "", ax.get_title()).replace(", sorted (", ",\nsorted (")
+        ax.set_title(text, fontsize=8)
+    # the measured readout below the chart, where it hides no data; headroom for the legend
+    depth_ax = noise_axes(fig)[2]
+    for child in depth_ax.texts:
+        if child.get_gid() == "readout" and child.get_text():
+            fig.supxlabel(child.get_text(), fontsize=7, linespacing=1.3)
+            child.set_visible(False)
+    low, high = depth_ax.get_ylim()
+    if depth_ax.get_yscale() == "log" and 0 < low < high:
+        depth_ax.set_ylim(low, high * (high / low) ** 0.35)
     return fig
 
 
 def no_seed(run, source, reason: str) -> None:
     """The figure when eq. (4) has no seed: both charts empty, saying why."""
     fig = run.writer(NAME, source.info, {"epsilon": PAPER_EPSILON, "seed_edge": None})
-    size = run.settings.size
     for letter, what in (("a", "seed vertices"), ("b", "one dual vertex")):
-        chart_fig = noise_figure(
-            dpi=plot_dpi(size, run.scale),
-            figsize=(PLOT_WIDTH_INCHES, PLOT_WIDTH_INCHES * size[1] / size[0] * 1.25),
-        )
+        chart_fig = _noise_figure(run, letter)
         update_noise_figure(chart_fig, None, None, None, None, message="no seed for eq. (4)")
         fig.plot(letter, f"{what} perturbed: no experiment", chart_fig, reason)
     fig.notes["reason"] = reason
@@ -90,7 +102,7 @@ def no_seed(run, source, reason: str) -> None:
         f"(PAPER-NOTES errata: Theorem 2's condition is not sufficient). {reason}. "
         f"{source.info.sentence}"
     )
-    fig.finish(caption, columns=2)
+    fig.finish(caption)
 
 
 def make(run) -> None:
@@ -124,7 +136,7 @@ def make(run) -> None:
     fig.plot(
         "a",
         f"seed vertices v = {v}, w = {w} perturbed by e",
-        chart(run, seeds, lin_s, f"ṽ = v + e, w̃ = w + e, e = {e:g}"),
+        chart(run, "a", seeds, lin_s, f"ṽ = v + e, w̃ = w + e, e = {e:g}"),
         "sorted d_v, d_n and d_v per BFS depth, seeds perturbed",
     )
     fig.csv(
@@ -136,7 +148,7 @@ def make(run) -> None:
     fig.plot(
         "b",
         f"dual vertex b{sub(dual.dual_vertex)} perturbed by e",
-        chart(run, dual, lin_d, f"b̃_j = b_j + e, j = {dual.dual_vertex}, e = {e:g}"),
+        chart(run, "b", dual, lin_d, f"b̃_j = b_j + e, j = {dual.dual_vertex}, e = {e:g}"),
         "sorted d_v, d_n and d_v per BFS depth, one dual vertex perturbed",
     )
     fig.csv(
@@ -152,11 +164,9 @@ def make(run) -> None:
     reg = compared.get("regularized")
     run.status(f"sweeping σ over {len(SWEEP)} values for every method")
     sweep = sigma_sweep(mesh, sigmas, alpha=reg.alpha if reg else None)
-    size = run.settings.size
-    compare_fig = comparison_figure(
-        dpi=plot_dpi(size, run.scale),
-        figsize=(2 * PLOT_WIDTH_INCHES, 0.8 * PLOT_WIDTH_INCHES * size[1] / size[0]),
-    )
+    # (c) spans the page's width: three plots in a row, each about 57 mm square
+    figsize, dpi = plot_geometry(run, NAME, "c", height_inches=COMPARISON_HEIGHT_INCHES)
+    compare_fig = comparison_figure(dpi=dpi, figsize=figsize)
     update_comparison_figure(compare_fig, compared, sigmas, sweep)
     fig.plot(
         "c",
@@ -205,4 +215,4 @@ def make(run) -> None:
         f"amplification (max d_v over the largest coordinate perturbation): {amplifications}"
         f"{how_alpha}. {source.info.sentence}"
     )
-    fig.finish(caption, columns=2)
+    fig.finish(caption)

@@ -32,7 +32,11 @@ def make(run) -> None:
         "e",
         "error on vertices d_v (sorted)",
         sf.sorted_plot(
-            run, p.d_v, "$d_v = \\|p_i - \\tilde p_i\\|$", "vertex error against the input"
+            run,
+            (NAME, "e"),
+            p.d_v,
+            "$d_v = \\|p_i - \\tilde p_i\\|$",
+            "vertex error against the input",
         ),
         "sorted d_v of each result against the input",
     )
@@ -40,7 +44,11 @@ def make(run) -> None:
         "f",
         "error on normals d_n (sorted)",
         sf.sorted_plot(
-            run, p.d_n, "$d_n = \\|n_i - \\tilde n_i\\|$", "normal error against the input"
+            run,
+            (NAME, "f"),
+            p.d_n,
+            "$d_n = \\|n_i - \\tilde n_i\\|$",
+            "normal error against the input",
         ),
         "sorted d_n of each result against the input",
     )
@@ -54,4 +62,4 @@ def make(run) -> None:
         f"vertices d_v and (f) on normals d_n against the input, sorted, log scale. Measured: "
         f"{sf.errors_text(p)}. {sf.claims_text(p)}. {source.info.sentence}"
     )
-    fig.finish(caption, columns=3)
+    fig.finish(caption)

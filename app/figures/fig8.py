@@ -122,4 +122,4 @@ def make(run) -> None:
         f"primal vertices: v, its {n_vv} neighbours and {reach - 1 - n_vv} of the 2-ring. "
         f"Uniform weights; one step of each. {source.info.sentence}"
     )
-    fig.finish(caption, columns=2)
+    fig.finish(caption)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from ...core import operators
 from ..scene import figure_layout as fl
+from . import page
 from . import smoothing_figure as sf
 
 NOISE_SIGMA = 0.3
@@ -39,11 +40,18 @@ def make_noisy(run, name: str, k: int) -> None:
     )
     sf.result_panels(fig, run, mesh, p, camera, "cde")
     run.status("plotting")
+    # (g) and (h), which spans two cells, share the last row: both a cell's width tall, so
+    # the two sparsity patterns are printed ~40 mm square
+    row_height = page.cell_inches(name, "g")
     fig.plot(
         "f",
         "error on vertices d_v (sorted)",
         sf.sorted_plot(
-            run, p.d_v, "$d_v = \\|p_i - \\tilde p_i\\|$", "vertex error against the clean input"
+            run,
+            (name, "f"),
+            p.d_v,
+            "$d_v = \\|p_i - \\tilde p_i\\|$",
+            "vertex error against the clean input",
         ),
         "sorted d_v of each mesh against the clean input",
     )
@@ -51,14 +59,19 @@ def make_noisy(run, name: str, k: int) -> None:
         "g",
         "error on normals d_n (sorted)",
         sf.sorted_plot(
-            run, p.d_n, "$d_n = \\|n_i - \\tilde n_i\\|$", "normal error against the clean input"
+            run,
+            (name, "g"),
+            p.d_n,
+            "$d_n = \\|n_i - \\tilde n_i\\|$",
+            "normal error against the clean input",
+            height_inches=row_height,
         ),
         "sorted d_n of each mesh against the clean input",
     )
     fig.plot(
         "h",
         "sparsity of L and L′",
-        sf.sparsity_plot(run, mesh),
+        sf.sparsity_plot(run, (name, "h"), mesh, height_inches=row_height),
         "where L and L' have non-zeros (binned to pixels)",
     )
     sf.error_csv(fig, p)
@@ -88,4 +101,4 @@ def make_noisy(run, name: str, k: int) -> None:
         f"no storage saving). "
         f"Measured: {sf.errors_text(p)}. {sf.claims_text(p)}. {source.info.sentence}"
     )
-    fig.finish(caption, columns=4)
+    fig.finish(caption)

@@ -25,8 +25,10 @@ from ..sizes import FIGURES_MAX_FACES
 from . import FIGURE_NAMES, FIGURES, recipe_module
 from .base import FigureWriter, MeshInfo
 from .meshes import MeshSource
+from .page import CAPTION_MODES
 
-MANIFEST_SCHEMA = 1
+MANIFEST_SCHEMA = 2
+"""2: composed PDFs, caption files and each figure's ``print`` layout."""
 
 DEFAULT_SIZE = (800, 600)
 
@@ -56,8 +58,15 @@ class Settings:
     mesh_path: Path | None = None
     max_faces: int | None = None
     """Refuse a MESH of more faces (None: :data:`MAX_FACES`; 0: no limit)."""
+    captions: str = "file"
+    """``file``: captions in ``<name>.caption.txt`` and the manifest; ``burn``: also drawn
+    below the panels (for slides)."""
 
     def __post_init__(self) -> None:
+        if self.captions not in CAPTION_MODES:
+            raise ParameterError(
+                f"captions must be one of {', '.join(CAPTION_MODES)}, got {self.captions!r}"
+            )
         w, h = self.size
         if w < 64 or h < 48 or w > MAX_PANEL_PIXELS or h > MAX_PANEL_PIXELS:
             raise ParameterError(
@@ -142,7 +151,14 @@ class Run:
         self, name: str, mesh: MeshInfo | None, parameters: dict[str, Any] | None = None
     ) -> FigureWriter:
         out = Path(self.settings.out)
-        w = FigureWriter(name, out, self.settings.scale, mesh, dict(parameters or {}))
+        w = FigureWriter(
+            name,
+            out,
+            self.settings.scale,
+            mesh,
+            dict(parameters or {}),
+            captions=self.settings.captions,
+        )
         self.writers.append(w)
         return w
 
@@ -220,6 +236,8 @@ def _manifest(
         figures[w.name] = {
             "title": FIGURES[w.name],
             "caption": w.caption,
+            "caption_file": f"{w.name}.caption.txt" if w.print_info else None,
+            "print": w.print_info or None,
             "mesh": mesh,
             "parameters": plain(w.parameters),
             "measured": plain(w.notes),
@@ -248,6 +266,7 @@ def _manifest(
             "scale": settings.scale,
             "panel_pixels": list(settings.panel_size),
             "seed": settings.seed,
+            "captions": settings.captions,
             "figures": list(names),
         },
         "renderer": renderer_class,

@@ -109,8 +109,16 @@ def _decimate(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return x, y[x]
 
 
-def sorted_plot(run, curves: dict[str, np.ndarray], ylabel: str, title: str):
-    fig = plot_figure(run.settings.size, run.scale)
+def sorted_plot(
+    run,
+    where: tuple[str, str],
+    curves: dict[str, np.ndarray],
+    ylabel: str,
+    title: str,
+    height_inches: float | None = None,
+):
+    """Sorted error curves, log scale, for panel ``where`` = (figure, letter)."""
+    fig = plot_figure(run, *where, height_inches=height_inches)
     ax = fig.add_subplot()
     for name, values in curves.items():
         colour, style = STYLE[name]
@@ -132,10 +140,10 @@ def sorted_plot(run, curves: dict[str, np.ndarray], ylabel: str, title: str):
     return fig
 
 
-def sparsity_plot(run, mesh: TriMesh):
+def sparsity_plot(run, where: tuple[str, str], mesh: TriMesh, height_inches: float | None = None):
     """Fig. 9(h): where L = I − N_VV and L' = I − N_FF have non-zeros (binned to pixels)."""
     lap, dual_lap = operators.laplacian(mesh), operators.dual_laplacian(mesh)
-    fig = plot_figure(run.settings.size, run.scale)
+    fig = plot_figure(run, *where, height_inches=height_inches)
     axes = fig.subplots(1, 2)
     for ax, matrix, name in ((axes[0], lap, "L = I − N_VV"), (axes[1], dual_lap, "L′ = I − N_FF")):
         coo = matrix.tocoo()

@@ -95,4 +95,4 @@ def make(run) -> None:
         "face); k < 3 occurs only on the boundary. Counts and shares are those of the mesh. "
         f"{source.info.sentence}"
     )
-    fig.finish(caption, columns=1, label="Table 1.")
+    fig.finish(caption, label="Table 1.")

@@ -259,6 +259,19 @@ METHOD_COLOURS = {
 }
 """One colour per reconstruction method in :func:`comparison_figure`."""
 
+METHOD_STYLES = {
+    "paper": {"marker": "o", "linestyle": "-", "zorder": 2.0},
+    "stable": {"marker": "s", "linestyle": "-", "zorder": 2.1},
+    "regularized": {"marker": "^", "linestyle": "-", "zorder": 2.2},
+    # drawn last, dashed with hollow markers: it stays visible where it meets regularized
+    "least-squares": {"marker": "o", "linestyle": "--", "zorder": 2.3, "fillstyle": "none",
+                      "markersize": 5},
+}  # fmt: skip
+"""Marker and line style per method in (f), so coinciding curves stay told apart."""
+
+COINCIDE = 0.05
+"""Two σ-sweep curves within this relative difference at every σ are said to coincide."""
+
 
 def comparison_figure(dpi: float = 100.0, figsize: tuple[float, float] = (8.5, 3.4)) -> Figure:
     """Every method on the same noise: (d) max d_v per BFS depth (paper, stable), (e) sorted
@@ -268,14 +281,15 @@ def comparison_figure(dpi: float = 100.0, figsize: tuple[float, float] = (8.5, 3
     and ``sweep:M`` for method M; :func:`comparison_lines` returns them.
     """
     fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
-    for title, xlabel in (
-        ("(d) max $d_v$ per BFS depth", "BFS depth $k$"),
-        ("(e) $d_v$ sorted, every method", "vertex rank / $n_V$"),
-        ("(f) max $d_v$ against σ (all $b_j$)", "σ"),
+    for title, xlabel, ylabel in (
+        ("(d) max $d_v$ per BFS depth", "BFS depth $k$", "max $d_v$ at depth $k$"),
+        ("(e) $d_v$ sorted, every method", "vertex rank / $n_V$", r"$d_v = \|p_i - \tilde p_i\|$"),
+        ("(f) max $d_v$ against σ (all $b_j$)", "σ", "max $d_v$"),
     ):
         ax = fig.add_subplot(1, 3, len(fig.axes) + 1)
         ax.set_title(title, fontsize=9)
         ax.set_xlabel(xlabel, fontsize=8)
+        ax.set_ylabel(ylabel, fontsize=8)
         ax.set_yscale("log", nonpositive="mask")
         ax.grid(True, color="#dddddd", linewidth=0.6)
         ax.tick_params(labelsize=7)
@@ -313,15 +327,44 @@ def update_comparison_figure(
         rank = np.linspace(0.0, 1.0, result.d_v.shape[0])
         ax_e.plot(rank, _positive_or_nan(result.d_v_sorted), linewidth=1.2, color=colour,
                   gid=f"sorted:{method}", label=label)  # fmt: skip
-    for method, values in (sweep or {}).items():
-        ax_f.plot(sigmas, _positive_or_nan(values), "o-", markersize=3, linewidth=1.0,
+    for method, values in sorted((sweep or {}).items(), key=lambda mv: _zorder(mv[0])):
+        style = {"markersize": 3, **METHOD_STYLES.get(method, {"marker": "o"})}
+        ax_f.plot(sigmas, _positive_or_nan(values), linewidth=1.0,
                   color=METHOD_COLOURS.get(method, "#444444"), gid=f"sweep:{method}",
-                  label=method)  # fmt: skip
+                  label=method, **style)  # fmt: skip
+    for child in list(ax_f.texts):
+        if child.get_gid() == "coincide":
+            child.remove()
+    same = coinciding(sweep or {})
+    if same:
+        ax_f.text(
+            0.98, 0.03, "\n".join(f"{a} ≈ {b} (within {COINCIDE:.0%})" for a, b in same),
+            transform=ax_f.transAxes, ha="right", va="bottom", fontsize=6.5, gid="coincide",
+        )  # fmt: skip
     for ax in (ax_d, ax_e, ax_f):
         ax.relim()
         ax.autoscale_view()
         if ax.lines:
             ax.legend(fontsize=6.5, loc="best", framealpha=0.9)
+
+
+def _zorder(method: str) -> float:
+    return float(METHOD_STYLES.get(method, {}).get("zorder", 2.0))
+
+
+def coinciding(sweep: dict[str, np.ndarray]) -> list[tuple[str, str]]:
+    """Pairs of methods whose max d_v agree within :data:`COINCIDE` at every σ."""
+    names = list(sweep)
+    pairs = []
+    for i, a in enumerate(names):
+        for b in names[i + 1 :]:
+            x, y = np.asarray(sweep[a], dtype=float), np.asarray(sweep[b], dtype=float)
+            ok = np.isfinite(x) & np.isfinite(y) & (np.maximum(np.abs(x), np.abs(y)) > 0)
+            if x.shape == y.shape and ok.any():
+                rel = np.abs(x[ok] - y[ok]) / np.maximum(np.abs(x[ok]), np.abs(y[ok]))
+                if bool(np.all(rel <= COINCIDE)):
+                    pairs.append((a, b))
+    return pairs
 
 
 def draw_figure(figure) -> None:

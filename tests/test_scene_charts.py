@@ -34,3 +34,38 @@ def test_draw_figure_draws_it_without_the_warning_and_leaves_the_filters_alone()
         draw_figure(figure)
     assert figure.canvas.get_renderer() is not None
     assert warnings.filters == before
+
+
+def test_every_comparison_plot_has_a_y_label():
+    from mesh_duality.app.scene.charts import comparison_figure
+
+    fig = comparison_figure()
+    assert all(ax.get_ylabel() for ax in fig.axes[:3])
+
+
+def test_coinciding_sweeps_stay_visible_and_are_said_to_coincide():
+    """Fig. 6(f): least-squares equal to regularized at every σ but the first is drawn
+    after it, dashed with hollow markers, and a note says they coincide."""
+    import numpy as np
+
+    from mesh_duality.app.scene.charts import comparison_figure, update_comparison_figure
+
+    sigmas = np.logspace(-9, -2, 8)
+    sweep = {
+        "paper": sigmas * 1e6,
+        "least-squares": sigmas * 10.0,
+        "regularized": sigmas * 10.0 * (1 + 0.01 * np.linspace(-1, 1, 8)),
+    }
+    fig = comparison_figure()
+    update_comparison_figure(fig, {}, sigmas, sweep)
+    lines = {line.get_gid(): line for line in fig.axes[2].lines}
+    ls, reg = lines["sweep:least-squares"], lines["sweep:regularized"]
+    assert ls.get_zorder() > reg.get_zorder()
+    assert ls.get_linestyle() != reg.get_linestyle() and ls.get_fillstyle() == "none"
+    notes = [t.get_text() for t in fig.axes[2].texts if t.get_gid() == "coincide"]
+    assert len(notes) == 1 and "least-squares" in notes[0] and "regularized" in notes[0]
+    assert "paper" not in notes[0]
+    # a curve 10 % off is no longer said to coincide
+    sweep["regularized"] = sigmas * 11.0
+    update_comparison_figure(fig, {}, sigmas, sweep)
+    assert not [t for t in fig.axes[2].texts if t.get_gid() == "coincide"]

@@ -33,6 +33,8 @@ DESCRIPTION = (
 )
 
 BAR_WIDTH = 28
+DEFAULT_SIZE = (1040, 780)
+"""As :data:`app.figures.runner.DEFAULT_SIZE` (not imported: the parser stays light)."""
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -71,7 +73,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--only", metavar="LIST", type=_only, default=None, help=f"comma-separated: {listing}"
     )
     p.add_argument(
-        "--size", metavar="WxH", type=_size, default=(800, 600), help="pixels of one panel"
+        "--size",
+        metavar="WxH",
+        type=_size,
+        default=DEFAULT_SIZE,
+        help="pixels of one rendered panel (default 1040x780: 300 dpi or more in print)",
     )
     p.add_argument(
         "--scale",

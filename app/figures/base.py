@@ -152,6 +152,11 @@ class FigureWriter:
         self.records.append(FileRecord(rel, self.name, kind, panel, description))
 
     # ------------------------------------------------------------------ panels
+    def text_px(self, letter: str, image_width: int, points: float = page.LEGEND_PT) -> float:
+        """Pixels of ``points``-point type in panel ``letter``'s image, ``image_width``
+        pixels wide, once printed at its cell's width (legends and colour bars use it)."""
+        return points * image_width / (page.cell_inches(self.name, letter) * 72.0)
+
     def panel(
         self,
         letter: str,

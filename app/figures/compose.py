@@ -300,3 +300,100 @@ def colorbar(
             fill=BLACK,
         )
     return image
+
+
+def below(top: Image.Image, bottom: Image.Image, gap: int = 0) -> Image.Image:
+    """``bottom`` under ``top``, horizontally centred."""
+    width = max(top.width, bottom.width)
+    out = Image.new("RGB", (width, top.height + gap + bottom.height), WHITE)
+    out.paste(top, ((width - top.width) // 2, 0))
+    out.paste(bottom, ((width - bottom.width) // 2, top.height + gap))
+    return out
+
+
+def flow_legend(
+    entries: Sequence[tuple[str, tuple[int, int, int] | np.ndarray]],
+    title: str,
+    width: int,
+    size: float,
+) -> Image.Image:
+    """Swatches and labels in rows across ``width`` pixels (a legend under a panel); text of
+    ``size`` pixels, the ``title`` in bold leading the first row."""
+    regular, bold = font(size), font(size, bold=True)
+    step = round(line_height(regular) * 1.15)
+    swatch = round(size * 0.9)
+    gap = round(size * 0.45)
+    items: list[tuple[str, object, float]] = []
+    if title:
+        items.append((title, None, bold.getlength(title) + gap))
+    items += [
+        (label, colour, swatch + gap + regular.getlength(label) + 2 * gap)
+        for label, colour in entries
+    ]
+    rows: list[list[tuple[str, object, float]]] = [[]]
+    used = 0.0
+    for item in items:
+        if rows[-1] and used + item[2] > width:
+            rows.append([])
+            used = 0.0
+        rows[-1].append(item)
+        used += item[2]
+    image = Image.new("RGB", (width, step * len(rows) + gap), WHITE)
+    draw = ImageDraw.Draw(image)
+    outline = max(1, round(size / 15))
+    for r, row in enumerate(rows):
+        x = (width - sum(w for _, _, w in row)) / 2
+        y = r * step + gap // 2
+        for label, colour, w in row:
+            if colour is None:
+                draw.text((x, y), label, font=bold, fill=BLACK)
+            else:
+                rgb = tuple(int(c) for c in np.asarray(colour).ravel()[:3])
+                top = y + (line_height(regular) - swatch) // 2
+                draw.rectangle(
+                    [x, top, x + swatch, top + swatch], fill=rgb, outline=GREY, width=outline
+                )
+                draw.text((x + swatch + gap, y), label, font=regular, fill=BLACK)
+            x += w
+    return image
+
+
+def colorbar_below(
+    cmap: str,
+    clim: tuple[float, float],
+    title: str,
+    width: int,
+    size: float,
+    ticks: Sequence[float] | None = None,
+    tick_format: str = "{:g}",
+) -> Image.Image:
+    """A horizontal colour bar ``width`` pixels wide (a panel's, under it): the bold
+    ``title`` on its left, tick labels of ``size`` pixels under it."""
+    from matplotlib import colormaps
+
+    regular, bold = font(size), font(size, bold=True)
+    pad = round(size * 0.5)
+    lo, hi = float(clim[0]), float(clim[1])
+    ticks = np.linspace(lo, hi, 5) if ticks is None else ticks
+    labels = [tick_format.format(t) for t in ticks]
+    title_w = int(bold.getlength(title)) + 2 * pad if title else 0
+    half = int(max(regular.getlength(s) for s in labels) / 2) + pad
+    left = title_w + half
+    bar_w = max(40, width - left - half)
+    bar_h = round(size * 0.8)
+    height = bar_h + pad + line_height(regular) + pad
+    image = Image.new("RGB", (width, height), WHITE)
+    draw = ImageDraw.Draw(image)
+    if title:
+        draw.text((pad, max(0, (bar_h - line_height(bold)) // 2)), title, font=bold, fill=BLACK)
+    values = np.linspace(0.0, 1.0, bar_w)
+    rgb = (colormaps[cmap](values)[:, :3] * 255).round().astype(np.uint8)
+    image.paste(Image.fromarray(np.repeat(rgb[None, :, :], bar_h, axis=0), "RGB"), (left, 0))
+    rule = max(1, round(size / 15))
+    draw.rectangle([left, 0, left + bar_w, bar_h], outline=GREY, width=rule)
+    span = hi - lo if hi > lo else 1.0
+    for t, s in zip(ticks, labels, strict=True):
+        x = left + (t - lo) / span * bar_w
+        draw.line([x, bar_h, x, bar_h + pad // 2], fill=BLACK, width=rule)
+        draw.text((x - regular.getlength(s) / 2, bar_h + pad // 2), s, font=regular, fill=BLACK)
+    return image

@@ -30,7 +30,8 @@ DUAL_EDGE = "#707070"
 """Outline of dual faces in (a) and (b): grey, so black (k ≥ 10) faces stay visible."""
 
 
-def table1_legend(counts: dict[str, int], scale: float) -> compose.Image.Image:
+def table1_legend(counts: dict[str, int], width: int, size: float) -> compose.Image.Image:
+    """The Table 1 classes with their counts, in rows ``width`` pixels wide."""
     entries = [
         (
             f"{name}: {CLASS_RANGES[name]}  ({counts.get(name, 0):,})",
@@ -38,7 +39,7 @@ def table1_legend(counts: dict[str, int], scale: float) -> compose.Image.Image:
         )
         for name in CLASS_NAMES
     ]
-    return compose.legend(entries, "Table 1 (dual faces)", scale)
+    return compose.flow_legend(entries, "Table 1 (dual faces):", width, size)
 
 
 def split_dual(poly: pv.PolyData) -> tuple[pv.PolyData, pv.PolyData]:
@@ -127,23 +128,24 @@ def make(run) -> None:
     )
     run.status("rendering the Table 1 colours")
     coloured = r.render(dual_scene(True), camera)
-    legend = table1_legend(counts, run.scale)
+    width = coloured.shape[1]
+    legend = table1_legend(counts, width, fig.text_px("b", width))
     fig.panel(
         "b",
         "dual faces coloured by Table 1",
         coloured,
-        "dual faces in their Table 1 colour (unlit); the legend is beside it in fig4.png",
-        compose_image=compose.beside(compose.as_image(coloured), legend, run.scale),
+        "dual faces in their Table 1 colour (unlit); the legend is under it in fig4.png",
+        compose_image=compose.below(compose.as_image(coloured), legend),
     )
     fig.extra_image("fig4b_legend", legend, "the Table 1 legend of fig4b")
     run.status("rendering the reconstruction")
     lo, hi = display.clim
-    bar = compose.colorbar(
+    bar = compose.colorbar_below(
         ERROR_CMAP,
         display.clim,
         "log10 error",
-        run.panel_size[1],
-        run.scale,
+        run.panel_size[0],
+        fig.text_px("c", run.panel_size[0]),
         ticks=np.arange(np.ceil(lo), np.floor(hi) + 1, max(1, np.ceil((hi - lo) / 6))),
         tick_format="{:.0f}",
     )
@@ -153,7 +155,7 @@ def make(run) -> None:
         if rec.reconstructed
         else fl.principal_view(np.vstack([mesh.points, rec_poly.points]), aspect=run.aspect)
     )
-    with_bar = compose.beside(compose.as_image(r.render(rec_scene, rec_camera)), bar, run.scale)
+    with_bar = compose.below(compose.as_image(r.render(rec_scene, rec_camera)), bar)
     fig.panel(
         "c",
         f"reconstruction ({rec.method}), coloured by log10 error",

@@ -169,7 +169,9 @@ def make(run) -> None:
         ("vertex determined", fl.hex_rgb(KNOWN)),
         ("vertex not determined", fl.hex_rgb(UNKNOWN)),
     ]
-    legend = compose.legend(entries, "", run.scale, size=13)
+    legend = compose.flow_legend(
+        entries, "", run.panel_size[0], fig.text_px("c", run.panel_size[0])
+    )
     img_b = r.render(state_scene(poly, prop), camera)
     fig.panel(
         "b",
@@ -181,7 +183,7 @@ def make(run) -> None:
     fig.panel(
         "c",
         f"same surface split into triangles: {tri_prop.n_determined} of {tri.n_points}",
-        compose.beside(compose.as_image(img_c), legend, run.scale),
+        compose.below(compose.as_image(img_c), legend),
         "the same rule on the triangulated surface (eq. 3): everything determined",
     )
     fig.csv(

@@ -47,8 +47,10 @@ def add_labels(
     r: OffscreenRenderer,
     colour: str,
     text_colour: str = "black",
-    size: float = 15,
+    size: float = 23,
 ) -> None:
+    """Boxed labels at ``points``; ``size`` is pixels of an 800-pixel panel (23: 7 pt once
+    Fig. 2's or 3's panel is printed 85 mm wide)."""
     if len(labels) == 0:
         return
     pl.add_point_labels(
@@ -133,5 +135,5 @@ def add_fan(
         r,
         "#202020",
         text_colour="white",
-        size=16,
+        size=25,
     )

@@ -42,6 +42,8 @@ GAP_MM = 2.5
 MARGIN_MM = 1.0
 TITLE_PT = 8.0
 CAPTION_PT = 8.0
+LEGEND_PT = 7.5
+"""Type of the legends and colour bars drawn under rendered panels."""
 MIN_FONT_PT = 7.0
 """The smallest type a plot is given (readable at print size)."""
 MAX_PLOT_FONT_PT = 8.0
@@ -60,7 +62,9 @@ class Layout:
 
     @property
     def width_name(self) -> str:
-        return "single column" if self.width_mm <= COLUMN_MM else "two columns"
+        if self.width_mm <= COLUMN_MM:
+            return "single column"
+        return "two columns" if self.width_mm >= PAGE_MM else "between one and two columns"
 
     def cell_mm(self, span: int = 1) -> float:
         """Printed width of a panel spanning ``span`` grid columns."""
@@ -89,7 +93,8 @@ LAYOUTS: dict[str, Layout] = {
     # 3 × 3 cells: (h), two sparsity plots side by side, spans two of them
     "fig9": Layout(PAGE_MM, 3, {"h": 2}),
     "fig10": Layout(PAGE_MM, 3, {"h": 2}),
-    "table1": Layout(COLUMN_MM, 1),
+    # its text is raster (16 px type in a 626 px table): 105 mm prints it at 7.5 pt
+    "table1": Layout(105.0, 1),
 }
 """The print layout of every composed figure."""
 
@@ -350,7 +355,7 @@ def print_fonts(fig: Figure) -> float:
 
     for ax in fig.axes:
         ax.tick_params(labelsize=MIN_FONT_PT)
-    sizes = []
+    sizes = [MIN_FONT_PT] if fig.axes else []  # the tick labels
     for text in fig.findobj(Text):
         size = min(max(float(text.get_fontsize()), MIN_FONT_PT), MAX_PLOT_FONT_PT)
         text.set_fontsize(size)

@@ -30,7 +30,8 @@ from .page import CAPTION_MODES
 MANIFEST_SCHEMA = 2
 """2: composed PDFs, caption files and each figure's ``print`` layout."""
 
-DEFAULT_SIZE = (800, 600)
+DEFAULT_SIZE = (1040, 780)
+"""Pixels of a panel: a 3D panel of a two-panel row on the 178 mm page prints at 305 dpi."""
 
 
 MAX_FACES = FIGURES_MAX_FACES

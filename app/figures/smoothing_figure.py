@@ -39,6 +39,9 @@ STYLE = {
     "dual vs Taubin": ("#009e73", "--"),
 }
 
+LEGEND_NAMES = {"dual smoothing (eq. 8)": "dual (eq. 8)"}
+"""Shorter legend labels: the legend fits a plot printed a third of 178 mm wide."""
+
 
 @dataclass(frozen=True)
 class Pipeline:
@@ -129,14 +132,14 @@ def sorted_plot(
             style,
             color=colour,
             linewidth=1.6,
-            label=f"{name} (max {values.max(initial=0):.3g})",
+            label=f"{LEGEND_NAMES.get(name, name)}, max {values.max(initial=0):.3g}",
         )
     ax.set_yscale("log")
     ax.set_xlabel("rank (sorted increasingly)")
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=11)
     ax.grid(True, which="major", color="#dddddd", linewidth=0.6)
-    ax.legend(loc="upper left", fontsize=9, framealpha=0.9)
+    ax.legend(loc="upper left", fontsize=7, framealpha=0.9, handlelength=1.6)
     return fig
 
 

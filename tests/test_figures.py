@@ -104,7 +104,10 @@ def test_manifest_records_mesh_counts_parameters_and_figure_of_every_file(small)
     assert re.fullmatch(r"vtk\w*RenderWindow", manifest["renderer"]), manifest["renderer"]
     for record in manifest["files"]:
         assert record["figure"] in FIGURE_NAMES
-        assert record["kind"] in {"figure", "panel", "plot-svg", "csv", "markdown", "image"}
+        assert record["kind"] in {
+            *("figure", "figure-pdf", "caption", "panel", "plot-svg", "plot-pdf"),
+            *("csv", "markdown", "image"),
+        }
         if record["figure"] == "fig5":  # the quad mesh: the small mesh has no quads
             assert record["mesh"]["name"] == "cross_quad.off"
             continue
@@ -523,7 +526,7 @@ def test_runs_without_a_display(tmp_path):
     # still running after a second (app.commands.slow_steps), no X warnings
     lines = result.stderr.strip().splitlines()
     done = [line for line in lines if line.startswith("figures [")]
-    slow = [line for line in lines if re.fullmatch(r"figures: \[[12]/2\] fig[23]: .+ …", line)]
+    slow = [line for line in lines if re.fullmatch(r"figures: \[[12]/2\] (fig2|table1): .+ …", line)]
     assert len(done) == 2 and len(done) + len(slow) == len(lines), result.stderr
     assert "wrote" in result.stdout
 

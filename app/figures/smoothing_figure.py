@@ -40,7 +40,7 @@ STYLE = {
 }
 
 LEGEND_NAMES = {"dual smoothing (eq. 8)": "dual (eq. 8)"}
-"""Shorter legend labels: the legend fits a plot printed a third of 178 mm wide."""
+"""Shorter legend labels: two columns fit a plot printed a third of 178 mm wide."""
 
 
 @dataclass(frozen=True)
@@ -121,7 +121,7 @@ def sorted_plot(
     height_inches: float | None = None,
 ):
     """Sorted error curves, log scale, for panel ``where`` = (figure, letter)."""
-    fig = plot_figure(run, *where, height_inches=height_inches)
+    fig = plot_figure(run, *where, height_ratio=1.2, height_inches=height_inches)
     ax = fig.add_subplot()
     for name, values in curves.items():
         colour, style = STYLE[name]
@@ -132,14 +132,17 @@ def sorted_plot(
             style,
             color=colour,
             linewidth=1.6,
-            label=f"{LEGEND_NAMES.get(name, name)}, max {values.max(initial=0):.3g}",
+            label=LEGEND_NAMES.get(name, name),
         )
     ax.set_yscale("log")
     ax.set_xlabel("rank (sorted increasingly)")
     ax.set_ylabel(ylabel)
-    ax.set_title(title, fontsize=11)
+    fig.suptitle(title, fontsize=7.5)
     ax.grid(True, which="major", color="#dddddd", linewidth=0.6)
-    ax.legend(loc="upper left", fontsize=7, framealpha=0.9, handlelength=1.6)
+    # under the axes, where it hides no curve (the maxima are in the CSVs and the caption)
+    fig.legend(
+        loc="outside lower center", ncols=2, fontsize=7, handlelength=1.4, columnspacing=0.9
+    )
     return fig
 
 
@@ -155,7 +158,7 @@ def sparsity_plot(run, where: tuple[str, str], mesh: TriMesh, height_inches: flo
         image = np.zeros((bins, bins))
         np.add.at(image, (coo.row * bins // n, coo.col * bins // n), 1.0)
         ax.imshow(image > 0, cmap="Greys", interpolation="nearest", extent=(0, n, n, 0))
-        ax.set_title(f"{name}\n{n:,} × {n:,}, {matrix.nnz:,} non-zeros", fontsize=10)
+        ax.set_title(f"{name}\n{n:,} × {n:,}\n{matrix.nnz:,} non-zeros", fontsize=8)
         ax.tick_params(labelsize=8)
     return fig
 

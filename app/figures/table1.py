@@ -13,6 +13,10 @@ from ...core.table1 import CLASS_NAMES, CLASS_RANGES, class_counts
 from ..scene.palette import COLORBLIND_PALETTE, PAPER_PALETTE, hex_to_rgb
 from . import compose
 
+PRINT_SCALE = 2.2
+"""The composed figure's table is drawn this much larger than its panel (626 px → 1,377 px,
+above 300 dpi at 105 mm)."""
+
 NAME = "table1"
 TITLE = "Table 1"
 
@@ -45,13 +49,18 @@ def make(run) -> None:
         for name in CLASS_NAMES
     ]
     swatches = [hex_to_rgb(PAPER_PALETTE[n]) for n in CLASS_NAMES]
-    image = compose.table(header, rows, swatches, run.scale)
-    image = compose.pad_to(image, (image.width + round(24 * run.scale), image.height))
+
+    def drawn(scale: float):
+        image = compose.table(header, rows, swatches, scale)
+        return compose.pad_to(image, (image.width + round(24 * scale), image.height))
+
     fig.panel(
         "",
         "Table 1. Face coloring in the dual graph",
-        image,
+        drawn(run.scale),
         "Table 1 with swatches and the class counts of the mesh",
+        # the composed table, printed 105 mm wide, drawn at 300 dpi or more
+        compose_image=drawn(run.scale * PRINT_SCALE),
     )
     lines = [
         "| Color | k (paper) | k (integers) | dual faces | share | hex (paper) | hex (colour-blind safe) |",  # noqa: E501

@@ -64,8 +64,14 @@ def test_coinciding_sweeps_stay_visible_and_are_said_to_coincide():
     assert ls.get_linestyle() != reg.get_linestyle() and ls.get_fillstyle() == "none"
     notes = [t.get_text() for t in fig.axes[2].texts if t.get_gid() == "coincide"]
     assert len(notes) == 1 and "least-squares" in notes[0] and "regularized" in notes[0]
-    assert "paper" not in notes[0]
-    # a curve 10 % off is no longer said to coincide
-    sweep["regularized"] = sigmas * 11.0
+    assert "paper" not in notes[0] and "for σ ≥" not in notes[0]
+    # 10 % off at the two smallest σ: they coincide from the third on
+    sweep["regularized"] = sigmas * 10.0 * np.where(np.arange(8) < 2, 1.1, 1.0)
     update_comparison_figure(fig, {}, sigmas, sweep)
-    assert not [t for t in fig.axes[2].texts if t.get_gid() == "coincide"]
+    notes = [t.get_text() for t in fig.axes[2].texts if t.get_gid() == "coincide"]
+    assert len(notes) == 1 and notes[0].endswith(f"for σ ≥ {sigmas[2]:.1e}")
+    # 10 % off everywhere, or only at the largest σ: not said to coincide
+    for factor in (np.full(8, 1.1), np.where(np.arange(8) == 7, 1.1, 1.0)):
+        sweep["regularized"] = sigmas * 10.0 * factor
+        update_comparison_figure(fig, {}, sigmas, sweep)
+        assert not [t for t in fig.axes[2].texts if t.get_gid() == "coincide"]

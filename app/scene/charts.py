@@ -270,7 +270,7 @@ METHOD_STYLES = {
 """Marker and line style per method in (f), so coinciding curves stay told apart."""
 
 COINCIDE = 0.05
-"""Two σ-sweep curves within this relative difference at every σ are said to coincide."""
+"""Two σ-sweep curves within this relative difference are said to coincide (from some σ on)."""
 
 
 def comparison_figure(dpi: float = 100.0, figsize: tuple[float, float] = (8.5, 3.4)) -> Figure:
@@ -336,10 +336,15 @@ def update_comparison_figure(
         if child.get_gid() == "coincide":
             child.remove()
     same = coinciding(sweep or {})
-    if same:
+    if same and sigmas is not None:
+        notes = [
+            f"{a} ≈ {b}\n(within {COINCIDE:.0%})"
+            + (f" for σ ≥ {float(sigmas[i]):.1e}" if i else "")
+            for a, b, i in same
+        ]
         ax_f.text(
-            0.98, 0.03, "\n".join(f"{a} ≈ {b} (within {COINCIDE:.0%})" for a, b in same),
-            transform=ax_f.transAxes, ha="right", va="bottom", fontsize=6.5, gid="coincide",
+            0.98, 0.03, "\n".join(notes), transform=ax_f.transAxes, ha="right", va="bottom",
+            fontsize=6.5, gid="coincide",
         )  # fmt: skip
     for ax in (ax_d, ax_e, ax_f):
         ax.relim()
@@ -352,18 +357,24 @@ def _zorder(method: str) -> float:
     return float(METHOD_STYLES.get(method, {}).get("zorder", 2.0))
 
 
-def coinciding(sweep: dict[str, np.ndarray]) -> list[tuple[str, str]]:
-    """Pairs of methods whose max d_v agree within :data:`COINCIDE` at every σ."""
+def coinciding(sweep: dict[str, np.ndarray]) -> list[tuple[str, str, int]]:
+    """Pairs of methods whose max d_v agree within :data:`COINCIDE` from the ``i``-th σ of
+    the sweep to its end (at least its last two): ``(a, b, i)``, ``i = 0`` at every σ."""
     names = list(sweep)
     pairs = []
-    for i, a in enumerate(names):
-        for b in names[i + 1 :]:
+    for n, a in enumerate(names):
+        for b in names[n + 1 :]:
             x, y = np.asarray(sweep[a], dtype=float), np.asarray(sweep[b], dtype=float)
-            ok = np.isfinite(x) & np.isfinite(y) & (np.maximum(np.abs(x), np.abs(y)) > 0)
-            if x.shape == y.shape and ok.any():
-                rel = np.abs(x[ok] - y[ok]) / np.maximum(np.abs(x[ok]), np.abs(y[ok]))
-                if bool(np.all(rel <= COINCIDE)):
-                    pairs.append((a, b))
+            if x.shape != y.shape or x.size < 2:
+                continue
+            scale = np.maximum(np.abs(x), np.abs(y))
+            with np.errstate(invalid="ignore", divide="ignore"):
+                close = (np.abs(x - y) <= COINCIDE * scale) & np.isfinite(x) & np.isfinite(y)
+            # the longest run of agreement that ends at the largest σ
+            apart = np.flatnonzero(~close)
+            first = int(apart[-1]) + 1 if apart.size else 0
+            if first <= x.size - 2:
+                pairs.append((a, b, first))
     return pairs
 
 

@@ -526,7 +526,8 @@ def test_runs_without_a_display(tmp_path):
     # still running after a second (app.commands.slow_steps), no X warnings
     lines = result.stderr.strip().splitlines()
     done = [line for line in lines if line.startswith("figures [")]
-    slow = [line for line in lines if re.fullmatch(r"figures: \[[12]/2\] (fig2|table1): .+ …", line)]
+    step = r"figures: \[[12]/2\] (fig2|table1): .+ …"
+    slow = [line for line in lines if re.fullmatch(step, line)]
     assert len(done) == 2 and len(done) + len(slow) == len(lines), result.stderr
     assert "wrote" in result.stdout
 

@@ -140,9 +140,7 @@ def sorted_plot(
     fig.suptitle(title, fontsize=7.5)
     ax.grid(True, which="major", color="#dddddd", linewidth=0.6)
     # under the axes, where it hides no curve (the maxima are in the CSVs and the caption)
-    fig.legend(
-        loc="outside lower center", ncols=2, fontsize=7, handlelength=1.4, columnspacing=0.9
-    )
+    fig.legend(loc="outside lower center", ncols=2, fontsize=7, handlelength=1.4, columnspacing=0.9)
     return fig
 
 

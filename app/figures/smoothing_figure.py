@@ -39,6 +39,9 @@ STYLE = {
     "dual vs Taubin": ("#009e73", "--"),
 }
 
+LEGEND_NAMES = {"dual smoothing (eq. 8)": "dual (eq. 8)"}
+"""Shorter legend labels: two columns fit a plot printed a third of 178 mm wide."""
+
 
 @dataclass(frozen=True)
 class Pipeline:
@@ -109,8 +112,16 @@ def _decimate(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return x, y[x]
 
 
-def sorted_plot(run, curves: dict[str, np.ndarray], ylabel: str, title: str):
-    fig = plot_figure(run.settings.size, run.scale)
+def sorted_plot(
+    run,
+    where: tuple[str, str],
+    curves: dict[str, np.ndarray],
+    ylabel: str,
+    title: str,
+    height_inches: float | None = None,
+):
+    """Sorted error curves, log scale, for panel ``where`` = (figure, letter)."""
+    fig = plot_figure(run, *where, height_ratio=1.2, height_inches=height_inches)
     ax = fig.add_subplot()
     for name, values in curves.items():
         colour, style = STYLE[name]
@@ -121,21 +132,22 @@ def sorted_plot(run, curves: dict[str, np.ndarray], ylabel: str, title: str):
             style,
             color=colour,
             linewidth=1.6,
-            label=f"{name} (max {values.max(initial=0):.3g})",
+            label=LEGEND_NAMES.get(name, name),
         )
     ax.set_yscale("log")
     ax.set_xlabel("rank (sorted increasingly)")
     ax.set_ylabel(ylabel)
-    ax.set_title(title, fontsize=11)
+    fig.suptitle(title, fontsize=7.5)
     ax.grid(True, which="major", color="#dddddd", linewidth=0.6)
-    ax.legend(loc="upper left", fontsize=9, framealpha=0.9)
+    # under the axes, where it hides no curve (the maxima are in the CSVs and the caption)
+    fig.legend(loc="outside lower center", ncols=2, fontsize=7, handlelength=1.4, columnspacing=0.9)
     return fig
 
 
-def sparsity_plot(run, mesh: TriMesh):
+def sparsity_plot(run, where: tuple[str, str], mesh: TriMesh, height_inches: float | None = None):
     """Fig. 9(h): where L = I − N_VV and L' = I − N_FF have non-zeros (binned to pixels)."""
     lap, dual_lap = operators.laplacian(mesh), operators.dual_laplacian(mesh)
-    fig = plot_figure(run.settings.size, run.scale)
+    fig = plot_figure(run, *where, height_inches=height_inches)
     axes = fig.subplots(1, 2)
     for ax, matrix, name in ((axes[0], lap, "L = I − N_VV"), (axes[1], dual_lap, "L′ = I − N_FF")):
         coo = matrix.tocoo()
@@ -144,7 +156,7 @@ def sparsity_plot(run, mesh: TriMesh):
         image = np.zeros((bins, bins))
         np.add.at(image, (coo.row * bins // n, coo.col * bins // n), 1.0)
         ax.imshow(image > 0, cmap="Greys", interpolation="nearest", extent=(0, n, n, 0))
-        ax.set_title(f"{name}\n{n:,} × {n:,}, {matrix.nnz:,} non-zeros", fontsize=10)
+        ax.set_title(f"{name}\n{n:,} × {n:,}\n{matrix.nnz:,} non-zeros", fontsize=8)
         ax.tick_params(labelsize=8)
     return fig
 

@@ -148,7 +148,7 @@ def make(run) -> None:
     fig.plot(
         "b",
         f"dual vertex b{sub(dual.dual_vertex)} perturbed by e",
-        chart(run, "b", dual, lin_d, f"b̃_j = b_j + e, j = {dual.dual_vertex}, e = {e:g}"),
+        chart(run, "b", dual, lin_d, rf"$\tilde b_j = b_j + e$, j = {dual.dual_vertex}, e = {e:g}"),
         "sorted d_v, d_n and d_v per BFS depth, one dual vertex perturbed",
     )
     fig.csv(

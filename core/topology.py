@@ -152,8 +152,8 @@ class Topology:
         """The numba topology pass (:func:`core.kernels.mesh.topology_pass`): half-edges,
         fans, duplicates, FF and components at once, read-only; None without numba."""
         compiled = kernels.load("mesh", self.n_faces)
-        if compiled is None or self.n_vertices >= 2**31:  # (the pass keeps int32 vertices)
-            return None
+        if compiled is None or max(self.n_vertices, 3 * self.n_faces) >= 2**31:
+            return None  # (the pass keeps int32 vertices and half-edges)
         arrays = compiled.topology_pass(self.faces, self.n_vertices)
         for array in arrays:
             array.flags.writeable = False
@@ -161,6 +161,9 @@ class Topology:
 
     @cached_property
     def half_edges(self) -> HalfEdges:
+        """The half-edge fields: int32 from the compiled pass (half the bytes of the
+        largest arrays of a mesh), int64 from the numpy path; the public relations below
+        are int64 either way."""
         one = self._one_pass
         if one is None:
             return build_half_edges_numpy(self.faces, self.n_vertices)
@@ -169,7 +172,7 @@ class Topology:
     @cached_property
     def edges(self) -> np.ndarray:
         """(nE, 2) int64 vertex pairs ``(i, j)`` with ``i < j``, sorted."""
-        return self.half_edges.edges
+        return _int64(self.half_edges.edges)
 
     @property
     def n_edges(self) -> int:
@@ -179,9 +182,9 @@ class Topology:
     def edge_faces(self) -> np.ndarray:
         """(nE, 2) int64: the faces on each edge, ``-1`` in the second column on the boundary."""
         he = self.half_edges
-        first = he.sorted_half_edges[he.edge_starts[:-1]]
+        first = _int64(he.sorted_half_edges[he.edge_starts[:-1]])
         second_slot = np.minimum(he.edge_starts[:-1] + 1, he.edge_starts[1:] - 1)
-        second = he.sorted_half_edges[second_slot]
+        second = _int64(he.sorted_half_edges[second_slot])
         result = np.stack([first // 3, second // 3], axis=1)
         result[he.edge_counts == 1, 1] = -1
         return result
@@ -189,18 +192,27 @@ class Topology:
     @cached_property
     def face_edges(self) -> np.ndarray:
         """(nF, 3) int64: ``face_edges[f, c]`` is the edge of half-edge ``3 f + c``."""
-        return self.half_edges.edge_of.reshape(-1, 3)
+        return _int64(self.half_edges.edge_of).reshape(-1, 3)
 
     @cached_property
     def face_faces(self) -> np.ndarray:
-        """FF relation (nF, 3): the face across edge ``(faces[f,c], faces[f,c+1])``, or -1."""
+        """FF relation (nF, 3) int64: the face across edge ``(faces[f,c], faces[f,c+1])``,
+        or -1."""
         one = self._one_pass
         if one is not None:
-            return one["face_faces"]
+            return _int64(one["face_faces"])
         twin = self.half_edges.twin
         ff = np.where(twin >= 0, twin // 3, -1).reshape(-1, 3)
         ff.flags.writeable = False
         return ff
+
+    @property
+    def compact_face_faces(self) -> np.ndarray:
+        """:attr:`face_faces` as the compiled pass keeps it (int32, not copied), else the
+        int64 relation: for the kernels that read FF (the dual smoothing engine), so that
+        they need no int64 copy."""
+        one = self._one_pass
+        return self.face_faces if one is None else one["face_faces"]
 
     @cached_property
     def duplicate_faces(self) -> np.ndarray:
@@ -268,7 +280,7 @@ class Topology:
         fan_faces, _, _ = self._fans
         offsets = np.zeros(self.n_vertices + 1, dtype=np.int64)
         np.cumsum(self.vertex_valence, out=offsets[1:])
-        return CSR(offsets=offsets, indices=fan_faces)
+        return CSR(offsets=offsets, indices=_int64(fan_faces))
 
     @cached_property
     def vertex_vertices(self) -> CSR:
@@ -428,6 +440,16 @@ class Topology:
                     )
                 )
         return found
+
+
+def _int64(array: np.ndarray) -> np.ndarray:
+    """``array`` as int64: itself when it is, else a read-only copy (the compiled pass
+    keeps its indices in int32; the relations are int64 at the public API)."""
+    if array.dtype == np.int64:
+        return array
+    wide = array.astype(np.int64)
+    wide.flags.writeable = False
+    return wide
 
 
 def components_numpy(neighbours: np.ndarray) -> np.ndarray:

@@ -62,14 +62,15 @@ def sort3(a, b, c):  # pragma: no cover - compiled
 def counting_sort(keys, n_keys):  # pragma: no cover - compiled
     """Stable counting sort of ``0 .. len(keys) − 1`` by ``keys`` (each in ``0 .. n_keys −
     1``): ``(start, order)`` with ``order[start[k]:start[k + 1]]`` the indices of key ``k``,
-    ascending. Linear, unlike an int64 argsort."""
+    ascending, int32 (half the bytes; callers sort fewer than 2**31 keys). Linear, unlike
+    an int64 argsort."""
     start = np.zeros(n_keys + 1, dtype=np.int64)
     for i in range(keys.shape[0]):
         start[keys[i] + 1] += 1
     for k in range(n_keys):
         start[k + 1] += start[k]
     fill = start[:-1].copy()
-    order = np.empty(keys.shape[0], dtype=np.int64)
+    order = np.empty(keys.shape[0], dtype=np.int32)
     for i in range(keys.shape[0]):
         k = keys[i]
         order[fill[k]] = i

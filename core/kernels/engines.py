@@ -183,8 +183,8 @@ def warm_up() -> None:
     neighbours = np.empty((4, 3), dtype=np.int32)
     vf_indptr = np.empty(5, dtype=np.int32)
     vf_faces = np.empty(12, dtype=np.int32)
-    ff = np.array([[1, 3, 2], [2, 3, 0], [0, 3, 1], [0, 1, 2]], dtype=np.int64)
-    face_order = bfs_order(np.arange(0, 13, 3, dtype=np.int64), ff.ravel())
+    ff = np.array([[1, 3, 2], [2, 3, 0], [0, 3, 1], [0, 1, 2]], dtype=np.int32)  # the pass's
+    face_order = bfs_order(np.arange(0, 13, 3, dtype=np.int64), ff.ravel().astype(np.int64))
     vertex_order = np.empty(4, dtype=np.int64)
     dual_face_rows(faces, ff, face_order, face_order, 0, 4, corners, neighbours)
     bfs_dual_face_rows(faces, ff, np.empty(4, np.int64), np.empty(4, np.int64), corners, neighbours)

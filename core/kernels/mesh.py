@@ -155,9 +155,9 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
         start[v + 1] = start[v] + count[0, v + 1] + count[1, v + 1]
         fill[0, v] = start[v]
         fill[1, v] = start[v] + count[0, v + 1]
-    # each slot: the half-edge, its high vertex (int32: half the bytes of the largest
-    # scratch array; callers pass fewer than 2**31 vertices) and whether it runs upward
-    bucket = np.empty(n_half, dtype=np.int64)
+    # each slot: the half-edge, its high vertex and whether it runs upward; every index
+    # array is int32 (half the bytes: callers pass fewer than 2**31 half-edges)
+    bucket = np.empty(n_half, dtype=np.int32)
     bucket_high = np.empty(n_half, dtype=np.int32)
     upward = np.empty(n_half, dtype=np.bool_)
     for t in prange(2):
@@ -172,11 +172,11 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
         )
     n_edges = edges_in[0] + edges_in[1]
     first_edge = np.array([0, edges_in[0]], dtype=np.int64)
-    edge_of = np.empty(n_half, dtype=np.int64)
-    edge_starts = np.empty(n_edges + 1, dtype=np.int64)
-    edges = np.empty((n_edges, 2), dtype=np.int64)
-    edge_counts = np.empty(n_edges, dtype=np.int64)
-    twin = np.full(n_half, -1, dtype=np.int64)
+    edge_of = np.empty(n_half, dtype=np.int32)
+    edge_starts = np.empty(n_edges + 1, dtype=np.int32)
+    edges = np.empty((n_edges, 2), dtype=np.int32)
+    edge_counts = np.empty(n_edges, dtype=np.int32)
+    twin = np.full(n_half, -1, dtype=np.int32)
     is_misoriented = np.zeros(n_edges, dtype=np.bool_)
     bad_in = np.zeros(2, dtype=np.int64)
     slots = (bucket, bucket_high, upward)
@@ -221,7 +221,7 @@ def _fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
     """
     n_half = 3 * faces.shape[0]
     start, corners = counting_sort(faces.ravel(), n_vertices)
-    fan_faces = np.empty(n_half, dtype=np.int64)
+    fan_faces = np.empty(n_half, dtype=np.int32)
     fan_corners = np.empty(n_half, dtype=np.int8)
     fans = np.zeros(n_vertices, dtype=np.int64)
     valence = np.empty(n_vertices, dtype=np.int64)
@@ -247,7 +247,7 @@ def _fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
 def _duplicate_faces(faces, n_vertices):  # pragma: no cover - compiled
     """Faces that repeat an earlier face (the same three vertices in any order), ascending."""
     m = faces.shape[0]
-    sorted_faces = np.empty((m, 3), dtype=np.int64)
+    sorted_faces = np.empty((m, 3), dtype=np.int32)
     for f in range(m):
         a, b, c = sort3(faces[f, 0], faces[f, 1], faces[f, 2])
         sorted_faces[f, 0] = a
@@ -307,7 +307,7 @@ def _face_faces_and_components(twin):  # pragma: no cover - compiled
     """FF from the twins (the face across each half-edge, −1 where it has none), the
     edge-connected components of faces through them and the faces' breadth-first order."""
     m = twin.shape[0] // 3
-    face_faces = np.empty((m, 3), dtype=np.int64)
+    face_faces = np.empty((m, 3), dtype=np.int32)
     for h in range(3 * m):
         t = twin[h]
         face_faces[h // 3, h % 3] = t // 3 if t >= 0 else -1

@@ -66,7 +66,7 @@ def opposite_graph(topology: Topology) -> OppositeGraph:
     twin = topology.half_edges.twin
     h = np.flatnonzero(twin >= 0)
     h = h[h < twin[h]]  # one half-edge per interior edge
-    t = twin[h]
+    t = twin[h].astype(np.int64)  # (int32 from the compiled pass)
     faces_flat = topology.faces.ravel()
     opposite = lambda he: faces_flat[he - he % 3 + (he + 2) % 3]  # noqa: E731
     z, z2 = opposite(h), opposite(t)

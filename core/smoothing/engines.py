@@ -347,7 +347,7 @@ class _DualNumba(_FusedPasses):
         traversal), and the rows are then written in two halves at once; else the first
         engine of a mesh finds the order and writes the rows in one pass."""
         tables = _tables()
-        faces, face_faces, m = mesh.faces, mesh.face_faces, mesh.n_faces
+        faces, face_faces, m = mesh.faces, mesh.topology.compact_face_faces, mesh.n_faces
         store = _store(mesh.topology)
         if _FACE_ORDER not in store and mesh.topology.face_bfs_order is not None:
             store[_FACE_ORDER] = mesh.topology.face_bfs_order  # (the same traversal)

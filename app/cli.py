@@ -48,7 +48,7 @@ import warnings  # noqa: E402
 from collections.abc import Sequence  # noqa: E402
 
 from ..core.errors import MeshError  # noqa: E402
-from . import __version__, dependencies, huge_pages, warmup  # noqa: E402
+from . import __version__, dependencies, huge_pages, malloc, warmup  # noqa: E402
 from ._compat import numba_startup  # noqa: E402
 from .commands import NAMES, load, load_all  # noqa: E402
 
@@ -95,6 +95,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not dependencies.check():  # a missing or out-of-range library: one line each
         return EXIT_REFUSED
     huge_pages.avoid_compaction_stalls()  # before the first large array (app.huge_pages)
+    malloc.return_freed_memory()  # freed arrays leave the process (app.malloc)
     numba_startup.install()  # when numba is first imported (app._compat.numba_startup)
     given = list(sys.argv[1:] if argv is None else argv)
     args_list = routed(given)

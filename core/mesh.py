@@ -294,13 +294,15 @@ class TriMesh:
     def n_faces(self) -> int:
         return int(self._faces.shape[0])
 
-    def with_points(self, points: object) -> TriMesh:
-        """A mesh with the same faces and cached relations and new positions ``points``."""
-        pts = points_array(points)
+    def with_points(self, points: object, *, copy: bool = True) -> TriMesh:
+        """A mesh with the same faces and cached relations and new positions ``points``;
+        with ``copy=False`` an (n, 3) float64 array is adopted (and made read-only), not
+        copied: for a caller that owns it and will not write to it again."""
+        pts = points_array(points, copy=copy)
         if pts.shape != self._points.shape:
             raise ShapeError(f"new points have shape {pts.shape}, expected {self._points.shape}")
         raise_first(coordinate_problems(pts))
-        pts.flags.writeable = False  # our own copy: shared with the new mesh, like F
+        pts.flags.writeable = False  # our own (or adopted) array: shared with the new mesh
         return TriMesh(pts, self._faces, validate=False, _topology=self._topology, _share=True)
 
     def __repr__(self) -> str:

@@ -53,11 +53,20 @@ def power_of_two_scale(values: object) -> float:
     return math.ldexp(1.0, math.frexp(m)[1])
 
 
+_ROWS = 1 << 16
+"""Rows :func:`row_norms` squares at a time."""
+
+
 def row_norms(vectors: object) -> np.ndarray:
     """``‖v_i‖₂`` of every row of an ``(n, k)`` array, without underflow or overflow."""
     a = np.asarray(vectors, dtype=np.float64)
     with np.errstate(over="ignore", under="ignore"):
-        d = np.linalg.norm(a, axis=1)
+        if a.ndim != 2:
+            d = np.linalg.norm(a, axis=1)
+        else:  # in blocks: numpy's norm squares its whole argument first (a copy)
+            d = np.empty(a.shape[0])
+            for start in range(0, a.shape[0], _ROWS):
+                d[start : start + _ROWS] = np.linalg.norm(a[start : start + _ROWS], axis=1)
     if d.size == 0:
         return d
     if SAFE_MIN <= d.max() <= SAFE_MAX:  # NaN fails both tests and is returned below

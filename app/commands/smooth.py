@@ -194,13 +194,14 @@ def smooth_report(
     result = smoothing.smooth(
         source, method, lam, mu, k, weights=weights, fix_boundary=fix_boundary
     )
+    smoothing.release_engines(source)  # their tables are not needed for the writing
     seconds_operators = seconds_prepare + result.seconds_operators
     if not all_representable(result.points):
         raise ParameterError(
             "the iteration diverged: the smoothed points overflowed (NaN, inf or beyond "
             f"±{MAX_COORDINATE:.0e}); {transfer_gain_text(lam, mu, k)}; nothing written"
         )
-    smoothed = source.with_points(result.points)
+    smoothed = source.with_points(result.points, copy=False)  # (the result's own array)
 
     def reports() -> tuple[np.ndarray, float | None, float | None]:
         return (

@@ -12,7 +12,7 @@ the header; uniform faces are packed with numpy since plyfile loops over list ro
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -186,11 +186,19 @@ def write_ply(
     else:  # x, y, z doubles alone: the point array's own bytes, no copy
         vertex = np.ascontiguousarray(poly.points, dtype="<f8").view(vdtype).ravel()
     fields = [(n, _ply_field_dtype(n, a)) for n, a in face_data.items()]
-    sizes = poly.face_sizes
-    len_type = "u1" if poly.n_faces == 0 or sizes.max() <= 255 else "<i4"
-    rows = pack_list_rows(poly.face_offsets, poly.face_indices, len_type, fields, face_data)
+    len_type = "u1" if _largest_face(poly.face_offsets) <= 255 else "<i4"
+    rows = packed_list_chunks(poly.face_offsets, poly.face_indices, len_type, fields, face_data)
     comments = ["written by mesh-duality (core.io)"]
     write_binary_ply(path, vertex, rows, poly.n_faces, len_type, fields, comments)
+
+
+def _largest_face(offsets: np.ndarray) -> int:
+    """The largest face size (0 without faces), from ``CHUNK_ROWS`` offsets at a time."""
+    n_rows = offsets.shape[0] - 1
+    return max(
+        (int(np.diff(offsets[s : s + CHUNK_ROWS + 1]).max()) for s in range(0, n_rows, CHUNK_ROWS)),
+        default=0,
+    )
 
 
 def pack_list_rows(
@@ -210,17 +218,21 @@ def pack_list_rows(
     sizes = np.diff(offsets)
     kinds = np.flatnonzero(np.bincount(sizes))
 
-    def packed(rows: np.ndarray, k: int) -> np.ndarray:
-        row = np.empty(rows.shape[0], dtype=[("count", len_type), ("i", "<i4", (k,)), *fields])
+    def packed(rows: np.ndarray | None, k: int) -> np.ndarray:
+        n_rows = sizes.shape[0] if rows is None else rows.shape[0]
+        row = np.empty(n_rows, dtype=[("count", len_type), ("i", "<i4", (k,)), *fields])
         row["count"] = k
-        row["i"] = indices[offsets[rows][:, None] + np.arange(k)]
+        if rows is None:  # rows of one size: the indices in order, cast in place
+            row["i"] = indices[offsets[0] : offsets[-1]].reshape(n_rows, k)
+        else:
+            row["i"] = indices[offsets[rows][:, None] + np.arange(k)]
         for name, _ in fields:
-            row[name] = np.asarray(values[name])[rows]
+            column = np.asarray(values[name])
+            row[name] = column if rows is None else column[rows]
         return row
 
     if kinds.size <= 1:
-        every = np.arange(sizes.shape[0])
-        return packed(every, int(kinds[0]) if kinds.size else 0)
+        return packed(None, int(kinds[0]) if kinds.size else 0)
     extra = np.dtype([("count", len_type), *fields]).itemsize
     starts = np.zeros(sizes.shape[0] + 1, dtype=np.int64)
     np.cumsum(extra + 4 * sizes, out=starts[1:])
@@ -232,17 +244,47 @@ def pack_list_rows(
     return data
 
 
+CHUNK_ROWS = 1 << 17
+"""Rows packed at a time by :func:`packed_list_chunks` (1.7 MB of triangle rows)."""
+
+
+def packed_list_chunks(
+    offsets: np.ndarray,
+    indices: np.ndarray,
+    len_type: str,
+    fields: Sequence[tuple[str, Any]] | None = None,
+    values: dict | None = None,
+    chunk_rows: int = CHUNK_ROWS,
+) -> Iterator[np.ndarray]:
+    """The bytes of :func:`pack_list_rows`, ``chunk_rows`` rows at a time (their
+    concatenation is its array), so that a writer holds one chunk, not a copy of every
+    face."""
+    values = values or {}
+    n_rows = offsets.shape[0] - 1
+    for start in range(0, max(n_rows, 1), chunk_rows):
+        stop = min(start + chunk_rows, n_rows)
+        part = offsets[start : stop + 1]
+        yield pack_list_rows(
+            part - part[0],
+            indices[part[0] : part[-1]],
+            len_type,
+            fields,
+            {name: np.asarray(values[name])[start:stop] for name, _ in fields or []},
+        )
+
+
 def write_binary_ply(
     path: Path,
     vertex: np.ndarray,
-    face_rows: np.ndarray,
+    face_rows: np.ndarray | Iterable[np.ndarray],
     n_faces: int,
     len_type: str,
     fields: Sequence[tuple[str, Any]],
     comments: list[str],
 ) -> None:
     """A binary little-endian PLY file of ``vertex`` (a structured array) and ``n_faces``
-    rows packed by :func:`pack_list_rows`, under plyfile's header for them."""
+    rows packed by :func:`pack_list_rows` (one array, or its chunks in order: see
+    :func:`packed_list_chunks`), under plyfile's header for them."""
     plyfile = require("plyfile", "PLY")
     face = np.empty(0, dtype=[("vertex_indices", object), *fields])  # the header's types
     elements = [
@@ -259,4 +301,5 @@ def write_binary_ply(
     with open(path, "wb") as fh:
         fh.write(header.encode("ascii") + b"\n")
         np.ascontiguousarray(vertex).tofile(fh)  # (the array's bytes, no copy)
-        face_rows.tofile(fh)
+        for rows in [face_rows] if isinstance(face_rows, np.ndarray) else face_rows:
+            rows.tofile(fh)

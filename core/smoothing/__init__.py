@@ -20,6 +20,7 @@ from .methods import (
     SmoothingResult,
     dual_smooth,
     laplacian_smooth,
+    release_engines,
     smooth,
     taubin_smooth,
 )
@@ -33,6 +34,7 @@ __all__ = [
     "SmoothingResult",
     "dual_smooth",
     "laplacian_smooth",
+    "release_engines",
     "smooth",
     "taubin_smooth",
 ]

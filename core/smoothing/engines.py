@@ -80,6 +80,16 @@ def _store(owner: object) -> dict:
     return owner.__dict__.setdefault("_smoothing_cache", {})
 
 
+def release(mesh: TriMesh) -> None:
+    """Forget the engines cached on ``mesh`` and on its topology (their tables and
+    workspaces: ~90 bytes per face for the dual), so that a one-shot caller frees them
+    before it writes its result; the next smoothing of the mesh builds them again."""
+    for owner in (mesh, mesh.topology):
+        store = owner.__dict__.get("_smoothing_cache", {})
+        for key in [k for k in store if isinstance(k, tuple) and k[:1] == ("engine",)]:
+            del store[key]
+
+
 def _cached(owner: object, key: tuple, build: Callable[[], T]) -> T:
     store = _store(owner)
     if key not in store:

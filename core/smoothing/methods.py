@@ -191,6 +191,13 @@ def prepare(
     return time.perf_counter() - start
 
 
+def release_engines(mesh: MeshLike) -> None:
+    """Free what :func:`prepare` and :func:`smooth` keep on ``mesh`` for the next call
+    (the engine's tables and its two state buffers: ~90 bytes per face for the dual at
+    10⁶ faces); a one-shot caller does it before writing the result."""
+    engines.release(as_mesh(mesh, "release_engines"))
+
+
 def _reset_rule(
     engine: engines.Engine, state: np.ndarray, params: SmoothingParameters
 ) -> engines.ResetRule:

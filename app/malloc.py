@@ -1,0 +1,41 @@
+"""Freed large arrays go back to the system at once (glibc's fixed mmap threshold).
+
+glibc serves an allocation of 128 KiB or more with its own ``mmap`` and unmaps it when
+freed, but each such free raises that threshold to the freed block's size (up to 32 MiB):
+from then on, arrays up to that size come from the heap, whose freed memory stays in the
+process. A command allocates arrays of 10–40 MB stage after stage, so the freed arrays of
+one stage (the topology pass's scratch, the reader's copies) stayed resident under the
+next one's. Setting the threshold (``mallopt(M_MMAP_THRESHOLD, 128 KiB)``, its default
+value) turns the adjustment off: at 1,485,824 faces ``smooth --method dual`` peaked at
+521 MB instead of 562 MB (``benchmarks/bench_memory.py``).
+
+The CLI's entry point (:func:`app.cli.main`) does it once, before the first large array.
+A ``MALLOC_MMAP_THRESHOLD_`` the user set is left as it is (glibc read it at start-up), and
+on a C library other than glibc nothing is done. ``core`` never changes the allocator: a
+program using the library decides for itself.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import platform
+
+M_MMAP_THRESHOLD = -3
+"""glibc's ``mallopt`` parameter number of the mmap threshold (``<malloc.h>``)."""
+THRESHOLD = 128 * 1024
+"""glibc's default threshold, kept fixed."""
+ENVIRONMENT = "MALLOC_MMAP_THRESHOLD_"
+
+
+def return_freed_memory() -> bool:
+    """Fix glibc's mmap threshold for this process; True when it was set."""
+    if ENVIRONMENT in os.environ or platform.libc_ver()[0] != "glibc":
+        return False
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):  # pragma: no cover - a glibc without mallopt
+        return False
+    mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
+    mallopt.restype = ctypes.c_int
+    return bool(mallopt(M_MMAP_THRESHOLD, THRESHOLD))

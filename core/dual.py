@@ -111,10 +111,18 @@ class DualMesh:
         sharing it, and again around a; the set of pairs is the dual graph of Fig. 1.
         """
         succ, pred_ok = _successors(self.face_offsets, self.face_closed)
-        a = self.face_indices[pred_ok].astype(np.int64)
-        b = self.face_indices[succ[pred_ok]].astype(np.int64)
+        a = np.asarray(self.face_indices[pred_ok], dtype=np.int64)
+        b = np.asarray(self.face_indices[succ[pred_ok]], dtype=np.int64)
+        del succ, pred_ok
         n = np.int64(max(int(self.n_dual_vertices), 1))
-        keys = unique(np.minimum(a, b) * n + np.maximum(a, b))  # 1-D keys, sorted
+        low = np.minimum(a, b)
+        high = np.maximum(a, b, out=b)  # (in place: a 3m-long array fewer at once)
+        del a
+        low *= n
+        low += high
+        del high
+        keys = unique(low)  # 1-D keys, sorted
+        del low
         return np.stack([keys // n, keys % n], axis=1).astype(self.face_indices.dtype)
 
     @property
@@ -172,13 +180,13 @@ def dual_mesh(mesh: MeshLike) -> DualMesh:
     (20, 12, 12)
     """
     mesh = as_mesh(mesh, "dual_mesh")
-    vf = mesh.vertex_faces
+    vf = mesh.topology.compact_vertex_faces  # (int32 from the compiled pass: one copy below)
     referenced = np.flatnonzero(mesh.vertex_valence > 0)
     counts = mesh.vertex_valence[referenced]
     offsets = np.zeros(referenced.shape[0] + 1, dtype=np.int64)
     np.cumsum(counts, out=offsets[1:])
     # VF rows of unreferenced vertices are empty, so the concatenation is VF.indices itself.
-    indices = np.asarray(vf.indices, dtype=np.int64).copy()
+    indices = vf.indices.astype(np.int64)  # (a copy)
     closed = ~mesh.topology.is_boundary_vertex[referenced]
     return DualMesh(
         barycenters=np.array(mesh.face_barycenters, copy=True),
@@ -193,11 +201,12 @@ def dual_mesh(mesh: MeshLike) -> DualMesh:
 def _successors(offsets: np.ndarray, closed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Slot of the next element in each dual face (cyclic for closed faces) and a validity mask."""
     n = int(offsets[-1])
-    slot = np.arange(n, dtype=np.int64)
-    row = np.repeat(np.arange(closed.shape[0]), np.diff(offsets))
-    last = offsets[row + 1] - 1
-    succ = np.where(slot == last, offsets[row], slot + 1)
-    ok = (slot != last) | closed[row]
+    filled = np.flatnonzero(np.diff(offsets) > 0)
+    last = offsets[filled + 1] - 1  # the last slot of each non-empty face
+    succ = np.arange(1, n + 1, dtype=np.int64)  # the next slot, but after the last one
+    succ[last] = offsets[filled]
+    ok = np.ones(n, dtype=bool)
+    ok[last] = closed[filled]
     return succ, ok
 
 

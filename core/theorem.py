@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import kernels
 from .coerce import MeshLike, as_mesh
 from .numeric import row_norms
 
@@ -61,6 +62,10 @@ def alternating_sums(mesh: MeshLike, barycenters: np.ndarray | None = None, star
     """
     mesh = as_mesh(mesh, "alternating_sums")
     b = mesh.face_barycenters if barycenters is None else np.asarray(barycenters)
+    compiled = kernels.load("mesh", mesh.n_faces)
+    if compiled is not None and b.shape == (mesh.n_faces, 3):
+        vf = mesh.topology.compact_vertex_faces
+        return compiled.alternating_sums(vf.offsets, vf.indices, b, int(start))
     vf = mesh.vertex_faces
     k = vf.counts
     row = np.repeat(np.arange(mesh.n_vertices), k)
@@ -87,7 +92,7 @@ def theorem1_residuals(
     """
     mesh = as_mesh(mesh, "theorem1_residuals")
     sums = alternating_sums(mesh, barycenters, start)
-    vf, vv = mesh.vertex_faces, mesh.vertex_vertices
+    vf, vv = mesh.topology.compact_vertex_faces, mesh.vertex_vertices
     internal = mesh.internal_vertices
     k = vf.counts[internal]
     w = vv.indices[vv.offsets[internal]]

@@ -278,9 +278,22 @@ class Topology:
     def vertex_faces(self) -> CSR:
         """VF relation in fan order (convention 2): row ``v`` lists ``f_1 .. f_k``."""
         fan_faces, _, _ = self._fans
+        return CSR(offsets=self._vf_offsets, indices=_int64(fan_faces))
+
+    @cached_property
+    def _vf_offsets(self) -> np.ndarray:
         offsets = np.zeros(self.n_vertices + 1, dtype=np.int64)
         np.cumsum(self.vertex_valence, out=offsets[1:])
-        return CSR(offsets=offsets, indices=_int64(fan_faces))
+        return offsets
+
+    @property
+    def compact_vertex_faces(self) -> CSR:
+        """:attr:`vertex_faces` with the compiled pass's int32 face indices (not copied),
+        else the int64 relation: for the kernels that read VF."""
+        one = self._one_pass
+        if one is None:
+            return self.vertex_faces
+        return CSR(offsets=self._vf_offsets, indices=one["fan_faces"])
 
     @cached_property
     def vertex_vertices(self) -> CSR:

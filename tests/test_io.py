@@ -156,6 +156,22 @@ def test_polygons_of_mixed_sizes_are_packed_as_plyfile_writes_them(tmp_path):
     assert ours.read_bytes() == theirs.read_bytes()
 
 
+@pytest.mark.parametrize("chunk_rows", [1, 2, 4])
+def test_faces_written_in_chunks_are_plyfiles_bytes(tmp_path, monkeypatch, chunk_rows):
+    """The writer packs a few rows at a time (chunks that cut runs of one face size and
+    the faces' fields): the file is still plyfile's own, byte for byte."""
+    import plyfile  # noqa: F401  (a dependency: _plyfile_polygons writes with it)
+
+    monkeypatch.setattr("mesh_duality.core.io.ply.CHUNK_ROWS", chunk_rows)
+    with_lines = prism()
+    poly = PolygonMesh.from_faces(with_lines.points, [with_lines.face(f) for f in range(9)])
+    ours, theirs = tmp_path / "ours.ply", tmp_path / "theirs.ply"
+    data = {"w": np.arange(poly.n_faces) * 0.25}
+    write_polygons(ours, poly, face_data=data)
+    _plyfile_polygons(theirs, poly, data, "u1")
+    assert ours.read_bytes() == theirs.read_bytes()
+
+
 def test_a_polygon_of_more_than_255_corners_is_written_with_int_counts(tmp_path):
     import plyfile  # noqa: F401  (a dependency: _plyfile_polygons writes with it)
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from mesh_duality.core import dual as dual_module
-from mesh_duality.core import kernels, metrics
+from mesh_duality.core import kernels, metrics, theorem
 from mesh_duality.core.dual import DualMesh, dual_mesh
 from mesh_duality.core.errors import MeshError
 from mesh_duality.core.generators import grid, icosphere, jitter, random_edge_flips, uv_torus
@@ -52,6 +52,21 @@ def test_faces_from_fans_equals_numpy_path(name):
     f = np.asarray(MESHES[name].faces)
     rotations = np.stack([np.roll(f, -r, axis=1) for r in range(3)])
     assert np.all((rotations == fast[None]).all(axis=2).any(axis=0))
+
+
+@pytest.mark.parametrize("name", sorted(MESHES))
+@pytest.mark.parametrize("start", [0, 1])
+def test_alternating_sums_equal_numpy_path_to_the_bit(name, start, monkeypatch):
+    """Theorem 1's alternating sums (the compiled pass over the int32 fans) against the
+    numpy path's bincount, on perturbed barycenters (where the sums do not cancel)."""
+    mesh = MESHES[name]
+    noise = np.random.default_rng(5).normal(scale=1e-3, size=(mesh.n_faces, 3))
+    b = mesh.face_barycenters + noise
+    fast = theorem.alternating_sums(mesh, b, start)
+    monkeypatch.setattr("mesh_duality.core.kernels.MIN_FACES", 10**12)  # the numpy path
+    slow = theorem.alternating_sums(mesh, b, start)
+    assert fast.tobytes() == slow.tobytes()
+    assert np.abs(fast).max() > 0.1 * mesh.bounding_box_diagonal / mesh.n_vertices
 
 
 def test_broken_duals_give_the_same_errors():

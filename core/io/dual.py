@@ -50,7 +50,7 @@ from ..dual import DualMesh
 from ..errors import MeshError, MeshFileError
 from .files import atomic_write, write_index_rows, write_point_rows
 from .obj import obj_coordinates
-from .ply import pack_list_rows, read_ply_header, write_binary_ply
+from .ply import packed_list_chunks, read_ply_header, write_binary_ply
 
 DUAL_KIND = "mesh-duality dual"
 DUAL_SUFFIXES = (".npz", ".ply", ".obj", ".vtp")
@@ -244,7 +244,7 @@ def _write_ply(tmp: Path, dual: DualMesh) -> None:
         f"{_PLY_CHAIN} {labels[i]} : " + " ".join(map(str, dual.dual_face(i).tolist()))
         for i in chains.tolist()
     ]
-    rows = pack_list_rows(offsets, indices, count)
+    rows = packed_list_chunks(offsets, indices, count)
     write_binary_ply(tmp, vertex, rows, closed.shape[0], count, [], comments)
 
 

@@ -254,15 +254,16 @@ def packed_list_chunks(
     len_type: str,
     fields: Sequence[tuple[str, Any]] | None = None,
     values: dict | None = None,
-    chunk_rows: int = CHUNK_ROWS,
+    chunk_rows: int | None = None,
 ) -> Iterator[np.ndarray]:
     """The bytes of :func:`pack_list_rows`, ``chunk_rows`` rows at a time (their
     concatenation is its array), so that a writer holds one chunk, not a copy of every
-    face."""
+    face (``chunk_rows``: :data:`CHUNK_ROWS` unless given)."""
     values = values or {}
     n_rows = offsets.shape[0] - 1
-    for start in range(0, max(n_rows, 1), chunk_rows):
-        stop = min(start + chunk_rows, n_rows)
+    step = chunk_rows or CHUNK_ROWS
+    for start in range(0, max(n_rows, 1), step):
+        stop = min(start + step, n_rows)
         part = offsets[start : stop + 1]
         yield pack_list_rows(
             part - part[0],

@@ -514,6 +514,35 @@ def faces_from_fans(offsets, indices, closed, labels, n_faces):  # pragma: no co
 
 
 @_kernel
+def alternating_sums(vf_offsets, vf_indices, barycenters, start):  # pragma: no cover
+    """Σ_s (−1)^s b_{fan[(s + start) % k]} at every vertex (:func:`core.theorem.
+    alternating_sums`), summed slot after slot from 0.0 as ``np.bincount`` does there, so
+    the sums are the numpy path's to the bit, without its (3m, 3) terms."""
+    n = vf_offsets.shape[0] - 1
+    out = np.zeros((n, 3), dtype=np.float64)
+    for v in range(n):
+        first = vf_offsets[v]
+        k = vf_offsets[v + 1] - first
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        for s in range(k):
+            f = vf_indices[first + (s + start) % k]
+            if s % 2 == 0:
+                s0 += barycenters[f, 0]
+                s1 += barycenters[f, 1]
+                s2 += barycenters[f, 2]
+            else:
+                s0 -= barycenters[f, 0]
+                s1 -= barycenters[f, 1]
+                s2 -= barycenters[f, 2]
+        out[v, 0] = s0
+        out[v, 1] = s1
+        out[v, 2] = s2
+    return out
+
+
+@_kernel
 def rotated_alternating_sums(
     vf_offsets, vf_indices, vv_offsets, vv_indices, barycenters, v, w
 ):  # pragma: no cover - compiled
@@ -591,6 +620,7 @@ def warm_up() -> None:
     faces_from_fans(offsets, fans, np.ones(4, dtype=np.bool_), labels, 4)
     pair = np.zeros(1, dtype=np.int64)
     rotated_alternating_sums(offsets, fans, offsets, fans, points, pair, pair)
+    alternating_sums(offsets, fans.astype(np.int32), points, 0)  # (the pass's int32 fans)
     one = topology_pass(faces, 4)
     vf_offsets = np.arange(0, 13, 3, dtype=np.int64)
     vertex_ring(faces, one[7], one[8], vf_offsets, np.zeros(4, dtype=np.bool_))

@@ -316,11 +316,12 @@ def random_edge_flips(mesh: MeshLike, fraction: float = 0.05, seed: int = 0) -> 
         np.maximum.at(best, f1, priority)
         chosen = (best[f0] == priority) & (best[f1] == priority)
         interior, f0, f1 = interior[chosen], f0[chosen], f1[chosen]
-        ea, eb = he.edges[interior, 0], he.edges[interior, 1]
+        edges = topo.edges  # (int64: he.edges is the compiled pass's int32)
+        ea, eb = edges[interior, 0], edges[interior, 1]
         opp0 = faces[f0].sum(axis=1) - ea - eb
         opp1 = faces[f1].sum(axis=1) - ea - eb
         new_key = np.minimum(opp0, opp1) * n + np.maximum(opp0, opp1)
-        existing = he.edges[:, 0] * n + he.edges[:, 1]
+        existing = edges[:, 0] * n + edges[:, 1]
         ok = ~np.isin(new_key, existing)
         _, first = np.unique(new_key, return_index=True)
         unique_mask = np.zeros_like(ok)

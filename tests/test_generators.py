@@ -2,10 +2,16 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from mesh_duality.core import generators as g
+from mesh_duality.core.io import read_mesh
+from tests.jit import needs_jit
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 @pytest.mark.parametrize(
@@ -66,3 +72,19 @@ def test_random_edge_flips_change_connectivity_not_topology():
     assert flipped.euler_characteristic == 2 and flipped.vertex_valence.min() >= 3
     odd = flipped.vertex_valence % 2 == 1
     assert np.any(odd[flipped.edges[:, 0]] & odd[flipped.edges[:, 1]])
+
+
+@needs_jit
+def test_flips_are_the_same_with_the_compiled_passs_int32_edges(monkeypatch):
+    """With more than 46,341 vertices an edge key ``i * n + j`` does not fit in int32; the
+    compiled topology pass keeps its edges in int32, the flips must not overflow there
+    (keys in int32 gave other flips on the cow ×4³, 185,730 vertices)."""
+    cow = g.subdivide(read_mesh(ROOT / "assets" / "cow.off"), 3)
+    assert cow.n_vertices**2 > 2**34
+    monkeypatch.setattr("mesh_duality.core.kernels.MIN_FACES", 10**12)  # the numpy path
+    slow = g.random_edge_flips(cow, 0.01, seed=0)
+    monkeypatch.setattr("mesh_duality.core.kernels.MIN_FACES", 0)  # the compiled pass
+    cow = g.subdivide(read_mesh(ROOT / "assets" / "cow.off"), 3)  # (relations not cached)
+    fast = g.random_edge_flips(cow, 0.01, seed=0)
+    assert not np.array_equal(fast.faces, cow.faces)  # it flipped
+    np.testing.assert_array_equal(fast.faces, slow.faces)

@@ -297,55 +297,65 @@ def random_edge_flips(mesh: MeshLike, fraction: float = 0.05, seed: int = 0) -> 
         raise ParameterError(f"flip fraction must be in [0, 1], got {fraction}")
     rng = np.random.default_rng(seed)
     faces = mesh.faces.copy()
-    n = mesh.n_vertices
     target = round(fraction * (mesh.n_edges - mesh.boundary_edges.shape[0]))
     flipped = 0
     for _ in range(20):
         if flipped >= target:
             break
-        current = TriMesh(mesh.points, faces, validate=False)
-        topo = current.topology
-        he = topo.half_edges
-        interior = np.flatnonzero(he.edge_counts == 2)
-        ef = topo.edge_faces[interior]
-        f0, f1 = ef[:, 0], ef[:, 1]
-        # Random priority; an edge flips when it beats every other candidate on its faces.
-        priority = rng.random(interior.shape[0])
-        best = np.full(current.n_faces, -1.0)
-        np.maximum.at(best, f0, priority)
-        np.maximum.at(best, f1, priority)
-        chosen = (best[f0] == priority) & (best[f1] == priority)
-        interior, f0, f1 = interior[chosen], f0[chosen], f1[chosen]
-        edges = topo.edges  # (int64: he.edges is the compiled pass's int32)
-        ea, eb = edges[interior, 0], edges[interior, 1]
-        opp0 = faces[f0].sum(axis=1) - ea - eb
-        opp1 = faces[f1].sum(axis=1) - ea - eb
-        new_key = np.minimum(opp0, opp1) * n + np.maximum(opp0, opp1)
-        existing = edges[:, 0] * n + edges[:, 1]
-        ok = ~np.isin(new_key, existing)
-        _, first = np.unique(new_key, return_index=True)
-        unique_mask = np.zeros_like(ok)
-        unique_mask[first] = True
-        ok &= unique_mask
-        valence = topo.vertex_valence
-        loss = np.bincount(np.concatenate([ea[ok], eb[ok]]), minlength=n)
-        ok &= (valence[ea] - loss[ea] >= 3) & (valence[eb] - loss[eb] >= 3)
-        budget = target - flipped
-        idx = rng.permutation(np.flatnonzero(ok))[:budget]
-        if idx.size == 0:
+        # (the first round reads the input's own relations: its faces are the same)
+        done = _flip_round(mesh, faces, target - flipped, rng, reuse=flipped == 0)
+        if done == 0:
             break
-        # Keep orientation: in f0 the half-edge ea->eb or eb->ea; rebuild both faces from it.
-        for sel_f, sel_o, other_o in ((f0, opp0, opp1), (f1, opp1, opp0)):
-            fsel = faces[sel_f[idx]]
-            o = sel_o[idx]
-            p = other_o[idx]
-            # Rotate each face so it reads (x, y, o): x->y is the shared edge in this face.
-            pos = np.argmax(fsel == o[:, None], axis=1)
-            x = fsel[np.arange(idx.size), (pos + 1) % 3]
-            # new face keeps x and replaces y by p: (x, p, o) is oriented like (x, y, o)
-            faces[sel_f[idx]] = np.stack([x, p, o], axis=1)
-        flipped += idx.size
+        flipped += done
     return TriMesh(mesh.points, faces)
+
+
+def _flip_round(
+    mesh: TriMesh, faces: np.ndarray, budget: int, rng: np.random.Generator, reuse: bool
+) -> int:
+    """One round of :func:`random_edge_flips` on ``faces`` (changed in place): at most
+    ``budget`` independent flips; returns how many. A function of its own, so that the
+    round's relations are freed before the next round builds its own."""
+    n = mesh.n_vertices
+    current = mesh if reuse else TriMesh(mesh.points, faces, validate=False)
+    topo = current.topology
+    he = topo.half_edges
+    interior = np.flatnonzero(he.edge_counts == 2)
+    ef = topo.edge_faces[interior]
+    f0, f1 = ef[:, 0], ef[:, 1]
+    # Random priority; an edge flips when it beats every other candidate on its faces.
+    priority = rng.random(interior.shape[0])
+    best = np.full(current.n_faces, -1.0)
+    np.maximum.at(best, f0, priority)
+    np.maximum.at(best, f1, priority)
+    chosen = (best[f0] == priority) & (best[f1] == priority)
+    interior, f0, f1 = interior[chosen], f0[chosen], f1[chosen]
+    edges = topo.edges  # (int64: he.edges is the compiled pass's int32)
+    ea, eb = edges[interior, 0], edges[interior, 1]
+    opp0 = faces[f0].sum(axis=1) - ea - eb
+    opp1 = faces[f1].sum(axis=1) - ea - eb
+    new_key = np.minimum(opp0, opp1) * n + np.maximum(opp0, opp1)
+    existing = edges[:, 0] * n + edges[:, 1]
+    ok = ~np.isin(new_key, existing)
+    _, first = np.unique(new_key, return_index=True)
+    unique_mask = np.zeros_like(ok)
+    unique_mask[first] = True
+    ok &= unique_mask
+    valence = topo.vertex_valence
+    loss = np.bincount(np.concatenate([ea[ok], eb[ok]]), minlength=n)
+    ok &= (valence[ea] - loss[ea] >= 3) & (valence[eb] - loss[eb] >= 3)
+    idx = rng.permutation(np.flatnonzero(ok))[:budget]
+    # Keep orientation: in f0 the half-edge ea->eb or eb->ea; rebuild both faces from it.
+    for sel_f, sel_o, other_o in ((f0, opp0, opp1), (f1, opp1, opp0)):
+        fsel = faces[sel_f[idx]]
+        o = sel_o[idx]
+        p = other_o[idx]
+        # Rotate each face so it reads (x, y, o): x->y is the shared edge in this face.
+        pos = np.argmax(fsel == o[:, None], axis=1)
+        x = fsel[np.arange(idx.size), (pos + 1) % 3]
+        # new face keeps x and replaces y by p: (x, p, o) is oriented like (x, y, o)
+        faces[sel_f[idx]] = np.stack([x, p, o], axis=1)
+    return int(idx.size)
 
 
 # --------------------------------------------------------------------------- specs

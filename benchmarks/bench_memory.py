@@ -101,6 +101,12 @@ def jobs(mesh: Path, folder: Path, levels: int) -> dict[str, list[str]]:
 PEER_OF = {"smooth --method dual": "open3d smooth", "info": "trimesh info"}
 
 
+def selected(name: str, only: list[str]) -> bool:
+    """Whether job ``name`` is asked for by ``--only`` (a job, or the peer of one)."""
+    wanted = [job for job in PEER_OF if any(job.startswith(o) for o in only)]
+    return any(name.startswith(o) for o in only) or name in {PEER_OF[j] for j in wanted}
+
+
 def peak_mib(argv: list[str]) -> float:
     """Peak RSS (MiB) of one child process; raises if it fails."""
     child = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -144,9 +150,7 @@ def main() -> int:
             for level in levels:
                 path, _faces = meshes[level]
                 for name, argv in jobs(path, folder, level).items():
-                    if args.only and not any(
-                        name.startswith(o) or PEER_OF.get(o, "") == name for o in args.only
-                    ):
+                    if args.only and not selected(name, args.only):
                         continue
                     if name.split()[0] in have and not have[name.split()[0]]:
                         continue

@@ -206,13 +206,13 @@ class Topology:
         ff.flags.writeable = False
         return ff
 
-    @property
+    @cached_property
     def compact_face_faces(self) -> np.ndarray:
-        """:attr:`face_faces` as the compiled pass keeps it (int32, not copied), else the
-        int64 relation: for the kernels that read FF (the dual smoothing engine), so that
-        they need no int64 copy."""
+        """:attr:`face_faces` in int32, for the kernels that read FF (the dual smoothing
+        engine): the compiled pass's own array (not copied), else a copy of the numpy
+        path's (small meshes), so that those kernels have one signature."""
         one = self._one_pass
-        return self.face_faces if one is None else one["face_faces"]
+        return one["face_faces"] if one is not None else _int32(self.face_faces)
 
     @cached_property
     def duplicate_faces(self) -> np.ndarray:
@@ -241,12 +241,18 @@ class Topology:
         """(nV,) number of faces incident to each vertex (``k`` of Table 1)."""
         one = self._one_pass
         if one is not None:
-            return one["valence"]
+            return _int64(one["valence"])
         return np.bincount(self.faces.ravel(), minlength=self.n_vertices).astype(np.int64)
+
+    @property
+    def _valence(self) -> np.ndarray:
+        """:attr:`vertex_valence` as the compiled pass keeps it (int32), else the int64 one."""
+        one = self._one_pass
+        return self.vertex_valence if one is None else one["valence"]
 
     @cached_property
     def is_referenced(self) -> np.ndarray:
-        return self.vertex_valence > 0
+        return self._valence > 0
 
     @cached_property
     def is_boundary_vertex(self) -> np.ndarray:
@@ -283,17 +289,16 @@ class Topology:
     @cached_property
     def _vf_offsets(self) -> np.ndarray:
         offsets = np.zeros(self.n_vertices + 1, dtype=np.int64)
-        np.cumsum(self.vertex_valence, out=offsets[1:])
+        np.cumsum(self._valence, out=offsets[1:])
         return offsets
 
     @property
     def compact_vertex_faces(self) -> CSR:
-        """:attr:`vertex_faces` with the compiled pass's int32 face indices (not copied),
-        else the int64 relation: for the kernels that read VF."""
+        """:attr:`vertex_faces` with int32 face indices, for the kernels that read VF: the
+        compiled pass's own (not copied), else a copy of the numpy path's."""
         one = self._one_pass
-        if one is None:
-            return self.vertex_faces
-        return CSR(offsets=self._vf_offsets, indices=one["fan_faces"])
+        fan_faces = one["fan_faces"] if one is not None else _int32(self._fans[0])
+        return CSR(offsets=self._vf_offsets, indices=fan_faces)
 
     @cached_property
     def vertex_vertices(self) -> CSR:
@@ -352,22 +357,24 @@ class Topology:
         order of each component's smallest face."""
         one = self._one_pass
         if one is not None:
-            return one["face_components"]
+            return _int64(one["face_components"])
         labels = components_numpy(self.face_faces)
         labels.flags.writeable = False
         return labels
 
     @property
     def face_bfs_order(self) -> np.ndarray | None:
-        """(nF,) the faces in breadth-first order through FF (each component from its
-        smallest face, a face's neighbours in FF's column order), when the compiled pass
-        computed the relations (it comes with the components there); None otherwise."""
+        """(nF,) int32: the faces in breadth-first order through FF (each component from
+        its smallest face, a face's neighbours in FF's column order), when the compiled
+        pass computed the relations (it comes with the components there); None otherwise."""
         one = self._one_pass
         return None if one is None else one["face_bfs_order"]
 
     @cached_property
     def n_components(self) -> int:
-        return int(self.face_components.max(initial=-1) + 1)
+        one = self._one_pass  # (the pass's int32 labels: no int64 copy for a count)
+        labels = self.face_components if one is None else one["face_components"]
+        return int(labels.max(initial=-1) + 1)
 
     @property
     def n_boundary_loops(self) -> int:
@@ -463,6 +470,16 @@ def _int64(array: np.ndarray) -> np.ndarray:
     wide = array.astype(np.int64)
     wide.flags.writeable = False
     return wide
+
+
+def _int32(array: np.ndarray) -> np.ndarray:
+    """``array`` as a read-only int32 copy (indices below 2**31), or itself when larger
+    values would not fit."""
+    if array.size and int(array.max()) >= 2**31:
+        return array
+    narrow = array.astype(np.int32)
+    narrow.flags.writeable = False
+    return narrow
 
 
 def components_numpy(neighbours: np.ndarray) -> np.ndarray:

@@ -598,3 +598,19 @@ def test_at_scale_the_dual_engine_takes_its_bfs_order_from_the_topology_pass():
     np.testing.assert_array_equal(own_order, order)
     np.testing.assert_array_equal(engine.corners, corners)
     np.testing.assert_array_equal(engine.neighbours, neighbours)
+
+
+@needs_jit
+@pytest.mark.parametrize("method", ["dual", "taubin"])
+def test_a_one_shot_call_gives_the_same_points_and_keeps_no_engine(method):
+    """``keep_engine=False`` (the CLI's call): the same points to the bit as a kept
+    engine's, nothing left on the mesh, and the next call builds its engine again."""
+    mesh = generators.jitter(generators.icosphere(3), 0.02, seed=4)
+    kept = smooth(mesh, method, 0.6307, -0.6732, 7, backend="numba").points
+    one_shot = generators.jitter(generators.icosphere(3), 0.02, seed=4)
+    once = smooth(one_shot, method, 0.6307, -0.6732, 7, backend="numba", keep_engine=False)
+    assert once.points.tobytes() == kept.tobytes()
+    cached = [k for k in one_shot.topology.__dict__.get("_smoothing_cache", {}) if "engine" in k]
+    assert cached == []
+    again = smooth(one_shot, method, 0.6307, -0.6732, 7, backend="numba", keep_engine=False)
+    assert again.points.tobytes() == kept.tobytes()

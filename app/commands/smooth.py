@@ -191,10 +191,9 @@ def smooth_report(
     )
     if on_problems is not None:
         on_problems(problems)
-    result = smoothing.smooth(
-        source, method, lam, mu, k, weights=weights, fix_boundary=fix_boundary
+    result = smoothing.smooth(  # (one-shot: the engine is freed before the writing)
+        source, method, lam, mu, k, weights=weights, fix_boundary=fix_boundary, keep_engine=False
     )
-    smoothing.release_engines(source)  # their tables are not needed for the writing
     seconds_operators = seconds_prepare + result.seconds_operators
     if not all_representable(result.points):
         raise ParameterError(

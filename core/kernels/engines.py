@@ -186,6 +186,7 @@ def warm_up() -> None:
     ff = np.array([[1, 3, 2], [2, 3, 0], [0, 3, 1], [0, 1, 2]], dtype=np.int32)  # the pass's
     face_order = bfs_order(np.arange(0, 13, 3, dtype=np.int64), ff.ravel().astype(np.int64))
     vertex_order = np.empty(4, dtype=np.int64)
-    dual_face_rows(faces, ff, face_order, face_order, 0, 4, corners, neighbours)
-    bfs_dual_face_rows(faces, ff, np.empty(4, np.int64), np.empty(4, np.int64), corners, neighbours)
+    order32 = face_order.astype(np.int32)  # (the topology pass's BFS order and its inverse)
+    dual_face_rows(faces, ff, order32, order32, 0, 4, corners, neighbours)
+    bfs_dual_face_rows(faces, ff, np.empty(4, np.int32), np.empty(4, np.int32), corners, neighbours)
     dual_vertex_rows(corners, vertex_order, vf_indptr, vf_faces)

@@ -223,8 +223,8 @@ def _fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
     start, corners = counting_sort(faces.ravel(), n_vertices)
     fan_faces = np.empty(n_half, dtype=np.int32)
     fan_corners = np.empty(n_half, dtype=np.int8)
-    fans = np.zeros(n_vertices, dtype=np.int64)
-    valence = np.empty(n_vertices, dtype=np.int64)
+    fans = np.zeros(n_vertices, dtype=np.int32)
+    valence = np.empty(n_vertices, dtype=np.int32)
     visited = np.zeros(n_half, dtype=np.bool_)
     for v in range(n_vertices):
         valence[v] = start[v + 1] - start[v]
@@ -278,8 +278,8 @@ def _face_components(face_faces):  # pragma: no cover - compiled
     own BFS (:func:`core.kernels.engines.bfs_dual_face_rows`), so the engine keeps its rows
     in this order (:attr:`core.topology.Topology.face_bfs_order`)."""
     m = face_faces.shape[0]
-    labels = np.full(m, -1, dtype=np.int64)
-    order = np.empty(m, dtype=np.int64)
+    labels = np.full(m, -1, dtype=np.int32)
+    order = np.empty(m, dtype=np.int32)
     head = 0
     tail = 0
     n = 0

@@ -20,7 +20,6 @@ from .methods import (
     SmoothingResult,
     dual_smooth,
     laplacian_smooth,
-    release_engines,
     smooth,
     taubin_smooth,
 )
@@ -34,7 +33,6 @@ __all__ = [
     "SmoothingResult",
     "dual_smooth",
     "laplacian_smooth",
-    "release_engines",
     "smooth",
     "taubin_smooth",
 ]

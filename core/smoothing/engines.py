@@ -141,6 +141,10 @@ class Engine:
         :meth:`output` is linear in the state."""
         return np.zeros(0, dtype=np.int64)
 
+    def shed(self) -> None:
+        """Free what only :meth:`initial` reads, for an engine used once and not kept (the
+        dual's N_FV table: 12 bytes per face); :meth:`initial` then no longer works."""
+
     def iterate(
         self,
         state: np.ndarray,
@@ -253,8 +257,8 @@ def _rows_in_order(
         matrix.indptr.astype(np.int64, copy=False),
         matrix.indices.astype(np.int64, copy=False),
         matrix.data,
-        order,
-        column_rank,
+        order.astype(np.int64, copy=False),
+        column_rank.astype(np.int64, copy=False),
     )
 
 
@@ -328,7 +332,7 @@ class _DualNumba(_FusedPasses):
         self.uniform = weights == "uniform"
         # the rows of N_FV, N_FF and N_VF permuted, straight from the relations (no sparse
         # matrix is built: at 10^6 faces those would double the peak memory)
-        self.corners = np.empty((mesh.n_faces, 3), dtype=index_f)
+        self.corners: np.ndarray | None = np.empty((mesh.n_faces, 3), dtype=index_f)
         self.neighbours = np.empty((mesh.n_faces, 3), dtype=index_f)
         vertex_order = np.empty(mesh.n_vertices, dtype=np.int64)
         self.vf_indptr = np.empty(mesh.n_vertices + 1, dtype=index_f)
@@ -343,7 +347,6 @@ class _DualNumba(_FusedPasses):
             self.neighbours = neighbours.astype(index_f)
         referenced = np.diff(self.vf_indptr) > 0
         self.vf_rows = vertex_order.astype(index_f)
-        self.vertex_order = vertex_order
         self.boundary = mesh.boundary_vertices
         self.unreferenced = vertex_order[~referenced]
         self.workspace = _Workspace(mesh.n_faces)
@@ -362,7 +365,8 @@ class _DualNumba(_FusedPasses):
         if _FACE_ORDER not in store and mesh.topology.face_bfs_order is not None:
             store[_FACE_ORDER] = mesh.topology.face_bfs_order  # (the same traversal)
         if _FACE_ORDER not in store:
-            order, rank = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
+            # (int32, as the topology pass's order: one signature of the table kernels)
+            order, rank = np.empty(m, dtype=np.int32), np.empty(m, dtype=np.int32)
             tables.bfs_dual_face_rows(faces, face_faces, order, rank, self.corners, self.neighbours)
             store[_FACE_ORDER] = order
             return order, rank
@@ -379,9 +383,14 @@ class _DualNumba(_FusedPasses):
         return order, rank
 
     def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        if self.corners is None:
+            raise RuntimeError("this engine was used once and shed its N_FV table")
         state = np.empty((self.corners.shape[0], 3)) if out is None else out
         _passes().face_means(self.corners, _read_only(points), state)
         return state
+
+    def shed(self) -> None:
+        self.corners = None
 
     def step(self, src: np.ndarray, dst: np.ndarray, c: float) -> None:
         if self.weights is None:

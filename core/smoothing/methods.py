@@ -191,13 +191,6 @@ def prepare(
     return time.perf_counter() - start
 
 
-def release_engines(mesh: MeshLike) -> None:
-    """Free what :func:`prepare` and :func:`smooth` keep on ``mesh`` for the next call
-    (the engine's tables and its two state buffers: ~90 bytes per face for the dual at
-    10⁶ faces); a one-shot caller does it before writing the result."""
-    engines.release(as_mesh(mesh, "release_engines"))
-
-
 def _reset_rule(
     engine: engines.Engine, state: np.ndarray, params: SmoothingParameters
 ) -> engines.ResetRule:
@@ -217,6 +210,7 @@ def smooth(
     weights: Weights = "uniform",
     fix_boundary: bool = False,
     backend: Backend = "auto",
+    keep_engine: bool = True,
 ) -> SmoothingResult:
     """Smooth ``mesh`` with ``method`` for ``iterations`` iterations (eq. 7, Taubin, eq. 8).
 
@@ -235,6 +229,11 @@ def smooth(
     fix_boundary : bool
         Keep the primal boundary vertices at their input positions.
     backend : {"auto", "numba", "numpy"}
+    keep_engine : bool
+        Keep the engine (its tables and state buffers) on the mesh for the next call;
+        False for a one-shot call: the engines cached on the mesh are dropped and this
+        one is freed when the call returns, the tables only its first step reads before
+        the iterations (less memory at the peak: 12 bytes per face for the dual).
 
     Returns
     -------
@@ -257,11 +256,15 @@ def smooth(
     chosen = resolve_backend(backend)
     seconds_operators = prepare(mesh, method, weights, chosen)  # type: ignore[arg-type]
     engine = engines.engine(mesh, params.is_dual, weights, chosen)
+    if not keep_engine:
+        engines.release(mesh)  # (this call's reference keeps it until the call returns)
     start = time.perf_counter()
     points = mesh.points
     borrowed = engine.workspace.borrow() if engine.workspace is not None else engines.no_workspace()
     with borrowed as (first, second):
         state = engine.initial(points, first)
+        if not keep_engine:
+            engine.shed()
         reset = _reset_rule(engine, state, params)
         state, _ = engine.iterate(state, second, params.factors, int(iterations), reset)
         result = engine.output(state, points, params.fix_boundary)

@@ -11,10 +11,10 @@ The fixed cost of a process (Python, numpy, numba, the kernels: ~150 MB) is most
 peak at these sizes, so the bound is on the *marginal* bytes per face, the growth of the
 peak from one mesh to the other (twice its faces) divided by the faces added, and on the
 peak at the larger mesh. Measured on the 2-core AMD EPYC of issue 33 (docs/benchmarks.md,
-"Memory"; three runs, the same to 1 MiB): ``info`` 192 B per added face and 275 MiB,
-``smooth --method dual`` 259 B and 325 MiB. The bounds are 1.5× those: a change that
-makes either cost grow by half fails (before issue 33's changes ``smooth`` held ~400 B
-per face at 1.49M faces against ~250 now).
+"Memory"; two runs, the same to 1 MiB): ``info`` 184 B per added face and 270 MiB,
+``smooth --method dual`` 232 B and 305 MiB. The bounds are 1.5× those: a change that
+makes either cost grow by half fails (before issue 33's changes ``smooth`` peaked at
+606 B per face at 1.49M faces, 331 B after them).
 """
 
 from __future__ import annotations
@@ -37,8 +37,8 @@ pytestmark = needs_jit  # (the sizes here take the numba paths)
 ROOT = Path(__file__).resolve().parent.parent
 
 BOUNDS = {  # command: (marginal bytes per face, MiB at the larger mesh), 1.5× measured
-    "info": (1.5 * 192, 1.5 * 275),
-    "smooth": (1.5 * 259, 1.5 * 325),
+    "info": (1.5 * 184, 1.5 * 270),
+    "smooth": (1.5 * 232, 1.5 * 305),
 }
 ARGV = {
     "info": ["info", "--json"],

@@ -1,0 +1,50 @@
+"""app.malloc: with glibc's mmap threshold fixed, a freed array leaves the process."""
+
+from __future__ import annotations
+
+import platform
+import subprocess
+import sys
+
+import pytest
+
+from mesh_duality.app import malloc
+
+glibc = pytest.mark.skipif(platform.libc_ver()[0] != "glibc", reason="glibc's allocator only")
+
+CHILD = """
+import sys
+import numpy as np
+from mesh_duality.app import malloc
+print(malloc.return_freed_memory() if sys.argv[1] == "on" else False)
+def rss():
+    with open("/proc/self/status") as fh:
+        return next(int(l.split()[1]) * 1024 for l in fh if l.startswith("VmRSS:"))
+a = np.ones(3 * 2**20)  # 24 MiB, freed: glibc's threshold rises to its size
+del a
+before = rss()
+b = np.ones(2**21)  # 16 MiB, filled, then freed
+del b
+print(rss() - before)
+"""
+
+
+def _freed_but_resident(mode: str) -> tuple[str, int]:
+    out = subprocess.run(
+        [sys.executable, "-c", CHILD, mode], capture_output=True, text=True, check=True
+    ).stdout.split()
+    return out[0], int(out[1])
+
+
+@glibc
+def test_a_freed_array_leaves_the_process_only_with_the_threshold_fixed():
+    set_, kept_on = _freed_but_resident("on")
+    _, kept_off = _freed_but_resident("off")
+    assert set_ == "True"
+    assert kept_off > 12 * 2**20  # glibc's own rule: the 16 MiB stay in the heap
+    assert kept_on < 2 * 2**20  # fixed threshold: they were unmapped
+
+
+def test_a_threshold_the_user_set_is_kept(monkeypatch):
+    monkeypatch.setenv("MALLOC_MMAP_THRESHOLD_", "65536")
+    assert malloc.return_freed_memory() is False

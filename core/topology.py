@@ -60,7 +60,9 @@ class HalfEdges:
     """Half-edges grouped into undirected edges.
 
     ``edge_of[h]`` is the edge of half-edge ``h``; ``twin[h]`` the opposite half-edge of a
-    consistently oriented interior edge, else ``-1``.
+    consistently oriented interior edge, else ``-1``. The index arrays are int32 when the
+    compiled pass made them (fewer than 2**31 half-edges), int64 from the numpy path: use
+    :class:`Topology`'s int64 relations for arithmetic such as ``i * n + j``.
     """
 
     edges: np.ndarray  # (nE, 2) sorted vertex pairs, lexicographic order
@@ -76,7 +78,8 @@ def build_half_edges(faces: np.ndarray, n_vertices: int) -> HalfEdges:
     """Group the ``3 m`` half-edges of ``faces`` into edges (lexicographic) with twins.
 
     Part of the one linear pass of :class:`Topology` (numba) where available, else one
-    stable sort (:func:`build_half_edges_numpy`); both give the same arrays.
+    stable sort (:func:`build_half_edges_numpy`); both give the same values (in int32
+    from the pass, int64 from the sort).
     """
     return Topology(np.asarray(faces, dtype=np.int64), n_vertices).half_edges
 

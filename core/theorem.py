@@ -92,10 +92,10 @@ def theorem1_residuals(
     """
     mesh = as_mesh(mesh, "theorem1_residuals")
     sums = alternating_sums(mesh, barycenters, start)
-    vf, vv = mesh.topology.compact_vertex_faces, mesh.vertex_vertices
+    vf = mesh.topology.compact_vertex_faces
     internal = mesh.internal_vertices
     k = vf.counts[internal]
-    w = vv.indices[vv.offsets[internal]]
+    w = mesh.topology.first_ring_vertices(internal)  # a_1 (VV itself is not built)
     s = sums[internal]
     p = mesh.points
     odd = k % 2 == 1

@@ -303,6 +303,14 @@ class Topology:
         fan_faces = one["fan_faces"] if one is not None else _int32(self._fans[0])
         return CSR(offsets=self._vf_offsets, indices=fan_faces)
 
+    def first_ring_vertices(self, vertices: np.ndarray) -> np.ndarray:
+        """``a_1`` of each of ``vertices`` (referenced ones): the first entry of its
+        :attr:`vertex_vertices` row, the vertex after ``v`` in ``f_1``, read from the fans
+        without building VV (8 bytes per corner)."""
+        fan_faces, fan_corners, _ = self._fans
+        first = self._vf_offsets[vertices]
+        return self.faces[fan_faces[first], (fan_corners[first].astype(np.int64) + 1) % 3]
+
     @cached_property
     def vertex_vertices(self) -> CSR:
         """VV relation in fan order: ``a_1 .. a_k`` (``a_{k+1}`` too on the boundary)."""

@@ -179,3 +179,23 @@ def test_cached_relations_are_read_only():
     ):
         with pytest.raises(ValueError):
             array[0] = 1
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+@pytest.mark.parametrize("name", ["icosphere3", "torus", "grid", "icosphere3-permuted"])
+def test_first_ring_vertices_are_the_first_entries_of_vv(name, compiled, monkeypatch):
+    """a_1 read from the fans (Theorem 1's w) is VV's first entry of every referenced
+    vertex, and the vertex after v in f_1 (convention 2), on both paths."""
+    if compiled and KERNELS is None:
+        pytest.skip("numba is not installed")
+    if not compiled:
+        monkeypatch.setattr("mesh_duality.core.kernels.MIN_FACES", 10**12)
+    faces, n = CASES[name]
+    topo = T.Topology(np.ascontiguousarray(faces, dtype=np.int64), n)
+    vertices = np.flatnonzero(topo.is_referenced)
+    w = topo.first_ring_vertices(vertices)
+    vv, vf = topo.vertex_vertices, topo.vertex_faces
+    np.testing.assert_array_equal(w, vv.indices[vv.offsets[vertices]])
+    f1 = faces[vf.indices[vf.offsets[vertices]]]
+    after_v = f1[np.arange(len(vertices)), (np.argmax(f1 == vertices[:, None], axis=1) + 1) % 3]
+    np.testing.assert_array_equal(w, after_v)

@@ -305,6 +305,12 @@ class TriMesh:
         pts.flags.writeable = False  # our own (or adopted) array: shared with the new mesh
         return TriMesh(pts, self._faces, validate=False, _topology=self._topology, _share=True)
 
+    def without_relations(self) -> TriMesh:
+        """The same (shared, read-only) points and faces, with none of the relations and
+        geometry this mesh has cached: for a caller done with them (at 10⁶ faces the
+        relations are ~100 bytes per face), the next query builds them again."""
+        return TriMesh(self._points, self._faces, validate=False, _share=True)
+
     def __repr__(self) -> str:
         return (
             f"TriMesh(n_vertices={self.n_vertices}, n_faces={self.n_faces}, "

@@ -230,3 +230,14 @@ def test_grid_with_holes_has_one_loop_per_hole():
     m = TriMesh(g.points, g.faces[~drop])
     assert m.n_boundary_loops == 3
     assert m.euler_characteristic == -1 and m.genus == 0
+
+
+def test_without_relations_shares_the_arrays_and_none_of_the_caches():
+    mesh = TriMesh(TETRA_POINTS, [[0, 2, 1], [0, 3, 2], [0, 1, 3], [1, 2, 3]])
+    assert mesh.n_edges == 6 and mesh.face_barycenters.shape == (4, 3)  # (cached now)
+    bare = mesh.without_relations()
+    assert bare.points is mesh.points and bare.faces is mesh.faces
+    assert bare.topology is not mesh.topology
+    assert "half_edges" in mesh.topology.__dict__ and "half_edges" not in bare.topology.__dict__
+    assert "face_barycenters" in mesh.__dict__ and "face_barycenters" not in bare.__dict__
+    assert bare.n_edges == 6 and bare.genus == 0  # built again on demand

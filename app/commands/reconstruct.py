@@ -78,6 +78,8 @@ def run(args: argparse.Namespace) -> int:
     else:
         reference = load_mesh(args.input)
         dual = dual_mesh(reference)
+        # the reference's relations are not read again: freed before the dual's are built
+        reference = reference.without_relations()
     _check_seed_edge(args.seed_edge, dual.n_primal_vertices)
     result, faces, report = reconstruct_report(dual, args.method, args.seed_edge, reference)
     refused = None
@@ -132,7 +134,8 @@ def reconstruction_report(result: Reconstruction, reference=None) -> dict[str, A
     determined = result.determined.any()
     if reference is not None and determined:
         err = vertex_errors(result.points, reference.points)
-        err = err[(reference.vertex_valence > 0) & result.determined]
+        referenced = np.bincount(reference.faces.ravel(), minlength=reference.n_vertices) > 0
+        err = err[referenced & result.determined]
         error_vertices = int(err.shape[0])
         max_error = float(err.max(initial=0.0)) if np.isfinite(err).all() else float("inf")
         relative_error = max_error / max(reference.bounding_box_diagonal, np.finfo(float).tiny)

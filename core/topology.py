@@ -60,7 +60,9 @@ class HalfEdges:
     """Half-edges grouped into undirected edges.
 
     ``edge_of[h]`` is the edge of half-edge ``h``; ``twin[h]`` the opposite half-edge of a
-    consistently oriented interior edge, else ``-1``.
+    consistently oriented interior edge, else ``-1``. The index arrays are int32 when the
+    compiled pass made them (fewer than 2**31 half-edges), int64 from the numpy path: use
+    :class:`Topology`'s int64 relations for arithmetic such as ``i * n + j``.
     """
 
     edges: np.ndarray  # (nE, 2) sorted vertex pairs, lexicographic order
@@ -76,7 +78,8 @@ def build_half_edges(faces: np.ndarray, n_vertices: int) -> HalfEdges:
     """Group the ``3 m`` half-edges of ``faces`` into edges (lexicographic) with twins.
 
     Part of the one linear pass of :class:`Topology` (numba) where available, else one
-    stable sort (:func:`build_half_edges_numpy`); both give the same arrays.
+    stable sort (:func:`build_half_edges_numpy`); both give the same values (in int32
+    from the pass, int64 from the sort).
     """
     return Topology(np.asarray(faces, dtype=np.int64), n_vertices).half_edges
 
@@ -152,8 +155,8 @@ class Topology:
         """The numba topology pass (:func:`core.kernels.mesh.topology_pass`): half-edges,
         fans, duplicates, FF and components at once, read-only; None without numba."""
         compiled = kernels.load("mesh", self.n_faces)
-        if compiled is None or self.n_vertices >= 2**31:  # (the pass keeps int32 vertices)
-            return None
+        if compiled is None or max(self.n_vertices, 3 * self.n_faces) >= 2**31:
+            return None  # (the pass keeps int32 vertices and half-edges)
         arrays = compiled.topology_pass(self.faces, self.n_vertices)
         for array in arrays:
             array.flags.writeable = False
@@ -161,6 +164,9 @@ class Topology:
 
     @cached_property
     def half_edges(self) -> HalfEdges:
+        """The half-edge fields: int32 from the compiled pass (half the bytes of the
+        largest arrays of a mesh), int64 from the numpy path; the public relations below
+        are int64 either way."""
         one = self._one_pass
         if one is None:
             return build_half_edges_numpy(self.faces, self.n_vertices)
@@ -169,7 +175,7 @@ class Topology:
     @cached_property
     def edges(self) -> np.ndarray:
         """(nE, 2) int64 vertex pairs ``(i, j)`` with ``i < j``, sorted."""
-        return self.half_edges.edges
+        return _int64(self.half_edges.edges)
 
     @property
     def n_edges(self) -> int:
@@ -179,9 +185,9 @@ class Topology:
     def edge_faces(self) -> np.ndarray:
         """(nE, 2) int64: the faces on each edge, ``-1`` in the second column on the boundary."""
         he = self.half_edges
-        first = he.sorted_half_edges[he.edge_starts[:-1]]
+        first = _int64(he.sorted_half_edges[he.edge_starts[:-1]])
         second_slot = np.minimum(he.edge_starts[:-1] + 1, he.edge_starts[1:] - 1)
-        second = he.sorted_half_edges[second_slot]
+        second = _int64(he.sorted_half_edges[second_slot])
         result = np.stack([first // 3, second // 3], axis=1)
         result[he.edge_counts == 1, 1] = -1
         return result
@@ -189,18 +195,27 @@ class Topology:
     @cached_property
     def face_edges(self) -> np.ndarray:
         """(nF, 3) int64: ``face_edges[f, c]`` is the edge of half-edge ``3 f + c``."""
-        return self.half_edges.edge_of.reshape(-1, 3)
+        return _int64(self.half_edges.edge_of).reshape(-1, 3)
 
     @cached_property
     def face_faces(self) -> np.ndarray:
-        """FF relation (nF, 3): the face across edge ``(faces[f,c], faces[f,c+1])``, or -1."""
+        """FF relation (nF, 3) int64: the face across edge ``(faces[f,c], faces[f,c+1])``,
+        or -1."""
         one = self._one_pass
         if one is not None:
-            return one["face_faces"]
+            return _int64(one["face_faces"])
         twin = self.half_edges.twin
         ff = np.where(twin >= 0, twin // 3, -1).reshape(-1, 3)
         ff.flags.writeable = False
         return ff
+
+    @cached_property
+    def compact_face_faces(self) -> np.ndarray:
+        """:attr:`face_faces` in int32, for the kernels that read FF (the dual smoothing
+        engine): the compiled pass's own array (not copied), else a copy of the numpy
+        path's (small meshes), so that those kernels have one signature."""
+        one = self._one_pass
+        return one["face_faces"] if one is not None else _int32(self.face_faces)
 
     @cached_property
     def duplicate_faces(self) -> np.ndarray:
@@ -229,12 +244,18 @@ class Topology:
         """(nV,) number of faces incident to each vertex (``k`` of Table 1)."""
         one = self._one_pass
         if one is not None:
-            return one["valence"]
+            return _int64(one["valence"])
         return np.bincount(self.faces.ravel(), minlength=self.n_vertices).astype(np.int64)
+
+    @property
+    def _valence(self) -> np.ndarray:
+        """:attr:`vertex_valence` as the compiled pass keeps it (int32), else the int64 one."""
+        one = self._one_pass
+        return self.vertex_valence if one is None else one["valence"]
 
     @cached_property
     def is_referenced(self) -> np.ndarray:
-        return self.vertex_valence > 0
+        return self._valence > 0
 
     @cached_property
     def is_boundary_vertex(self) -> np.ndarray:
@@ -266,9 +287,29 @@ class Topology:
     def vertex_faces(self) -> CSR:
         """VF relation in fan order (convention 2): row ``v`` lists ``f_1 .. f_k``."""
         fan_faces, _, _ = self._fans
+        return CSR(offsets=self._vf_offsets, indices=_int64(fan_faces))
+
+    @cached_property
+    def _vf_offsets(self) -> np.ndarray:
         offsets = np.zeros(self.n_vertices + 1, dtype=np.int64)
-        np.cumsum(self.vertex_valence, out=offsets[1:])
-        return CSR(offsets=offsets, indices=fan_faces)
+        np.cumsum(self._valence, out=offsets[1:])
+        return offsets
+
+    @property
+    def compact_vertex_faces(self) -> CSR:
+        """:attr:`vertex_faces` with int32 face indices, for the kernels that read VF: the
+        compiled pass's own (not copied), else a copy of the numpy path's."""
+        one = self._one_pass
+        fan_faces = one["fan_faces"] if one is not None else _int32(self._fans[0])
+        return CSR(offsets=self._vf_offsets, indices=fan_faces)
+
+    def first_ring_vertices(self, vertices: np.ndarray) -> np.ndarray:
+        """``a_1`` of each of ``vertices`` (referenced ones): the first entry of its
+        :attr:`vertex_vertices` row, the vertex after ``v`` in ``f_1``, read from the fans
+        without building VV (8 bytes per corner)."""
+        fan_faces, fan_corners, _ = self._fans
+        first = self._vf_offsets[vertices]
+        return self.faces[fan_faces[first], (fan_corners[first].astype(np.int64) + 1) % 3]
 
     @cached_property
     def vertex_vertices(self) -> CSR:
@@ -327,22 +368,24 @@ class Topology:
         order of each component's smallest face."""
         one = self._one_pass
         if one is not None:
-            return one["face_components"]
+            return _int64(one["face_components"])
         labels = components_numpy(self.face_faces)
         labels.flags.writeable = False
         return labels
 
     @property
     def face_bfs_order(self) -> np.ndarray | None:
-        """(nF,) the faces in breadth-first order through FF (each component from its
-        smallest face, a face's neighbours in FF's column order), when the compiled pass
-        computed the relations (it comes with the components there); None otherwise."""
+        """(nF,) int32: the faces in breadth-first order through FF (each component from
+        its smallest face, a face's neighbours in FF's column order), when the compiled
+        pass computed the relations (it comes with the components there); None otherwise."""
         one = self._one_pass
         return None if one is None else one["face_bfs_order"]
 
     @cached_property
     def n_components(self) -> int:
-        return int(self.face_components.max(initial=-1) + 1)
+        one = self._one_pass  # (the pass's int32 labels: no int64 copy for a count)
+        labels = self.face_components if one is None else one["face_components"]
+        return int(labels.max(initial=-1) + 1)
 
     @property
     def n_boundary_loops(self) -> int:
@@ -428,6 +471,26 @@ class Topology:
                     )
                 )
         return found
+
+
+def _int64(array: np.ndarray) -> np.ndarray:
+    """``array`` as int64: itself when it is, else a read-only copy (the compiled pass
+    keeps its indices in int32; the relations are int64 at the public API)."""
+    if array.dtype == np.int64:
+        return array
+    wide = array.astype(np.int64)
+    wide.flags.writeable = False
+    return wide
+
+
+def _int32(array: np.ndarray) -> np.ndarray:
+    """``array`` as a read-only int32 copy (indices below 2**31), or itself when larger
+    values would not fit."""
+    if array.size and int(array.max()) >= 2**31:
+        return array
+    narrow = array.astype(np.int32)
+    narrow.flags.writeable = False
+    return narrow
 
 
 def components_numpy(neighbours: np.ndarray) -> np.ndarray:

@@ -191,8 +191,8 @@ def smooth_report(
     )
     if on_problems is not None:
         on_problems(problems)
-    result = smoothing.smooth(
-        source, method, lam, mu, k, weights=weights, fix_boundary=fix_boundary
+    result = smoothing.smooth(  # (one-shot: the engine is freed before the writing)
+        source, method, lam, mu, k, weights=weights, fix_boundary=fix_boundary, keep_engine=False
     )
     seconds_operators = seconds_prepare + result.seconds_operators
     if not all_representable(result.points):
@@ -200,7 +200,7 @@ def smooth_report(
             "the iteration diverged: the smoothed points overflowed (NaN, inf or beyond "
             f"±{MAX_COORDINATE:.0e}); {transfer_gain_text(lam, mu, k)}; nothing written"
         )
-    smoothed = source.with_points(result.points)
+    smoothed = source.with_points(result.points, copy=False)  # (the result's own array)
 
     def reports() -> tuple[np.ndarray, float | None, float | None]:
         return (

@@ -155,9 +155,9 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
         start[v + 1] = start[v] + count[0, v + 1] + count[1, v + 1]
         fill[0, v] = start[v]
         fill[1, v] = start[v] + count[0, v + 1]
-    # each slot: the half-edge, its high vertex (int32: half the bytes of the largest
-    # scratch array; callers pass fewer than 2**31 vertices) and whether it runs upward
-    bucket = np.empty(n_half, dtype=np.int64)
+    # each slot: the half-edge, its high vertex and whether it runs upward; every index
+    # array is int32 (half the bytes: callers pass fewer than 2**31 half-edges)
+    bucket = np.empty(n_half, dtype=np.int32)
     bucket_high = np.empty(n_half, dtype=np.int32)
     upward = np.empty(n_half, dtype=np.bool_)
     for t in prange(2):
@@ -172,11 +172,11 @@ def _half_edge_pass(faces, n_vertices):  # pragma: no cover - compiled
         )
     n_edges = edges_in[0] + edges_in[1]
     first_edge = np.array([0, edges_in[0]], dtype=np.int64)
-    edge_of = np.empty(n_half, dtype=np.int64)
-    edge_starts = np.empty(n_edges + 1, dtype=np.int64)
-    edges = np.empty((n_edges, 2), dtype=np.int64)
-    edge_counts = np.empty(n_edges, dtype=np.int64)
-    twin = np.full(n_half, -1, dtype=np.int64)
+    edge_of = np.empty(n_half, dtype=np.int32)
+    edge_starts = np.empty(n_edges + 1, dtype=np.int32)
+    edges = np.empty((n_edges, 2), dtype=np.int32)
+    edge_counts = np.empty(n_edges, dtype=np.int32)
+    twin = np.full(n_half, -1, dtype=np.int32)
     is_misoriented = np.zeros(n_edges, dtype=np.bool_)
     bad_in = np.zeros(2, dtype=np.int64)
     slots = (bucket, bucket_high, upward)
@@ -221,10 +221,10 @@ def _fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
     """
     n_half = 3 * faces.shape[0]
     start, corners = counting_sort(faces.ravel(), n_vertices)
-    fan_faces = np.empty(n_half, dtype=np.int64)
+    fan_faces = np.empty(n_half, dtype=np.int32)
     fan_corners = np.empty(n_half, dtype=np.int8)
-    fans = np.zeros(n_vertices, dtype=np.int64)
-    valence = np.empty(n_vertices, dtype=np.int64)
+    fans = np.zeros(n_vertices, dtype=np.int32)
+    valence = np.empty(n_vertices, dtype=np.int32)
     visited = np.zeros(n_half, dtype=np.bool_)
     for v in range(n_vertices):
         valence[v] = start[v + 1] - start[v]
@@ -247,7 +247,7 @@ def _fan_pass(faces, twin, n_vertices):  # pragma: no cover - compiled
 def _duplicate_faces(faces, n_vertices):  # pragma: no cover - compiled
     """Faces that repeat an earlier face (the same three vertices in any order), ascending."""
     m = faces.shape[0]
-    sorted_faces = np.empty((m, 3), dtype=np.int64)
+    sorted_faces = np.empty((m, 3), dtype=np.int32)
     for f in range(m):
         a, b, c = sort3(faces[f, 0], faces[f, 1], faces[f, 2])
         sorted_faces[f, 0] = a
@@ -278,8 +278,8 @@ def _face_components(face_faces):  # pragma: no cover - compiled
     own BFS (:func:`core.kernels.engines.bfs_dual_face_rows`), so the engine keeps its rows
     in this order (:attr:`core.topology.Topology.face_bfs_order`)."""
     m = face_faces.shape[0]
-    labels = np.full(m, -1, dtype=np.int64)
-    order = np.empty(m, dtype=np.int64)
+    labels = np.full(m, -1, dtype=np.int32)
+    order = np.empty(m, dtype=np.int32)
     head = 0
     tail = 0
     n = 0
@@ -307,7 +307,7 @@ def _face_faces_and_components(twin):  # pragma: no cover - compiled
     """FF from the twins (the face across each half-edge, −1 where it has none), the
     edge-connected components of faces through them and the faces' breadth-first order."""
     m = twin.shape[0] // 3
-    face_faces = np.empty((m, 3), dtype=np.int64)
+    face_faces = np.empty((m, 3), dtype=np.int32)
     for h in range(3 * m):
         t = twin[h]
         face_faces[h // 3, h % 3] = t // 3 if t >= 0 else -1
@@ -498,6 +498,35 @@ def faces_from_fans(offsets, indices, closed, labels, n_faces):  # pragma: no co
 
 
 @_kernel
+def alternating_sums(vf_offsets, vf_indices, barycenters, start):  # pragma: no cover
+    """Σ_s (−1)^s b_{fan[(s + start) % k]} at every vertex (:func:`core.theorem.
+    alternating_sums`), summed slot after slot from 0.0 as ``np.bincount`` does there, so
+    the sums are the numpy path's to the bit, without its (3m, 3) terms."""
+    n = vf_offsets.shape[0] - 1
+    out = np.zeros((n, 3), dtype=np.float64)
+    for v in range(n):
+        first = vf_offsets[v]
+        k = vf_offsets[v + 1] - first
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        for s in range(k):
+            f = vf_indices[first + (s + start) % k]
+            if s % 2 == 0:
+                s0 += barycenters[f, 0]
+                s1 += barycenters[f, 1]
+                s2 += barycenters[f, 2]
+            else:
+                s0 -= barycenters[f, 0]
+                s1 -= barycenters[f, 1]
+                s2 -= barycenters[f, 2]
+        out[v, 0] = s0
+        out[v, 1] = s1
+        out[v, 2] = s2
+    return out
+
+
+@_kernel
 def rotated_alternating_sums(
     vf_offsets, vf_indices, vv_offsets, vv_indices, barycenters, v, w
 ):  # pragma: no cover - compiled
@@ -575,6 +604,7 @@ def warm_up() -> None:
     faces_from_fans(offsets, fans, np.ones(4, dtype=np.bool_), labels, 4)
     pair = np.zeros(1, dtype=np.int64)
     rotated_alternating_sums(offsets, fans, offsets, fans, points, pair, pair)
+    alternating_sums(offsets, fans.astype(np.int32), points, 0)  # (the pass's int32 fans)
     one = topology_pass(faces, 4)
     vf_offsets = np.arange(0, 13, 3, dtype=np.int64)
     vertex_ring(faces, one[7], one[8], vf_offsets, np.zeros(4, dtype=np.bool_))

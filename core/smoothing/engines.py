@@ -80,6 +80,16 @@ def _store(owner: object) -> dict:
     return owner.__dict__.setdefault("_smoothing_cache", {})
 
 
+def release(mesh: TriMesh) -> None:
+    """Forget the engines cached on ``mesh`` and on its topology (their tables and
+    workspaces: ~90 bytes per face for the dual), so that a one-shot caller frees them
+    before it writes its result; the next smoothing of the mesh builds them again."""
+    for owner in (mesh, mesh.topology):
+        store = owner.__dict__.get("_smoothing_cache", {})
+        for key in [k for k in store if isinstance(k, tuple) and k[:1] == ("engine",)]:
+            del store[key]
+
+
 def _cached(owner: object, key: tuple, build: Callable[[], T]) -> T:
     store = _store(owner)
     if key not in store:
@@ -139,6 +149,10 @@ class Engine:
         kept = self.kept_rows(fix_boundary)
         result[kept] = points[kept]
         return result
+
+    def shed(self) -> None:
+        """Free what only :meth:`initial` reads, for an engine used once and not kept (the
+        dual's N_FV table: 12 bytes per face); :meth:`initial` then no longer works."""
 
     def iterate(
         self,
@@ -248,8 +262,8 @@ def _rows_in_order(
         matrix.indptr.astype(np.int64, copy=False),
         matrix.indices.astype(np.int64, copy=False),
         matrix.data,
-        order,
-        column_rank,
+        order.astype(np.int64, copy=False),
+        column_rank.astype(np.int64, copy=False),
     )
 
 
@@ -323,7 +337,7 @@ class _DualNumba(_FusedPasses):
         self.uniform = weights == "uniform"
         # the rows of N_FV, N_FF and N_VF permuted, straight from the relations (no sparse
         # matrix is built: at 10^6 faces those would double the peak memory)
-        self.corners = np.empty((mesh.n_faces, 3), dtype=index_f)
+        self.corners: np.ndarray | None = np.empty((mesh.n_faces, 3), dtype=index_f)
         self.neighbours = np.empty((mesh.n_faces, 3), dtype=index_f)
         vertex_order = np.empty(mesh.n_vertices, dtype=np.int64)
         self.vf_indptr = np.empty(mesh.n_vertices + 1, dtype=index_f)
@@ -338,7 +352,6 @@ class _DualNumba(_FusedPasses):
             self.neighbours = neighbours.astype(index_f)
         referenced = np.diff(self.vf_indptr) > 0
         self.vf_rows = vertex_order.astype(index_f)
-        self.vertex_order = vertex_order
         self.boundary = mesh.boundary_vertices
         self.unreferenced = vertex_order[~referenced]
         self.workspace = _Workspace(mesh.n_faces)
@@ -352,12 +365,13 @@ class _DualNumba(_FusedPasses):
         traversal), and the rows are then written in two halves at once; else the first
         engine of a mesh finds the order and writes the rows in one pass."""
         tables = _tables()
-        faces, face_faces, m = mesh.faces, mesh.face_faces, mesh.n_faces
+        faces, face_faces, m = mesh.faces, mesh.topology.compact_face_faces, mesh.n_faces
         store = _store(mesh.topology)
         if _FACE_ORDER not in store and mesh.topology.face_bfs_order is not None:
             store[_FACE_ORDER] = mesh.topology.face_bfs_order  # (the same traversal)
         if _FACE_ORDER not in store:
-            order, rank = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
+            # (int32, as the topology pass's order: one signature of the table kernels)
+            order, rank = np.empty(m, dtype=np.int32), np.empty(m, dtype=np.int32)
             tables.bfs_dual_face_rows(faces, face_faces, order, rank, self.corners, self.neighbours)
             store[_FACE_ORDER] = order
             return order, rank
@@ -374,9 +388,14 @@ class _DualNumba(_FusedPasses):
         return order, rank
 
     def initial(self, points: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        if self.corners is None:
+            raise RuntimeError("this engine was used once and shed its N_FV table")
         state = np.empty((self.corners.shape[0], 3)) if out is None else out
         _passes().face_means(self.corners, _read_only(points), state)
         return state
+
+    def shed(self) -> None:
+        self.corners = None
 
     def step(self, src: np.ndarray, dst: np.ndarray, c: float) -> None:
         if self.weights is None:

@@ -95,7 +95,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not dependencies.check():  # a missing or out-of-range library: one line each
         return EXIT_REFUSED
     huge_pages.avoid_compaction_stalls()  # before the first large array (app.huge_pages)
-    malloc.return_freed_memory()  # freed arrays leave the process (app.malloc)
     numba_startup.install()  # when numba is first imported (app._compat.numba_startup)
     given = list(sys.argv[1:] if argv is None else argv)
     args_list = routed(given)
@@ -107,6 +106,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if extra:  # the command's own usage line, not the top-level one
         command = args.command_parsers.get(args.command, parser)
         command.error(f"unrecognized arguments: {' '.join(extra)}")
+    if args.command in malloc.COMMANDS:  # freed arrays leave the process (app.malloc)
+        malloc.return_freed_memory()
     try:
         if args.command != "gui":  # (the window compiles its kernels as it needs them)
             warmup.ensure_kernels()  # once per installation: numba's compiles, announced

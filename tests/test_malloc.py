@@ -48,3 +48,18 @@ def test_a_freed_array_leaves_the_process_only_with_the_threshold_fixed():
 def test_a_threshold_the_user_set_is_kept(monkeypatch):
     monkeypatch.setenv("MALLOC_MMAP_THRESHOLD_", "65536")
     assert malloc.return_freed_memory() is False
+
+
+@pytest.mark.parametrize(("command", "fixed"), [("smooth", True), ("info", False)])
+def test_the_cli_fixes_the_threshold_for_smooth_only(command, fixed, tmp_path, monkeypatch):
+    """reconstruct, dual and info pay for the fixed threshold in page faults (docstring of
+    app.malloc): only smooth, whose peak it lowers at no cost in time, sets it."""
+    from mesh_duality.app import cli
+    from mesh_duality.app.assets import asset_path
+
+    calls: list[bool] = []
+    monkeypatch.setattr(malloc, "return_freed_memory", lambda: calls.append(True) or True)
+    mesh = str(asset_path("cow.off"))
+    argv = {"smooth": ["smooth", mesh, "--method", "dual", "-o", str(tmp_path / "s.ply")]}
+    assert cli.main(argv.get(command, [command, mesh])) == 0
+    assert calls == ([True] if fixed else [])

@@ -68,6 +68,7 @@ def interrupted(code: str, argv: list[str], after: float, cwd) -> subprocess.Com
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
+        encoding="utf-8",
         env=headless_env(),
         cwd=cwd,
         start_new_session=True,
@@ -158,8 +159,8 @@ def test_ctrl_c_during_a_write_leaves_the_old_file_and_no_temporary(tmp_path):
         """
     )
     result = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, env=headless_env(),
-        cwd=ROOT, timeout=60,
+        [sys.executable, "-c", code], capture_output=True, text=True, encoding="utf-8",
+        env=headless_env(), cwd=ROOT, timeout=60,
     )  # fmt: skip
     assert result.returncode == 130 and result.stderr == "error: interrupted\n"
     assert target.read_text("utf-8") == "the user's file\n"

@@ -20,7 +20,12 @@ OUTSIDE = re.compile(r"/work/|\.\./shared|(?<![\w/])DESIGN\.md")
 def _tracked_text_files() -> list[Path]:
     try:
         names = subprocess.run(
-            ["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True
+            ["git", "ls-files"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            encoding="utf-8",
+            check=True,
         ).stdout.split()
     except (OSError, subprocess.CalledProcessError):
         pytest.skip("needs a git checkout to know the tracked files")

@@ -31,7 +31,11 @@ print(rss() - before)
 
 def _freed_but_resident(mode: str) -> tuple[str, int]:
     out = subprocess.run(
-        [sys.executable, "-c", CHILD, mode], capture_output=True, text=True, check=True
+        [sys.executable, "-c", CHILD, mode],
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        check=True,
     ).stdout.split()
     return out[0], int(out[1])
 

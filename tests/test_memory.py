@@ -63,6 +63,7 @@ def peak_bytes(argv: list[str]) -> int:
         [sys.executable, "-c", LAUNCHER, *cli],
         capture_output=True,
         text=True,
+        encoding="utf-8",  # the commands print λ and μ; the floor run's locale is ASCII
         env=headless_env(),
         cwd=ROOT,
         timeout=120,

@@ -24,6 +24,7 @@ def run_example(python: str, cwd: Path, env: dict[str, str]) -> list[str]:
         [python, "-W", "error", str(script)],
         capture_output=True,
         text=True,
+        encoding="utf-8",
         cwd=cwd,
         env=env,
         timeout=120,

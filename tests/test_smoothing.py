@@ -247,7 +247,12 @@ def test_without_numba_the_numpy_path_is_used():
         "print(s.BACKEND, r.backend, 'numba' in sys.modules)\n"
     )
     out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        env=env,
+        check=True,
     )
     assert out.stdout.split() == ["numpy", "numpy", "False"]
 

@@ -23,6 +23,7 @@ def run(code: str, tmp_path: Path) -> dict:
         env={"PYTHONPATH": f"{ROOT}:{tmp_path}", "PATH": "/usr/bin:/bin"},
         capture_output=True,
         text=True,
+        encoding="utf-8",
         timeout=120,
     )
     assert out.returncode == 0, out.stderr

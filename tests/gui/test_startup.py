@@ -128,7 +128,9 @@ def test_the_startup_module_needs_only_qt():
         "print(sorted(m for m in ('pyvista', 'vtkmodules', 'matplotlib', 'pyvistaqt') "
         "if m in sys.modules))"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, encoding="utf-8", check=True
+    )
     assert out.stdout.strip() == "[]"
 
 
@@ -252,7 +254,9 @@ def test_the_first_picture_waits_for_neither_pyplot_agg_imports_nor_the_collecto
         app.exec()
         """
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, encoding="utf-8", timeout=120
+    )
     assert out.returncode == 0, out.stderr
     # no import on the GUI thread from the hand-over to the first picture either
     assert out.stdout.strip().splitlines()[-1] == "[] [] False True True 5804"

@@ -497,6 +497,26 @@ def faces_from_fans(offsets, indices, closed, labels, n_faces):  # pragma: no co
     return faces, 0, -1
 
 
+@_inline
+def _fan_sum(vf_indices, first, k, rotation, barycenters):  # pragma: no cover - compiled
+    """Σ_s (−1)^s b_{fan[(s + rotation) % k]} over the k slots of one fan starting at
+    ``first`` in ``vf_indices``, as three scalars summed slot after slot from 0.0."""
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    for s in range(k):
+        f = vf_indices[first + (s + rotation) % k]
+        if s % 2 == 0:
+            s0 += barycenters[f, 0]
+            s1 += barycenters[f, 1]
+            s2 += barycenters[f, 2]
+        else:
+            s0 -= barycenters[f, 0]
+            s1 -= barycenters[f, 1]
+            s2 -= barycenters[f, 2]
+    return s0, s1, s2
+
+
 @_kernel
 def alternating_sums(vf_offsets, vf_indices, barycenters, start):  # pragma: no cover
     """Σ_s (−1)^s b_{fan[(s + start) % k]} at every vertex (:func:`core.theorem.
@@ -507,22 +527,7 @@ def alternating_sums(vf_offsets, vf_indices, barycenters, start):  # pragma: no 
     for v in range(n):
         first = vf_offsets[v]
         k = vf_offsets[v + 1] - first
-        s0 = 0.0
-        s1 = 0.0
-        s2 = 0.0
-        for s in range(k):
-            f = vf_indices[first + (s + start) % k]
-            if s % 2 == 0:
-                s0 += barycenters[f, 0]
-                s1 += barycenters[f, 1]
-                s2 += barycenters[f, 2]
-            else:
-                s0 -= barycenters[f, 0]
-                s1 -= barycenters[f, 1]
-                s2 -= barycenters[f, 2]
-        out[v, 0] = s0
-        out[v, 1] = s1
-        out[v, 2] = s2
+        out[v, 0], out[v, 1], out[v, 2] = _fan_sum(vf_indices, first, k, start, barycenters)
     return out
 
 
@@ -546,22 +551,7 @@ def rotated_alternating_sums(
         for s in range(k):
             if vv_indices[ring + s] == w[p]:
                 first = s
-        s0 = 0.0
-        s1 = 0.0
-        s2 = 0.0
-        for s in range(k):
-            f = vf_indices[start + (s + first) % k]
-            if s % 2 == 0:
-                s0 += barycenters[f, 0]
-                s1 += barycenters[f, 1]
-                s2 += barycenters[f, 2]
-            else:
-                s0 -= barycenters[f, 0]
-                s1 -= barycenters[f, 1]
-                s2 -= barycenters[f, 2]
-        out[p, 0] = s0
-        out[p, 1] = s1
-        out[p, 2] = s2
+        out[p, 0], out[p, 1], out[p, 2] = _fan_sum(vf_indices, start, k, first, barycenters)
     return out
 
 

@@ -36,15 +36,19 @@ def as_image(panel: np.ndarray | Image.Image) -> Image.Image:
     return Image.fromarray(np.asarray(panel, dtype=np.uint8)[..., :3], "RGB")
 
 
-def wrap(text: str, face: ImageFont.FreeTypeFont, width: float) -> list[str]:
-    """Greedy word wrap of ``text`` (paragraphs separated by newlines) to ``width`` pixels."""
+def wrap(
+    text: str, face: ImageFont.FreeTypeFont, width: float, first_indent: float = 0.0
+) -> list[str]:
+    """Greedy word wrap of ``text`` (paragraphs separated by newlines) to ``width`` pixels,
+    the first line ``first_indent`` pixels shorter (a label set before it)."""
     lines: list[str] = []
     for paragraph in text.split("\n"):
         words = paragraph.split(" ")
         current = ""
         for word in words:
             candidate = word if not current else f"{current} {word}"
-            if current and face.getlength(candidate) > width:
+            limit = width - (first_indent if not lines else 0.0)
+            if current and face.getlength(candidate) > limit:
                 lines.append(current)
                 current = word
             else:

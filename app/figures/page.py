@@ -137,19 +137,10 @@ def _text_width_pt(text: str, size_pt: float, bold: bool = False) -> float:
 
 
 def _wrap(text: str, size_pt: float, width_pt: float, indent_pt: float = 0.0) -> list[str]:
-    """Words of ``text`` in lines of at most ``width_pt`` (the first ``indent_pt`` shorter)."""
-    lines: list[str] = []
-    current = ""
-    for word in text.split(" "):
-        candidate = word if not current else f"{current} {word}"
-        limit = width_pt - (indent_pt if not lines else 0.0)
-        if current and _text_width_pt(candidate, size_pt) > limit:
-            lines.append(current)
-            current = word
-        else:
-            current = candidate
-    lines.append(current)
-    return lines
+    """Words of ``text`` in lines of at most ``width_pt`` (the first ``indent_pt`` shorter):
+    :func:`compose.wrap` with the font measured in tenths of a point (as
+    :func:`_text_width_pt`)."""
+    return compose.wrap(text, compose.font(size_pt * 10), width_pt * 10, indent_pt * 10)
 
 
 def _line_in(size_pt: float) -> float:
